@@ -1,0 +1,1 @@
+"""Functional coverage of the sampler (issue 3)."""

@@ -1,0 +1,1 @@
+"""RTL of the sampler (rtl/), its bit-exact model and the tools that build and run it."""

@@ -1,0 +1,336 @@
+"""Bit-exact numpy model of the sampler RTL in dut/rtl/.
+
+Every public function mirrors one RTL block, integer for integer: the same word widths, the same
+floor shifts, the same rounding constants, the same ROM contents (dut/roms.py builds both the ROM
+files the RTL reads and the tables used here). Formats are in the names: ``_u32`` is unsigned Q0.32
+(u = int / 2^32), ``_q31`` is signed Q1.31 (int / 2^31; 1.0 saturates to 0x7FFFFFFF).
+
+All functions are vectorised over numpy arrays; none loops over samples. Arithmetic that the RTL
+does in more than 64 bits is arranged here so that every intermediate provably fits int64/uint64
+(the comments give the bound at each step).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sampler_uvm.dut import roms
+
+Q31_ONE = (1 << 31) - 1  # 1.0 saturated to the largest Q1.31 value
+UNIT_Z_Q31 = np.array([0, 0, Q31_ONE], dtype=np.int32)
+
+# Laine-Karras permutation constants (Burley 2020, Listing 3): all even, see laine_karras().
+LAINE_KARRAS_CONSTANTS = (0x6C50B47C, 0xB82F1E52, 0xC7AFE638, 0x8D22F6E6)
+# murmur3 finaliser multipliers.
+FMIX32_CONSTANTS = (0x85EBCA6B, 0xC2B2AE35)
+# Offsets added to pixel_id before fmix32, one per seed: multiples of the 32-bit golden ratio, so
+# the three seeds are three independent avalanche hashes of the pixel (not Burley's
+# hash_combine(s, 0/1), whose two outputs are nearly equal; ALGORITHMS.md section 2).
+SEED_OFFSET_SHUFFLE = 0x9E3779B9
+SEED_OFFSET_U0 = 0x3C6EF372
+SEED_OFFSET_U1 = 0xDAA66D2B
+
+# Verilog header where the RTL keeps the same constants; tests compare the two.
+CONSTANTS_HEADER = "sampler_constants.vh"
+
+
+@dataclass(frozen=True)
+class SamplerConfig:
+    """The RTL parameters that change numerics (names as in the Verilog)."""
+
+    lut_bits: int = 10  # LUT_BITS: sin/cos ROM has 2^lut_bits entries over one period
+    interp: int = 0  # INTERP: 1 = linear interpolation between ROM entries
+    nr_iters: int = 3  # NR_ITERS: Newton-Raphson iterations in fixed_inv_sqrt_newton
+
+    def __post_init__(self) -> None:
+        if not 4 <= self.lut_bits <= 16:
+            raise ValueError(f"lut_bits must be in [4, 16], got {self.lut_bits}")
+        if self.interp not in (0, 1):
+            raise ValueError(f"interp must be 0 or 1, got {self.interp}")
+        if not 0 <= self.nr_iters <= 6:
+            raise ValueError(f"nr_iters must be in [0, 6], got {self.nr_iters}")
+
+    @property
+    def parameters(self) -> dict[str, int]:
+        """The Verilog parameter overrides for this configuration."""
+        return {"LUT_BITS": self.lut_bits, "INTERP": self.interp, "NR_ITERS": self.nr_iters}
+
+    @property
+    def name(self) -> str:
+        return f"lut{self.lut_bits}_interp{self.interp}_nr{self.nr_iters}"
+
+
+PAPER_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3)
+# 4096-entry table with interpolation: the LUT error (2 pi / 4096)^2 / 8 = 2.9e-7 rad drops to
+# the level of the Q1.31 datapath; more iterations buy nothing once Newton has converged.
+HIGH_PRECISION_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=3)
+CONFIGS = {"paper": PAPER_CONFIG, "high_precision": HIGH_PRECISION_CONFIG}
+
+_MASK32 = np.uint64(0xFFFFFFFF)
+_REV8 = np.array([int(f"{b:08b}"[::-1], 2) for b in range(256)], dtype=np.uint8)
+
+
+def _u32(x) -> np.ndarray:
+    return np.asarray(x, dtype=np.uint64).astype(np.uint32)
+
+
+def rev32(x) -> np.ndarray:
+    """Reverse the 32 bits of each word (a wire permutation in the RTL)."""
+    x = np.ascontiguousarray(_u32(x))
+    return _REV8[x.view(np.uint8)].view(np.uint32).byteswap()
+
+
+def bit_length(x) -> np.ndarray:
+    """Position of the leading one plus one (0 for 0), for values below 2^64."""
+    x = np.asarray(x, dtype=np.uint64)
+    high = (x >> np.uint64(32)).astype(np.float64)
+    low = (x & _MASK32).astype(np.float64)
+    # float64 holds any 32-bit integer exactly, so frexp's exponent is the exact bit length.
+    return np.where(high > 0, 32 + np.frexp(high)[1], np.frexp(low)[1]).astype(np.int64)
+
+
+# ---------------------------------------------------------------------------------------------
+# Sobol (Joe-Kuo direction numbers, two dimensions)
+
+
+def _direction_numbers_dim1() -> list[int]:
+    v = [0x80000000]
+    for _ in range(31):
+        v.append(v[-1] ^ (v[-1] >> 1))
+    return v
+
+
+SOBOL_DIRECTIONS = (
+    tuple(1 << (31 - k) for k in range(32)),
+    tuple(_direction_numbers_dim1()),
+)
+
+
+def _byte_tables(directions: tuple[int, ...]) -> np.ndarray:
+    """XOR of the direction numbers selected by each byte value, per byte lane: shape (4, 256)."""
+    tables = np.zeros((4, 256), dtype=np.uint32)
+    for lane in range(4):
+        for bit in range(8):
+            selected = (np.arange(256) >> bit) & 1 == 1
+            tables[lane, selected] ^= np.uint32(directions[8 * lane + bit])
+    return tables
+
+
+_SOBOL_BYTE_TABLES = tuple(_byte_tables(d) for d in SOBOL_DIRECTIONS)
+
+
+def sobol(index, dim: int) -> np.ndarray:
+    """Random-access Sobol point (paper Eq. 2): XOR of v_k over the set bits k of index.
+
+    Natural order; dim 0 is the van der Corput sequence rev(index).
+    """
+    index = np.ascontiguousarray(_u32(index))
+    lanes = index.view(np.uint8).reshape(-1, 4)  # little-endian: lane 0 holds bits 7..0
+    tables = _SOBOL_BYTE_TABLES[dim]
+    out = tables[0][lanes[:, 0]] ^ tables[1][lanes[:, 1]]
+    out ^= tables[2][lanes[:, 2]] ^ tables[3][lanes[:, 3]]
+    return out.reshape(index.shape)
+
+
+def sobol_gray(n) -> np.ndarray:
+    """The paper's incremental generator x_n = x_{n-1} ^ v_ctz(n), as (N, 2) u32.
+
+    That recurrence yields Gray-code order, sobol(n ^ (n >> 1)), not sobol(n) (ALGORITHMS.md
+    section 1); every power-of-two prefix is the same point set.
+    """
+    n = _u32(n)
+    gray = n ^ (n >> np.uint32(1))
+    return np.stack([sobol(gray, 0), sobol(gray, 1)], axis=-1)
+
+
+# ---------------------------------------------------------------------------------------------
+# Hashing and Owen scrambling
+
+
+def laine_karras(x, seed) -> np.ndarray:
+    """Laine-Karras permutation as given by Burley 2020 (JCGT 9(4)), on bit-reversed values.
+
+    Every constant is even, so each ``x ^= x * c`` flips bit k by a function of bits below k only.
+    """
+    x = _u32(x) + _u32(seed)
+    for constant in LAINE_KARRAS_CONSTANTS:
+        x ^= x * np.uint32(constant)
+    return x
+
+
+def nested_uniform_scramble(x, seed) -> np.ndarray:
+    """Owen scrambling by hashing (Burley 2020): rev(laine_karras(rev(x), seed))."""
+    return rev32(laine_karras(rev32(x), seed))
+
+
+def fmix32(x) -> np.ndarray:
+    """murmur3 32-bit finaliser, an avalanche hash (fmix32(0) = 0)."""
+    x = _u32(x)
+    x ^= x >> np.uint32(16)
+    x *= np.uint32(FMIX32_CONSTANTS[0])
+    x ^= x >> np.uint32(13)
+    x *= np.uint32(FMIX32_CONSTANTS[1])
+    x ^= x >> np.uint32(16)
+    return x
+
+
+def pixel_seeds(pixel_id) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(index-shuffle seed, u0 seed, u1 seed) of each pixel: independent fmix32 hashes."""
+    pixel_id = _u32(pixel_id)
+    return tuple(
+        fmix32(pixel_id + np.uint32(offset))
+        for offset in (SEED_OFFSET_SHUFFLE, SEED_OFFSET_U0, SEED_OFFSET_U1)
+    )
+
+
+def scrambled_sobol(sample_index, pixel_id) -> tuple[np.ndarray, np.ndarray]:
+    """Burley's shuffled, scrambled 2-D Sobol point (u0_u32, u1_u32) of each request."""
+    seed_shuffle, seed_u0, seed_u1 = pixel_seeds(pixel_id)
+    shuffled = nested_uniform_scramble(sample_index, seed_shuffle)
+    u0 = nested_uniform_scramble(sobol(shuffled, 0), seed_u0)
+    u1 = nested_uniform_scramble(sobol(shuffled, 1), seed_u1)
+    return u0, u1
+
+
+# ---------------------------------------------------------------------------------------------
+# Arithmetic kernels
+
+
+def inv_sqrt(x_q31, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, np.ndarray]:
+    """fixed_inv_sqrt_newton: 1/sqrt(x) for x in Q1.31, x > 0 (x = 0 is read as 2^-31).
+
+    Returns (mant_q2_30, exponent) with 1/sqrt(x) = mant_q2_30 / 2^30 * 2^exponent, mant in
+    (1, 2]. The input is first shifted left by an even 2 * exponent bits into [0.25, 1), so the
+    result is accurate over the whole positive range (the paper's fixed 0.25 x^-0.5 scaling
+    overflows below 1/16).
+    """
+    x = np.maximum(np.asarray(x_q31, dtype=np.int64), 1)
+    exponent = (32 - bit_length(x) - 1) >> 1
+    x_norm = x << (2 * exponent)  # [2^29, 2^31)
+    y = roms.INV_SQRT_SEED_TABLE[x_norm >> (31 - roms.INV_SQRT_SEED_BITS)]
+    for _ in range(config.nr_iters):
+        # y <= 2^31 (Newton from a seed below 1/sqrt stays below it), so y^2 <= 2^62,
+        # x_norm * y_sq < 2^31 * 2^32 and y * t < 2^31 * 3 * 2^30: all inside int64.
+        y_sq = (y * y) >> 30
+        x_y_sq = (x_norm * y_sq) >> 31
+        y = (y * ((3 << 30) - x_y_sq)) >> 31
+    return y, exponent
+
+
+def norm3(v, config: SamplerConfig = PAPER_CONFIG, in_width: int = 32) -> np.ndarray:
+    """fixed_norm3: v / |v| in Q1.31 for signed in_width-bit integer vectors, shape (N, 3).
+
+    Scale-invariant: the three components are first shifted together so that the largest has its
+    leading one at bit 30, which keeps short vectors (|v| down to one LSB) as accurate as long
+    ones. The most negative input is saturated to its negation; v = 0 gives (0, 0, 1).
+    """
+    limit = (1 << (in_width - 1)) - 1
+    v = np.clip(np.asarray(v, dtype=np.int64), -limit, limit)
+    magnitude_bits = np.bitwise_or.reduce(np.abs(v), axis=-1)
+    shift = 31 - bit_length(magnitude_bits)[..., None]
+    n = np.where(shift >= 0, v << np.maximum(shift, 0), v >> np.maximum(-shift, 0))
+    # |n| < 2^31, so the sum of squares is below 3 * 2^62: unsigned 64-bit.
+    n_u = n.astype(np.uint64)
+    sum_sq = (n_u * n_u).sum(axis=-1, dtype=np.uint64)
+    x_q31 = (sum_sq >> np.uint64(33)).astype(np.int64)  # [2^27, 3 * 2^29) unless v = 0
+    mant, exponent = inv_sqrt(x_q31, config)
+    shift_out = (31 - exponent)[..., None]
+    out = (n * mant[..., None] + (1 << (shift_out - 1))) >> shift_out
+    out = np.clip(out, -Q31_ONE, Q31_ONE).astype(np.int32)
+    out[magnitude_bits == 0] = UNIT_Z_Q31
+    return out
+
+
+def sincos(u_u32, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, np.ndarray]:
+    """sincos_lut: (cos 2 pi u, sin 2 pi u) in Q1.31 from the top lut_bits bits of u.
+
+    INTERP = 0 reads a table sampled at bin centres (phase error at most pi / 2^lut_bits);
+    INTERP = 1 interpolates linearly between entries with the remaining 32 - lut_bits bits.
+    """
+    u = _u32(u_u32).astype(np.int64)
+    entries = 1 << config.lut_bits
+    index = u >> (32 - config.lut_bits)
+    quarter = entries // 4
+    table = roms.sin_table(config.lut_bits, config.interp)
+    if not config.interp:
+        return table[(index + quarter) & (entries - 1)], table[index]
+    frac_bits = 32 - config.lut_bits
+    frac = u & ((1 << frac_bits) - 1)
+
+    def interpolate(k):
+        low = table[k]
+        return low + (((table[(k + 1) & (entries - 1)] - low) * frac) >> frac_bits)
+
+    return interpolate((index + quarter) & (entries - 1)), interpolate(index)
+
+
+# ---------------------------------------------------------------------------------------------
+# GGX visible-normal sampling
+
+
+def _stretched_view(alpha_q31, wi_q31) -> tuple[np.ndarray, np.ndarray]:
+    """Stage 1 of axis_ggx_vndf: (alpha wi_x, alpha wi_y, wi_z) and the request's error flag."""
+    alpha = np.asarray(alpha_q31, dtype=np.int64)
+    wi = np.asarray(wi_q31, dtype=np.int64)
+    wi_u = wi.astype(np.uint64)
+    # Each square < 2^62, the sum < 3 * 2^62: unsigned 64-bit. |wi|^2 < 1/4 is 2^60 in Q2.62.
+    too_short = (wi_u * wi_u).sum(axis=-1, dtype=np.uint64) < np.uint64(1 << 60)
+    v = np.stack([(alpha * wi[:, 0]) >> 31, (alpha * wi[:, 1]) >> 31, wi[:, 2]], axis=-1)
+    error = (alpha <= 0) | too_short | ~v.any(axis=-1)
+    v[error] = UNIT_Z_Q31
+    return v, error
+
+
+def ggx_vndf_error(alpha_q31, wi_q31) -> np.ndarray:
+    """The error flag axis_ggx_vndf raises: alpha <= 0, |wi| < 0.5, or alpha * wi_xy and wi_z
+    all zero (alpha too small for a grazing view to stretch into a direction)."""
+    return _stretched_view(alpha_q31, wi_q31)[1]
+
+
+def ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG):
+    """axis_ggx_vndf: GGX visible normal by spherical caps (Dupuy & Benyoub, HPG 2023).
+
+    Returns int32 (N, 3) Q1.31 unit half-vectors; error requests give (0, 0, 1). u0 drives the
+    azimuth, u1 the cap height. Scales are noted as 2^-k: value = int * 2^-k.
+    """
+    u0 = _u32(u0_u32)
+    u1 = _u32(u1_u32).astype(np.uint64)
+    alpha = np.asarray(alpha_q31, dtype=np.int64)
+    v, error = _stretched_view(alpha, wi_q31)
+    ws = norm3(v, config).astype(np.int64)
+
+    # 1 - z = u1 (1 + ws_z) and h_z = z + ws_z = (1 - u1)(1 + ws_z), both exact at 2^-63:
+    # computing h_z directly avoids the cancellation of z + ws_z as u1 -> 1.
+    one_plus_ws_z = (np.int64(1 << 31) + ws[:, 2]).astype(np.uint64)  # [1, 2^32)
+    one_minus_z = u1 * one_plus_ws_z
+    h_z = (np.uint64(1 << 32) - u1) * one_plus_ws_z
+
+    # s^2 = (1 - z)(1 + z) with 1 + z = 2 - (1 - z): the smaller factor f is exact and is
+    # normalised by an even shift so its sqrt keeps relative precision near the cap's rim.
+    one_plus_z = np.uint64(0) - one_minus_z  # 2^64 - (1 - z), wraps only when 1 - z = 0
+    small = np.minimum(one_minus_z, one_plus_z)
+    large = np.maximum(one_minus_z, one_plus_z)
+    rim = small == 0  # u1 = 0: s = 0
+    shift_even = (64 - bit_length(small)) & ~1
+    small_mant = (small << shift_even.astype(np.uint64)) >> np.uint64(32)
+    large_mant = large >> np.uint64(32)
+    x_q31 = ((small_mant * large_mant) >> np.uint64(33)).astype(np.int64)  # [2^28, 2^31)
+    mant, exponent = inv_sqrt(x_q31, config)
+    s = np.minimum((x_q31 * mant) >> (29 + (shift_even >> 1) - exponent), Q31_ONE)
+    s[rim] = 0
+
+    cos_phi, sin_phi = sincos(u0, config)
+    h_x = ((s * cos_phi) >> 32) + (ws[:, 0] >> 1)  # 2^-30
+    h_y = ((s * sin_phi) >> 32) + (ws[:, 1] >> 1)
+    g = np.stack([alpha * h_x, alpha * h_y, (h_z >> np.uint64(2)).astype(np.int64)], axis=-1)
+    m = norm3(g, config, in_width=64)
+    m[error] = UNIT_Z_Q31
+    return m
+
+
+def sample(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG):
+    """axis_vndf_sampler: (h_q31 (N, 3), error (N,)) for each request."""
+    u0, u1 = scrambled_sobol(sample_index, pixel_id)
+    return ggx_vndf(u0, u1, alpha_q31, wi_q31, config), ggx_vndf_error(alpha_q31, wi_q31)

@@ -1,0 +1,79 @@
+// axis_ggx_vndf: AXI-Stream wrapper of the ggx_vndf core, for testing it with u given directly.
+// In: s_axis_tdata = {u1, u0} (unsigned Q0.32), s_axis_tuser = {aux, wi_z, wi_y, wi_x, alpha}
+// (Q1.31; aux passes through). Out: m_axis_tdata = {32'd0, m_z, m_y, m_x} (Q1.31 unit vector),
+// m_axis_tuser = {error, aux}; tlast passes through. One beat per clock; a global clock enable
+// (ce = !m_axis_tvalid || m_axis_tready) holds every stage while the output waits, so
+// nothing is lost or reordered under backpressure. Latency ggx_vndf_latency(NR_ITERS, INTERP).
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module axis_ggx_vndf #(
+    parameter integer LUT_BITS = 10,  // sin/cos ROM address bits
+    parameter integer INTERP = 0,     // 1: interpolate sin/cos between ROM entries
+    parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of each inverse square root
+    parameter integer AUX_WIDTH = 64  // tuser bits passed through beside the operands
+) (
+    input  wire                       clk,
+    input  wire                       rst,
+
+    input  wire [63:0]                s_axis_tdata,
+    input  wire [128+AUX_WIDTH-1:0]   s_axis_tuser,
+    input  wire                       s_axis_tvalid,
+    output wire                       s_axis_tready,
+    input  wire                       s_axis_tlast,
+
+    output wire [127:0]               m_axis_tdata,
+    output wire [AUX_WIDTH:0]         m_axis_tuser,
+    output wire                       m_axis_tvalid,
+    input  wire                       m_axis_tready,
+    output wire                       m_axis_tlast
+);
+
+`include "sampler_latency.vh"
+
+localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
+
+wire ce = !m_axis_tvalid || m_axis_tready;
+assign s_axis_tready = ce;
+
+valid_pipeline #(.DEPTH(LATENCY)) valid (
+    .clk(clk),
+    .rst(rst),
+    .ce(ce),
+    .in_valid(s_axis_tvalid),
+    .out_valid(m_axis_tvalid)
+);
+
+wire signed [31:0] m_x, m_y, m_z;
+wire error;
+wire [AUX_WIDTH-1:0] aux;
+
+ggx_vndf #(
+    .LUT_BITS(LUT_BITS),
+    .INTERP(INTERP),
+    .NR_ITERS(NR_ITERS),
+    .AUX_WIDTH(AUX_WIDTH + 1)
+) core (
+    .clk(clk),
+    .ce(ce),
+    .in_u0(s_axis_tdata[31:0]),
+    .in_u1(s_axis_tdata[63:32]),
+    .in_alpha(s_axis_tuser[31:0]),
+    .in_wi_x(s_axis_tuser[63:32]),
+    .in_wi_y(s_axis_tuser[95:64]),
+    .in_wi_z(s_axis_tuser[127:96]),
+    .in_aux({s_axis_tuser[128 +: AUX_WIDTH], s_axis_tlast}),
+    .out_m_x(m_x),
+    .out_m_y(m_y),
+    .out_m_z(m_z),
+    .out_error(error),
+    .out_aux({aux, m_axis_tlast})
+);
+
+assign m_axis_tdata = {32'd0, m_z, m_y, m_x};
+assign m_axis_tuser = {error, aux};
+
+endmodule
+
+`resetall

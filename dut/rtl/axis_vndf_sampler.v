@@ -1,0 +1,164 @@
+// axis_vndf_sampler: the sampler top. Each request (pixel_id, sample_index, alpha, wi) becomes
+// one GGX visible-normal sample, one per clock:
+//   seeds     (seed_shuffle, seed_u0, seed_u1) = fmix32(pixel_id + offsets)
+//   shuffle   i' = nested_uniform_scramble(sample_index, seed_shuffle)      (Burley 2020)
+//   Sobol     (x0, x1) = sobol(i', 0..1), random access
+//   scramble  u_d = nested_uniform_scramble(x_d, seed_ud)
+//   GGX       m = ggx_vndf(u0, u1, alpha, wi)
+// In: s_axis_tdata = {pixel_id, sample_index}, s_axis_tuser = {wi_z, wi_y, wi_x, alpha} (Q1.31),
+// tlast. Out: m_axis_tdata = {32'd0, m_z, m_y, m_x} (Q1.31, unit length), m_axis_tuser =
+// {error, pixel_id, sample_index}, tlast. Exactly one response per accepted request, in order.
+// Error (m = (0, 0, 1)): alpha <= 0, |wi| < 0.5 (zero included), or alpha too small for a
+// grazing wi to stretch into a direction; wi_z <= 0 is valid. A global clock enable
+// (ce = !m_axis_tvalid || m_axis_tready) drives every stage, so backpressure loses nothing; every
+// sideband rides the aux path of the block it waits beside. s_axis_tready is combinational
+// from m_axis_tready (no skid buffer). Latency LATENCY = vndf_sampler_latency(NR_ITERS, INTERP)
+// cycles (62 for the paper's configuration), II = 1. Synchronous active-high rst.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module axis_vndf_sampler #(
+    parameter integer LUT_BITS = 10,  // sin/cos ROM address bits
+    parameter integer INTERP = 0,     // 1: interpolate sin/cos between ROM entries
+    parameter integer NR_ITERS = 3    // Newton-Raphson iterations of each inverse square root
+) (
+    input  wire         clk,
+    input  wire         rst,
+
+    input  wire [63:0]  s_axis_tdata,
+    input  wire [127:0] s_axis_tuser,
+    input  wire         s_axis_tvalid,
+    output wire         s_axis_tready,
+    input  wire         s_axis_tlast,
+
+    output wire [127:0] m_axis_tdata,
+    output wire [64:0]  m_axis_tuser,
+    output wire         m_axis_tvalid,
+    input  wire         m_axis_tready,
+    output wire         m_axis_tlast
+);
+
+`include "sampler_latency.vh"
+
+localparam integer LATENCY = vndf_sampler_latency(NR_ITERS, INTERP);
+// {tlast, wi_z, wi_y, wi_x, alpha, pixel_id, sample_index}
+localparam integer REQUEST_WIDTH = 1 + 128 + 64;
+
+wire ce = !m_axis_tvalid || m_axis_tready;
+assign s_axis_tready = ce;
+
+valid_pipeline #(.DEPTH(LATENCY)) valid (
+    .clk(clk),
+    .rst(rst),
+    .ce(ce),
+    .in_valid(s_axis_tvalid),
+    .out_valid(m_axis_tvalid)
+);
+
+// ---- seeds -------------------------------------------------------------------------------
+wire [31:0] seed_shuffle_sd, seed_u0_sd, seed_u1_sd;
+wire [REQUEST_WIDTH-1:0] request_sd;
+
+pixel_seed_hash #(.AUX_WIDTH(REQUEST_WIDTH)) seeds (
+    .clk(clk),
+    .ce(ce),
+    .in_pixel_id(s_axis_tdata[63:32]),
+    .in_aux({s_axis_tlast, s_axis_tuser, s_axis_tdata}),
+    .out_seed_shuffle(seed_shuffle_sd),
+    .out_seed_u0(seed_u0_sd),
+    .out_seed_u1(seed_u1_sd),
+    .out_aux(request_sd)
+);
+
+// ---- index shuffle -------------------------------------------------------------------------
+wire [31:0] shuffled_index;
+wire [31:0] seed_u0_sh, seed_u1_sh;
+wire [REQUEST_WIDTH-1:0] request_sh;
+
+nested_uniform_scramble #(.AUX_WIDTH(REQUEST_WIDTH + 64)) shuffle (
+    .clk(clk),
+    .ce(ce),
+    .in_x(request_sd[31:0]),
+    .in_seed(seed_shuffle_sd),
+    .in_aux({seed_u1_sd, seed_u0_sd, request_sd}),
+    .out_x(shuffled_index),
+    .out_aux({seed_u1_sh, seed_u0_sh, request_sh})
+);
+
+// ---- Sobol point -----------------------------------------------------------------------------
+wire [31:0] sobol_x0, sobol_x1;
+wire [31:0] seed_u0_sb, seed_u1_sb;
+wire [REQUEST_WIDTH-1:0] request_sb;
+
+sobol #(.AUX_WIDTH(REQUEST_WIDTH + 64)) point (
+    .clk(clk),
+    .ce(ce),
+    .in_index(shuffled_index),
+    .in_aux({seed_u1_sh, seed_u0_sh, request_sh}),
+    .out_x0(sobol_x0),
+    .out_x1(sobol_x1),
+    .out_aux({seed_u1_sb, seed_u0_sb, request_sb})
+);
+
+// ---- per-dimension scrambling: two identical blocks side by side, so aligned -------------------
+wire [31:0] u0, u1;
+wire [REQUEST_WIDTH-1:0] request_u;
+wire unused_u1_aux;
+
+nested_uniform_scramble #(.AUX_WIDTH(REQUEST_WIDTH)) scramble_u0 (
+    .clk(clk),
+    .ce(ce),
+    .in_x(sobol_x0),
+    .in_seed(seed_u0_sb),
+    .in_aux(request_sb),
+    .out_x(u0),
+    .out_aux(request_u)
+);
+
+nested_uniform_scramble #(.AUX_WIDTH(1)) scramble_u1 (
+    .clk(clk),
+    .ce(ce),
+    .in_x(sobol_x1),
+    .in_seed(seed_u1_sb),
+    .in_aux(1'b0),
+    .out_x(u1),
+    .out_aux(unused_u1_aux)
+);
+
+// ---- GGX core ------------------------------------------------------------------------------
+wire signed [31:0] m_x, m_y, m_z;
+wire error;
+wire [64:0] ids_last;
+
+ggx_vndf #(
+    .LUT_BITS(LUT_BITS),
+    .INTERP(INTERP),
+    .NR_ITERS(NR_ITERS),
+    .AUX_WIDTH(65)
+) core (
+    .clk(clk),
+    .ce(ce),
+    .in_u0(u0),
+    .in_u1(u1),
+    .in_alpha(request_u[95:64]),
+    .in_wi_x(request_u[127:96]),
+    .in_wi_y(request_u[159:128]),
+    .in_wi_z(request_u[191:160]),
+    .in_aux({request_u[192], request_u[63:0]}),
+    .out_m_x(m_x),
+    .out_m_y(m_y),
+    .out_m_z(m_z),
+    .out_error(error),
+    .out_aux(ids_last)
+);
+
+assign m_axis_tdata = {32'd0, m_z, m_y, m_x};
+assign m_axis_tuser = {error, ids_last[63:0]};
+assign m_axis_tlast = ids_last[64];
+
+wire unused = &{1'b0, unused_u1_aux};
+
+endmodule
+
+`resetall

@@ -1,0 +1,349 @@
+// ggx_vndf: GGX visible normal by spherical caps (Dupuy and Benyoub, HPG 2023), datapath with
+// clock enable. In: u0, u1 unsigned Q0.32 (u0 azimuth, u1 cap height), alpha and wi Q1.31.
+// Out: unit half-vector m in Q1.31 and an error flag. The steps, with scales 2^-k:
+//   ws = norm3(alpha wi_x, alpha wi_y, wi_z)
+//   1 - z = u1 (1 + ws_z), h_z = (1 - u1)(1 + ws_z)       exact at 2^-63: h_z = z + ws_z
+//                                                          never cancels as u1 -> 1
+//   s = sqrt((1 - z)(1 + z)), 1 + z = 2 - (1 - z)           the smaller factor is exact and
+//                                                          normalised by an even shift
+//   h = (s cos 2 pi u0 + ws_x, s sin 2 pi u0 + ws_y, h_z)   2^-30 (|h| < 2)
+//   m = norm3(alpha h_x, alpha h_y, h_z)                    2^-61, 64-bit components
+// Error (m = (0, 0, 1)): alpha <= 0, |wi| < 0.5, or (alpha wi_x, alpha wi_y, wi_z) all zero.
+// wi_z <= 0 is valid input. dut/model.py ggx_vndf() is the bit-exact reference.
+// Latency ggx_vndf_latency(NR_ITERS, INTERP) cycles of ce; in_aux rides alongside.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module ggx_vndf #(
+    parameter integer LUT_BITS = 10,  // sin/cos ROM address bits
+    parameter integer INTERP = 0,     // 1: interpolate sin/cos between ROM entries
+    parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of each inverse square root
+    parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
+) (
+    input  wire                 clk,
+    input  wire                 ce,
+    input  wire [31:0]          in_u0,
+    input  wire [31:0]          in_u1,
+    input  wire signed [31:0]   in_alpha,
+    input  wire signed [31:0]   in_wi_x,
+    input  wire signed [31:0]   in_wi_y,
+    input  wire signed [31:0]   in_wi_z,
+    input  wire [AUX_WIDTH-1:0] in_aux,
+    output reg  signed [31:0]   out_m_x,
+    output reg  signed [31:0]   out_m_y,
+    output reg  signed [31:0]   out_m_z,
+    output reg                  out_error,
+    output reg  [AUX_WIDTH-1:0] out_aux
+);
+
+`include "sampler_latency.vh"
+`include "sampler_constants.vh"
+`include "fixed_point.vh"
+
+localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
+localparam signed [31:0] ONE = `Q31_ONE;
+
+// ---- stage 1: stretch the view vector, flag bad requests --------------------------------
+wire signed [63:0] alpha_wi_x = in_alpha * in_wi_x;
+wire signed [63:0] alpha_wi_y = in_alpha * in_wi_y;
+wire [63:0] wi_x_sq = 64'(in_wi_x * in_wi_x);
+wire [63:0] wi_y_sq = 64'(in_wi_y * in_wi_y);
+wire [63:0] wi_z_sq = 64'(in_wi_z * in_wi_z);
+wire signed [31:0] v_x = alpha_wi_x[62:31];
+wire signed [31:0] v_y = alpha_wi_y[62:31];
+// |wi|^2 < 1/4 is below 2^60 at Q2.62; each square < 2^62 so the sum fits 64 bits
+wire request_error = (in_alpha <= 32'sd0) || (wi_x_sq + wi_y_sq + wi_z_sq < 64'h1000_0000_0000_0000)
+                   || (v_x == 32'sd0 && v_y == 32'sd0 && in_wi_z == 32'sd0);
+
+reg signed [31:0] v_x_q1, v_y_q1, v_z_q1;
+reg [31:0] u0_q1, u1_q1;
+reg signed [31:0] alpha_q1;
+reg error_q1;
+reg [AUX_WIDTH-1:0] aux_q1;
+
+always @(posedge clk) begin
+    if (ce) begin
+        // a bad request continues as the normal view so the datapath stays defined
+        v_x_q1 <= request_error ? 32'sd0 : v_x;
+        v_y_q1 <= request_error ? 32'sd0 : v_y;
+        v_z_q1 <= request_error ? ONE : in_wi_z;
+        u0_q1 <= in_u0;
+        u1_q1 <= in_u1;
+        alpha_q1 <= in_alpha;
+        error_q1 <= request_error;
+        aux_q1 <= in_aux;
+    end
+end
+
+// ---- ws = normalize(v) --------------------------------------------------------------------
+localparam integer WS_CARRY = AUX_WIDTH + 1 + 32 + 32 + 32;
+wire signed [31:0] ws_x, ws_y, ws_z;
+wire [WS_CARRY-1:0] ws_carry;
+
+fixed_norm3 #(
+    .IN_WIDTH(32),
+    .NR_ITERS(NR_ITERS),
+    .AUX_WIDTH(WS_CARRY)
+) stretched_view (
+    .clk(clk),
+    .ce(ce),
+    .in_x(v_x_q1),
+    .in_y(v_y_q1),
+    .in_z(v_z_q1),
+    .in_aux({aux_q1, error_q1, alpha_q1, u1_q1, u0_q1}),
+    .out_x(ws_x),
+    .out_y(ws_y),
+    .out_z(ws_z),
+    .out_aux(ws_carry)
+);
+
+wire [31:0] u0_ws = ws_carry[31:0];
+wire [31:0] u1_ws = ws_carry[63:32];
+wire signed [31:0] alpha_ws = ws_carry[95:64];
+wire error_ws = ws_carry[96];
+wire [AUX_WIDTH-1:0] aux_ws = ws_carry[WS_CARRY-1:97];
+
+// ---- stage 2: the cap height, as 1 - z and h_z at 2^-63 -----------------------------------
+wire [31:0] one_plus_ws_z = 32'h8000_0000 + ws_z;  // in [1, 2^32): 1 + ws_z at 2^-31
+wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {1'b0, u1_ws};
+
+reg [63:0] one_minus_z_q2, h_z_q2;
+reg signed [31:0] ws_x_q2, ws_y_q2, alpha_q2;
+reg [31:0] u0_q2;
+reg error_q2;
+reg [AUX_WIDTH-1:0] aux_q2;
+
+always @(posedge clk) begin
+    if (ce) begin
+        one_minus_z_q2 <= u1_ws * one_plus_ws_z;
+        h_z_q2 <= 64'(one_minus_u1 * {1'b0, one_plus_ws_z});
+        ws_x_q2 <= ws_x;
+        ws_y_q2 <= ws_y;
+        alpha_q2 <= alpha_ws;
+        u0_q2 <= u0_ws;
+        error_q2 <= error_ws;
+        aux_q2 <= aux_ws;
+    end
+end
+
+// ---- stage 3: s^2 = small * large with small = min(1 - z, 1 + z) ----------------------------
+wire [64:0] one_plus_z = 65'h1_0000_0000_0000_0000 - {1'b0, one_minus_z_q2};
+wire small_is_one_minus_z = ({1'b0, one_minus_z_q2} <= one_plus_z);
+wire [63:0] small_factor = small_is_one_minus_z ? one_minus_z_q2 : one_plus_z[63:0];
+wire [64:0] large_factor = small_is_one_minus_z ? one_plus_z : {1'b0, one_minus_z_q2};
+wire [6:0] small_bits = bit_length64(small_factor);
+wire [6:0] shift_even = (7'd64 - small_bits) & 7'b111_1110;
+wire [63:0] small_shifted = small_factor << shift_even;
+
+reg [31:0] small_mant_q3, large_mant_q3;
+reg [6:0] shift_even_q3;
+reg rim_q3;
+reg [63:0] h_z_q3;
+reg signed [31:0] ws_x_q3, ws_y_q3, alpha_q3;
+reg [31:0] u0_q3;
+reg error_q3;
+reg [AUX_WIDTH-1:0] aux_q3;
+
+always @(posedge clk) begin
+    if (ce) begin
+        small_mant_q3 <= small_shifted[63:32];
+        large_mant_q3 <= large_factor[63:32];  // large_factor < 2^64 unless small_factor = 0 (the rim, s = 0)
+        shift_even_q3 <= shift_even;
+        rim_q3 <= (small_factor == 64'd0);
+        h_z_q3 <= h_z_q2;
+        ws_x_q3 <= ws_x_q2;
+        ws_y_q3 <= ws_y_q2;
+        alpha_q3 <= alpha_q2;
+        u0_q3 <= u0_q2;
+        error_q3 <= error_q2;
+        aux_q3 <= aux_q2;
+    end
+end
+
+// ---- stage 4: the product's top 31 bits as a Q1.31 value for the inverse square root --------
+wire [63:0] s_sq_mant = small_mant_q3 * large_mant_q3;
+
+reg [31:0] s_sq_q4;
+reg [6:0] shift_even_q4;
+reg rim_q4;
+reg [63:0] h_z_q4;
+reg signed [31:0] ws_x_q4, ws_y_q4, alpha_q4;
+reg [31:0] u0_q4;
+reg error_q4;
+reg [AUX_WIDTH-1:0] aux_q4;
+
+always @(posedge clk) begin
+    if (ce) begin
+        s_sq_q4 <= {1'b0, s_sq_mant[63:33]};
+        shift_even_q4 <= shift_even_q3;
+        rim_q4 <= rim_q3;
+        h_z_q4 <= h_z_q3;
+        ws_x_q4 <= ws_x_q3;
+        ws_y_q4 <= ws_y_q3;
+        alpha_q4 <= alpha_q3;
+        u0_q4 <= u0_q3;
+        error_q4 <= error_q3;
+        aux_q4 <= aux_q3;
+    end
+end
+
+// ---- 1/sqrt(s^2 mantissa) ------------------------------------------------------------------
+localparam integer IS_CARRY = AUX_WIDTH + 1 + 32 + 32 + 32 + 32 + 64 + 1 + 7 + 32;
+wire [31:0] inv_mant;
+wire [3:0] inv_exp;
+wire [IS_CARRY-1:0] is_carry;
+
+fixed_inv_sqrt_newton #(
+    .NR_ITERS(NR_ITERS),
+    .AUX_WIDTH(IS_CARRY)
+) sine_height (
+    .clk(clk),
+    .ce(ce),
+    .in_x(s_sq_q4),
+    .in_aux({aux_q4, error_q4, u0_q4, alpha_q4, ws_y_q4, ws_x_q4, h_z_q4, rim_q4,
+             shift_even_q4, s_sq_q4}),
+    .out_mant(inv_mant),
+    .out_exp(inv_exp),
+    .out_aux(is_carry)
+);
+
+wire [31:0] s_sq_is = is_carry[31:0];
+wire [6:0] shift_even_is = is_carry[38:32];
+wire rim_is = is_carry[39];
+wire [63:0] h_z_is = is_carry[103:40];
+wire signed [31:0] ws_x_is = is_carry[135:104];
+wire signed [31:0] ws_y_is = is_carry[167:136];
+wire signed [31:0] alpha_is = is_carry[199:168];
+wire [31:0] u0_is = is_carry[231:200];
+wire error_is = is_carry[232];
+wire [AUX_WIDTH-1:0] aux_is = is_carry[IS_CARRY-1:233];
+
+// ---- stage 5: s = s^2 / sqrt(s^2), rescaled into Q1.31 ---------------------------------------
+wire [63:0] s_full = (s_sq_is * inv_mant) >> (7'd29 + {1'b0, shift_even_is[6:1]} - {3'd0, inv_exp});
+wire signed [31:0] s_value = (s_full > 64'(ONE)) ? ONE : s_full[31:0];
+
+reg signed [31:0] s_q5;
+reg [63:0] h_z_q5;
+reg signed [31:0] ws_x_q5, ws_y_q5, alpha_q5;
+reg [31:0] u0_q5;
+reg error_q5;
+reg [AUX_WIDTH-1:0] aux_q5;
+
+always @(posedge clk) begin
+    if (ce) begin
+        s_q5 <= rim_is ? 32'sd0 : s_value;
+        h_z_q5 <= h_z_is;
+        ws_x_q5 <= ws_x_is;
+        ws_y_q5 <= ws_y_is;
+        alpha_q5 <= alpha_is;
+        u0_q5 <= u0_is;
+        error_q5 <= error_is;
+        aux_q5 <= aux_is;
+    end
+end
+
+// ---- cos and sin of 2 pi u0 ------------------------------------------------------------------
+localparam integer SC_CARRY = AUX_WIDTH + 1 + 32 + 32 + 32 + 64 + 32;
+wire signed [31:0] cos_phi, sin_phi;
+wire [SC_CARRY-1:0] sc_carry;
+
+sincos_lut #(
+    .LUT_BITS(LUT_BITS),
+    .INTERP(INTERP),
+    .AUX_WIDTH(SC_CARRY)
+) azimuth (
+    .clk(clk),
+    .ce(ce),
+    .in_u(u0_q5),
+    .in_aux({aux_q5, error_q5, alpha_q5, ws_y_q5, ws_x_q5, h_z_q5, s_q5}),
+    .out_cos(cos_phi),
+    .out_sin(sin_phi),
+    .out_aux(sc_carry)
+);
+
+wire signed [31:0] s_sc = sc_carry[31:0];
+wire [63:0] h_z_sc = sc_carry[95:32];
+wire signed [31:0] ws_x_sc = sc_carry[127:96];
+wire signed [31:0] ws_y_sc = sc_carry[159:128];
+wire signed [31:0] alpha_sc = sc_carry[191:160];
+wire error_sc = sc_carry[192];
+wire [AUX_WIDTH-1:0] aux_sc = sc_carry[SC_CARRY-1:193];
+
+// ---- stage 6: h_xy = s (cos, sin) + ws_xy at 2^-30 ----------------------------------------
+wire signed [63:0] s_cos = s_sc * cos_phi;
+wire signed [63:0] s_sin = s_sc * sin_phi;
+
+reg signed [31:0] h_x_q6, h_y_q6;
+reg [63:0] h_z_q6;
+reg signed [31:0] alpha_q6;
+reg error_q6;
+reg [AUX_WIDTH-1:0] aux_q6;
+
+always @(posedge clk) begin
+    if (ce) begin
+        h_x_q6 <= $signed(s_cos[63:32]) + (ws_x_sc >>> 1);  // signed throughout, or >>> is logical
+        h_y_q6 <= $signed(s_sin[63:32]) + (ws_y_sc >>> 1);
+        h_z_q6 <= h_z_sc;
+        alpha_q6 <= alpha_sc;
+        error_q6 <= error_sc;
+        aux_q6 <= aux_sc;
+    end
+end
+
+// ---- stage 7: unstretch, g = (alpha h_x, alpha h_y, h_z) at 2^-61 ----------------------------
+reg signed [63:0] g_x_q7, g_y_q7, g_z_q7;
+reg error_q7;
+reg [AUX_WIDTH-1:0] aux_q7;
+
+always @(posedge clk) begin
+    if (ce) begin
+        g_x_q7 <= alpha_q6 * h_x_q6;
+        g_y_q7 <= alpha_q6 * h_y_q6;
+        g_z_q7 <= {2'b00, h_z_q6[63:2]};
+        error_q7 <= error_q6;
+        aux_q7 <= aux_q6;
+    end
+end
+
+// ---- m = normalize(g) ----------------------------------------------------------------------
+wire signed [31:0] m_x, m_y, m_z;
+wire [AUX_WIDTH:0] m_carry;
+
+fixed_norm3 #(
+    .IN_WIDTH(64),
+    .NR_ITERS(NR_ITERS),
+    .AUX_WIDTH(AUX_WIDTH + 1)
+) half_vector (
+    .clk(clk),
+    .ce(ce),
+    .in_x(g_x_q7),
+    .in_y(g_y_q7),
+    .in_z(g_z_q7),
+    .in_aux({aux_q7, error_q7}),
+    .out_x(m_x),
+    .out_y(m_y),
+    .out_z(m_z),
+    .out_aux(m_carry)
+);
+
+// ---- stage 8: a bad request answers (0, 0, 1) ------------------------------------------------
+always @(posedge clk) begin
+    if (ce) begin
+        out_m_x <= m_carry[0] ? 32'sd0 : m_x;
+        out_m_y <= m_carry[0] ? 32'sd0 : m_y;
+        out_m_z <= m_carry[0] ? ONE : m_z;
+        out_error <= m_carry[0];
+        out_aux <= m_carry[AUX_WIDTH:1];
+    end
+end
+
+// bits dropped by the floor shifts above, and those beyond each value's proven bound
+wire unused = &{1'b0, alpha_wi_x[63], alpha_wi_x[30:0], alpha_wi_y[63], alpha_wi_y[30:0],
+                large_factor[64], large_factor[31:0], small_shifted[31:0], s_sq_mant[32:0],
+                shift_even_is[0], s_full[63:32], s_cos[31:0], s_sin[31:0], h_z_q6[1:0],
+                LATENCY[0]};
+
+endmodule
+
+`resetall

@@ -1,0 +1,38 @@
+// Latencies of the sampler's blocks, in clock-enabled cycles from input to registered output.
+// Each block declares its LATENCY localparam by calling its function here and a parent adds
+// its parts' functions, so no cycle count is typed twice. Included inside module bodies.
+
+function integer inv_sqrt_latency(input integer nr_iters);
+    // normalise, seed ROM read, then three multiplies per Newton-Raphson iteration
+    inv_sqrt_latency = 2 + 3 * nr_iters;
+endfunction
+
+function integer norm3_latency(input integer nr_iters);
+    // saturate + leading bit, shift, sum of squares, inverse sqrt, scale + round
+    norm3_latency = 3 + inv_sqrt_latency(nr_iters) + 1;
+endfunction
+
+function integer sincos_latency(input integer interp);
+    // ROM read, plus one multiply-add stage when interpolating
+    sincos_latency = (interp != 0) ? 2 : 1;
+endfunction
+
+// Fixed latencies; not every including module uses all of them.
+/* verilator lint_off UNUSEDPARAM */
+localparam integer LAINE_KARRAS_LATENCY = 4;  // one xor-multiply per stage, four constants
+localparam integer PIXEL_SEED_LATENCY = 2;    // fmix32: two multiplies
+localparam integer SOBOL_LATENCY = 2;         // per-byte partial XORs, then their combination
+/* verilator lint_on UNUSEDPARAM */
+
+function integer ggx_vndf_latency(input integer nr_iters, input integer interp);
+    // setup, norm3(ws), cap products, factor normalise, s^2, inv sqrt, s, sincos, h, alpha h,
+    // norm3(m), output select
+    ggx_vndf_latency = 1 + norm3_latency(nr_iters) + 3 + inv_sqrt_latency(nr_iters) + 1
+                     + sincos_latency(interp) + 2 + norm3_latency(nr_iters) + 1;
+endfunction
+
+function integer vndf_sampler_latency(input integer nr_iters, input integer interp);
+    // seeds, index shuffle, Sobol, per-dimension scramble, GGX core
+    vndf_sampler_latency = PIXEL_SEED_LATENCY + LAINE_KARRAS_LATENCY + SOBOL_LATENCY
+                         + LAINE_KARRAS_LATENCY + ggx_vndf_latency(nr_iters, interp);
+endfunction

@@ -1,0 +1,1 @@
+"""UVM-lite components: AXI-Stream agents, protocol checkers, config and base tests (issue 3)."""

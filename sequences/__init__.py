@@ -1,0 +1,1 @@
+"""Request items and sequences that drive the environment (issue 3)."""

@@ -1,0 +1,1 @@
+"""Tests: models, RTL against model, accuracy bounds, synthesis smoke."""

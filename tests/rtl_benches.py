@@ -1,0 +1,394 @@
+"""cocotb benches: each RTL block against the bit-exact model, on Verilator or Icarus.
+
+tests/test_rtl.py builds a block and runs the bench of the same name here; the run's settings
+come in environment variables (SAMPLER_SEED, SAMPLER_COUNT, SAMPLER_CONFIG, SAMPLER_REPRO).
+Kernels (clock enable, no handshake) get a random clock enable and a tag on in_aux, which
+checks both their LATENCY and that the sideband stays aligned. AXI-Stream blocks get random
+valid gaps and random backpressure; the top also gets a gap-free stretch that checks II = 1 and
+the LATENCY it declares.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+
+import cocotb
+import numpy as np
+from cocotb.clock import Clock
+from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
+
+from sampler_uvm.dut import model
+from sampler_uvm.scoreboards import golden
+from sampler_uvm.sequences import stimulus
+
+
+class Settings:
+    def __init__(self) -> None:
+        self.seed = int(os.environ.get("SAMPLER_SEED", "1"))
+        self.count = int(os.environ.get("SAMPLER_COUNT", "10000"))
+        self.config = model.SamplerConfig(**json.loads(os.environ.get("SAMPLER_CONFIG", "{}")))
+        self.repro = os.environ.get("SAMPLER_REPRO", "(no reproduce command given)")
+        self.rng = np.random.default_rng(self.seed)
+
+
+def _mask(width: int) -> int:
+    return (1 << width) - 1
+
+
+def _read(handle) -> int | None:
+    value = handle.value
+    return int(value) if value.is_resolvable else None
+
+
+def _field(words, low: int, width: int, signed: bool = False) -> np.ndarray:
+    """Bit field of Python-int words as an int64 array."""
+    out = np.array([(w >> low) & _mask(width) for w in words], dtype=np.int64)
+    if signed:
+        out = np.where(out >= 1 << (width - 1), out - (1 << width), out)
+    return out
+
+
+def fail_on_mismatch(settings: Settings, what: str, expected: np.ndarray, actual: np.ndarray,
+                     inputs: dict[str, np.ndarray], extra: str = "") -> None:
+    """Raise with the first mismatching beats: inputs, expected, actual, differing bits."""
+    expected = np.asarray(expected)
+    actual = np.asarray(actual)
+    if expected.shape != actual.shape:
+        raise AssertionError(
+            f"{what}: expected {expected.shape[0]} results, got {actual.shape[0]}\n"
+            f"reproduce: {settings.repro}"
+        )
+    rows = np.nonzero((expected != actual).reshape(len(expected), -1).any(axis=1))[0]
+    if len(rows) == 0:
+        return
+    lines = [f"{what}: {len(rows)} of {len(expected)} beats differ from the model "
+             f"(seed {settings.seed}, {settings.config.name})"]
+    for i in rows[:5]:
+        fields = ", ".join(f"{k}={np.asarray(v)[i].tolist()}" for k, v in inputs.items())
+        exp_i, act_i = np.atleast_1d(expected[i]), np.atleast_1d(actual[i])
+        diff = [hex((int(e) ^ int(a)) & 0xFFFFFFFFFFFFFFFF) for e, a in zip(exp_i, act_i)]
+        lines.append(f"  beat {i}: {fields}\n    expected {exp_i.tolist()}\n"
+                     f"    actual   {act_i.tolist()}\n    xor      {diff}")
+    lines.append(extra)
+    lines.append(f"reproduce: {settings.repro}")
+    raise AssertionError("\n".join(lines))
+
+
+async def start(dut, has_reset: bool) -> None:
+    cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
+    if has_reset:
+        dut.rst.value = 1
+        for _ in range(3):
+            await RisingEdge(dut.clk)
+        await FallingEdge(dut.clk)
+        dut.rst.value = 0
+
+
+async def run_kernel(dut, settings: Settings, inputs: dict[str, np.ndarray],
+                     outputs: list[str], ce_probability: float = 0.8) -> dict[str, list[int]]:
+    """Drive a clock-enabled kernel one input per enabled cycle, tagged on in_aux.
+
+    Checks that every tag comes out exactly once, in order, LATENCY enabled cycles after it went
+    in; returns the outputs per tag as unsigned ints.
+    """
+    await start(dut, has_reset=False)
+    latency = int(dut.LATENCY.value.to_unsigned())
+    n = len(next(iter(inputs.values())))
+    handles = {name: getattr(dut, name) for name in inputs}
+    widths = {name: len(h) for name, h in handles.items()}
+    results: dict[str, list[int]] = {name: [] for name in outputs}
+    entered_at: list[int] = []
+    seen_at: list[int] = []
+    enabled_edges = 0
+    fed = 0
+    while len(seen_at) < n:
+        await FallingEdge(dut.clk)
+        # the outputs now show the state after the last rising edge
+        tag = _read(dut.out_aux)
+        if tag is not None and tag == len(seen_at) + 1:
+            seen_at.append(enabled_edges)
+            for name in outputs:
+                results[name].append(_read(getattr(dut, name)))
+        enable = fed < n and settings.rng.random() < ce_probability or fed >= n
+        dut.ce.value = int(enable)
+        if enable and fed < n:
+            for name, handle in handles.items():
+                handle.value = int(inputs[name][fed]) & _mask(widths[name])
+            dut.in_aux.value = fed + 1
+            entered_at.append(enabled_edges + 1)
+            fed += 1
+        elif enable:
+            dut.in_aux.value = 0
+        if enable:
+            enabled_edges += 1
+        if enabled_edges > (n + latency) * 2 + 100:
+            raise AssertionError(
+                f"{len(seen_at)} of {n} tags came out after {enabled_edges} enabled cycles "
+                f"(LATENCY {latency}); reproduce: {settings.repro}"
+            )
+    measured = np.array(seen_at) - np.array(entered_at) + 1
+    if not np.all(measured == latency):
+        bad = int(np.nonzero(measured != latency)[0][0])
+        raise AssertionError(
+            f"tag {bad + 1} took {measured[bad]} enabled cycles, LATENCY says {latency}; "
+            f"reproduce: {settings.repro}"
+        )
+    dut._log.info("%d beats, LATENCY %d enabled cycles confirmed for every beat", n, latency)
+    return results
+
+
+async def run_axis(dut, settings: Settings, beats: list[dict[str, int]], outputs: list[str],
+                   valid_probability: float, ready_probability: float,
+                   expected_outputs: int | None = None
+                   ) -> tuple[list[dict[str, int]], list[int], list[int]]:
+    """Stream beats (values of s_axis_* signals) through an AXI-Stream block with random valid
+    gaps and random tready, holding each beat until its handshake. Returns the output beats
+    (values of the m_axis_* signals named in outputs) and the cycle of each input and output
+    handshake; expected_outputs defaults to one per beat. The caller has started the clock and
+    reset the block."""
+    expected_outputs = len(beats) if expected_outputs is None else expected_outputs
+    out_beats: list[dict[str, int]] = []
+    in_cycles: list[int] = []
+    out_cycles: list[int] = []
+    sent = 0
+    offering = False
+    cycle = 0
+    limit = 50 * max(len(beats), expected_outputs) + 1000
+    await FallingEdge(dut.clk)
+    while len(out_beats) < expected_outputs or sent < len(beats):
+        if not offering and sent < len(beats) and settings.rng.random() < valid_probability:
+            for name, value in beats[sent].items():
+                getattr(dut, name).value = value
+            offering = True
+        dut.s_axis_tvalid.value = int(offering)
+        dut.m_axis_tready.value = int(settings.rng.random() < ready_probability)
+        await ReadOnly()
+        if offering and dut.s_axis_tready.value == 1:
+            in_cycles.append(cycle)
+            sent += 1
+            offering = False
+        if dut.m_axis_tvalid.value == 1 and dut.m_axis_tready.value == 1:
+            out_beats.append({name: _read(getattr(dut, name)) for name in outputs})
+            out_cycles.append(cycle)
+        await FallingEdge(dut.clk)
+        cycle += 1
+        if cycle > limit:
+            raise AssertionError(
+                f"stalled: {sent} of {len(beats)} requests accepted, {len(out_beats)} responses "
+                f"after {cycle} cycles; reproduce: {settings.repro}"
+            )
+    return out_beats, in_cycles, out_cycles
+
+
+def _inv_sqrt_inputs(rng: np.random.Generator, n: int) -> np.ndarray:
+    corners = np.array([0, 1, 2, 3, (1 << 29) - 1, 1 << 29, (1 << 31) - 1, (1 << 30) - 1, 1 << 30,
+                        1 << 16, -1, -(1 << 31)], dtype=np.int64)
+    random = rng.integers(1, 1 << 31, n, dtype=np.int64) >> rng.integers(0, 31, n)
+    return stimulus.with_corners(corners, np.maximum(random, 1))
+
+
+@cocotb.test()
+async def fixed_inv_sqrt_newton(dut):
+    settings = Settings()
+    x = _inv_sqrt_inputs(settings.rng, settings.count)
+    out = await run_kernel(dut, settings, {"in_x": x}, ["out_mant", "out_exp"])
+    mant, exponent = model.inv_sqrt(x, settings.config)
+    fail_on_mismatch(settings, "fixed_inv_sqrt_newton", np.stack([mant, exponent], -1),
+                     np.stack([out["out_mant"], out["out_exp"]], -1), {"x": x})
+
+
+def _norm3_inputs(rng: np.random.Generator, n: int, width: int) -> np.ndarray:
+    limit = (1 << (width - 1)) - 1
+    raw = rng.integers(-limit, limit, (n, 3), dtype=np.int64, endpoint=True)
+    v = raw >> rng.integers(0, width - 1, (n, 1))  # magnitudes from one LSB to full scale
+    corners = np.array([[0, 0, 0], [1, 0, 0], [0, -1, 0], [0, 0, 1], [limit, limit, limit],
+                        [-limit - 1, 0, 0], [-limit - 1, -limit - 1, -limit - 1],
+                        [1 << 7, -(1 << 7), 1 << 6], [3, 4, 0]], dtype=np.int64)
+    v[: len(corners)] = corners
+    return v
+
+
+@cocotb.test()
+async def fixed_norm3(dut):
+    settings = Settings()
+    width = len(dut.in_x)
+    v = _norm3_inputs(settings.rng, settings.count, width)
+    out = await run_kernel(dut, settings, {"in_x": v[:, 0], "in_y": v[:, 1], "in_z": v[:, 2]},
+                           ["out_x", "out_y", "out_z"])
+    actual = np.stack([_field(out[k], 0, 32, signed=True) for k in ("out_x", "out_y", "out_z")], -1)
+    fail_on_mismatch(settings, f"fixed_norm3 (IN_WIDTH {width})",
+                     model.norm3(v, settings.config, in_width=width), actual, {"v": v})
+
+
+@cocotb.test()
+async def sincos_lut(dut):
+    settings = Settings()
+    u = stimulus.with_corners(stimulus.U_CORNERS, stimulus.random_u32(settings.rng, settings.count))
+    out = await run_kernel(dut, settings, {"in_u": u}, ["out_cos", "out_sin"])
+    expected = np.stack(model.sincos(u, settings.config), -1)
+    actual = np.stack([_field(out[k], 0, 32, signed=True) for k in ("out_cos", "out_sin")], -1)
+    fail_on_mismatch(settings, "sincos_lut", expected, actual, {"u": u})
+
+
+@cocotb.test()
+async def sobol(dut):
+    settings = Settings()
+    corners = np.array([0, 1, 2, 3, 5, 8, 13, 1000, 65535, 123456789, (1 << 32) - 1],
+                       dtype=np.uint64)
+    index = stimulus.with_corners(corners, stimulus.random_u32(settings.rng, settings.count))
+    out = await run_kernel(dut, settings, {"in_index": index}, ["out_x0", "out_x1"])
+    expected = np.stack([model.sobol(index, 0), model.sobol(index, 1)], -1).astype(np.int64)
+    fail_on_mismatch(settings, "sobol", expected, np.stack([out["out_x0"], out["out_x1"]], -1),
+                     {"index": index})
+
+
+@cocotb.test()
+async def nested_uniform_scramble(dut):
+    settings = Settings()
+    x = stimulus.with_corners(stimulus.U_CORNERS, stimulus.random_u32(settings.rng, settings.count))
+    seed = stimulus.random_u32(settings.rng, len(x))
+    seed[:4] = [0, 1, (1 << 32) - 1, 0xDEADBEEF]
+    out = await run_kernel(dut, settings, {"in_x": x, "in_seed": seed}, ["out_x"])
+    fail_on_mismatch(settings, "nested_uniform_scramble",
+                     model.nested_uniform_scramble(x, seed).astype(np.int64),
+                     np.array(out["out_x"], dtype=np.int64), {"x": x, "seed": seed})
+
+
+@cocotb.test()
+async def pixel_seed_hash(dut):
+    settings = Settings()
+    pixel = stimulus.with_corners(np.array([0, 1, (1 << 32) - 1], dtype=np.uint64),
+                                  stimulus.random_u32(settings.rng, settings.count))
+    names = ["out_seed_shuffle", "out_seed_u0", "out_seed_u1"]
+    out = await run_kernel(dut, settings, {"in_pixel_id": pixel}, names)
+    expected = np.stack(model.pixel_seeds(pixel), -1).astype(np.int64)
+    fail_on_mismatch(settings, "pixel_seed_hash", expected,
+                     np.stack([out[k] for k in names], -1), {"pixel_id": pixel})
+
+
+@cocotb.test()
+async def axis_owen_scrambler(dut):
+    settings = Settings()
+    x = stimulus.with_corners(stimulus.U_CORNERS, stimulus.random_u32(settings.rng, settings.count))
+    seed = stimulus.random_u32(settings.rng, len(x))
+    last = settings.rng.random(len(x)) < 0.1
+    beats = [{"s_axis_tdata": int(s) << 32 | int(v), "s_axis_tlast": int(t)}
+             for v, s, t in zip(x, seed, last)]
+    await start(dut, has_reset=True)
+    out, _, _ = await run_axis(dut, settings, beats, ["m_axis_tdata", "m_axis_tlast"], 0.7, 0.7)
+    expected = np.stack([model.nested_uniform_scramble(x, seed).astype(np.int64), last], -1)
+    actual = np.array([[b["m_axis_tdata"], b["m_axis_tlast"]] for b in out], dtype=np.int64)
+    fail_on_mismatch(settings, "axis_owen_scrambler {x, tlast}", expected, actual,
+                     {"x": x, "seed": seed})
+
+
+@cocotb.test()
+async def axis_sobol(dut):
+    settings = Settings()
+    rng = settings.rng
+    commands = [(0, 16), (5, 1), (7, 0), ((1 << 32) - 3, 6), (1000, 3)]
+    total = sum(c for _, c in commands)
+    while total < settings.count:
+        start_index, count = int(rng.integers(0, 1 << 32)), int(rng.integers(1, 200))
+        commands.append((start_index, count))
+        total += count
+    beats = [{"s_axis_tdata": count << 32 | start_index} for start_index, count in commands]
+    await start(dut, has_reset=True)
+    out, _, _ = await run_axis(dut, settings, beats, ["m_axis_tdata", "m_axis_tlast"], 0.8, 0.7,
+                               expected_outputs=total)
+    index = np.concatenate([(s + np.arange(c, dtype=np.uint64)) % (1 << 32)
+                            for s, c in commands if c])
+    last = np.concatenate([np.arange(c) == c - 1 for _, c in commands if c])
+    gray = model.sobol_gray(index).astype(np.int64)
+    expected = np.stack([gray[:, 0], gray[:, 1], last], -1)
+    words = [b["m_axis_tdata"] for b in out]
+    actual = np.stack([_field(words, 0, 32), _field(words, 32, 32),
+                       np.array([b["m_axis_tlast"] for b in out])], -1)
+    fail_on_mismatch(settings, "axis_sobol {x0, x1, tlast} in Gray-code order", expected, actual,
+                     {"n": index})
+
+
+def _pack_request(alpha, wi, aux) -> list[int]:
+    m = _mask(32)
+    return [int(a) & m | (int(w[0]) & m) << 32 | (int(w[1]) & m) << 64 | (int(w[2]) & m) << 96
+            | int(x) << 128 for a, w, x in zip(alpha, wi, aux)]
+
+
+RESPONSE_SIGNALS = ["m_axis_tdata", "m_axis_tuser", "m_axis_tlast"]
+
+
+def _unpack_response(out: list[dict[str, int]]) -> np.ndarray:
+    """(N, 4): m_x, m_y, m_z and the padding word that must be zero."""
+    words = [b["m_axis_tdata"] for b in out]
+    return np.stack([_field(words, 32 * k, 32, signed=k < 3) for k in range(4)], -1)
+
+
+def _angular_report(m_actual: np.ndarray, requests: dict[str, np.ndarray]) -> str:
+    reference = golden.vndf_caps(golden.from_u32(requests["u0"]), golden.from_u32(requests["u1"]),
+                                 golden.from_q31(requests["alpha"]), golden.from_q31(requests["wi"]))
+    with np.errstate(all="ignore"):
+        angle = golden.angle_between(golden.from_q31(m_actual), reference)
+    return f"  worst angular error of the RTL against float64 caps: {np.nanmax(angle):.3e} rad"
+
+
+@cocotb.test()
+async def axis_ggx_vndf(dut):
+    settings = Settings()
+    req = stimulus.ggx_requests(settings.rng, settings.count)
+    n = len(req["u0"])
+    tag = np.arange(n, dtype=np.int64)
+    last = settings.rng.random(n) < 0.05
+    users = _pack_request(req["alpha"], req["wi"], tag)
+    beats = [{"s_axis_tdata": int(a) | int(b) << 32, "s_axis_tuser": u, "s_axis_tlast": int(t)}
+             for a, b, u, t in zip(req["u0"], req["u1"], users, last)]
+    await start(dut, has_reset=True)
+    out, _, _ = await run_axis(dut, settings, beats, RESPONSE_SIGNALS, 0.8, 0.6)
+    m = _unpack_response(out)
+    tuser = [b["m_axis_tuser"] for b in out]
+    actual = np.concatenate([m, np.stack([_field(tuser, 64, 1), _field(tuser, 0, 63),
+                                          [b["m_axis_tlast"] for b in out]], -1)], -1)
+    expected_m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], settings.config)
+    expected = np.concatenate([expected_m.astype(np.int64), np.zeros((n, 1), dtype=np.int64),
+                               np.stack([model.ggx_vndf_error(req["alpha"], req["wi"]), tag, last],
+                                        -1)], -1)
+    fail_on_mismatch(settings, "axis_ggx_vndf {m_x, m_y, m_z, pad, error, aux, tlast}", expected,
+                     actual, req, _angular_report(m[:, :3], req))
+
+
+@cocotb.test()
+async def axis_vndf_sampler(dut):
+    settings = Settings()
+    req = stimulus.sampler_requests(settings.rng, settings.count)
+    n = len(req["sample_index"])
+    last = settings.rng.random(n) < 0.05
+    users = _pack_request(req["alpha"], req["wi"], np.zeros(n, dtype=np.int64))
+    beats = [{"s_axis_tdata": int(p) << 32 | int(s), "s_axis_tuser": u, "s_axis_tlast": int(t)}
+             for s, p, u, t in zip(req["sample_index"], req["pixel_id"], users, last)]
+    await start(dut, has_reset=True)
+    # first a gap-free stretch with tready high: LATENCY and II = 1
+    burst = min(n, 256)
+    out, in_cycles, out_cycles = await run_axis(dut, settings, beats[:burst], RESPONSE_SIGNALS,
+                                                1.0, 1.0)
+    latency = int(dut.LATENCY.value.to_unsigned())
+    span = out_cycles[-1] - in_cycles[0] + 1
+    if out_cycles[0] - in_cycles[0] != latency or span != burst + latency:
+        raise AssertionError(
+            f"axis_vndf_sampler: first response {out_cycles[0] - in_cycles[0]} cycles after the "
+            f"first request (LATENCY {latency}); {burst} responses took {span} cycles, expected "
+            f"{burst + latency} for II = 1; reproduce: {settings.repro}"
+        )
+    dut._log.info("LATENCY %d and II = 1 confirmed over %d back-to-back requests", latency, burst)
+    rest, _, _ = await run_axis(dut, settings, beats[burst:], RESPONSE_SIGNALS, 0.8, 0.6)
+    out += rest
+    tuser = [b["m_axis_tuser"] for b in out]
+    actual = np.concatenate([_unpack_response(out), np.stack(
+        [_field(tuser, 64, 1), _field(tuser, 32, 32), _field(tuser, 0, 32),
+         [b["m_axis_tlast"] for b in out]], -1)], -1)
+    expected_m, expected_error = model.sample(req["sample_index"], req["pixel_id"], req["alpha"],
+                                              req["wi"], settings.config)
+    expected = np.concatenate([expected_m.astype(np.int64), np.zeros((n, 1), dtype=np.int64),
+                               np.stack([expected_error, req["pixel_id"].astype(np.int64),
+                                         req["sample_index"].astype(np.int64), last], -1)], -1)
+    fail_on_mismatch(settings, "axis_vndf_sampler {m_x, m_y, m_z, pad, error, pixel_id, "
+                     "sample_index, tlast}", expected, actual, req)

@@ -1,0 +1,86 @@
+"""RTL against the bit-exact model: every block of dut/rtl, on Verilator and Icarus, in each
+configuration it depends on; >= 10^4 random beats plus corners per run (see rtl_benches.py)."""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import asdict
+from pathlib import Path
+
+import pytest
+from cocotb_tools.check_results import get_results
+
+from sampler_uvm.dut import toolchain
+from sampler_uvm.dut.model import CONFIGS, PAPER_CONFIG
+
+BUILD_ROOT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "rtl"
+KERNEL_AUX = {"AUX_WIDTH": 32}
+
+# (bench, toplevel, extra parameters, configurations that change it)
+BLOCKS = [
+    ("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", KERNEL_AUX, ["paper"]),
+    ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 32}, ["paper"]),
+    ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 64}, ["paper"]),
+    ("sincos_lut", "sincos_lut", KERNEL_AUX, ["paper", "high_precision"]),
+    ("sobol", "sobol", KERNEL_AUX, ["paper"]),
+    ("nested_uniform_scramble", "nested_uniform_scramble", KERNEL_AUX, ["paper"]),
+    ("pixel_seed_hash", "pixel_seed_hash", KERNEL_AUX, ["paper"]),
+    ("axis_owen_scrambler", "axis_owen_scrambler", {}, ["paper"]),
+    ("axis_sobol", "axis_sobol", {}, ["paper"]),
+    ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision"]),
+    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision"]),
+]
+
+
+def _cases():
+    for simulator in toolchain.SIMULATORS:
+        for bench, toplevel, parameters, configs in BLOCKS:
+            for config_name in configs:
+                extra = "-".join(f"{k}{v}" for k, v in parameters.items() if k != "AUX_WIDTH")
+                case_id = "-".join(filter(None, [bench, extra, config_name, simulator]))
+                yield pytest.param(bench, toplevel, parameters, config_name, simulator,
+                                   id=case_id, marks=pytest.mark.rtl)
+
+
+@pytest.mark.parametrize("bench, toplevel, parameters, config_name, simulator", list(_cases()))
+def test_block_matches_model(bench, toplevel, parameters, config_name, simulator, sampler_seed,
+                             sampler_count, request):
+    if simulator == "icarus" and not toolchain.icarus_available():
+        pytest.skip(toolchain.ICARUS_INSTALL_HINT)
+    config = CONFIGS[config_name]
+    spec = toolchain.BuildSpec(toplevel, simulator, config, parameters)
+    runner, build_dir = toolchain.build(spec, BUILD_ROOT)
+    repro = (f"python -m pytest tests/test_rtl.py -k '{request.node.callspec.id}' "
+             f"--sampler-seed {sampler_seed} --sampler-count {sampler_count}")
+    print(f"seed {sampler_seed}; reproduce: {repro}")
+    log_file = build_dir / f"{bench}.log"
+    try:
+        results = runner.test(
+            test_module="sampler_uvm.tests.rtl_benches",
+            test_filter=rf"\.{bench}$",
+            hdl_toplevel=toplevel,
+            build_dir=build_dir,
+            test_dir=build_dir,
+            extra_env={
+                "SAMPLER_SEED": str(sampler_seed),
+                "SAMPLER_COUNT": str(sampler_count),
+                "SAMPLER_CONFIG": json.dumps(asdict(config)),
+                "SAMPLER_REPRO": repro,
+            },
+            log_file=log_file,
+        )
+        tests, failed = get_results(results)
+    except SystemExit:  # the runner exits when a cocotb test fails; report its log instead
+        tests, failed = 1, 1
+    if tests != 1 or failed:
+        log_tail = "\n".join(log_file.read_text().splitlines()[-80:])
+        pytest.fail(f"{bench} on {simulator} ({config.name}): {failed} of {tests} cocotb tests "
+                    f"failed; log {log_file}:\n{log_tail}\nreproduce: {repro}", pytrace=False)
+
+
+def test_paper_config_is_the_rtl_default():
+    """The Verilog parameter defaults are the paper's configuration the model defaults to."""
+    text = (toolchain.RTL_DIR / "axis_vndf_sampler.v").read_text()
+    for name, value in PAPER_CONFIG.parameters.items():
+        assert f"parameter integer {name} = {value}" in text, name
