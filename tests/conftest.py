@@ -26,3 +26,19 @@ def sampler_seed(request: pytest.FixtureRequest) -> int:
 @pytest.fixture(scope="session")
 def sampler_count(request: pytest.FixtureRequest) -> int:
     return request.config.getoption("--sampler-count")
+
+
+_FIGURES: list[str] = []
+
+
+@pytest.fixture(scope="session")
+def figures():
+    """Measured figures a test reports beside its bound; printed at the end of the run."""
+    return _FIGURES
+
+
+def pytest_terminal_summary(terminalreporter) -> None:
+    if _FIGURES:
+        terminalreporter.section("measured figures (bound beside measurement)")
+        for line in _FIGURES:
+            terminalreporter.write_line(line)

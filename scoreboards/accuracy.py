@@ -1,0 +1,111 @@
+"""Error bounds of the fixed-point datapath, derived from its word lengths, table size and
+iteration count, and the measurements they are checked against.
+
+Each bound is written next to its derivation. The tests (tests/test_accuracy.py) and the
+scoreboards compare measured errors with these functions; nothing here is fitted to data.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sampler_uvm.dut import model, roms
+from sampler_uvm.scoreboards import golden
+
+ULP30 = 2.0**-30
+
+
+def inv_sqrt_seed_error() -> float:
+    """Worst relative error of the ROM seed: over each interval [a, b) the seed 2 / (sqrt a +
+    sqrt b) (truncated to Q2.30) is off by at most (sqrt b - sqrt a) / (sqrt a + sqrt b)."""
+    bits = roms.INV_SQRT_SEED_BITS
+    index = np.arange(1 << (bits - 2), 1 << bits)
+    low, high = index / (1 << bits), (index + 1) / (1 << bits)
+    seed = roms.INV_SQRT_SEED_TABLE[index] / 2.0**30
+    return float(np.max(np.maximum(np.abs(seed * np.sqrt(low) - 1),
+                                   np.abs(seed * np.sqrt(high) - 1))))
+
+
+def inv_sqrt_relative_bound(nr_iters: int) -> float:
+    """Bound on |y sqrt(x) - 1| of fixed_inv_sqrt_newton.
+
+    Newton on 1/sqrt maps a relative error e to 1.5 e^2 - 0.5 e^3 (at most 1.5 e^2 + 0.5 |e|^3).
+    Each iteration also truncates three Q2.30 results (y^2, x y^2 and the new y), each at most
+    2^-30 relative to a value >= 1; the next iteration squares the error it inherits, so only the
+    last iteration's truncations survive: at most 3 * 2^-30, and one more 2^-30 of margin for
+    the half-weight term (3 - x y^2) / 2.
+    """
+    error = inv_sqrt_seed_error()
+    for _ in range(nr_iters):
+        error = 1.5 * error**2 + 0.5 * abs(error) ** 3
+    return error + (4 * ULP30 if nr_iters else ULP30)
+
+
+def norm3_component_bound(nr_iters: int) -> float:
+    """Bound on each |out_i - v_i / |v|| of fixed_norm3 (in units of 1.0).
+
+    The sum of squares (>= 2^60 after alignment) drops 33 bits: relative 2^-27, so 2^-28 on its
+    inverse square root; the inverse square root itself; truncating a wide input to 32 bits
+    moves each component by at most one LSB of a value >= 2^30 (2^-30, times sqrt 3 for the
+    direction); the output rounding is half an LSB of Q1.31.
+    """
+    return 2.0**-28 + inv_sqrt_relative_bound(nr_iters) + np.sqrt(3) * ULP30 + 2.0**-32
+
+
+def sincos_bound(config: model.SamplerConfig) -> float:
+    """Bound on |cos_rtl - cos(2 pi u)| and |sin_rtl - sin(2 pi u)|.
+
+    INTERP = 0: the nearest bin centre is at most pi / 2^LUT_BITS away in phase, and sin is
+    1-Lipschitz; INTERP = 1: linear interpolation of sin is off by at most (2 pi / 2^LUT_BITS)^2
+    / 8. Plus the table's rounding (2^-32), the interpolation's floor (2^-31) and the
+    interpolated difference's rounding (2^-31).
+    """
+    step = 2.0 * np.pi / (1 << config.lut_bits)
+    if config.interp:
+        return step**2 / 8.0 + 2.0**-32 + 2.0 * 2.0**-31
+    return step / 2.0 + 2.0**-32
+
+
+def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConfig):
+    """Per-sample bound (radians) on the angle between ggx_vndf and the float64 caps method on
+    the same integer inputs.
+
+    With h = c + ws the caps vector and A = diag(alpha, alpha, 1), m = A h / |A h|. The RTL's
+    h differs from the exact one by
+      e_lut  = sqrt 2 * sincos_bound * s     (the azimuth table, times the cap radius s)
+      e_fix  = |d ws| + |d s| + |d h|         (norm3 of the view: sqrt 3 * norm3 bound; s from
+               its relative error, 2^-30 + 2^-31 + 2^-28 on s^2 halved plus the inverse sqrt,
+               plus one LSB; h_xy truncated at 2^-30, twice for the two terms)
+    so |d(A h)| <= alpha (e_lut + e_fix) + e_fix, and the angle is at most
+    asin(|d(A h)| / |A h|) (pi when the perturbation can reach the origin), plus the final
+    normalisation's sqrt 3 * norm3 bound. Where h cancels (u1 -> 1) |A h| is small and the
+    bound grows with it: that region is reported on its own, not hidden in a global tolerance.
+    """
+    u0 = golden.from_u32(u0_u32)
+    u1 = golden.from_u32(u1_u32)
+    alpha = golden.from_q31(alpha_q31)
+    wi = golden.from_q31(wi_q31)
+    ws = wi * np.stack([alpha, alpha, np.ones_like(alpha)], -1)
+    ws /= np.linalg.norm(ws, axis=-1, keepdims=True)
+    z = (1.0 - u1) * (1.0 + ws[:, 2]) - ws[:, 2]
+    s = np.sqrt(np.clip(1.0 - z * z, 0.0, 1.0))
+    phi = 2.0 * np.pi * u0
+    h = np.stack([s * np.cos(phi), s * np.sin(phi), z], -1) + ws
+    stretched_h = np.linalg.norm(h * np.stack([alpha, alpha, np.ones_like(alpha)], -1), axis=-1)
+
+    norm3 = norm3_component_bound(config.nr_iters)
+    s_relative = (ULP30 + 2.0**-31 + 2.0**-28) / 2.0 + inv_sqrt_relative_bound(config.nr_iters)
+    e_lut = np.sqrt(2.0) * sincos_bound(config) * s
+    e_fix = np.sqrt(3.0) * norm3 + s_relative * s + 2.0**-31 + 2.0 * np.sqrt(2.0) * ULP30
+    perturbation = alpha * (e_lut + e_fix) + e_fix
+    ratio = perturbation / np.maximum(stretched_h, 1e-300)
+    with np.errstate(invalid="ignore"):
+        angle = np.where(ratio < 1.0, np.arcsin(np.minimum(ratio, 1.0)), np.pi)
+    return np.minimum(angle + np.sqrt(3.0) * norm3, np.pi)
+
+
+def ggx_angle_error(u0_u32, u1_u32, alpha_q31, wi_q31, m_q31) -> np.ndarray:
+    """Measured angle (radians) between DUT or model output and the float64 caps method."""
+    reference = golden.vndf_caps(golden.from_u32(u0_u32), golden.from_u32(u1_u32),
+                                 golden.from_q31(alpha_q31), golden.from_q31(wi_q31))
+    return golden.angle_between(golden.from_q31(m_q31), reference)

@@ -1,0 +1,132 @@
+"""Accuracy of the fixed-point model against float64, each measurement checked against the bound
+derived in scoreboards/accuracy.py (the RTL equals the model bit for bit, see test_rtl.py)."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+
+from sampler_uvm.dut import model
+from sampler_uvm.scoreboards import accuracy, golden
+from sampler_uvm.sequences import stimulus
+
+PAPER_INV_SQRT_ERROR = 1.5e-5  # the paper's reported worst absolute error (0.25 x^-0.5 output)
+
+
+def _inv_sqrt_relative_error(x: np.ndarray, config: model.SamplerConfig) -> np.ndarray:
+    mant, exponent = model.inv_sqrt(x, config)
+    value = mant / 2.0**30 * np.exp2(exponent)
+    return np.abs(value * np.sqrt(x / 2.0**31) - 1.0)
+
+
+def _inv_sqrt_sample(rng: np.random.Generator) -> np.ndarray:
+    powers = np.int64(1) << np.arange(31)
+    structured = np.concatenate([powers, powers - 1, powers + 1, (powers * 3) >> 1])
+    random = rng.integers(1, 1 << 31, 1 << 21, dtype=np.int64) >> rng.integers(0, 31, 1 << 21)
+    x = np.concatenate([structured, random])
+    return x[(x > 0) & (x < 1 << 31)]
+
+
+@pytest.mark.parametrize("nr_iters", [1, 2, 3])
+def test_inv_sqrt_within_bound_sampled(nr_iters, sampler_seed, figures):
+    config = model.SamplerConfig(nr_iters=nr_iters)
+    x = _inv_sqrt_sample(np.random.default_rng(sampler_seed))
+    worst = float(_inv_sqrt_relative_error(x, config).max())
+    bound = accuracy.inv_sqrt_relative_bound(nr_iters)
+    figures.append(f"inv_sqrt NR_ITERS={nr_iters}: max relative error {worst:.3e} over {len(x)} "
+                   f"inputs, bound {bound:.3e} (paper: {PAPER_INV_SQRT_ERROR:.1e})")
+    assert worst <= bound, f"max relative error {worst:.3e} > bound {bound:.3e}, seed {sampler_seed}"
+    if nr_iters == 3:
+        assert bound < PAPER_INV_SQRT_ERROR
+
+
+@pytest.mark.slow
+def test_inv_sqrt_within_bound_exhaustive(figures):
+    """Every positive Q1.31 input (2^31 - 1 of them) in chunks: `nox -s exhaustive`."""
+    config = model.SamplerConfig(nr_iters=int(os.environ.get("SAMPLER_NR_ITERS", "3")))
+    bound = accuracy.inv_sqrt_relative_bound(config.nr_iters)
+    chunk = 1 << 24
+    worst, worst_x = 0.0, 0
+    for start in range(1, 1 << 31, chunk):
+        x = np.arange(start, min(start + chunk, 1 << 31), dtype=np.int64)
+        error = _inv_sqrt_relative_error(x, config)
+        i = int(np.argmax(error))
+        if error[i] > worst:
+            worst, worst_x = float(error[i]), int(x[i])
+        if (start // chunk) % 16 == 0:
+            print(f"inv_sqrt exhaustive: {start / 2**31:6.1%} done, worst so far {worst:.3e}",
+                  flush=True)
+    figures.append(f"inv_sqrt NR_ITERS={config.nr_iters} exhaustive over all 2^31 - 1 positive "
+                   f"inputs: max relative error {worst:.3e} at x = {worst_x}, bound {bound:.3e}")
+    assert worst <= bound, f"x = {worst_x}: relative error {worst:.3e} > bound {bound:.3e}"
+
+
+@pytest.mark.parametrize("in_width", [32, 64])
+def test_norm3_within_bound_including_short_vectors(in_width, sampler_seed, figures):
+    """Components within the bound for |v| from one LSB to full scale; at IN_WIDTH = 32 the
+    shortest random vectors are |v| ~ 2^-24 and below."""
+    rng = np.random.default_rng(sampler_seed)
+    n = 1 << 18
+    limit = (1 << (in_width - 1)) - 1
+    v = rng.integers(-limit, limit, (n, 3), dtype=np.int64, endpoint=True)
+    v >>= rng.integers(0, in_width - 2, (n, 1))
+    v = v[np.any(v != 0, axis=1)]
+    exact = v / np.linalg.norm(v.astype(np.float64), axis=1, keepdims=True)
+    error = np.abs(model.norm3(v, in_width=in_width) / 2.0**31 - exact)
+    length = np.linalg.norm(v.astype(np.float64), axis=1) / 2.0 ** (in_width - 1)
+    short = length < 2.0**-24
+    bound = accuracy.norm3_component_bound(3)
+    figures.append(f"norm3 IN_WIDTH={in_width}: max component error {error.max():.3e} "
+                   f"(vectors shorter than 2^-24 of full scale: {error[short].max():.3e}, "
+                   f"{short.sum()} of them), bound {bound:.3e}")
+    assert short.sum() > 1000
+    assert error.max() <= bound
+
+
+@pytest.mark.parametrize("config_name", list(model.CONFIGS))
+def test_sincos_within_bound(config_name, sampler_seed, figures):
+    config = model.CONFIGS[config_name]
+    u = stimulus.with_corners(stimulus.U_CORNERS,
+                              stimulus.random_u32(np.random.default_rng(sampler_seed), 1 << 20))
+    cos_phi, sin_phi = model.sincos(u, config)
+    phi = 2.0 * np.pi * golden.from_u32(u)
+    error = np.maximum(np.abs(cos_phi / 2.0**31 - np.cos(phi)),
+                       np.abs(sin_phi / 2.0**31 - np.sin(phi)))
+    bound = accuracy.sincos_bound(config)
+    figures.append(f"sincos {config.name}: max error {error.max():.3e}, bound {bound:.3e}")
+    assert error.max() <= bound
+
+
+CANCELLATION_U1 = 1.0 - 2.0**-10  # u1 above this: h = c + ws may cancel
+
+
+@pytest.mark.parametrize("config_name", list(model.CONFIGS))
+def test_ggx_vndf_within_derived_bound(config_name, sampler_seed, figures):
+    """Every sample's angle to float64 caps within its own bound; the cancellation region
+    (u1 > 1 - 2^-10) is measured and reported on its own."""
+    config = model.CONFIGS[config_name]
+    rng = np.random.default_rng(sampler_seed)
+    n = 1 << 19
+    req = stimulus.ggx_requests(rng, n)
+    # a dense slice of the cancellation region, which uniform u1 would hardly visit
+    req["u1"][-n // 8:] = (1 << 32) - rng.integers(1, 1 << 22, n // 8, dtype=np.uint64)
+    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"])
+    req = {k: v[valid] for k, v in req.items()}
+    m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], config)
+    error = accuracy.ggx_angle_error(req["u0"], req["u1"], req["alpha"], req["wi"], m)
+    bound = accuracy.ggx_angle_bound(req["u0"], req["u1"], req["alpha"], req["wi"], config)
+    cancel = golden.from_u32(req["u1"]) > CANCELLATION_U1
+    for name, region in (("regular (u1 <= 1 - 2^-10)", ~cancel),
+                         ("cancellation (u1 > 1 - 2^-10)", cancel)):
+        e, b = error[region], bound[region]
+        figures.append(
+            f"ggx_vndf {config.name} {name}: {region.sum()} samples, angle max {e.max():.3e} "
+            f"p99.9 {np.quantile(e, 0.999):.3e} median {np.median(e):.3e} rad; per-sample bound "
+            f"median {np.median(b):.3e}, max error/bound {np.max(e / b):.3f}")
+    over = np.nonzero(error > bound)[0]
+    assert len(over) == 0, (
+        f"{len(over)} samples exceed their bound, first: u0={req['u0'][over[0]]} "
+        f"u1={req['u1'][over[0]]} alpha={req['alpha'][over[0]]} wi={req['wi'][over[0]].tolist()} "
+        f"error {error[over[0]]:.3e} > bound {bound[over[0]]:.3e}; seed {sampler_seed}")

@@ -1,0 +1,158 @@
+"""The bit-exact model against the reference vectors, scipy, and the properties the sampler's
+mathematics promises (ALGORITHMS.md sections 1 and 2)."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.stats import qmc
+
+from sampler_uvm.dut import model, toolchain
+from sampler_uvm.scoreboards import golden
+
+GOLDEN_VECTORS = Path(__file__).resolve().parents[2] / "shared" / "reference" / "golden_vectors.json"
+
+
+@pytest.fixture(scope="module")
+def vectors() -> dict:
+    if not GOLDEN_VECTORS.is_file():
+        pytest.fail(f"golden vectors not found at {GOLDEN_VECTORS} (../shared beside the repo)")
+    return json.loads(GOLDEN_VECTORS.read_text())
+
+
+def test_sobol_natural_order_matches_reference(vectors):
+    rows = vectors["sobol_natural"]
+    index = np.array([r["index"] for r in rows], dtype=np.uint64)
+    assert model.sobol(index, 0).tolist() == [r["dim0"] for r in rows]
+    assert model.sobol(index, 1).tolist() == [r["dim1"] for r in rows]
+
+
+def test_sobol_gray_matches_reference(vectors):
+    assert model.sobol_gray(np.arange(8)).tolist() == vectors["sobol_gray_first8"]
+
+
+def test_sobol_gray_matches_scipy():
+    """scipy's unscrambled Sobol is Gray-code order, the order of the paper's recurrence."""
+    n = 1 << 14
+    points = qmc.Sobol(d=2, scramble=False, bits=32).random(n)
+    expected = np.rint(points * 2.0**32).astype(np.uint64)
+    np.testing.assert_array_equal(model.sobol_gray(np.arange(n)), expected)
+
+
+def test_natural_and_gray_order_give_the_same_power_of_two_sets():
+    n = 1 << 12
+    natural = np.stack([model.sobol(np.arange(n), 0), model.sobol(np.arange(n), 1)], -1)
+    gray = model.sobol_gray(np.arange(n))
+    assert not np.array_equal(natural, gray)
+    assert set(map(tuple, natural.tolist())) == set(map(tuple, gray.tolist()))
+
+
+def test_laine_karras_and_scramble_match_reference(vectors):
+    for row in vectors["laine_karras"]:
+        assert model.laine_karras([row["x"]], [row["seed"]])[0] == row["lk"]
+        assert model.nested_uniform_scramble([row["x"]], [row["seed"]])[0] == \
+            row["nested_uniform_scramble"]
+
+
+def test_fmix32_matches_reference(vectors):
+    rows = vectors["fmix32"]
+    assert model.fmix32([r["x"] for r in rows]).tolist() == [r["fmix32"] for r in rows]
+
+
+def _is_02m_net(x: np.ndarray, y: np.ndarray, m: int) -> list[int]:
+    """Splits a + b = m whose 2^m cells are not each hit once (empty list: a (0,m,2)-net)."""
+    x = x.astype(np.uint64)
+    y = y.astype(np.uint64)
+    bad = []
+    for a in range(m + 1):
+        b = m - a
+        cells = (x >> np.uint64(32 - a)) << np.uint64(b) | (y >> np.uint64(32 - b))
+        if len(np.unique(cells)) != 1 << m:
+            bad.append(a)
+    return bad
+
+
+@pytest.mark.parametrize("m", range(0, 17))
+def test_raw_sobol_is_02m_net(m):
+    for block in (0, 1, 5):
+        index = np.arange(block << m, (block + 1) << m, dtype=np.uint64)
+        assert _is_02m_net(model.sobol(index, 0), model.sobol(index, 1), m) == [], (m, block)
+
+
+@pytest.mark.parametrize("m", range(0, 17))
+def test_scrambled_sobol_is_02m_net_per_pixel(m):
+    """Burley's shuffle maps {0 .. 2^m - 1} to one aligned block, and the per-dimension
+    scramble is an Owen scramble, so each pixel's first 2^m samples stay a (0,m,2)-net."""
+    index = np.arange(1 << m, dtype=np.uint64)
+    for pixel in (0, 1, 12345, 0xFFFFFFFF):
+        u0, u1 = model.scrambled_sobol(index, np.full(len(index), pixel, dtype=np.uint64))
+        assert _is_02m_net(u0, u1, m) == [], (m, pixel)
+
+
+def test_laine_karras_digit_property():
+    """Flipping input bit j (reversed domain) never changes an output bit below j and always
+    flips bit j: the lower-triangular structure that makes the hash an Owen scramble."""
+    rng = np.random.default_rng(7)
+    x = rng.integers(0, 1 << 32, 4096, dtype=np.uint64)
+    seed = rng.integers(0, 1 << 32, 4096, dtype=np.uint64)
+    base = model.laine_karras(x, seed)
+    for j in range(32):
+        flipped = model.laine_karras(x ^ np.uint64(1 << j), seed)
+        change = (base ^ flipped).astype(np.uint64)
+        below = np.uint64((1 << j) - 1)
+        assert not np.any(change & below), j
+        assert np.all(change >> np.uint64(j) & np.uint64(1)), j
+
+
+def test_u0_u1_uncorrelated_across_pixels():
+    """Per-dimension seeds are independent hashes: no u0 == u1 coincidences (Burley's
+    hash_combine(0, 0/1) gives 20 in the first 1024 points of pixel 0) and no correlation."""
+    n = 1 << 10
+    index = np.tile(np.arange(n, dtype=np.uint64), 256)
+    pixel = np.repeat(np.arange(256, dtype=np.uint64), n)
+    u0, u1 = model.scrambled_sobol(index, pixel)
+    assert int(np.sum(u0[:n] == u1[:n])) == 0
+    a, b = golden.from_u32(u0), golden.from_u32(u1)
+    limit = 4.0 / np.sqrt(len(a))  # four standard errors of a correlation of independent data
+    assert abs(np.corrcoef(a, b)[0, 1]) < limit
+    per_pixel = np.array([np.corrcoef(a[k * n:(k + 1) * n], b[k * n:(k + 1) * n])[0, 1]
+                          for k in range(256)])
+    assert abs(per_pixel.mean()) < 4.0 / np.sqrt(256 * n)
+    # neighbouring pixels' u0 at the same sample index are unrelated too
+    neighbours = np.corrcoef(a[:-n], a[n:])[0, 1]
+    assert abs(neighbours) < limit
+
+
+def test_constants_header_matches_model():
+    text = (toolchain.RTL_DIR / model.CONSTANTS_HEADER).read_text()
+    defines = {name: int(value.replace("_", ""), 16) for name, value in
+               re.findall(r"`define (\w+) 32'h([0-9A-Fa-f_]+)", text)}
+    assert [defines[f"LAINE_KARRAS_C{k}"] for k in range(4)] == list(model.LAINE_KARRAS_CONSTANTS)
+    assert [defines["FMIX32_C0"], defines["FMIX32_C1"]] == list(model.FMIX32_CONSTANTS)
+    assert defines["SEED_OFFSET_SHUFFLE"] == model.SEED_OFFSET_SHUFFLE
+    assert defines["SEED_OFFSET_U0"] == model.SEED_OFFSET_U0
+    assert defines["SEED_OFFSET_U1"] == model.SEED_OFFSET_U1
+    assert defines["Q31_ONE"] == model.Q31_ONE
+
+
+def test_golden_caps_matches_reference_vectors(vectors):
+    for row in vectors["vndf_spherical_caps"]:
+        wi = golden.from_q31(np.array([row["wi_q31"]]))
+        alpha = golden.from_q31(row["alpha_q31"])
+        m = golden.vndf_caps(golden.from_u32([row["u0_u32"]]), golden.from_u32([row["u1_u32"]]),
+                             alpha, wi)
+        np.testing.assert_allclose(m[0], row["m"], atol=1e-12)
+        np.testing.assert_allclose(golden.vndf_pdf(m, alpha, wi)[0], row["vndf_pdf"], rtol=1e-12)
+
+
+def test_sample_error_requests_answer_unit_z():
+    alpha = np.array([0, -5, 1 << 30, 1 << 30, 1 << 30, 1], dtype=np.int64)
+    wi = np.array([[0, 0, model.Q31_ONE], [0, 0, model.Q31_ONE], [0, 0, 0],
+                   [0, int(0.3 * 2**31), 0], [0, 0, -model.Q31_ONE], [1 << 30, 0, 0]])
+    m, error = model.sample(np.arange(6), np.zeros(6), alpha, wi)
+    assert error.tolist() == [True, True, True, True, False, True]
+    assert np.all(m[error] == model.UNIT_Z_Q31)
