@@ -69,7 +69,9 @@ HIGH_PRECISION_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=3)
 CONFIGS = {"paper": PAPER_CONFIG, "high_precision": HIGH_PRECISION_CONFIG}
 
 _MASK32 = np.uint64(0xFFFFFFFF)
-_REV8 = np.array([int(f"{b:08b}"[::-1], 2) for b in range(256)], dtype=np.uint8)
+# (shift, mask) of the five butterfly stages used by rev32 and the Sobol dimension-1 matrix
+_BUTTERFLY = tuple((np.uint32(1 << k), np.uint32(m)) for k, m in
+                   enumerate((0x55555555, 0x33333333, 0x0F0F0F0F, 0x00FF00FF, 0x0000FFFF)))
 
 
 def _u32(x) -> np.ndarray:
@@ -78,17 +80,24 @@ def _u32(x) -> np.ndarray:
 
 def rev32(x) -> np.ndarray:
     """Reverse the 32 bits of each word (a wire permutation in the RTL)."""
-    x = np.ascontiguousarray(_u32(x))
-    return _REV8[x.view(np.uint8)].view(np.uint32).byteswap()
+    x = _u32(x)
+    for shift, mask in _BUTTERFLY[:3]:
+        x = ((x >> shift) & mask) | ((x & mask) << shift)
+    return x.byteswap()
+
+
+def _bit_length_below_2_53(x) -> np.ndarray:
+    """bit_length for values float64 holds exactly: frexp's exponent is the answer."""
+    return np.frexp(np.asarray(x).astype(np.float64))[1].astype(np.int64)
 
 
 def bit_length(x) -> np.ndarray:
     """Position of the leading one plus one (0 for 0), for values below 2^64."""
     x = np.asarray(x, dtype=np.uint64)
-    high = (x >> np.uint64(32)).astype(np.float64)
-    low = (x & _MASK32).astype(np.float64)
-    # float64 holds any 32-bit integer exactly, so frexp's exponent is the exact bit length.
-    return np.where(high > 0, 32 + np.frexp(high)[1], np.frexp(low)[1]).astype(np.int64)
+    exponent = _bit_length_below_2_53(x)
+    # float64 rounds values above 2^53 to nearest, which can carry into the next power of two
+    rounded_up = x < np.left_shift(np.uint64(1), np.maximum(exponent - 1, 0).astype(np.uint64))
+    return exponent - (rounded_up & (x > 0))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -108,30 +117,23 @@ SOBOL_DIRECTIONS = (
 )
 
 
-def _byte_tables(directions: tuple[int, ...]) -> np.ndarray:
-    """XOR of the direction numbers selected by each byte value, per byte lane: shape (4, 256)."""
-    tables = np.zeros((4, 256), dtype=np.uint32)
-    for lane in range(4):
-        for bit in range(8):
-            selected = (np.arange(256) >> bit) & 1 == 1
-            tables[lane, selected] ^= np.uint32(directions[8 * lane + bit])
-    return tables
-
-
-_SOBOL_BYTE_TABLES = tuple(_byte_tables(d) for d in SOBOL_DIRECTIONS)
+def _pascal_mod2(x: np.ndarray) -> np.ndarray:
+    """Multiply the bit vector x by the Pascal matrix mod 2, Kronecker power of [[1, 0], [1, 1]]:
+    five butterfly stages. sobol(i, 1) = _pascal_mod2(rev(i)) (checked against the direction
+    numbers in tests/test_model.py)."""
+    for shift, mask in _BUTTERFLY:
+        x = x ^ ((x & mask) << shift)
+    return x
 
 
 def sobol(index, dim: int) -> np.ndarray:
     """Random-access Sobol point (paper Eq. 2): XOR of v_k over the set bits k of index.
 
-    Natural order; dim 0 is the van der Corput sequence rev(index).
+    Natural order; dim 0 is the van der Corput sequence rev(index). Computed here through the
+    structure of the two generator matrices rather than a loop over bits.
     """
-    index = np.ascontiguousarray(_u32(index))
-    lanes = index.view(np.uint8).reshape(-1, 4)  # little-endian: lane 0 holds bits 7..0
-    tables = _SOBOL_BYTE_TABLES[dim]
-    out = tables[0][lanes[:, 0]] ^ tables[1][lanes[:, 1]]
-    out ^= tables[2][lanes[:, 2]] ^ tables[3][lanes[:, 3]]
-    return out.reshape(index.shape)
+    reversed_index = rev32(index)
+    return reversed_index if dim == 0 else _pascal_mod2(reversed_index)
 
 
 def sobol_gray(n) -> np.ndarray:
@@ -186,11 +188,17 @@ def pixel_seeds(pixel_id) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def scrambled_sobol(sample_index, pixel_id) -> tuple[np.ndarray, np.ndarray]:
-    """Burley's shuffled, scrambled 2-D Sobol point (u0_u32, u1_u32) of each request."""
+    """Burley's shuffled, scrambled 2-D Sobol point (u0_u32, u1_u32) of each request:
+    i' = nus(i, s), u0 = nus(sobol(i', 0), s0), u1 = nus(sobol(i', 1), s1).
+
+    Evaluated without the reversals that cancel: with lk = LK(rev(i), s), i' = rev(lk),
+    sobol(i', 0) = lk, and rev(sobol(i', 1)) = rev(_pascal_mod2(lk)). tests/test_model.py
+    checks this against the composition as written.
+    """
     seed_shuffle, seed_u0, seed_u1 = pixel_seeds(pixel_id)
-    shuffled = nested_uniform_scramble(sample_index, seed_shuffle)
-    u0 = nested_uniform_scramble(sobol(shuffled, 0), seed_u0)
-    u1 = nested_uniform_scramble(sobol(shuffled, 1), seed_u1)
+    shuffled_reversed = laine_karras(rev32(sample_index), seed_shuffle)
+    u0 = rev32(laine_karras(rev32(shuffled_reversed), seed_u0))
+    u1 = rev32(laine_karras(rev32(_pascal_mod2(shuffled_reversed)), seed_u1))
     return u0, u1
 
 
@@ -207,15 +215,21 @@ def inv_sqrt(x_q31, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, n
     overflows below 1/16).
     """
     x = np.maximum(np.asarray(x_q31, dtype=np.int64), 1)
-    exponent = (32 - bit_length(x) - 1) >> 1
+    exponent = (31 - _bit_length_below_2_53(x)) >> 1
     x_norm = x << (2 * exponent)  # [2^29, 2^31)
     y = roms.INV_SQRT_SEED_TABLE[x_norm >> (31 - roms.INV_SQRT_SEED_BITS)]
     for _ in range(config.nr_iters):
         # y <= 2^31 (Newton from a seed below 1/sqrt stays below it), so y^2 <= 2^62,
-        # x_norm * y_sq < 2^31 * 2^32 and y * t < 2^31 * 3 * 2^30: all inside int64.
-        y_sq = (y * y) >> 30
-        x_y_sq = (x_norm * y_sq) >> 31
-        y = (y * ((3 << 30) - x_y_sq)) >> 31
+        # x_norm * y^2 < 2^31 * 2^32 and y * t < 2^31 * 3 * 2^30: all inside int64.
+        # In place, step by step: t = 3 - x (y^2 >> 30) >> 31, y = (y t) >> 31.
+        t = y * y
+        t >>= 30
+        t *= x_norm
+        t >>= 31
+        np.subtract(3 << 30, t, out=t)
+        t *= y
+        t >>= 31
+        y = t
     return y, exponent
 
 
@@ -226,20 +240,43 @@ def norm3(v, config: SamplerConfig = PAPER_CONFIG, in_width: int = 32) -> np.nda
     leading one at bit 30, which keeps short vectors (|v| down to one LSB) as accurate as long
     ones. The most negative input is saturated to its negation; v = 0 gives (0, 0, 1).
     """
+    v = np.asarray(v, dtype=np.int64)
+    return np.stack(_norm3(v[:, 0], v[:, 1], v[:, 2], config, in_width), axis=-1)
+
+
+def _norm3(x, y, z, config: SamplerConfig, in_width: int):
+    """norm3 on separate component arrays (int64), returning int64 components."""
     limit = (1 << (in_width - 1)) - 1
-    v = np.clip(np.asarray(v, dtype=np.int64), -limit, limit)
-    magnitude_bits = np.bitwise_or.reduce(np.abs(v), axis=-1)
-    shift = 31 - bit_length(magnitude_bits)[..., None]
-    n = np.where(shift >= 0, v << np.maximum(shift, 0), v >> np.maximum(-shift, 0))
-    # |n| < 2^31, so the sum of squares is below 3 * 2^62: unsigned 64-bit.
-    n_u = n.astype(np.uint64)
-    sum_sq = (n_u * n_u).sum(axis=-1, dtype=np.uint64)
-    x_q31 = (sum_sq >> np.uint64(33)).astype(np.int64)  # [2^27, 3 * 2^29) unless v = 0
-    mant, exponent = inv_sqrt(x_q31, config)
-    shift_out = (31 - exponent)[..., None]
-    out = (n * mant[..., None] + (1 << (shift_out - 1))) >> shift_out
-    out = np.clip(out, -Q31_ONE, Q31_ONE).astype(np.int32)
-    out[magnitude_bits == 0] = UNIT_Z_Q31
+    components = [np.maximum(c, -limit) for c in (x, y, z)]
+    magnitude_bits = np.abs(components[0]) | np.abs(components[1]) | np.abs(components[2])
+    if in_width <= 32:
+        shift = 31 - _bit_length_below_2_53(magnitude_bits)  # never negative
+        n = [c << shift for c in components]
+    else:
+        shift = 31 - bit_length(magnitude_bits)
+        left = np.maximum(shift, 0)
+        right = np.maximum(-shift, 0)
+        n = [(c << left) >> right for c in components]
+    # |n| < 2^31, so the sum of squares is below 3 * 2^62: unsigned 64-bit (a view: the square
+    # of the two's complement pattern is the square mod 2^64, and it is below 2^64).
+    n_u = [c.view(np.uint64) for c in n]
+    sum_sq = n_u[0] * n_u[0]
+    sum_sq += n_u[1] * n_u[1]
+    sum_sq += n_u[2] * n_u[2]
+    sum_sq >>= np.uint64(33)
+    mant, exponent = inv_sqrt(sum_sq.view(np.int64), config)  # [2^27, 3 * 2^29) unless v = 0
+    shift_out = 31 - exponent
+    half = np.int64(1) << (shift_out - 1)
+    out = []
+    for c in n:
+        c *= mant
+        c += half
+        c >>= shift_out
+        out.append(np.minimum(np.maximum(c, -Q31_ONE, out=c), Q31_ONE, out=c))
+    zero = magnitude_bits == 0
+    out[0][zero] = 0
+    out[1][zero] = 0
+    out[2][zero] = Q31_ONE
     return out
 
 
@@ -270,16 +307,19 @@ def sincos(u_u32, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, np.
 # GGX visible-normal sampling
 
 
-def _stretched_view(alpha_q31, wi_q31) -> tuple[np.ndarray, np.ndarray]:
-    """Stage 1 of axis_ggx_vndf: (alpha wi_x, alpha wi_y, wi_z) and the request's error flag."""
+def _stretched_view(alpha_q31, wi_q31):
+    """Stage 1 of ggx_vndf: v = (alpha wi_x, alpha wi_y, wi_z) as components, and the error."""
     alpha = np.asarray(alpha_q31, dtype=np.int64)
     wi = np.asarray(wi_q31, dtype=np.int64)
-    wi_u = wi.astype(np.uint64)
+    wi_x, wi_y, wi_z = wi[:, 0], wi[:, 1], wi[:, 2]
     # Each square < 2^62, the sum < 3 * 2^62: unsigned 64-bit. |wi|^2 < 1/4 is 2^60 in Q2.62.
-    too_short = (wi_u * wi_u).sum(axis=-1, dtype=np.uint64) < np.uint64(1 << 60)
-    v = np.stack([(alpha * wi[:, 0]) >> 31, (alpha * wi[:, 1]) >> 31, wi[:, 2]], axis=-1)
-    error = (alpha <= 0) | too_short | ~v.any(axis=-1)
-    v[error] = UNIT_Z_Q31
+    sq = [c.astype(np.uint64) for c in (wi_x, wi_y, wi_z)]
+    too_short = sq[0] * sq[0] + sq[1] * sq[1] + sq[2] * sq[2] < np.uint64(1 << 60)
+    v_x = (alpha * wi_x) >> 31
+    v_y = (alpha * wi_y) >> 31
+    error = (alpha <= 0) | too_short | ((v_x | v_y | wi_z) == 0)
+    # a bad request continues as the normal view so the datapath stays defined
+    v = (np.where(error, 0, v_x), np.where(error, 0, v_y), np.where(error, Q31_ONE, wi_z))
     return v, error
 
 
@@ -295,15 +335,20 @@ def ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CO
     Returns int32 (N, 3) Q1.31 unit half-vectors; error requests give (0, 0, 1). u0 drives the
     azimuth, u1 the cap height. Scales are noted as 2^-k: value = int * 2^-k.
     """
+    m, _ = _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config)
+    return m
+
+
+def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig):
     u0 = _u32(u0_u32)
     u1 = _u32(u1_u32).astype(np.uint64)
     alpha = np.asarray(alpha_q31, dtype=np.int64)
     v, error = _stretched_view(alpha, wi_q31)
-    ws = norm3(v, config).astype(np.int64)
+    ws_x, ws_y, ws_z = _norm3(*v, config, 32)
 
     # 1 - z = u1 (1 + ws_z) and h_z = z + ws_z = (1 - u1)(1 + ws_z), both exact at 2^-63:
     # computing h_z directly avoids the cancellation of z + ws_z as u1 -> 1.
-    one_plus_ws_z = (np.int64(1 << 31) + ws[:, 2]).astype(np.uint64)  # [1, 2^32)
+    one_plus_ws_z = (np.int64(1 << 31) + ws_z).astype(np.uint64)  # [1, 2^32)
     one_minus_z = u1 * one_plus_ws_z
     h_z = (np.uint64(1 << 32) - u1) * one_plus_ws_z
 
@@ -312,25 +357,40 @@ def ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CO
     one_plus_z = np.uint64(0) - one_minus_z  # 2^64 - (1 - z), wraps only when 1 - z = 0
     small = np.minimum(one_minus_z, one_plus_z)
     large = np.maximum(one_minus_z, one_plus_z)
-    rim = small == 0  # u1 = 0: s = 0
     shift_even = (64 - bit_length(small)) & ~1
     small_mant = (small << shift_even.astype(np.uint64)) >> np.uint64(32)
     large_mant = large >> np.uint64(32)
     x_q31 = ((small_mant * large_mant) >> np.uint64(33)).astype(np.int64)  # [2^28, 2^31)
     mant, exponent = inv_sqrt(x_q31, config)
     s = np.minimum((x_q31 * mant) >> (29 + (shift_even >> 1) - exponent), Q31_ONE)
-    s[rim] = 0
+    s[small == 0] = 0  # u1 = 0: the rim, s = 0
 
     cos_phi, sin_phi = sincos(u0, config)
-    h_x = ((s * cos_phi) >> 32) + (ws[:, 0] >> 1)  # 2^-30
-    h_y = ((s * sin_phi) >> 32) + (ws[:, 1] >> 1)
-    g = np.stack([alpha * h_x, alpha * h_y, (h_z >> np.uint64(2)).astype(np.int64)], axis=-1)
-    m = norm3(g, config, in_width=64)
-    m[error] = UNIT_Z_Q31
-    return m
+    h_x = ((s * cos_phi) >> 32) + (ws_x >> 1)  # 2^-30
+    h_y = ((s * sin_phi) >> 32) + (ws_y >> 1)
+    m = _norm3(alpha * h_x, alpha * h_y, (h_z >> np.uint64(2)).astype(np.int64), config, 64)
+    out = np.empty((len(u0), 3), dtype=np.int32)
+    out[:, 0] = np.where(error, 0, m[0])
+    out[:, 1] = np.where(error, 0, m[1])
+    out[:, 2] = np.where(error, Q31_ONE, m[2])
+    return out, error
+
+
+# Requests per numpy pass in sample(): large enough to amortise Python overhead, small enough
+# that the intermediates stay in cache.
+SAMPLE_CHUNK = 1 << 14
 
 
 def sample(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG):
-    """axis_vndf_sampler: (h_q31 (N, 3), error (N,)) for each request."""
-    u0, u1 = scrambled_sobol(sample_index, pixel_id)
-    return ggx_vndf(u0, u1, alpha_q31, wi_q31, config), ggx_vndf_error(alpha_q31, wi_q31)
+    """axis_vndf_sampler: (h_q31 (N, 3) int32, error (N,) bool) for each request."""
+    sample_index = _u32(sample_index)
+    pixel_id = _u32(pixel_id)
+    alpha = np.asarray(alpha_q31, dtype=np.int64)
+    wi = np.asarray(wi_q31, dtype=np.int64)
+    h = np.empty((len(sample_index), 3), dtype=np.int32)
+    error = np.empty(len(sample_index), dtype=bool)
+    for start in range(0, len(sample_index), SAMPLE_CHUNK):
+        part = slice(start, start + SAMPLE_CHUNK)
+        u0, u1 = scrambled_sobol(sample_index[part], pixel_id[part])
+        h[part], error[part] = _ggx_vndf(u0, u1, alpha[part], wi[part], config)
+    return h, error

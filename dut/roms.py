@@ -8,7 +8,7 @@ The bit-exact model reads the same tables from here, so RTL and model cannot dis
 from __future__ import annotations
 
 import argparse
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +38,7 @@ def sincos_file_name(lut_bits: int, interp: int) -> str:
     return f"sincos_lut_b{lut_bits:02d}_i{interp}.hex"
 
 
-@lru_cache(maxsize=None)
+@cache
 def sin_table(lut_bits: int, interp: int) -> np.ndarray:
     """sin(2 pi k / 2^lut_bits) in Q1.31 (INTERP = 1), or at bin centres k + 1/2 (INTERP = 0)."""
     entries = 1 << lut_bits

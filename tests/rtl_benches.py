@@ -19,7 +19,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
 
 from sampler_uvm.dut import model
-from sampler_uvm.scoreboards import golden
+from sampler_uvm.scoreboards import accuracy
 from sampler_uvm.sequences import stimulus
 
 
@@ -67,7 +67,8 @@ def fail_on_mismatch(settings: Settings, what: str, expected: np.ndarray, actual
     for i in rows[:5]:
         fields = ", ".join(f"{k}={np.asarray(v)[i].tolist()}" for k, v in inputs.items())
         exp_i, act_i = np.atleast_1d(expected[i]), np.atleast_1d(actual[i])
-        diff = [hex((int(e) ^ int(a)) & 0xFFFFFFFFFFFFFFFF) for e, a in zip(exp_i, act_i)]
+        diff = [hex((int(e) ^ int(a)) & 0xFFFFFFFFFFFFFFFF)
+                for e, a in zip(exp_i, act_i, strict=True)]
         lines.append(f"  beat {i}: {fields}\n    expected {exp_i.tolist()}\n"
                      f"    actual   {act_i.tolist()}\n    xor      {diff}")
     lines.append(extra)
@@ -274,7 +275,7 @@ async def axis_owen_scrambler(dut):
     seed = stimulus.random_u32(settings.rng, len(x))
     last = settings.rng.random(len(x)) < 0.1
     beats = [{"s_axis_tdata": int(s) << 32 | int(v), "s_axis_tlast": int(t)}
-             for v, s, t in zip(x, seed, last)]
+             for v, s, t in zip(x, seed, last, strict=True)]
     await start(dut, has_reset=True)
     out, _, _ = await run_axis(dut, settings, beats, ["m_axis_tdata", "m_axis_tlast"], 0.7, 0.7)
     expected = np.stack([model.nested_uniform_scramble(x, seed).astype(np.int64), last], -1)
@@ -312,7 +313,7 @@ async def axis_sobol(dut):
 def _pack_request(alpha, wi, aux) -> list[int]:
     m = _mask(32)
     return [int(a) & m | (int(w[0]) & m) << 32 | (int(w[1]) & m) << 64 | (int(w[2]) & m) << 96
-            | int(x) << 128 for a, w, x in zip(alpha, wi, aux)]
+            | int(x) << 128 for a, w, x in zip(alpha, wi, aux, strict=True)]
 
 
 RESPONSE_SIGNALS = ["m_axis_tdata", "m_axis_tuser", "m_axis_tlast"]
@@ -325,10 +326,9 @@ def _unpack_response(out: list[dict[str, int]]) -> np.ndarray:
 
 
 def _angular_report(m_actual: np.ndarray, requests: dict[str, np.ndarray]) -> str:
-    reference = golden.vndf_caps(golden.from_u32(requests["u0"]), golden.from_u32(requests["u1"]),
-                                 golden.from_q31(requests["alpha"]), golden.from_q31(requests["wi"]))
     with np.errstate(all="ignore"):
-        angle = golden.angle_between(golden.from_q31(m_actual), reference)
+        angle = accuracy.ggx_angle_error(requests["u0"], requests["u1"], requests["alpha"],
+                                         requests["wi"], m_actual)
     return f"  worst angular error of the RTL against float64 caps: {np.nanmax(angle):.3e} rad"
 
 
@@ -341,7 +341,7 @@ async def axis_ggx_vndf(dut):
     last = settings.rng.random(n) < 0.05
     users = _pack_request(req["alpha"], req["wi"], tag)
     beats = [{"s_axis_tdata": int(a) | int(b) << 32, "s_axis_tuser": u, "s_axis_tlast": int(t)}
-             for a, b, u, t in zip(req["u0"], req["u1"], users, last)]
+             for a, b, u, t in zip(req["u0"], req["u1"], users, last, strict=True)]
     await start(dut, has_reset=True)
     out, _, _ = await run_axis(dut, settings, beats, RESPONSE_SIGNALS, 0.8, 0.6)
     m = _unpack_response(out)
@@ -364,7 +364,7 @@ async def axis_vndf_sampler(dut):
     last = settings.rng.random(n) < 0.05
     users = _pack_request(req["alpha"], req["wi"], np.zeros(n, dtype=np.int64))
     beats = [{"s_axis_tdata": int(p) << 32 | int(s), "s_axis_tuser": u, "s_axis_tlast": int(t)}
-             for s, p, u, t in zip(req["sample_index"], req["pixel_id"], users, last)]
+             for s, p, u, t in zip(req["sample_index"], req["pixel_id"], users, last, strict=True)]
     await start(dut, has_reset=True)
     # first a gap-free stretch with tready high: LATENCY and II = 1
     burst = min(n, 256)

@@ -37,7 +37,7 @@ def test_inv_sqrt_within_bound_sampled(nr_iters, sampler_seed, figures):
     bound = accuracy.inv_sqrt_relative_bound(nr_iters)
     figures.append(f"inv_sqrt NR_ITERS={nr_iters}: max relative error {worst:.3e} over {len(x)} "
                    f"inputs, bound {bound:.3e} (paper: {PAPER_INV_SQRT_ERROR:.1e})")
-    assert worst <= bound, f"max relative error {worst:.3e} > bound {bound:.3e}, seed {sampler_seed}"
+    assert worst <= bound, f"relative error {worst:.3e} > bound {bound:.3e}, seed {sampler_seed}"
     if nr_iters == 3:
         assert bound < PAPER_INV_SQRT_ERROR
 

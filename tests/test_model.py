@@ -14,7 +14,8 @@ from scipy.stats import qmc
 from sampler_uvm.dut import model, toolchain
 from sampler_uvm.scoreboards import golden
 
-GOLDEN_VECTORS = Path(__file__).resolve().parents[2] / "shared" / "reference" / "golden_vectors.json"
+SHARED = Path(__file__).resolve().parents[2] / "shared"
+GOLDEN_VECTORS = SHARED / "reference" / "golden_vectors.json"
 
 
 @pytest.fixture(scope="module")
@@ -156,3 +157,34 @@ def test_sample_error_requests_answer_unit_z():
     m, error = model.sample(np.arange(6), np.zeros(6), alpha, wi)
     assert error.tolist() == [True, True, True, True, False, True]
     assert np.all(m[error] == model.UNIT_Z_Q31)
+
+
+def test_sobol_equals_xor_of_direction_numbers():
+    """Eq. 2 of the paper literally, over random indices, for both dimensions."""
+    index = np.random.default_rng(3).integers(0, 1 << 32, 1 << 14, dtype=np.uint64)
+    for dim in (0, 1):
+        expected = np.zeros(len(index), dtype=np.uint64)
+        for k, direction in enumerate(model.SOBOL_DIRECTIONS[dim]):
+            expected ^= np.where(index >> np.uint64(k) & np.uint64(1), np.uint64(direction), 0)
+        np.testing.assert_array_equal(model.sobol(index, dim), expected)
+
+
+def test_scrambled_sobol_equals_burley_composition():
+    """The shortcut in scrambled_sobol equals i' = nus(i, s), u_d = nus(sobol(i', d), s_d)."""
+    rng = np.random.default_rng(4)
+    index = rng.integers(0, 1 << 32, 1 << 14, dtype=np.uint64)
+    pixel = rng.integers(0, 1 << 32, 1 << 14, dtype=np.uint64)
+    seed_shuffle, seed_u0, seed_u1 = model.pixel_seeds(pixel)
+    shuffled = model.nested_uniform_scramble(index, seed_shuffle)
+    u0, u1 = model.scrambled_sobol(index, pixel)
+    np.testing.assert_array_equal(u0, model.nested_uniform_scramble(model.sobol(shuffled, 0),
+                                                                    seed_u0))
+    np.testing.assert_array_equal(u1, model.nested_uniform_scramble(model.sobol(shuffled, 1),
+                                                                    seed_u1))
+
+
+def test_bit_length_exact_near_powers_of_two():
+    powers = np.uint64(1) << np.arange(64, dtype=np.uint64)
+    values = np.concatenate([powers, powers - np.uint64(1), np.array([0], dtype=np.uint64)])
+    expected = [int(v).bit_length() for v in values]
+    assert model.bit_length(values).tolist() == expected

@@ -1,0 +1,79 @@
+"""nox sessions of sampler-uvm. `nox -s ci` is the gate .ci/run calls; `nox -s regression` is the
+main job. Long and exhaustive runs have sessions of their own and stay out of the gate."""
+
+from __future__ import annotations
+
+import nox
+
+nox.options.default_venv_backend = "venv"
+nox.options.reuse_existing_virtualenvs = True
+nox.options.sessions = ["ci"]
+
+PYTHON = "3.11"
+
+
+def _install(session: nox.Session, *extras: str) -> None:
+    target = f".[{','.join(extras)}]" if extras else "."
+    session.install("-e", target)
+
+
+@nox.session(python=PYTHON)
+def lint(session: nox.Session) -> None:
+    """ruff on the Python, Verilator -Wall on every RTL module alone."""
+    _install(session, "lint")
+    session.run("ruff", "check", ".")
+    session.run("python", "-m", "sampler_uvm.dut.lint")
+
+
+@nox.session(python=PYTHON)
+def unit(session: nox.Session) -> None:
+    """The models: reference vectors, Sobol/scramble properties, accuracy bounds (sampled)."""
+    _install(session)
+    session.run("pytest", "tests/test_model.py", "tests/test_accuracy.py", "-m", "not slow",
+                *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def rtl(session: nox.Session) -> None:
+    """Every RTL block against the bit-exact model on Verilator and Icarus, both configurations."""
+    _install(session)
+    session.run("pytest", "tests/test_rtl.py", *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def regression(session: nox.Session) -> None:
+    """The main job: build the DUT and run its RTL tests on the default simulator (Verilator),
+    then print the summary of what passed and the measured figures."""
+    _install(session)
+    session.run("pytest", "tests/test_rtl.py", "tests/test_accuracy.py", "-m", "not slow",
+                "-k", "not icarus", *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def exhaustive(session: nox.Session) -> None:
+    """fixed_inv_sqrt_newton over every positive Q1.31 input (about 10 minutes)."""
+    _install(session)
+    session.run("pytest", "tests/test_accuracy.py", "-m", "slow", "-s", *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def bench(session: nox.Session) -> None:
+    """Model throughput beside the float64 golden's on the same inputs."""
+    _install(session)
+    session.run("python", "-m", "sampler_uvm.dut.bench_model", *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def synth(session: nox.Session) -> None:
+    """Yosys synth_xilinx and synth_ecp5 per block and for the top, nextpnr-ecp5 Fmax."""
+    _install(session, "synth")
+    session.run("python", "-m", "sampler_uvm.dut.synth", *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def ci(session: nox.Session) -> None:
+    """The gate: lint, then the whole test suite except the slow sessions."""
+    _install(session, "lint")
+    session.run("ruff", "check", ".")
+    session.run("python", "-m", "sampler_uvm.dut.lint")
+    session.run("pytest", "-m", "not slow", *session.posargs)
