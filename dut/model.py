@@ -274,9 +274,10 @@ def _norm3(x, y, z, config: SamplerConfig, in_width: int):
         c >>= shift_out
         out.append(np.minimum(np.maximum(c, -Q31_ONE, out=c), Q31_ONE, out=c))
     zero = magnitude_bits == 0
-    out[0][zero] = 0
-    out[1][zero] = 0
-    out[2][zero] = Q31_ONE
+    if zero.any():
+        out[0][zero] = 0
+        out[1][zero] = 0
+        out[2][zero] = Q31_ONE
     return out
 
 
@@ -310,17 +311,21 @@ def sincos(u_u32, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, np.
 def _stretched_view(alpha_q31, wi_q31):
     """Stage 1 of ggx_vndf: v = (alpha wi_x, alpha wi_y, wi_z) as components, and the error."""
     alpha = np.asarray(alpha_q31, dtype=np.int64)
-    wi = np.asarray(wi_q31, dtype=np.int64)
-    wi_x, wi_y, wi_z = wi[:, 0], wi[:, 1], wi[:, 2]
-    # Each square < 2^62, the sum < 3 * 2^62: unsigned 64-bit. |wi|^2 < 1/4 is 2^60 in Q2.62.
-    sq = [c.astype(np.uint64) for c in (wi_x, wi_y, wi_z)]
+    wi_x, wi_y, wi_z = np.ascontiguousarray(np.asarray(wi_q31, dtype=np.int64).T)
+    # Each square < 2^62, the sum < 3 * 2^62: unsigned 64-bit (squares of the two's complement
+    # bit patterns, exact mod 2^64). |wi|^2 < 1/4 is 2^60 in Q2.62.
+    sq = [c.view(np.uint64) for c in (wi_x, wi_y, wi_z)]
     too_short = sq[0] * sq[0] + sq[1] * sq[1] + sq[2] * sq[2] < np.uint64(1 << 60)
-    v_x = (alpha * wi_x) >> 31
-    v_y = (alpha * wi_y) >> 31
+    v_x = alpha * wi_x
+    v_x >>= 31
+    v_y = alpha * wi_y
+    v_y >>= 31
     error = (alpha <= 0) | too_short | ((v_x | v_y | wi_z) == 0)
-    # a bad request continues as the normal view so the datapath stays defined
-    v = (np.where(error, 0, v_x), np.where(error, 0, v_y), np.where(error, Q31_ONE, wi_z))
-    return v, error
+    if error.any():  # a bad request continues as the normal view, keeping the datapath defined
+        v_x[error] = 0
+        v_y[error] = 0
+        wi_z = np.where(error, Q31_ONE, wi_z)
+    return (v_x, v_y, wi_z), error
 
 
 def ggx_vndf_error(alpha_q31, wi_q31) -> np.ndarray:
@@ -370,9 +375,9 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig):
     h_y = ((s * sin_phi) >> 32) + (ws_y >> 1)
     m = _norm3(alpha * h_x, alpha * h_y, (h_z >> np.uint64(2)).astype(np.int64), config, 64)
     out = np.empty((len(u0), 3), dtype=np.int32)
-    out[:, 0] = np.where(error, 0, m[0])
-    out[:, 1] = np.where(error, 0, m[1])
-    out[:, 2] = np.where(error, Q31_ONE, m[2])
+    for axis in range(3):
+        out[:, axis] = m[axis]
+    out[error] = UNIT_Z_Q31
     return out, error
 
 
