@@ -117,9 +117,9 @@ SOBOL_DIRECTIONS = (
 )
 
 
-def _pascal_mod2(x: np.ndarray) -> np.ndarray:
+def pascal_mod2(x: np.ndarray) -> np.ndarray:
     """Multiply the bit vector x by the Pascal matrix mod 2, Kronecker power of [[1, 0], [1, 1]]:
-    five butterfly stages. sobol(i, 1) = _pascal_mod2(rev(i)) (checked against the direction
+    five butterfly stages. sobol(i, 1) = pascal_mod2(rev(i)) (checked against the direction
     numbers in tests/test_model.py)."""
     for shift, mask in _BUTTERFLY:
         x = x ^ ((x & mask) << shift)
@@ -133,7 +133,7 @@ def sobol(index, dim: int) -> np.ndarray:
     structure of the two generator matrices rather than a loop over bits.
     """
     reversed_index = rev32(index)
-    return reversed_index if dim == 0 else _pascal_mod2(reversed_index)
+    return reversed_index if dim == 0 else pascal_mod2(reversed_index)
 
 
 def sobol_gray(n) -> np.ndarray:
@@ -192,13 +192,13 @@ def scrambled_sobol(sample_index, pixel_id) -> tuple[np.ndarray, np.ndarray]:
     i' = nus(i, s), u0 = nus(sobol(i', 0), s0), u1 = nus(sobol(i', 1), s1).
 
     Evaluated without the reversals that cancel: with lk = LK(rev(i), s), i' = rev(lk),
-    sobol(i', 0) = lk, and rev(sobol(i', 1)) = rev(_pascal_mod2(lk)). tests/test_model.py
+    sobol(i', 0) = lk, and rev(sobol(i', 1)) = rev(pascal_mod2(lk)). tests/test_model.py
     checks this against the composition as written.
     """
     seed_shuffle, seed_u0, seed_u1 = pixel_seeds(pixel_id)
     shuffled_reversed = laine_karras(rev32(sample_index), seed_shuffle)
     u0 = rev32(laine_karras(rev32(shuffled_reversed), seed_u0))
-    u1 = rev32(laine_karras(rev32(_pascal_mod2(shuffled_reversed)), seed_u1))
+    u1 = rev32(laine_karras(rev32(pascal_mod2(shuffled_reversed)), seed_u1))
     return u0, u1
 
 

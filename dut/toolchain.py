@@ -48,8 +48,8 @@ def icarus_available() -> bool:
     return shutil.which("iverilog") is not None and shutil.which("vvp") is not None
 
 
-def rtl_sources() -> list[Path]:
-    return sorted(RTL_DIR.glob("*.v"))
+def rtl_sources(rtl_dir: Path = RTL_DIR) -> list[Path]:
+    return sorted(rtl_dir.glob("*.v"))
 
 
 @dataclass(frozen=True)
@@ -61,6 +61,7 @@ class BuildSpec:
     config: SamplerConfig = PAPER_CONFIG
     parameters: dict = field(default_factory=dict)  # overrides beyond the config's
     waves: bool = False
+    rtl_dir: Path = RTL_DIR  # another copy of the RTL (fault injection builds its own)
 
     def all_parameters(self, config_parameters: set[str]) -> dict:
         params = {k: v for k, v in self.config.parameters.items() if k in config_parameters}
@@ -71,7 +72,7 @@ class BuildSpec:
     def key(self) -> str:
         text = json.dumps(
             [self.toplevel, self.simulator, self.config.name, sorted(self.parameters.items()),
-             self.waves]
+             self.waves, str(self.rtl_dir)]
         )
         return hashlib.sha1(text.encode()).hexdigest()[:10]
 
@@ -106,8 +107,8 @@ def build(spec: BuildSpec, build_root: Path):
     roms.write_roms(build_dir, spec.config.lut_bits, spec.config.interp)
     runner = get_runner(spec.simulator)
     runner.build(
-        sources=rtl_sources(),
-        includes=[RTL_DIR],
+        sources=rtl_sources(spec.rtl_dir),
+        includes=[spec.rtl_dir],
         hdl_toplevel=spec.toplevel,
         parameters=spec.all_parameters(BLOCK_PARAMETERS.get(spec.toplevel, set())),
         build_dir=build_dir,

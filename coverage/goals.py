@@ -1,0 +1,22 @@
+"""Coverage goals: the minimum hits of each bin, in one place. A bin name is the cocotb-coverage
+path of its cover point plus the bin label; a goal on a cover point applies to all its bins.
+
+The gate (tests/test_env.py) merges the coverage of its runs and fails on any bin below goal,
+naming it; nox -s coverage does the same over a whole regression and writes the HTML report.
+"""
+
+from __future__ import annotations
+
+# cover point (or "cover point/bin") -> minimum hits per bin
+GOALS: dict[str, int] = {
+    "sampler.u0.uniform": 20,
+    "sampler.u1.uniform": 20,
+    "sampler.u0.boundary": 1,
+    "sampler.u1.boundary": 1,
+    "sampler.alpha": 5,
+    "sampler.view": 5,
+    "sampler.error": 1,
+    "sampler.handshake": 1,
+    "sampler.cross.u1_alpha": 1,
+    "sampler.cross.u1_view": 1,
+}

@@ -1,0 +1,171 @@
+"""Functional coverage of the sampler (cocotb-coverage): what requests reached the DUT and what
+the handshakes did. Bins are computed in numpy for a batch of requests, then each request's
+labels are sampled by the cover points below (the u > 0.51 boundary included).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
+from pyuvm import ConfigDB, uvm_component
+
+from sampler_uvm.coverage.goals import GOALS
+from sampler_uvm.dut import model
+from sampler_uvm.env.axis import AxisBeat
+from sampler_uvm.env.config import EnvConfig
+from sampler_uvm.scoreboards.scoreboard import RequestTable, _Forward
+
+U_UNIFORM = [f"[{k}/16,{k + 1}/16)" for k in range(16)]
+# (label, low, high) on u in [0, 1), as u32 bounds
+U_BOUNDARY = [
+    ("[0,2^-20)", 0, 1 << 12),
+    ("[0.5-2^-10,0.5)", (1 << 31) - (1 << 22), 1 << 31),
+    ("[0.5,0.51)", 1 << 31, int(0.51 * 2**32)),
+    ("[0.51,0.52)", int(0.51 * 2**32), int(0.52 * 2**32)),
+    ("[1-2^-20,1)", (1 << 32) - (1 << 12), 1 << 32),
+]
+ALPHA_EDGES = [0.001, 0.01, 0.1, 0.3, 0.6, 0.99]
+ALPHA_BINS = ["<0.001", "[0.001,0.01)", "[0.01,0.1)", "[0.1,0.3)", "[0.3,0.6)", "[0.6,0.99]",
+              ">0.99"]
+VIEW_EDGES = [30.0, 60.0, 80.0, 89.0]
+VIEW_BINS = ["normal", "(0,30)", "[30,60)", "[60,80)", "[80,89)", "[89,90]", "below horizon"]
+ERROR_BINS = ["alpha<=0", "|wi|<0.5", "stretched view zero"]
+HANDSHAKE_BINS = ["back_to_back", "bubble", "stall_pipeline_full", "reset_during_traffic"]
+
+
+def u_labels(u: np.ndarray) -> tuple[list[str], list[str | None]]:
+    u = np.asarray(u, dtype=np.uint64)
+    uniform = [U_UNIFORM[k] for k in (u >> np.uint64(28)).tolist()]
+    boundary: list[str | None] = [None] * len(u)
+    for label, low, high in U_BOUNDARY:
+        for i in np.nonzero((u >= low) & (u < high))[0].tolist():
+            boundary[i] = label
+    return uniform, boundary
+
+
+def alpha_labels(alpha_q31: np.ndarray) -> list[str]:
+    alpha = np.asarray(alpha_q31, dtype=np.float64) / 2.0**31
+    index = np.searchsorted(ALPHA_EDGES, alpha, side="left")
+    index = np.where(alpha == ALPHA_EDGES[-1], len(ALPHA_EDGES) - 1, index)  # 0.99 is inside
+    return [ALPHA_BINS[k] for k in index.tolist()]
+
+
+def view_labels(wi_q31: np.ndarray) -> list[str]:
+    wi = np.asarray(wi_q31, dtype=np.int64)
+    length = np.maximum(np.linalg.norm(wi.astype(np.float64), axis=1), 1.0)
+    theta = np.degrees(np.arccos(np.clip(wi[:, 2] / length, -1.0, 1.0)))
+    index = 1 + np.searchsorted(VIEW_EDGES, theta, side="right")
+    index = np.where(np.all(wi == model.UNIT_Z_Q31, axis=1), 0, index)
+    index = np.where(wi[:, 2] < 0, len(VIEW_BINS) - 1, index)
+    return [VIEW_BINS[k] for k in index.tolist()]
+
+
+def error_labels(alpha_q31: np.ndarray, wi_q31: np.ndarray) -> list[str | None]:
+    alpha = np.asarray(alpha_q31, dtype=np.int64)
+    wi = np.asarray(wi_q31, dtype=np.float64) / 2.0**31
+    short = np.sum(wi * wi, axis=1) < 0.25
+    flagged = model.ggx_vndf_error(alpha, wi_q31)
+    labels: list[str | None] = [None] * len(alpha)
+    for i in np.nonzero(flagged)[0].tolist():
+        labels[i] = ERROR_BINS[0] if alpha[i] <= 0 else ERROR_BINS[1] if short[i] else \
+            ERROR_BINS[2]
+    return labels
+
+
+def _first(label_index: int):
+    return lambda *labels: labels[label_index]
+
+
+@CoverPoint("sampler.u0.uniform", xf=_first(0), bins=U_UNIFORM)
+@CoverPoint("sampler.u0.boundary", xf=_first(1), bins=[b[0] for b in U_BOUNDARY])
+@CoverPoint("sampler.u1.uniform", xf=_first(2), bins=U_UNIFORM)
+@CoverPoint("sampler.u1.boundary", xf=_first(3), bins=[b[0] for b in U_BOUNDARY])
+@CoverPoint("sampler.alpha", xf=_first(4), bins=ALPHA_BINS)
+@CoverPoint("sampler.view", xf=_first(5), bins=VIEW_BINS)
+@CoverPoint("sampler.error", xf=_first(6), bins=ERROR_BINS)
+@CoverCross("sampler.cross.u1_alpha", items=["sampler.u1.uniform", "sampler.alpha"])
+@CoverCross("sampler.cross.u1_view", items=["sampler.u1.uniform", "sampler.view"])
+def sample_request(u0_uniform, u0_boundary, u1_uniform, u1_boundary, alpha, view, error):
+    """One request's bin labels (None where a cover point has no bin for it)."""
+
+
+@CoverPoint("sampler.handshake", xf=_first(0), bins=HANDSHAKE_BINS)
+def sample_handshake(event):
+    """One handshake event."""
+
+
+def goal_of(cover_point: str, bin_label: str) -> int:
+    return GOALS.get(f"{cover_point}/{bin_label}", GOALS.get(cover_point, 0))
+
+
+def unmet_goals(database: dict) -> list[str]:
+    """'cover point/bin: hits < goal' for every bin of a coverage database (the YAML export,
+    or the live coverage_db) below its goal."""
+    missing = []
+    for name in GOALS:
+        if "/" in name:
+            continue
+        if name not in database:
+            missing.append(f"{name}: never sampled")
+            continue
+        entry = database[name]
+        hits = entry["bins:_hits"] if isinstance(entry, dict) else entry.detailed_coverage
+        for label, count in hits.items():
+            goal = goal_of(name, str(label))
+            if count < goal:
+                missing.append(f"{name}/{label}: {count} < {goal}")
+    return missing
+
+
+class SamplerCoverage(uvm_component):
+    """Samples request bins (in batches) and handshake events; writes the run's database."""
+
+    BATCH = 256
+
+    def build_phase(self):
+        self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
+        self.requests = RequestTable(self.config.level)
+        self.sampled = 0
+        self.previous_cycle = None
+        self.request_export = _Forward("request_export", self, self.write_request)
+
+    def write_request(self, beat: AxisBeat) -> None:
+        self.requests.append(beat)
+        if self.previous_cycle is not None:
+            gap = beat.cycle - self.previous_cycle
+            sample_handshake("back_to_back" if gap == 1 else "bubble")
+        self.previous_cycle = beat.cycle
+        if len(self.requests) - self.sampled >= self.BATCH:
+            self.sample_batch()
+
+    def handshake_event(self, event: str) -> None:
+        sample_handshake(event)
+
+    def on_reset(self, cycle: int) -> None:
+        if self.sink.in_flight > 0:
+            sample_handshake("reset_during_traffic")
+        self.previous_cycle = None
+
+    def sample_batch(self) -> None:
+        if self.sampled == len(self.requests):
+            return
+        columns = self.requests.columns(self.sampled, len(self.requests))
+        self.sampled = len(self.requests)
+        u0, u1 = self.requests.u(columns)
+        u0_uniform, u0_boundary = u_labels(u0)
+        u1_uniform, u1_boundary = u_labels(u1)
+        labels = zip(u0_uniform, u0_boundary, u1_uniform, u1_boundary,
+                     alpha_labels(columns["alpha"]), view_labels(columns["wi"]),
+                     error_labels(columns["alpha"], columns["wi"]), strict=True)
+        for row in labels:
+            sample_request(*row)
+
+    def report_phase(self):
+        self.sample_batch()
+        if self.config.coverage_file:
+            path = Path(self.config.coverage_file)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            coverage_db.export_to_yaml(str(path))
+            self.logger.info(f"coverage database written to {path}")

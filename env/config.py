@@ -1,0 +1,75 @@
+"""The one configuration object of an environment run, handed down through pyuvm's ConfigDB.
+
+The pytest/nox side builds an EnvConfig, serialises it into the SAMPLER_ENV_CONFIG environment
+variable of the simulator process, and the base test puts it into ConfigDB under "env_config"
+for every component.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import asdict, dataclass, field, replace
+
+from sampler_uvm.dut.model import SamplerConfig
+
+ENV_VARIABLE = "SAMPLER_ENV_CONFIG"
+LEVELS = ("top", "block")  # axis_vndf_sampler, or axis_ggx_vndf with u given directly
+SOURCE_PROFILES = ("none", "random", "bursts", "long_idles")
+SINK_PROFILES = ("always", "random", "periodic", "long_stalls", "stall_when_full")
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A valid-gap (source) or backpressure (sink) profile."""
+
+    kind: str = "none"
+    probability: float = 0.5  # random: chance of a gap / a stall each cycle
+    period: int = 16  # bursts / periodic: cycle length
+    duty: int = 12  # bursts / periodic: cycles on per period
+    idle: int = 200  # long_idles / long_stalls: length of the long pause
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    simulator: str = "verilator"
+    level: str = "top"
+    rtl: SamplerConfig = field(default_factory=SamplerConfig)
+    seed: int = 1
+    source: Profile = field(default_factory=Profile)
+    sink: Profile = field(default_factory=lambda: Profile(kind="always"))
+    count: int = 2000
+    coverage_file: str = ""  # where the run writes its coverage database ("" = nowhere)
+    repro: str = ""  # the command that reproduces this run, quoted in every failure
+
+    def __post_init__(self) -> None:
+        if self.level not in LEVELS:
+            raise ValueError(f"level must be one of {LEVELS}, got {self.level!r}")
+        if self.source.kind not in SOURCE_PROFILES:
+            raise ValueError(f"source profile must be one of {SOURCE_PROFILES}")
+        if self.sink.kind not in SINK_PROFILES:
+            raise ValueError(f"sink profile must be one of {SINK_PROFILES}")
+
+    @property
+    def toplevel(self) -> str:
+        return "axis_vndf_sampler" if self.level == "top" else "axis_ggx_vndf"
+
+    def to_json(self) -> str:
+        return json.dumps(asdict(self))
+
+    @classmethod
+    def from_json(cls, text: str) -> EnvConfig:
+        data = json.loads(text)
+        return cls(**{**data, "rtl": SamplerConfig(**data["rtl"]),
+                      "source": Profile(**data["source"]), "sink": Profile(**data["sink"])})
+
+    @classmethod
+    def from_environment(cls) -> EnvConfig:
+        text = os.environ.get(ENV_VARIABLE)
+        if text is None:
+            raise RuntimeError(f"{ENV_VARIABLE} is not set: run environment tests through "
+                               "sampler_uvm.env.runner (pytest tests/test_env.py)")
+        return cls.from_json(text)
+
+    def with_(self, **changes) -> EnvConfig:
+        return replace(self, **changes)

@@ -1,0 +1,212 @@
+"""The sampler's UVM-lite environment and its tests (pyuvm 5 on cocotb 2.1).
+
+SamplerEnv: source agent (sequencer, driver, monitor) on s_axis, sink agent (tready driver,
+monitor) on m_axis, protocol checker, in-order scoreboard, accuracy checker, latency checker,
+coverage; the same environment serves the top (axis_vndf_sampler) and the GGX block
+(axis_ggx_vndf, u given directly), chosen by EnvConfig.level. Tests are run by
+sampler_uvm.env.runner; each prints its seed and the command that reproduces it.
+"""
+
+from __future__ import annotations
+
+import cocotb
+import numpy as np
+import pyuvm
+from cocotb.triggers import ClockCycles
+from pyuvm import ConfigDB, uvm_env, uvm_sequencer, uvm_test
+
+from sampler_uvm.coverage.sampler_coverage import SamplerCoverage
+from sampler_uvm.env.axis import (
+    AxisMonitor,
+    AxisProtocolChecker,
+    AxisSinkDriver,
+    AxisSourceDriver,
+    CycleScheduler,
+)
+from sampler_uvm.env.config import EnvConfig
+from sampler_uvm.scoreboards.scoreboard import (
+    AccuracyChecker,
+    InOrderScoreboard,
+    LatencyChecker,
+    _Forward,
+)
+from sampler_uvm.sequences import library
+
+DRAIN_LIMIT_CYCLES = 20_000  # a run that cannot drain in this many cycles has hung
+
+
+class SamplerEnv(uvm_env):
+    def build_phase(self):
+        self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
+        self.scheduler = CycleScheduler("scheduler", self)
+        self.sequencer = uvm_sequencer("sequencer", self)
+        self.source = AxisSourceDriver("source", self)
+        self.request_monitor = AxisMonitor("request_monitor", self, "s_axis")
+        self.sink = AxisSinkDriver("sink", self)
+        self.response_monitor = AxisMonitor("response_monitor", self, "m_axis")
+        self.protocol = AxisProtocolChecker("protocol", self)
+        self.scoreboard = InOrderScoreboard("scoreboard", self)
+        self.accuracy = AccuracyChecker("accuracy", self)
+        self.latency = LatencyChecker("latency", self)
+        self.coverage = SamplerCoverage("coverage", self)
+        ConfigDB().set(None, "*", "coverage", self.coverage)
+        self.occupancy_export = _Forward("occupancy_requests", self, self._request_entered)
+        self.drain_export = _Forward("occupancy_responses", self, self._response_left)
+
+    def connect_phase(self):
+        self.source.seq_item_port.connect(self.sequencer.seq_item_export)
+        for component in (self.source, self.protocol):
+            component.scheduler = self.scheduler
+        self.protocol.requests = self.request_monitor
+        self.protocol.responses = self.response_monitor
+        self.latency.sink = self.sink
+        self.coverage.sink = self.sink
+        self.sink.coverage = self.coverage
+        # drivers write at the falling edge; the checker samples before the monitors count
+        self.scheduler.add_driver(self.source)
+        self.scheduler.add_driver(self.sink)
+        for sampler in (self.source, self.protocol, self.request_monitor, self.response_monitor):
+            self.scheduler.add_sampler(sampler)
+        for checker in (self.scoreboard, self.accuracy, self.latency, self.coverage):
+            self.request_monitor.ap.connect(checker.request_export.analysis_export)
+        for checker in (self.scoreboard, self.accuracy, self.latency):
+            self.response_monitor.ap.connect(checker.response_export.analysis_export)
+        self.request_monitor.ap.connect(self.occupancy_export.analysis_export)
+        self.response_monitor.ap.connect(self.drain_export.analysis_export)
+        self.scheduler.reset_listeners += [self.scoreboard, self.accuracy, self.latency,
+                                           self.coverage, self.protocol, self]
+
+    def _request_entered(self, beat) -> None:
+        self.sink.in_flight += 1
+
+    def _response_left(self, beat) -> None:
+        self.sink.in_flight -= 1
+
+    def on_reset(self, cycle: int) -> None:
+        self.sink.in_flight = 0
+
+    async def drained(self) -> None:
+        """Wait until every sent request has been accepted and answered (or dropped by a
+        reset), failing if that takes longer than DRAIN_LIMIT_CYCLES."""
+        waited = 0
+        while not (self.source.idle and self.sink.in_flight == 0):
+            await ClockCycles(cocotb.top.clk, 16)
+            waited += 16
+            if waited > DRAIN_LIMIT_CYCLES:
+                raise AssertionError(
+                    f"hang: {len(self.source.pending)} requests unsent, {self.sink.in_flight} in "
+                    f"flight after {waited} cycles; reproduce: {self.config.repro}")
+
+
+class BaseTest(uvm_test):
+    """Reads the run's EnvConfig, seeds numpy from it, builds the environment; subclasses say
+    which sequences to run in run_sequences()."""
+
+    def build_phase(self):
+        self.config = EnvConfig.from_environment()
+        ConfigDB().set(None, "*", "env_config", self.config)
+        ConfigDB().set(None, "*", "rng", np.random.default_rng(self.config.seed))
+        self.logger.info(f"seed {self.config.seed}; {self.config.rtl.name}, level "
+                         f"{self.config.level}, source {self.config.source.kind}, sink "
+                         f"{self.config.sink.kind}; reproduce: {self.config.repro}")
+        self.env = SamplerEnv("env", self)
+
+    async def run_sequences(self) -> None:
+        await library.RandomSequence("random", self.config.count, self.config.level).start(
+            self.env.sequencer)
+
+    async def run_phase(self):
+        self.raise_objection()
+        await self.run_sequences()
+        await self.env.drained()
+        self.drop_objection()
+
+    def report_phase(self):
+        env = self.env
+        self.logger.info(f"{env.scoreboard.checked} responses equal to the model; "
+                         f"{env.request_monitor.count} requests, {env.response_monitor.count} "
+                         f"responses")
+
+
+@pyuvm.test()
+class SmokeTest(BaseTest):
+    """A short gap-free run with tready high: exact LATENCY and II = 1."""
+
+    async def run_sequences(self):
+        await library.RandomSequence("smoke", min(self.config.count, 256),
+                                     self.config.level).start(self.env.sequencer)
+
+
+@pyuvm.test()
+class RandomTest(BaseTest):
+    """Random, sideband-varying and burst traffic under the configured profiles."""
+
+    async def run_sequences(self):
+        level, third = self.config.level, max(self.config.count // 3, 1)
+        for index, sequence in enumerate((library.RandomSequence, library.SidebandVaryingSequence,
+                                          library.BurstSequence)):
+            await sequence(sequence.__name__, third, level, first_tag=index * third).start(
+                self.env.sequencer)
+
+
+@pyuvm.test()
+class CornersTest(BaseTest):
+    """Directed corners; at top level also u0 and u1 aimed at the 0.5 and 0.51 boundaries and
+    both ends, through the inverted scrambling chain."""
+
+    async def run_sequences(self):
+        level = self.config.level
+        await library.CornerSequence("corners", 0, level).start(self.env.sequencer)
+        if level == "top":
+            ranges = [(0.0, 2**-20), (0.5 - 2**-10, 0.5), (0.5, 0.51), (0.51, 0.52),
+                      (1 - 2**-20, 1.0)]
+            for low, high in ranges:
+                for axis in ("u0_range", "u1_range"):
+                    await library.UTargetedSequence(f"{axis}_{low}", 32, level,
+                                                    **{axis: (low, high)}).start(
+                        self.env.sequencer)
+
+
+@pyuvm.test()
+class InvalidInputsTest(BaseTest):
+    """Bad requests among good ones: each gets exactly one response, error = 1, h = (0, 0, 1)."""
+
+    async def run_sequences(self):
+        await library.InvalidSequence("invalid", self.config.count, self.config.level).start(
+            self.env.sequencer)
+
+
+@pyuvm.test()
+class ResetDuringTrafficTest(BaseTest):
+    """rst rises with the pipeline full; requests in flight are dropped, traffic after it is
+    checked as usual."""
+
+    async def run_sequences(self):
+        level, half = self.config.level, max(self.config.count // 2, 1)
+        sequence = library.RandomSequence("before_reset", half, level)
+        cocotb.start_soon(sequence.start(self.env.sequencer))
+        await ClockCycles(cocotb.top.clk, 2 * int(cocotb.top.LATENCY.value) + 20)
+        self.env.scheduler.request_reset()
+        await self.env.drained()
+        await library.RandomSequence("after_reset", half, level, first_tag=half).start(
+            self.env.sequencer)
+
+
+@pyuvm.test()
+class CoverageClosureTest(BaseTest):
+    """The coverage-driven sequence: runs until every goal is met or count requests are sent."""
+
+    async def run_sequences(self):
+        sequence = library.CoverageDrivenSequence("closure", self.config.count,
+                                                  self.config.level)
+        await sequence.start(self.env.sequencer)
+        if sequence.unreached:
+            self.logger.warning("coverage goals not reached after %d requests: %s",
+                                sequence.sent, "; ".join(sequence.unreached))
+        else:
+            self.logger.info("all coverage goals met after %d requests", sequence.sent)
+
+
+@pyuvm.test()
+class SoakTest(BaseTest):
+    """Long random run (nox -s soak: 10^5 requests) under the configured profiles."""

@@ -1,0 +1,207 @@
+"""Request sequences. Each builds its requests in numpy (sequences.stimulus) and sends them as
+RequestItems; the numpy Generator comes from ConfigDB, seeded from the run's seed."""
+
+from __future__ import annotations
+
+import numpy as np
+from pyuvm import ConfigDB, uvm_sequence
+
+from sampler_uvm.dut import model
+from sampler_uvm.sequences import stimulus
+from sampler_uvm.sequences.items import items_from_arrays
+
+_U32 = np.uint64
+
+
+class RequestSequence(uvm_sequence):
+    """Base: sends the items that make_requests() returns."""
+
+    def __init__(self, name: str, count: int, level: str, first_tag: int = 0):
+        super().__init__(name)
+        self.count = count
+        self.level = level
+        self.first_tag = first_tag
+        self.sent = 0
+
+    def rng(self) -> np.random.Generator:
+        return ConfigDB().get(None, "", "rng")
+
+    def make_requests(self, rng: np.random.Generator) -> dict[str, np.ndarray]:
+        generate = stimulus.sampler_requests if self.level == "top" else stimulus.ggx_requests
+        return generate(rng, self.count)
+
+    def tlast(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        return np.zeros(n, dtype=bool)
+
+    async def send(self, arrays: dict[str, np.ndarray], last: np.ndarray) -> None:
+        for item in items_from_arrays(arrays, self.first_tag + self.sent, last):
+            await self.start_item(item)
+            await self.finish_item(item)
+        self.sent += len(arrays["alpha"])
+
+    async def body(self):
+        rng = self.rng()
+        arrays = self.make_requests(rng)
+        await self.send(arrays, self.tlast(rng, len(arrays["alpha"])))
+
+
+class RandomSequence(RequestSequence):
+    """Random requests with their corner values first (stimulus.sampler_requests /
+    ggx_requests): log-uniform alpha with its extremes, normal, grazing and below-horizon
+    views, uniform azimuth, about 2% invalid."""
+
+
+class CornerSequence(RequestSequence):
+    """Directed corners only: every u corner against every alpha corner and special view."""
+
+    def make_requests(self, rng):
+        views = stimulus.view_vectors(rng, 6)
+        u = stimulus.U_CORNERS
+        grid = np.array(np.meshgrid(np.arange(len(u)), np.arange(len(stimulus.ALPHA_CORNERS)),
+                                    np.arange(len(views)), indexing="ij")).reshape(3, -1)
+        arrays = {"u0": u[grid[0]], "u1": u[::-1][grid[0]], "alpha": stimulus.ALPHA_CORNERS[grid[1]],
+                  "wi": views[grid[2]]}
+        n = len(arrays["alpha"])
+        if self.level == "top":
+            target = UTargetedSequence.indices_for(arrays["u0"], np.zeros(n, dtype=_U32))
+            arrays.update(sample_index=target, pixel_id=np.zeros(n, dtype=_U32))
+        self.count = n
+        return arrays
+
+
+class SidebandVaryingSequence(RequestSequence):
+    """alpha and wi change on every beat (no two neighbours equal), so a shim one cycle off
+    cannot hide behind equal neighbours."""
+
+    def make_requests(self, rng):
+        arrays = super().make_requests(rng)
+        n = len(arrays["alpha"])
+        arrays["alpha"] = stimulus.random_alpha_q31(rng, n)
+        arrays["wi"] = stimulus.view_vectors(rng, n + 6)[6:]
+        same = np.nonzero(arrays["alpha"][1:] == arrays["alpha"][:-1])[0] + 1
+        arrays["alpha"][same] += 1
+        return arrays
+
+
+class BurstSequence(RequestSequence):
+    """Random requests in bursts of 1..64 beats, tlast on each burst's last beat."""
+
+    def tlast(self, rng, n):
+        last = np.zeros(n, dtype=bool)
+        position = 0
+        while position < n:
+            position += int(rng.integers(1, 65))
+            last[min(position, n) - 1] = True
+        return last
+
+
+class InvalidSequence(RequestSequence):
+    """Only bad requests, interleaved with valid ones: alpha <= 0, zero and short view vectors,
+    lengths either side of 0.5, and a stretched view that rounds to zero."""
+
+    def make_requests(self, rng):
+        arrays = super().make_requests(rng)
+        n = len(arrays["alpha"])
+        kind = np.arange(n) % 7
+        arrays["alpha"][kind == 0] = 0
+        arrays["alpha"][kind == 1] = -int(rng.integers(1, 1 << 31))
+        arrays["wi"][kind == 2] = 0
+        arrays["wi"][kind == 3] = stimulus.q31([0.0, 0.2, 0.1])
+        arrays["wi"][kind == 4] = stimulus.q31([0.0, 0.0, 0.5 - 2**-20])
+        arrays["alpha"][kind == 5] = 1
+        arrays["wi"][kind == 5] = stimulus.q31([0.9, 0.0, 0.0])
+        return arrays  # kind 6 stays valid
+
+
+class UTargetedSequence(RequestSequence):
+    """Top level: requests whose u0 (and/or u1) fall in a given range, found by inverting the
+    model's bijective chain (index shuffle, Sobol matrix, scramble), not by search."""
+
+    def __init__(self, name, count, level, u0_range=None, u1_range=None, first_tag=0):
+        super().__init__(name, count, level, first_tag)
+        self.u0_range = u0_range
+        self.u1_range = u1_range
+
+    @staticmethod
+    def indices_for(u0=None, pixel_id=None, u1=None) -> np.ndarray:
+        """sample_index giving the requested u0 (or u1) for each pixel: apply the inverse of
+        each bijection of model.scrambled_sobol in turn."""
+        seed_shuffle, seed_u0, seed_u1 = model.pixel_seeds(pixel_id)
+        if u1 is None:
+            x0 = inverse_nested_uniform_scramble(u0, seed_u0)
+            shuffled = model.rev32(x0)  # sobol(i', 0) = rev(i')
+        else:
+            x1 = inverse_nested_uniform_scramble(u1, seed_u1)
+            shuffled = model.rev32(model.pascal_mod2(x1))  # the Pascal matrix mod 2 is its own inverse
+        return inverse_nested_uniform_scramble(shuffled, seed_shuffle).astype(_U32)
+
+    def make_requests(self, rng):
+        arrays = super().make_requests(rng)
+        n = len(arrays["alpha"])
+        pixel = arrays["pixel_id"]
+        if self.u0_range is not None:
+            target = _uniform_u32(rng, n, *self.u0_range)
+            arrays["sample_index"] = self.indices_for(u0=target, pixel_id=pixel)
+        elif self.u1_range is not None:
+            target = _uniform_u32(rng, n, *self.u1_range)
+            arrays["sample_index"] = self.indices_for(pixel_id=pixel, u1=target)
+        return arrays
+
+
+def _uniform_u32(rng, n, low: float, high: float) -> np.ndarray:
+    return rng.integers(int(low * 2**32), max(int(high * 2**32), int(low * 2**32) + 1), n,
+                        dtype=np.uint64)
+
+
+def inverse_laine_karras(y, seed) -> np.ndarray:
+    """Inverse of model.laine_karras. Each x ^= x * c (c even) fixes bit k from bits below k,
+    so 32 rounds of x = y ^ (x * c) settle every bit from the bottom up."""
+    x = np.asarray(y, dtype=np.uint64).astype(np.uint32)
+    for constant in reversed(model.LAINE_KARRAS_CONSTANTS):
+        target = x.copy()
+        for _ in range(32):
+            x = target ^ (x * np.uint32(constant))
+    return x - np.asarray(seed, dtype=np.uint64).astype(np.uint32)
+
+
+def inverse_nested_uniform_scramble(u, seed) -> np.ndarray:
+    return model.rev32(inverse_laine_karras(model.rev32(u), seed))
+
+
+class CoverageDrivenSequence(RequestSequence):
+    """Keeps sending batches (random, plus u-targeted requests aimed at empty u bins) until every
+    coverage goal is met or the cap is reached; says which goals it could not reach."""
+
+    def __init__(self, name, count, level, batch: int = 256, first_tag: int = 0):
+        super().__init__(name, count, level, first_tag)
+        self.batch = batch
+        self.unreached: list[str] = []
+
+    async def body(self):
+        from sampler_uvm.coverage.sampler_coverage import U_UNIFORM, unmet_goals
+        from cocotb_coverage.coverage import coverage_db
+
+        rng = self.rng()
+        while self.sent < self.count:
+            arrays = (stimulus.sampler_requests if self.level == "top"
+                      else stimulus.ggx_requests)(rng, self.batch)
+            missing = unmet_goals(coverage_db)
+            if not missing:
+                return
+            if self.level == "top":
+                u_bins = [m for m in missing if m.startswith("sampler.u0.uniform/")]
+                for k, entry in enumerate(u_bins[: self.batch // 4]):
+                    low = U_UNIFORM.index(entry.split("/", 1)[1].split(":")[0]) / 16
+                    arrays["sample_index"][k] = self.indices_for(
+                        u0=_uniform_u32(rng, 1, low, low + 1 / 16), pixel_id=arrays["pixel_id"][k:k + 1])[0]
+            await self.send(arrays, np.zeros(self.batch, dtype=bool))
+            await self.coverage_sampled()
+        self.unreached = unmet_goals(coverage_db)
+
+    async def coverage_sampled(self) -> None:
+        """Wait until the coverage collector has seen what was sent (a few clock cycles)."""
+        from cocotb.triggers import ClockCycles
+        import cocotb
+
+        await ClockCycles(cocotb.top.clk, 2 * self.batch + 100)
+        ConfigDB().get(None, "", "coverage").sample_batch()
