@@ -20,3 +20,26 @@ GOALS: dict[str, int] = {
     "sampler.cross.u1_alpha": 1,
     "sampler.cross.u1_view": 1,
 }
+
+
+def goal_of(cover_point: str, bin_label: str) -> int:
+    return GOALS.get(f"{cover_point}/{bin_label}", GOALS.get(cover_point, 0))
+
+
+def unmet_goals(database) -> list[str]:
+    """'cover point/bin: hits < goal' for every bin below its goal, in a coverage database: the
+    YAML export (a dict) or the live cocotb-coverage coverage_db."""
+    missing = []
+    for name in GOALS:
+        if "/" in name:
+            continue
+        if name not in database:
+            missing.append(f"{name}: never sampled")
+            continue
+        entry = database[name]
+        hits = entry["bins:_hits"] if isinstance(entry, dict) else entry.detailed_coverage
+        for label, count in hits.items():
+            goal = goal_of(name, str(label))
+            if count < goal:
+                missing.append(f"{name}/{label}: {count} < {goal}")
+    return missing

@@ -11,7 +11,6 @@ import numpy as np
 from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
 from pyuvm import ConfigDB, uvm_component
 
-from sampler_uvm.coverage.goals import GOALS
 from sampler_uvm.dut import model
 from sampler_uvm.env.axis import AxisBeat
 from sampler_uvm.env.config import EnvConfig
@@ -94,29 +93,6 @@ def sample_request(u0_uniform, u0_boundary, u1_uniform, u1_boundary, alpha, view
 @CoverPoint("sampler.handshake", xf=_first(0), bins=HANDSHAKE_BINS)
 def sample_handshake(event):
     """One handshake event."""
-
-
-def goal_of(cover_point: str, bin_label: str) -> int:
-    return GOALS.get(f"{cover_point}/{bin_label}", GOALS.get(cover_point, 0))
-
-
-def unmet_goals(database: dict) -> list[str]:
-    """'cover point/bin: hits < goal' for every bin of a coverage database (the YAML export,
-    or the live coverage_db) below its goal."""
-    missing = []
-    for name in GOALS:
-        if "/" in name:
-            continue
-        if name not in database:
-            missing.append(f"{name}: never sampled")
-            continue
-        entry = database[name]
-        hits = entry["bins:_hits"] if isinstance(entry, dict) else entry.detailed_coverage
-        for label, count in hits.items():
-            goal = goal_of(name, str(label))
-            if count < goal:
-                missing.append(f"{name}/{label}: {count} < {goal}")
-    return missing
 
 
 class SamplerCoverage(uvm_component):

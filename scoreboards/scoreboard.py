@@ -21,6 +21,7 @@ from sampler_uvm.scoreboards import accuracy
 
 _MASK32 = (1 << 32) - 1
 SKEW_SEARCH = 3  # request offsets tried when diagnosing a misaligned sideband
+DIAGNOSIS_WINDOW = 8  # responses compared after the first mismatch before failing
 
 
 def _signed32(value: int) -> int:
@@ -121,6 +122,7 @@ class InOrderScoreboard(uvm_component):
         self.next_unmodelled = 0  # first request without an expected response yet
         self.answered = 0  # requests whose response has been checked (or dropped by reset)
         self.checked = 0
+        self.mismatches: list[tuple[int, dict, dict, int]] = []
         self.request_export = _Forward("request_export", self, self.write_request)
         self.response_export = _Forward("response_export", self, self.write_response)
 
@@ -136,8 +138,8 @@ class InOrderScoreboard(uvm_component):
     def write_response(self, beat: AxisBeat) -> None:
         if not self.expected:
             if self.next_unmodelled >= len(self.requests):
-                raise AssertionError(f"response at cycle {beat.cycle} with no request "
-                                     f"outstanding; reproduce: {self.config.repro}")
+                self.fail_now(f"response at cycle {beat.cycle} with no request outstanding "
+                              "(a beat was duplicated or invented)")
             columns = self.requests.columns(self.next_unmodelled, len(self.requests))
             self.expected.extend(expected_responses(columns, self.config.level, self.config.rtl))
             self.next_unmodelled = len(self.requests)
@@ -146,53 +148,70 @@ class InOrderScoreboard(uvm_component):
         index = self.answered
         self.answered += 1
         if actual != expected:
-            raise AssertionError(self.mismatch_report(index, expected, actual, beat.cycle))
-        self.checked += 1
+            self.mismatches.append((index, expected, actual, beat.cycle))
+        elif not self.mismatches:
+            self.checked += 1
+        # after the first mismatch, a few more responses let the diagnosis see a pattern
+        if self.mismatches and index - self.mismatches[0][0] >= DIAGNOSIS_WINDOW:
+            self.fail_now(self.mismatch_report())
 
-    def mismatch_report(self, index: int, expected: dict, actual: dict, cycle: int) -> str:
+    def fail_now(self, message: str) -> None:
+        raise AssertionError(f"{message}\nreproduce: {self.config.repro}")
+
+    def mismatch_report(self) -> str:
+        index, expected, actual, cycle = self.mismatches[0]
         request = self.requests.columns(index, index + 1)
         fields = {k: int(v[0]) for k, v in request.items() if k != "wi"}
+        u0, u1 = self.requests.u(request)
         lines = [f"response {index} (cycle {cycle}) differs from the model, "
-                 f"{self.config.rtl.name}, seed {self.config.seed}",
-                 f"  request: {fields}"]
+                 f"{self.config.rtl.name}, seed {self.config.seed}; {len(self.mismatches)} of "
+                 f"the {DIAGNOSIS_WINDOW + 1} responses from there differ",
+                 f"  request: {fields}, u0={int(u0[0])} ({u0[0] / 2**32:.6f}), "
+                 f"u1={int(u1[0])} ({u1[0] / 2**32:.6f})"]
         for key in expected:
             mark = "" if expected[key] == actual[key] else (
                 f"   <- differs, xor {(expected[key] ^ actual[key]) & 0xFFFFFFFFFFFFFFFF:#x}")
             lines.append(f"  {key:13s} expected {expected[key]:>12} actual {actual[key]:>12}{mark}")
-        u0, u1 = self.requests.u(request)
         m_actual = np.array([[actual["m_x"], actual["m_y"], actual["m_z"]]])
         with np.errstate(all="ignore"):
             angle = accuracy.ggx_angle_error(u0, u1, request["alpha"], request["wi"], m_actual)
         lines.append(f"  angular error of the response against float64 caps: {angle[0]:.3e} rad")
-        lines.append("  diagnosis: " + self.diagnose_skew(index, actual))
-        lines.append(f"reproduce: {self.config.repro}")
+        lines.append("  diagnosis: " + self.diagnose())
         return "\n".join(lines)
 
-    def diagnose_skew(self, index: int, actual: dict) -> str:
-        """Name the sideband shim offset k if the response matches the model evaluated with
-        alpha and wi of request index + k, or the data path of request index + k."""
-        if index >= len(self.requests):
-            return "no request for this response: a beat was duplicated or invented"
-        own = self.requests.columns(index, index + 1)
-        keys = ("m_x", "m_y", "m_z")
-        for offset in [k for j in range(1, SKEW_SEARCH + 1) for k in (-j, j)]:
-            other = index + offset
-            if not 0 <= other < len(self.requests):
-                continue
-            donor = self.requests.columns(other, other + 1)
-            mixed = {**own, "alpha": donor["alpha"], "wi": donor["wi"]}
-            got = expected_responses(mixed, self.config.level, self.config.rtl)[0]
-            if all(got[k] == actual[k] for k in keys):
-                return (f"sideband shim off by {offset} cycles: the response matches the model "
-                        f"with alpha/wi of request {other} and the sample of request {index}")
-            whole = expected_responses(donor, self.config.level, self.config.rtl)[0]
-            if all(whole[k] == actual[k] for k in keys):
-                direction = "lost" if offset > 0 else "duplicated"
-                return (f"the response is request {other}'s: {abs(offset)} beat(s) {direction} "
-                        f"or reordered before it")
+    def _matches(self, index: int, actual: dict, other: int, swap_sideband: bool) -> bool:
+        """Whether response index equals the model of request index with the sideband of
+        request other (swap_sideband) or of request other as a whole."""
+        donor = self.requests.columns(other, other + 1)
+        if swap_sideband:
+            own = self.requests.columns(index, index + 1)
+            donor = {**own, "alpha": donor["alpha"], "wi": donor["wi"]}
+        got = expected_responses(donor, self.config.level, self.config.rtl)[0]
+        return all(got[k] == actual[k] for k in ("m_x", "m_y", "m_z", "error"))
+
+    def diagnose(self) -> str:
+        """A sideband shim offset if one offset explains every mismatch it can be tested on;
+        else lost or duplicated beats if the first mismatch is a neighbour's response."""
+        offsets = [k for j in range(1, SKEW_SEARCH + 1) for k in (-j, j)]
+        for offset in offsets:
+            testable = [(i, a) for i, _, a, _ in self.mismatches
+                        if 0 <= i + offset < len(self.requests)]
+            if testable and all(self._matches(i, a, i + offset, True) for i, a in testable):
+                return (f"sideband shim off by {offset} cycles: each of the {len(testable)} "
+                        f"mismatches equals the model with alpha/wi of request j{offset:+d} and "
+                        "the sample of request j")
+        index, _, actual, _ = self.mismatches[0]
+        for offset in offsets:
+            if 0 <= index + offset < len(self.requests) and self._matches(
+                    index, actual, index + offset, False):
+                what = "lost" if offset > 0 else "duplicated"
+                return (f"{abs(offset)} beat(s) {what} (or reordered) before response {index}: "
+                        f"it is the model's response to request {index + offset}")
         return "no misalignment of up to +-3 requests explains it: a data path error"
 
     def check_phase(self):
+        if self.mismatches:
+            self.fail_now(self.mismatch_report())
         missing = len(self.requests) - self.answered
         if missing:
             raise AssertionError(f"{missing} of {len(self.requests)} requests never got a "

@@ -3,7 +3,11 @@ RequestItems; the numpy Generator comes from ConfigDB, seeded from the run's see
 
 from __future__ import annotations
 
+import ast
+
+import cocotb
 import numpy as np
+from cocotb.triggers import ClockCycles
 from pyuvm import ConfigDB, uvm_sequence
 
 from sampler_uvm.dut import model
@@ -59,11 +63,11 @@ class CornerSequence(RequestSequence):
         u = stimulus.U_CORNERS
         grid = np.array(np.meshgrid(np.arange(len(u)), np.arange(len(stimulus.ALPHA_CORNERS)),
                                     np.arange(len(views)), indexing="ij")).reshape(3, -1)
-        arrays = {"u0": u[grid[0]], "u1": u[::-1][grid[0]], "alpha": stimulus.ALPHA_CORNERS[grid[1]],
-                  "wi": views[grid[2]]}
+        arrays = {"u0": u[grid[0]], "u1": u[::-1][grid[0]],
+                  "alpha": stimulus.ALPHA_CORNERS[grid[1]], "wi": views[grid[2]]}
         n = len(arrays["alpha"])
         if self.level == "top":
-            target = UTargetedSequence.indices_for(arrays["u0"], np.zeros(n, dtype=_U32))
+            target = sample_indices_for(u0=arrays["u0"], pixel_id=np.zeros(n, dtype=_U32))
             arrays.update(sample_index=target, pixel_id=np.zeros(n, dtype=_U32))
         self.count = n
         return arrays
@@ -122,30 +126,30 @@ class UTargetedSequence(RequestSequence):
         self.u0_range = u0_range
         self.u1_range = u1_range
 
-    @staticmethod
-    def indices_for(u0=None, pixel_id=None, u1=None) -> np.ndarray:
-        """sample_index giving the requested u0 (or u1) for each pixel: apply the inverse of
-        each bijection of model.scrambled_sobol in turn."""
-        seed_shuffle, seed_u0, seed_u1 = model.pixel_seeds(pixel_id)
-        if u1 is None:
-            x0 = inverse_nested_uniform_scramble(u0, seed_u0)
-            shuffled = model.rev32(x0)  # sobol(i', 0) = rev(i')
-        else:
-            x1 = inverse_nested_uniform_scramble(u1, seed_u1)
-            shuffled = model.rev32(model.pascal_mod2(x1))  # the Pascal matrix mod 2 is its own inverse
-        return inverse_nested_uniform_scramble(shuffled, seed_shuffle).astype(_U32)
-
     def make_requests(self, rng):
         arrays = super().make_requests(rng)
         n = len(arrays["alpha"])
         pixel = arrays["pixel_id"]
         if self.u0_range is not None:
             target = _uniform_u32(rng, n, *self.u0_range)
-            arrays["sample_index"] = self.indices_for(u0=target, pixel_id=pixel)
+            arrays["sample_index"] = sample_indices_for(u0=target, pixel_id=pixel)
         elif self.u1_range is not None:
             target = _uniform_u32(rng, n, *self.u1_range)
-            arrays["sample_index"] = self.indices_for(pixel_id=pixel, u1=target)
+            arrays["sample_index"] = sample_indices_for(pixel_id=pixel, u1=target)
         return arrays
+
+
+def sample_indices_for(u0=None, pixel_id=None, u1=None) -> np.ndarray:
+    """sample_index giving the requested u0 (or u1) for each pixel: the inverse of each
+    bijection of model.scrambled_sobol in turn."""
+    seed_shuffle, seed_u0, seed_u1 = model.pixel_seeds(pixel_id)
+    if u1 is None:
+        shuffled = model.rev32(inverse_nested_uniform_scramble(u0, seed_u0))  # x0 = rev(i')
+    else:
+        x1 = inverse_nested_uniform_scramble(u1, seed_u1)
+        # x1 = pascal_mod2(rev(i')), and the Pascal matrix mod 2 is its own inverse
+        shuffled = model.rev32(model.pascal_mod2(x1))
+    return inverse_nested_uniform_scramble(shuffled, seed_shuffle).astype(_U32)
 
 
 def _uniform_u32(rng, n, low: float, high: float) -> np.ndarray:
@@ -168,9 +172,14 @@ def inverse_nested_uniform_scramble(u, seed) -> np.ndarray:
     return model.rev32(inverse_laine_karras(model.rev32(u), seed))
 
 
+UNSTEERABLE = "sampler.handshake"  # bins hit by the test's traffic and resets, not requests
+
+
 class CoverageDrivenSequence(RequestSequence):
-    """Keeps sending batches (random, plus u-targeted requests aimed at empty u bins) until every
-    coverage goal is met or the cap is reached; says which goals it could not reach."""
+    """Keeps sending batches until every coverage goal is met or count requests are sent: half
+    of each batch random, the rest steered at bins still below goal (u ranges through the
+    inverted chain at top level, alpha and view directly); says which goals it could not
+    reach (handshake events, for instance, come from the tests' traffic, not from requests)."""
 
     def __init__(self, name, count, level, batch: int = 256, first_tag: int = 0):
         super().__init__(name, count, level, first_tag)
@@ -178,30 +187,74 @@ class CoverageDrivenSequence(RequestSequence):
         self.unreached: list[str] = []
 
     async def body(self):
-        from sampler_uvm.coverage.sampler_coverage import U_UNIFORM, unmet_goals
         from cocotb_coverage.coverage import coverage_db
 
+        from sampler_uvm.coverage.goals import unmet_goals
+
         rng = self.rng()
+        generate = stimulus.sampler_requests if self.level == "top" else stimulus.ggx_requests
         while self.sent < self.count:
-            arrays = (stimulus.sampler_requests if self.level == "top"
-                      else stimulus.ggx_requests)(rng, self.batch)
-            missing = unmet_goals(coverage_db)
+            missing = [m for m in unmet_goals(coverage_db) if not m.startswith(UNSTEERABLE)]
             if not missing:
-                return
-            if self.level == "top":
-                u_bins = [m for m in missing if m.startswith("sampler.u0.uniform/")]
-                for k, entry in enumerate(u_bins[: self.batch // 4]):
-                    low = U_UNIFORM.index(entry.split("/", 1)[1].split(":")[0]) / 16
-                    arrays["sample_index"][k] = self.indices_for(
-                        u0=_uniform_u32(rng, 1, low, low + 1 / 16), pixel_id=arrays["pixel_id"][k:k + 1])[0]
+                break
+            arrays = generate(rng, self.batch)
+            for row, entry in enumerate(missing[: self.batch // 2], start=self.batch // 2):
+                self.steer(arrays, row, entry.rsplit(":", 1)[0], rng)
             await self.send(arrays, np.zeros(self.batch, dtype=bool))
             await self.coverage_sampled()
         self.unreached = unmet_goals(coverage_db)
 
-    async def coverage_sampled(self) -> None:
-        """Wait until the coverage collector has seen what was sent (a few clock cycles)."""
-        from cocotb.triggers import ClockCycles
-        import cocotb
+    def steer(self, arrays: dict[str, np.ndarray], row: int, entry: str,
+              rng: np.random.Generator) -> None:
+        """Rewrite request row so that it lands in the bin named by entry."""
+        from sampler_uvm.coverage import sampler_coverage as cov
 
+        point, _, label = entry.partition("/")
+        if point.startswith("sampler.cross."):
+            u1_label, other = ast.literal_eval(label)
+            self.steer(arrays, row, f"sampler.u1.uniform/{u1_label}", rng)
+            kind = "alpha" if point.endswith("alpha") else "view"
+            self.steer(arrays, row, f"sampler.{kind}/{other}", rng)
+        elif point.startswith("sampler.u"):
+            axis = point.split(".")[1]
+            if point.endswith("uniform"):
+                k = cov.U_UNIFORM.index(label)
+                low, high = k << 28, (k + 1) << 28
+            else:
+                low, high = next((lo, hi) for name, lo, hi in cov.U_BOUNDARY if name == label)
+            u = rng.integers(low, high, 1, dtype=np.uint64)
+            if self.level == "top":
+                pixel = arrays["pixel_id"][row:row + 1]
+                arrays["sample_index"][row] = sample_indices_for(pixel_id=pixel,
+                                                                 **{axis: u})[0]
+            else:
+                arrays[axis][row] = u[0]
+        elif point == "sampler.alpha":
+            edges = [1e-4, *cov.ALPHA_EDGES, 1.0]
+            k = cov.ALPHA_BINS.index(label)
+            arrays["alpha"][row] = max(1, min(stimulus.q31(rng.uniform(edges[k], edges[k + 1])),
+                                              model.Q31_ONE))
+        elif point == "sampler.view":
+            arrays["wi"][row] = _view_in_bin(rng, cov.VIEW_BINS.index(label), cov.VIEW_EDGES)
+        elif point == "sampler.error":
+            arrays["alpha"][row], arrays["wi"][row] = {
+                "alpha<=0": (0, arrays["wi"][row]),
+                "|wi|<0.5": (arrays["alpha"][row], stimulus.q31([0.0, 0.3, 0.0])),
+                "stretched view zero": (1, stimulus.q31([0.9, 0.0, 0.0])),
+            }[label]
+
+    async def coverage_sampled(self) -> None:
+        """Wait until the coverage collector has seen what was sent."""
         await ClockCycles(cocotb.top.clk, 2 * self.batch + 100)
         ConfigDB().get(None, "", "coverage").sample_batch()
+
+
+def _view_in_bin(rng: np.random.Generator, index: int, edges: list[float]) -> np.ndarray:
+    """A unit view vector (Q1.31) whose polar angle lies in view bin index."""
+    if index == 0:
+        return model.UNIT_Z_Q31.astype(np.int64)
+    bounds = [0.0, *edges, 90.0, 180.0]
+    theta = np.radians(rng.uniform(bounds[index - 1] + 1e-6, bounds[index]))
+    phi = rng.uniform(0.0, 2.0 * np.pi)
+    return stimulus.q31([np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi),
+                         np.cos(theta)])
