@@ -102,13 +102,12 @@ class SamplerCoverage(uvm_component):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.requests = RequestTable(self.config.level)
+        self.requests: RequestTable = ConfigDB().get(self, "", "request_table")
         self.sampled = 0
         self.previous_cycle = None
         self.request_export = _Forward("request_export", self, self.write_request)
 
     def write_request(self, beat: AxisBeat) -> None:
-        self.requests.append(beat)
         if self.previous_cycle is not None:
             gap = beat.cycle - self.previous_cycle
             sample_handshake("back_to_back" if gap == 1 else "bubble")

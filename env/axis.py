@@ -230,21 +230,26 @@ class AxisProtocolChecker(uvm_component):
         if self.scheduler.in_reset:
             self.held = None
             return
-        valid, ready, data, user, last = (_value(h) for h in self.handles)
+        valid_handle, ready_handle = self.handles[:2]
+        valid, ready = _value(valid_handle), _value(ready_handle)
         if valid is None or ready is None:
-            self.fail(cycle, f"tvalid={self.handles[0].value} tready={self.handles[1].value} "
+            self.fail(cycle, f"tvalid={valid_handle.value} tready={ready_handle.value} "
                              "after reset (expected 0 or 1)")
+        # the payload is read only while a beat waits: reading 128-bit signals every cycle
+        # would cost more than the rest of the environment
         if self.held is not None:
             if not valid:
                 self.fail(cycle, f"tvalid dropped before its handshake (beat offered at cycle "
                                  f"{self.held[3]} was never accepted)")
-            if (data, user, last) != self.held[:3]:
-                self.fail(cycle, f"payload changed while waiting for tready: expected "
+            payload = tuple(int(h.value) for h in self.handles[2:])
+            if payload != self.held[:3]:
+                self.fail(cycle, "payload changed while waiting for tready: expected "
                                  f"tdata={self.held[0]:#x} tuser={self.held[1]:#x} "
-                                 f"tlast={self.held[2]}, got tdata={data:#x} tuser={user:#x} "
-                                 f"tlast={last}")
+                                 f"tlast={self.held[2]}, got tdata={payload[0]:#x} "
+                                 f"tuser={payload[1]:#x} tlast={payload[2]}")
         if valid and not ready:
-            self.held = (data, user, last, cycle if self.held is None else self.held[3])
+            if self.held is None:
+                self.held = (*(int(h.value) for h in self.handles[2:]), cycle)
         else:
             self.held = None
         answered = self.responses.count + self.dropped_by_reset

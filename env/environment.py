@@ -28,6 +28,7 @@ from sampler_uvm.scoreboards.scoreboard import (
     AccuracyChecker,
     InOrderScoreboard,
     LatencyChecker,
+    RequestTable,
     _Forward,
 )
 from sampler_uvm.sequences import library
@@ -38,6 +39,9 @@ DRAIN_LIMIT_CYCLES = 20_000  # a run that cannot drain in this many cycles has h
 class SamplerEnv(uvm_env):
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
+        self.request_table = RequestTable(self.config.level)
+        ConfigDB().set(None, "*", "request_table", self.request_table)
+        self.table_export = _Forward("request_table", self, self.request_table.append)
         self.scheduler = CycleScheduler("scheduler", self)
         self.sequencer = uvm_sequencer("sequencer", self)
         self.source = AxisSourceDriver("source", self)
@@ -67,7 +71,9 @@ class SamplerEnv(uvm_env):
         self.scheduler.add_driver(self.sink)
         for sampler in (self.source, self.protocol, self.request_monitor, self.response_monitor):
             self.scheduler.add_sampler(sampler)
-        for checker in (self.scoreboard, self.accuracy, self.latency, self.coverage):
+        # the shared request table first: the checkers read it when their own writes arrive
+        self.request_monitor.ap.connect(self.table_export.analysis_export)
+        for checker in (self.latency, self.coverage):
             self.request_monitor.ap.connect(checker.request_export.analysis_export)
         for checker in (self.scoreboard, self.accuracy, self.latency):
             self.response_monitor.ap.connect(checker.response_export.analysis_export)

@@ -55,7 +55,8 @@ def decode_response(beat: AxisBeat, level: str) -> dict[str, int]:
 
 
 class RequestTable:
-    """Accepted requests as numpy columns, grown in place: what the model is evaluated on."""
+    """Accepted requests, decoded once and shared by the checkers (ConfigDB "request_table");
+    handed out as numpy columns, which is what the model is evaluated on."""
 
     COLUMNS = ("sample_index", "pixel_id", "u0", "u1", "alpha", "wi_x", "wi_y", "wi_z", "last",
                "tag", "cycle")
@@ -117,17 +118,13 @@ class InOrderScoreboard(uvm_component):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.requests = RequestTable(self.config.level)
+        self.requests: RequestTable = ConfigDB().get(self, "", "request_table")
         self.expected: deque = deque()
         self.next_unmodelled = 0  # first request without an expected response yet
         self.answered = 0  # requests whose response has been checked (or dropped by reset)
         self.checked = 0
         self.mismatches: list[tuple[int, dict, dict, int]] = []
-        self.request_export = _Forward("request_export", self, self.write_request)
         self.response_export = _Forward("response_export", self, self.write_response)
-
-    def write_request(self, beat: AxisBeat) -> None:
-        self.requests.append(beat)
 
     def on_reset(self, cycle: int) -> None:
         """Requests in flight when reset rises get no response."""
@@ -225,12 +222,11 @@ class AccuracyChecker(uvm_component):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.requests = RequestTable(self.config.level)
+        self.requests: RequestTable = ConfigDB().get(self, "", "request_table")
         self.responses: list[tuple[int, int, int, int]] = []
         self.base = 0  # index of the first request of self.responses
         self.worst_ratio = 0.0
         self.checked = 0
-        self.request_export = _Forward("request_export", self, self.requests.append)
         self.response_export = _Forward("response_export", self, self.write_response)
 
     def on_reset(self, cycle: int) -> None:

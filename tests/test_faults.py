@@ -4,6 +4,7 @@ fails with the message that names the fault."""
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -15,14 +16,14 @@ from sampler_uvm.env.runner import default_build_root, run_env_test
 
 FAULT_ROOT = default_build_root() / "faults"
 
-# name: (file, original text, faulty text, environment test, expected message)
+# name: (file, original text, faulty text, environment test, expected message as a regex)
 FAULTS = {
     # the paper's u > 0.51 failure: u1 (Q0.32) sign-extended as if it were Q1.31
     "u_read_as_signed": (
         "ggx_vndf.v",
         "wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {1'b0, u1_ws};",
         "wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {u1_ws[31], u1_ws};",
-        "RandomTest", "differs from the model"),
+        "RandomTest", r"differs from the model[^\n]*\n[^\n]*u1=\d+ \(0\.[5-9]"),
     # alpha and wi reach the GGX core one cycle after their sample
     "shim_one_cycle_late": (
         "axis_vndf_sampler.v",
@@ -30,13 +31,13 @@ FAULTS = {
         "    .in_wi_y(request_u[159:128]),\n    .in_wi_z(request_u[191:160]),",
         "    .in_alpha(late_sideband[31:0]),\n    .in_wi_x(late_sideband[63:32]),\n"
         "    .in_wi_y(late_sideband[95:64]),\n    .in_wi_z(late_sideband[127:96]),",
-        "RandomTest", "sideband shim off by -1 cycles"),
+        "RandomTest", r"sideband shim off by -1 cycles"),
     # the input is always ready, so a request arriving during a stall is never captured
     "beat_dropped_under_backpressure": (
         "axis_vndf_sampler.v",
         "assign s_axis_tready = ce;",
         "assign s_axis_tready = 1'b1;",
-        "RandomTest", "beat(s) lost"),
+        "RandomTest", r"1 beat\(s\) lost"),
     # tvalid toggles while the sink stalls
     "tvalid_dropped_before_handshake": (
         "axis_vndf_sampler.v",
@@ -44,7 +45,7 @@ FAULTS = {
         "    .out_valid(held_valid)\n);\nwire held_valid;\nreg flicker;\n"
         "always @(posedge clk) flicker <= rst ? 1'b0 : !flicker;\n"
         "assign m_axis_tvalid = held_valid && (m_axis_tready || flicker);",
-        "RandomTest", "tvalid dropped before its handshake"),
+        "RandomTest", r"tvalid dropped before its handshake"),
 }
 LATE_SIDEBAND = ("wire signed [31:0] m_x, m_y, m_z;\nwire error;\nwire [64:0] ids_last;",
                  "wire signed [31:0] m_x, m_y, m_z;\nwire error;\nwire [64:0] ids_last;\n"
@@ -81,5 +82,5 @@ def test_environment_catches_fault(name, sampler_seed):
     result = run_env_test(test, config, FAULT_ROOT / name, run_name="run",
                           rtl_dir=faulty_rtl(name))
     assert not result.passed, f"fault {name} went unnoticed; log {result.run_dir / 'sim.log'}"
-    assert message in result.log, (
+    assert re.search(message, result.log), (
         f"fault {name} failed the run but without {message!r}; log tail:\n{result.tail()}")
