@@ -3,6 +3,8 @@ main job. Long and exhaustive runs have sessions of their own and stay out of th
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import nox
 
 nox.options.default_venv_backend = "venv"
@@ -42,11 +44,31 @@ def rtl(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def regression(session: nox.Session) -> None:
-    """The main job: build the DUT and run its RTL tests on the default simulator (Verilator),
-    then print the summary of what passed and the measured figures."""
+    """The main job: every block against the model on Verilator, then the environment
+    regression (simulators x seeds) with its merged coverage and HTML coverage report.
+    Arguments go to the regression, e.g. nox -s regression -- --seeds 1 2 3."""
     _install(session)
     session.run("pytest", "tests/test_rtl.py", "tests/test_accuracy.py", "-m", "not slow",
-                "-k", "not icarus", *session.posargs)
+                "-k", "not icarus")
+    session.run("python", "-m", "sampler_uvm.env.regression", *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def coverage(session: nox.Session) -> None:
+    """Merge every coverage database under build/env/coverage and write the HTML report."""
+    _install(session)
+    files = sorted(str(p) for p in Path("build/env/coverage").glob("*-*.yml"))
+    if not files:
+        session.error("no coverage databases under build/env/coverage: run a regression first")
+    session.run("python", "-m", "sampler_uvm.coverage.report", "build/env/reports/coverage",
+                *files)
+
+
+@nox.session(python=PYTHON)
+def soak(session: nox.Session) -> None:
+    """10^5 random requests under random valid gaps and backpressure, on each simulator."""
+    _install(session)
+    session.run("python", "-m", "sampler_uvm.env.regression", "--soak", *session.posargs)
 
 
 @nox.session(python=PYTHON)
@@ -58,9 +80,10 @@ def exhaustive(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def bench(session: nox.Session) -> None:
-    """Model throughput beside the float64 golden's on the same inputs."""
+    """Model throughput beside the float64 golden's; environment beside a bare cocotb loop."""
     _install(session)
-    session.run("python", "-m", "sampler_uvm.dut.bench_model", *session.posargs)
+    session.run("python", "-m", "sampler_uvm.dut.bench_model")
+    session.run("python", "-m", "sampler_uvm.env.bench_env")
 
 
 @nox.session(python=PYTHON)

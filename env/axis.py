@@ -166,8 +166,12 @@ class AxisSinkDriver(uvm_component):
 
     def drive(self, cycle: int) -> None:
         if self.config.sink.kind == "stall_when_full":
-            if self.full_stall_left == 0 and self.in_flight >= self.latency:
-                self.full_stall_left = self.config.sink.idle // 10 + 1
+            # stall for a while each time the pipeline holds LATENCY beats, then stay ready for
+            # a period before the next such stall
+            profile = self.config.sink
+            if self.full_stall_left == 0 and self.in_flight >= self.latency and \
+                    cycle - self.last_stall_cycle > profile.period:
+                self.full_stall_left = profile.idle // 10 + 1
                 self.full_stalls += 1
             stall = self.full_stall_left > 0
             self.full_stall_left -= int(stall)
@@ -181,7 +185,9 @@ class AxisSinkDriver(uvm_component):
 
 
 class AxisMonitor(uvm_monitor):
-    """Publishes every accepted beat (tvalid and tready high) of one port, with its cycle."""
+    """Publishes every accepted beat (tvalid and tready high) of one port, with its cycle.
+    Nothing transfers while rst is high (a registered tvalid may still read 1 in the first
+    cycle of reset)."""
 
     def __init__(self, name, parent, prefix: str):
         super().__init__(name, parent)
@@ -198,6 +204,8 @@ class AxisMonitor(uvm_monitor):
         self.count = 0
 
     def sample(self, cycle: int) -> None:
+        if self.scheduler.in_reset:
+            return
         if self.valid.value == 1 and self.ready.value == 1:
             self.count += 1
             self.ap.write(AxisBeat(int(self.data.value), int(self.user.value),

@@ -33,7 +33,7 @@ from sampler_uvm.scoreboards.scoreboard import (
 )
 from sampler_uvm.sequences import library
 
-DRAIN_LIMIT_CYCLES = 20_000  # a run that cannot drain in this many cycles has hung
+HANG_CYCLES = 5_000  # no response for this long while requests are outstanding: a hang
 
 
 class SamplerEnv(uvm_env):
@@ -59,7 +59,8 @@ class SamplerEnv(uvm_env):
 
     def connect_phase(self):
         self.source.seq_item_port.connect(self.sequencer.seq_item_export)
-        for component in (self.source, self.protocol):
+        for component in (self.source, self.protocol, self.request_monitor,
+                          self.response_monitor):
             component.scheduler = self.scheduler
         self.protocol.requests = self.request_monitor
         self.protocol.responses = self.response_monitor
@@ -93,15 +94,18 @@ class SamplerEnv(uvm_env):
 
     async def drained(self) -> None:
         """Wait until every sent request has been accepted and answered (or dropped by a
-        reset), failing if that takes longer than DRAIN_LIMIT_CYCLES."""
-        waited = 0
+        reset), failing if no response comes for HANG_CYCLES cycles meanwhile."""
+        quiet, responses = 0, self.response_monitor.count
         while not (self.source.idle and self.sink.in_flight == 0):
             await ClockCycles(cocotb.top.clk, 16)
-            waited += 16
-            if waited > DRAIN_LIMIT_CYCLES:
+            progressed = self.response_monitor.count != responses
+            responses = self.response_monitor.count
+            quiet = 0 if progressed else quiet + 16
+            if quiet > HANG_CYCLES:
                 raise AssertionError(
-                    f"hang: {len(self.source.pending)} requests unsent, {self.sink.in_flight} in "
-                    f"flight after {waited} cycles; reproduce: {self.config.repro}")
+                    f"hang: no response for {quiet} cycles with {len(self.source.pending)} "
+                    f"requests unsent and {self.sink.in_flight} in flight; "
+                    f"reproduce: {self.config.repro}")
 
 
 class BaseTest(uvm_test):

@@ -11,6 +11,8 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                     help="seed of every random stimulus (printed in the header and failures)")
     group.addoption("--sampler-count", type=int, default=10_000,
                     help="random beats per RTL bench, corners come on top")
+    group.addoption("--sampler-waves", action="store_true",
+                    help="record waves (FST, or VCD without liblz4-dev) in each run folder")
 
 
 def pytest_report_header(config: pytest.Config) -> str:
@@ -21,6 +23,11 @@ def pytest_report_header(config: pytest.Config) -> str:
 @pytest.fixture(scope="session")
 def sampler_seed(request: pytest.FixtureRequest) -> int:
     return request.config.getoption("--sampler-seed")
+
+
+@pytest.fixture(scope="session")
+def sampler_waves(request: pytest.FixtureRequest) -> bool:
+    return request.config.getoption("--sampler-waves")
 
 
 @pytest.fixture(scope="session")

@@ -1,10 +1,6 @@
-"""The pyuvm environment's tests on the RTL, and its coverage against the goals.
-
-Each case builds the DUT of its level and simulator once (cached across cases) and runs one
-environment test in its own run folder under build/env/runs; the coverage databases of the
-gate's runs are merged and checked against coverage/goals.py, and the HTML coverage report is
-written to reports/coverage/ under the build folder.
-"""
+"""The pyuvm environment's tests on the RTL (the cases of env/regression.py), and the merged
+coverage of those runs against coverage/goals.py, with the HTML coverage report written under
+the build folder."""
 
 from __future__ import annotations
 
@@ -12,89 +8,58 @@ import pytest
 
 from sampler_uvm.coverage import report
 from sampler_uvm.dut import toolchain
-from sampler_uvm.env.config import EnvConfig, Profile
-from sampler_uvm.env.runner import default_build_root, run_env_test
+from sampler_uvm.env.regression import CASES, ICARUS_CASES, case_config, run_case
+from sampler_uvm.env.runner import default_build_root
 
-BUILD_ROOT = default_build_root()
-COVERAGE_DIR = BUILD_ROOT / "coverage"
-
-# (test, level, simulator, source profile, sink profile, count)
-CASES = [
-    ("SmokeTest", "top", "verilator", "none", "always", 256),
-    ("RandomTest", "top", "verilator", "random", "random", 3000),
-    ("RandomTest", "top", "verilator", "bursts", "periodic", 1500),
-    ("RandomTest", "top", "verilator", "long_idles", "long_stalls", 1500),
-    ("RandomTest", "top", "verilator", "none", "stall_when_full", 1500),
-    ("CornersTest", "top", "verilator", "random", "random", 0),
-    ("InvalidInputsTest", "top", "verilator", "random", "random", 700),
-    ("ResetDuringTrafficTest", "top", "verilator", "none", "random", 1000),
-    ("CoverageClosureTest", "top", "verilator", "none", "random", 6000),
-    ("SmokeTest", "block", "verilator", "none", "always", 256),
-    ("RandomTest", "block", "verilator", "random", "random", 2000),
-    ("CornersTest", "block", "verilator", "random", "random", 0),
-    ("SmokeTest", "top", "icarus", "none", "always", 256),
-    ("RandomTest", "top", "icarus", "random", "random", 1000),
-    ("ResetDuringTrafficTest", "top", "icarus", "none", "random", 400),
-]
+OUT = default_build_root()
+PLAN = [(case, "verilator") for case in CASES] + [(case, "icarus") for case in ICARUS_CASES]
 
 
-def case_id(case) -> str:
-    test, level, simulator, source, sink, _ = case
-    return f"{test}-{level}-{simulator}-{source}-{sink}"
-
-
-def case_config(case, seed: int) -> EnvConfig:
-    test, level, simulator, source, sink, count = case
-    name = case_id(case)
-    return EnvConfig(
-        simulator=simulator, level=level, seed=seed, count=count,
-        source=Profile(kind=source, probability=0.3), sink=Profile(kind=sink, probability=0.3),
-        coverage_file=str((COVERAGE_DIR / f"{name}-{seed}.yml").resolve()),
-        repro=f"python -m pytest tests/test_env.py -k '{name}' --sampler-seed {seed}",
-    )
+def _repro(case, simulator, seed) -> str:
+    return (f"python -m pytest tests/test_env.py -k '{case.name(simulator)}' "
+            f"--sampler-seed {seed} --sampler-waves")
 
 
 @pytest.fixture(scope="session")
-def env_runs(sampler_seed):
+def env_runs(sampler_seed, sampler_waves):
     """Runs each case at most once per session, on demand."""
     results = {}
 
-    def run(case):
-        if case not in results:
-            if case[2] == "icarus" and not toolchain.icarus_available():
+    def run(case, simulator):
+        key = (case, simulator)
+        if key not in results:
+            if simulator == "icarus" and not toolchain.icarus_available():
                 pytest.skip(toolchain.ICARUS_INSTALL_HINT)
-            config = case_config(case, sampler_seed)
-            results[case] = run_env_test(case[0], config, BUILD_ROOT,
-                                         run_name=f"{case_id(case)}-{sampler_seed}")
-        return results[case]
+            results[key] = run_case(case, simulator, sampler_seed, OUT,
+                                    repro=_repro(case, simulator, sampler_seed),
+                                    waves=sampler_waves)
+        return results[key]
 
     return run
 
 
 @pytest.mark.rtl
-@pytest.mark.parametrize("case", CASES, ids=[case_id(c) for c in CASES])
-def test_environment(case, env_runs, sampler_seed):
-    result = env_runs(case)
+@pytest.mark.parametrize("case, simulator", PLAN, ids=[c.name(s) for c, s in PLAN])
+def test_environment(case, simulator, env_runs, sampler_seed):
+    result = env_runs(case, simulator)
     if not result.passed:
-        pytest.fail(f"{case_id(case)} failed (seed {sampler_seed}); log "
-                    f"{result.run_dir / 'sim.log'}:\n{result.tail()}\nreproduce: "
-                    f"{case_config(case, sampler_seed).repro}", pytrace=False)
+        pytest.fail(f"{case.name(simulator)} failed (seed {sampler_seed}); log "
+                    f"{result.run_dir / 'sim.log'}:\n{result.tail()}\n"
+                    f"reproduce: {_repro(case, simulator, sampler_seed)}", pytrace=False)
 
 
 @pytest.mark.rtl
 def test_coverage_goals_met(env_runs, sampler_seed, figures):
-    """Merged coverage of the gate's runs meets every goal; the HTML report names each bin."""
+    """Merged coverage of the gate's runs meets every goal; the report names each bin."""
     files = []
-    for case in CASES:
-        if case[2] == "icarus" and not toolchain.icarus_available():
+    for case, simulator in PLAN:
+        if simulator == "icarus" and not toolchain.icarus_available():
             continue
-        result = env_runs(case)
-        assert result.passed, f"{case_id(case)} failed; see test_environment"
-        files.append(case_config(case, sampler_seed).coverage_file)
-    merged = COVERAGE_DIR / f"merged-{sampler_seed}.yml"
-    database = report.merge(files, merged)
-    html = report.write_html(database, BUILD_ROOT / "reports" / "coverage" / "index.html")
+        assert env_runs(case, simulator).passed, f"{case.name(simulator)} failed"
+        files.append(case_config(case, simulator, sampler_seed, OUT).coverage_file)
+    database = report.merge(files, OUT / "coverage" / f"merged-{sampler_seed}.yml")
+    page = report.write_html(database, OUT / "reports" / "coverage" / "index.html")
     missing = report.unmet(database)
-    figures.append(f"coverage: {len(files)} runs merged into {merged}, HTML {html}; "
+    figures.append(f"coverage: {len(files)} runs merged, report {page}; "
                    f"{len(missing)} bins below goal")
     assert not missing, "coverage goals missed:\n  " + "\n  ".join(missing)
