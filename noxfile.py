@@ -55,12 +55,12 @@ def regression(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def coverage(session: nox.Session) -> None:
-    """Merge every coverage database under build/env/coverage and write the HTML report."""
+    """Merge the coverage database of every run under build/env/runs, write the HTML report."""
     _install(session)
-    files = sorted(str(p) for p in Path("build/env/coverage").glob("*-*.yml"))
+    files = sorted(str(p) for p in Path("build/env/runs").glob("*/coverage.yml"))
     if not files:
-        session.error("no coverage databases under build/env/coverage: run a regression first")
-    session.run("python", "-m", "sampler_uvm.coverage.report", "build/env/reports/coverage",
+        session.error("no coverage databases under build/env/runs: run a regression first")
+    session.run("python", "-m", "sampler_uvm.reports.coverage_html", "build/env/reports/coverage",
                 *files)
 
 

@@ -244,10 +244,10 @@ def norm3(v, config: SamplerConfig = PAPER_CONFIG, in_width: int = 32) -> np.nda
     return np.stack(_norm3(v[:, 0], v[:, 1], v[:, 2], config, in_width), axis=-1)
 
 
-def _norm3(x, y, z, config: SamplerConfig, in_width: int):
+def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True):
     """norm3 on separate component arrays (int64), returning int64 components."""
     limit = (1 << (in_width - 1)) - 1
-    components = [np.maximum(c, -limit) for c in (x, y, z)]
+    components = [np.maximum(c, -limit) for c in (x, y, z)] if saturate else [x, y, z]
     magnitude_bits = np.abs(components[0]) | np.abs(components[1]) | np.abs(components[2])
     if in_width <= 32:
         shift = 31 - _bit_length_below_2_53(magnitude_bits)  # never negative
@@ -346,14 +346,14 @@ def ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CO
 
 def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig):
     u0 = _u32(u0_u32)
-    u1 = _u32(u1_u32).astype(np.uint64)
+    u1 = np.asarray(u1_u32).astype(np.uint64)
     alpha = np.asarray(alpha_q31, dtype=np.int64)
     v, error = _stretched_view(alpha, wi_q31)
     ws_x, ws_y, ws_z = _norm3(*v, config, 32)
 
     # 1 - z = u1 (1 + ws_z) and h_z = z + ws_z = (1 - u1)(1 + ws_z), both exact at 2^-63:
     # computing h_z directly avoids the cancellation of z + ws_z as u1 -> 1.
-    one_plus_ws_z = (np.int64(1 << 31) + ws_z).astype(np.uint64)  # [1, 2^32)
+    one_plus_ws_z = (np.int64(1 << 31) + ws_z).view(np.uint64)  # [1, 2^32)
     one_minus_z = u1 * one_plus_ws_z
     h_z = (np.uint64(1 << 32) - u1) * one_plus_ws_z
 
@@ -363,9 +363,9 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig):
     small = np.minimum(one_minus_z, one_plus_z)
     large = np.maximum(one_minus_z, one_plus_z)
     shift_even = (64 - bit_length(small)) & ~1
-    small_mant = (small << shift_even.astype(np.uint64)) >> np.uint64(32)
+    small_mant = (small << shift_even.view(np.uint64)) >> np.uint64(32)
     large_mant = large >> np.uint64(32)
-    x_q31 = ((small_mant * large_mant) >> np.uint64(33)).astype(np.int64)  # [2^28, 2^31)
+    x_q31 = ((small_mant * large_mant) >> np.uint64(33)).view(np.int64)  # [2^28, 2^31)
     mant, exponent = inv_sqrt(x_q31, config)
     s = np.minimum((x_q31 * mant) >> (29 + (shift_even >> 1) - exponent), Q31_ONE)
     s[small == 0] = 0  # u1 = 0: the rim, s = 0
@@ -373,7 +373,9 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig):
     cos_phi, sin_phi = sincos(u0, config)
     h_x = ((s * cos_phi) >> 32) + (ws_x >> 1)  # 2^-30
     h_y = ((s * sin_phi) >> 32) + (ws_y >> 1)
-    m = _norm3(alpha * h_x, alpha * h_y, (h_z >> np.uint64(2)).astype(np.int64), config, 64)
+    # |g| < 2^62, so norm3's input saturation cannot act here and is skipped
+    m = _norm3(alpha * h_x, alpha * h_y, (h_z >> np.uint64(2)).view(np.int64), config, 64,
+               saturate=False)
     out = np.empty((len(u0), 3), dtype=np.int32)
     for axis in range(3):
         out[:, axis] = m[axis]

@@ -57,7 +57,7 @@ def _yosys_script(block: Block, synth_command: str, stat_file: str) -> str:
     sources = " ".join(str(p) for p in toolchain.rtl_sources())
     chparam = " ".join(f"-chparam {k} {v}" for k, v in block.parameters.items())
     return "\n".join([
-        f"read_verilog -sv -I{toolchain.RTL_DIR} {sources}",
+        f"read_verilog -defer -sv -I{toolchain.RTL_DIR} {sources}",
         f"hierarchy -check -top {block.toplevel} {chparam}",
         "proc",
         # a latch here means an incomplete combinational assignment: fail the block

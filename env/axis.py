@@ -156,19 +156,24 @@ class AxisSinkDriver(uvm_component):
         self.rng = ConfigDB().get(self, "", "rng")
         self.dut = cocotb.top
         self.latency = int(self.dut.LATENCY.value)
-        self.stalls = _PauseGenerator(self.config.sink, self.rng,
-                                      {"long_stalls": "long", "always": "none"})
+        self.use_profile(self.config.sink)
         self.in_flight = 0  # kept by the environment from the two monitors
         self.coverage = None  # set by the environment
         self.full_stall_left = 0
         self.last_stall_cycle = -1
         self.full_stalls = 0
 
+    def use_profile(self, profile: Profile) -> None:
+        """Switch the backpressure profile (BackpressureTest walks through all of them)."""
+        self.profile = profile
+        self.stalls = _PauseGenerator(profile, self.rng, {"long_stalls": "long",
+                                                          "always": "none"})
+
     def drive(self, cycle: int) -> None:
-        if self.config.sink.kind == "stall_when_full":
+        if self.profile.kind == "stall_when_full":
             # stall for a while each time the pipeline holds LATENCY beats, then stay ready for
             # a period before the next such stall
-            profile = self.config.sink
+            profile = self.profile
             if self.full_stall_left == 0 and self.in_flight >= self.latency and \
                     cycle - self.last_stall_cycle > profile.period:
                 self.full_stall_left = profile.idle // 10 + 1

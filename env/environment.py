@@ -9,6 +9,9 @@ sampler_uvm.env.runner; each prints its seed and the command that reproduces it.
 
 from __future__ import annotations
 
+import random
+from dataclasses import replace
+
 import cocotb
 import numpy as np
 import pyuvm
@@ -116,6 +119,7 @@ class BaseTest(uvm_test):
         self.config = EnvConfig.from_environment()
         ConfigDB().set(None, "*", "env_config", self.config)
         ConfigDB().set(None, "*", "rng", np.random.default_rng(self.config.seed))
+        random.seed(self.config.seed)  # nothing here draws from it, but a user extension may
         self.logger.info(f"seed {self.config.seed}; {self.config.rtl.name}, level "
                          f"{self.config.level}, source {self.config.source.kind}, sink "
                          f"{self.config.sink.kind}; reproduce: {self.config.repro}")
@@ -157,6 +161,21 @@ class RandomTest(BaseTest):
                                           library.BurstSequence)):
             await sequence(sequence.__name__, third, level, first_tag=index * third).start(
                 self.env.sequencer)
+
+
+@pyuvm.test()
+class BackpressureTest(BaseTest):
+    """Random traffic while the sink switches through every backpressure profile in turn:
+    random, periodic, long stalls and a stall exactly when the pipeline is full."""
+
+    async def run_sequences(self):
+        level = self.config.level
+        share = max(self.config.count // 4, 1)
+        for index, kind in enumerate(("random", "periodic", "long_stalls", "stall_when_full")):
+            self.env.sink.use_profile(replace(self.config.sink, kind=kind))
+            await library.RandomSequence(kind, share, level, first_tag=index * share).start(
+                self.env.sequencer)
+            await self.env.drained()
 
 
 @pyuvm.test()

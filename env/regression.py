@@ -16,10 +16,10 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from sampler_uvm.coverage import report
 from sampler_uvm.dut import toolchain
 from sampler_uvm.env.config import EnvConfig, Profile
 from sampler_uvm.env.runner import EnvResult, default_build_root, run_env_test
+from sampler_uvm.reports import coverage_html as report
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,7 @@ CASES = [
     Case("RandomTest", "top", "bursts", "periodic", 1500),
     Case("RandomTest", "top", "long_idles", "long_stalls", 1500),
     Case("RandomTest", "top", "none", "stall_when_full", 1500),
+    Case("BackpressureTest", "top", "none", "random", 2000),
     Case("CornersTest", "top", "random", "random", 0),
     Case("InvalidInputsTest", "top", "random", "random", 700),
     Case("ResetDuringTrafficTest", "top", "none", "random", 1000),
@@ -60,7 +61,7 @@ def case_config(case: Case, simulator: str, seed: int, out: Path, scale: float =
         simulator=simulator, level=case.level, seed=seed, count=int(case.count * scale),
         source=Profile(kind=case.source, probability=0.3),
         sink=Profile(kind=case.sink, probability=0.3),
-        coverage_file=str((out / "coverage" / f"{name}-{seed}.yml").resolve()),
+        coverage_file=str((out / "runs" / f"{name}-{seed}" / "coverage.yml").resolve()),
         repro=repro or (f"python -m sampler_uvm.env.regression --cases {name} --seeds {seed} "
                         "--waves"),
     )

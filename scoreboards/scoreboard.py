@@ -309,7 +309,7 @@ class LatencyChecker(uvm_component):
     def check_phase(self):
         if not self.count:
             return
-        gap_free = self.config.source.kind == "none" and self.config.sink.kind == "always"
+        gap_free = self.config.source.kind == "none" and self.sink.profile.kind == "always"
         span = self.last_response - self.first_request + 1
         if gap_free and span != self.count + self.latency:
             raise AssertionError(f"II: {self.count} responses took {span} cycles from the first "

@@ -6,10 +6,10 @@ from __future__ import annotations
 
 import pytest
 
-from sampler_uvm.coverage import report
 from sampler_uvm.dut import toolchain
 from sampler_uvm.env.regression import CASES, ICARUS_CASES, case_config, run_case
 from sampler_uvm.env.runner import default_build_root
+from sampler_uvm.reports import coverage_html as report
 
 OUT = default_build_root()
 PLAN = [(case, "verilator") for case in CASES] + [(case, "icarus") for case in ICARUS_CASES]

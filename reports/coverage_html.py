@@ -1,6 +1,6 @@
 """Merge coverage databases of several runs and write the HTML coverage report.
 
-    python -m sampler_uvm.coverage.report OUT_DIR run1.yml run2.yml ...
+    python -m sampler_uvm.reports.coverage_html OUT_DIR run1/coverage.yml run2/coverage.yml ...
 
 The report is one self-contained HTML file: every cover point's bins with hits and goal, and
 each cross as a heat map.
