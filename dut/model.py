@@ -87,8 +87,12 @@ def rev32(x) -> np.ndarray:
 
 
 def _bit_length_below_2_53(x) -> np.ndarray:
-    """bit_length for values float64 holds exactly: frexp's exponent is the answer."""
-    return np.frexp(np.asarray(x).astype(np.float64))[1].astype(np.int64)
+    """bit_length for values float64 holds exactly: the biased exponent field of the float,
+    less 1022 (0 gives 0)."""
+    exponent_field = np.asarray(x).astype(np.float64).view(np.int64)
+    exponent_field >>= 52
+    exponent_field -= 1022
+    return np.maximum(exponent_field, 0, out=exponent_field)
 
 
 def bit_length(x) -> np.ndarray:
@@ -215,8 +219,10 @@ def inv_sqrt(x_q31, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, n
     overflows below 1/16).
     """
     x = np.maximum(np.asarray(x_q31, dtype=np.int64), 1)
-    exponent = (31 - _bit_length_below_2_53(x)) >> 1
-    x_norm = x << (2 * exponent)  # [2^29, 2^31)
+    exponent = _bit_length_below_2_53(x)
+    np.subtract(31, exponent, out=exponent)
+    exponent >>= 1
+    x_norm = x << (exponent << 1)  # [2^29, 2^31)
     y = roms.INV_SQRT_SEED_TABLE[x_norm >> (31 - roms.INV_SQRT_SEED_BITS)]
     for _ in range(config.nr_iters):
         # y <= 2^31 (Newton from a seed below 1/sqrt stays below it), so y^2 <= 2^62,
@@ -384,8 +390,8 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig):
 
 
 # Requests per numpy pass in sample(): large enough to amortise Python overhead, small enough
-# that the intermediates stay in cache.
-SAMPLE_CHUNK = 1 << 14
+# that the intermediates stay in cache (measured best on this machine's 2 cores).
+SAMPLE_CHUNK = 1 << 16
 
 
 def sample(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG):
