@@ -75,7 +75,9 @@ _BUTTERFLY = tuple((np.uint32(1 << k), np.uint32(m)) for k, m in
 
 
 def _u32(x) -> np.ndarray:
-    return np.asarray(x, dtype=np.uint64).astype(np.uint32)
+    """x as uint32 words, without a copy when it already is one (callers never write into it)."""
+    x = np.asarray(x)
+    return x if x.dtype == np.uint32 else x.astype(np.uint64).astype(np.uint32)
 
 
 def rev32(x) -> np.ndarray:
@@ -98,10 +100,10 @@ def _bit_length_below_2_53(x) -> np.ndarray:
 def bit_length(x) -> np.ndarray:
     """Position of the leading one plus one (0 for 0), for values below 2^64."""
     x = np.asarray(x, dtype=np.uint64)
-    exponent = _bit_length_below_2_53(x)
-    # float64 rounds values above 2^53 to nearest, which can carry into the next power of two
-    rounded_up = x < np.left_shift(np.uint64(1), np.maximum(exponent - 1, 0).astype(np.uint64))
-    return exponent - (rounded_up & (x > 0))
+    # x without its low 11 bits has at most 53 significant bits, so float64 holds it exactly;
+    # the low 11 bits alone decide when x < 2^11
+    high = _bit_length_below_2_53(x & np.uint64(~0x7FF & 0xFFFFFFFFFFFFFFFF))
+    return np.maximum(high, _bit_length_below_2_53(x & np.uint64(0x7FF)), out=high)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -127,6 +129,14 @@ def pascal_mod2(x: np.ndarray) -> np.ndarray:
     numbers in tests/test_model.py)."""
     for shift, mask in _BUTTERFLY:
         x = x ^ ((x & mask) << shift)
+    return x
+
+
+def _pascal_mod2_reversed(x: np.ndarray) -> np.ndarray:
+    """rev(pascal_mod2(rev(x))): the same matrix seen through the bit reversal, so that
+    rev(sobol(i, 1)) = _pascal_mod2_reversed(i)."""
+    for shift, mask in _BUTTERFLY:
+        x = x ^ ((x & ~mask) >> shift)
     return x
 
 
@@ -174,7 +184,7 @@ def nested_uniform_scramble(x, seed) -> np.ndarray:
 def fmix32(x) -> np.ndarray:
     """murmur3 32-bit finaliser, an avalanche hash (fmix32(0) = 0)."""
     x = _u32(x)
-    x ^= x >> np.uint32(16)
+    x = x ^ (x >> np.uint32(16))  # a new array: the caller's is not written
     x *= np.uint32(FMIX32_CONSTANTS[0])
     x ^= x >> np.uint32(13)
     x *= np.uint32(FMIX32_CONSTANTS[1])
@@ -195,14 +205,15 @@ def scrambled_sobol(sample_index, pixel_id) -> tuple[np.ndarray, np.ndarray]:
     """Burley's shuffled, scrambled 2-D Sobol point (u0_u32, u1_u32) of each request:
     i' = nus(i, s), u0 = nus(sobol(i', 0), s0), u1 = nus(sobol(i', 1), s1).
 
-    Evaluated without the reversals that cancel: with lk = LK(rev(i), s), i' = rev(lk),
-    sobol(i', 0) = lk, and rev(sobol(i', 1)) = rev(pascal_mod2(lk)). tests/test_model.py
-    checks this against the composition as written.
+    Evaluated without the reversals that cancel: with i' = rev(LK(rev(i), s)),
+    rev(sobol(i', 0)) = i' and rev(sobol(i', 1)) = _pascal_mod2_reversed(i'), so each
+    dimension is rev(LK(., s_d)) of those. tests/test_model.py checks this against the
+    composition as written.
     """
     seed_shuffle, seed_u0, seed_u1 = pixel_seeds(pixel_id)
-    shuffled_reversed = laine_karras(rev32(sample_index), seed_shuffle)
-    u0 = rev32(laine_karras(rev32(shuffled_reversed), seed_u0))
-    u1 = rev32(laine_karras(rev32(pascal_mod2(shuffled_reversed)), seed_u1))
+    shuffled = rev32(laine_karras(rev32(sample_index), seed_shuffle))
+    u0 = rev32(laine_karras(shuffled, seed_u0))
+    u1 = rev32(laine_karras(_pascal_mod2_reversed(shuffled), seed_u1))
     return u0, u1
 
 
@@ -222,7 +233,19 @@ def inv_sqrt(x_q31, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, n
     exponent = _bit_length_below_2_53(x)
     np.subtract(31, exponent, out=exponent)
     exponent >>= 1
-    x_norm = x << (exponent << 1)  # [2^29, 2^31)
+    return _newton_inv_sqrt(x << (exponent << 1), config), exponent
+
+
+def _inv_sqrt_top_bits(x_q31: np.ndarray, config: SamplerConfig):
+    """inv_sqrt for inputs known to lie in [2^27, 2^31), where the leading one is at bit 27..30
+    and the even shift is 2 exactly when x < 2^29: the same result as inv_sqrt, without its
+    general leading-zero count. (Callers mask the rows where their input may fall outside.)"""
+    exponent = (x_q31 < (1 << 29)).astype(np.int64)
+    return _newton_inv_sqrt(x_q31 << (exponent << 1), config), exponent
+
+
+def _newton_inv_sqrt(x_norm: np.ndarray, config: SamplerConfig) -> np.ndarray:
+    """Seed ROM and Newton-Raphson on x_norm in [2^29, 2^31): 1/sqrt(x_norm / 2^31), Q2.30."""
     y = roms.INV_SQRT_SEED_TABLE[x_norm >> (31 - roms.INV_SQRT_SEED_BITS)]
     for _ in range(config.nr_iters):
         # y <= 2^31 (Newton from a seed below 1/sqrt stays below it), so y^2 <= 2^62,
@@ -236,7 +259,7 @@ def inv_sqrt(x_q31, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, n
         t *= y
         t >>= 31
         y = t
-    return y, exponent
+    return y
 
 
 def norm3(v, config: SamplerConfig = PAPER_CONFIG, in_width: int = 32) -> np.ndarray:
@@ -256,13 +279,16 @@ def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True)
     components = [np.maximum(c, -limit) for c in (x, y, z)] if saturate else [x, y, z]
     magnitude_bits = np.abs(components[0]) | np.abs(components[1]) | np.abs(components[2])
     if in_width <= 32:
-        shift = 31 - _bit_length_below_2_53(magnitude_bits)  # never negative
+        shift = _bit_length_below_2_53(magnitude_bits)
+        np.subtract(31, shift, out=shift)  # never negative
         n = [c << shift for c in components]
     else:
         shift = 31 - bit_length(magnitude_bits)
         left = np.maximum(shift, 0)
         right = np.maximum(-shift, 0)
-        n = [(c << left) >> right for c in components]
+        n = [c << left for c in components]
+        for c in n:
+            c >>= right
     # |n| < 2^31, so the sum of squares is below 3 * 2^62: unsigned 64-bit (a view: the square
     # of the two's complement pattern is the square mod 2^64, and it is below 2^64).
     n_u = [c.view(np.uint64) for c in n]
@@ -270,9 +296,10 @@ def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True)
     sum_sq += n_u[1] * n_u[1]
     sum_sq += n_u[2] * n_u[2]
     sum_sq >>= np.uint64(33)
-    mant, exponent = inv_sqrt(sum_sq.view(np.int64), config)  # [2^27, 3 * 2^29) unless v = 0
+    # x in [2^27, 3 * 2^29) unless v = 0, whose rows are overwritten below
+    mant, exponent = _inv_sqrt_top_bits(sum_sq.view(np.int64), config)
     shift_out = 31 - exponent
-    half = np.int64(1) << (shift_out - 1)
+    half = np.int64(1 << 30) >> exponent  # 2^(shift_out - 1)
     out = []
     for c in n:
         c *= mant
@@ -293,21 +320,23 @@ def sincos(u_u32, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, np.
     INTERP = 0 reads a table sampled at bin centres (phase error at most pi / 2^lut_bits);
     INTERP = 1 interpolates linearly between entries with the remaining 32 - lut_bits bits.
     """
-    u = _u32(u_u32).astype(np.int64)
+    u = _u32(u_u32)
     entries = 1 << config.lut_bits
-    index = u >> (32 - config.lut_bits)
+    index = (u >> np.uint32(32 - config.lut_bits)).astype(np.intp)
     quarter = entries // 4
     table = roms.sin_table(config.lut_bits, config.interp)
+    cos_index = index + quarter
+    cos_index &= entries - 1
     if not config.interp:
-        return table[(index + quarter) & (entries - 1)], table[index]
+        return table[cos_index], table[index]
     frac_bits = 32 - config.lut_bits
-    frac = u & ((1 << frac_bits) - 1)
+    frac = (u & np.uint32((1 << frac_bits) - 1)).astype(np.int64)
 
     def interpolate(k):
         low = table[k]
         return low + (((table[(k + 1) & (entries - 1)] - low) * frac) >> frac_bits)
 
-    return interpolate((index + quarter) & (entries - 1)), interpolate(index)
+    return interpolate(cos_index), interpolate(index)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -321,7 +350,10 @@ def _stretched_view(alpha_q31, wi_q31):
     # Each square < 2^62, the sum < 3 * 2^62: unsigned 64-bit (squares of the two's complement
     # bit patterns, exact mod 2^64). |wi|^2 < 1/4 is 2^60 in Q2.62.
     sq = [c.view(np.uint64) for c in (wi_x, wi_y, wi_z)]
-    too_short = sq[0] * sq[0] + sq[1] * sq[1] + sq[2] * sq[2] < np.uint64(1 << 60)
+    sum_sq = sq[0] * sq[0]
+    sum_sq += sq[1] * sq[1]
+    sum_sq += sq[2] * sq[2]
+    too_short = sum_sq < np.uint64(1 << 60)
     v_x = alpha * wi_x
     v_x >>= 31
     v_y = alpha * wi_y
@@ -350,7 +382,9 @@ def ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CO
     return m
 
 
-def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig):
+def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig,
+              out: np.ndarray | None = None):
+    """ggx_vndf and its error flags; the half-vectors go into out (int32, N x 3) if given."""
     u0 = _u32(u0_u32)
     u1 = np.asarray(u1_u32).astype(np.uint64)
     alpha = np.asarray(alpha_q31, dtype=np.int64)
@@ -371,8 +405,9 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig):
     shift_even = (64 - bit_length(small)) & ~1
     small_mant = (small << shift_even.view(np.uint64)) >> np.uint64(32)
     large_mant = large >> np.uint64(32)
-    x_q31 = ((small_mant * large_mant) >> np.uint64(33)).view(np.int64)  # [2^28, 2^31)
-    mant, exponent = inv_sqrt(x_q31, config)
+    # x in [2^28, 2^31) except on the rim (small = 0), where s is set to 0 below
+    x_q31 = ((small_mant * large_mant) >> np.uint64(33)).view(np.int64)
+    mant, exponent = _inv_sqrt_top_bits(x_q31, config)
     s = np.minimum((x_q31 * mant) >> (29 + (shift_even >> 1) - exponent), Q31_ONE)
     s[small == 0] = 0  # u1 = 0: the rim, s = 0
 
@@ -382,7 +417,7 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig):
     # |g| < 2^62, so norm3's input saturation cannot act here and is skipped
     m = _norm3(alpha * h_x, alpha * h_y, (h_z >> np.uint64(2)).view(np.int64), config, 64,
                saturate=False)
-    out = np.empty((len(u0), 3), dtype=np.int32)
+    out = np.empty((len(u0), 3), dtype=np.int32) if out is None else out
     for axis in range(3):
         out[:, axis] = m[axis]
     out[error] = UNIT_Z_Q31
@@ -391,7 +426,7 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig):
 
 # Requests per numpy pass in sample(): large enough to amortise Python overhead, small enough
 # that the intermediates stay in cache (measured best on this machine's 2 cores).
-SAMPLE_CHUNK = 1 << 16
+SAMPLE_CHUNK = 3 << 14
 
 
 def sample(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG):
@@ -405,5 +440,5 @@ def sample(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig = PA
     for start in range(0, len(sample_index), SAMPLE_CHUNK):
         part = slice(start, start + SAMPLE_CHUNK)
         u0, u1 = scrambled_sobol(sample_index[part], pixel_id[part])
-        h[part], error[part] = _ggx_vndf(u0, u1, alpha[part], wi[part], config)
+        _, error[part] = _ggx_vndf(u0, u1, alpha[part], wi[part], config, out=h[part])
     return h, error
