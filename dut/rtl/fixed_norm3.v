@@ -141,14 +141,15 @@ wire [AUX_WIDTH-1:0] aux_is = carry_out[AUX_WIDTH-1:0];
 // stage 4: out = n * mant * 2^(exp - 31), rounded half up, saturated
 wire [5:0] out_shift = 6'd31 - {2'd0, inv_exp};
 
+// |value| < 2^31 and inv_mant <= 2^31, so the product and its rounding fit 64 signed bits
 function signed [31:0] scale(input signed [31:0] value);
-    reg signed [65:0] product;
+    reg signed [63:0] product;
     begin
-        product = 66'(value * $signed({1'b0, inv_mant})) + (66'sd1 <<< (out_shift - 6'd1));
+        product = 64'(value * $signed({1'b0, inv_mant})) + (64'sd1 <<< (out_shift - 6'd1));
         product = product >>> out_shift;
-        if (product > 66'(ONE))
+        if (product > 64'(ONE))
             scale = ONE;
-        else if (product < -66'(ONE))
+        else if (product < -64'(ONE))
             scale = -ONE;
         else
             scale = product[31:0];

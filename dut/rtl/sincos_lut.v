@@ -61,17 +61,21 @@ end
 
 generate
     if (INTERP != 0) begin : interpolated
-        // stage 2: low + ((high - low) * frac) >> FRAC_BITS, floor; stays between the two
+        // stage 2: low + ((high - low) * frac) >> FRAC_BITS, floor; stays between the two.
+        // |delta| < 2^33 and frac < 2^FRAC_BITS (<= 2^28), so the product fits 64 bits.
+        // The floor shift leaves the step's top bits as copies of its sign: unused by design.
+        /* verilator lint_off UNUSEDSIGNAL */
         function signed [31:0] interpolate(input [63:0] word);
             reg signed [32:0] low, delta;
-            reg signed [65:0] step;
+            reg signed [63:0] step;
             begin
                 low = 33'($signed(word[31:0]));
                 delta = 33'($signed(word[63:32])) - low;
-                step = 66'(delta * $signed({1'b0, frac_q1})) >>> FRAC_BITS;
+                step = 64'(delta * $signed({1'b0, frac_q1})) >>> FRAC_BITS;
                 interpolate = 32'(low + 33'(step));
             end
         endfunction
+        /* verilator lint_on UNUSEDSIGNAL */
 
         always @(posedge clk) begin
             if (ce) begin

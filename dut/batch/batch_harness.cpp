@@ -1,0 +1,89 @@
+// Batch runner for axis_vndf_sampler: streams an array of requests through the Verilated top at
+// one per clock (with optional random backpressure on m_axis_tready) and writes the responses.
+// Built as a shared library by dut/batch.py and called through ctypes:
+//   requests:  n x 6 uint32 {sample_index, pixel_id, alpha, wi_x, wi_y, wi_z}
+//   responses: n x 6 uint32 {h_x, h_y, h_z, error, pixel_id, sample_index}
+// Returns the number of clock cycles used, or -1 if the responses stopped coming (a hang).
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <unistd.h>
+
+#include "Vaxis_vndf_sampler.h"
+#include "verilated.h"
+
+namespace {
+
+constexpr int kResetCycles = 3;
+constexpr uint64_t kHangCycles = 100000;
+
+// A clock cycle is two evaluations: inputs and the falling edge together, then the rising edge.
+void rising_edge(Vaxis_vndf_sampler& top, VerilatedContext& context) {
+    top.clk = 1;
+    top.eval();
+    context.timeInc(1);
+}
+
+void falling_edge(Vaxis_vndf_sampler& top, VerilatedContext& context) {
+    top.clk = 0;
+    top.eval();
+    context.timeInc(1);
+}
+
+}  // namespace
+
+extern "C" int64_t run_batch(const char* rom_dir, const uint32_t* requests, uint64_t count,
+                             uint32_t* responses, double stall_probability, uint64_t seed) {
+    // $readmemh opens the ROM files relative to the working directory, in the first eval
+    char previous_dir[4096];
+    if (getcwd(previous_dir, sizeof previous_dir) == nullptr || chdir(rom_dir) != 0) return -2;
+    auto context = std::make_unique<VerilatedContext>();
+    auto top = std::make_unique<Vaxis_vndf_sampler>(context.get());
+    top->clk = 0;
+    top->rst = 1;
+    top->s_axis_tvalid = 0;
+    top->m_axis_tready = 1;
+    top->eval();
+    if (chdir(previous_dir) != 0) return -2;
+
+    std::mt19937_64 random(seed);
+    std::bernoulli_distribution stall(stall_probability);
+    for (int i = 0; i < kResetCycles; ++i) {
+        rising_edge(*top, *context);
+        falling_edge(*top, *context);
+    }
+    top->rst = 0;
+
+    uint64_t sent = 0, received = 0, cycles = 0, quiet = 0;
+    while (received < count) {
+        // clock low: offer the next request and decide tready, then read the handshakes the
+        // coming rising edge will see (s_axis_tready depends on m_axis_tready combinationally)
+        const bool offering = sent < count;
+        if (offering) {
+            const uint32_t* request = requests + 6 * sent;
+            top->s_axis_tdata = (uint64_t(request[1]) << 32) | request[0];
+            for (int word = 0; word < 4; ++word) top->s_axis_tuser[word] = request[2 + word];
+            top->s_axis_tlast = 0;
+        }
+        top->s_axis_tvalid = offering;
+        top->m_axis_tready = stall_probability > 0.0 ? !stall(random) : 1;
+        falling_edge(*top, *context);
+        const bool accepted = offering && top->s_axis_tready;
+        if (top->m_axis_tvalid && top->m_axis_tready) {
+            uint32_t* response = responses + 6 * received;
+            for (int word = 0; word < 3; ++word) response[word] = top->m_axis_tdata[word];
+            response[3] = top->m_axis_tuser[2] & 1u;
+            response[4] = top->m_axis_tuser[1];
+            response[5] = top->m_axis_tuser[0];
+            ++received;
+            quiet = 0;
+        } else if (++quiet > kHangCycles) {
+            return -1;
+        }
+        rising_edge(*top, *context);
+        sent += accepted;
+        ++cycles;
+    }
+    top->final();
+    return int64_t(cycles);
+}

@@ -1,0 +1,29 @@
+"""The batch runner (Verilated top behind one numpy function) against the bit-exact model."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sampler_uvm.dut import batch, model
+from sampler_uvm.sequences import stimulus
+
+
+@pytest.mark.rtl
+@pytest.mark.parametrize("config_name", list(model.CONFIGS))
+@pytest.mark.parametrize("stall_probability", [0.0, 0.3])
+def test_batch_runner_matches_model(config_name, stall_probability, sampler_seed):
+    config = model.CONFIGS[config_name]
+    req = stimulus.sampler_requests(np.random.default_rng(sampler_seed), 100_000)
+    h, error = batch.run_batch(req["sample_index"], req["pixel_id"], req["alpha"], req["wi"],
+                               config, stall_probability=stall_probability, seed=sampler_seed)
+    expected_h, expected_error = model.sample(req["sample_index"], req["pixel_id"],
+                                              req["alpha"], req["wi"], config)
+    bad = np.nonzero(np.any(h != expected_h, axis=1) | (error != expected_error))[0]
+    assert len(bad) == 0, (
+        f"{len(bad)} of {len(h)} responses differ, first {bad[0]}: expected "
+        f"{expected_h[bad[0]].tolist()} error {expected_error[bad[0]]}, got {h[bad[0]].tolist()} "
+        f"error {error[bad[0]]}; reproduce: python -m pytest tests/test_batch.py "
+        f"--sampler-seed {sampler_seed}")
+    if stall_probability == 0.0:  # gap-free: one response per clock after the pipeline fills
+        assert batch.run_batch.last_cycles <= len(h) + 200
