@@ -13,7 +13,7 @@ from __future__ import annotations
 import ctypes
 import hashlib
 import subprocess
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +32,7 @@ def _build_dir(config: SamplerConfig, build_root: Path) -> Path:
     return build_root / f"{config.name}-{digest}"
 
 
-@lru_cache(maxsize=None)
+@cache
 def _library(config: SamplerConfig, build_root: Path) -> tuple[ctypes.CDLL, Path]:
     build_dir = _build_dir(config, build_root)
     library = build_dir / LIBRARY
