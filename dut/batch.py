@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import ctypes
 import hashlib
+import os
 import subprocess
+from concurrent.futures import ThreadPoolExecutor
 from functools import cache
 from pathlib import Path
 
@@ -68,11 +70,13 @@ def default_build_root() -> Path:
 
 def run_batch(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG,
               stall_probability: float = 0.0, seed: int = 0,
-              build_root: Path | None = None) -> tuple[np.ndarray, np.ndarray]:
+              build_root: Path | None = None, workers: int | None = None
+              ) -> tuple[np.ndarray, np.ndarray]:
     """(h_q31 (N, 3) int32, error (N,) bool) from the RTL for each request.
 
     stall_probability: chance that m_axis_tready is low in a cycle (random backpressure, drawn
-    from seed); responses must come back the same either way.
+    from seed + share index); responses must come back the same either way. workers: models
+    run in parallel, one per core by default, each streaming a contiguous share.
     """
     handle, build_dir = _library(config, (build_root or default_build_root()).resolve())
     n = len(sample_index)
@@ -82,10 +86,22 @@ def run_batch(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig =
     requests[:, 2] = np.asarray(alpha_q31, dtype=np.int64).astype(np.uint32)
     requests[:, 3:] = np.asarray(wi_q31, dtype=np.int64).astype(np.uint32)
     responses = np.zeros((n, 6), dtype=np.uint32)
-    cycles = handle.run_batch(str(build_dir).encode(), requests.ctypes.data, n,
-                              responses.ctypes.data, float(stall_probability), int(seed))
-    if cycles < 0:
-        raise RuntimeError(f"batch runner: responses stopped after {cycles} "
+    # One model per core, each on a contiguous share (ctypes releases the GIL during the call).
+    shares = np.array_split(np.arange(n), max(1, min(workers or os.cpu_count() or 1, n)))
+
+    def run_share(index: int) -> int:
+        rows = shares[index]
+        if len(rows) == 0:
+            return 0
+        start = int(rows[0])
+        return handle.run_batch(str(build_dir).encode(), requests[start:].ctypes.data,
+                                len(rows), responses[start:].ctypes.data,
+                                float(stall_probability), int(seed) + index)
+
+    with ThreadPoolExecutor(max_workers=len(shares)) as pool:
+        cycles = list(pool.map(run_share, range(len(shares))))
+    if min(cycles) < 0:
+        raise RuntimeError(f"batch runner: a share returned {min(cycles)} "
                            f"(-1: hang, -2: cannot enter {build_dir}); seed {seed}")
     ids_sent, ids_back = requests[:, [1, 0]], responses[:, [4, 5]]
     if not np.array_equal(ids_sent, ids_back):
@@ -93,5 +109,5 @@ def run_batch(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig =
         raise AssertionError(f"batch runner: response {first} carries ids "
                              f"{ids_back[first].tolist()}, expected {ids_sent[first].tolist()} "
                              f"(lost, duplicated or reordered); seed {seed}")
-    run_batch.last_cycles = int(cycles)
+    run_batch.last_cycles = max(cycles)  # cycles of the longest share
     return responses[:, :3].view(np.int32), responses[:, 3].astype(bool)

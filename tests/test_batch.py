@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -26,4 +28,5 @@ def test_batch_runner_matches_model(config_name, stall_probability, sampler_seed
         f"error {error[bad[0]]}; reproduce: python -m pytest tests/test_batch.py "
         f"--sampler-seed {sampler_seed}")
     if stall_probability == 0.0:  # gap-free: one response per clock after the pipeline fills
-        assert batch.run_batch.last_cycles <= len(h) + 200
+        share = -(-len(h) // (os.cpu_count() or 1))  # the longest share, one per core
+        assert batch.run_batch.last_cycles <= share + 200

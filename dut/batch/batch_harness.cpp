@@ -6,6 +6,7 @@
 // Returns the number of clock cycles used, or -1 if the responses stopped coming (a hang).
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <random>
 #include <unistd.h>
 
@@ -16,6 +17,9 @@ namespace {
 
 constexpr int kResetCycles = 3;
 constexpr uint64_t kHangCycles = 100000;
+// Callers may run batches on several threads, one model each; the working directory is
+// process-wide, so the ROM-loading first evaluation is done by one thread at a time.
+std::mutex rom_load_mutex;
 
 // A clock cycle is two evaluations: inputs and the falling edge together, then the rising edge.
 void rising_edge(Vaxis_vndf_sampler& top, VerilatedContext& context) {
@@ -34,17 +38,22 @@ void falling_edge(Vaxis_vndf_sampler& top, VerilatedContext& context) {
 
 extern "C" int64_t run_batch(const char* rom_dir, const uint32_t* requests, uint64_t count,
                              uint32_t* responses, double stall_probability, uint64_t seed) {
-    // $readmemh opens the ROM files relative to the working directory, in the first eval
-    char previous_dir[4096];
-    if (getcwd(previous_dir, sizeof previous_dir) == nullptr || chdir(rom_dir) != 0) return -2;
     auto context = std::make_unique<VerilatedContext>();
     auto top = std::make_unique<Vaxis_vndf_sampler>(context.get());
     top->clk = 0;
     top->rst = 1;
     top->s_axis_tvalid = 0;
     top->m_axis_tready = 1;
-    top->eval();
-    if (chdir(previous_dir) != 0) return -2;
+    {
+        // $readmemh opens the ROM files relative to the working directory, in the first eval
+        std::lock_guard<std::mutex> lock(rom_load_mutex);
+        char previous_dir[4096];
+        if (getcwd(previous_dir, sizeof previous_dir) == nullptr || chdir(rom_dir) != 0) {
+            return -2;
+        }
+        top->eval();
+        if (chdir(previous_dir) != 0) return -2;
+    }
 
     std::mt19937_64 random(seed);
     std::bernoulli_distribution stall(stall_probability);
