@@ -1,0 +1,111 @@
+"""Chi-square goodness of fit of sampled GGX visible normals, in the manner of Mitsuba 3's
+chi2 test (ALGORITHMS.md section 5), on the alpha-independent hemisphere stage.
+
+Each half-vector m is mapped back to the stretched frame, n = normalize(m_x / alpha, m_y /
+alpha, m_z), whose density is p(n) = 2 max(0, ws.n) / (pi (1 + ws_z)) for n_z > 0 and 0 below
+(ws the stretched view). That density is smooth, so a fixed 4 x 4 Gauss-Legendre rule per cell
+integrates it accurately for every alpha, where integrating the VNDF itself fails for alpha
+<= 0.05 (a spike). Cells: phi in [-pi, pi] x cos(theta) in [-1, 1], area preserving; cells
+expected below 5 are pooled (sorted by expectation) until the pool reaches 5; dof = terms - 1;
+any sample in a zero-expectation cell rejects outright.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.stats import chi2
+
+PHI_CELLS = 64
+COS_CELLS = 128
+POOL_MINIMUM = 5.0
+GAUSS_NODES, GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(4)
+
+
+@dataclass
+class Chi2Result:
+    statistic: float
+    dof: int
+    p_value: float
+    observed: np.ndarray  # (COS_CELLS, PHI_CELLS) counts
+    expected: np.ndarray  # same shape, N x cell integral
+    zero_cell_hits: int
+
+    def rejects(self, significance: float) -> bool:
+        return self.zero_cell_hits > 0 or self.p_value < significance
+
+
+def stretched_view(alpha: float, wi: np.ndarray) -> np.ndarray:
+    ws = np.array([alpha * wi[0], alpha * wi[1], wi[2]], dtype=np.float64)
+    return ws / np.linalg.norm(ws)
+
+
+def to_hemisphere(m: np.ndarray, alpha: float) -> np.ndarray:
+    """Half-vectors (N, 3) to stretched-frame directions n = normalize(m_xy / alpha, m_z)."""
+    n = np.asarray(m, dtype=np.float64) / np.array([alpha, alpha, 1.0])
+    return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+
+def hemisphere_pdf(n: np.ndarray, ws: np.ndarray) -> np.ndarray:
+    """p(n) = 2 max(0, ws.n) / (pi (1 + ws_z)) on n_z > 0, 0 below; integrates to 1."""
+    return np.where(n[..., 2] > 0, 2.0 * np.maximum(0.0, n @ ws) / (np.pi * (1.0 + ws[2])), 0.0)
+
+
+def histogram(n: np.ndarray) -> np.ndarray:
+    phi = np.arctan2(n[:, 1], n[:, 0])
+    phi_index = np.clip(((phi + np.pi) / (2 * np.pi) * PHI_CELLS).astype(int), 0, PHI_CELLS - 1)
+    cos_index = np.clip(((n[:, 2] + 1.0) / 2.0 * COS_CELLS).astype(int), 0, COS_CELLS - 1)
+    counts = np.zeros((COS_CELLS, PHI_CELLS), dtype=np.int64)
+    np.add.at(counts, (cos_index, phi_index), 1)
+    return counts
+
+
+def cell_integrals(ws: np.ndarray) -> np.ndarray:
+    """Integral of p over each (cos theta, phi) cell, 4 x 4 Gauss-Legendre per cell."""
+    phi_edges = np.linspace(-np.pi, np.pi, PHI_CELLS + 1)
+    cos_edges = np.linspace(-1.0, 1.0, COS_CELLS + 1)
+    phi_half, cos_half = np.diff(phi_edges)[0] / 2, np.diff(cos_edges)[0] / 2
+    phi = (phi_edges[:-1, None] + phi_half * (1 + GAUSS_NODES)[None, :])  # (PHI, 4)
+    cos = (cos_edges[:-1, None] + cos_half * (1 + GAUSS_NODES)[None, :])  # (COS, 4)
+    sin = np.sqrt(np.maximum(0.0, 1.0 - cos**2))
+    n = np.stack(np.broadcast_arrays(
+        sin[:, None, :, None] * np.cos(phi)[None, :, None, :],
+        sin[:, None, :, None] * np.sin(phi)[None, :, None, :],
+        cos[:, None, :, None] + 0 * phi[None, :, None, :]), axis=-1)  # (COS, PHI, 4, 4, 3)
+    weights = GAUSS_WEIGHTS[:, None] * GAUSS_WEIGHTS[None, :] * phi_half * cos_half
+    return np.sum(hemisphere_pdf(n, ws) * weights, axis=(2, 3))
+
+
+def chi2_test(m: np.ndarray, alpha: float, wi: np.ndarray) -> Chi2Result:
+    """Chi-square test of half-vectors m (N, 3, floats) sampled for one (alpha, wi)."""
+    ws = stretched_view(alpha, np.asarray(wi, dtype=np.float64))
+    observed = histogram(to_hemisphere(m, alpha))
+    expected = cell_integrals(ws) * len(m)
+    zero = expected <= 0
+    zero_hits = int(observed[zero].sum())
+    order = np.argsort(expected[~zero], kind="stable")
+    exp_sorted, obs_sorted = expected[~zero][order], observed[~zero][order]
+    terms, pool_e, pool_o, statistic = 0, 0.0, 0.0, 0.0
+    for e, o in zip(exp_sorted.tolist(), obs_sorted.tolist(), strict=True):
+        if pool_e > 0 or e < POOL_MINIMUM:  # pool the small cells, smallest first
+            pool_e += e
+            pool_o += o
+            if pool_e >= POOL_MINIMUM:
+                statistic += (pool_o - pool_e) ** 2 / pool_e
+                terms += 1
+                pool_e = pool_o = 0.0
+            continue
+        statistic += (o - e) ** 2 / e
+        terms += 1
+    if pool_e > 0:
+        statistic += (pool_o - pool_e) ** 2 / pool_e
+        terms += 1
+    dof = max(terms - 1, 1)
+    return Chi2Result(statistic, dof, float(chi2.sf(statistic, dof)), observed, expected,
+                      zero_hits)
+
+
+def sidak(significance: float, tests: int) -> float:
+    """Per-test significance so that `tests` independent tests reject with `significance`."""
+    return 1.0 - (1.0 - significance) ** (1.0 / tests)

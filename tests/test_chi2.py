@@ -1,0 +1,108 @@
+"""Chi-square goodness of fit of VNDF samples (scoreboards/chi2_vndf.py): the golden sampler is
+accepted at its nominal rate, deliberate mistakes are rejected, and the RTL (through the batch
+runner, 10^6 samples per configuration) is tested over a grid of (alpha, view angle) with the
+Sidak correction."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sampler_uvm.dut import batch, model
+from sampler_uvm.scoreboards import chi2_vndf, golden
+from sampler_uvm.sequences import stimulus
+
+SIGNIFICANCE = 0.01
+GRID = [(alpha, theta) for alpha in (0.02, 0.05, 0.5, 0.9) for theta in (0.0, 45.0, 80.0)]
+PER_TEST = chi2_vndf.sidak(SIGNIFICANCE, len(GRID))
+SAMPLES = 10**6
+
+
+def _view(theta_degrees: float) -> np.ndarray:
+    theta = np.radians(theta_degrees)
+    return np.array([np.sin(theta), 0.0, np.cos(theta)])
+
+
+def _golden(rng, n, alpha, wi, sampler=golden.vndf_caps):
+    return sampler(rng.random(n), rng.random(n), alpha, np.tile(wi, (n, 1)))
+
+
+def _signed_read_caps(u0, u1, alpha, wi):
+    """The paper's u > 0.51 failure: u1 >= 0.5 read as a signed Q1.31 value (u1 - 1)."""
+    return golden.vndf_caps(u0, np.where(u1 >= 0.5, u1 - 1.0, u1), alpha, wi)
+
+
+def _no_unstretch_caps(u0, u1, alpha, wi):
+    """Caps with the final unstretch left out: m = normalize(h)."""
+    return golden.vndf_caps(u0, u1, 1.0, wi * np.array([alpha, alpha, 1.0]))
+
+
+def test_golden_sampler_accepted_over_the_grid(sampler_seed):
+    rng = np.random.default_rng(sampler_seed)
+    for alpha, theta in GRID:
+        result = chi2_vndf.chi2_test(_golden(rng, SAMPLES, alpha, _view(theta)), alpha,
+                                     _view(theta))
+        assert not result.rejects(PER_TEST), (alpha, theta, result.p_value, result.zero_cell_hits)
+
+
+def test_golden_false_positive_rate_is_nominal(sampler_seed, figures):
+    """Over 200 seeds at 10^5 samples the rejection rate at 0.01 is binomially consistent with
+    0.01 (the 99.9% interval of Binomial(200, 0.01) is 0..7)."""
+    alpha, wi = 0.3, _view(30.0)
+    rejected = sum(
+        chi2_vndf.chi2_test(_golden(np.random.default_rng(sampler_seed * 1000 + k), 10**5,
+                                    alpha, wi), alpha, wi).rejects(SIGNIFICANCE)
+        for k in range(200))
+    figures.append(f"chi2 golden false-positive rate at 0.01: {rejected}/200")
+    assert rejected <= 7
+
+
+@pytest.mark.parametrize("mistake", ["alpha_times_1.02", "no_unstretch", "u_signed_read"])
+def test_mistakes_are_rejected(mistake, sampler_seed):
+    rng = np.random.default_rng(sampler_seed)
+    for alpha, theta in [(0.05, 60.0), (0.5, 45.0)]:
+        wi = _view(theta)
+        if mistake == "alpha_times_1.02":
+            m = _golden(rng, SAMPLES, alpha * 1.02, wi)
+        elif mistake == "no_unstretch":
+            m = _golden(rng, SAMPLES, alpha, wi, _no_unstretch_caps)
+        else:
+            m = _golden(rng, SAMPLES, alpha, wi, _signed_read_caps)
+        result = chi2_vndf.chi2_test(m, alpha, wi)
+        assert result.rejects(PER_TEST), (mistake, alpha, theta, result.p_value)
+
+
+def _rtl_p_values(config, seed):
+    rng = np.random.default_rng(seed)
+    values = []
+    for alpha, theta in GRID:
+        alpha_q31, wi_q31 = int(stimulus.q31(alpha)), stimulus.q31(_view(theta))
+        # random pixels and indices: every request its own scramble, so samples are independent
+        index = rng.integers(0, 1 << 32, SAMPLES, dtype=np.uint64)
+        pixel = rng.integers(0, 1 << 32, SAMPLES, dtype=np.uint64)
+        h, error = batch.run_batch(index, pixel, np.full(SAMPLES, alpha_q31),
+                                   np.tile(wi_q31, (SAMPLES, 1)), config, seed=seed)
+        assert not error.any()
+        result = chi2_vndf.chi2_test(h / 2.0**31, alpha_q31 / 2.0**31, wi_q31 / 2.0**31)
+        values.append((alpha, theta, result.p_value, result.zero_cell_hits))
+    return values
+
+
+@pytest.mark.rtl
+def test_rtl_high_precision_passes_chi2(sampler_seed, figures):
+    values = _rtl_p_values(model.HIGH_PRECISION_CONFIG, sampler_seed)
+    figures.append("chi2 RTL high_precision p-values: " + ", ".join(
+        f"a{a}/{t:.0f}deg {p:.1e}" for a, t, p, _ in values) + f" (Sidak per test {PER_TEST:.1e})")
+    bad = [v for v in values if v[2] < PER_TEST or v[3]]
+    assert not bad, f"rejected (alpha, theta, p, zero-cell hits): {bad}; seed {sampler_seed}"
+
+
+@pytest.mark.rtl
+def test_rtl_paper_config_measured(sampler_seed, figures):
+    """The paper's 10-bit nearest-entry sin/cos table: recorded, not asserted to pass. At 10^6
+    samples its azimuth quantization (pi / 1024) is visible to the test at small alpha."""
+    values = _rtl_p_values(model.PAPER_CONFIG, sampler_seed)
+    rejected = [f"a{a}/{t:.0f}deg {p:.1e}" for a, t, p, z in values if p < PER_TEST or z]
+    figures.append(f"chi2 RTL paper config: {len(rejected)} of {len(values)} grid points "
+                   f"rejected at Sidak {PER_TEST:.1e}: {', '.join(rejected) or 'none'}")
+    assert all(z == 0 for *_, z in values), "RTL samples in zero-density cells"
