@@ -100,10 +100,10 @@ def _bit_length_below_2_53(x) -> np.ndarray:
 def bit_length(x) -> np.ndarray:
     """Position of the leading one plus one (0 for 0), for values below 2^64."""
     x = np.asarray(x, dtype=np.uint64)
-    # x without its low 11 bits has at most 53 significant bits, so float64 holds it exactly;
-    # the low 11 bits alone decide when x < 2^11
-    high = _bit_length_below_2_53(x & np.uint64(~0x7FF & 0xFFFFFFFFFFFFFFFF))
-    return np.maximum(high, _bit_length_below_2_53(x & np.uint64(0x7FF)), out=high)
+    # at 2^53 and above, x without its low 11 bits keeps its leading one and has at most 53
+    # significant bits, so float64 holds it exactly; below, float64 holds x itself
+    exact = np.where(x >> np.uint64(53) != 0, x & np.uint64(~0x7FF & 0xFFFFFFFFFFFFFFFF), x)
+    return _bit_length_below_2_53(exact)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -305,7 +305,7 @@ def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True)
         c *= mant
         c += half
         c >>= shift_out
-        out.append(np.minimum(np.maximum(c, -Q31_ONE, out=c), Q31_ONE, out=c))
+        out.append(np.clip(c, -Q31_ONE, Q31_ONE, out=c))
     zero = magnitude_bits == 0
     if zero.any():
         out[0][zero] = 0
@@ -389,7 +389,9 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig,
     u1 = np.asarray(u1_u32).astype(np.uint64)
     alpha = np.asarray(alpha_q31, dtype=np.int64)
     v, error = _stretched_view(alpha, wi_q31)
-    ws_x, ws_y, ws_z = _norm3(*v, config, 32)
+    # alpha < 1 keeps alpha wi_xy above -2^31, so only wi_z can need norm3's saturation
+    v_x, v_y, v_z = v
+    ws_x, ws_y, ws_z = _norm3(v_x, v_y, np.maximum(v_z, -Q31_ONE), config, 32, saturate=False)
 
     # 1 - z = u1 (1 + ws_z) and h_z = z + ws_z = (1 - u1)(1 + ws_z), both exact at 2^-63:
     # computing h_z directly avoids the cancellation of z + ws_z as u1 -> 1.
