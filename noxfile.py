@@ -84,6 +84,8 @@ def bench(session: nox.Session) -> None:
     _install(session)
     session.run("python", "-m", "sampler_uvm.dut.bench_model")
     session.run("python", "-m", "sampler_uvm.env.bench_env")
+    session.run("python", "-m", "sampler_uvm.dut.bench_batch")
+    session.run("python", "-m", "sampler_uvm.scoreboards.bench_discrepancy")
 
 
 @nox.session(python=PYTHON)
