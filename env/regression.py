@@ -115,8 +115,10 @@ def main() -> int:
         database = report.merge(files, args.out / "coverage" / "merged.yml")
         page = report.write_html(database, args.out / "reports" / "coverage" / "index.html")
         missing = report.unmet(database)
-        print(f"coverage of {len(files)} runs: {page}; {len(missing)} bins below goal")
-        for line in missing:
+        print(f"coverage of {len(files)} runs: {page}; {len(missing)} bins below goal"
+              + (" (goals apply to the full regression, not to a soak alone)" if args.soak
+                 else ""))
+        for line in [] if args.soak else missing:
             print(f"  below goal: {line}")
     print(f"{len(rows) - len(failed)} passed, {len(failed)} failed")
     return 1 if failed or (missing and not args.soak) else 0
