@@ -14,7 +14,7 @@ import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
 from sampler_uvm.dut import toolchain
-from sampler_uvm.env.config import ENV_VARIABLE, EnvConfig
+from sampler_uvm.env.config import EnvConfig
 from sampler_uvm.env.runner import default_build_root, run_env_test
 
 TARGET_RATIO = 0.5
@@ -23,19 +23,6 @@ TARGET_RATIO = 0.5
 def _test_seconds(run_dir: Path) -> float:
     cases = ElementTree.parse(run_dir / "results.xml").getroot().iter("testcase")
     return sum(float(case.get("time", 0)) for case in cases)
-
-
-def run_bare_loop(config: EnvConfig, build_root: Path) -> Path:
-    spec = toolchain.BuildSpec(config.toplevel, config.simulator, config.rtl)
-    runner, build_dir = toolchain.build(spec, build_root / "builds")
-    run_dir = build_root / "runs" / f"bare-loop-{config.simulator}"
-    run_dir.mkdir(parents=True, exist_ok=True)
-    for rom in build_dir.glob("*.hex"):
-        (run_dir / rom.name).write_bytes(rom.read_bytes())
-    runner.test(test_module="sampler_uvm.env.bare_loop", test_filter=r"\bBareLoop$",
-                hdl_toplevel=config.toplevel, build_dir=build_dir, test_dir=run_dir,
-                extra_env={ENV_VARIABLE: config.to_json()}, log_file=run_dir / "sim.log")
-    return run_dir
 
 
 def main() -> None:
@@ -50,8 +37,11 @@ def main() -> None:
     env = run_env_test("SoakTest", config, build_root, run_name=f"bench-env-{args.simulator}")
     if not env.passed:
         raise SystemExit(f"environment run failed:\n{env.tail()}")
-    bare_dir = run_bare_loop(config, build_root)
-    env_seconds, bare_seconds = _test_seconds(env.run_dir), _test_seconds(bare_dir)
+    bare = run_env_test("BareLoop", config, build_root, run_name=f"bare-loop-{args.simulator}",
+                        test_module="sampler_uvm.env.bare_loop")
+    if not bare.passed:
+        raise SystemExit(f"bare loop failed:\n{bare.tail()}")
+    env_seconds, bare_seconds = _test_seconds(env.run_dir), _test_seconds(bare.run_dir)
     env_rate, bare_rate = args.count / env_seconds, args.count / bare_seconds
     print(f"seed {args.seed}, {args.count} requests, {args.simulator}")
     print(f"{'':28s} {'seconds':>9s} {'requests/s':>11s}")

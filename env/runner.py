@@ -30,7 +30,8 @@ class EnvResult:
 
 
 def run_env_test(test: str, config: EnvConfig, build_root: Path, run_name: str | None = None,
-                 rtl_dir: Path = toolchain.RTL_DIR, waves: bool = False) -> EnvResult:
+                 rtl_dir: Path = toolchain.RTL_DIR, waves: bool = False,
+                 test_module: str = TEST_MODULE) -> EnvResult:
     spec = toolchain.BuildSpec(config.toplevel, config.simulator, config.rtl, waves=waves,
                                rtl_dir=rtl_dir)
     runner, build_dir = toolchain.build(spec, build_root / "builds")
@@ -40,7 +41,7 @@ def run_env_test(test: str, config: EnvConfig, build_root: Path, run_name: str |
         (run_dir / rom.name).write_bytes(rom.read_bytes())
     log_file = run_dir / "sim.log"
     try:
-        results = runner.test(test_module=TEST_MODULE, test_filter=rf"\b{test}$",
+        results = runner.test(test_module=test_module, test_filter=rf"\b{test}$",
                               hdl_toplevel=config.toplevel, build_dir=build_dir,
                               test_dir=run_dir, extra_env={ENV_VARIABLE: config.to_json()},
                               waves=waves, log_file=log_file)
