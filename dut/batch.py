@@ -61,11 +61,46 @@ def _library(config: SamplerConfig, build_root: Path) -> tuple[ctypes.CDLL, Path
     handle.run_batch.restype = ctypes.c_int64
     handle.run_batch.argtypes = [ctypes.c_char_p, ctypes.c_void_p, ctypes.c_uint64,
                                  ctypes.c_void_p, ctypes.c_double, ctypes.c_uint64]
+    handle.run_batch_u.restype = ctypes.c_int64
+    handle.run_batch_u.argtypes = [ctypes.c_char_p, ctypes.c_void_p, ctypes.c_uint64,
+                                   ctypes.c_void_p, ctypes.c_int]
     return handle, build_dir
 
 
 def default_build_root() -> Path:
     return Path("build") / "batch"
+
+
+def _pack_requests(sample_index, pixel_id, alpha_q31, wi_q31) -> np.ndarray:
+    n = len(sample_index)
+    requests = np.empty((n, 6), dtype=np.uint32)
+    requests[:, 0] = np.asarray(sample_index, dtype=np.uint64)
+    requests[:, 1] = np.asarray(pixel_id, dtype=np.uint64)
+    requests[:, 2] = np.asarray(alpha_q31, dtype=np.int64).astype(np.uint32)
+    requests[:, 3:] = np.asarray(wi_q31, dtype=np.int64).astype(np.uint32)
+    return requests
+
+
+# The scrambled point leaves the per-dimension scramblers after seeds (2) + shuffle (4) + Sobol
+# (2) + scramble (4) = 12 stages of sampler_latency.vh: valid_pipeline bit 11.
+U_STAGE_VALID_BIT = 11
+
+
+def run_batch_u(sample_index, pixel_id, config: SamplerConfig = PAPER_CONFIG,
+                build_root: Path | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(u0, u1) as u32, read from the RTL's scrambler registers for each request: the points
+    the GGX core is given, for the statistics of the Sobol stage (nets, discrepancy)."""
+    handle, build_dir = _library(config, (build_root or default_build_root()).resolve())
+    n = len(sample_index)
+    requests = _pack_requests(sample_index, pixel_id, np.full(n, 1 << 30),
+                              np.tile([0, 0, (1 << 31) - 1], (n, 1)))
+    u = np.zeros((n, 2), dtype=np.uint32)
+    cycles = handle.run_batch_u(str(build_dir).encode(), requests.ctypes.data, n, u.ctypes.data,
+                                U_STAGE_VALID_BIT)
+    if cycles < 0:
+        raise RuntimeError(f"batch runner u probe returned {cycles} (-1: hang, -2: cannot enter "
+                           f"{build_dir})")
+    return u[:, 0], u[:, 1]
 
 
 def run_batch(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG,
@@ -80,11 +115,7 @@ def run_batch(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig =
     """
     handle, build_dir = _library(config, (build_root or default_build_root()).resolve())
     n = len(sample_index)
-    requests = np.empty((n, 6), dtype=np.uint32)
-    requests[:, 0] = np.asarray(sample_index, dtype=np.uint64)
-    requests[:, 1] = np.asarray(pixel_id, dtype=np.uint64)
-    requests[:, 2] = np.asarray(alpha_q31, dtype=np.int64).astype(np.uint32)
-    requests[:, 3:] = np.asarray(wi_q31, dtype=np.int64).astype(np.uint32)
+    requests = _pack_requests(sample_index, pixel_id, alpha_q31, wi_q31)
     responses = np.zeros((n, 6), dtype=np.uint32)
     # One model per core, each on a contiguous share (ctypes releases the GIL during the call).
     shares = np.array_split(np.arange(n), max(1, min(workers or os.cpu_count() or 1, n)))

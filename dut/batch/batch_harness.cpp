@@ -3,7 +3,8 @@
 // Built as a shared library by dut/batch.py and called through ctypes:
 //   requests:  n x 6 uint32 {sample_index, pixel_id, alpha, wi_x, wi_y, wi_z}
 //   responses: n x 6 uint32 {h_x, h_y, h_z, error, pixel_id, sample_index}
-// Returns the number of clock cycles used, or -1 if the responses stopped coming (a hang).
+// Returns the number of clock cycles used, -1 if the responses stopped coming (a hang), -2 if
+// the ROM folder cannot be entered. run_batch_u (below) probes the scrambled Sobol point.
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -11,6 +12,7 @@
 #include <unistd.h>
 
 #include "Vaxis_vndf_sampler.h"
+#include "Vaxis_vndf_sampler___024root.h"  // the u probe reads two internal registers
 #include "verilated.h"
 
 namespace {
@@ -34,12 +36,9 @@ void falling_edge(Vaxis_vndf_sampler& top, VerilatedContext& context) {
     context.timeInc(1);
 }
 
-}  // namespace
-
-extern "C" int64_t run_batch(const char* rom_dir, const uint32_t* requests, uint64_t count,
-                             uint32_t* responses, double stall_probability, uint64_t seed) {
-    auto context = std::make_unique<VerilatedContext>();
-    auto top = std::make_unique<Vaxis_vndf_sampler>(context.get());
+// A model out of reset, its ROMs loaded from rom_dir; nullptr if rom_dir cannot be entered.
+std::unique_ptr<Vaxis_vndf_sampler> make_model(VerilatedContext& context, const char* rom_dir) {
+    auto top = std::make_unique<Vaxis_vndf_sampler>(&context);
     top->clk = 0;
     top->rst = 1;
     top->s_axis_tvalid = 0;
@@ -49,31 +48,47 @@ extern "C" int64_t run_batch(const char* rom_dir, const uint32_t* requests, uint
         std::lock_guard<std::mutex> lock(rom_load_mutex);
         char previous_dir[4096];
         if (getcwd(previous_dir, sizeof previous_dir) == nullptr || chdir(rom_dir) != 0) {
-            return -2;
+            return nullptr;
         }
         top->eval();
-        if (chdir(previous_dir) != 0) return -2;
+        if (chdir(previous_dir) != 0) return nullptr;
     }
-
-    std::mt19937_64 random(seed);
-    std::bernoulli_distribution stall(stall_probability);
     for (int i = 0; i < kResetCycles; ++i) {
-        rising_edge(*top, *context);
-        falling_edge(*top, *context);
+        rising_edge(*top, context);
+        falling_edge(*top, context);
     }
     top->rst = 0;
+    return top;
+}
+
+void offer(Vaxis_vndf_sampler& top, const uint32_t* request) {
+    top.s_axis_tdata = (uint64_t(request[1]) << 32) | request[0];
+    for (int word = 0; word < 4; ++word) top.s_axis_tuser[word] = request[2 + word];
+    top.s_axis_tlast = 0;
+}
+
+uint32_t reverse32(uint32_t value) {
+    uint32_t out = 0;
+    for (int bit = 0; bit < 32; ++bit) out |= ((value >> bit) & 1u) << (31 - bit);
+    return out;
+}
+
+}  // namespace
+
+extern "C" int64_t run_batch(const char* rom_dir, const uint32_t* requests, uint64_t count,
+                             uint32_t* responses, double stall_probability, uint64_t seed) {
+    auto context = std::make_unique<VerilatedContext>();
+    auto top = make_model(*context, rom_dir);
+    if (!top) return -2;
+    std::mt19937_64 random(seed);
+    std::bernoulli_distribution stall(stall_probability);
 
     uint64_t sent = 0, received = 0, cycles = 0, quiet = 0;
     while (received < count) {
         // clock low: offer the next request and decide tready, then read the handshakes the
         // coming rising edge will see (s_axis_tready depends on m_axis_tready combinationally)
         const bool offering = sent < count;
-        if (offering) {
-            const uint32_t* request = requests + 6 * sent;
-            top->s_axis_tdata = (uint64_t(request[1]) << 32) | request[0];
-            for (int word = 0; word < 4; ++word) top->s_axis_tuser[word] = request[2 + word];
-            top->s_axis_tlast = 0;
-        }
+        if (offering) offer(*top, requests + 6 * sent);
         top->s_axis_tvalid = offering;
         top->m_axis_tready = stall_probability > 0.0 ? !stall(random) : 1;
         falling_edge(*top, *context);
@@ -92,6 +107,37 @@ extern "C" int64_t run_batch(const char* rom_dir, const uint32_t* requests, uint
         rising_edge(*top, *context);
         sent += accepted;
         ++cycles;
+    }
+    top->final();
+    return int64_t(cycles);
+}
+
+// The u probe: the same stream without backpressure, recording the RTL's (u0, u1) as they leave
+// the per-dimension scramblers (rev of their last Laine-Karras register) when the valid bit of
+// that stage, valid_bit, is set. u_out: n x 2 uint32.
+extern "C" int64_t run_batch_u(const char* rom_dir, const uint32_t* requests, uint64_t count,
+                               uint32_t* u_out, int valid_bit) {
+    auto context = std::make_unique<VerilatedContext>();
+    auto top = make_model(*context, rom_dir);
+    if (!top) return -2;
+    auto* root = top->rootp;
+    uint64_t sent = 0, captured = 0, cycles = 0;
+    while (captured < count) {
+        const bool offering = sent < count;
+        if (offering) offer(*top, requests + 6 * sent);
+        top->s_axis_tvalid = offering;
+        top->m_axis_tready = 1;
+        falling_edge(*top, *context);
+        const bool accepted = offering && top->s_axis_tready;
+        rising_edge(*top, *context);
+        sent += accepted;
+        if ((root->axis_vndf_sampler__DOT__valid__DOT__valid_q >> valid_bit) & 1u) {
+            u_out[2 * captured] = reverse32(root->axis_vndf_sampler__DOT__scramble_u0__DOT__lk_q4);
+            u_out[2 * captured + 1] =
+                reverse32(root->axis_vndf_sampler__DOT__scramble_u1__DOT__lk_q4);
+            ++captured;
+        }
+        if (++cycles > count + kHangCycles) return -1;
     }
     top->final();
     return int64_t(cycles);
