@@ -50,7 +50,18 @@ def regression(session: nox.Session) -> None:
     _install(session)
     session.run("pytest", "tests/test_rtl.py", "tests/test_accuracy.py", "-m", "not slow",
                 "-k", "not icarus")
-    session.run("python", "-m", "sampler_uvm.env.regression", *session.posargs)
+    session.run("python", "-m", "sampler_uvm.env.regression", *session.posargs,
+                success_codes=[0, 1])  # the report is built either way; the status follows
+    session.run("python", "-m", "sampler_uvm.reports.build_report")
+    session.run("python", "-c", "import json, sys; rows = json.load(open('build/env/"
+                "regression.json')); sys.exit(0 if all(r['passed'] for r in rows) else 1)")
+
+
+@nox.session(python=PYTHON)
+def report(session: nox.Session) -> None:
+    """reports/<run>/index.html from the last regression's outputs (nox -s report -- --run X)."""
+    _install(session)
+    session.run("python", "-m", "sampler_uvm.reports.build_report", *session.posargs)
 
 
 @nox.session(python=PYTHON)

@@ -11,6 +11,7 @@ command that reproduces it.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from dataclasses import dataclass
@@ -107,6 +108,11 @@ def main() -> int:
     for name, seed, result, seconds, _ in rows:
         print(f"{name:60s} {seed:5d} {'PASS' if result.passed else 'FAIL':>7s} {seconds:8.1f}")
     failed = [r for r in rows if not r[2].passed]
+    summary = [{"case": name, "seed": seed, "simulator": config.simulator, "level": config.level,
+                "rtl": config.rtl.name, "passed": result.passed, "seconds": round(seconds, 1),
+                "run_dir": str(result.run_dir), "reproduce": config.repro}
+               for name, seed, result, seconds, config in rows]
+    (args.out / "regression.json").write_text(json.dumps(summary, indent=1))
     for name, seed, result, _, config in failed:
         print(f"FAILED {name} seed {seed}: log {result.run_dir / 'sim.log'}; reproduce: "
               f"{config.repro}")

@@ -9,6 +9,7 @@ compared as it arrives.
 from __future__ import annotations
 
 from collections import deque
+from pathlib import Path
 
 import cocotb
 import numpy as np
@@ -22,6 +23,7 @@ from sampler_uvm.scoreboards import accuracy
 _MASK32 = (1 << 32) - 1
 SKEW_SEARCH = 3  # request offsets tried when diagnosing a misaligned sideband
 DIAGNOSIS_WINDOW = 8  # responses compared after the first mismatch before failing
+LATENCY_FILE = "latency.csv"
 
 
 def _signed32(value: int) -> int:
@@ -315,6 +317,9 @@ class LatencyChecker(uvm_component):
             raise AssertionError(f"II: {self.count} responses took {span} cycles from the first "
                                  f"request, expected {self.count + self.latency} for II = 1; "
                                  f"reproduce: {self.config.repro}")
+        # the run folder is the simulator's working directory: the report reads this file
+        Path(LATENCY_FILE).write_text("latency_cycles\n" + "".join(f"{v}\n"
+                                                                   for v in self.latencies))
         self.logger.info(f"latency: {self.count} responses, min {min(self.latencies)} max "
                          f"{max(self.latencies)} cycles (LATENCY {self.latency})"
                          + (f"; II = 1 over {span} cycles" if gap_free else ""))

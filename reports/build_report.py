@@ -1,0 +1,255 @@
+"""The report a reviewer reads: reports/<run>/index.html, one self-contained file (no web fonts,
+scripts or styles from the network; figures inline as PNG), with a CSV beside every figure.
+
+    python -m sampler_uvm.reports.build_report [--run NAME] [--env build/env] [--seed S]
+
+Sections: run metadata and the regression's pass/fail table (from build/env/regression.json),
+functional coverage (merged from the runs' databases), the latency histogram, Fig. 5 of the
+paper from RTL points (pseudo-random, raw Sobol, Owen-scrambled, N = 1024), discrepancy
+against N with fitted slopes, VNDF observed vs expected heat maps with residuals and the
+p-value table (10^6 RTL samples per configuration), and the convergence plot.
+"""
+
+from __future__ import annotations
+
+import argparse
+import base64
+import html
+import io
+import json
+import subprocess
+from datetime import datetime, timezone
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from sampler_uvm.dut import batch, model  # noqa: E402
+from sampler_uvm.reports import coverage_html  # noqa: E402
+from sampler_uvm.scoreboards import chi2_vndf, convergence, discrepancy  # noqa: E402
+from sampler_uvm.scoreboards.scoreboard import LATENCY_FILE  # noqa: E402
+from sampler_uvm.sequences import stimulus  # noqa: E402
+
+REPORTS_DIR = Path(__file__).resolve().parent
+CHI2_CONFIGS = [(0.05, 60.0), (0.5, 45.0), (0.9, 80.0)]
+
+
+class Report:
+    def __init__(self, out_dir: Path):
+        self.out_dir = out_dir
+        self.sections: list[str] = []
+        out_dir.mkdir(parents=True, exist_ok=True)
+
+    def figure(self, name: str, fig, table: pd.DataFrame, caption: str) -> None:
+        """Inline the figure and write its numbers to name.csv."""
+        table.to_csv(self.out_dir / f"{name}.csv", index=False)
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        data = base64.b64encode(buffer.getvalue()).decode()
+        self.sections.append(f'<figure><img alt="{html.escape(name)}" src="data:image/png;base64,'
+                             f'{data}"><figcaption>{html.escape(caption)} '
+                             f'(numbers: {name}.csv)</figcaption></figure>')
+
+    def heading(self, text: str) -> None:
+        self.sections.append(f"<h2>{html.escape(text)}</h2>")
+
+    def table(self, frame: pd.DataFrame) -> None:
+        self.sections.append(frame.to_html(index=False, escape=True, border=0))
+
+    def text(self, text: str) -> None:
+        self.sections.append(f"<p>{html.escape(text)}</p>")
+
+    def write(self, title: str) -> Path:
+        page = f"""<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>{html.escape(title)}</title>
+<style>body {{ font-family: sans-serif; margin: 2em; max-width: 70em; }}
+table {{ border-collapse: collapse; margin-bottom: 1.5em; }}
+td, th {{ border: 1px solid #999; padding: 2px 6px; font-size: 12px; }}
+img {{ max-width: 100%; }} figcaption {{ font-size: 12px; color: #444; }}</style></head>
+<body><h1>{html.escape(title)}</h1>{''.join(self.sections)}</body></html>
+"""
+        path = self.out_dir / "index.html"
+        path.write_text(page)
+        return path
+
+
+def git_revision() -> str:
+    result = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True, cwd=REPORTS_DIR)
+    return result.stdout.strip() or "unknown"
+
+
+def regression_section(report: Report, env_dir: Path) -> None:
+    report.heading("Run")
+    summary_file = env_dir / "regression.json"
+    rows = json.loads(summary_file.read_text()) if summary_file.exists() else []
+    seeds = sorted({r["seed"] for r in rows})
+    simulators = sorted({r["simulator"] for r in rows})
+    report.table(pd.DataFrame([
+        ("git revision", git_revision()),
+        ("built", datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")),
+        ("seeds", ", ".join(map(str, seeds)) or "no regression run found"),
+        ("simulators", ", ".join(simulators) or "-"),
+        ("RTL configurations", f"paper {model.PAPER_CONFIG.parameters}, high precision "
+                               f"{model.HIGH_PRECISION_CONFIG.parameters}"),
+    ], columns=["item", "value"]))
+    if rows:
+        frame = pd.DataFrame(rows)[["case", "seed", "rtl", "passed", "seconds", "reproduce"]]
+        frame["passed"] = frame["passed"].map({True: "PASS", False: "FAIL"})
+        report.table(frame)
+    else:
+        report.text(f"No regression summary at {summary_file}: run nox -s regression first.")
+
+
+def coverage_section(report: Report, env_dir: Path) -> None:
+    report.heading("Functional coverage")
+    files = sorted(str(p) for p in (env_dir / "runs").glob("*/coverage.yml"))
+    if not files:
+        report.text("No coverage databases found under the runs.")
+        return
+    database = coverage_html.merge(files, report.out_dir / "coverage_merged.yml")
+    page = coverage_html.write_html(database, report.out_dir / "coverage.html")
+    body = page.read_text().split("<body>", 1)[1].rsplit("</body>", 1)[0]
+    report.sections.append(body.replace("<h1>", "<h3>").replace("</h1>", "</h3>"))
+
+
+def latency_section(report: Report, env_dir: Path) -> None:
+    files = sorted((env_dir / "runs").glob(f"*/{LATENCY_FILE}"))
+    if not files:
+        return
+    latencies = pd.concat([pd.read_csv(f) for f in files])["latency_cycles"]
+    fig, ax = plt.subplots(figsize=(7, 3))
+    ax.hist(latencies, bins=np.arange(latencies.min(), latencies.max() + 2) - 0.5, log=True)
+    ax.set_xlabel("request to response, cycles")
+    ax.set_ylabel("responses")
+    counts = latencies.value_counts().sort_index()
+    report.heading("Latency")
+    report.figure("latency", fig, pd.DataFrame({"latency_cycles": counts.index,
+                                                "responses": counts.values}),
+                  f"{len(latencies)} responses over {len(files)} runs; the minimum is the "
+                  "fixed LATENCY, the tail is backpressure")
+
+
+def point_sets(seed: int, n: int) -> dict[str, np.ndarray]:
+    """(N, 2) points in [0, 1): pseudo-random, raw Sobol (natural order) and the RTL's own
+    Owen-scrambled points of pixel 0 (batch runner u probe)."""
+    index = np.arange(n, dtype=np.uint64)
+    u0, u1 = batch.run_batch_u(index, np.zeros(n, dtype=np.uint64))
+    return {"pseudo-random": np.random.default_rng(seed).random((n, 2)),
+            "raw Sobol": np.stack([model.sobol(index, 0), model.sobol(index, 1)], -1) / 2.0**32,
+            "Owen-scrambled (RTL)": np.stack([u0, u1], -1) / 2.0**32}
+
+
+def sampling_section(report: Report, seed: int) -> None:
+    report.heading("Sampling quality of the point sets")
+    points = point_sets(seed, 1 << 12)
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4))
+    rows = []
+    for ax, (name, p) in zip(axes, points.items(), strict=True):
+        ax.scatter(p[:1024, 0], p[:1024, 1], s=1.5)
+        ax.set_title(name)
+        ax.set_aspect("equal")
+        ax.set_xlim(0, 1)
+        ax.set_ylim(0, 1)
+        rows += [{"set": name, "u0": a, "u1": b} for a, b in p[:1024]]
+    report.figure("fig5_points", fig, pd.DataFrame(rows),
+                  "Fig. 5 of the paper from RTL output: N = 1024 points")
+    sizes = [1 << k for k in range(4, 13)]
+    table = []
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for name, p in points.items():
+        values = [discrepancy.star_exact(p[:n]) for n in sizes]
+        slope = np.polyfit(np.log(sizes), np.log(values), 1)[0]
+        ax.loglog(sizes, values, marker="o", label=f"{name} (slope {slope:.2f})")
+        table += [{"set": name, "N": n, "star_discrepancy": v} for n, v in
+                  zip(sizes, values, strict=True)]
+    ax.set_xlabel("N")
+    ax.set_ylabel("L-infinity star discrepancy (exact)")
+    ax.legend()
+    report.figure("discrepancy", fig, pd.DataFrame(table),
+                  "Star discrepancy against N with fitted log-log slopes")
+
+
+def chi2_section(report: Report, seed: int, samples: int = 10**6) -> None:
+    report.heading("VNDF chi-square (hemisphere stage), RTL high-precision configuration")
+    rng = np.random.default_rng(seed)
+    rows = []
+    fig, axes = plt.subplots(len(CHI2_CONFIGS), 3, figsize=(12, 3 * len(CHI2_CONFIGS)))
+    per_test = chi2_vndf.sidak(0.01, len(CHI2_CONFIGS))
+    for row, (alpha, theta) in enumerate(CHI2_CONFIGS):
+        alpha_q31 = int(stimulus.q31(alpha))
+        wi_q31 = stimulus.q31([np.sin(np.radians(theta)), 0.0, np.cos(np.radians(theta))])
+        index = rng.integers(0, 1 << 32, samples, dtype=np.uint64)
+        pixel = rng.integers(0, 1 << 32, samples, dtype=np.uint64)
+        h, _ = batch.run_batch(index, pixel, np.full(samples, alpha_q31),
+                               np.tile(wi_q31, (samples, 1)), model.HIGH_PRECISION_CONFIG)
+        result = chi2_vndf.chi2_test(h / 2.0**31, alpha_q31 / 2.0**31, wi_q31 / 2.0**31)
+        residual = (result.observed - result.expected) / np.sqrt(np.maximum(result.expected, 1))
+        for ax, data, title in zip(axes[row], (result.observed, result.expected, residual),
+                                   ("observed", "expected", "residual / sqrt(expected)"),
+                                   strict=True):
+            image = ax.imshow(data, aspect="auto", origin="lower",
+                              extent=(-np.pi, np.pi, -1, 1))
+            ax.set_title(f"alpha {alpha}, {theta:.0f} deg: {title}", fontsize=9)
+            fig.colorbar(image, ax=ax)
+        rows.append({"alpha": alpha, "view_deg": theta, "samples": samples,
+                     "statistic": round(result.statistic, 1), "dof": result.dof,
+                     "p_value": result.p_value, "sidak_threshold": per_test,
+                     "result": "reject" if result.rejects(per_test) else "accept"})
+    report.figure("vndf_chi2", fig, pd.DataFrame(rows),
+                  "Histograms over phi (x) and cos theta (y) of the stretched-frame directions")
+    report.table(pd.DataFrame(rows))
+
+
+def convergence_section(report: Report, seed: int) -> None:
+    report.heading("Convergence")
+    alpha_q31 = int(stimulus.q31(0.5))
+    wi_q31 = stimulus.q31([np.sin(np.radians(40.0)), 0.0, np.cos(np.radians(40.0))])
+    alpha, wi = alpha_q31 / 2.0**31, wi_q31 / 2.0**31
+    reference = convergence.reference_value(alpha, wi)
+    log2_max, pixels = 14, 64
+    curves = convergence.golden_curves(alpha, wi, log2_max, pixels, seed, reference)
+    n = 1 << log2_max
+    h, _ = batch.run_batch(np.tile(np.arange(n, dtype=np.uint64), pixels),
+                           np.repeat(np.arange(pixels, dtype=np.uint64), n),
+                           np.full(n * pixels, alpha_q31), np.tile(wi_q31, (n * pixels, 1)))
+    curves.append(convergence.rtl_curve(h.reshape(pixels, n, 3), reference, log2_max))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    table = []
+    for curve in curves:
+        ax.loglog(curve.counts, curve.rmse, marker=".", label=f"{curve.method} "
+                                                              f"(slope {curve.slope:.2f})")
+        table += [{"method": curve.method, "N": int(c), "rmse": r}
+                  for c, r in zip(curve.counts, curve.rmse, strict=True)]
+    ax.set_xlabel("samples per pixel")
+    ax.set_ylabel("RMSE over 64 pixels")
+    ax.legend(fontsize=8)
+    report.figure("convergence", fig, pd.DataFrame(table),
+                  f"RMSE of E[exp(m.d)] under the VNDF (alpha 0.5, 40 deg; reference "
+                  f"{reference:.10f} by extrapolated quadrature)")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--run", default="latest")
+    parser.add_argument("--env", type=Path, default=Path("build") / "env")
+    parser.add_argument("--seed", type=int, default=1)
+    args = parser.parse_args()
+    report = Report(REPORTS_DIR / args.run)
+    for section in (lambda r: regression_section(r, args.env),
+                    lambda r: coverage_section(r, args.env),
+                    lambda r: latency_section(r, args.env),
+                    lambda r: sampling_section(r, args.seed),
+                    lambda r: chi2_section(r, args.seed),
+                    lambda r: convergence_section(r, args.seed)):
+        section(report)
+    print(f"report: {report.write('sampler-uvm report: ' + args.run)}")
+
+
+if __name__ == "__main__":
+    main()
