@@ -18,7 +18,7 @@ import html
 import io
 import json
 import subprocess
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import matplotlib
@@ -92,7 +92,7 @@ def regression_section(report: Report, env_dir: Path) -> None:
     simulators = sorted({r["simulator"] for r in rows})
     report.table(pd.DataFrame([
         ("git revision", git_revision()),
-        ("built", datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")),
+        ("built", datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")),
         ("seeds", ", ".join(map(str, seeds)) or "no regression run found"),
         ("simulators", ", ".join(simulators) or "-"),
         ("RTL configurations", f"paper {model.PAPER_CONFIG.parameters}, high precision "
