@@ -51,3 +51,13 @@ def test_rtl_converges_like_golden(config_name, setup, figures):
                    f"{owen.rmse[-1]:.2e})")
     assert abs(rtl.slope - owen.slope) < 0.05
     assert rtl.rmse[-1] < 1.2 * owen.rmse[-1]
+
+
+def test_convergence_sees_a_wrong_sampler(setup, sampler_seed):
+    """A sampler with alpha x 1.02 converges to another value: at 2^14 samples its RMSE against
+    the reference stands far above the correct sampler's."""
+    alpha_q31, wi_q31, reference, curves = setup
+    wrong = convergence.golden_curves(alpha_q31 / 2.0**31 * 1.02, wi_q31 / 2.0**31, LOG2_MAX,
+                                      PIXELS, sampler_seed, reference)
+    owen = curves["Owen-scrambled Sobol (golden)"]
+    assert wrong[2].rmse[-1] > 10 * owen.rmse[-1]
