@@ -61,28 +61,44 @@ def histogram(n: np.ndarray) -> np.ndarray:
     return counts
 
 
-def cell_integrals(ws: np.ndarray) -> np.ndarray:
-    """Integral of p over each (cos theta, phi) cell, 4 x 4 Gauss-Legendre per cell."""
+def _cell_points(nodes: np.ndarray) -> np.ndarray:
+    """Directions at the given relative positions (in [0, 1]) of every cell, both axes:
+    shape (COS, PHI, k, k, 3)."""
     phi_edges = np.linspace(-np.pi, np.pi, PHI_CELLS + 1)
     cos_edges = np.linspace(-1.0, 1.0, COS_CELLS + 1)
-    phi_half, cos_half = np.diff(phi_edges)[0] / 2, np.diff(cos_edges)[0] / 2
-    phi = (phi_edges[:-1, None] + phi_half * (1 + GAUSS_NODES)[None, :])  # (PHI, 4)
-    cos = (cos_edges[:-1, None] + cos_half * (1 + GAUSS_NODES)[None, :])  # (COS, 4)
+    phi = phi_edges[:-1, None] + np.diff(phi_edges)[0] * nodes[None, :]  # (PHI, k)
+    cos = cos_edges[:-1, None] + np.diff(cos_edges)[0] * nodes[None, :]  # (COS, k)
     sin = np.sqrt(np.maximum(0.0, 1.0 - cos**2))
-    n = np.stack(np.broadcast_arrays(
+    return np.stack(np.broadcast_arrays(
         sin[:, None, :, None] * np.cos(phi)[None, :, None, :],
         sin[:, None, :, None] * np.sin(phi)[None, :, None, :],
-        cos[:, None, :, None] + 0 * phi[None, :, None, :]), axis=-1)  # (COS, PHI, 4, 4, 3)
-    weights = GAUSS_WEIGHTS[:, None] * GAUSS_WEIGHTS[None, :] * phi_half * cos_half
-    return np.sum(hemisphere_pdf(n, ws) * weights, axis=(2, 3))
+        cos[:, None, :, None] + 0 * phi[None, :, None, :]), axis=-1)
+
+
+def cell_integrals(ws: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(integral of p over each (cos theta, phi) cell by 4 x 4 Gauss-Legendre, and the cells
+    where p is zero throughout: below the horizon, or behind the terminator with a margin).
+
+    A cell the terminator only clips can get a zero Gauss estimate while holding some mass;
+    such cells are not called zero (they are pooled), so a sample there is no rejection."""
+    n = _cell_points((1 + GAUSS_NODES) / 2)
+    area = (2 * np.pi / PHI_CELLS) * (2.0 / COS_CELLS)
+    weights = GAUSS_WEIGHTS[:, None] * GAUSS_WEIGHTS[None, :] / 4 * area
+    integrals = np.sum(hemisphere_pdf(n, ws) * weights, axis=(2, 3))
+    # ws.n is linear in n; on a 9 x 9 grid over each cell it cannot rise by more than ~1e-4
+    # between grid points, so a maximum below -0.01 means the whole cell is behind it
+    grid = _cell_points(np.linspace(0.0, 1.0, 9))
+    below_horizon = (np.linspace(-1.0, 1.0, COS_CELLS + 1)[1:] <= 0)[:, None]
+    behind = np.max(grid @ ws, axis=(2, 3)) < -0.01
+    return integrals, below_horizon | behind
 
 
 def chi2_test(m: np.ndarray, alpha: float, wi: np.ndarray) -> Chi2Result:
     """Chi-square test of half-vectors m (N, 3, floats) sampled for one (alpha, wi)."""
     ws = stretched_view(alpha, np.asarray(wi, dtype=np.float64))
     observed = histogram(to_hemisphere(m, alpha))
-    expected = cell_integrals(ws) * len(m)
-    zero = expected <= 0
+    integrals, zero = cell_integrals(ws)
+    expected = integrals * len(m)
     zero_hits = int(observed[zero].sum())
     order = np.argsort(expected[~zero], kind="stable")
     exp_sorted, obs_sorted = expected[~zero][order], observed[~zero][order]

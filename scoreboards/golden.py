@@ -142,13 +142,22 @@ def vndf_bounded(u0, u1, alpha, wi) -> np.ndarray:
 
 
 def vndf_bounded_pdf(m, alpha, wi) -> np.ndarray:
-    """Density of vndf_bounded: 2 (wi.m) D(m) / (k wi_z + |(a wi_x, a wi_y, wi_z)|)."""
+    """Density of vndf_bounded: 2 (wi.m) D(m) / (k wi_z + |(a wi_x, a wi_y, wi_z)|) where m
+    comes from the truncated cap, 0 elsewhere. In the stretched frame m maps to n, and the cap
+    point behind it is c = 2 (n.ws) n - ws; the truncated cap keeps c_z >= -k ws_z."""
     m = np.asarray(m, dtype=np.float64)
     wi = np.asarray(wi, dtype=np.float64)
     alpha = _column(alpha, len(m))
+    k = _bounded_k(alpha, wi)
+    stretched = _stretch(wi, alpha)
+    ws = _normalize(stretched)
+    n = _normalize(np.stack([m[:, 0] / alpha, m[:, 1] / alpha, m[:, 2]], axis=-1))
+    cos_n_ws = np.sum(n * ws, axis=-1)
+    cap_z = 2.0 * cos_n_ws * n[:, 2] - ws[:, 2]
+    inside = (cos_n_ws > 0) & (cap_z >= -k * ws[:, 2])
     cos_wi_m = np.maximum(0.0, np.sum(wi * m, axis=-1))
-    denominator = _bounded_k(alpha, wi) * wi[:, 2] + np.linalg.norm(_stretch(wi, alpha), axis=-1)
-    return 2.0 * cos_wi_m * ggx_d(m, alpha) / denominator
+    denominator = k * wi[:, 2] + np.linalg.norm(stretched, axis=-1)
+    return np.where(inside, 2.0 * cos_wi_m * ggx_d(m, alpha) / denominator, 0.0)
 
 
 def angle_between(a, b) -> np.ndarray:

@@ -1,0 +1,50 @@
+"""The float64 references sample what their densities say (scoreboards/golden.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sampler_uvm.scoreboards import chi2_vndf, golden
+
+CASES = [(0.05, 30.0), (0.3, 60.0), (0.8, 85.0)]
+
+
+def _view(theta_degrees: float) -> np.ndarray:
+    theta = np.radians(theta_degrees)
+    return np.array([np.sin(theta), 0.0, np.cos(theta)])
+
+
+def _mean_within(values: np.ndarray, target: float) -> None:
+    """The sample mean is within 5 standard errors of target."""
+    error = values.std() / np.sqrt(len(values))
+    assert abs(values.mean() - target) < 5 * error + 1e-12, (values.mean(), target, error)
+
+
+@pytest.mark.parametrize("alpha, theta", CASES)
+def test_heitz_samples_the_vndf(alpha, theta, sampler_seed):
+    rng = np.random.default_rng(sampler_seed)
+    n, wi = 10**6, _view(theta)
+    m = golden.vndf_heitz(rng.random(n), rng.random(n), alpha, np.tile(wi, (n, 1)))
+    assert not chi2_vndf.chi2_test(m, alpha, wi).rejects(0.001)
+
+
+@pytest.mark.parametrize("alpha, theta", CASES)
+def test_walter_samples_its_pdf(alpha, theta, sampler_seed):
+    """E over ndf_walter samples of vndf_pdf / ndf_pdf = integral of the VNDF = 1."""
+    rng = np.random.default_rng(sampler_seed)
+    n, wi = 10**6, np.tile(_view(theta), (10**6, 1))
+    m = golden.ndf_walter(rng.random(n), rng.random(n), alpha)
+    _mean_within(golden.vndf_pdf(m, alpha, wi) / golden.ndf_pdf(m, alpha), 1.0)
+
+
+@pytest.mark.parametrize("alpha, theta", CASES)
+def test_bounded_pdf_integrates_to_one(alpha, theta, sampler_seed):
+    """E over VNDF samples of bounded_pdf / vndf_pdf = integral of the bounded pdf = 1, and
+    bounded samples never leave the VNDF's support."""
+    rng = np.random.default_rng(sampler_seed)
+    n, wi = 10**6, np.tile(_view(theta), (10**6, 1))
+    m = golden.vndf_caps(rng.random(n), rng.random(n), alpha, wi)
+    _mean_within(golden.vndf_bounded_pdf(m, alpha, wi) / golden.vndf_pdf(m, alpha, wi), 1.0)
+    bounded = golden.vndf_bounded(rng.random(n), rng.random(n), alpha, wi)
+    assert np.all(golden.vndf_pdf(bounded, alpha, wi) > 0)
