@@ -14,7 +14,7 @@ from pyuvm import ConfigDB, uvm_component
 from sampler_uvm.dut import model
 from sampler_uvm.env.axis import AxisBeat
 from sampler_uvm.env.config import EnvConfig
-from sampler_uvm.scoreboards.scoreboard import RequestTable, _Forward
+from sampler_uvm.scoreboards.scoreboard import AnalysisForward, RequestTable
 
 U_UNIFORM = [f"[{k}/16,{k + 1}/16)" for k in range(16)]
 # (label, low, high) on u in [0, 1), as u32 bounds
@@ -105,7 +105,7 @@ class SamplerCoverage(uvm_component):
         self.requests: RequestTable = ConfigDB().get(self, "", "request_table")
         self.sampled = 0
         self.previous_cycle = None
-        self.request_export = _Forward("request_export", self, self.write_request)
+        self.request_export = AnalysisForward("request_export", self, self.write_request)
 
     def write_request(self, beat: AxisBeat) -> None:
         if self.previous_cycle is not None:

@@ -29,10 +29,10 @@ from sampler_uvm.env.axis import (
 from sampler_uvm.env.config import EnvConfig
 from sampler_uvm.scoreboards.scoreboard import (
     AccuracyChecker,
+    AnalysisForward,
     InOrderScoreboard,
     LatencyChecker,
     RequestTable,
-    _Forward,
 )
 from sampler_uvm.sequences import library
 
@@ -44,7 +44,7 @@ class SamplerEnv(uvm_env):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
         self.request_table = RequestTable(self.config.level)
         ConfigDB().set(None, "*", "request_table", self.request_table)
-        self.table_export = _Forward("request_table", self, self.request_table.append)
+        self.table_export = AnalysisForward("request_table", self, self.request_table.append)
         self.scheduler = CycleScheduler("scheduler", self)
         self.sequencer = uvm_sequencer("sequencer", self)
         self.source = AxisSourceDriver("source", self)
@@ -57,8 +57,8 @@ class SamplerEnv(uvm_env):
         self.latency = LatencyChecker("latency", self)
         self.coverage = SamplerCoverage("coverage", self)
         ConfigDB().set(None, "*", "coverage", self.coverage)
-        self.occupancy_export = _Forward("occupancy_requests", self, self._request_entered)
-        self.drain_export = _Forward("occupancy_responses", self, self._response_left)
+        self.occupancy_export = AnalysisForward("occupancy_requests", self, self._request_entered)
+        self.drain_export = AnalysisForward("occupancy_responses", self, self._response_left)
 
     def connect_phase(self):
         self.source.seq_item_port.connect(self.sequencer.seq_item_export)

@@ -104,7 +104,7 @@ def expected_responses(columns: dict[str, np.ndarray], level: str,
     return [{k: lists[k][i] for k in lists} for i in range(len(m))]
 
 
-class _Forward(uvm_subscriber):
+class AnalysisForward(uvm_subscriber):
     """Hands an analysis write to one method of its parent."""
 
     def __init__(self, name, parent, method):
@@ -126,7 +126,7 @@ class InOrderScoreboard(uvm_component):
         self.answered = 0  # requests whose response has been checked (or dropped by reset)
         self.checked = 0
         self.mismatches: list[tuple[int, dict, dict, int]] = []
-        self.response_export = _Forward("response_export", self, self.write_response)
+        self.response_export = AnalysisForward("response_export", self, self.write_response)
 
     def on_reset(self, cycle: int) -> None:
         """Requests in flight when reset rises get no response."""
@@ -229,7 +229,7 @@ class AccuracyChecker(uvm_component):
         self.base = 0  # index of the first request of self.responses
         self.worst_ratio = 0.0
         self.checked = 0
-        self.response_export = _Forward("response_export", self, self.write_response)
+        self.response_export = AnalysisForward("response_export", self, self.write_response)
 
     def on_reset(self, cycle: int) -> None:
         self.check_batch()
@@ -283,8 +283,8 @@ class LatencyChecker(uvm_component):
         self.first_request = None
         self.last_response = None
         self.count = 0
-        self.request_export = _Forward("request_export", self, self.write_request)
-        self.response_export = _Forward("response_export", self, self.write_response)
+        self.request_export = AnalysisForward("request_export", self, self.write_request)
+        self.response_export = AnalysisForward("response_export", self, self.write_response)
 
     def on_reset(self, cycle: int) -> None:
         self.request_cycles.clear()
