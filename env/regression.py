@@ -51,7 +51,9 @@ CASES = [
     Case("RandomTest", "block", "random", "random", 2000),
     Case("CornersTest", "block", "random", "random", 0),
 ]
-ICARUS_CASES = [CASES[0], CASES[1], CASES[7]]
+ICARUS_CASES = [c for c in CASES if c.level == "top" and (
+    c.test in ("SmokeTest", "ResetDuringTrafficTest")
+    or (c.test == "RandomTest" and c.source == "random"))]
 SOAK = Case("SoakTest", "top", "random", "random", 100_000)
 
 
