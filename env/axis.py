@@ -161,7 +161,6 @@ class AxisSinkDriver(uvm_component):
         self.coverage = None  # set by the environment
         self.full_stall_left = 0
         self.last_stall_cycle = -1
-        self.full_stalls = 0
 
     def use_profile(self, profile: Profile) -> None:
         """Switch the backpressure profile (BackpressureTest walks through all of them)."""
@@ -177,7 +176,6 @@ class AxisSinkDriver(uvm_component):
             if self.full_stall_left == 0 and self.in_flight >= self.latency and \
                     cycle - self.last_stall_cycle > profile.period:
                 self.full_stall_left = profile.idle // 10 + 1
-                self.full_stalls += 1
             stall = self.full_stall_left > 0
             self.full_stall_left -= int(stall)
         else:

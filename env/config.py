@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 import os
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 
 from sampler_uvm.dut.model import SamplerConfig
 
@@ -70,6 +70,3 @@ class EnvConfig:
             raise RuntimeError(f"{ENV_VARIABLE} is not set: run environment tests through "
                                "sampler_uvm.env.runner (pytest tests/test_env.py)")
         return cls.from_json(text)
-
-    def with_(self, **changes) -> EnvConfig:
-        return replace(self, **changes)

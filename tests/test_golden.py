@@ -48,3 +48,17 @@ def test_bounded_pdf_integrates_to_one(alpha, theta, sampler_seed):
     _mean_within(golden.vndf_bounded_pdf(m, alpha, wi) / golden.vndf_pdf(m, alpha, wi), 1.0)
     bounded = golden.vndf_bounded(rng.random(n), rng.random(n), alpha, wi)
     assert np.all(golden.vndf_pdf(bounded, alpha, wi) > 0)
+
+
+def test_stable_vndf_pdf_equals_the_textbook_form(sampler_seed):
+    """2 max(0, wi.m) D / (wi_z + |(a wi_x, a wi_y, wi_z)|) = G1(wi) max(0, wi.m) D / wi_z, with
+    G1 = 1 / (1 + Lambda) from smith_lambda, wherever wi_z > 0."""
+    rng = np.random.default_rng(sampler_seed)
+    n = 10**4
+    alpha = rng.uniform(0.01, 1.0, n)
+    theta = rng.uniform(0.0, np.radians(89.0), n)
+    wi = np.stack([np.sin(theta), np.zeros(n), np.cos(theta)], axis=-1)
+    m = golden.vndf_caps(rng.random(n), rng.random(n), alpha, wi)
+    g1 = 1.0 / (1.0 + golden.smith_lambda(wi, alpha))
+    textbook = g1 * np.maximum(0.0, np.sum(wi * m, axis=-1)) * golden.ggx_d(m, alpha) / wi[:, 2]
+    np.testing.assert_allclose(golden.vndf_pdf(m, alpha, wi), textbook, rtol=1e-9)
