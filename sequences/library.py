@@ -8,8 +8,11 @@ import ast
 import cocotb
 import numpy as np
 from cocotb.triggers import ClockCycles
+from cocotb_coverage.coverage import coverage_db
 from pyuvm import ConfigDB, uvm_sequence
 
+from sampler_uvm.coverage import sampler_coverage as cov
+from sampler_uvm.coverage.goals import unmet_goals
 from sampler_uvm.dut import model
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.sequences.items import items_from_arrays
@@ -187,10 +190,6 @@ class CoverageDrivenSequence(RequestSequence):
         self.unreached: list[str] = []
 
     async def body(self):
-        from cocotb_coverage.coverage import coverage_db
-
-        from sampler_uvm.coverage.goals import unmet_goals
-
         rng = self.rng()
         generate = stimulus.sampler_requests if self.level == "top" else stimulus.ggx_requests
         while self.sent < self.count:
@@ -207,8 +206,6 @@ class CoverageDrivenSequence(RequestSequence):
     def steer(self, arrays: dict[str, np.ndarray], row: int, entry: str,
               rng: np.random.Generator) -> None:
         """Rewrite request row so that it lands in the bin named by entry."""
-        from sampler_uvm.coverage import sampler_coverage as cov
-
         point, _, label = entry.partition("/")
         if point.startswith("sampler.cross."):
             u1_label, other = ast.literal_eval(label)
