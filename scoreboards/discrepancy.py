@@ -2,77 +2,69 @@
 
 l2_star: Warnock's closed form, T^2 = 3^-2 - (1 / 2N) sum_i (1 - x_i^2)(1 - y_i^2)
   + (1 / N^2) sum_i sum_j (1 - max(x_i, x_j))(1 - max(y_i, y_j)), returned as sqrt(T^2) like
-  scipy.stats.qmc.discrepancy(method='L2-star'). The double sum is done in O(N log N): with the
-  points in x order, every pair i < j meets at exactly one level of a merge-sort tree, where
-  max(x) = x_j and j's y is compared with the whole left half by position in the merged order.
+  scipy.stats.qmc.discrepancy(method='L2-star'). The double sum in O(N log N) by a merge sort,
+  in double-double arithmetic (discrepancy_kernels.cpp).
 star_exact: the L-infinity star discrepancy sup_b |#{p in [0, b)} / N - vol([0, b))|, exact, by
-  checking open and closed boxes on the grid of point coordinates (plus 1); O(N^2) memory and
-  time, vectorised.
-star_brute_force: the same by the definition, O(N^3), for checking star_exact on small sets.
+  a sweep over the open and closed boxes on the grid of point coordinates (plus 1) in
+  O(N sqrt N) (discrepancy_kernels.cpp).
+star_grid: the same by O(N^2) grid counts in numpy, for checking star_exact to N ~ 4000.
+star_brute_force: the same by the definition, O(N^3), for checking both on small sets.
+
+The kernels are C++ compiled by g++ on first use into build/kernels/ (toolchain.compiled_library).
 """
 
 from __future__ import annotations
 
+import ctypes
+from functools import cache
+from pathlib import Path
+
 import numpy as np
+
+from sampler_uvm.dut import toolchain
+
+KERNELS = Path(__file__).resolve().parent / "discrepancy_kernels.cpp"
 
 
 def _as_points(points) -> tuple[np.ndarray, np.ndarray]:
     points = np.asarray(points, dtype=np.float64)
     if points.ndim != 2 or points.shape[1] != 2:
         raise ValueError(f"expected an (N, 2) array of points, got shape {points.shape}")
+    if np.any((points < 0.0) | (points > 1.0)):
+        raise ValueError("star discrepancies are of points in [0, 1]^2; got coordinates from "
+                         f"{points.min()} to {points.max()}")
     return points[:, 0], points[:, 1]
 
 
-def _pair_sum(x: np.ndarray, y: np.ndarray) -> np.longdouble:
-    """sum_i sum_j (1 - max(x_i, x_j)) (1 - max(y_i, y_j)) over all ordered pairs.
+@cache
+def _kernels() -> ctypes.CDLL:
+    library = toolchain.compiled_library(KERNELS, Path("build") / "kernels")
+    for function in (library.l2_star_squared, library.star_discrepancy):
+        function.restype = ctypes.c_double
+        function.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_uint64]
+    return library
 
-    Points in x order; at level l the blocks of 2^(l+1) consecutive points are sorted by y (a
-    stable sort of two sorted runs, linear), and each point of a block's right half meets the
-    whole left half: the left points below it in y contribute 1 - y_j, the others 1 - y_i.
-    """
-    n = len(x)
-    order = np.argsort(x, kind="stable")
-    x, y = x[order], y[order]
-    y_rank = np.empty(n, dtype=np.int64)
-    y_rank[np.argsort(y, kind="stable")] = np.arange(n)
-    # T^2 is a small difference of O(1) terms, so the sums run in extended precision
-    weight = (1.0 - y).astype(np.longdouble)
-    inner = np.zeros(n, dtype=np.longdouble)  # per j: sum over i before j of 1 - max(y_i, y_j)
-    perm = np.arange(n)  # points sorted by (block, y); blocks of size 1 to start
-    level = 0
-    while (1 << level) < n:
-        size = 1 << (level + 1)
-        block = perm // size
-        perm = perm[np.argsort(block * n + y_rank[perm], kind="stable")]
-        block = perm // size
-        left = ((perm >> level) & 1) == 0
-        left_count = np.concatenate([[0], np.cumsum(left)])
-        left_weight = np.concatenate([np.zeros(1, dtype=np.longdouble),
-                                      np.cumsum(np.where(left, weight[perm], 0))])
-        position = np.arange(n)
-        start = block * size
-        stop = np.minimum(start + size, n)
-        right = ~left
-        j, p, b0, b1 = perm[right], position[right], start[right], stop[right]
-        below = left_count[p] - left_count[b0]
-        above_weight = left_weight[b1] - left_weight[p]
-        inner[j] += below * weight[j] + above_weight
-        level += 1
-    x_weight = (1.0 - x).astype(np.longdouble)
-    return np.sum(x_weight * weight) + 2 * np.sum(x_weight * inner)
+
+def _call(kernel: str, points) -> float:
+    x, y = (np.ascontiguousarray(c) for c in _as_points(points))
+    if len(x) == 0:
+        raise ValueError("the discrepancy of an empty point set is undefined")
+    return getattr(_kernels(), kernel)(x.ctypes.data, y.ctypes.data, len(x))
 
 
 def l2_star(points) -> float:
     """L2-star discrepancy (Warnock), as scipy.stats.qmc.discrepancy(method='L2-star')."""
-    x, y = _as_points(points)
-    n = len(x)
-    single = np.sum((1.0 - x * x).astype(np.longdouble) * (1.0 - y * y))
-    t_squared = np.longdouble(1) / 9 - single / (2 * n) + _pair_sum(x, y) / (n * n)
-    return float(np.sqrt(max(t_squared, np.longdouble(0))))
+    return float(np.sqrt(max(_call("l2_star_squared", points), 0.0)))
 
 
 def star_exact(points) -> float:
-    """Exact L-infinity star discrepancy in 2-D: every box [0, a) x [0, b) with a, b on the grid
+    """Exact L-infinity star discrepancy in 2-D, O(N sqrt N) (the kernel's blocked sweep)."""
+    return _call("star_discrepancy", points)
+
+
+def star_grid(points) -> float:
+    """The exact L-infinity star discrepancy by O(N^2) grid counts, for checking star_exact at
+    sizes brute force cannot reach: every box [0, a) x [0, b) with a, b on the grid
     of coordinates plus 1, open (count x < a, y < b: vol - count is largest) and closed (count
     x <= a, y <= b: count - vol is largest)."""
     x, y = _as_points(points)
@@ -91,7 +83,7 @@ def star_exact(points) -> float:
 
 
 def star_brute_force(points) -> float:
-    """The definition, O(N^3): for checking star_exact on small sets."""
+    """The definition, O(N^3): for checking star_exact and star_grid on small sets."""
     x, y = _as_points(points)
     n = len(x)
     worst = 0.0

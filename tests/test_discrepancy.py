@@ -18,14 +18,25 @@ from sampler_uvm.scoreboards import discrepancy
 GOLDEN = Path(__file__).resolve().parents[2] / "shared" / "reference" / "golden_vectors.json"
 
 
+def _exact_sum(values) -> Fraction:
+    """The exact sum of floats: math.fsum is only correctly rounded, so its rounding error is
+    summed again (it is a float sum too) until nothing is left."""
+    rest, total = list(values), Fraction(0)
+    while (rounded := math.fsum(rest)) != 0.0:
+        total += Fraction(rounded)
+        rest.append(-rounded)
+    return total
+
+
 def _warnock_exact(points: np.ndarray) -> float:
-    """Warnock's formula with every sum exact (fsum) and the combination in rationals."""
+    """Warnock's formula over the float64 terms (as scipy forms them), every sum exact."""
     x, y = points[:, 0], points[:, 1]
     n = len(x)
-    pairs = (1 - np.maximum(x[:, None], x[None, :])) * (1 - np.maximum(y[:, None], y[None, :]))
-    t_squared = (Fraction(1, 9) - Fraction(math.fsum((1 - x * x) * (1 - y * y))) / (2 * n)
-                 + Fraction(math.fsum(pairs.ravel())) / (n * n))
-    return math.sqrt(float(t_squared))
+    pairs = sum((_exact_sum((1 - np.maximum(x[i], x)) * (1 - np.maximum(y[i], y)))
+                 for i in range(n)), Fraction(0))
+    t_squared = (Fraction(1, 9) - _exact_sum((1 - x * x) * (1 - y * y)) / (2 * n)
+                 + pairs / (n * n))
+    return math.sqrt(t_squared)
 
 
 def test_raw_sobol_16_points_match_reference():
@@ -38,14 +49,32 @@ def test_raw_sobol_16_points_match_reference():
 
 @pytest.mark.parametrize("n", [1, 2, 7, 33, 100])
 def test_star_exact_equals_brute_force(n, sampler_seed):
-    points = np.random.default_rng(sampler_seed + n).random((n, 2))
-    assert discrepancy.star_exact(points) == discrepancy.star_brute_force(points)
+    rng = np.random.default_rng(sampler_seed + n)
+    for points in (rng.random((n, 2)), np.floor(rng.random((n, 2)) * 4) / 4):  # and with ties
+        expected = discrepancy.star_brute_force(points)
+        assert discrepancy.star_exact(points) == expected, points.tolist()
+        assert discrepancy.star_grid(points) == expected, points.tolist()
+
+
+@pytest.mark.parametrize("n", [1000, 4096])
+def test_star_exact_equals_grid_counts(n, sampler_seed):
+    rng = np.random.default_rng(sampler_seed + n)
+    for points in (rng.random((n, 2)), np.floor(rng.random((n, 2)) * 64) / 64):
+        assert discrepancy.star_exact(points) == discrepancy.star_grid(points)
+
+
+def test_star_exact_rejects_what_it_cannot_measure():
+    with pytest.raises(ValueError, match="empty"):
+        discrepancy.star_exact(np.zeros((0, 2)))
+    with pytest.raises(ValueError, match=r"\[0, 1\]"):
+        discrepancy.l2_star(np.array([[0.5, 1.5]]))
 
 
 @pytest.mark.parametrize("n", [3, 64, 1024, 4096])
-def test_l2_star_equals_exact_warnock(n, sampler_seed, figures):
-    """Within 1e-12 of the exactly summed formula; scipy's float64 O(N^2) sum is itself off
-    by more than that at N = 4096 (its figure is printed beside ours)."""
+def test_l2_star_equals_exact_warnock_and_scipy(n, sampler_seed, figures):
+    """Within 1e-12 of the exactly summed formula, and of scipy wherever scipy's own float64
+    O(N^2) sum is within 1e-12 of it: at N = 4096 scipy is typically off by a few 1e-12, and
+    that is the only difference allowed (its figure is printed beside ours)."""
     points = np.random.default_rng(sampler_seed + n).random((n, 2))
     exact = _warnock_exact(points)
     ours = discrepancy.l2_star(points)
@@ -53,5 +82,4 @@ def test_l2_star_equals_exact_warnock(n, sampler_seed, figures):
     figures.append(f"L2-star N={n}: ours - exact {ours / exact - 1:+.1e} relative, scipy - exact "
                    f"{scipy_value / exact - 1:+.1e}")
     assert ours == pytest.approx(exact, rel=1e-12)
-    if n <= 64:
-        assert ours == pytest.approx(scipy_value, rel=1e-12)
+    assert abs(ours - scipy_value) <= 1e-12 * exact + abs(scipy_value - exact)
