@@ -35,6 +35,7 @@ from sampler_uvm.scoreboards.scoreboard import LATENCY_FILE  # noqa: E402
 from sampler_uvm.sequences import stimulus  # noqa: E402
 
 REPORTS_DIR = Path(__file__).resolve().parent
+DISCREPANCY_LOG2N_MAX = 16  # the exact star discrepancy of 2^16 points takes about a second
 CHI2_CONFIGS = [(0.05, 60.0), (0.5, 45.0), (0.9, 80.0)]
 
 
@@ -135,44 +136,53 @@ def latency_section(report: Report, env_dir: Path) -> None:
                   "fixed LATENCY, the tail is backpressure")
 
 
-def point_sets(seed: int, n: int) -> dict[str, np.ndarray]:
-    """(N, 2) points in [0, 1): pseudo-random, raw Sobol (natural order) and the RTL's own
-    Owen-scrambled points of pixel 0 (batch runner u probe)."""
+def point_sets(n: int) -> dict[str, np.ndarray]:
+    """(N, 2) points in [0, 1), all read from the RTL: pseudo-random (sample 0 of pixels 0 ..
+    N - 1: one Owen-scrambled point per independently seeded pixel, what a renderer taking one
+    sample per pixel gets), raw Sobol (axis_sobol, Gray order; each power-of-two prefix is the
+    natural-order set) and the Owen-scrambled points of pixel 0 (batch runner u probe)."""
     index = np.arange(n, dtype=np.uint64)
-    u0, u1 = batch.run_batch_u(index, np.zeros(n, dtype=np.uint64))
-    return {"pseudo-random": np.random.default_rng(seed).random((n, 2)),
-            "raw Sobol": np.stack([model.sobol(index, 0), model.sobol(index, 1)], -1) / 2.0**32,
-            "Owen-scrambled (RTL)": np.stack([u0, u1], -1) / 2.0**32}
+    zeros = np.zeros(n, dtype=np.uint64)
+    owen = batch.run_batch_u(index, zeros)
+    across_pixels = batch.run_batch_u(zeros, index)
+    return {"pseudo-random (RTL, sample 0 of N pixels)": np.stack(across_pixels, -1) / 2.0**32,
+            "raw Sobol (RTL axis_sobol)": batch.run_sobol(0, n) / 2.0**32,
+            "Owen-scrambled (RTL, pixel 0)": np.stack(owen, -1) / 2.0**32}
 
 
-def sampling_section(report: Report, seed: int) -> None:
+def sampling_section(report: Report) -> None:
     report.heading("Sampling quality of the point sets")
-    points = point_sets(seed, 1 << 12)
+    points = point_sets(1 << DISCREPANCY_LOG2N_MAX)
     fig, axes = plt.subplots(1, 3, figsize=(12, 4))
     rows = []
     for ax, (name, p) in zip(axes, points.items(), strict=True):
         ax.scatter(p[:1024, 0], p[:1024, 1], s=1.5)
-        ax.set_title(name)
+        ax.set_title(name, fontsize=9)
         ax.set_aspect("equal")
         ax.set_xlim(0, 1)
         ax.set_ylim(0, 1)
         rows += [{"set": name, "u0": a, "u1": b} for a, b in p[:1024]]
     report.figure("fig5_points", fig, pd.DataFrame(rows),
                   "Fig. 5 of the paper from RTL output: N = 1024 points")
-    sizes = [1 << k for k in range(4, 13)]
+    sizes = [1 << k for k in range(4, DISCREPANCY_LOG2N_MAX + 1)]
+    measures = {"L-infinity star (exact)": discrepancy.star_exact,
+                "L2-star (Warnock)": discrepancy.l2_star}
     table = []
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for name, p in points.items():
-        values = [discrepancy.star_exact(p[:n]) for n in sizes]
-        slope = np.polyfit(np.log(sizes), np.log(values), 1)[0]
-        ax.loglog(sizes, values, marker="o", label=f"{name} (slope {slope:.2f})")
-        table += [{"set": name, "N": n, "star_discrepancy": v} for n, v in
-                  zip(sizes, values, strict=True)]
-    ax.set_xlabel("N")
-    ax.set_ylabel("L-infinity star discrepancy (exact)")
-    ax.legend()
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    for ax, (measure, function) in zip(axes, measures.items(), strict=True):
+        for name, p in points.items():
+            values = [function(p[:n]) for n in sizes]
+            slope = np.polyfit(np.log(sizes), np.log(values), 1)[0]
+            ax.loglog(sizes, values, marker="o", label=f"{name.split(' (')[0]} (slope {slope:.2f})")
+            table += [{"measure": measure, "set": name, "N": n, "discrepancy": v,
+                       "fitted_slope": slope} for n, v in zip(sizes, values, strict=True)]
+        ax.set_xlabel("N")
+        ax.set_ylabel(f"{measure} discrepancy")
+        ax.legend(fontsize=8)
     report.figure("discrepancy", fig, pd.DataFrame(table),
-                  "Star discrepancy against N with fitted log-log slopes")
+                  f"Discrepancy of the RTL point sets against N = 2^4 .. 2^{DISCREPANCY_LOG2N_MAX} "
+                  "with fitted log-log slopes (pseudo-random about -0.5, nets about -1 up to "
+                  "logarithms)")
 
 
 def chi2_section(report: Report, seed: int, samples: int = 10**6) -> None:
@@ -244,7 +254,7 @@ def main() -> None:
     for section in (lambda r: regression_section(r, args.env),
                     lambda r: coverage_section(r, args.env),
                     lambda r: latency_section(r, args.env),
-                    lambda r: sampling_section(r, args.seed),
+                    sampling_section,
                     lambda r: chi2_section(r, args.seed),
                     lambda r: convergence_section(r, args.seed)):
         section(report)

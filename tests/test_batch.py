@@ -30,3 +30,21 @@ def test_batch_runner_matches_model(config_name, stall_probability, sampler_seed
     if stall_probability == 0.0:  # gap-free: one response per clock after the pipeline fills
         share = -(-len(h) // (os.cpu_count() or 1))  # the longest share, one per core
         assert batch.run_batch.last_cycles <= share + 200
+
+
+@pytest.mark.rtl
+@pytest.mark.parametrize("start, count", [(0, 1 << 16), ((1 << 32) - 5, 10), (12345, 1)])
+def test_sobol_batch_matches_model(start, count):
+    """axis_sobol through its batch harness: Gray-order points, across the index wrap too."""
+    points = batch.run_sobol(start, count)
+    index = (start + np.arange(count, dtype=np.uint64)) % (1 << 32)
+    expected = model.sobol_gray(index)
+    bad = np.nonzero(np.any(points != expected, axis=1))[0]
+    assert len(bad) == 0, (f"{len(bad)} of {count} points differ, first index {index[bad[0]]}: "
+                           f"expected {expected[bad[0]].tolist()}, got {points[bad[0]].tolist()}; "
+                           f"reproduce: python -m pytest tests/test_batch.py -k sobol")
+
+
+def test_sobol_batch_rejects_empty_command():
+    with pytest.raises(ValueError, match="1 to 2"):
+        batch.run_sobol(0, 0)
