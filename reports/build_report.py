@@ -5,9 +5,10 @@ scripts or styles from the network; figures inline as PNG), with a CSV beside ev
 
 Sections: run metadata and the regression's pass/fail table (from build/env/regression.json),
 functional coverage (merged from the runs' databases), the latency histogram, Fig. 5 of the
-paper from RTL points (pseudo-random, raw Sobol, Owen-scrambled, N = 1024), discrepancy
-against N with fitted slopes, VNDF observed vs expected heat maps with residuals and the
-p-value table (10^6 RTL samples per configuration), and the convergence plot.
+paper from RTL points (pseudo-random, raw Sobol, Owen-scrambled, N = 1024), exact L-infinity
+and L2-star discrepancy against N to 2^16 with fitted slopes, VNDF observed vs expected heat
+maps with residuals and the p-value table (10^6 RTL samples per configuration), the
+pulled-back discrepancy test of both RTL configurations, and the convergence plot.
 """
 
 from __future__ import annotations
@@ -30,13 +31,20 @@ import pandas as pd  # noqa: E402
 
 from sampler_uvm.dut import batch, model  # noqa: E402
 from sampler_uvm.reports import coverage_html  # noqa: E402
-from sampler_uvm.scoreboards import chi2_vndf, convergence, discrepancy  # noqa: E402
+from sampler_uvm.scoreboards import (  # noqa: E402
+    chi2_vndf,
+    convergence,
+    discrepancy,
+    sample_discrepancy,
+)
 from sampler_uvm.scoreboards.scoreboard import LATENCY_FILE  # noqa: E402
 from sampler_uvm.sequences import stimulus  # noqa: E402
 
 REPORTS_DIR = Path(__file__).resolve().parent
 DISCREPANCY_LOG2N_MAX = 16  # the exact star discrepancy of 2^16 points takes about a second
 CHI2_CONFIGS = [(0.05, 60.0), (0.5, 45.0), (0.9, 80.0)]
+PULL_BACK_CONFIGS = [(0.02, 0.0), (0.5, 45.0), (0.9, 80.0)]
+PULL_BACK_PIXELS, PULL_BACK_SAMPLES = 64, 1 << 12
 
 
 class Report:
@@ -216,6 +224,47 @@ def chi2_section(report: Report, seed: int, samples: int = 10**6) -> None:
     report.table(pd.DataFrame(rows))
 
 
+def sample_discrepancy_section(report: Report, seed: int) -> None:
+    report.heading("Discrepancy of the RTL's samples pulled back to the unit square")
+    rng = np.random.default_rng(seed)
+    per_test = chi2_vndf.sidak(0.01, len(PULL_BACK_CONFIGS))
+    rows, spread = [], []
+    for config in (model.HIGH_PRECISION_CONFIG, model.PAPER_CONFIG):
+        for alpha, theta in PULL_BACK_CONFIGS:
+            pixels = rng.integers(0, 1 << 32, PULL_BACK_PIXELS, dtype=np.uint64)
+            result = sample_discrepancy.rtl_test(config, alpha, theta, pixels,
+                                                 PULL_BACK_SAMPLES, rng)
+            sets = {f"RTL {config.name}": result.values}
+            if config is model.PAPER_CONFIG:
+                sets["reference (scipy)"] = result.reference
+            spread += [{"alpha": alpha, "view_deg": theta, "set": name, "T2": v}
+                       for name, values in sets.items() for v in values]
+            rows.append({"config": config.name, "alpha": alpha, "view_deg": theta,
+                         "pixels": PULL_BACK_PIXELS, "samples_per_pixel": PULL_BACK_SAMPLES,
+                         "mean_T2": result.mean_t_squared, "reference_T2": result.reference_mean,
+                         "excess": f"{result.excess:+.2%}", "p_value": result.p_value,
+                         "result": "reject" if result.rejects(per_test) else "accept"})
+    spread = pd.DataFrame(spread)
+    fig, axes = plt.subplots(1, len(PULL_BACK_CONFIGS), figsize=(12, 3.5))
+    for ax, (alpha, theta) in zip(axes, PULL_BACK_CONFIGS, strict=True):
+        here = spread[(spread.alpha == alpha) & (spread.view_deg == theta)]
+        bins = np.linspace(here.T2.min(), here.T2.max(), 160)  # shared, so spreads compare
+        for name, group in here.groupby("set"):
+            ax.hist(group.T2, bins=bins, alpha=0.6, label=name)
+        ax.set_title(f"alpha {alpha}, {theta:.0f} deg", fontsize=9)
+        ax.set_xlabel("T^2 per pixel")
+    axes[0].legend(fontsize=8)
+    report.figure("pulled_back_discrepancy", fig, spread,
+                  f"Squared L2-star discrepancy per pixel ({PULL_BACK_SAMPLES} samples) of the "
+                  "pulled-back RTL samples, beside independent reference scrambles")
+    report.text("Each pixel's samples, mapped back through the float64 inverse of the cap map, "
+                "should be its scrambled Sobol net: mean squared L2-star discrepancy against "
+                "scipy's scrambled Sobol (one-sided Welch, Sidak over the grid). The paper "
+                "configuration's excess is its 10-bit bin-centre sin/cos table "
+                "(tests/test_sample_discrepancy.py predicts it to 1%).")
+    report.table(pd.DataFrame(rows))
+
+
 def convergence_section(report: Report, seed: int) -> None:
     report.heading("Convergence")
     alpha_q31 = int(stimulus.q31(0.5))
@@ -256,6 +305,7 @@ def main() -> None:
                     lambda r: latency_section(r, args.env),
                     sampling_section,
                     lambda r: chi2_section(r, args.seed),
+                    lambda r: sample_discrepancy_section(r, args.seed),
                     lambda r: convergence_section(r, args.seed)):
         section(report)
     print(f"report: {report.write('sampler-uvm report: ' + args.run)}")

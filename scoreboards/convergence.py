@@ -62,15 +62,16 @@ def _curve(method: str, estimates: np.ndarray, reference: float, counts) -> Conv
 
 
 def golden_curves(alpha: float, wi: np.ndarray, log2_max: int, pixels: int, seed: int,
-                  reference: float) -> list[ConvergenceCurve]:
-    """Pseudo-random, raw Sobol and Owen-scrambled Sobol, all through float64 caps."""
+                  reference: float, sampler=golden.vndf_caps) -> list[ConvergenceCurve]:
+    """Pseudo-random, raw Sobol and Owen-scrambled Sobol, all through a float64 sampler (the
+    caps golden, or one of scoreboards/mistakes.py to show the figures see it)."""
     n = 1 << log2_max
     counts = [1 << k for k in range(2, log2_max + 1)]
     rng = np.random.default_rng(seed)
     tile = np.tile(wi, (n, 1))
 
     def values(u0, u1):
-        return integrand(golden.vndf_caps(u0, u1, alpha, tile))
+        return integrand(sampler(u0, u1, alpha, tile))
 
     random = np.stack([values(rng.random(n), rng.random(n)) for _ in range(pixels)])
     raw = model.sobol_gray(np.arange(n)) / 2.0**32

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from sampler_uvm.dut import batch, model
-from sampler_uvm.scoreboards import chi2_vndf, golden
+from sampler_uvm.scoreboards import chi2_vndf, golden, mistakes
 from sampler_uvm.sequences import stimulus
 
 SIGNIFICANCE = 0.01
@@ -25,16 +25,6 @@ def _view(theta_degrees: float) -> np.ndarray:
 
 def _golden(rng, n, alpha, wi, sampler=golden.vndf_caps):
     return sampler(rng.random(n), rng.random(n), alpha, np.tile(wi, (n, 1)))
-
-
-def _signed_read_caps(u0, u1, alpha, wi):
-    """The paper's u > 0.51 failure: u1 >= 0.5 read as a signed Q1.31 value (u1 - 1)."""
-    return golden.vndf_caps(u0, np.where(u1 >= 0.5, u1 - 1.0, u1), alpha, wi)
-
-
-def _no_unstretch_caps(u0, u1, alpha, wi):
-    """Caps with the final unstretch left out: m = normalize(h)."""
-    return golden.vndf_caps(u0, u1, 1.0, wi * np.array([alpha, alpha, 1.0]))
 
 
 def test_golden_sampler_accepted_over_the_grid(sampler_seed):
@@ -57,17 +47,12 @@ def test_golden_false_positive_rate_is_nominal(sampler_seed, figures):
     assert rejected <= 7
 
 
-@pytest.mark.parametrize("mistake", ["alpha_times_1.02", "no_unstretch", "u_signed_read"])
+@pytest.mark.parametrize("mistake", list(mistakes.MISTAKES))
 def test_mistakes_are_rejected(mistake, sampler_seed):
     rng = np.random.default_rng(sampler_seed)
     for alpha, theta in [(0.05, 60.0), (0.5, 45.0)]:
         wi = _view(theta)
-        if mistake == "alpha_times_1.02":
-            m = _golden(rng, SAMPLES, alpha * 1.02, wi)
-        elif mistake == "no_unstretch":
-            m = _golden(rng, SAMPLES, alpha, wi, _no_unstretch_caps)
-        else:
-            m = _golden(rng, SAMPLES, alpha, wi, _signed_read_caps)
+        m = _golden(rng, SAMPLES, alpha, wi, mistakes.MISTAKES[mistake])
         result = chi2_vndf.chi2_test(m, alpha, wi)
         assert result.rejects(PER_TEST), (mistake, alpha, theta, result.p_value)
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from sampler_uvm.dut import batch, model
-from sampler_uvm.scoreboards import convergence
+from sampler_uvm.scoreboards import convergence, mistakes
 from sampler_uvm.sequences import stimulus
 
 LOG2_MAX = 14
@@ -53,11 +53,14 @@ def test_rtl_converges_like_golden(config_name, setup, figures):
     assert rtl.rmse[-1] < 1.2 * owen.rmse[-1]
 
 
-def test_convergence_sees_a_wrong_sampler(setup, sampler_seed):
-    """A sampler with alpha x 1.02 converges to another value: at 2^14 samples its RMSE against
-    the reference stands far above the correct sampler's."""
+@pytest.mark.parametrize("mistake", list(mistakes.MISTAKES))
+def test_convergence_sees_a_wrong_sampler(mistake, setup, sampler_seed, figures):
+    """A wrong sampler converges to another value: at 2^14 samples its RMSE against the
+    reference stands far above the correct sampler's."""
     alpha_q31, wi_q31, reference, curves = setup
-    wrong = convergence.golden_curves(alpha_q31 / 2.0**31 * 1.02, wi_q31 / 2.0**31, LOG2_MAX,
-                                      PIXELS, sampler_seed, reference)
+    wrong = convergence.golden_curves(alpha_q31 / 2.0**31, wi_q31 / 2.0**31, LOG2_MAX, PIXELS,
+                                      sampler_seed, reference, mistakes.MISTAKES[mistake])
     owen = curves["Owen-scrambled Sobol (golden)"]
-    assert wrong[2].rmse[-1] > 10 * owen.rmse[-1]
+    ratio = wrong[2].rmse[-1] / owen.rmse[-1]
+    figures.append(f"convergence {mistake}: RMSE at 2^{LOG2_MAX} {ratio:.0f}x the golden's")
+    assert ratio > 10, f"{mistake}: RMSE only {ratio:.1f}x the golden's; seed {sampler_seed}"

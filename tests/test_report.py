@@ -19,7 +19,8 @@ def test_report_is_self_contained(sampler_seed):
     page = (REPORTS_DIR / run / "index.html").read_text()
     assert not re.search(r"https?://|<script|<link|@import", page), "fetches from the network"
     figures = re.findall(r'<img alt="([^"]+)" src="data:image/png;base64,', page)
-    assert {"fig5_points", "discrepancy", "vndf_chi2", "convergence"} <= set(figures)
+    assert {"fig5_points", "discrepancy", "vndf_chi2", "pulled_back_discrepancy",
+            "convergence"} <= set(figures)
     for name in figures:
         assert (REPORTS_DIR / run / f"{name}.csv").stat().st_size > 0, name
     assert "git revision" in page and "Functional coverage" in page
