@@ -274,8 +274,9 @@ def convergence_section(report: Report, seed: int) -> None:
     log2_max, pixels = 14, 64
     curves = convergence.golden_curves(alpha, wi, log2_max, pixels, seed, reference)
     n = 1 << log2_max
+    rtl_pixels = np.random.default_rng(seed + 1).integers(0, 1 << 32, pixels, dtype=np.uint64)
     h, _ = batch.run_batch(np.tile(np.arange(n, dtype=np.uint64), pixels),
-                           np.repeat(np.arange(pixels, dtype=np.uint64), n),
+                           np.repeat(rtl_pixels, n),
                            np.full(n * pixels, alpha_q31), np.tile(wi_q31, (n * pixels, 1)))
     curves.append(convergence.rtl_curve(h.reshape(pixels, n, 3), reference, log2_max))
     fig, ax = plt.subplots(figsize=(7, 4))

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy import stats
 
 from sampler_uvm.dut import batch, model
 from sampler_uvm.scoreboards import convergence, mistakes
@@ -12,6 +13,7 @@ from sampler_uvm.sequences import stimulus
 
 LOG2_MAX = 14
 PIXELS = 64
+SIGNIFICANCE = 0.01
 
 
 @pytest.fixture(scope="module")
@@ -36,21 +38,42 @@ def test_golden_rates(setup, figures):
 
 @pytest.mark.rtl
 @pytest.mark.parametrize("config_name", list(model.CONFIGS))
-def test_rtl_converges_like_golden(config_name, setup, figures):
+def test_rtl_converges_like_golden(config_name, setup, sampler_seed, figures):
+    """The RTL's own pixels (drawn apart from the golden's) converge like the golden."""
     alpha_q31, wi_q31, reference, curves = setup
     n = 1 << LOG2_MAX
-    index = np.tile(np.arange(n, dtype=np.uint64), PIXELS)
-    pixel = np.repeat(np.arange(PIXELS, dtype=np.uint64), n)
-    h, error = batch.run_batch(index, pixel, np.full(n * PIXELS, alpha_q31),
+    pixels = np.random.default_rng(sampler_seed + 1).integers(0, 1 << 32, PIXELS,
+                                                                 dtype=np.uint64)
+    h, error = batch.run_batch(np.tile(np.arange(n, dtype=np.uint64), PIXELS),
+                               np.repeat(pixels, n), np.full(n * PIXELS, alpha_q31),
                                np.tile(wi_q31, (n * PIXELS, 1)), model.CONFIGS[config_name])
     assert not error.any()
     rtl = convergence.rtl_curve(h.reshape(PIXELS, n, 3), reference, LOG2_MAX)
     owen = curves["Owen-scrambled Sobol (golden)"]
+    comparison = convergence.compare(rtl, owen)
     figures.append(f"convergence RTL {config_name}: slope {rtl.slope:+.2f} (golden Owen "
                    f"{owen.slope:+.2f}); RMSE at N = {n}: {rtl.rmse[-1]:.2e} (golden "
-                   f"{owen.rmse[-1]:.2e})")
-    assert abs(rtl.slope - owen.slope) < 0.05
-    assert rtl.rmse[-1] < 1.2 * owen.rmse[-1]
+                   f"{owen.rmse[-1]:.2e}), F-test p {comparison.p_value:.2f}")
+    assert not comparison.rejects(SIGNIFICANCE), (comparison, f"seed {sampler_seed}")
+
+
+def test_golden_false_positive_rate_is_nominal(setup, sampler_seed, figures):
+    """Two independent golden sets, 50 times: compare() rejects at 0.01 no more often than
+    Binomial(50, 0.011) allows at 99.9% (0..4; the slope tolerance adds about 0.1%), and the
+    F-test's p-values are uniform (Kolmogorov-Smirnov at 0.001)."""
+    alpha_q31, wi_q31, reference, _ = setup
+    rng = np.random.default_rng(sampler_seed)
+    alpha, wi = alpha_q31 / 2.0**31, wi_q31 / 2.0**31
+    comparisons = [convergence.compare(
+        *(convergence.owen_curve(alpha, wi, LOG2_MAX, PIXELS, rng, reference) for _ in "ab"))
+        for _ in range(50)]
+    rejected = sum(c.rejects(SIGNIFICANCE) for c in comparisons)
+    uniformity = stats.kstest([c.p_value for c in comparisons], "uniform").pvalue
+    figures.append(f"convergence golden vs golden: {rejected}/50 rejected at 0.01, largest "
+                   f"slope difference {max(abs(c.slope_difference) for c in comparisons):.3f}, "
+                   f"F p-values uniform (KS p {uniformity:.2f})")
+    assert rejected <= 4, f"{rejected}/50; seed {sampler_seed}"
+    assert uniformity > 0.001, f"KS p {uniformity}; seed {sampler_seed}"
 
 
 @pytest.mark.parametrize("mistake", list(mistakes.MISTAKES))
@@ -58,9 +81,10 @@ def test_convergence_sees_a_wrong_sampler(mistake, setup, sampler_seed, figures)
     """A wrong sampler converges to another value: at 2^14 samples its RMSE against the
     reference stands far above the correct sampler's."""
     alpha_q31, wi_q31, reference, curves = setup
-    wrong = convergence.golden_curves(alpha_q31 / 2.0**31, wi_q31 / 2.0**31, LOG2_MAX, PIXELS,
-                                      sampler_seed, reference, mistakes.MISTAKES[mistake])
-    owen = curves["Owen-scrambled Sobol (golden)"]
-    ratio = wrong[2].rmse[-1] / owen.rmse[-1]
-    figures.append(f"convergence {mistake}: RMSE at 2^{LOG2_MAX} {ratio:.0f}x the golden's")
-    assert ratio > 10, f"{mistake}: RMSE only {ratio:.1f}x the golden's; seed {sampler_seed}"
+    wrong = convergence.owen_curve(alpha_q31 / 2.0**31, wi_q31 / 2.0**31, LOG2_MAX, PIXELS,
+                                   np.random.default_rng(sampler_seed + 2), reference,
+                                   mistakes.MISTAKES[mistake])
+    comparison = convergence.compare(wrong, curves["Owen-scrambled Sobol (golden)"])
+    figures.append(f"convergence {mistake}: RMSE at 2^{LOG2_MAX} "
+                   f"{np.sqrt(comparison.mse_ratio):.0f}x the golden's")
+    assert comparison.rejects(SIGNIFICANCE), (mistake, comparison, f"seed {sampler_seed}")
