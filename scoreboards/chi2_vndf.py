@@ -19,8 +19,9 @@ from scipy.stats import chi2
 
 PHI_CELLS = 64
 COS_CELLS = 128
+CELL_AREA = (2 * np.pi / PHI_CELLS) * (2.0 / COS_CELLS)  # steradians: the cells preserve area
 POOL_MINIMUM = 5.0
-GAUSS_NODES, GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(4)
+GAUSS_NODES = 4  # per cell and axis
 
 
 @dataclass
@@ -61,7 +62,7 @@ def histogram(n: np.ndarray) -> np.ndarray:
     return counts
 
 
-def _cell_points(nodes: np.ndarray) -> np.ndarray:
+def cell_points(nodes: np.ndarray) -> np.ndarray:
     """Directions at the given relative positions (in [0, 1]) of every cell, both axes:
     shape (COS, PHI, k, k, 3)."""
     phi_edges = np.linspace(-np.pi, np.pi, PHI_CELLS + 1)
@@ -75,19 +76,21 @@ def _cell_points(nodes: np.ndarray) -> np.ndarray:
         cos[:, None, :, None] + 0 * phi[None, :, None, :]), axis=-1)
 
 
-def cell_integrals(ws: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(integral of p over each (cos theta, phi) cell by 4 x 4 Gauss-Legendre, and the cells
-    where p is zero throughout: below the horizon, or behind the terminator with a margin).
+def cell_integrals(ws: np.ndarray, gauss_nodes: int = GAUSS_NODES
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """(integral of p over each (cos theta, phi) cell by gauss_nodes^2-point Gauss-Legendre,
+    and the cells where p is zero throughout: below the horizon, or behind the terminator with
+    a margin).
 
     A cell the terminator only clips can get a zero Gauss estimate while holding some mass;
     such cells are not called zero (they are pooled), so a sample there is no rejection."""
-    n = _cell_points((1 + GAUSS_NODES) / 2)
-    area = (2 * np.pi / PHI_CELLS) * (2.0 / COS_CELLS)
-    weights = GAUSS_WEIGHTS[:, None] * GAUSS_WEIGHTS[None, :] / 4 * area
+    nodes, node_weights = np.polynomial.legendre.leggauss(gauss_nodes)
+    n = cell_points((1 + nodes) / 2)
+    weights = node_weights[:, None] * node_weights[None, :] / 4 * CELL_AREA
     integrals = np.sum(hemisphere_pdf(n, ws) * weights, axis=(2, 3))
     # ws.n is linear in n; on a 9 x 9 grid over each cell it cannot rise by more than ~1e-4
     # between grid points, so a maximum below -0.01 means the whole cell is behind it
-    grid = _cell_points(np.linspace(0.0, 1.0, 9))
+    grid = cell_points(np.linspace(0.0, 1.0, 9))
     below_horizon = (np.linspace(-1.0, 1.0, COS_CELLS + 1)[1:] <= 0)[:, None]
     behind = np.max(grid @ ws, axis=(2, 3)) < -0.01
     return integrals, below_horizon | behind

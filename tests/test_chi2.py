@@ -27,6 +27,37 @@ def _golden(rng, n, alpha, wi, sampler=golden.vndf_caps):
     return sampler(rng.random(n), rng.random(n), alpha, np.tile(wi, (n, 1)))
 
 
+@pytest.mark.parametrize("alpha, theta", GRID + [(0.3, 89.9)])
+def test_cell_integrals_do_not_bias_the_statistic(alpha, theta, figures):
+    """The 4 x 4 rule per cell against a 32 x 32 one: the bias the quadrature error adds to
+    the statistic, N sum (delta^2 / expected), stays under a tenth of the statistic's standard
+    deviation sqrt(2 dof) at the N used here (cells cut by the terminator hold most of it)."""
+    ws = chi2_vndf.stretched_view(alpha, _view(theta))
+    used, zero = chi2_vndf.cell_integrals(ws)
+    fine, _ = chi2_vndf.cell_integrals(ws, gauss_nodes=32)
+    held = fine > 0
+    bias = SAMPLES * np.sum((used[held] - fine[held]) ** 2 / fine[held])
+    spread = np.sqrt(2.0 * np.count_nonzero(~zero))
+    figures.append(f"chi2 quadrature bias alpha {alpha}/{theta}deg: {bias:.2g} at 10^6 samples "
+                   f"({bias / spread:.1e} of the statistic's sd; x10 at 10^7)")
+    assert bias < 0.1 * spread
+    assert np.sum(used) == pytest.approx(1.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("alpha", [0.02, 0.05])
+def test_fixed_quadrature_of_the_vndf_itself_fails_for_small_alpha(alpha):
+    """Why the test works on the stretched hemisphere: the same 4 x 4 rule over the same cells,
+    applied to the VNDF in half-vector space, misses its spike at small alpha by far more than
+    any chi-square could tolerate (the total should be 1)."""
+    wi = _view(60.0)
+    nodes, weights = np.polynomial.legendre.leggauss(chi2_vndf.GAUSS_NODES)
+    m = chi2_vndf.cell_points((1 + nodes) / 2).reshape(-1, 3)
+    cell_weights = np.outer(weights, weights).ravel() / 4 * chi2_vndf.CELL_AREA
+    total = np.sum(golden.vndf_pdf(m, alpha, np.tile(wi, (len(m), 1))).reshape(
+        -1, len(cell_weights)) * cell_weights)
+    assert abs(total - 1.0) > 0.05, total
+
+
 def test_golden_sampler_accepted_over_the_grid(sampler_seed):
     rng = np.random.default_rng(sampler_seed)
     for alpha, theta in GRID:
