@@ -31,7 +31,10 @@ ALPHA_BINS = ["<0.001", "[0.001,0.01)", "[0.01,0.1)", "[0.1,0.3)", "[0.3,0.6)", 
 VIEW_EDGES = [30.0, 60.0, 80.0, 89.0]
 VIEW_BINS = ["normal", "(0,30)", "[30,60)", "[60,80)", "[80,89)", "[89,90]", "below horizon"]
 ERROR_BINS = ["alpha<=0", "|wi|<0.5", "stretched view zero"]
-HANDSHAKE_BINS = ["back_to_back", "bubble", "stall_pipeline_full", "reset_during_traffic"]
+# beat_into_skid: a request taken while the pipeline is stalled (the input skid buffer holds it);
+# input_held_skid_full: a request waiting on s_axis_tready because that buffer is full
+HANDSHAKE_BINS = ["back_to_back", "bubble", "stall_pipeline_full", "beat_into_skid",
+                  "input_held_skid_full", "reset_during_traffic"]
 
 
 def u_labels(u: np.ndarray) -> tuple[list[str], list[str | None]]:

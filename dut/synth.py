@@ -46,6 +46,7 @@ def _blocks() -> list[Block]:
         Block("nested_uniform_scramble", "nested_uniform_scramble", {}),
         Block("pixel_seed_hash", "pixel_seed_hash", {}),
         Block("axis_sobol", "axis_sobol", {}),
+        Block("axis_skid_buffer", "axis_skid_buffer", {"WIDTH": 193}),
         Block("axis_owen_scrambler", "axis_owen_scrambler", {}),
         Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper),
         Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper),

@@ -118,6 +118,8 @@ class AxisSourceDriver(uvm_driver):
         self.offering = None
         self.gaps = _PauseGenerator(self.config.source, self.rng,
                                     {"bursts": "periodic", "long_idles": "long"})
+        self.coverage = None  # set by the environment
+        self.held_since = -2  # last cycle a beat waited on s_axis_tready
 
     async def run_phase(self):
         while True:
@@ -143,8 +145,18 @@ class AxisSourceDriver(uvm_driver):
         dut.s_axis_tvalid.value = int(self.offering is not None)
 
     def sample(self, cycle: int) -> None:
-        if self.offering is not None and self.dut.s_axis_tready.value == 1:
-            self.offering = None
+        if self.offering is None:
+            return
+        dut = self.dut
+        if dut.s_axis_tready.value != 1:
+            # the DUT's input skid buffer is full: count each such wait once
+            if self.held_since != cycle - 1:
+                self.coverage.handshake_event("input_held_skid_full")
+            self.held_since = cycle
+            return
+        if dut.m_axis_tvalid.value == 1 and dut.m_axis_tready.value != 1:
+            self.coverage.handshake_event("beat_into_skid")  # taken while the pipeline holds
+        self.offering = None
 
 
 class AxisSinkDriver(uvm_component):

@@ -70,6 +70,7 @@ class SamplerEnv(uvm_env):
         self.latency.sink = self.sink
         self.coverage.sink = self.sink
         self.sink.coverage = self.coverage
+        self.source.coverage = self.coverage
         # drivers write at the falling edge; the checker samples before the monitors count
         self.scheduler.add_driver(self.source)
         self.scheduler.add_driver(self.sink)

@@ -4,8 +4,8 @@ tests/test_rtl.py builds a block and runs the bench of the same name here; the r
 come in environment variables (SAMPLER_SEED, SAMPLER_COUNT, SAMPLER_CONFIG, SAMPLER_REPRO).
 Kernels (clock enable, no handshake) get a random clock enable and a tag on in_aux, which
 checks both their LATENCY and that the sideband stays aligned. AXI-Stream blocks get random
-valid gaps and random backpressure; the top also gets a gap-free stretch that checks II = 1 and
-the LATENCY it declares.
+valid gaps and random backpressure, and a check that their s_axis_tready is a register; the top
+also gets a gap-free stretch that checks II = 1 and the LATENCY it declares.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import os
 import cocotb
 import numpy as np
 from cocotb.clock import Clock
-from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
+from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge, Timer
 
 from sampler_uvm.dut import model
 from sampler_uvm.scoreboards import accuracy
@@ -268,6 +268,39 @@ async def pixel_seed_hash(dut):
                      np.stack([out[k] for k in names], -1), {"pixel_id": pixel})
 
 
+async def check_ready_is_registered(dut, settings: Settings, beat: dict[str, int]) -> None:
+    """s_axis_tready may not follow m_axis_tready within a cycle (the input skid buffer makes it
+    a register): with a response waiting at the output, flip m_axis_tready between clock edges
+    and read s_axis_tready after each flip, first with the skid buffer empty, then holding a
+    beat offered during the stall."""
+    await FallingEdge(dut.clk)
+    dut.m_axis_tready.value = 0
+    for offers in range(2):
+        for name, value in beat.items():
+            getattr(dut, name).value = value
+        dut.s_axis_tvalid.value = 1
+        await RisingEdge(dut.clk)
+        await FallingEdge(dut.clk)
+        dut.s_axis_tvalid.value = 0
+        for _ in range(1000):
+            if dut.m_axis_tvalid.value == 1:
+                break
+            await FallingEdge(dut.clk)
+        if dut.m_axis_tvalid.value != 1:
+            raise AssertionError(f"no response within 1000 cycles; reproduce: {settings.repro}")
+        readings = []
+        for ready in (1, 0):
+            dut.m_axis_tready.value = ready
+            await Timer(1, unit="ns")
+            readings.append(int(dut.s_axis_tready.value))
+        if readings[0] != readings[1]:
+            raise AssertionError(
+                f"s_axis_tready followed m_axis_tready within a cycle (read {readings} for "
+                f"m_axis_tready 1, 0 after {offers} beat(s) offered during the stall): a "
+                f"combinational path, expected a registered tready; reproduce: {settings.repro}")
+    dut._log.info("s_axis_tready is registered: it does not follow m_axis_tready in a cycle")
+
+
 @cocotb.test()
 async def axis_owen_scrambler(dut):
     settings = Settings()
@@ -282,6 +315,7 @@ async def axis_owen_scrambler(dut):
     actual = np.array([[b["m_axis_tdata"], b["m_axis_tlast"]] for b in out], dtype=np.int64)
     fail_on_mismatch(settings, "axis_owen_scrambler {x, tlast}", expected, actual,
                      {"x": x, "seed": seed})
+    await check_ready_is_registered(dut, settings, beats[0])
 
 
 @cocotb.test()
@@ -308,6 +342,7 @@ async def axis_sobol(dut):
                        np.array([b["m_axis_tlast"] for b in out])], -1)
     fail_on_mismatch(settings, "axis_sobol {x0, x1, tlast} in Gray-code order", expected, actual,
                      {"n": index})
+    await check_ready_is_registered(dut, settings, {"s_axis_tdata": 1 << 32})
 
 
 def _pack_request(alpha, wi, aux) -> list[int]:
@@ -354,6 +389,7 @@ async def axis_ggx_vndf(dut):
                                         -1)], -1)
     fail_on_mismatch(settings, "axis_ggx_vndf {m_x, m_y, m_z, pad, error, aux, tlast}", expected,
                      actual, req, _angular_report(m[:, :3], req))
+    await check_ready_is_registered(dut, settings, beats[0])
 
 
 @cocotb.test()
@@ -392,3 +428,4 @@ async def axis_vndf_sampler(dut):
                                          req["sample_index"].astype(np.int64), last], -1)], -1)
     fail_on_mismatch(settings, "axis_vndf_sampler {m_x, m_y, m_z, pad, error, pixel_id, "
                      "sample_index, tlast}", expected, actual, req)
+    await check_ready_is_registered(dut, settings, beats[0])

@@ -32,21 +32,24 @@ FAULTS = {
         "    .in_alpha(late_sideband[31:0]),\n    .in_wi_x(late_sideband[63:32]),\n"
         "    .in_wi_y(late_sideband[95:64]),\n    .in_wi_z(late_sideband[127:96]),",
         "RandomTest", r"sideband shim off by -1 cycles"),
-    # the input is always ready, so a request arriving during a stall is never captured
+    # the input skid buffer always ready, so a request arriving while it holds one overwrites it
     "beat_dropped_under_backpressure": (
-        "axis_vndf_sampler.v",
-        "assign s_axis_tready = ce;",
+        "axis_skid_buffer.v",
+        "assign s_axis_tready = !skid_valid;",
         "assign s_axis_tready = 1'b1;",
         "RandomTest", r"1 beat\(s\) lost"),
-    # tvalid toggles while the sink stalls
+    # tvalid toggles while the sink stalls; the pipeline still holds (its enable sees the true
+    # valid), so no beat is lost and only the protocol checker can see it
     "tvalid_dropped_before_handshake": (
         "axis_vndf_sampler.v",
         "    .out_valid(m_axis_tvalid)\n);",
-        "    .out_valid(held_valid)\n);\nwire held_valid;\nreg flicker;\n"
+        "    .out_valid(held_valid)\n);\nreg flicker;\n"
         "always @(posedge clk) flicker <= rst ? 1'b0 : !flicker;\n"
         "assign m_axis_tvalid = held_valid && (m_axis_tready || flicker);",
         "RandomTest", r"tvalid dropped before its handshake"),
 }
+TRUE_VALID_ENABLE = ("wire ce = !m_axis_tvalid || m_axis_tready;",
+                     "wire held_valid;\nwire ce = !held_valid || m_axis_tready;")
 LATE_SIDEBAND = ("wire signed [31:0] m_x, m_y, m_z;\nwire error;\nwire [64:0] ids_last;",
                  "wire signed [31:0] m_x, m_y, m_z;\nwire error;\nwire [64:0] ids_last;\n"
                  "reg [127:0] late_sideband;\n"
@@ -62,7 +65,9 @@ def faulty_rtl(name: str) -> Path:
     shutil.copytree(toolchain.RTL_DIR, rtl_dir)
     path = rtl_dir / file
     text = path.read_text()
-    edits = [(original, faulty)] + ([LATE_SIDEBAND] if name == "shim_one_cycle_late" else [])
+    extra = {"shim_one_cycle_late": [LATE_SIDEBAND],
+             "tvalid_dropped_before_handshake": [TRUE_VALID_ENABLE]}
+    edits = [(original, faulty)] + extra.get(name, [])
     for old, new in edits:
         assert text.count(old) == 1, f"fault {name}: the RTL no longer contains {old!r}"
         text = text.replace(old, new)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 from dataclasses import asdict
 from pathlib import Path
 
@@ -43,29 +44,22 @@ def _cases():
                                    id=case_id, marks=pytest.mark.rtl)
 
 
-@pytest.mark.parametrize("bench, toplevel, parameters, config_name, simulator", list(_cases()))
-def test_block_matches_model(bench, toplevel, parameters, config_name, simulator, sampler_seed,
-                             sampler_count, request):
-    if simulator == "icarus" and not toolchain.icarus_available():
-        pytest.skip(toolchain.ICARUS_INSTALL_HINT)
-    config = CONFIGS[config_name]
-    spec = toolchain.BuildSpec(toplevel, simulator, config, parameters)
-    runner, build_dir = toolchain.build(spec, BUILD_ROOT)
-    repro = (f"python -m pytest tests/test_rtl.py -k '{request.node.callspec.id}' "
-             f"--sampler-seed {sampler_seed} --sampler-count {sampler_count}")
-    print(f"seed {sampler_seed}; reproduce: {repro}")
+def _run_bench(bench: str, spec: toolchain.BuildSpec, build_root: Path, sampler_seed: int,
+               sampler_count: int, repro: str) -> tuple[int, int, Path]:
+    """Build spec and run its cocotb bench: (tests, failed, log file)."""
+    runner, build_dir = toolchain.build(spec, build_root)
     log_file = build_dir / f"{bench}.log"
     try:
         results = runner.test(
             test_module="sampler_uvm.tests.rtl_benches",
             test_filter=rf"\.{bench}$",
-            hdl_toplevel=toplevel,
+            hdl_toplevel=spec.toplevel,
             build_dir=build_dir,
             test_dir=build_dir,
             extra_env={
                 "SAMPLER_SEED": str(sampler_seed),
                 "SAMPLER_COUNT": str(sampler_count),
-                "SAMPLER_CONFIG": json.dumps(asdict(config)),
+                "SAMPLER_CONFIG": json.dumps(asdict(spec.config)),
                 "SAMPLER_REPRO": repro,
             },
             log_file=log_file,
@@ -73,10 +67,45 @@ def test_block_matches_model(bench, toplevel, parameters, config_name, simulator
         tests, failed = get_results(results)
     except SystemExit:  # the runner exits when a cocotb test fails; report its log instead
         tests, failed = 1, 1
+    return tests, failed, log_file
+
+
+@pytest.mark.parametrize("bench, toplevel, parameters, config_name, simulator", list(_cases()))
+def test_block_matches_model(bench, toplevel, parameters, config_name, simulator, sampler_seed,
+                             sampler_count, request):
+    if simulator == "icarus" and not toolchain.icarus_available():
+        pytest.skip(toolchain.ICARUS_INSTALL_HINT)
+    config = CONFIGS[config_name]
+    spec = toolchain.BuildSpec(toplevel, simulator, config, parameters)
+    repro = (f"python -m pytest tests/test_rtl.py -k '{request.node.callspec.id}' "
+             f"--sampler-seed {sampler_seed} --sampler-count {sampler_count}")
+    print(f"seed {sampler_seed}; reproduce: {repro}")
+    tests, failed, log_file = _run_bench(bench, spec, BUILD_ROOT, sampler_seed, sampler_count,
+                                         repro)
     if tests != 1 or failed:
         log_tail = "\n".join(log_file.read_text().splitlines()[-80:])
         pytest.fail(f"{bench} on {simulator} ({config.name}): {failed} of {tests} cocotb tests "
                     f"failed; log {log_file}:\n{log_tail}\nreproduce: {repro}", pytrace=False)
+
+
+@pytest.mark.rtl
+def test_registered_ready_check_fires(sampler_seed):
+    """The benches' registered-tready check, proven on a skid buffer whose s_axis_tready is
+    gated by m_axis_tready (the combinational path every block had before the buffer)."""
+    rtl_dir = BUILD_ROOT / "faults" / "combinational_ready" / "rtl"
+    if rtl_dir.exists():
+        shutil.rmtree(rtl_dir)
+    shutil.copytree(toolchain.RTL_DIR, rtl_dir)
+    skid = rtl_dir / "axis_skid_buffer.v"
+    original = "assign s_axis_tready = !skid_valid;"
+    assert skid.read_text().count(original) == 1, f"the skid buffer no longer has {original!r}"
+    skid.write_text(skid.read_text().replace(
+        original, "assign s_axis_tready = !skid_valid && m_axis_tready;"))
+    spec = toolchain.BuildSpec("axis_owen_scrambler", rtl_dir=rtl_dir)
+    tests, failed, log_file = _run_bench("axis_owen_scrambler", spec, rtl_dir.parent, sampler_seed,
+                                         1000, "python -m pytest tests/test_rtl.py -k fires")
+    assert failed == 1, f"the combinational tready went unnoticed; log {log_file}"
+    assert "s_axis_tready followed m_axis_tready within a cycle" in log_file.read_text()
 
 
 def test_paper_config_is_the_rtl_default():

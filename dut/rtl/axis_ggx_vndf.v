@@ -3,7 +3,8 @@
 // (Q1.31; aux passes through). Out: m_axis_tdata = {32'd0, m_z, m_y, m_x} (Q1.31 unit vector),
 // m_axis_tuser = {error, aux}; tlast passes through. One beat per clock; a global clock enable
 // (ce = !m_axis_tvalid || m_axis_tready) holds every stage while the output waits, so
-// nothing is lost or reordered under backpressure. Latency ggx_vndf_latency(NR_ITERS, INTERP).
+// nothing is lost or reordered under backpressure; an input skid buffer makes s_axis_tready a
+// register. Latency ggx_vndf_latency(NR_ITERS, INTERP).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -35,13 +36,29 @@ module axis_ggx_vndf #(
 localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
 
 wire ce = !m_axis_tvalid || m_axis_tready;
-assign s_axis_tready = ce;
+
+// {tlast, tuser, tdata}
+localparam integer BEAT_WIDTH = 1 + 128 + AUX_WIDTH + 64;
+wire [BEAT_WIDTH-1:0] beat;
+wire beat_valid;
+axis_skid_buffer #(.WIDTH(BEAT_WIDTH)) input_skid (
+    .clk(clk),
+    .rst(rst),
+    .s_axis_tdata({s_axis_tlast, s_axis_tuser, s_axis_tdata}),
+    .s_axis_tvalid(s_axis_tvalid),
+    .s_axis_tready(s_axis_tready),
+    .m_axis_tdata(beat),
+    .m_axis_tvalid(beat_valid),
+    .m_axis_tready(ce)
+);
+wire [63:0] u_pair = beat[63:0];
+wire [128+AUX_WIDTH-1:0] operands = beat[64 +: 128 + AUX_WIDTH];
 
 valid_pipeline #(.DEPTH(LATENCY)) valid (
     .clk(clk),
     .rst(rst),
     .ce(ce),
-    .in_valid(s_axis_tvalid),
+    .in_valid(beat_valid),
     .out_valid(m_axis_tvalid)
 );
 
@@ -57,13 +74,13 @@ ggx_vndf #(
 ) core (
     .clk(clk),
     .ce(ce),
-    .in_u0(s_axis_tdata[31:0]),
-    .in_u1(s_axis_tdata[63:32]),
-    .in_alpha(s_axis_tuser[31:0]),
-    .in_wi_x(s_axis_tuser[63:32]),
-    .in_wi_y(s_axis_tuser[95:64]),
-    .in_wi_z(s_axis_tuser[127:96]),
-    .in_aux({s_axis_tuser[128 +: AUX_WIDTH], s_axis_tlast}),
+    .in_u0(u_pair[31:0]),
+    .in_u1(u_pair[63:32]),
+    .in_alpha(operands[31:0]),
+    .in_wi_x(operands[63:32]),
+    .in_wi_y(operands[95:64]),
+    .in_wi_z(operands[127:96]),
+    .in_aux({operands[128 +: AUX_WIDTH], beat[BEAT_WIDTH-1]}),
     .out_m_x(m_x),
     .out_m_y(m_y),
     .out_m_z(m_z),

@@ -4,8 +4,9 @@
 // section 1). A command beat s_axis_tdata = {count, start} streams points n = start ..
 // start + count - 1 as m_axis_tdata = {x1, x0} (unsigned Q0.32), tlast on the last; the first
 // point comes from random access (Eq. 2) of gray(start). A command with count = 0 emits
-// nothing. Index 2^32 - 1 is followed by index 0 (ctz(0) is taken as 31). The next command is
-// accepted in the cycle the last point leaves, so back-to-back streams have no bubble.
+// nothing. Index 2^32 - 1 is followed by index 0 (ctz(0) is taken as 31). The next command
+// leaves the input skid buffer (s_axis_tready is a register) in the cycle the last point
+// leaves, so back-to-back streams have no bubble.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -46,18 +47,31 @@ function [31:0] direction_table(input integer dim, input [4:0] k);
     end
 endfunction
 
-wire [31:0] command_start = s_axis_tdata[31:0];
-wire [31:0] command_count = s_axis_tdata[63:32];
-wire [31:0] command_gray = command_start ^ (command_start >> 1);
-
 reg [31:0] x0_q, x1_q;     // point of index_q
 reg [31:0] index_q;
 reg [31:0] remaining_q;    // points still to send, including the current one
 
 wire last_point = (remaining_q == 32'd1);
 wire point_taken = m_axis_tvalid && m_axis_tready;
-assign s_axis_tready = !m_axis_tvalid || (point_taken && last_point);
-wire command_taken = s_axis_tvalid && s_axis_tready;
+wire command_ready = !m_axis_tvalid || (point_taken && last_point);
+
+wire [63:0] command;
+wire command_valid;
+axis_skid_buffer #(.WIDTH(64)) input_skid (
+    .clk(clk),
+    .rst(rst),
+    .s_axis_tdata(s_axis_tdata),
+    .s_axis_tvalid(s_axis_tvalid),
+    .s_axis_tready(s_axis_tready),
+    .m_axis_tdata(command),
+    .m_axis_tvalid(command_valid),
+    .m_axis_tready(command_ready)
+);
+wire command_taken = command_valid && command_ready;
+
+wire [31:0] command_start = command[31:0];
+wire [31:0] command_count = command[63:32];
+wire [31:0] command_gray = command_start ^ (command_start >> 1);
 
 wire [31:0] next_index = index_q + 32'd1;
 wire [4:0] next_direction = trailing_zeros(next_index);

@@ -11,9 +11,10 @@
 // Error (m = (0, 0, 1)): alpha <= 0, |wi| < 0.5 (zero included), or alpha too small for a
 // grazing wi to stretch into a direction; wi_z <= 0 is valid. A global clock enable
 // (ce = !m_axis_tvalid || m_axis_tready) drives every stage, so backpressure loses nothing; every
-// sideband rides the aux path of the block it waits beside. s_axis_tready is combinational
-// from m_axis_tready (no skid buffer). Latency LATENCY = vndf_sampler_latency(NR_ITERS, INTERP)
-// cycles (62 for the paper's configuration), II = 1. Synchronous active-high rst.
+// sideband rides the aux path of the block it waits beside; an input skid buffer makes
+// s_axis_tready a register (no combinational path from m_axis_tready). Latency LATENCY =
+// vndf_sampler_latency(NR_ITERS, INTERP) cycles (62 for the paper's configuration), II = 1.
+// Synchronous active-high rst.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -46,13 +47,25 @@ localparam integer LATENCY = vndf_sampler_latency(NR_ITERS, INTERP);
 localparam integer REQUEST_WIDTH = 1 + 128 + 64;
 
 wire ce = !m_axis_tvalid || m_axis_tready;
-assign s_axis_tready = ce;
+
+wire [REQUEST_WIDTH-1:0] request;
+wire request_valid;
+axis_skid_buffer #(.WIDTH(REQUEST_WIDTH)) input_skid (
+    .clk(clk),
+    .rst(rst),
+    .s_axis_tdata({s_axis_tlast, s_axis_tuser, s_axis_tdata}),
+    .s_axis_tvalid(s_axis_tvalid),
+    .s_axis_tready(s_axis_tready),
+    .m_axis_tdata(request),
+    .m_axis_tvalid(request_valid),
+    .m_axis_tready(ce)
+);
 
 valid_pipeline #(.DEPTH(LATENCY)) valid (
     .clk(clk),
     .rst(rst),
     .ce(ce),
-    .in_valid(s_axis_tvalid),
+    .in_valid(request_valid),
     .out_valid(m_axis_tvalid)
 );
 
@@ -63,8 +76,8 @@ wire [REQUEST_WIDTH-1:0] request_sd;
 pixel_seed_hash #(.AUX_WIDTH(REQUEST_WIDTH)) seeds (
     .clk(clk),
     .ce(ce),
-    .in_pixel_id(s_axis_tdata[63:32]),
-    .in_aux({s_axis_tlast, s_axis_tuser, s_axis_tdata}),
+    .in_pixel_id(request[63:32]),
+    .in_aux(request),
     .out_seed_shuffle(seed_shuffle_sd),
     .out_seed_u0(seed_u0_sd),
     .out_seed_u1(seed_u1_sd),
