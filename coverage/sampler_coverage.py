@@ -5,6 +5,7 @@ labels are sampled by the cover points below (the u > 0.51 boundary included).
 
 from __future__ import annotations
 
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -76,26 +77,37 @@ def error_labels(alpha_q31: np.ndarray, wi_q31: np.ndarray) -> list[str | None]:
     return labels
 
 
-def _first(label_index: int):
-    return lambda *labels: labels[label_index]
+# The cover points and crosses, as cocotb-coverage items (its database, export and merge). They
+# are not sampled one call per request: each call costs O(bins) in that library (it recounts the
+# item's coverage), a quarter of the environment's time at 112-bin crosses. A batch's hits are
+# counted in numpy instead and added to the items' bins in one step each (add_hits).
+REQUEST_POINTS = {
+    "sampler.u0.uniform": CoverPoint("sampler.u0.uniform", bins=U_UNIFORM),
+    "sampler.u0.boundary": CoverPoint("sampler.u0.boundary", bins=[b[0] for b in U_BOUNDARY]),
+    "sampler.u1.uniform": CoverPoint("sampler.u1.uniform", bins=U_UNIFORM),
+    "sampler.u1.boundary": CoverPoint("sampler.u1.boundary", bins=[b[0] for b in U_BOUNDARY]),
+    "sampler.alpha": CoverPoint("sampler.alpha", bins=ALPHA_BINS),
+    "sampler.view": CoverPoint("sampler.view", bins=VIEW_BINS),
+    "sampler.error": CoverPoint("sampler.error", bins=ERROR_BINS),
+}
+CROSSES = {
+    "sampler.cross.u1_alpha": CoverCross("sampler.cross.u1_alpha",
+                                         items=["sampler.u1.uniform", "sampler.alpha"]),
+    "sampler.cross.u1_view": CoverCross("sampler.cross.u1_view",
+                                        items=["sampler.u1.uniform", "sampler.view"]),
+}
+HANDSHAKE = CoverPoint("sampler.handshake", bins=HANDSHAKE_BINS)
 
 
-@CoverPoint("sampler.u0.uniform", xf=_first(0), bins=U_UNIFORM)
-@CoverPoint("sampler.u0.boundary", xf=_first(1), bins=[b[0] for b in U_BOUNDARY])
-@CoverPoint("sampler.u1.uniform", xf=_first(2), bins=U_UNIFORM)
-@CoverPoint("sampler.u1.boundary", xf=_first(3), bins=[b[0] for b in U_BOUNDARY])
-@CoverPoint("sampler.alpha", xf=_first(4), bins=ALPHA_BINS)
-@CoverPoint("sampler.view", xf=_first(5), bins=VIEW_BINS)
-@CoverPoint("sampler.error", xf=_first(6), bins=ERROR_BINS)
-@CoverCross("sampler.cross.u1_alpha", items=["sampler.u1.uniform", "sampler.alpha"])
-@CoverCross("sampler.cross.u1_view", items=["sampler.u1.uniform", "sampler.view"])
-def sample_request(u0_uniform, u0_boundary, u1_uniform, u1_boundary, alpha, view, error):
-    """One request's bin labels (None where a cover point has no bin for it)."""
-
-
-@CoverPoint("sampler.handshake", xf=_first(0), bins=HANDSHAKE_BINS)
-def sample_handshake(event):
-    """One handshake event."""
+def add_hits(item, labels) -> None:
+    """Add one hit per label (None: no bin) to a cocotb-coverage item, then update its coverage
+    and its parents' once, as the library's own sampling would over the same labels. It works on
+    the item's bin map (_hits) and coverage update, as the library's merge_coverage does."""
+    before = item.coverage
+    counts = Counter(labels)
+    for bin_ in item._hits:
+        item._hits[bin_] += counts.get(bin_, 0)
+    item._parent._update_coverage(item.coverage - before)
 
 
 class SamplerCoverage(uvm_component):
@@ -108,37 +120,43 @@ class SamplerCoverage(uvm_component):
         self.requests: RequestTable = ConfigDB().get(self, "", "request_table")
         self.sampled = 0
         self.previous_cycle = None
+        self.handshakes: list[str] = []  # events since the last batch
         self.request_export = AnalysisForward("request_export", self, self.write_request)
 
     def write_request(self, beat: AxisBeat) -> None:
         if self.previous_cycle is not None:
             gap = beat.cycle - self.previous_cycle
-            sample_handshake("back_to_back" if gap == 1 else "bubble")
+            self.handshakes.append("back_to_back" if gap == 1 else "bubble")
         self.previous_cycle = beat.cycle
         if len(self.requests) - self.sampled >= self.BATCH:
             self.sample_batch()
 
     def handshake_event(self, event: str) -> None:
-        sample_handshake(event)
+        self.handshakes.append(event)
 
     def on_reset(self, cycle: int) -> None:
         if self.sink.in_flight > 0:
-            sample_handshake("reset_during_traffic")
+            self.handshakes.append("reset_during_traffic")
         self.previous_cycle = None
 
     def sample_batch(self) -> None:
+        add_hits(HANDSHAKE, self.handshakes)
+        self.handshakes = []
         if self.sampled == len(self.requests):
             return
         columns = self.requests.columns(self.sampled, len(self.requests))
         self.sampled = len(self.requests)
         u0, u1 = self.requests.u(columns)
-        u0_uniform, u0_boundary = u_labels(u0)
-        u1_uniform, u1_boundary = u_labels(u1)
-        labels = zip(u0_uniform, u0_boundary, u1_uniform, u1_boundary,
-                     alpha_labels(columns["alpha"]), view_labels(columns["wi"]),
-                     error_labels(columns["alpha"], columns["wi"]), strict=True)
-        for row in labels:
-            sample_request(*row)
+        labels = dict(zip(REQUEST_POINTS, (*u_labels(u0), *u_labels(u1),
+                                           alpha_labels(columns["alpha"]),
+                                           view_labels(columns["wi"]),
+                                           error_labels(columns["alpha"], columns["wi"])),
+                          strict=True))
+        for name, item in REQUEST_POINTS.items():
+            add_hits(item, labels[name])
+        for item in CROSSES.values():
+            first, second = (labels[point] for point in item._items)
+            add_hits(item, list(zip(first, second, strict=True)))
 
     def report_phase(self):
         self.sample_batch()

@@ -39,11 +39,17 @@ def _value(handle) -> int | None:
 
 
 class CycleScheduler(uvm_component):
-    """Owns the clock, the reset and the one per-cycle loop."""
+    """Owns the clock, the reset and the one per-cycle loop. After the drivers it reads the two
+    ports' tvalid and tready once (handshake[prefix] = (valid, ready), None for X or Z) for all
+    the samplers: reading a signal builds a value object, the environment's largest cost."""
 
     def build_phase(self):
         self.dut = cocotb.top
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
+        self.handshake_handles = {prefix: (getattr(self.dut, f"{prefix}_tvalid"),
+                                           getattr(self.dut, f"{prefix}_tready"))
+                                  for prefix in ("s_axis", "m_axis")}
+        self.handshake: dict[str, tuple[int | None, int | None]] = {}
         self.drivers = []
         self.samplers = []
         self.reset_listeners = []
@@ -76,6 +82,8 @@ class CycleScheduler(uvm_component):
             for driver in self.drivers:
                 driver.drive(self.cycle)
             await ReadOnly()
+            self.handshake = {prefix: (_value(valid), _value(ready))
+                              for prefix, (valid, ready) in self.handshake_handles.items()}
             for sampler in self.samplers:
                 sampler.sample(self.cycle)
             self.cycle += 1
@@ -120,6 +128,7 @@ class AxisSourceDriver(uvm_driver):
                                     {"bursts": "periodic", "long_idles": "long"})
         self.coverage = None  # set by the environment
         self.held_since = -2  # last cycle a beat waited on s_axis_tready
+        self.valid_written = None
 
     async def run_phase(self):
         while True:
@@ -142,19 +151,22 @@ class AxisSourceDriver(uvm_driver):
             dut.s_axis_tdata.value = data
             dut.s_axis_tuser.value = user
             dut.s_axis_tlast.value = last
-        dut.s_axis_tvalid.value = int(self.offering is not None)
+        valid = int(self.offering is not None)
+        if valid != self.valid_written:  # writes cost as much as reads: only changes
+            dut.s_axis_tvalid.value = valid
+            self.valid_written = valid
 
     def sample(self, cycle: int) -> None:
         if self.offering is None:
             return
-        dut = self.dut
-        if dut.s_axis_tready.value != 1:
+        handshake = self.scheduler.handshake
+        if handshake["s_axis"][1] != 1:
             # the DUT's input skid buffer is full: count each such wait once
             if self.held_since != cycle - 1:
                 self.coverage.handshake_event("input_held_skid_full")
             self.held_since = cycle
             return
-        if dut.m_axis_tvalid.value == 1 and dut.m_axis_tready.value != 1:
+        if handshake["m_axis"] == (1, 0):
             self.coverage.handshake_event("beat_into_skid")  # taken while the pipeline holds
         self.offering = None
 
@@ -170,6 +182,7 @@ class AxisSinkDriver(uvm_component):
         self.latency = int(self.dut.LATENCY.value)
         self.use_profile(self.config.sink)
         self.in_flight = 0  # kept by the environment from the two monitors
+        self.ready_written = None
         self.coverage = None  # set by the environment
         self.full_stall_left = 0
         self.last_stall_cycle = -1
@@ -196,7 +209,10 @@ class AxisSinkDriver(uvm_component):
             if self.last_stall_cycle != cycle - 1 and self.in_flight >= self.latency:
                 self.coverage.handshake_event("stall_pipeline_full")
             self.last_stall_cycle = cycle
-        self.dut.m_axis_tready.value = int(not stall)
+        ready = int(not stall)
+        if ready != self.ready_written:  # writes cost as much as reads: only changes
+            self.dut.m_axis_tready.value = ready
+            self.ready_written = ready
 
 
 class AxisMonitor(uvm_monitor):
@@ -211,8 +227,6 @@ class AxisMonitor(uvm_monitor):
     def build_phase(self):
         self.ap = uvm_analysis_port("ap", self)
         dut = cocotb.top
-        self.valid = getattr(dut, f"{self.prefix}_tvalid")
-        self.ready = getattr(dut, f"{self.prefix}_tready")
         self.data = getattr(dut, f"{self.prefix}_tdata")
         self.user = getattr(dut, f"{self.prefix}_tuser")
         self.last = getattr(dut, f"{self.prefix}_tlast")
@@ -221,7 +235,7 @@ class AxisMonitor(uvm_monitor):
     def sample(self, cycle: int) -> None:
         if self.scheduler.in_reset:
             return
-        if self.valid.value == 1 and self.ready.value == 1:
+        if self.scheduler.handshake[self.prefix] == (1, 1):
             self.count += 1
             self.ap.write(AxisBeat(int(self.data.value), int(self.user.value),
                                    int(self.last.value), cycle))
@@ -253,9 +267,9 @@ class AxisProtocolChecker(uvm_component):
         if self.scheduler.in_reset:
             self.held = None
             return
-        valid_handle, ready_handle = self.handles[:2]
-        valid, ready = _value(valid_handle), _value(ready_handle)
+        valid, ready = self.scheduler.handshake["m_axis"]
         if valid is None or ready is None:
+            valid_handle, ready_handle = self.handles[:2]
             self.fail(cycle, f"tvalid={valid_handle.value} tready={ready_handle.value} "
                              "after reset (expected 0 or 1)")
         # the payload is read only while a beat waits: reading 128-bit signals every cycle
