@@ -1,6 +1,6 @@
 """Functional coverage of the sampler (cocotb-coverage): what requests reached the DUT and what
-the handshakes did. Bins are computed in numpy for a batch of requests, then each request's
-labels are sampled by the cover points below (the u > 0.51 boundary included).
+the handshakes did. Bin labels are computed in numpy for a batch of requests and counted into the
+cover points below (the u > 0.51 boundary included).
 """
 
 from __future__ import annotations
@@ -79,23 +79,21 @@ def error_labels(alpha_q31: np.ndarray, wi_q31: np.ndarray) -> list[str | None]:
 
 # The cover points and crosses, as cocotb-coverage items (its database, export and merge). They
 # are not sampled one call per request: each call costs O(bins) in that library (it recounts the
-# item's coverage), a quarter of the environment's time at 112-bin crosses. A batch's hits are
-# counted in numpy instead and added to the items' bins in one step each (add_hits).
-REQUEST_POINTS = {
-    "sampler.u0.uniform": CoverPoint("sampler.u0.uniform", bins=U_UNIFORM),
-    "sampler.u0.boundary": CoverPoint("sampler.u0.boundary", bins=[b[0] for b in U_BOUNDARY]),
-    "sampler.u1.uniform": CoverPoint("sampler.u1.uniform", bins=U_UNIFORM),
-    "sampler.u1.boundary": CoverPoint("sampler.u1.boundary", bins=[b[0] for b in U_BOUNDARY]),
-    "sampler.alpha": CoverPoint("sampler.alpha", bins=ALPHA_BINS),
-    "sampler.view": CoverPoint("sampler.view", bins=VIEW_BINS),
-    "sampler.error": CoverPoint("sampler.error", bins=ERROR_BINS),
+# item's coverage), a quarter of the environment's time at 112-bin crosses. A batch's labels are
+# counted instead and added to each item's bins in one step (add_hits).
+REQUEST_BINS = {
+    "sampler.u0.uniform": U_UNIFORM,
+    "sampler.u0.boundary": [b[0] for b in U_BOUNDARY],
+    "sampler.u1.uniform": U_UNIFORM,
+    "sampler.u1.boundary": [b[0] for b in U_BOUNDARY],
+    "sampler.alpha": ALPHA_BINS,
+    "sampler.view": VIEW_BINS,
+    "sampler.error": ERROR_BINS,
 }
-CROSSES = {
-    "sampler.cross.u1_alpha": CoverCross("sampler.cross.u1_alpha",
-                                         items=["sampler.u1.uniform", "sampler.alpha"]),
-    "sampler.cross.u1_view": CoverCross("sampler.cross.u1_view",
-                                        items=["sampler.u1.uniform", "sampler.view"]),
-}
+CROSSED = {"sampler.cross.u1_alpha": ("sampler.u1.uniform", "sampler.alpha"),
+           "sampler.cross.u1_view": ("sampler.u1.uniform", "sampler.view")}
+REQUEST_POINTS = {name: CoverPoint(name, bins=bins) for name, bins in REQUEST_BINS.items()}
+CROSSES = {name: CoverCross(name, items=list(items)) for name, items in CROSSED.items()}
 HANDSHAKE = CoverPoint("sampler.handshake", bins=HANDSHAKE_BINS)
 
 
@@ -147,16 +145,15 @@ class SamplerCoverage(uvm_component):
         columns = self.requests.columns(self.sampled, len(self.requests))
         self.sampled = len(self.requests)
         u0, u1 = self.requests.u(columns)
-        labels = dict(zip(REQUEST_POINTS, (*u_labels(u0), *u_labels(u1),
+        labels = dict(zip(REQUEST_BINS, (*u_labels(u0), *u_labels(u1),
                                            alpha_labels(columns["alpha"]),
                                            view_labels(columns["wi"]),
                                            error_labels(columns["alpha"], columns["wi"])),
                           strict=True))
         for name, item in REQUEST_POINTS.items():
             add_hits(item, labels[name])
-        for item in CROSSES.values():
-            first, second = (labels[point] for point in item._items)
-            add_hits(item, list(zip(first, second, strict=True)))
+        for name, (first, second) in CROSSED.items():
+            add_hits(CROSSES[name], list(zip(labels[first], labels[second], strict=True)))
 
     def report_phase(self):
         self.sample_batch()
