@@ -115,15 +115,20 @@ def run_batch_u(sample_index, pixel_id, config: SamplerConfig = PAPER_CONFIG,
     return u[:, 0], u[:, 1]
 
 
+@cache
+def _sobol_library(build_root: Path) -> ctypes.CDLL:
+    handle, _ = _verilated("axis_sobol", PAPER_CONFIG, build_root)  # it has no parameters
+    handle.run_sobol.restype = ctypes.c_int64
+    handle.run_sobol.argtypes = [ctypes.c_uint32, ctypes.c_uint32, ctypes.c_void_p]
+    return handle
+
+
 def run_sobol(start: int, count: int, build_root: Path | None = None) -> np.ndarray:
     """axis_sobol's points start .. start + count - 1 (Gray-code order) as (count, 2) u32, from
     one command beat streamed without backpressure."""
     if not 0 < count < 1 << 32:
         raise ValueError(f"axis_sobol streams 1 to 2^32 - 1 points per command, asked {count}")
-    build_root = (build_root or default_build_root()).resolve()
-    handle, _ = _verilated("axis_sobol", PAPER_CONFIG, build_root)  # it has no parameters
-    handle.run_sobol.restype = ctypes.c_int64
-    handle.run_sobol.argtypes = [ctypes.c_uint32, ctypes.c_uint32, ctypes.c_void_p]
+    handle = _sobol_library((build_root or default_build_root()).resolve())
     points = np.zeros((count, 2), dtype=np.uint32)
     cycles = handle.run_sobol(start, count, points.ctypes.data)
     if cycles < 0:
