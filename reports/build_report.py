@@ -8,7 +8,8 @@ functional coverage (merged from the runs' databases), the latency histogram, Fi
 paper from RTL points (pseudo-random, raw Sobol, Owen-scrambled, N = 1024), exact L-infinity
 and L2-star discrepancy against N to 2^16 with fitted slopes, VNDF observed vs expected heat
 maps with residuals and the p-value table (10^6 RTL samples per configuration), the
-pulled-back discrepancy test of both RTL configurations, and the convergence plot.
+pulled-back discrepancy test of both RTL configurations, the samples per pixel each hardware
+configuration supports, and the convergence plot.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ from sampler_uvm.dut import batch, model  # noqa: E402
 from sampler_uvm.reports import coverage_html  # noqa: E402
 from sampler_uvm.scoreboards import (  # noqa: E402
     chi2_vndf,
+    config_sweep,
     convergence,
     discrepancy,
     sample_discrepancy,
@@ -45,6 +47,7 @@ DISCREPANCY_LOG2N_MAX = 16  # the exact star discrepancy of 2^16 points takes ab
 CHI2_CONFIGS = [(0.05, 60.0), (0.5, 45.0), (0.9, 80.0)]
 PULL_BACK_CONFIGS = [(0.02, 0.0), (0.5, 45.0), (0.9, 80.0)]
 PULL_BACK_PIXELS, PULL_BACK_SAMPLES = 64, 1 << 12
+SWEEP_PIXELS = 32
 
 
 class Report:
@@ -265,6 +268,35 @@ def sample_discrepancy_section(report: Report, seed: int) -> None:
     report.table(pd.DataFrame(rows))
 
 
+def config_sweep_section(report: Report, seed: int) -> None:
+    report.heading("Samples per pixel each hardware configuration supports")
+    rng = np.random.default_rng(seed)
+    sizes = [1 << k for k in range(6, 17, 2)]
+    per_test = chi2_vndf.sidak(0.01, len(sizes))
+    rows, table = [], []
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for lut_bits in (8, 10, 12):
+        for interp in (0, 1):
+            config = model.SamplerConfig(lut_bits, interp, 3)
+            points = config_sweep.sweep(config, 0.5, 45.0, sizes, SWEEP_PIXELS, rng)
+            ratio = [1.0 + p.result.excess for p in points]
+            ax.loglog(sizes, ratio, marker="o", label=config.name)
+            table += [{"config": config.name, "N": p.n, "T2_excess": p.result.excess,
+                       "p_value": p.result.p_value} for p in points]
+            largest = config_sweep.largest_accepted(points, per_test)
+            rows.append({"config": config.name, "largest N accepted": largest or "none",
+                         f"T^2 excess at N = {sizes[-1]}": f"{points[-1].result.excess:+.1%}"})
+    ax.axhline(1.1, color="grey", linestyle=":", linewidth=1)
+    ax.set_xlabel("samples per pixel N")
+    ax.set_ylabel("mean T^2 / reference")
+    ax.legend(fontsize=8)
+    report.figure("config_sweep", fig, pd.DataFrame(table),
+                  f"Pulled-back squared L2-star discrepancy against N per configuration (bit-exact "
+                  f"model, {SWEEP_PIXELS} pixels, alpha 0.5, 45 deg); a nearest-entry table of "
+                  "2^LUT_BITS bins is invisible to N = 2^LUT_BITS and grows as N^2 beyond")
+    report.table(pd.DataFrame(rows))
+
+
 def convergence_section(report: Report, seed: int) -> None:
     report.heading("Convergence")
     alpha_q31 = int(stimulus.q31(0.5))
@@ -307,6 +339,7 @@ def main() -> None:
                     sampling_section,
                     lambda r: chi2_section(r, args.seed),
                     lambda r: sample_discrepancy_section(r, args.seed),
+                    lambda r: config_sweep_section(r, args.seed),
                     lambda r: convergence_section(r, args.seed)):
         section(report)
     print(f"report: {report.write('sampler-uvm report: ' + args.run)}")

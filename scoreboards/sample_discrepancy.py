@@ -18,6 +18,7 @@ few percent are seen with a few dozen pixels.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 from scipy import stats
@@ -93,23 +94,32 @@ def discrepancy_test(values: np.ndarray, reference: np.ndarray) -> SampleDiscrep
     return SampleDiscrepancyResult(values, reference, float(p_value))
 
 
-def rtl_test(config: SamplerConfig, alpha: float, theta_degrees: float, pixels: np.ndarray,
-             samples: int, rng: np.random.Generator) -> SampleDiscrepancyResult:
-    """The RTL's first `samples` samples of each pixel (batch runner) at one (alpha, view in
-    the x-z plane), pulled back with the alpha and view the RTL was given (their Q1.31 values),
-    against len(pixels) fresh reference scrambles."""
+def pulled_back_samples(sample, alpha: float, theta_degrees: float, pixels: np.ndarray,
+                        samples: int) -> np.ndarray:
+    """The first `samples` samples of each pixel at one (alpha, view in the x-z plane), from
+    sample(sample_index, pixel_id, alpha_q31, wi_q31) -> (h_q31, error) (the batch runner, or
+    the model in some configuration), pulled back with the alpha and view it was given (their
+    Q1.31 values): (len(pixels) * samples, 2), pixel after pixel."""
     theta = np.radians(theta_degrees)
     alpha_q31 = int(stimulus.q31(alpha))
     wi_q31 = stimulus.q31([np.sin(theta), 0.0, np.cos(theta)])
     count = samples * len(pixels)
-    h, error = batch.run_batch(np.tile(np.arange(samples, dtype=np.uint64), len(pixels)),
-                               np.repeat(np.asarray(pixels, dtype=np.uint64), samples),
-                               np.full(count, alpha_q31), np.tile(wi_q31, (count, 1)), config)
+    h, error = sample(np.tile(np.arange(samples, dtype=np.uint64), len(pixels)),
+                      np.repeat(np.asarray(pixels, dtype=np.uint64), samples),
+                      np.full(count, alpha_q31), np.tile(wi_q31, (count, 1)))
     if error.any():
-        raise AssertionError(f"the RTL flagged {int(error.sum())} of {count} valid requests "
+        raise AssertionError(f"the sampler flagged {int(error.sum())} of {count} valid requests "
                              f"(alpha {alpha}, view {theta_degrees} deg) as errors")
     m = h / 2.0**31
     m /= np.linalg.norm(m, axis=-1, keepdims=True)
-    wi = np.tile(wi_q31 / 2.0**31, (count, 1))
-    values = t_squared(pull_back(m, alpha_q31 / 2.0**31, wi), samples)
-    return discrepancy_test(values, reference_t_squared(samples, len(pixels), rng))
+    return pull_back(m, alpha_q31 / 2.0**31, np.tile(wi_q31 / 2.0**31, (count, 1)))
+
+
+def rtl_test(config: SamplerConfig, alpha: float, theta_degrees: float, pixels: np.ndarray,
+             samples: int, rng: np.random.Generator) -> SampleDiscrepancyResult:
+    """The RTL's (batch runner) pulled-back samples against len(pixels) fresh reference
+    scrambles."""
+    points = pulled_back_samples(partial(batch.run_batch, config=config), alpha, theta_degrees,
+                                 pixels, samples)
+    return discrepancy_test(t_squared(points, samples),
+                            reference_t_squared(samples, len(pixels), rng))

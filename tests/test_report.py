@@ -20,7 +20,7 @@ def test_report_is_self_contained(sampler_seed):
     assert not re.search(r"https?://|<script|<link|@import", page), "fetches from the network"
     figures = re.findall(r'<img alt="([^"]+)" src="data:image/png;base64,', page)
     assert {"fig5_points", "discrepancy", "vndf_chi2", "pulled_back_discrepancy",
-            "convergence"} <= set(figures)
+            "config_sweep", "convergence"} <= set(figures)
     for name in figures:
         assert (REPORTS_DIR / run / f"{name}.csv").stat().st_size > 0, name
     assert "git revision" in page and "Functional coverage" in page
