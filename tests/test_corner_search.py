@@ -1,0 +1,105 @@
+"""Hypothesis-driven corner searches: inputs chosen by search, not by uniform sampling.
+
+- The ggx_vndf model's angle to float64 caps against its derived per-sample bound, with
+  hypothesis.target steering towards the largest error / bound (where a bound would break first).
+- The RTL (batch runner) against the model on requests from the whole input space, Q1.31 extremes
+  included (hypothesis tries 0, -1, the limits and their neighbours first).
+Each search runs from --sampler-seed (hypothesis.seed), so a failure reproduces with it; the
+example database is off, so nothing carries over between runs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, seed, settings, target
+from hypothesis import strategies as st
+
+from sampler_uvm.dut import batch, model
+from sampler_uvm.scoreboards import accuracy
+from sampler_uvm.sequences import stimulus
+
+U32 = st.integers(0, (1 << 32) - 1)
+Q31 = st.integers(-(1 << 31), (1 << 31) - 1)
+ANGLES = {"theta": st.floats(0.0, np.pi / 2), "phi": st.floats(0.0, 2 * np.pi),
+          "length": st.floats(0.5, 1.0)}
+
+
+def _view_q31(theta: float, phi: float, length: float) -> np.ndarray:
+    return stimulus.q31([length * np.sin(theta) * np.cos(phi),
+                         length * np.sin(theta) * np.sin(phi), length * np.cos(theta)])
+
+
+# requests for the RTL: half from the whole Q1.31 space (mostly error cases: alpha <= 0 is half
+# of it), half valid by construction
+ALPHAS = st.one_of(Q31, st.integers(1, (1 << 31) - 1))
+VIEWS = st.one_of(st.tuples(Q31, Q31, Q31),
+                  st.builds(lambda **angles: tuple(_view_q31(**angles).tolist()), **ANGLES))
+
+
+def _bound_search(config: model.SamplerConfig, search_seed: int, bound_scale: float = 1.0,
+                  examples: int = 1500) -> dict:
+    """Search for a request whose angle error exceeds bound_scale x its derived bound; returns
+    the worst error / bound seen and where. Raises AssertionError at the first violation (after
+    hypothesis has shrunk it)."""
+    worst = {"ratio": 0.0, "at": None}
+
+    @seed(search_seed)
+    @settings(max_examples=examples, deadline=None, database=None)
+    @given(u0=U32, u1=U32, alpha_q31=st.integers(1, (1 << 31) - 1), **ANGLES)
+    def search(u0, u1, alpha_q31, theta, phi, length):
+        wi = _view_q31(theta, phi, length)[None, :]
+        u0_a, u1_a = np.array([u0], dtype=np.uint64), np.array([u1], dtype=np.uint64)
+        alpha = np.array([alpha_q31], dtype=np.int64)
+        if model.ggx_vndf_error(alpha, wi)[0]:
+            return  # flagged requests answer (0, 0, 1); test_rtl checks that
+        m = model.ggx_vndf(u0_a, u1_a, alpha, wi, config)
+        error = accuracy.ggx_angle_error(u0_a, u1_a, alpha, wi, m)[0]
+        bound = bound_scale * accuracy.ggx_angle_bound(u0_a, u1_a, alpha, wi, config)[0]
+        ratio = error / bound
+        target(ratio, label="angle error / bound")
+        if ratio > worst["ratio"]:
+            worst.update(ratio=ratio, at=(u0, u1, alpha_q31, wi[0].tolist()))
+        assert error <= bound, (f"u0={u0} u1={u1} alpha={alpha_q31} wi={wi[0].tolist()}: "
+                                f"angle {error:.3e} > bound {bound:.3e}; seed {search_seed}")
+
+    search()
+    return worst
+
+
+@pytest.mark.parametrize("config_name", list(model.CONFIGS))
+def test_ggx_bound_holds_where_search_pushes_hardest(config_name, sampler_seed, figures):
+    config = model.CONFIGS[config_name]
+    worst = _bound_search(config, sampler_seed)
+    figures.append(f"corner search ggx_vndf {config.name}: worst error/bound {worst['ratio']:.3f} "
+                   f"at (u0, u1, alpha, wi) = {worst['at']}")
+
+
+def test_search_breaks_a_bound_too_tight(sampler_seed):
+    """The same search against 0.6 x the paper configuration's bound (its errors reach 0.71 of
+    it) must find a violation: the search reaches the corners that matter."""
+    with pytest.raises(AssertionError, match="> bound"):
+        _bound_search(model.PAPER_CONFIG, sampler_seed, bound_scale=0.6)
+
+
+@pytest.mark.rtl
+def test_rtl_equals_model_on_searched_requests(sampler_seed, figures):
+    searched = []
+
+    @seed(sampler_seed)
+    @settings(max_examples=300, deadline=None, database=None)
+    @given(sample_index=U32, pixel_id=U32, alpha_q31=ALPHAS, wi=VIEWS)
+    def search(sample_index, pixel_id, alpha_q31, wi):
+        request = (np.array([sample_index], dtype=np.uint64), np.array([pixel_id], np.uint64),
+                   np.array([alpha_q31], dtype=np.int64), np.array([wi], dtype=np.int64))
+        h, error = batch.run_batch(*request, workers=1)
+        expected_h, expected_error = model.sample(*request)
+        searched.append(bool(expected_error[0]))
+        assert np.array_equal(h, expected_h) and error[0] == expected_error[0], (
+            f"request (sample_index {sample_index}, pixel_id {pixel_id}, alpha {alpha_q31}, wi "
+            f"{list(wi)}): RTL {h[0].tolist()} error {error[0]}, model {expected_h[0].tolist()} "
+            f"error {expected_error[0]}; seed {sampler_seed}")
+
+    search()
+    figures.append(f"corner search RTL = model: {len(searched)} searched requests, "
+                   f"{sum(searched)} of them error cases")
