@@ -12,6 +12,8 @@ nox.options.reuse_existing_virtualenvs = True
 nox.options.sessions = ["ci"]
 
 PYTHON = "3.11"
+# the sub-packages of sampler_uvm, each a top-level folder (setuptools package-dir)
+PACKAGES = ("dut", "stats", "sequences", "coverage", "scoreboards", "env", "reports", "benches")
 
 
 def _install(session: nox.Session, *extras: str) -> None:
@@ -19,18 +21,46 @@ def _install(session: nox.Session, *extras: str) -> None:
     session.install("-e", target)
 
 
+def _lint_steps(session: nox.Session) -> None:
+    """ruff, the layers contract (.importlinter), Verilator -Wall on every RTL module."""
+    session.run("ruff", "check", ".")
+    session.run("lint-imports")
+    session.run("python", "-m", "sampler_uvm.dut.lint")
+
+
+def _mypy_steps(session: nox.Session) -> None:
+    """mypy over every sub-package. The package-dir mapping is invisible to mypy, so it reads a
+    tree of links build/mypy/sampler_uvm/<folder> -> <folder>."""
+    tree = Path("build/mypy")
+    (tree / "sampler_uvm").mkdir(parents=True, exist_ok=True)
+    for name in PACKAGES:
+        link = tree / "sampler_uvm" / name
+        if not link.is_symlink():
+            link.symlink_to(Path(name).resolve())
+    config = str(Path("pyproject.toml").resolve())
+    with session.chdir(tree):
+        session.run("mypy", "--config-file", config,
+                    *[arg for name in PACKAGES for arg in ("-p", f"sampler_uvm.{name}")])
+
+
 @nox.session(python=PYTHON)
 def lint(session: nox.Session) -> None:
-    """ruff on the Python, Verilator -Wall on every RTL module alone."""
+    """ruff, the layers contract, Verilator -Wall on every RTL module alone."""
     _install(session, "lint")
-    session.run("ruff", "check", ".")
-    session.run("python", "-m", "sampler_uvm.dut.lint")
+    _lint_steps(session)
+
+
+@nox.session(python=PYTHON)
+def mypy(session: nox.Session) -> None:
+    """mypy over the package (strict for the port codec, formats, run config, coverage merge)."""
+    _install(session, "lint")
+    _mypy_steps(session)
 
 
 @nox.session(python=PYTHON)
 def unit(session: nox.Session) -> None:
     """The models: reference vectors, Sobol/scramble properties, accuracy bounds (sampled)."""
-    _install(session)
+    _install(session, "test")
     session.run("pytest", "tests/test_model.py", "tests/test_accuracy.py", "-m", "not slow",
                 *session.posargs)
 
@@ -38,7 +68,7 @@ def unit(session: nox.Session) -> None:
 @nox.session(python=PYTHON)
 def rtl(session: nox.Session) -> None:
     """Every RTL block against the bit-exact model on Verilator and Icarus, both configurations."""
-    _install(session)
+    _install(session, "test")
     session.run("pytest", "tests/test_rtl.py", *session.posargs)
 
 
@@ -47,14 +77,14 @@ def regression(session: nox.Session) -> None:
     """The main job: every block against the model on Verilator, then the environment
     regression (simulators x seeds) with its merged coverage and HTML coverage report.
     Arguments go to the regression, e.g. nox -s regression -- --seeds 1 2 3."""
-    _install(session)
+    _install(session, "test")
     session.run("pytest", "tests/test_rtl.py", "tests/test_accuracy.py", "-m", "not slow",
                 "-k", "not icarus")
     session.run("python", "-m", "sampler_uvm.env.regression", *session.posargs,
                 success_codes=[0, 1])  # the report is built either way; the status follows
     session.run("python", "-m", "sampler_uvm.reports.build_report")
-    session.run("python", "-c", "import json, sys; rows = json.load(open('build/env/"
-                "regression.json')); sys.exit(0 if all(r['passed'] for r in rows) else 1)")
+    session.run("python", "-c", "import json, sys; sys.exit(0 if json.load(open('build/env/"
+                "regression.json'))['passed'] else 1)")
 
 
 @nox.session(python=PYTHON)
@@ -85,7 +115,7 @@ def soak(session: nox.Session) -> None:
 @nox.session(python=PYTHON)
 def exhaustive(session: nox.Session) -> None:
     """fixed_inv_sqrt_newton over every positive Q1.31 input (about 10 minutes)."""
-    _install(session)
+    _install(session, "test")
     session.run("pytest", "tests/test_accuracy.py", "-m", "slow", "-s", *session.posargs)
 
 
@@ -93,10 +123,10 @@ def exhaustive(session: nox.Session) -> None:
 def bench(session: nox.Session) -> None:
     """Model throughput beside the float64 golden's; environment beside a bare cocotb loop."""
     _install(session)
-    session.run("python", "-m", "sampler_uvm.dut.bench_model")
-    session.run("python", "-m", "sampler_uvm.env.bench_env")
-    session.run("python", "-m", "sampler_uvm.dut.bench_batch")
-    session.run("python", "-m", "sampler_uvm.scoreboards.bench_discrepancy")
+    session.run("python", "-m", "sampler_uvm.benches.bench_model")
+    session.run("python", "-m", "sampler_uvm.benches.bench_env")
+    session.run("python", "-m", "sampler_uvm.benches.bench_batch")
+    session.run("python", "-m", "sampler_uvm.benches.bench_discrepancy")
 
 
 @nox.session(python=PYTHON)
@@ -108,8 +138,8 @@ def synth(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def ci(session: nox.Session) -> None:
-    """The gate: lint, then the whole test suite except the slow sessions."""
-    _install(session, "lint")
-    session.run("ruff", "check", ".")
-    session.run("python", "-m", "sampler_uvm.dut.lint")
+    """The gate: the lint and mypy steps, then the whole test suite except the slow sessions."""
+    _install(session, "lint", "test")
+    _lint_steps(session)
+    _mypy_steps(session)
     session.run("pytest", "-m", "not slow", *session.posargs)

@@ -1,1 +1,1 @@
-"""Functional coverage of the sampler (issue 3)."""
+"""Functional coverage of the sampler."""

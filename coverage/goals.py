@@ -7,6 +7,9 @@ naming it; nox -s coverage does the same over a whole regression and writes the 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 # cover point (or "cover point/bin") -> minimum hits per bin
 GOALS: dict[str, int] = {
     "sampler.u0.uniform": 20,
@@ -26,7 +29,7 @@ def goal_of(cover_point: str, bin_label: str) -> int:
     return GOALS.get(f"{cover_point}/{bin_label}", GOALS.get(cover_point, 0))
 
 
-def unmet_goals(database) -> list[str]:
+def unmet_goals(database: Mapping[str, Any]) -> list[str]:
     """'cover point/bin: hits < goal' for every bin below its goal, in a coverage database: the
     YAML export (a dict) or the live cocotb-coverage coverage_db."""
     missing = []

@@ -8,14 +8,16 @@ from __future__ import annotations
 from collections import Counter
 from pathlib import Path
 
+import cocotb
 import numpy as np
 from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
-from pyuvm import ConfigDB, uvm_component
+from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 
-from sampler_uvm.dut import model
-from sampler_uvm.env.axis import AxisBeat
-from sampler_uvm.env.config import EnvConfig
-from sampler_uvm.scoreboards.scoreboard import AnalysisForward, RequestTable
+from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.dut.ports import Beat, BeatLog, HandshakeSample, ResetEvent
+from sampler_uvm.dut.run_config import EnvConfig
+
+AnalysisImp = uvm_subscriber.uvm_AnalysisImp  # an analysis export that calls one method
 
 U_UNIFORM = [f"[{k}/16,{k + 1}/16)" for k in range(16)]
 # (label, low, high) on u in [0, 1), as u32 bounds
@@ -49,7 +51,7 @@ def u_labels(u: np.ndarray) -> tuple[list[str], list[str | None]]:
 
 
 def alpha_labels(alpha_q31: np.ndarray) -> list[str]:
-    alpha = np.asarray(alpha_q31, dtype=np.float64) / 2.0**31
+    alpha = fixed_point.from_q31(alpha_q31)
     index = np.searchsorted(ALPHA_EDGES, alpha, side="left")
     index = np.where(alpha == ALPHA_EDGES[-1], len(ALPHA_EDGES) - 1, index)  # 0.99 is inside
     return [ALPHA_BINS[k] for k in index.tolist()]
@@ -67,7 +69,7 @@ def view_labels(wi_q31: np.ndarray) -> list[str]:
 
 def error_labels(alpha_q31: np.ndarray, wi_q31: np.ndarray) -> list[str | None]:
     alpha = np.asarray(alpha_q31, dtype=np.int64)
-    wi = np.asarray(wi_q31, dtype=np.float64) / 2.0**31
+    wi = fixed_point.from_q31(wi_q31)
     short = np.sum(wi * wi, axis=1) < 0.25
     flagged = model.ggx_vndf_error(alpha, wi_q31)
     labels: list[str | None] = [None] * len(alpha)
@@ -109,19 +111,26 @@ def add_hits(item, labels) -> None:
 
 
 class SamplerCoverage(uvm_component):
-    """Samples request bins (in batches) and handshake events; writes the run's database."""
+    """Samples request bins (in batches) from the request monitor and handshake events from the
+    handshake samples and resets; writes the run's database."""
 
     BATCH = 256
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.requests: RequestTable = ConfigDB().get(self, "", "request_table")
+        self.requests = BeatLog(self.config.port_level.request)
+        self.latency = int(cocotb.top.LATENCY.value)
         self.sampled = 0
         self.previous_cycle = None
+        self.held_since = -2  # last cycle a request waited on s_axis_tready
+        self.last_stall = -1  # last cycle m_axis_tready was low
         self.handshakes: list[str] = []  # events since the last batch
-        self.request_export = AnalysisForward("request_export", self, self.write_request)
+        self.request_export = AnalysisImp("request_export", self, self.write_request)
+        self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
+        self.reset_export = AnalysisImp("reset_export", self, self.write_reset)
 
-    def write_request(self, beat: AxisBeat) -> None:
+    def write_request(self, beat: Beat) -> None:
+        self.requests.append(beat)
         if self.previous_cycle is not None:
             gap = beat.cycle - self.previous_cycle
             self.handshakes.append("back_to_back" if gap == 1 else "bubble")
@@ -129,27 +138,39 @@ class SamplerCoverage(uvm_component):
         if len(self.requests) - self.sampled >= self.BATCH:
             self.sample_batch()
 
-    def handshake_event(self, event: str) -> None:
-        self.handshakes.append(event)
+    def write_handshake(self, sample: HandshakeSample) -> None:
+        cycle = sample.cycle
+        if sample.s_valid == 1:
+            if sample.s_ready != 1:
+                # the DUT's input skid buffer is full: count each such wait once
+                if self.held_since != cycle - 1:
+                    self.handshakes.append("input_held_skid_full")
+                self.held_since = cycle
+            elif sample.m_valid == 1 and sample.m_ready == 0:
+                self.handshakes.append("beat_into_skid")  # taken while the pipeline holds
+        if sample.m_ready == 0:
+            if self.last_stall != cycle - 1 and sample.in_flight >= self.latency:
+                self.handshakes.append("stall_pipeline_full")
+            self.last_stall = cycle
 
-    def on_reset(self, cycle: int) -> None:
-        if self.sink.in_flight > 0:
+    def write_reset(self, event: ResetEvent) -> None:
+        if event.dropped > 0:
             self.handshakes.append("reset_during_traffic")
         self.previous_cycle = None
 
     def sample_batch(self) -> None:
+        """Count the requests and handshake events since the last batch into the bins."""
         add_hits(HANDSHAKE, self.handshakes)
         self.handshakes = []
         if self.sampled == len(self.requests):
             return
         columns = self.requests.columns(self.sampled, len(self.requests))
         self.sampled = len(self.requests)
-        u0, u1 = self.requests.u(columns)
-        labels = dict(zip(REQUEST_BINS, (*u_labels(u0), *u_labels(u1),
-                                           alpha_labels(columns["alpha"]),
-                                           view_labels(columns["wi"]),
-                                           error_labels(columns["alpha"], columns["wi"])),
-                          strict=True))
+        u0, u1 = self.config.port_level.u(columns)
+        per_point: list[list[str] | list[str | None]] = [
+            *u_labels(u0), *u_labels(u1), alpha_labels(columns["alpha"]),
+            view_labels(columns["wi"]), error_labels(columns["alpha"], columns["wi"])]
+        labels = dict(zip(REQUEST_BINS, per_point, strict=True))
         for name, item in REQUEST_POINTS.items():
             add_hits(item, labels[name])
         for name, (first, second) in CROSSED.items():

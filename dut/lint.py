@@ -19,7 +19,7 @@ def lint() -> int:
     failures = runs = 0
     for source in toolchain.rtl_sources():
         taken = toolchain.BLOCK_PARAMETERS.get(source.stem, set())
-        variants = [("default", {})]
+        variants: list[tuple[str, dict[str, int]]] = [("default", {})]
         if taken:
             high = HIGH_PRECISION_CONFIG.parameters
             variants.append((HIGH_PRECISION_CONFIG.name, {k: high[k] for k in taken}))

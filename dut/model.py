@@ -17,8 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from sampler_uvm.dut import roms
+from sampler_uvm.dut.fixed_point import Q31_ONE
 
-Q31_ONE = (1 << 31) - 1  # 1.0 saturated to the largest Q1.31 value
 UNIT_Z_Q31 = np.array([0, 0, Q31_ONE], dtype=np.int32)
 
 # Laine-Karras permutation constants (Burley 2020, Listing 3): all even, see laine_karras().
@@ -195,10 +195,11 @@ def fmix32(x) -> np.ndarray:
 def pixel_seeds(pixel_id) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(index-shuffle seed, u0 seed, u1 seed) of each pixel: independent fmix32 hashes."""
     pixel_id = _u32(pixel_id)
-    return tuple(
+    shuffle, seed_u0, seed_u1 = (
         fmix32(pixel_id + np.uint32(offset))
         for offset in (SEED_OFFSET_SHUFFLE, SEED_OFFSET_U0, SEED_OFFSET_U1)
     )
+    return shuffle, seed_u0, seed_u1
 
 
 def scrambled_sobol(sample_index, pixel_id) -> tuple[np.ndarray, np.ndarray]:

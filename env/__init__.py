@@ -1,1 +1,1 @@
-"""UVM-lite components: AXI-Stream agents, protocol checkers, config and base tests (issue 3)."""
+"""UVM-lite environment: AXI-Stream agents, the environment and its tests, runner, regression."""

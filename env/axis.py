@@ -1,36 +1,44 @@
 """AXI-Stream agents for cocotb 2.1 (cocotbext-axi and forastero do not support it).
 
 All per-cycle work runs in one loop, CycleScheduler, which awaits two triggers a cycle: at the
-falling edge every driver writes its signals for the next rising edge, then in the ReadOnly
-phase of the same time step every sampler reads what that rising edge will see (so a
-combinational tready is already settled). Drivers, monitors and checkers are pyuvm components
-that register with the scheduler in connect_phase and do one job each.
+falling edge it publishes the cycle on drive_ap and every driver writes its signals for the next
+rising edge; then in the ReadOnly phase of the same time step it publishes the cycle on
+sample_ap, where HandshakeMonitor reads both ports' tvalid and tready once (reading a signal
+builds a value object, the environment's largest cost) and publishes a HandshakeSample to every
+observer: the beat monitors, the protocol checker, coverage, the latency checker and the sink's
+occupancy. Components are connected only through these analysis ports, in connect_phase.
 """
 
 from __future__ import annotations
 
-from collections import deque
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator
+from typing import NamedTuple
 
 import cocotb
 from cocotb.clock import Clock
-from cocotb.triggers import FallingEdge, ReadOnly
-from pyuvm import ConfigDB, uvm_analysis_port, uvm_component, uvm_driver, uvm_monitor
+from cocotb.triggers import Event, FallingEdge, ReadOnly
+from pyuvm import (
+    ConfigDB,
+    uvm_analysis_port,
+    uvm_component,
+    uvm_driver,
+    uvm_monitor,
+    uvm_subscriber,
+)
 
-from sampler_uvm.env.config import EnvConfig, Profile
+from sampler_uvm.dut.ports import Beat, HandshakeSample, Port, ResetEvent
+from sampler_uvm.dut.run_config import EnvConfig, Profile
 
 CLOCK_PERIOD_NS = 10
 RESET_CYCLES = 3
+AnalysisImp = uvm_subscriber.uvm_AnalysisImp  # an analysis export that calls one method
 
 
-@dataclass
-class AxisBeat:
-    """One accepted AXI-Stream transfer and the cycle of its handshake."""
+class Tick(NamedTuple):
+    """One clock cycle as the scheduler announces it."""
 
-    data: int
-    user: int
-    last: int
     cycle: int
+    in_reset: bool
 
 
 def _value(handle) -> int | None:
@@ -39,29 +47,14 @@ def _value(handle) -> int | None:
 
 
 class CycleScheduler(uvm_component):
-    """Owns the clock, the reset and the one per-cycle loop. After the drivers it reads the two
-    ports' tvalid and tready once (handshake[prefix] = (valid, ready), None for X or Z) for all
-    the samplers: reading a signal builds a value object, the environment's largest cost."""
+    """Owns the clock, the reset and the one per-cycle loop (see the module docstring)."""
 
     def build_phase(self):
         self.dut = cocotb.top
-        self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.handshake_handles = {prefix: (getattr(self.dut, f"{prefix}_tvalid"),
-                                           getattr(self.dut, f"{prefix}_tready"))
-                                  for prefix in ("s_axis", "m_axis")}
-        self.handshake: dict[str, tuple[int | None, int | None]] = {}
-        self.drivers = []
-        self.samplers = []
-        self.reset_listeners = []
-        self.cycle = 0
+        self.drive_ap = uvm_analysis_port("drive_ap", self)
+        self.sample_ap = uvm_analysis_port("sample_ap", self)
         self.in_reset = True
         self._reset_left = RESET_CYCLES
-
-    def add_driver(self, driver) -> None:
-        self.drivers.append(driver)
-
-    def add_sampler(self, sampler) -> None:
-        self.samplers.append(sampler)
 
     def request_reset(self, cycles: int = RESET_CYCLES) -> None:
         """Assert rst for the given number of cycles, starting at the next falling edge."""
@@ -70,145 +63,177 @@ class CycleScheduler(uvm_component):
     async def run_phase(self):
         cocotb.start_soon(Clock(self.dut.clk, CLOCK_PERIOD_NS, unit="ns").start())
         dut = self.dut
+        cycle = 0
         while True:
             await FallingEdge(dut.clk)
-            entering = self._reset_left > 0
-            if entering and not self.in_reset:
-                for listener in self.reset_listeners:
-                    listener.on_reset(self.cycle)
-            self.in_reset = entering
-            dut.rst.value = int(entering)
-            self._reset_left -= int(entering)
-            for driver in self.drivers:
-                driver.drive(self.cycle)
+            self.in_reset = self._reset_left > 0
+            dut.rst.value = int(self.in_reset)
+            self._reset_left -= int(self.in_reset)
+            tick = Tick(cycle, self.in_reset)
+            self.drive_ap.write(tick)
             await ReadOnly()
-            self.handshake = {prefix: (_value(valid), _value(ready))
-                              for prefix, (valid, ready) in self.handshake_handles.items()}
-            for sampler in self.samplers:
-                sampler.sample(self.cycle)
-            self.cycle += 1
+            self.sample_ap.write(tick)
+            cycle += 1
 
 
-class _PauseGenerator:
-    """Yes/no per cycle from a Profile: random gaps, periodic on/off, or rare long pauses."""
+class HandshakeMonitor(uvm_monitor):
+    """Publishes each cycle's HandshakeSample on ap: both ports' tvalid and tready as the rising
+    edge sees them, and the beats in flight inside the DUT (accepted requests not yet answered).
+    A reset drops them all: when one begins, a ResetEvent goes out on reset_ap first. Nothing
+    transfers while rst is high (a registered tvalid may still read 1 in the first cycle of
+    reset)."""
 
-    def __init__(self, profile: Profile, rng, active_kinds: dict[str, str]):
-        self.profile = profile
-        self.rng = rng
-        self.mode = active_kinds.get(profile.kind, profile.kind)
-        self._pause_left = 0
+    def build_phase(self):
+        dut = cocotb.top
+        self.ap = uvm_analysis_port("ap", self)
+        self.reset_ap = uvm_analysis_port("reset_ap", self)
+        self.tick_export = AnalysisImp("tick_export", self, self.write_tick)
+        self.handles = (dut.s_axis_tvalid, dut.s_axis_tready, dut.m_axis_tvalid,
+                        dut.m_axis_tready)
+        self.in_flight = 0
+        self.was_in_reset = True  # the run starts in reset: that one drops nothing
 
-    def pause(self, cycle: int) -> bool:
-        profile = self.profile
-        if self.mode == "random":
-            return self.rng.random() < profile.probability
-        if self.mode == "periodic":
-            return cycle % profile.period >= profile.duty
-        if self.mode == "long":
-            if self._pause_left:
-                self._pause_left -= 1
-                return True
-            if self.rng.random() < 1.0 / (4 * profile.idle):
-                self._pause_left = profile.idle
-            return False
-        return False
+    def write_tick(self, tick: Tick) -> None:
+        in_reset = tick.in_reset
+        if in_reset:
+            if not self.was_in_reset:
+                self.reset_ap.write(ResetEvent(tick.cycle, self.in_flight))
+            self.in_flight = 0
+        self.was_in_reset = in_reset
+        s_valid, s_ready, m_valid, m_ready = map(_value, self.handles)
+        request = not in_reset and s_valid == 1 and s_ready == 1
+        response = not in_reset and m_valid == 1 and m_ready == 1
+        self.ap.write(HandshakeSample(tick.cycle, in_reset, s_valid, s_ready, m_valid, m_ready,
+                                      self.in_flight, request, response))
+        self.in_flight += int(request) - int(response)
+
+
+def pauses(profile: Profile, rng, clock: Callable[[], int],
+           occupancy: Callable[[], int] | None = None, latency: int = 0,
+           last_stall: int = -1) -> Iterator[bool]:
+    """Whether the source pauses (a valid gap) or the sink stalls (tready low) in the cycle
+    clock() gives, one bool each time it is asked. random: with the profile's probability;
+    bursts / periodic: off for period - duty cycles of every period; long_idles / long_stalls:
+    after a cycle with chance 1 / (4 idle), a pause of idle cycles; stall_when_full: a stall of
+    idle/10 + 1 cycles when occupancy() reaches latency, no sooner than period cycles after the
+    last stall (last_stall at first); none / always: never."""
+    kind = profile.kind
+    if kind == "random":
+        while True:
+            yield rng.random() < profile.probability
+    elif kind in ("bursts", "periodic"):
+        while True:
+            yield clock() % profile.period >= profile.duty
+    elif kind in ("long_idles", "long_stalls"):
+        while True:
+            pause_follows = rng.random() < 1.0 / (4 * profile.idle)
+            yield False
+            if pause_follows:
+                for _ in range(profile.idle):
+                    yield True
+    elif kind == "stall_when_full":
+        if occupancy is None:
+            raise ValueError("stall_when_full needs the pipeline's occupancy")
+        while True:
+            if occupancy() >= latency and clock() - last_stall > profile.period:
+                for _ in range(profile.idle // 10 + 1):
+                    last_stall = clock()
+                    yield True
+            else:
+                yield False
+    else:
+        while True:
+            yield False
 
 
 class AxisSourceDriver(uvm_driver):
-    """Drives s_axis_* from the sequencer's items, inserting valid gaps from the source profile
-    and holding each beat (tvalid high, data still) until its handshake."""
+    """Drives s_axis_* with the sequencer's items one at a time, pausing as the source profile
+    says; holds each beat (tvalid high, payload still) until its handshake and only then calls
+    item_done. tvalid stays low while rst is high (AXI4-Stream); a beat offered when a reset
+    rises is dropped with the requests in flight (item_done all the same)."""
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.rng = ConfigDB().get(self, "", "rng")
         self.dut = cocotb.top
-        self.pending: deque = deque()
-        self.offering = None
-        self.gaps = _PauseGenerator(self.config.source, self.rng,
-                                    {"bursts": "periodic", "long_idles": "long"})
-        self.coverage = None  # set by the environment
-        self.held_since = -2  # last cycle a beat waited on s_axis_tready
-        self.valid_written = None
+        self.cycle = 0
+        self.gaps = pauses(self.config.source, ConfigDB().get(self, "", "rng"),
+                           lambda: self.cycle)
+        self.drive_export = AnalysisImp("drive_export", self, self.drive)
+        self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
+        self.item = None  # the item being driven, from get_next_item until item_done
+        self.offering = False
+        self.done = Event()
+        self.valid_written: int | None = None
 
     async def run_phase(self):
         while True:
-            item = await self.seq_item_port.get_next_item()
-            self.pending.append(item)
+            self.item = await self.seq_item_port.get_next_item()
+            await self.done.wait()
+            self.done.clear()
+            self.item = None
             self.seq_item_port.item_done()
 
     @property
     def idle(self) -> bool:
-        return self.offering is None and not self.pending
+        return self.item is None
 
-    def drive(self, cycle: int) -> None:
+    def drive(self, tick: Tick) -> None:
         dut = self.dut
-        scheduler_reset = self.scheduler.in_reset
-        if scheduler_reset:
-            self.offering = None  # a beat offered into reset is withdrawn, not lost silently
-        elif self.offering is None and self.pending and not self.gaps.pause(cycle):
-            self.offering = self.pending.popleft()
-            data, user, last = self.offering.beat(self.config.level)
+        self.cycle = tick.cycle
+        if tick.in_reset:
+            if self.offering:
+                self.offering = False
+                self.done.set()
+        elif not self.offering and self.item is not None and not next(self.gaps):
+            data, user, last = self.item.words
             dut.s_axis_tdata.value = data
             dut.s_axis_tuser.value = user
             dut.s_axis_tlast.value = last
-        valid = int(self.offering is not None)
+            self.offering = True
+        valid = int(self.offering)
         if valid != self.valid_written:  # writes cost as much as reads: only changes
             dut.s_axis_tvalid.value = valid
             self.valid_written = valid
 
-    def sample(self, cycle: int) -> None:
-        if self.offering is None:
-            return
-        handshake = self.scheduler.handshake
-        if handshake["s_axis"][1] != 1:
-            # the DUT's input skid buffer is full: count each such wait once
-            if self.held_since != cycle - 1:
-                self.coverage.handshake_event("input_held_skid_full")
-            self.held_since = cycle
-            return
-        if handshake["m_axis"] == (1, 0):
-            self.coverage.handshake_event("beat_into_skid")  # taken while the pipeline holds
-        self.offering = None
+    def write_handshake(self, sample: HandshakeSample) -> None:
+        if self.offering and sample.request_taken:
+            self.offering = False
+            self.done.set()
 
 
-class AxisSinkDriver(uvm_component):
-    """Drives m_axis_tready from the sink profile; stall_when_full stalls exactly while the
-    pipeline holds LATENCY beats (its occupancy comes from the two monitors)."""
+class AxisSinkDriver(uvm_driver):
+    """Drives m_axis_tready from the sink profile. stall_when_full stalls while the pipeline
+    holds LATENCY beats: the sink learns the occupancy from the handshake samples, as a
+    reactive agent does."""
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
         self.rng = ConfigDB().get(self, "", "rng")
         self.dut = cocotb.top
         self.latency = int(self.dut.LATENCY.value)
+        self.drive_export = AnalysisImp("drive_export", self, self.drive)
+        self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
+        self.cycle = 0
+        self.in_flight = 0
+        self.last_stall = -1
+        self.ready_written: int | None = None
         self.use_profile(self.config.sink)
-        self.in_flight = 0  # kept by the environment from the two monitors
-        self.ready_written = None
-        self.coverage = None  # set by the environment
-        self.full_stall_left = 0
-        self.last_stall_cycle = -1
 
     def use_profile(self, profile: Profile) -> None:
         """Switch the backpressure profile (BackpressureTest walks through all of them)."""
-        self.profile = profile
-        self.stalls = _PauseGenerator(profile, self.rng, {"long_stalls": "long",
-                                                          "always": "none"})
+        self.stalls = pauses(profile, self.rng, lambda: self.cycle, lambda: self.in_flight,
+                             self.latency, self.last_stall)
 
-    def drive(self, cycle: int) -> None:
-        if self.profile.kind == "stall_when_full":
-            # stall for a while each time the pipeline holds LATENCY beats, then stay ready for
-            # a period before the next such stall
-            profile = self.profile
-            if self.full_stall_left == 0 and self.in_flight >= self.latency and \
-                    cycle - self.last_stall_cycle > profile.period:
-                self.full_stall_left = profile.idle // 10 + 1
-            stall = self.full_stall_left > 0
-            self.full_stall_left -= int(stall)
-        else:
-            stall = self.stalls.pause(cycle)
+    def write_handshake(self, sample: HandshakeSample) -> None:
+        self.in_flight = sample.in_flight + sample.request_taken - sample.response_taken
+
+    def drive(self, tick: Tick) -> None:
+        self.cycle = tick.cycle
+        if tick.in_reset:
+            self.in_flight = 0
+        stall = next(self.stalls)
         if stall:
-            if self.last_stall_cycle != cycle - 1 and self.in_flight >= self.latency:
-                self.coverage.handshake_event("stall_pipeline_full")
-            self.last_stall_cycle = cycle
+            self.last_stall = tick.cycle
         ready = int(not stall)
         if ready != self.ready_written:  # writes cost as much as reads: only changes
             self.dut.m_axis_tready.value = ready
@@ -216,60 +241,61 @@ class AxisSinkDriver(uvm_component):
 
 
 class AxisMonitor(uvm_monitor):
-    """Publishes every accepted beat (tvalid and tready high) of one port, with its cycle.
-    Nothing transfers while rst is high (a registered tvalid may still read 1 in the first
-    cycle of reset)."""
+    """Publishes every accepted beat of one port (prefix s_axis or m_axis), decoded by its port
+    description, with its cycle."""
 
-    def __init__(self, name, parent, prefix: str):
+    def __init__(self, name, parent, prefix: str, port: Port):
         super().__init__(name, parent)
         self.prefix = prefix
+        self.port = port
 
     def build_phase(self):
         self.ap = uvm_analysis_port("ap", self)
+        self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
         dut = cocotb.top
-        self.data = getattr(dut, f"{self.prefix}_tdata")
-        self.user = getattr(dut, f"{self.prefix}_tuser")
-        self.last = getattr(dut, f"{self.prefix}_tlast")
+        self.handles = {bus: getattr(dut, f"{self.prefix}_{bus}") for bus in self.port.widths}
+        self.taken = "request_taken" if self.prefix == "s_axis" else "response_taken"
         self.count = 0
 
-    def sample(self, cycle: int) -> None:
-        if self.scheduler.in_reset:
-            return
-        if self.scheduler.handshake[self.prefix] == (1, 1):
+    def write_handshake(self, sample: HandshakeSample) -> None:
+        if getattr(sample, self.taken):
             self.count += 1
-            self.ap.write(AxisBeat(int(self.data.value), int(self.user.value),
-                                   int(self.last.value), cycle))
+            words = {bus: int(handle.value) for bus, handle in self.handles.items()}
+            self.ap.write(Beat(self.port.unpack_beat(words), sample.cycle))
 
 
 class AxisProtocolChecker(uvm_component):
-    """Checks the DUT's master port: once high, tvalid stays high until the handshake; tdata,
-    tuser and tlast hold still while tvalid is high and tready low; tvalid and tready are never
-    X or Z after reset; no response comes without a request."""
+    """Checks the DUT's master port from the handshake samples: once high, tvalid stays high
+    until the handshake; tdata, tuser and tlast hold still while tvalid is high and tready low;
+    tvalid and tready are never X or Z after reset; no response comes without a request."""
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
         dut = cocotb.top
-        self.handles = [dut.m_axis_tvalid, dut.m_axis_tready, dut.m_axis_tdata,
-                        dut.m_axis_tuser, dut.m_axis_tlast]
+        self.handshake = (dut.m_axis_tvalid, dut.m_axis_tready)
+        self.payload = (dut.m_axis_tdata, dut.m_axis_tuser, dut.m_axis_tlast)
+        self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
+        self.reset_export = AnalysisImp("reset_export", self, self.write_reset)
         self.held = None  # (data, user, last, cycle) of a beat waiting for tready
-        self.requests = None  # the request and response monitors, set by the environment
-        self.responses = None
+        self.requests = 0
+        self.responses = 0
         self.dropped_by_reset = 0
-
-    def on_reset(self, cycle: int) -> None:
-        self.dropped_by_reset = self.requests.count - self.responses.count
 
     def fail(self, cycle: int, what: str) -> None:
         raise AssertionError(f"AXI-Stream protocol violation on m_axis at cycle {cycle}: {what}"
                              f"; reproduce: {self.config.repro}")
 
-    def sample(self, cycle: int) -> None:
-        if self.scheduler.in_reset:
+    def write_reset(self, event: ResetEvent) -> None:
+        self.dropped_by_reset += event.dropped
+
+    def write_handshake(self, sample: HandshakeSample) -> None:
+        cycle = sample.cycle
+        if sample.in_reset:
             self.held = None
             return
-        valid, ready = self.scheduler.handshake["m_axis"]
+        valid, ready = sample.m_valid, sample.m_ready
         if valid is None or ready is None:
-            valid_handle, ready_handle = self.handles[:2]
+            valid_handle, ready_handle = self.handshake
             self.fail(cycle, f"tvalid={valid_handle.value} tready={ready_handle.value} "
                              "after reset (expected 0 or 1)")
         # the payload is read only while a beat waits: reading 128-bit signals every cycle
@@ -278,7 +304,7 @@ class AxisProtocolChecker(uvm_component):
             if not valid:
                 self.fail(cycle, f"tvalid dropped before its handshake (beat offered at cycle "
                                  f"{self.held[3]} was never accepted)")
-            payload = tuple(int(h.value) for h in self.handles[2:])
+            payload = tuple(int(h.value) for h in self.payload)
             if payload != self.held[:3]:
                 self.fail(cycle, "payload changed while waiting for tready: expected "
                                  f"tdata={self.held[0]:#x} tuser={self.held[1]:#x} "
@@ -286,11 +312,12 @@ class AxisProtocolChecker(uvm_component):
                                  f"tuser={payload[1]:#x} tlast={payload[2]}")
         if valid and not ready:
             if self.held is None:
-                self.held = (*(int(h.value) for h in self.handles[2:]), cycle)
+                self.held = (*(int(h.value) for h in self.payload), cycle)
         else:
             self.held = None
-        answered = self.responses.count + self.dropped_by_reset
-        if valid and ready and answered >= self.requests.count:
-            self.fail(cycle, f"response {self.responses.count + 1} without a request "
-                             f"({self.requests.count} requests accepted, "
-                             f"{self.dropped_by_reset} dropped by reset)")
+        if sample.response_taken and sample.in_flight <= 0:
+            self.fail(cycle, f"response {self.responses + 1} without a request "
+                             f"({self.requests} requests accepted, {self.dropped_by_reset} "
+                             "dropped by reset)")
+        self.requests += sample.request_taken
+        self.responses += sample.response_taken

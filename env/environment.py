@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import random
 from dataclasses import replace
+from typing import Any
 
 import cocotb
 import numpy as np
@@ -19,21 +20,17 @@ from cocotb.triggers import ClockCycles
 from pyuvm import ConfigDB, uvm_env, uvm_sequencer, uvm_test
 
 from sampler_uvm.coverage.sampler_coverage import SamplerCoverage
+from sampler_uvm.dut.run_config import EnvConfig
 from sampler_uvm.env.axis import (
     AxisMonitor,
     AxisProtocolChecker,
     AxisSinkDriver,
     AxisSourceDriver,
     CycleScheduler,
+    HandshakeMonitor,
 )
-from sampler_uvm.env.config import EnvConfig
-from sampler_uvm.scoreboards.scoreboard import (
-    AccuracyChecker,
-    AnalysisForward,
-    InOrderScoreboard,
-    LatencyChecker,
-    RequestTable,
-)
+from sampler_uvm.env.coverage_closure import CoverageDrivenSequence
+from sampler_uvm.scoreboards.scoreboard import AccuracyChecker, InOrderScoreboard, LatencyChecker
 from sampler_uvm.sequences import library
 
 HANG_CYCLES = 5_000  # no response for this long while requests are outstanding: a hang
@@ -42,73 +39,55 @@ HANG_CYCLES = 5_000  # no response for this long while requests are outstanding:
 class SamplerEnv(uvm_env):
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.request_table = RequestTable(self.config.level)
-        ConfigDB().set(None, "*", "request_table", self.request_table)
-        self.table_export = AnalysisForward("request_table", self, self.request_table.append)
+        self.dut: Any = cocotb.top
+        level = self.config.port_level
         self.scheduler = CycleScheduler("scheduler", self)
+        self.handshake_monitor = HandshakeMonitor("handshake_monitor", self)
         self.sequencer = uvm_sequencer("sequencer", self)
         self.source = AxisSourceDriver("source", self)
-        self.request_monitor = AxisMonitor("request_monitor", self, "s_axis")
+        self.request_monitor = AxisMonitor("request_monitor", self, "s_axis", level.request)
         self.sink = AxisSinkDriver("sink", self)
-        self.response_monitor = AxisMonitor("response_monitor", self, "m_axis")
+        self.response_monitor = AxisMonitor("response_monitor", self, "m_axis", level.response)
         self.protocol = AxisProtocolChecker("protocol", self)
         self.scoreboard = InOrderScoreboard("scoreboard", self)
         self.accuracy = AccuracyChecker("accuracy", self)
         self.latency = LatencyChecker("latency", self)
         self.coverage = SamplerCoverage("coverage", self)
-        ConfigDB().set(None, "*", "coverage", self.coverage)
-        self.occupancy_export = AnalysisForward("occupancy_requests", self, self._request_entered)
-        self.drain_export = AnalysisForward("occupancy_responses", self, self._response_left)
 
     def connect_phase(self):
         self.source.seq_item_port.connect(self.sequencer.seq_item_export)
-        for component in (self.source, self.protocol, self.request_monitor,
-                          self.response_monitor):
-            component.scheduler = self.scheduler
-        self.protocol.requests = self.request_monitor
-        self.protocol.responses = self.response_monitor
-        self.latency.sink = self.sink
-        self.coverage.sink = self.sink
-        self.sink.coverage = self.coverage
-        self.source.coverage = self.coverage
-        # drivers write at the falling edge; the checker samples before the monitors count
-        self.scheduler.add_driver(self.source)
-        self.scheduler.add_driver(self.sink)
-        for sampler in (self.source, self.protocol, self.request_monitor, self.response_monitor):
-            self.scheduler.add_sampler(sampler)
-        # the shared request table first: the checkers read it when their own writes arrive
-        self.request_monitor.ap.connect(self.table_export.analysis_export)
-        for checker in (self.latency, self.coverage):
-            self.request_monitor.ap.connect(checker.request_export.analysis_export)
+        # drivers write at the falling edge; the handshake monitor samples in ReadOnly
+        for driver in (self.source, self.sink):
+            self.scheduler.drive_ap.connect(driver.drive_export)
+        self.scheduler.sample_ap.connect(self.handshake_monitor.tick_export)
+        # the drivers first (the source learns its beat was taken), then the checker, then the
+        # beat monitors, whose subscribers see each cycle's stalls before its beats
+        handshakes = self.handshake_monitor.ap
+        for observer in (self.source, self.sink, self.protocol, self.latency, self.coverage,
+                         self.request_monitor, self.response_monitor):
+            handshakes.connect(observer.handshake_export)
+        for observer in (self.protocol, self.scoreboard, self.accuracy, self.latency,
+                         self.coverage):
+            self.handshake_monitor.reset_ap.connect(observer.reset_export)
+        for checker in (self.scoreboard, self.accuracy, self.latency, self.coverage):
+            self.request_monitor.ap.connect(checker.request_export)
         for checker in (self.scoreboard, self.accuracy, self.latency):
-            self.response_monitor.ap.connect(checker.response_export.analysis_export)
-        self.request_monitor.ap.connect(self.occupancy_export.analysis_export)
-        self.response_monitor.ap.connect(self.drain_export.analysis_export)
-        self.scheduler.reset_listeners += [self.scoreboard, self.accuracy, self.latency,
-                                           self.coverage, self.protocol, self]
-
-    def _request_entered(self, beat) -> None:
-        self.sink.in_flight += 1
-
-    def _response_left(self, beat) -> None:
-        self.sink.in_flight -= 1
-
-    def on_reset(self, cycle: int) -> None:
-        self.sink.in_flight = 0
+            self.response_monitor.ap.connect(checker.response_export)
 
     async def drained(self) -> None:
-        """Wait until every sent request has been accepted and answered (or dropped by a
-        reset), failing if no response comes for HANG_CYCLES cycles meanwhile."""
+        """Wait until the source has nothing left and every accepted request is answered (or
+        dropped by a reset), failing if no response comes for HANG_CYCLES cycles meanwhile."""
         quiet, responses = 0, self.response_monitor.count
-        while not (self.source.idle and self.sink.in_flight == 0):
-            await ClockCycles(cocotb.top.clk, 16)
+        while not (self.source.idle and self.handshake_monitor.in_flight == 0):
+            await ClockCycles(self.dut.clk, 16)
             progressed = self.response_monitor.count != responses
             responses = self.response_monitor.count
             quiet = 0 if progressed else quiet + 16
             if quiet > HANG_CYCLES:
                 raise AssertionError(
-                    f"hang: no response for {quiet} cycles with {len(self.source.pending)} "
-                    f"requests unsent and {self.sink.in_flight} in flight; "
+                    f"hang: no response for {quiet} cycles with "
+                    f"{'a request waiting to be sent' if not self.source.idle else 'none unsent'}"
+                    f" and {self.handshake_monitor.in_flight} in flight; "
                     f"reproduce: {self.config.repro}")
 
 
@@ -127,8 +106,8 @@ class BaseTest(uvm_test):
         self.env = SamplerEnv("env", self)
 
     async def run_sequences(self) -> None:
-        await library.RandomSequence("random", self.config.count, self.config.level).start(
-            self.env.sequencer)
+        await library.RandomSequence("random", self.config.count,
+                                     self.config.port_level).start(self.env.sequencer)
 
     async def run_phase(self):
         self.raise_objection()
@@ -149,7 +128,7 @@ class SmokeTest(BaseTest):
 
     async def run_sequences(self):
         await library.RandomSequence("smoke", min(self.config.count, 256),
-                                     self.config.level).start(self.env.sequencer)
+                                     self.config.port_level).start(self.env.sequencer)
 
 
 @pyuvm.test()
@@ -157,7 +136,7 @@ class RandomTest(BaseTest):
     """Random, sideband-varying and burst traffic under the configured profiles."""
 
     async def run_sequences(self):
-        level, third = self.config.level, max(self.config.count // 3, 1)
+        level, third = self.config.port_level, max(self.config.count // 3, 1)
         for index, sequence in enumerate((library.RandomSequence, library.SidebandVaryingSequence,
                                           library.BurstSequence)):
             await sequence(sequence.__name__, third, level, first_tag=index * third).start(
@@ -170,7 +149,7 @@ class BackpressureTest(BaseTest):
     random, periodic, long stalls and a stall exactly when the pipeline is full."""
 
     async def run_sequences(self):
-        level = self.config.level
+        level = self.config.port_level
         share = max(self.config.count // 4, 1)
         for index, kind in enumerate(("random", "periodic", "long_stalls", "stall_when_full")):
             self.env.sink.use_profile(replace(self.config.sink, kind=kind))
@@ -185,9 +164,9 @@ class CornersTest(BaseTest):
     both ends, through the inverted scrambling chain."""
 
     async def run_sequences(self):
-        level = self.config.level
+        level = self.config.port_level
         await library.CornerSequence("corners", 0, level).start(self.env.sequencer)
-        if level == "top":
+        if not level.u_given:
             ranges = [(0.0, 2**-20), (0.5 - 2**-10, 0.5), (0.5, 0.51), (0.51, 0.52),
                       (1 - 2**-20, 1.0)]
             for low, high in ranges:
@@ -202,8 +181,8 @@ class InvalidInputsTest(BaseTest):
     """Bad requests among good ones: each gets exactly one response, error = 1, h = (0, 0, 1)."""
 
     async def run_sequences(self):
-        await library.InvalidSequence("invalid", self.config.count, self.config.level).start(
-            self.env.sequencer)
+        await library.InvalidSequence("invalid", self.config.count,
+                                      self.config.port_level).start(self.env.sequencer)
 
 
 @pyuvm.test()
@@ -212,11 +191,12 @@ class ResetDuringTrafficTest(BaseTest):
     checked as usual."""
 
     async def run_sequences(self):
-        level, half = self.config.level, max(self.config.count // 2, 1)
+        level, half = self.config.port_level, max(self.config.count // 2, 1)
         sequence = library.RandomSequence("before_reset", half, level)
-        cocotb.start_soon(sequence.start(self.env.sequencer))
+        before = cocotb.start_soon(sequence.start(self.env.sequencer))
         await ClockCycles(cocotb.top.clk, 2 * int(cocotb.top.LATENCY.value) + 20)
         self.env.scheduler.request_reset()
+        await before
         await self.env.drained()
         await library.RandomSequence("after_reset", half, level, first_tag=half).start(
             self.env.sequencer)
@@ -227,8 +207,8 @@ class CoverageClosureTest(BaseTest):
     """The coverage-driven sequence: runs until every goal is met or count requests are sent."""
 
     async def run_sequences(self):
-        sequence = library.CoverageDrivenSequence("closure", self.config.count,
-                                                  self.config.level)
+        sequence = CoverageDrivenSequence("closure", self.config.count, self.config.port_level,
+                                          self.env.coverage)
         await sequence.start(self.env.sequencer)
         if sequence.unreached:
             self.logger.warning("coverage goals not reached after %d requests: %s",

@@ -1,26 +1,33 @@
-"""The environment regression: every case of CASES on each simulator and seed, a summary table,
-the merged coverage and its HTML report, and the coverage goals checked.
+"""The environment regression: every case of CASES on each simulator and seed, a summary table
+(and regression.json), the merged coverage database and the coverage goals checked; the report
+(sampler_uvm.reports) renders them.
 
     python -m sampler_uvm.env.regression [--seeds 1 2] [--simulators verilator icarus]
-        [--scale 1.0] [--out build/env]
+        [--cases NAME ...] [--scale 1.0] [--out build/env]
 
-Exit status 1 if a run failed or a coverage goal was missed; every failing row prints the
-command that reproduces it.
+Exit status 1 if a run failed or (in a full regression) a coverage goal was missed; every
+failing row prints the command that reproduces it. Status 2 for a plan that runs nothing: an
+unknown case name (the valid ones and the closest match are printed), a filter that selects
+nothing, or a simulator asked for by --simulators that is not installed. Without --simulators
+a missing Icarus is skipped with a warning in the summary table and in regression.json, never
+silently.
 """
 
 from __future__ import annotations
 
 import argparse
+import difflib
 import json
 import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from sampler_uvm.coverage.database import merge
+from sampler_uvm.coverage.goals import unmet_goals
 from sampler_uvm.dut import toolchain
-from sampler_uvm.env.config import EnvConfig, Profile
+from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env.runner import EnvResult, default_build_root, run_env_test
-from sampler_uvm.reports import coverage_html as report
 
 
 @dataclass(frozen=True)
@@ -77,24 +84,69 @@ def run_case(case: Case, simulator: str, seed: int, out: Path, scale: float = 1.
                         waves=waves)
 
 
+class PlanError(Exception):
+    """A regression plan that would run nothing, or not what was asked."""
+
+
+def plan_runs(simulators: list[str] | None, seeds: list[int], names: list[str] | None,
+              soak: bool) -> tuple[list[tuple[Case, str, int]], list[str]]:
+    """(case, simulator, seed) of every run, and the warnings to show beside the results."""
+    warnings = []
+    requested = simulators is not None
+    for simulator in simulators or []:
+        if simulator not in toolchain.SIMULATORS:
+            raise PlanError(f"unknown simulator {simulator!r}; valid: "
+                            f"{', '.join(toolchain.SIMULATORS)}")
+    available = []
+    for simulator in simulators or list(toolchain.SIMULATORS):
+        if simulator == "icarus" and not toolchain.icarus_available():
+            if requested:
+                raise PlanError(f"--simulators icarus: {toolchain.ICARUS_INSTALL_HINT}")
+            warnings.append(f"icarus skipped: {toolchain.ICARUS_INSTALL_HINT}")
+            continue
+        available.append(simulator)
+    candidates = {simulator: [SOAK] if soak else (CASES if simulator == "verilator"
+                                                   else ICARUS_CASES)
+                  for simulator in available}
+    valid = [c.name(s) for s, cases in candidates.items() for c in cases]
+    every = [c.name(s) for s in toolchain.SIMULATORS for c in
+             ([SOAK] if soak else CASES if s == "verilator" else ICARUS_CASES)]
+    for name in names or []:
+        if name not in every:
+            closest = difflib.get_close_matches(name, every, n=1)
+            raise PlanError(f"unknown case {name!r}"
+                            + (f"; closest: {closest[0]}" if closest else "")
+                            + "\nvalid cases:\n  " + "\n  ".join(every))
+        if name not in valid:
+            raise PlanError(f"case {name!r} needs a simulator that is not in this run "
+                            f"({', '.join(available) or 'none available'})"
+                            + (f"; {warnings[0]}" if warnings else ""))
+    plan = [(c, simulator, seed) for simulator, cases in candidates.items() for seed in seeds
+            for c in cases if not names or c.name(simulator) in names]
+    if not plan:
+        raise PlanError("the plan selects no run")
+    return plan, warnings
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=[1])
-    parser.add_argument("--simulators", nargs="+", default=list(toolchain.SIMULATORS))
-    parser.add_argument("--cases", nargs="*", help="case names to run (default: all)")
+    parser.add_argument("--simulators", nargs="+",
+                        help=f"simulators to run (default: {', '.join(toolchain.SIMULATORS)}, "
+                             "Icarus only where installed)")
+    parser.add_argument("--cases", nargs="+", help="case names to run (default: all)")
     parser.add_argument("--scale", type=float, default=1.0, help="multiply request counts")
     parser.add_argument("--soak", action="store_true", help="run only the 10^5-request soak")
     parser.add_argument("--waves", action="store_true", help="record waves in each run folder")
     parser.add_argument("--out", type=Path, default=default_build_root())
     args = parser.parse_args()
-    plan = []
-    for simulator in args.simulators:
-        if simulator == "icarus" and not toolchain.icarus_available():
-            print(f"icarus: {toolchain.ICARUS_INSTALL_HINT}; its cases are not run")
-            continue
-        cases = [SOAK] if args.soak else (CASES if simulator == "verilator" else ICARUS_CASES)
-        plan += [(c, simulator, seed) for seed in args.seeds for c in cases
-                 if not args.cases or c.name(simulator) in args.cases]
+    try:
+        plan, warnings = plan_runs(args.simulators, args.seeds, args.cases, args.soak)
+    except PlanError as error:
+        print(f"regression: {error}", file=sys.stderr)
+        return 2
+    for warning in warnings:
+        print(f"WARNING: {warning}")
     rows, files = [], []
     for number, (case, simulator, seed) in enumerate(plan, 1):
         start = time.monotonic()
@@ -109,27 +161,36 @@ def main() -> int:
     print(f"\n{'case':60s} {'seed':>5s} {'result':>7s} {'seconds':>8s}")
     for name, seed, result, seconds, _ in rows:
         print(f"{name:60s} {seed:5d} {'PASS' if result.passed else 'FAIL':>7s} {seconds:8.1f}")
+    for warning in warnings:
+        print(f"{'WARNING: ' + warning:60s}")
     failed = [r for r in rows if not r[2].passed]
-    summary = [{"case": name, "seed": seed, "simulator": config.simulator, "level": config.level,
-                "rtl": config.rtl.name, "passed": result.passed, "seconds": round(seconds, 1),
-                "run_dir": str(result.run_dir), "reproduce": config.repro}
-               for name, seed, result, seconds, config in rows]
-    (args.out / "regression.json").write_text(json.dumps(summary, indent=1))
+    summary = {"runs": [{"case": name, "seed": seed, "simulator": config.simulator,
+                         "level": config.level, "rtl": config.rtl.name, "passed": result.passed,
+                         "seconds": round(seconds, 1), "run_dir": str(result.run_dir),
+                         "reproduce": config.repro}
+                        for name, seed, result, seconds, config in rows],
+               "warnings": warnings, "soak": args.soak}
+    args.out.mkdir(parents=True, exist_ok=True)
     for name, seed, result, _, config in failed:
         print(f"FAILED {name} seed {seed}: log {result.run_dir / 'sim.log'}; reproduce: "
               f"{config.repro}")
     missing = []
     if files:
-        database = report.merge(files, args.out / "coverage" / "merged.yml")
-        page = report.write_html(database, args.out / "reports" / "coverage" / "index.html")
-        missing = report.unmet(database)
-        print(f"coverage of {len(files)} runs: {page}; {len(missing)} bins below goal"
-              + (" (goals apply to the full regression, not to a soak alone)" if args.soak
-                 else ""))
-        for line in [] if args.soak else missing:
+        merged = args.out / "coverage" / "merged.yml"
+        missing = unmet_goals(merge(files, merged))
+        partial = args.soak or args.cases
+        print(f"coverage of {len(files)} runs: {merged}; {len(missing)} bins below goal"
+              + (" (goals apply to the full regression, not to a soak or a selection)"
+                 if partial else ""))
+        if partial:
+            missing = []
+        for line in missing:
             print(f"  below goal: {line}")
+    summary["coverage"] = {"runs": len(files), "below_goal": missing}
+    summary["passed"] = not failed and not missing
+    (args.out / "regression.json").write_text(json.dumps(summary, indent=1))
     print(f"{len(rows) - len(failed)} passed, {len(failed)} failed")
-    return 1 if failed or (missing and not args.soak) else 0
+    return 0 if summary["passed"] else 1
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ from pathlib import Path
 from cocotb_tools.check_results import get_results
 
 from sampler_uvm.dut import toolchain
-from sampler_uvm.env.config import ENV_VARIABLE, EnvConfig
+from sampler_uvm.dut.run_config import ENV_VARIABLE, EnvConfig
 
 TEST_MODULE = "sampler_uvm.env.environment"
 
@@ -32,7 +32,8 @@ class EnvResult:
 def run_env_test(test: str, config: EnvConfig, build_root: Path, run_name: str | None = None,
                  rtl_dir: Path = toolchain.RTL_DIR, waves: bool = False,
                  test_module: str = TEST_MODULE) -> EnvResult:
-    spec = toolchain.BuildSpec(config.toplevel, config.simulator, config.rtl, waves=waves,
+    spec = toolchain.BuildSpec(config.port_level.toplevel, config.simulator, config.rtl,
+                               waves=waves,
                                rtl_dir=rtl_dir)
     runner, build_dir = toolchain.build(spec, build_root / "builds")
     run_dir = build_root / "runs" / (run_name or f"{test}-{config.simulator}-{config.seed}")
@@ -42,7 +43,7 @@ def run_env_test(test: str, config: EnvConfig, build_root: Path, run_name: str |
     log_file = run_dir / "sim.log"
     try:
         results = runner.test(test_module=test_module, test_filter=rf"\b{test}$",
-                              hdl_toplevel=config.toplevel, build_dir=build_dir,
+                              hdl_toplevel=config.port_level.toplevel, build_dir=build_dir,
                               test_dir=run_dir, extra_env={ENV_VARIABLE: config.to_json()},
                               waves=waves, log_file=log_file)
         tests, failed = get_results(results)

@@ -1,1 +1,1 @@
-"""HTML reports built from run outputs (issue 4)."""
+"""HTML reports built from run outputs."""

@@ -30,17 +30,21 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from sampler_uvm.dut import batch, model  # noqa: E402
+from sampler_uvm.coverage.database import merge  # noqa: E402
+from sampler_uvm.dut import (  # noqa: E402
+    batch,
+    fixed_point,  # noqa: E402
+    model,
+)
 from sampler_uvm.reports import coverage_html  # noqa: E402
-from sampler_uvm.scoreboards import (  # noqa: E402
+from sampler_uvm.scoreboards.scoreboard import LATENCY_FILE  # noqa: E402
+from sampler_uvm.stats import (  # noqa: E402
     chi2_vndf,
     config_sweep,
     convergence,
     discrepancy,
     sample_discrepancy,
 )
-from sampler_uvm.scoreboards.scoreboard import LATENCY_FILE  # noqa: E402
-from sampler_uvm.sequences import stimulus  # noqa: E402
 
 REPORTS_DIR = Path(__file__).resolve().parent
 DISCREPANCY_LOG2N_MAX = 16  # the exact star discrepancy of 2^16 points takes about a second
@@ -99,7 +103,7 @@ def git_revision() -> str:
 def regression_section(report: Report, env_dir: Path) -> None:
     report.heading("Run")
     summary_file = env_dir / "regression.json"
-    rows = json.loads(summary_file.read_text()) if summary_file.exists() else []
+    rows = json.loads(summary_file.read_text())["runs"] if summary_file.exists() else []
     seeds = sorted({r["seed"] for r in rows})
     simulators = sorted({r["simulator"] for r in rows})
     report.table(pd.DataFrame([
@@ -124,7 +128,7 @@ def coverage_section(report: Report, env_dir: Path) -> None:
     if not files:
         report.text("No coverage databases found under the runs.")
         return
-    database = coverage_html.merge(files, report.out_dir / "coverage_merged.yml")
+    database = merge(files, report.out_dir / "coverage_merged.yml")
     page = coverage_html.write_html(database, report.out_dir / "coverage.html")
     body = page.read_text().split("<body>", 1)[1].rsplit("</body>", 1)[0]
     report.sections.append(body.replace("<h1>", "<h3>").replace("</h1>", "</h3>"))
@@ -136,7 +140,7 @@ def latency_section(report: Report, env_dir: Path) -> None:
         return
     latencies = pd.concat([pd.read_csv(f) for f in files])["latency_cycles"]
     fig, ax = plt.subplots(figsize=(7, 3))
-    ax.hist(latencies, bins=np.arange(latencies.min(), latencies.max() + 2) - 0.5, log=True)
+    ax.hist(latencies, bins=list(np.arange(latencies.min(), latencies.max() + 2) - 0.5), log=True)
     ax.set_xlabel("request to response, cycles")
     ax.set_ylabel("responses")
     counts = latencies.value_counts().sort_index()
@@ -203,8 +207,8 @@ def chi2_section(report: Report, seed: int, samples: int = 10**6) -> None:
     fig, axes = plt.subplots(len(CHI2_CONFIGS), 3, figsize=(12, 3 * len(CHI2_CONFIGS)))
     per_test = chi2_vndf.sidak(0.01, len(CHI2_CONFIGS))
     for row, (alpha, theta) in enumerate(CHI2_CONFIGS):
-        alpha_q31 = int(stimulus.q31(alpha))
-        wi_q31 = stimulus.q31([np.sin(np.radians(theta)), 0.0, np.cos(np.radians(theta))])
+        alpha_q31 = int(fixed_point.q31(alpha))
+        wi_q31 = fixed_point.view_q31(theta)
         index = rng.integers(0, 1 << 32, samples, dtype=np.uint64)
         pixel = rng.integers(0, 1 << 32, samples, dtype=np.uint64)
         h, _ = batch.run_batch(index, pixel, np.full(samples, alpha_q31),
@@ -299,8 +303,8 @@ def config_sweep_section(report: Report, seed: int) -> None:
 
 def convergence_section(report: Report, seed: int) -> None:
     report.heading("Convergence")
-    alpha_q31 = int(stimulus.q31(0.5))
-    wi_q31 = stimulus.q31([np.sin(np.radians(40.0)), 0.0, np.cos(np.radians(40.0))])
+    alpha_q31 = int(fixed_point.q31(0.5))
+    wi_q31 = fixed_point.view_q31(40.0)
     alpha, wi = alpha_q31 / 2.0**31, wi_q31 / 2.0**31
     reference = convergence.reference_value(alpha, wi)
     log2_max, pixels = 14, 64

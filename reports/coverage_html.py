@@ -14,28 +14,24 @@ import html
 import sys
 from pathlib import Path
 
-import yaml
-from cocotb_coverage.coverage import merge_coverage
-
+from sampler_uvm.coverage.database import merge
 from sampler_uvm.coverage.goals import GOALS, goal_of, unmet_goals
+from sampler_uvm.coverage.sampler_coverage import CROSSED, HANDSHAKE_BINS, REQUEST_BINS
 
-CROSSES = {"sampler.cross.u1_alpha": ("u1", "alpha"), "sampler.cross.u1_view": ("u1", "view")}
+BIN_ORDER = {**REQUEST_BINS, "sampler.handshake": HANDSHAKE_BINS}
 
 
-def merge(files: list[str], merged: Path) -> dict:
-    """Sum the hits of the given YAML databases into merged and return it."""
-    if not files:
-        raise ValueError("no coverage databases to merge")
-    merged.parent.mkdir(parents=True, exist_ok=True)
-    if len(files) == 1:
-        merged.write_text(Path(files[0]).read_text())
+def in_bin_order(name: str, bins: dict) -> dict:
+    """A cover point's bins in the order its definition lists them (the YAML database sorts
+    them as strings: [0/16, [1/16, [10/16, ...); a cross's cells in its points' orders."""
+    if name in CROSSED:
+        first, second = (BIN_ORDER[item] for item in CROSSED[name])
+        rank = {str((a, b)): i for i, (a, b) in
+                enumerate((a, b) for a in first for b in second)}
     else:
-        merge_coverage(lambda *_: None, str(merged), *files)
-    return yaml.safe_load(merged.read_text())
-
-
-def unmet(database: dict) -> list[str]:
-    return unmet_goals(database)
+        rank = {label: i for i, label in enumerate(BIN_ORDER.get(name, []))}
+    return dict(sorted(bins.items(), key=lambda item: (rank.get(str(item[0]), len(rank)),
+                                                        str(item[0]))))
 
 
 def _cell(hits: int, goal: int, peak: int) -> str:
@@ -68,7 +64,7 @@ def _cross_heat_map(name: str, bins: dict) -> str:
         f"<tr><th>{html.escape(str(r))}</th>"
         + "".join(_cell(cells.get((r, c), 0), goal, peak) for c in columns) + "</tr>"
         for r in rows)
-    axes = CROSSES.get(name, ("", ""))
+    axes = [item.split(".")[1] for item in CROSSED[name]]
     return (f"<h3>{html.escape(name)} (rows {axes[0]}, columns {axes[1]}; goal {goal} per "
             f"cell)</h3><table><tr><th></th>{head}</tr>{body}</table>")
 
@@ -80,10 +76,11 @@ def write_html(database: dict, path: Path) -> Path:
         entry = database[name]
         if not isinstance(entry, dict) or "bins:_hits" not in entry:
             continue
-        if name in CROSSES:
-            sections.append(_cross_heat_map(name, entry["bins:_hits"]))
+        bins = in_bin_order(name, entry["bins:_hits"])
+        if name in CROSSED:
+            sections.append(_cross_heat_map(name, bins))
         else:
-            sections.append(_point_table(name, entry["bins:_hits"]))
+            sections.append(_point_table(name, bins))
     status = ("all coverage goals met" if not missing else
               f"{len(missing)} bins below goal: " + ", ".join(html.escape(m) for m in missing))
     page = f"""<!DOCTYPE html>
@@ -105,7 +102,7 @@ def main() -> int:
     args = parser.parse_args()
     database = merge(args.files, args.out_dir / "merged.yml")
     page = write_html(database, args.out_dir / "index.html")
-    missing = unmet(database)
+    missing = unmet_goals(database)
     print(f"merged {len(args.files)} databases; report {page}")
     for line in missing:
         print(f"  below goal: {line}")

@@ -1,1 +1,1 @@
-"""Float64 references and the checkers that compare the DUT against them."""
+"""The environment's checkers: in-order bit-exact scoreboard, accuracy against float64, latency."""

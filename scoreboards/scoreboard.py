@@ -1,5 +1,6 @@
 """Checkers of the environment: in-order bit-exact scoreboard, accuracy against float64, latency
-and alignment. Each subscribes to the request and response monitors.
+and II. Each subscribes to the monitors' analysis ports (requests, responses, handshake samples,
+resets) and keeps its own log of the requests it needs.
 
 Expected responses come from the bit-exact model, evaluated in numpy over all requests waiting
 at the moment a response needs them (a batch of about LATENCY requests), and each response is
@@ -15,104 +16,22 @@ import cocotb
 import numpy as np
 from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 
-from sampler_uvm.dut import model
-from sampler_uvm.env.axis import AxisBeat
-from sampler_uvm.env.config import EnvConfig
-from sampler_uvm.scoreboards import accuracy
+from sampler_uvm.dut.ports import Beat, BeatLog, HandshakeSample, ResetEvent
+from sampler_uvm.dut.run_config import EnvConfig
+from sampler_uvm.stats import accuracy
 
-_MASK32 = (1 << 32) - 1
+AnalysisImp = uvm_subscriber.uvm_AnalysisImp  # an analysis export that calls one method
 SKEW_SEARCH = 3  # request offsets tried when diagnosing a misaligned sideband
 DIAGNOSIS_WINDOW = 8  # responses compared after the first mismatch before failing
 LATENCY_FILE = "latency.csv"
+MASK64 = (1 << 64) - 1
 
 
-def _signed32(value: int) -> int:
-    return value - (1 << 32) if value >> 31 else value
-
-
-def decode_request(beat: AxisBeat, level: str) -> dict[str, int]:
-    """Request fields of an s_axis beat."""
-    fields = {"alpha": _signed32(beat.user & _MASK32),
-              "wi_x": _signed32(beat.user >> 32 & _MASK32),
-              "wi_y": _signed32(beat.user >> 64 & _MASK32),
-              "wi_z": _signed32(beat.user >> 96 & _MASK32), "last": beat.last}
-    if level == "top":
-        fields.update(sample_index=beat.data & _MASK32, pixel_id=beat.data >> 32)
-    else:
-        fields.update(u0=beat.data & _MASK32, u1=beat.data >> 32, tag=beat.user >> 128)
-    return fields
-
-
-def decode_response(beat: AxisBeat, level: str) -> dict[str, int]:
-    """Response fields of an m_axis beat."""
-    fields = {"m_x": _signed32(beat.data & _MASK32), "m_y": _signed32(beat.data >> 32 & _MASK32),
-              "m_z": _signed32(beat.data >> 64 & _MASK32), "pad": beat.data >> 96,
-              "last": beat.last}
-    if level == "top":
-        fields.update(sample_index=beat.user & _MASK32, pixel_id=beat.user >> 32 & _MASK32,
-                      error=beat.user >> 64)
-    else:
-        fields.update(tag=beat.user & ((1 << 64) - 1), error=beat.user >> 64)
-    return fields
-
-
-class RequestTable:
-    """Accepted requests, decoded once and shared by the checkers (ConfigDB "request_table");
-    handed out as numpy columns, which is what the model is evaluated on."""
-
-    COLUMNS = ("sample_index", "pixel_id", "u0", "u1", "alpha", "wi_x", "wi_y", "wi_z", "last",
-               "tag", "cycle")
-
-    def __init__(self, level: str):
-        self.level = level
-        self.rows: list[tuple] = []
-
-    def append(self, beat: AxisBeat) -> None:
-        fields = decode_request(beat, self.level)
-        self.rows.append(tuple(fields.get(c, 0) for c in self.COLUMNS[:-1]) + (beat.cycle,))
-
-    def __len__(self) -> int:
-        return len(self.rows)
-
-    def columns(self, start: int, stop: int) -> dict[str, np.ndarray]:
-        block = np.array(self.rows[start:stop], dtype=np.int64).reshape(-1, len(self.COLUMNS))
-        out = {c: block[:, i] for i, c in enumerate(self.COLUMNS)}
-        out["wi"] = block[:, 5:8]
-        return out
-
-    def u(self, columns: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-        """(u0, u1) as u32 of these requests: given at block level, from the model at top."""
-        if self.level == "top":
-            return model.scrambled_sobol(columns["sample_index"], columns["pixel_id"])
-        return columns["u0"].astype(np.uint64), columns["u1"].astype(np.uint64)
-
-
-def expected_responses(columns: dict[str, np.ndarray], level: str,
-                       config: model.SamplerConfig) -> list[dict[str, int]]:
-    """The model's response fields for a block of requests."""
-    if level == "top":
-        m, error = model.sample(columns["sample_index"], columns["pixel_id"], columns["alpha"],
-                                columns["wi"], config)
-        ids = {"sample_index": columns["sample_index"], "pixel_id": columns["pixel_id"]}
-    else:
-        m = model.ggx_vndf(columns["u0"], columns["u1"], columns["alpha"], columns["wi"], config)
-        error = model.ggx_vndf_error(columns["alpha"], columns["wi"])
-        ids = {"tag": columns["tag"]}
-    table = {"m_x": m[:, 0], "m_y": m[:, 1], "m_z": m[:, 2], "pad": np.zeros(len(m), np.int64),
-             "last": columns["last"], "error": error.astype(np.int64), **ids}
-    lists = {k: np.asarray(v).tolist() for k, v in table.items()}
-    return [{k: lists[k][i] for k in lists} for i in range(len(m))]
-
-
-class AnalysisForward(uvm_subscriber):
-    """Hands an analysis write to one method of its parent."""
-
-    def __init__(self, name, parent, method):
-        super().__init__(name, parent)
-        self.method = method
-
-    def write(self, beat):
-        self.method(beat)
+def expected_responses(columns: dict[str, np.ndarray], config: EnvConfig) -> list[dict[str, int]]:
+    """The model's response fields for a block of requests, one dict per response."""
+    table = config.port_level.expected(columns, config.rtl)
+    lists = {k: v.tolist() for k, v in table.items()}
+    return [{k: lists[k][i] for k in lists} for i in range(len(columns["alpha"]))]
 
 
 class InOrderScoreboard(uvm_component):
@@ -120,30 +39,32 @@ class InOrderScoreboard(uvm_component):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.requests: RequestTable = ConfigDB().get(self, "", "request_table")
+        self.requests = BeatLog(self.config.port_level.request)
         self.expected: deque = deque()
         self.next_unmodelled = 0  # first request without an expected response yet
         self.answered = 0  # requests whose response has been checked (or dropped by reset)
         self.checked = 0
         self.mismatches: list[tuple[int, dict, dict, int]] = []
-        self.response_export = AnalysisForward("response_export", self, self.write_response)
+        self.request_export = AnalysisImp("request_export", self, self.requests.append)
+        self.response_export = AnalysisImp("response_export", self, self.write_response)
+        self.reset_export = AnalysisImp("reset_export", self, self.write_reset)
 
-    def on_reset(self, cycle: int) -> None:
+    def write_reset(self, event: ResetEvent) -> None:
         """Requests in flight when reset rises get no response."""
         self.expected.clear()
         self.next_unmodelled = len(self.requests)
         self.answered = len(self.requests)
 
-    def write_response(self, beat: AxisBeat) -> None:
+    def write_response(self, beat: Beat) -> None:
         if not self.expected:
             if self.next_unmodelled >= len(self.requests):
                 self.fail_now(f"response at cycle {beat.cycle} with no request outstanding "
                               "(a beat was duplicated or invented)")
             columns = self.requests.columns(self.next_unmodelled, len(self.requests))
-            self.expected.extend(expected_responses(columns, self.config.level, self.config.rtl))
+            self.expected.extend(expected_responses(columns, self.config))
             self.next_unmodelled = len(self.requests)
         expected = self.expected.popleft()
-        actual = decode_response(beat, self.config.level)
+        actual = beat.values
         index = self.answered
         self.answered += 1
         if actual != expected:
@@ -161,7 +82,7 @@ class InOrderScoreboard(uvm_component):
         index, expected, actual, cycle = self.mismatches[0]
         request = self.requests.columns(index, index + 1)
         fields = {k: int(v[0]) for k, v in request.items() if k != "wi"}
-        u0, u1 = self.requests.u(request)
+        u0, u1 = self.config.port_level.u(request)
         lines = [f"response {index} (cycle {cycle}) differs from the model, "
                  f"{self.config.rtl.name}, seed {self.config.seed}; {len(self.mismatches)} of "
                  f"the {DIAGNOSIS_WINDOW + 1} responses from there differ",
@@ -169,7 +90,7 @@ class InOrderScoreboard(uvm_component):
                  f"u1={int(u1[0])} ({u1[0] / 2**32:.6f})"]
         for key in expected:
             mark = "" if expected[key] == actual[key] else (
-                f"   <- differs, xor {(expected[key] ^ actual[key]) & 0xFFFFFFFFFFFFFFFF:#x}")
+                f"   <- differs, xor {(expected[key] ^ actual[key]) & MASK64:#x}")
             lines.append(f"  {key:13s} expected {expected[key]:>12} actual {actual[key]:>12}{mark}")
         m_actual = np.array([[actual["m_x"], actual["m_y"], actual["m_z"]]])
         with np.errstate(all="ignore"):
@@ -185,7 +106,7 @@ class InOrderScoreboard(uvm_component):
         if swap_sideband:
             own = self.requests.columns(index, index + 1)
             donor = {**own, "alpha": donor["alpha"], "wi": donor["wi"]}
-        got = expected_responses(donor, self.config.level, self.config.rtl)[0]
+        got = expected_responses(donor, self.config)[0]
         return all(got[k] == actual[k] for k in ("m_x", "m_y", "m_z", "error"))
 
     def diagnose(self) -> str:
@@ -224,19 +145,21 @@ class AccuracyChecker(uvm_component):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.requests: RequestTable = ConfigDB().get(self, "", "request_table")
+        self.requests = BeatLog(self.config.port_level.request)
         self.responses: list[tuple[int, int, int, int]] = []
         self.base = 0  # index of the first request of self.responses
         self.worst_ratio = 0.0
         self.checked = 0
-        self.response_export = AnalysisForward("response_export", self, self.write_response)
+        self.request_export = AnalysisImp("request_export", self, self.requests.append)
+        self.response_export = AnalysisImp("response_export", self, self.write_response)
+        self.reset_export = AnalysisImp("reset_export", self, self.write_reset)
 
-    def on_reset(self, cycle: int) -> None:
+    def write_reset(self, event: ResetEvent) -> None:
         self.check_batch()
         self.base = len(self.requests)
 
-    def write_response(self, beat: AxisBeat) -> None:
-        r = decode_response(beat, self.config.level)
+    def write_response(self, beat: Beat) -> None:
+        r = beat.values
         self.responses.append((r["m_x"], r["m_y"], r["m_z"], r["error"]))
         if len(self.responses) >= self.BATCH:
             self.check_batch()
@@ -249,7 +172,7 @@ class AccuracyChecker(uvm_component):
         answer = np.array(self.responses, dtype=np.int64)
         self.responses = []
         valid = answer[:, 3] == 0
-        u0, u1 = self.requests.u(columns)
+        u0, u1 = self.config.port_level.u(columns)
         alpha, wi, m = columns["alpha"][valid], columns["wi"][valid], answer[valid, :3]
         error = accuracy.ggx_angle_error(u0[valid], u1[valid], alpha, wi, m)
         bound = accuracy.ggx_angle_bound(u0[valid], u1[valid], alpha, wi, self.config.rtl)
@@ -271,36 +194,43 @@ class AccuracyChecker(uvm_component):
 
 
 class LatencyChecker(uvm_component):
-    """Constant LATENCY while the sink never stalled during a beat's flight; never less than
-    LATENCY otherwise; II = 1 when the source never paused and the sink never stalled."""
+    """Constant LATENCY while the sink never stalled (tready low) during a beat's flight; never
+    less than LATENCY otherwise; II = 1 when the source never paused and the sink never
+    stalled."""
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
         self.latency = int(cocotb.top.LATENCY.value)
-        self.sink = None  # the sink driver, set by the environment: its last stall cycle
         self.request_cycles: deque = deque()
         self.latencies: list[int] = []
         self.first_request = None
         self.last_response = None
+        self.last_stall = -1  # last cycle m_axis_tready was seen low
         self.count = 0
-        self.request_export = AnalysisForward("request_export", self, self.write_request)
-        self.response_export = AnalysisForward("response_export", self, self.write_response)
+        self.request_export = AnalysisImp("request_export", self, self.write_request)
+        self.response_export = AnalysisImp("response_export", self, self.write_response)
+        self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
+        self.reset_export = AnalysisImp("reset_export", self, self.write_reset)
 
-    def on_reset(self, cycle: int) -> None:
+    def write_reset(self, event: ResetEvent) -> None:
         self.request_cycles.clear()
 
-    def write_request(self, beat: AxisBeat) -> None:
+    def write_handshake(self, sample: HandshakeSample) -> None:
+        if sample.m_ready != 1:
+            self.last_stall = sample.cycle
+
+    def write_request(self, beat: Beat) -> None:
         self.request_cycles.append(beat.cycle)
         if self.first_request is None:
             self.first_request = beat.cycle
 
-    def write_response(self, beat: AxisBeat) -> None:
+    def write_response(self, beat: Beat) -> None:
         accepted = self.request_cycles.popleft()
         latency = beat.cycle - accepted
         self.latencies.append(latency)
         self.count += 1
         self.last_response = beat.cycle
-        stalled = self.sink.last_stall_cycle >= accepted
+        stalled = self.last_stall >= accepted
         if latency < self.latency or (not stalled and latency != self.latency):
             raise AssertionError(
                 f"latency: response {self.count - 1} came {latency} cycles after its request "
@@ -311,7 +241,7 @@ class LatencyChecker(uvm_component):
     def check_phase(self):
         if not self.count:
             return
-        gap_free = self.config.source.kind == "none" and self.sink.profile.kind == "always"
+        gap_free = self.config.source.kind == "none" and self.last_stall < self.first_request
         span = self.last_response - self.first_request + 1
         if gap_free and span != self.count + self.latency:
             raise AssertionError(f"II: {self.count} responses took {span} cycles from the first "

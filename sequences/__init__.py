@@ -1,1 +1,1 @@
-"""Request items and sequences that drive the environment (issue 3)."""
+"""Request items and sequences that drive the environment."""

@@ -1,19 +1,15 @@
 """Request sequences. Each builds its requests in numpy (sequences.stimulus) and sends them as
-RequestItems; the numpy Generator comes from ConfigDB, seeded from the run's seed."""
+RequestItems; the numpy Generator comes from ConfigDB, seeded from the run's seed. A sequence
+returns when the driver has handed its last item to the DUT (item_done comes at the
+handshake)."""
 
 from __future__ import annotations
 
-import ast
-
-import cocotb
 import numpy as np
-from cocotb.triggers import ClockCycles
-from cocotb_coverage.coverage import coverage_db
 from pyuvm import ConfigDB, uvm_sequence
 
-from sampler_uvm.coverage import sampler_coverage as cov
-from sampler_uvm.coverage.goals import unmet_goals
-from sampler_uvm.dut import model
+from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.dut.ports import PortLevel
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.sequences.items import items_from_arrays
 
@@ -23,7 +19,7 @@ _U32 = np.uint64
 class RequestSequence(uvm_sequence):
     """Base: sends the items that make_requests() returns."""
 
-    def __init__(self, name: str, count: int, level: str, first_tag: int = 0):
+    def __init__(self, name: str, count: int, level: PortLevel, first_tag: int = 0):
         super().__init__(name)
         self.count = count
         self.level = level
@@ -34,14 +30,13 @@ class RequestSequence(uvm_sequence):
         return ConfigDB().get(None, "", "rng")
 
     def make_requests(self, rng: np.random.Generator) -> dict[str, np.ndarray]:
-        generate = stimulus.sampler_requests if self.level == "top" else stimulus.ggx_requests
-        return generate(rng, self.count)
+        return stimulus.random_requests(self.level, rng, self.count)
 
     def tlast(self, rng: np.random.Generator, n: int) -> np.ndarray:
         return np.zeros(n, dtype=bool)
 
     async def send(self, arrays: dict[str, np.ndarray], last: np.ndarray) -> None:
-        for item in items_from_arrays(arrays, self.first_tag + self.sent, last):
+        for item in items_from_arrays(arrays, self.level, self.first_tag + self.sent, last):
             await self.start_item(item)
             await self.finish_item(item)
         self.sent += len(arrays["alpha"])
@@ -69,7 +64,7 @@ class CornerSequence(RequestSequence):
         arrays = {"u0": u[grid[0]], "u1": u[::-1][grid[0]],
                   "alpha": stimulus.ALPHA_CORNERS[grid[1]], "wi": views[grid[2]]}
         n = len(arrays["alpha"])
-        if self.level == "top":
+        if not self.level.u_given:
             target = sample_indices_for(u0=arrays["u0"], pixel_id=np.zeros(n, dtype=_U32))
             arrays.update(sample_index=target, pixel_id=np.zeros(n, dtype=_U32))
         self.count = n
@@ -113,10 +108,10 @@ class InvalidSequence(RequestSequence):
         arrays["alpha"][kind == 0] = 0
         arrays["alpha"][kind == 1] = -int(rng.integers(1, 1 << 31))
         arrays["wi"][kind == 2] = 0
-        arrays["wi"][kind == 3] = stimulus.q31([0.0, 0.2, 0.1])
-        arrays["wi"][kind == 4] = stimulus.q31([0.0, 0.0, 0.5 - 2**-20])
+        arrays["wi"][kind == 3] = fixed_point.q31([0.0, 0.2, 0.1])
+        arrays["wi"][kind == 4] = fixed_point.q31([0.0, 0.0, 0.5 - 2**-20])
         arrays["alpha"][kind == 5] = 1
-        arrays["wi"][kind == 5] = stimulus.q31([0.9, 0.0, 0.0])
+        arrays["wi"][kind == 5] = fixed_point.q31([0.9, 0.0, 0.0])
         return arrays  # kind 6 stays valid
 
 
@@ -173,85 +168,3 @@ def inverse_laine_karras(y, seed) -> np.ndarray:
 
 def inverse_nested_uniform_scramble(u, seed) -> np.ndarray:
     return model.rev32(inverse_laine_karras(model.rev32(u), seed))
-
-
-UNSTEERABLE = "sampler.handshake"  # bins hit by the test's traffic and resets, not requests
-
-
-class CoverageDrivenSequence(RequestSequence):
-    """Keeps sending batches until every coverage goal is met or count requests are sent: half
-    of each batch random, the rest steered at bins still below goal (u ranges through the
-    inverted chain at top level, alpha and view directly); says which goals it could not
-    reach (handshake events, for instance, come from the tests' traffic, not from requests)."""
-
-    def __init__(self, name, count, level, batch: int = 256, first_tag: int = 0):
-        super().__init__(name, count, level, first_tag)
-        self.batch = batch
-        self.unreached: list[str] = []
-
-    async def body(self):
-        rng = self.rng()
-        generate = stimulus.sampler_requests if self.level == "top" else stimulus.ggx_requests
-        while self.sent < self.count:
-            missing = [m for m in unmet_goals(coverage_db) if not m.startswith(UNSTEERABLE)]
-            if not missing:
-                break
-            arrays = generate(rng, self.batch)
-            for row, entry in enumerate(missing[: self.batch // 2], start=self.batch // 2):
-                self.steer(arrays, row, entry.rsplit(":", 1)[0], rng)
-            await self.send(arrays, np.zeros(self.batch, dtype=bool))
-            await self.coverage_sampled()
-        self.unreached = unmet_goals(coverage_db)
-
-    def steer(self, arrays: dict[str, np.ndarray], row: int, entry: str,
-              rng: np.random.Generator) -> None:
-        """Rewrite request row so that it lands in the bin named by entry."""
-        point, _, label = entry.partition("/")
-        if point.startswith("sampler.cross."):
-            u1_label, other = ast.literal_eval(label)
-            self.steer(arrays, row, f"sampler.u1.uniform/{u1_label}", rng)
-            kind = "alpha" if point.endswith("alpha") else "view"
-            self.steer(arrays, row, f"sampler.{kind}/{other}", rng)
-        elif point.startswith("sampler.u"):
-            axis = point.split(".")[1]
-            if point.endswith("uniform"):
-                k = cov.U_UNIFORM.index(label)
-                low, high = k << 28, (k + 1) << 28
-            else:
-                low, high = next((lo, hi) for name, lo, hi in cov.U_BOUNDARY if name == label)
-            u = rng.integers(low, high, 1, dtype=np.uint64)
-            if self.level == "top":
-                pixel = arrays["pixel_id"][row:row + 1]
-                arrays["sample_index"][row] = sample_indices_for(pixel_id=pixel,
-                                                                 **{axis: u})[0]
-            else:
-                arrays[axis][row] = u[0]
-        elif point == "sampler.alpha":
-            edges = [1e-4, *cov.ALPHA_EDGES, 1.0]
-            k = cov.ALPHA_BINS.index(label)
-            arrays["alpha"][row] = max(1, min(stimulus.q31(rng.uniform(edges[k], edges[k + 1])),
-                                              model.Q31_ONE))
-        elif point == "sampler.view":
-            arrays["wi"][row] = _view_in_bin(rng, cov.VIEW_BINS.index(label), cov.VIEW_EDGES)
-        elif point == "sampler.error":
-            arrays["alpha"][row], arrays["wi"][row] = {
-                "alpha<=0": (0, arrays["wi"][row]),
-                "|wi|<0.5": (arrays["alpha"][row], stimulus.q31([0.0, 0.3, 0.0])),
-                "stretched view zero": (1, stimulus.q31([0.9, 0.0, 0.0])),
-            }[label]
-
-    async def coverage_sampled(self) -> None:
-        """Wait until the coverage collector has seen what was sent."""
-        await ClockCycles(cocotb.top.clk, 2 * self.batch + 100)
-        ConfigDB().get(None, "", "coverage").sample_batch()
-
-
-def _view_in_bin(rng: np.random.Generator, index: int, edges: list[float]) -> np.ndarray:
-    """A unit view vector (Q1.31) whose polar angle lies in view bin index."""
-    if index == 0:
-        return model.UNIT_Z_Q31.astype(np.int64)
-    bounds = [0.0, *edges, 90.0, 180.0]
-    theta = np.radians(rng.uniform(bounds[index - 1] + 1e-6, bounds[index]))
-    phi = rng.uniform(0.0, 2.0 * np.pi)
-    return stimulus.q31([np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi),
-                         np.cos(theta)])

@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sampler_uvm.dut.model import Q31_ONE
-
-U32_MAX = (1 << 32) - 1
+from sampler_uvm.dut.fixed_point import Q31_ONE, U32_MAX, q31
+from sampler_uvm.dut.ports import PortLevel
 
 # u in Q0.32 at the places the fixed-point mapping can break: both ends, the signed-read
 # boundary 0.5 (the paper's u > 0.51 failure), and the ends of the sin/cos table's bins.
@@ -21,13 +20,6 @@ U_CORNERS = np.array(
 )
 ALPHA_CORNERS = np.array([1, 2, 1 << 10, int(1e-4 * 2**31), int(0.01 * 2**31), 1 << 30,
                           int(0.99 * 2**31), Q31_ONE], dtype=np.int64)
-
-
-def q31(x) -> np.ndarray:
-    """Float to Q1.31 with rounding and saturation at +-(1 - 2^-31)."""
-    return np.clip(np.rint(np.asarray(x, dtype=np.float64) * 2.0**31), -Q31_ONE, Q31_ONE).astype(
-        np.int64
-    )
 
 
 def random_u32(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -95,3 +87,8 @@ def _add_invalid(rng: np.random.Generator, alpha: np.ndarray, wi: np.ndarray) ->
     wi[picks[kinds == 3]] = q31([0.0, 0.3, 0.0])
     wi[picks[kinds == 4]] = q31([0.0, 0.0, 0.5 - 2**-20])
     wi[picks[kinds == 5]] = q31([0.0, 0.5 + 2**-20, 0.0])
+
+
+def random_requests(level: PortLevel, rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
+    """Random requests of a port level: u0, u1 where the level takes them, else the indices."""
+    return (ggx_requests if level.u_given else sampler_requests)(rng, n)

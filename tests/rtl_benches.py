@@ -18,9 +18,10 @@ import numpy as np
 from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge, Timer
 
-from sampler_uvm.dut import model
-from sampler_uvm.scoreboards import accuracy
+from sampler_uvm.dut import model, ports
+from sampler_uvm.dut.ports import GGX_BLOCK, TOP, Port
 from sampler_uvm.sequences import stimulus
+from sampler_uvm.stats import accuracy
 
 
 class Settings:
@@ -137,6 +138,31 @@ async def run_kernel(dut, settings: Settings, inputs: dict[str, np.ndarray],
         )
     dut._log.info("%d beats, LATENCY %d enabled cycles confirmed for every beat", n, latency)
     return results
+
+
+def port_beats(port: Port, columns: dict[str, np.ndarray]) -> list[dict[str, int]]:
+    """s_axis_* signal values of each beat of a port from its field columns."""
+    words = port.pack(columns)
+    return [dict(zip((f"s_axis_{bus}" for bus in words), beat, strict=True))
+            for beat in zip(*words.values(), strict=True)]
+
+
+def port_signals(port: Port) -> list[str]:
+    return [f"m_axis_{bus}" for bus in port.widths]
+
+
+def port_values(port: Port, beats: list[dict[str, int]]) -> dict[str, np.ndarray]:
+    """Field columns of a port from the m_axis_* signal values of each beat."""
+    return port.unpack({bus: [b[f"m_axis_{bus}"] for b in beats] for bus in port.widths})
+
+
+def compare_port(settings: Settings, what: str, port: Port, expected: dict[str, np.ndarray],
+                 actual: dict[str, np.ndarray], inputs: dict[str, np.ndarray],
+                 extra: str = "") -> None:
+    """fail_on_mismatch over every field of a port, named in the message."""
+    fail_on_mismatch(settings, f"{what} {{{', '.join(port.names)}}}",
+                     np.stack([np.asarray(expected[k], dtype=np.int64) for k in port.names], -1),
+                     np.stack([actual[k] for k in port.names], -1), inputs, extra)
 
 
 async def run_axis(dut, settings: Settings, beats: list[dict[str, int]], outputs: list[str],
@@ -307,14 +333,14 @@ async def axis_owen_scrambler(dut):
     x = stimulus.with_corners(stimulus.U_CORNERS, stimulus.random_u32(settings.rng, settings.count))
     seed = stimulus.random_u32(settings.rng, len(x))
     last = settings.rng.random(len(x)) < 0.1
-    beats = [{"s_axis_tdata": int(s) << 32 | int(v), "s_axis_tlast": int(t)}
-             for v, s, t in zip(x, seed, last, strict=True)]
+    beats = port_beats(ports.OWEN_SCRAMBLER_REQUEST, {"x": x, "seed": seed, "last": last})
     await start(dut, has_reset=True)
-    out, _, _ = await run_axis(dut, settings, beats, ["m_axis_tdata", "m_axis_tlast"], 0.7, 0.7)
-    expected = np.stack([model.nested_uniform_scramble(x, seed).astype(np.int64), last], -1)
-    actual = np.array([[b["m_axis_tdata"], b["m_axis_tlast"]] for b in out], dtype=np.int64)
-    fail_on_mismatch(settings, "axis_owen_scrambler {x, tlast}", expected, actual,
-                     {"x": x, "seed": seed})
+    out, _, _ = await run_axis(dut, settings, beats, port_signals(ports.OWEN_SCRAMBLER_RESPONSE),
+                               0.7, 0.7)
+    expected = {"x": model.nested_uniform_scramble(x, seed).astype(np.int64),
+                "last": last.astype(np.int64)}
+    compare_port(settings, "axis_owen_scrambler", ports.OWEN_SCRAMBLER_RESPONSE, expected,
+                 port_values(ports.OWEN_SCRAMBLER_RESPONSE, out), {"x": x, "seed": seed})
     await check_ready_is_registered(dut, settings, beats[0])
 
 
@@ -328,36 +354,20 @@ async def axis_sobol(dut):
         start_index, count = int(rng.integers(0, 1 << 32)), int(rng.integers(1, 200))
         commands.append((start_index, count))
         total += count
-    beats = [{"s_axis_tdata": count << 32 | start_index} for start_index, count in commands]
+    starts, counts = (np.array(column, dtype=np.uint64) for column in zip(*commands, strict=True))
+    beats = port_beats(ports.SOBOL_REQUEST, {"start": starts, "count": counts})
     await start(dut, has_reset=True)
-    out, _, _ = await run_axis(dut, settings, beats, ["m_axis_tdata", "m_axis_tlast"], 0.8, 0.7,
+    out, _, _ = await run_axis(dut, settings, beats, port_signals(ports.SOBOL_RESPONSE), 0.8, 0.7,
                                expected_outputs=total)
     index = np.concatenate([(s + np.arange(c, dtype=np.uint64)) % (1 << 32)
                             for s, c in commands if c])
-    last = np.concatenate([np.arange(c) == c - 1 for _, c in commands if c])
     gray = model.sobol_gray(index).astype(np.int64)
-    expected = np.stack([gray[:, 0], gray[:, 1], last], -1)
-    words = [b["m_axis_tdata"] for b in out]
-    actual = np.stack([_field(words, 0, 32), _field(words, 32, 32),
-                       np.array([b["m_axis_tlast"] for b in out])], -1)
-    fail_on_mismatch(settings, "axis_sobol {x0, x1, tlast} in Gray-code order", expected, actual,
-                     {"n": index})
-    await check_ready_is_registered(dut, settings, {"s_axis_tdata": 1 << 32})
-
-
-def _pack_request(alpha, wi, aux) -> list[int]:
-    m = _mask(32)
-    return [int(a) & m | (int(w[0]) & m) << 32 | (int(w[1]) & m) << 64 | (int(w[2]) & m) << 96
-            | int(x) << 128 for a, w, x in zip(alpha, wi, aux, strict=True)]
-
-
-RESPONSE_SIGNALS = ["m_axis_tdata", "m_axis_tuser", "m_axis_tlast"]
-
-
-def _unpack_response(out: list[dict[str, int]]) -> np.ndarray:
-    """(N, 4): m_x, m_y, m_z and the padding word that must be zero."""
-    words = [b["m_axis_tdata"] for b in out]
-    return np.stack([_field(words, 32 * k, 32, signed=k < 3) for k in range(4)], -1)
+    expected = {"x0": gray[:, 0], "x1": gray[:, 1],
+                "last": np.concatenate([np.arange(c) == c - 1 for _, c in commands if c])}
+    compare_port(settings, "axis_sobol in Gray-code order", ports.SOBOL_RESPONSE, expected,
+                 port_values(ports.SOBOL_RESPONSE, out), {"n": index})
+    await check_ready_is_registered(dut, settings, port_beats(
+        ports.SOBOL_REQUEST, {"start": np.zeros(1), "count": np.ones(1)})[0])
 
 
 def _angular_report(m_actual: np.ndarray, requests: dict[str, np.ndarray]) -> str:
@@ -372,24 +382,16 @@ async def axis_ggx_vndf(dut):
     settings = Settings()
     req = stimulus.ggx_requests(settings.rng, settings.count)
     n = len(req["u0"])
-    tag = np.arange(n, dtype=np.int64)
-    last = settings.rng.random(n) < 0.05
-    users = _pack_request(req["alpha"], req["wi"], tag)
-    beats = [{"s_axis_tdata": int(a) | int(b) << 32, "s_axis_tuser": u, "s_axis_tlast": int(t)}
-             for a, b, u, t in zip(req["u0"], req["u1"], users, last, strict=True)]
+    req["tag"] = np.arange(n, dtype=np.int64)
+    req["last"] = settings.rng.random(n) < 0.05
     await start(dut, has_reset=True)
-    out, _, _ = await run_axis(dut, settings, beats, RESPONSE_SIGNALS, 0.8, 0.6)
-    m = _unpack_response(out)
-    tuser = [b["m_axis_tuser"] for b in out]
-    actual = np.concatenate([m, np.stack([_field(tuser, 64, 1), _field(tuser, 0, 63),
-                                          [b["m_axis_tlast"] for b in out]], -1)], -1)
-    expected_m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], settings.config)
-    expected = np.concatenate([expected_m.astype(np.int64), np.zeros((n, 1), dtype=np.int64),
-                               np.stack([model.ggx_vndf_error(req["alpha"], req["wi"]), tag, last],
-                                        -1)], -1)
-    fail_on_mismatch(settings, "axis_ggx_vndf {m_x, m_y, m_z, pad, error, aux, tlast}", expected,
-                     actual, req, _angular_report(m[:, :3], req))
-    await check_ready_is_registered(dut, settings, beats[0])
+    out, _, _ = await run_axis(dut, settings, port_beats(GGX_BLOCK.request, req),
+                               port_signals(GGX_BLOCK.response), 0.8, 0.6)
+    actual = port_values(GGX_BLOCK.response, out)
+    compare_port(settings, "axis_ggx_vndf", GGX_BLOCK.response,
+                 GGX_BLOCK.expected(req, settings.config), actual, req,
+                 _angular_report(actual["m"], req))
+    await check_ready_is_registered(dut, settings, port_beats(GGX_BLOCK.request, req)[0])
 
 
 @cocotb.test()
@@ -397,15 +399,13 @@ async def axis_vndf_sampler(dut):
     settings = Settings()
     req = stimulus.sampler_requests(settings.rng, settings.count)
     n = len(req["sample_index"])
-    last = settings.rng.random(n) < 0.05
-    users = _pack_request(req["alpha"], req["wi"], np.zeros(n, dtype=np.int64))
-    beats = [{"s_axis_tdata": int(p) << 32 | int(s), "s_axis_tuser": u, "s_axis_tlast": int(t)}
-             for s, p, u, t in zip(req["sample_index"], req["pixel_id"], users, last, strict=True)]
+    req["last"] = settings.rng.random(n) < 0.05
+    beats = port_beats(TOP.request, req)
+    signals = port_signals(TOP.response)
     await start(dut, has_reset=True)
     # first a gap-free stretch with tready high: LATENCY and II = 1
     burst = min(n, 256)
-    out, in_cycles, out_cycles = await run_axis(dut, settings, beats[:burst], RESPONSE_SIGNALS,
-                                                1.0, 1.0)
+    out, in_cycles, out_cycles = await run_axis(dut, settings, beats[:burst], signals, 1.0, 1.0)
     latency = int(dut.LATENCY.value.to_unsigned())
     span = out_cycles[-1] - in_cycles[0] + 1
     if out_cycles[0] - in_cycles[0] != latency or span != burst + latency:
@@ -415,17 +415,7 @@ async def axis_vndf_sampler(dut):
             f"{burst + latency} for II = 1; reproduce: {settings.repro}"
         )
     dut._log.info("LATENCY %d and II = 1 confirmed over %d back-to-back requests", latency, burst)
-    rest, _, _ = await run_axis(dut, settings, beats[burst:], RESPONSE_SIGNALS, 0.8, 0.6)
-    out += rest
-    tuser = [b["m_axis_tuser"] for b in out]
-    actual = np.concatenate([_unpack_response(out), np.stack(
-        [_field(tuser, 64, 1), _field(tuser, 32, 32), _field(tuser, 0, 32),
-         [b["m_axis_tlast"] for b in out]], -1)], -1)
-    expected_m, expected_error = model.sample(req["sample_index"], req["pixel_id"], req["alpha"],
-                                              req["wi"], settings.config)
-    expected = np.concatenate([expected_m.astype(np.int64), np.zeros((n, 1), dtype=np.int64),
-                               np.stack([expected_error, req["pixel_id"].astype(np.int64),
-                                         req["sample_index"].astype(np.int64), last], -1)], -1)
-    fail_on_mismatch(settings, "axis_vndf_sampler {m_x, m_y, m_z, pad, error, pixel_id, "
-                     "sample_index, tlast}", expected, actual, req)
+    rest, _, _ = await run_axis(dut, settings, beats[burst:], signals, 0.8, 0.6)
+    compare_port(settings, "axis_vndf_sampler", TOP.response,
+                 TOP.expected(req, settings.config), port_values(TOP.response, out + rest), req)
     await check_ready_is_registered(dut, settings, beats[0])

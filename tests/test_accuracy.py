@@ -1,5 +1,5 @@
 """Accuracy of the fixed-point model against float64, each measurement checked against the bound
-derived in scoreboards/accuracy.py (the RTL equals the model bit for bit, see test_rtl.py)."""
+derived in stats/accuracy.py (the RTL equals the model bit for bit, see test_rtl.py)."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import os
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import model
-from sampler_uvm.scoreboards import accuracy, golden
+from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.sequences import stimulus
+from sampler_uvm.stats import accuracy
 
 PAPER_INV_SQRT_ERROR = 1.5e-5  # the paper's reported worst absolute error (0.25 x^-0.5 output)
 
@@ -91,7 +91,7 @@ def test_sincos_within_bound(config_name, sampler_seed, figures):
     u = stimulus.with_corners(stimulus.U_CORNERS,
                               stimulus.random_u32(np.random.default_rng(sampler_seed), 1 << 20))
     cos_phi, sin_phi = model.sincos(u, config)
-    phi = 2.0 * np.pi * golden.from_u32(u)
+    phi = 2.0 * np.pi * fixed_point.from_u32(u)
     error = np.maximum(np.abs(cos_phi / 2.0**31 - np.cos(phi)),
                        np.abs(sin_phi / 2.0**31 - np.sin(phi)))
     bound = accuracy.sincos_bound(config)
@@ -100,6 +100,15 @@ def test_sincos_within_bound(config_name, sampler_seed, figures):
 
 
 CANCELLATION_U1 = 1.0 - 2.0**-10  # u1 above this: h = c + ws may cancel
+
+
+def _assert_within_bound(req: dict[str, np.ndarray], error: np.ndarray, bound: np.ndarray,
+                         seed: int) -> None:
+    over = np.nonzero(error > bound)[0]
+    assert len(over) == 0, (
+        f"{len(over)} samples exceed their bound, first: u0={req['u0'][over[0]]} "
+        f"u1={req['u1'][over[0]]} alpha={req['alpha'][over[0]]} wi={req['wi'][over[0]].tolist()} "
+        f"error {error[over[0]]:.3e} > bound {bound[over[0]]:.3e}; seed {seed}")
 
 
 @pytest.mark.parametrize("config_name", list(model.CONFIGS))
@@ -117,7 +126,7 @@ def test_ggx_vndf_within_derived_bound(config_name, sampler_seed, figures):
     m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], config)
     error = accuracy.ggx_angle_error(req["u0"], req["u1"], req["alpha"], req["wi"], m)
     bound = accuracy.ggx_angle_bound(req["u0"], req["u1"], req["alpha"], req["wi"], config)
-    cancel = golden.from_u32(req["u1"]) > CANCELLATION_U1
+    cancel = fixed_point.from_u32(req["u1"]) > CANCELLATION_U1
     for name, region in (("regular (u1 <= 1 - 2^-10)", ~cancel),
                          ("cancellation (u1 > 1 - 2^-10)", cancel)):
         e, b = error[region], bound[region]
@@ -125,8 +134,38 @@ def test_ggx_vndf_within_derived_bound(config_name, sampler_seed, figures):
             f"ggx_vndf {config.name} {name}: {region.sum()} samples, angle max {e.max():.3e} "
             f"p99.9 {np.quantile(e, 0.999):.3e} median {np.median(e):.3e} rad; per-sample bound "
             f"median {np.median(b):.3e}, max error/bound {np.max(e / b):.3f}")
-    over = np.nonzero(error > bound)[0]
-    assert len(over) == 0, (
-        f"{len(over)} samples exceed their bound, first: u0={req['u0'][over[0]]} "
-        f"u1={req['u1'][over[0]]} alpha={req['alpha'][over[0]]} wi={req['wi'][over[0]].tolist()} "
-        f"error {error[over[0]]:.3e} > bound {bound[over[0]]:.3e}; seed {sampler_seed}")
+    _assert_within_bound(req, error, bound, sampler_seed)
+
+
+ANTIPARALLEL_FIND = {"u0": 4060131405, "u1": 2207096229, "alpha": 33294909,
+                     "wi": [-37099880, -12643488, -2147125930]}  # coverage closure, seed 1
+
+
+@pytest.mark.parametrize("config_name", list(model.CONFIGS))
+def test_ggx_vndf_bound_where_the_stretched_view_turns_to_minus_z(config_name, sampler_seed,
+                                                                   figures):
+    """Views just below the horizon's antipode (wi near -z) at small alpha: 1 + ws_z -> 0 and
+    the cap radius inherits its relative error. The request the coverage-driven sequence found
+    (1.14 x the bound before that term was derived) and a dense neighbourhood of it."""
+    config = model.CONFIGS[config_name]
+    rng = np.random.default_rng(sampler_seed)
+    n = 1 << 16
+    theta = 180.0 - np.exp(rng.uniform(np.log(1e-3), np.log(5.0), n))  # degrees from +z
+    wi = fixed_point.q31(fixed_point.direction(np.radians(theta), rng.uniform(0, 2 * np.pi, n)))
+    req = {"u0": rng.integers(0, 1 << 32, n, dtype=np.uint64),
+           "u1": rng.integers(0, 1 << 32, n, dtype=np.uint64),
+           "alpha": fixed_point.q31(np.exp(rng.uniform(np.log(1e-3), np.log(0.3), n))),
+           "wi": wi}
+    for key, value in ANTIPARALLEL_FIND.items():
+        req[key][0] = value
+    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"])
+    req = {k: v[valid] for k, v in req.items()}
+    m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], config)
+    error = accuracy.ggx_angle_error(req["u0"], req["u1"], req["alpha"], req["wi"], m)
+    bound = accuracy.ggx_angle_bound(req["u0"], req["u1"], req["alpha"], req["wi"], config)
+    figures.append(
+        f"ggx_vndf {config.name} near wi = -z: {len(error)} samples, angle max {error.max():.3e}"
+        f" median {np.median(error):.3e} rad (the find: {error[0]:.3e}); bound median "
+        f"{np.median(bound):.3e}, {np.mean(bound >= 1.0):.1%} of bounds >= 1 rad, max "
+        f"error/bound {np.max(error / bound):.3f}")
+    _assert_within_bound(req, error, bound, sampler_seed)

@@ -17,8 +17,9 @@ from sampler_uvm.sequences import stimulus
 def test_batch_runner_matches_model(config_name, stall_probability, sampler_seed):
     config = model.CONFIGS[config_name]
     req = stimulus.sampler_requests(np.random.default_rng(sampler_seed), 100_000)
-    h, error = batch.run_batch(req["sample_index"], req["pixel_id"], req["alpha"], req["wi"],
-                               config, stall_probability=stall_probability, seed=sampler_seed)
+    h, error, cycles = batch.stream_batch(req["sample_index"], req["pixel_id"], req["alpha"],
+                                          req["wi"], config, stall_probability=stall_probability,
+                                          seed=sampler_seed)
     expected_h, expected_error = model.sample(req["sample_index"], req["pixel_id"],
                                               req["alpha"], req["wi"], config)
     bad = np.nonzero(np.any(h != expected_h, axis=1) | (error != expected_error))[0]
@@ -29,7 +30,9 @@ def test_batch_runner_matches_model(config_name, stall_probability, sampler_seed
         f"--sampler-seed {sampler_seed}")
     if stall_probability == 0.0:  # gap-free: one response per clock after the pipeline fills
         share = -(-len(h) // (os.cpu_count() or 1))  # the longest share, one per core
-        assert batch.run_batch.last_cycles <= share + 200
+        assert cycles <= share + 200, (
+            f"{cycles} cycles for the longest share of {share} gap-free requests: the pipeline "
+            f"lost throughput (expected at most {share + 200})")
 
 
 @pytest.mark.rtl

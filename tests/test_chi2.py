@@ -1,4 +1,4 @@
-"""Chi-square goodness of fit of VNDF samples (scoreboards/chi2_vndf.py): the golden sampler is
+"""Chi-square goodness of fit of VNDF samples (stats/chi2_vndf.py): the golden sampler is
 accepted at its nominal rate, deliberate mistakes are rejected, and the RTL (through the batch
 runner, 10^6 samples per configuration) is tested over a grid of (alpha, view angle) with the
 Sidak correction."""
@@ -8,9 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import batch, model
-from sampler_uvm.scoreboards import chi2_vndf, golden, mistakes
-from sampler_uvm.sequences import stimulus
+from sampler_uvm.dut import batch, fixed_point, model
+from sampler_uvm.stats import chi2_vndf, golden, mistakes
 
 SIGNIFICANCE = 0.01
 GRID = [(alpha, theta) for alpha in (0.02, 0.05, 0.5, 0.9) for theta in (0.0, 45.0, 80.0)]
@@ -92,7 +91,7 @@ def _rtl_p_values(config, seed):
     rng = np.random.default_rng(seed)
     values = []
     for alpha, theta in GRID:
-        alpha_q31, wi_q31 = int(stimulus.q31(alpha)), stimulus.q31(_view(theta))
+        alpha_q31, wi_q31 = int(fixed_point.q31(alpha)), fixed_point.q31(_view(theta))
         # random pixels and indices: every request its own scramble, so samples are independent
         index = rng.integers(0, 1 << 32, SAMPLES, dtype=np.uint64)
         pixel = rng.integers(0, 1 << 32, SAMPLES, dtype=np.uint64)

@@ -1,4 +1,4 @@
-"""Samples per pixel each hardware configuration supports (scoreboards/config_sweep.py): the
+"""Samples per pixel each hardware configuration supports (stats/config_sweep.py): the
 nearest-entry sin/cos table is invisible up to N = 2^LUT_BITS and seen by N = 2^(LUT_BITS + 2),
 as derived there; interpolation holds well beyond."""
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sampler_uvm.dut.model import SamplerConfig
-from sampler_uvm.scoreboards import config_sweep
+from sampler_uvm.stats import config_sweep
 
 PIXELS = 32
 ACCEPT, REJECT = 0.001, 0.01  # accept strictly (a false rejection is 1 in 1000), reject clearly

@@ -1,4 +1,4 @@
-"""Convergence of a VNDF-sampled integral (scoreboards/convergence.py): fitted log-log RMSE
+"""Convergence of a VNDF-sampled integral (stats/convergence.py): fitted log-log RMSE
 slopes for pseudo-random, raw Sobol, Owen-scrambled Sobol and the RTL (batch runner)."""
 
 from __future__ import annotations
@@ -7,9 +7,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from sampler_uvm.dut import batch, model
-from sampler_uvm.scoreboards import convergence, mistakes
-from sampler_uvm.sequences import stimulus
+from sampler_uvm.dut import batch, fixed_point, model
+from sampler_uvm.stats import convergence, mistakes
 
 LOG2_MAX = 14
 PIXELS = 64
@@ -18,8 +17,8 @@ SIGNIFICANCE = 0.01
 
 @pytest.fixture(scope="module")
 def setup(sampler_seed):
-    alpha_q31 = int(stimulus.q31(0.5))
-    wi_q31 = stimulus.q31([np.sin(np.radians(40.0)), 0.0, np.cos(np.radians(40.0))])
+    alpha_q31 = int(fixed_point.q31(0.5))
+    wi_q31 = fixed_point.view_q31(40.0)
     alpha, wi = alpha_q31 / 2.0**31, wi_q31 / 2.0**31
     reference = convergence.reference_value(alpha, wi)
     curves = convergence.golden_curves(alpha, wi, LOG2_MAX, PIXELS, sampler_seed, reference)

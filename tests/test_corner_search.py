@@ -15,9 +15,8 @@ import pytest
 from hypothesis import given, seed, settings, target
 from hypothesis import strategies as st
 
-from sampler_uvm.dut import batch, model
-from sampler_uvm.scoreboards import accuracy
-from sampler_uvm.sequences import stimulus
+from sampler_uvm.dut import batch, fixed_point, model
+from sampler_uvm.stats import accuracy
 
 U32 = st.integers(0, (1 << 32) - 1)
 Q31 = st.integers(-(1 << 31), (1 << 31) - 1)
@@ -26,7 +25,7 @@ ANGLES = {"theta": st.floats(0.0, np.pi / 2), "phi": st.floats(0.0, 2 * np.pi),
 
 
 def _view_q31(theta: float, phi: float, length: float) -> np.ndarray:
-    return stimulus.q31([length * np.sin(theta) * np.cos(phi),
+    return fixed_point.q31([length * np.sin(theta) * np.cos(phi),
                          length * np.sin(theta) * np.sin(phi), length * np.cos(theta)])
 
 

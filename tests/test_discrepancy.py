@@ -1,21 +1,18 @@
-"""Star discrepancies (scoreboards/discrepancy.py) against the reference values, brute force,
+"""Star discrepancies (stats/discrepancy.py) against the reference values, brute force,
 an exactly summed Warnock formula, and scipy."""
 
 from __future__ import annotations
 
-import json
 import math
 from fractions import Fraction
-from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.stats import qmc
 
 from sampler_uvm.dut import model
-from sampler_uvm.scoreboards import discrepancy
-
-GOLDEN = Path(__file__).resolve().parents[2] / "shared" / "reference" / "golden_vectors.json"
+from sampler_uvm.stats import discrepancy
+from sampler_uvm.tests import golden_vectors
 
 
 def _exact_sum(values) -> Fraction:
@@ -40,7 +37,7 @@ def _warnock_exact(points: np.ndarray) -> float:
 
 
 def test_raw_sobol_16_points_match_reference():
-    values = json.loads(GOLDEN.read_text())["discrepancy_raw_sobol_N16"]
+    values = golden_vectors.load()["discrepancy_raw_sobol_N16"]
     points = model.sobol_gray(np.arange(16)) / 2.0**32
     assert discrepancy.star_exact(points) == values["star_Linf"]
     assert discrepancy.star_brute_force(points) == values["star_Linf"]

@@ -6,10 +6,12 @@ from __future__ import annotations
 
 import pytest
 
+from sampler_uvm.coverage.database import merge
+from sampler_uvm.coverage.goals import unmet_goals
 from sampler_uvm.dut import toolchain
 from sampler_uvm.env.regression import CASES, ICARUS_CASES, case_config, run_case
 from sampler_uvm.env.runner import default_build_root
-from sampler_uvm.reports import coverage_html as report
+from sampler_uvm.reports import coverage_html
 
 OUT = default_build_root()
 PLAN = [(case, "verilator") for case in CASES] + [(case, "icarus") for case in ICARUS_CASES]
@@ -57,9 +59,9 @@ def test_coverage_goals_met(env_runs, sampler_seed, figures):
             continue
         assert env_runs(case, simulator).passed, f"{case.name(simulator)} failed"
         files.append(case_config(case, simulator, sampler_seed, OUT).coverage_file)
-    database = report.merge(files, OUT / "coverage" / f"merged-{sampler_seed}.yml")
-    page = report.write_html(database, OUT / "reports" / "coverage" / "index.html")
-    missing = report.unmet(database)
+    database = merge(files, OUT / "coverage" / f"merged-{sampler_seed}.yml")
+    page = coverage_html.write_html(database, OUT / "reports" / "coverage" / "index.html")
+    missing = unmet_goals(database)
     figures.append(f"coverage: {len(files)} runs merged, report {page}; "
                    f"{len(missing)} bins below goal")
     assert not missing, "coverage goals missed:\n  " + "\n  ".join(missing)

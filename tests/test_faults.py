@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from sampler_uvm.dut import toolchain
-from sampler_uvm.env.config import EnvConfig, Profile
+from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env.runner import default_build_root, run_env_test
 
 FAULT_ROOT = default_build_root() / "faults"
@@ -27,8 +27,10 @@ FAULTS = {
     # alpha and wi reach the GGX core one cycle after their sample
     "shim_one_cycle_late": (
         "axis_vndf_sampler.v",
-        "    .in_alpha(request_u[95:64]),\n    .in_wi_x(request_u[127:96]),\n"
-        "    .in_wi_y(request_u[159:128]),\n    .in_wi_z(request_u[191:160]),",
+        "    .in_alpha(request_u[REQUEST_TUSER_LSB + REQ_ALPHA_LSB +: 32]),\n"
+        "    .in_wi_x(request_u[REQUEST_TUSER_LSB + REQ_WI_X_LSB +: 32]),\n"
+        "    .in_wi_y(request_u[REQUEST_TUSER_LSB + REQ_WI_Y_LSB +: 32]),\n"
+        "    .in_wi_z(request_u[REQUEST_TUSER_LSB + REQ_WI_Z_LSB +: 32]),",
         "    .in_alpha(late_sideband[31:0]),\n    .in_wi_x(late_sideband[63:32]),\n"
         "    .in_wi_y(late_sideband[95:64]),\n    .in_wi_z(late_sideband[127:96]),",
         "RandomTest", r"sideband shim off by -1 cycles"),
@@ -53,7 +55,8 @@ TRUE_VALID_ENABLE = ("wire ce = !m_axis_tvalid || m_axis_tready;",
 LATE_SIDEBAND = ("wire signed [31:0] m_x, m_y, m_z;\nwire error;\nwire [64:0] ids_last;",
                  "wire signed [31:0] m_x, m_y, m_z;\nwire error;\nwire [64:0] ids_last;\n"
                  "reg [127:0] late_sideband;\n"
-                 "always @(posedge clk) if (ce) late_sideband <= request_u[191:64];")
+                 "always @(posedge clk) if (ce) late_sideband <= request_u[REQUEST_TUSER_LSB +: "
+                 "128];")
 
 
 def faulty_rtl(name: str) -> Path:

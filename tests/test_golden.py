@@ -1,11 +1,11 @@
-"""The float64 references sample what their densities say (scoreboards/golden.py)."""
+"""The float64 references sample what their densities say (stats/golden.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from sampler_uvm.scoreboards import chi2_vndf, golden
+from sampler_uvm.stats import chi2_vndf, golden
 
 CASES = [(0.05, 30.0), (0.3, 60.0), (0.8, 85.0)]
 

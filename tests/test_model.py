@@ -3,26 +3,20 @@ mathematics promises (ALGORITHMS.md sections 1 and 2)."""
 
 from __future__ import annotations
 
-import json
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.stats import qmc
 
-from sampler_uvm.dut import model, toolchain
-from sampler_uvm.scoreboards import golden
-
-SHARED = Path(__file__).resolve().parents[2] / "shared"
-GOLDEN_VECTORS = SHARED / "reference" / "golden_vectors.json"
+from sampler_uvm.dut import fixed_point, model, toolchain
+from sampler_uvm.stats import golden
+from sampler_uvm.tests import golden_vectors
 
 
 @pytest.fixture(scope="module")
 def vectors() -> dict:
-    if not GOLDEN_VECTORS.is_file():
-        pytest.fail(f"golden vectors not found at {GOLDEN_VECTORS} (../shared beside the repo)")
-    return json.loads(GOLDEN_VECTORS.read_text())
+    return golden_vectors.load()
 
 
 def test_sobol_natural_order_matches_reference(vectors):
@@ -117,7 +111,7 @@ def test_u0_u1_uncorrelated_across_pixels():
     pixel = np.repeat(np.arange(256, dtype=np.uint64), n)
     u0, u1 = model.scrambled_sobol(index, pixel)
     assert int(np.sum(u0[:n] == u1[:n])) == 0
-    a, b = golden.from_u32(u0), golden.from_u32(u1)
+    a, b = fixed_point.from_u32(u0), fixed_point.from_u32(u1)
     limit = 4.0 / np.sqrt(len(a))  # four standard errors of a correlation of independent data
     assert abs(np.corrcoef(a, b)[0, 1]) < limit
     per_pixel = np.array([np.corrcoef(a[k * n:(k + 1) * n], b[k * n:(k + 1) * n])[0, 1]
@@ -142,10 +136,10 @@ def test_constants_header_matches_model():
 
 def test_golden_caps_matches_reference_vectors(vectors):
     for row in vectors["vndf_spherical_caps"]:
-        wi = golden.from_q31(np.array([row["wi_q31"]]))
-        alpha = golden.from_q31(row["alpha_q31"])
-        m = golden.vndf_caps(golden.from_u32([row["u0_u32"]]), golden.from_u32([row["u1_u32"]]),
-                             alpha, wi)
+        wi = fixed_point.from_q31(np.array([row["wi_q31"]]))
+        alpha = fixed_point.from_q31(row["alpha_q31"])
+        m = golden.vndf_caps(fixed_point.from_u32([row["u0_u32"]]),
+                             fixed_point.from_u32([row["u1_u32"]]), alpha, wi)
         np.testing.assert_allclose(m[0], row["m"], atol=1e-12)
         np.testing.assert_allclose(golden.vndf_pdf(m, alpha, wi)[0], row["vndf_pdf"], rtol=1e-12)
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from sampler_uvm.dut import batch, model
-from sampler_uvm.scoreboards.nets import net_violations
+from sampler_uvm.stats.nets import net_violations
 
 M_MAX = 20
 PIXELS = (0, 1, 0xFFFFFFFF)

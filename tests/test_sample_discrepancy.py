@@ -1,4 +1,4 @@
-"""Discrepancy of VNDF samples pulled back to the unit square (scoreboards/sample_discrepancy.py):
+"""Discrepancy of VNDF samples pulled back to the unit square (stats/sample_discrepancy.py):
 the pull-back inverts the caps map, the golden sampler is accepted at its nominal rate, every
 deliberate mistake is rejected, and the RTL (batch runner) is tested over a grid of (alpha, view
 angle) with the Sidak correction; the paper configuration's excess is explained exactly."""
@@ -10,8 +10,8 @@ import pytest
 from scipy import stats
 
 from sampler_uvm.dut import model
-from sampler_uvm.scoreboards import chi2_vndf, golden, mistakes
-from sampler_uvm.scoreboards import sample_discrepancy as sd
+from sampler_uvm.stats import chi2_vndf, golden, mistakes
+from sampler_uvm.stats import sample_discrepancy as sd
 
 SIGNIFICANCE = 0.01
 GRID = [(alpha, theta) for alpha in (0.02, 0.5, 0.9) for theta in (0.0, 45.0, 80.0)]

@@ -32,13 +32,16 @@ module axis_ggx_vndf #(
 );
 
 `include "sampler_latency.vh"
+`include "sampler_ports.vh"
 
 localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
 
 wire ce = !m_axis_tvalid || m_axis_tready;
 
-// {tlast, tuser, tdata}
-localparam integer BEAT_WIDTH = 1 + 128 + AUX_WIDTH + 64;
+// the request as the skid buffer holds it: {tlast, tuser, tdata}
+localparam integer BEAT_TUSER_LSB = 64;
+localparam integer BEAT_TLAST_BIT = BEAT_TUSER_LSB + 128 + AUX_WIDTH;
+localparam integer BEAT_WIDTH = BEAT_TLAST_BIT + 1;
 wire [BEAT_WIDTH-1:0] beat;
 wire beat_valid;
 axis_skid_buffer #(.WIDTH(BEAT_WIDTH)) input_skid (
@@ -51,8 +54,7 @@ axis_skid_buffer #(.WIDTH(BEAT_WIDTH)) input_skid (
     .m_axis_tvalid(beat_valid),
     .m_axis_tready(ce)
 );
-wire [63:0] u_pair = beat[63:0];
-wire [128+AUX_WIDTH-1:0] operands = beat[64 +: 128 + AUX_WIDTH];
+wire [128+AUX_WIDTH-1:0] operands = beat[BEAT_TUSER_LSB +: 128 + AUX_WIDTH];
 
 valid_pipeline #(.DEPTH(LATENCY)) valid (
     .clk(clk),
@@ -74,13 +76,13 @@ ggx_vndf #(
 ) core (
     .clk(clk),
     .ce(ce),
-    .in_u0(u_pair[31:0]),
-    .in_u1(u_pair[63:32]),
-    .in_alpha(operands[31:0]),
-    .in_wi_x(operands[63:32]),
-    .in_wi_y(operands[95:64]),
-    .in_wi_z(operands[127:96]),
-    .in_aux({operands[128 +: AUX_WIDTH], beat[BEAT_WIDTH-1]}),
+    .in_u0(beat[REQ_U0_LSB +: 32]),
+    .in_u1(beat[REQ_U1_LSB +: 32]),
+    .in_alpha(operands[REQ_ALPHA_LSB +: 32]),
+    .in_wi_x(operands[REQ_WI_X_LSB +: 32]),
+    .in_wi_y(operands[REQ_WI_Y_LSB +: 32]),
+    .in_wi_z(operands[REQ_WI_Z_LSB +: 32]),
+    .in_aux({operands[REQ_TAG_LSB +: AUX_WIDTH], beat[BEAT_TLAST_BIT]}),
     .out_m_x(m_x),
     .out_m_y(m_y),
     .out_m_z(m_z),
@@ -88,8 +90,12 @@ ggx_vndf #(
     .out_aux({aux, m_axis_tlast})
 );
 
-assign m_axis_tdata = {32'd0, m_z, m_y, m_x};
-assign m_axis_tuser = {error, aux};
+assign m_axis_tdata[RESP_M_X_LSB +: 32] = m_x;
+assign m_axis_tdata[RESP_M_Y_LSB +: 32] = m_y;
+assign m_axis_tdata[RESP_M_Z_LSB +: 32] = m_z;
+assign m_axis_tdata[RESP_PAD_LSB +: 32] = 32'd0;
+assign m_axis_tuser[RESP_TAG_LSB +: AUX_WIDTH] = aux;
+assign m_axis_tuser[AUX_WIDTH] = error;
 
 endmodule
 

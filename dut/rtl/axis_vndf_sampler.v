@@ -41,10 +41,13 @@ module axis_vndf_sampler #(
 );
 
 `include "sampler_latency.vh"
+`include "sampler_ports.vh"
 
 localparam integer LATENCY = vndf_sampler_latency(NR_ITERS, INTERP);
-// {tlast, wi_z, wi_y, wi_x, alpha, pixel_id, sample_index}
-localparam integer REQUEST_WIDTH = 1 + 128 + 64;
+// the request as the skid buffer holds it: {tlast, tuser, tdata}
+localparam integer REQUEST_TUSER_LSB = 64;
+localparam integer REQUEST_TLAST_BIT = REQUEST_TUSER_LSB + 128;
+localparam integer REQUEST_WIDTH = REQUEST_TLAST_BIT + 1;
 
 wire ce = !m_axis_tvalid || m_axis_tready;
 
@@ -76,7 +79,7 @@ wire [REQUEST_WIDTH-1:0] request_sd;
 pixel_seed_hash #(.AUX_WIDTH(REQUEST_WIDTH)) seeds (
     .clk(clk),
     .ce(ce),
-    .in_pixel_id(request[63:32]),
+    .in_pixel_id(request[REQ_PIXEL_ID_LSB +: 32]),
     .in_aux(request),
     .out_seed_shuffle(seed_shuffle_sd),
     .out_seed_u0(seed_u0_sd),
@@ -92,7 +95,7 @@ wire [REQUEST_WIDTH-1:0] request_sh;
 nested_uniform_scramble #(.AUX_WIDTH(REQUEST_WIDTH + 64)) shuffle (
     .clk(clk),
     .ce(ce),
-    .in_x(request_sd[31:0]),
+    .in_x(request_sd[REQ_SAMPLE_INDEX_LSB +: 32]),
     .in_seed(seed_shuffle_sd),
     .in_aux({seed_u1_sd, seed_u0_sd, request_sd}),
     .out_x(shuffled_index),
@@ -142,7 +145,7 @@ nested_uniform_scramble #(.AUX_WIDTH(1)) scramble_u1 (
 // ---- GGX core ------------------------------------------------------------------------------
 wire signed [31:0] m_x, m_y, m_z;
 wire error;
-wire [64:0] ids_last;
+wire [64:0] ids_last;  // {tlast, pixel_id, sample_index}
 
 ggx_vndf #(
     .LUT_BITS(LUT_BITS),
@@ -154,11 +157,12 @@ ggx_vndf #(
     .ce(ce),
     .in_u0(u0),
     .in_u1(u1),
-    .in_alpha(request_u[95:64]),
-    .in_wi_x(request_u[127:96]),
-    .in_wi_y(request_u[159:128]),
-    .in_wi_z(request_u[191:160]),
-    .in_aux({request_u[192], request_u[63:0]}),
+    .in_alpha(request_u[REQUEST_TUSER_LSB + REQ_ALPHA_LSB +: 32]),
+    .in_wi_x(request_u[REQUEST_TUSER_LSB + REQ_WI_X_LSB +: 32]),
+    .in_wi_y(request_u[REQUEST_TUSER_LSB + REQ_WI_Y_LSB +: 32]),
+    .in_wi_z(request_u[REQUEST_TUSER_LSB + REQ_WI_Z_LSB +: 32]),
+    .in_aux({request_u[REQUEST_TLAST_BIT], request_u[REQ_PIXEL_ID_LSB +: 32],
+             request_u[REQ_SAMPLE_INDEX_LSB +: 32]}),
     .out_m_x(m_x),
     .out_m_y(m_y),
     .out_m_z(m_z),
@@ -166,8 +170,13 @@ ggx_vndf #(
     .out_aux(ids_last)
 );
 
-assign m_axis_tdata = {32'd0, m_z, m_y, m_x};
-assign m_axis_tuser = {error, ids_last[63:0]};
+assign m_axis_tdata[RESP_M_X_LSB +: 32] = m_x;
+assign m_axis_tdata[RESP_M_Y_LSB +: 32] = m_y;
+assign m_axis_tdata[RESP_M_Z_LSB +: 32] = m_z;
+assign m_axis_tdata[RESP_PAD_LSB +: 32] = 32'd0;
+assign m_axis_tuser[RESP_SAMPLE_INDEX_LSB +: 32] = ids_last[31:0];
+assign m_axis_tuser[RESP_PIXEL_ID_LSB +: 32] = ids_last[63:32];
+assign m_axis_tuser[RESP_ERROR_LSB] = error;
 assign m_axis_tlast = ids_last[64];
 
 wire unused = &{1'b0, unused_u1_aux};

@@ -22,16 +22,6 @@ def _stretch(v: np.ndarray, alpha: np.ndarray) -> np.ndarray:
     return np.stack([alpha * v[:, 0], alpha * v[:, 1], v[:, 2]], axis=-1)
 
 
-def from_q31(x) -> np.ndarray:
-    """Signed Q1.31 integers to float64."""
-    return np.asarray(x, dtype=np.float64) / 2.0**31
-
-
-def from_u32(x) -> np.ndarray:
-    """Unsigned Q0.32 integers to float64 in [0, 1)."""
-    return np.asarray(x, dtype=np.float64) / 2.0**32
-
-
 def ggx_d(m, alpha) -> np.ndarray:
     """GGX normal distribution D(m) = 1 / (pi a^2 (m_x^2/a^2 + m_y^2/a^2 + m_z^2)^2)."""
     m = np.asarray(m, dtype=np.float64)

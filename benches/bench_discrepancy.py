@@ -2,7 +2,7 @@
 O(N log N) against scipy's O(N^2) at N = 2^14, exact L-infinity star O(N sqrt N) against the
 O(N^2) grid counts at N = 2^12 and against the 10 s budget at N = 2^16.
 
-    python -m sampler_uvm.scoreboards.bench_discrepancy [--log2n 14] [--star-log2n 16] [--seed S]
+    python -m sampler_uvm.benches.bench_discrepancy [--log2n 14] [--star-log2n 16] [--seed S]
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import time
 import numpy as np
 from scipy.stats import qmc
 
-from sampler_uvm.scoreboards import discrepancy
+from sampler_uvm.stats import discrepancy
 
 TARGET_SPEEDUP = 100.0
 STAR_BUDGET_SECONDS = 10.0

@@ -24,10 +24,9 @@ import numpy as np
 from scipy import stats
 from scipy.stats import qmc
 
-from sampler_uvm.dut import batch
+from sampler_uvm.dut import batch, fixed_point
 from sampler_uvm.dut.model import SamplerConfig
-from sampler_uvm.scoreboards import discrepancy
-from sampler_uvm.sequences import stimulus
+from sampler_uvm.stats import discrepancy
 
 
 def pull_back(m: np.ndarray, alpha: float, wi: np.ndarray) -> np.ndarray:
@@ -101,8 +100,8 @@ def pulled_back_samples(sample, alpha: float, theta_degrees: float, pixels: np.n
     the model in some configuration), pulled back with the alpha and view it was given (their
     Q1.31 values): (len(pixels) * samples, 2), pixel after pixel."""
     theta = np.radians(theta_degrees)
-    alpha_q31 = int(stimulus.q31(alpha))
-    wi_q31 = stimulus.q31([np.sin(theta), 0.0, np.cos(theta)])
+    alpha_q31 = int(fixed_point.q31(alpha))
+    wi_q31 = fixed_point.q31([np.sin(theta), 0.0, np.cos(theta)])
     count = samples * len(pixels)
     h, error = sample(np.tile(np.arange(samples, dtype=np.uint64), len(pixels)),
                       np.repeat(np.asarray(pixels, dtype=np.uint64), samples),

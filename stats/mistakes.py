@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sampler_uvm.scoreboards import golden
+from sampler_uvm.stats import golden
 
 
 def alpha_times_1_02(u0, u1, alpha, wi) -> np.ndarray:

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sampler_uvm.dut import model, roms
-from sampler_uvm.scoreboards import golden
+from sampler_uvm.dut import fixed_point, model, roms
+from sampler_uvm.stats import golden
 
 ULP30 = 2.0**-30
 
@@ -81,10 +81,10 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     normalisation's sqrt 3 * norm3 bound. Where h cancels (u1 -> 1) |A h| is small and the
     bound grows with it: that region is reported on its own, not hidden in a global tolerance.
     """
-    u0 = golden.from_u32(u0_u32)
-    u1 = golden.from_u32(u1_u32)
-    alpha = golden.from_q31(alpha_q31)
-    wi = golden.from_q31(wi_q31)
+    u0 = fixed_point.from_u32(u0_u32)
+    u1 = fixed_point.from_u32(u1_u32)
+    alpha = fixed_point.from_q31(alpha_q31)
+    wi = fixed_point.from_q31(wi_q31)
     ws = wi * np.stack([alpha, alpha, np.ones_like(alpha)], -1)
     ws /= np.linalg.norm(ws, axis=-1, keepdims=True)
     z = (1.0 - u1) * (1.0 + ws[:, 2]) - ws[:, 2]
@@ -96,7 +96,13 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     norm3 = norm3_component_bound(config.nr_iters)
     s_relative = (ULP30 + 2.0**-31 + 2.0**-28) / 2.0 + inv_sqrt_relative_bound(config.nr_iters)
     e_lut = np.sqrt(2.0) * sincos_bound(config) * s
-    e_fix = np.sqrt(3.0) * norm3 + s_relative * s + 2.0**-31 + 2.0 * np.sqrt(2.0) * ULP30
+    # s^2 = u1 (1 + ws_z)(1 + z) inherits the relative error of 1 + ws_z, which norm3 knows only
+    # to norm3 absolute: as the stretched view turns to -z, 1 + ws_z -> 0 and s loses precision
+    # s * norm3 / (2 (1 + ws_z)) (found by the coverage-driven sequence: alpha 0.0155, wi_z
+    # -0.99998 measured 1.14 x the bound without this term)
+    e_view = s * norm3 / (2.0 * np.maximum(1.0 + ws[:, 2], 1e-300))
+    e_fix = (np.sqrt(3.0) * norm3 + s_relative * s + e_view + 2.0**-31
+             + 2.0 * np.sqrt(2.0) * ULP30)
     perturbation = alpha * (e_lut + e_fix) + e_fix
     ratio = perturbation / np.maximum(stretched_h, 1e-300)
     with np.errstate(invalid="ignore"):
@@ -106,6 +112,6 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
 
 def ggx_angle_error(u0_u32, u1_u32, alpha_q31, wi_q31, m_q31) -> np.ndarray:
     """Measured angle (radians) between DUT or model output and the float64 caps method."""
-    reference = golden.vndf_caps(golden.from_u32(u0_u32), golden.from_u32(u1_u32),
-                                 golden.from_q31(alpha_q31), golden.from_q31(wi_q31))
-    return golden.angle_between(golden.from_q31(m_q31), reference)
+    reference = golden.vndf_caps(fixed_point.from_u32(u0_u32), fixed_point.from_u32(u1_u32),
+                                 fixed_point.from_q31(alpha_q31), fixed_point.from_q31(wi_q31))
+    return golden.angle_between(fixed_point.from_q31(m_q31), reference)

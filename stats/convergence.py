@@ -19,7 +19,7 @@ import numpy as np
 from scipy import stats
 
 from sampler_uvm.dut import model
-from sampler_uvm.scoreboards import golden
+from sampler_uvm.stats import golden
 
 QUADRATURE_NODES = (512, 1024)
 
@@ -92,7 +92,7 @@ def compare(curve: ConvergenceCurve, golden_curve: ConvergenceCurve) -> Comparis
 def golden_curves(alpha: float, wi: np.ndarray, log2_max: int, pixels: int, seed: int,
                   reference: float, sampler=golden.vndf_caps) -> list[ConvergenceCurve]:
     """Pseudo-random, raw Sobol and Owen-scrambled Sobol, all through a float64 sampler (the
-    caps golden, or one of scoreboards/mistakes.py to show the figures see it)."""
+    caps golden, or one of stats/mistakes.py to show the figures see it)."""
     n = 1 << log2_max
     counts = [1 << k for k in range(2, log2_max + 1)]
     rng = np.random.default_rng(seed)

@@ -1,6 +1,6 @@
 """Throughput of the bit-exact model's sample() beside the float64 golden on the same requests.
 
-    python -m sampler_uvm.dut.bench_model [--count N] [--seed S]
+    python -m sampler_uvm.benches.bench_model [--count N] [--seed S]
 
 The golden side gets the same u (from the model's scrambled Sobol) as floats and runs the
 spherical-caps method in float64, so the two rates describe the same work. Single process;
@@ -14,11 +14,11 @@ import time
 
 import numpy as np
 
-from sampler_uvm.dut import model
-from sampler_uvm.scoreboards import golden
+from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.sequences import stimulus
+from sampler_uvm.stats import golden
 
-TARGET_RATE = 5e6  # samples per second the model must reach (issue: N = 10^6, one core)
+TARGET_RATE = 5e6  # samples per second the model must reach (N = 10^6, one core)
 
 
 def best_rate(function, count: int, repeats: int) -> float:
@@ -39,8 +39,8 @@ def main() -> None:
     print(f"seed {args.seed}, {args.count} requests, best of {args.repeats}")
     req = stimulus.sampler_requests(np.random.default_rng(args.seed), args.count)
     u0, u1 = model.scrambled_sobol(req["sample_index"], req["pixel_id"])
-    u0_f, u1_f = golden.from_u32(u0), golden.from_u32(u1)
-    alpha_f, wi_f = golden.from_q31(req["alpha"]), golden.from_q31(req["wi"])
+    u0_f, u1_f = fixed_point.from_u32(u0), fixed_point.from_u32(u1)
+    alpha_f, wi_f = fixed_point.from_q31(req["alpha"]), fixed_point.from_q31(req["wi"])
     rows = []
     for config_name, config in model.CONFIGS.items():
         rate = best_rate(lambda c=config: model.sample(req["sample_index"], req["pixel_id"],

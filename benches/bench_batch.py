@@ -1,7 +1,7 @@
 """Throughput of the batch runner (Verilated RTL) beside the bit-exact model on the same
 requests, in one run.
 
-    python -m sampler_uvm.dut.bench_batch [--count N] [--seed S]
+    python -m sampler_uvm.benches.bench_batch [--count N] [--seed S]
 """
 
 from __future__ import annotations
@@ -24,7 +24,8 @@ def main() -> None:
     args = parser.parse_args()
     req = stimulus.sampler_requests(np.random.default_rng(args.seed), args.count)
     arguments = (req["sample_index"], req["pixel_id"], req["alpha"], req["wi"])
-    batch.run_batch(*(a[:1000] for a in arguments))  # build and load outside the timing
+    sample_index, pixel_id, alpha, wi = (a[:1000] for a in arguments)
+    batch.run_batch(sample_index, pixel_id, alpha, wi)  # build and load outside the timing
     print(f"seed {args.seed}, {args.count} requests, paper configuration")
     rows = []
     for name, function in (("batch runner (RTL)", batch.run_batch), ("model sample()",

@@ -2,7 +2,7 @@
 
 The pytest/nox side builds an EnvConfig, serialises it into the SAMPLER_ENV_CONFIG environment
 variable of the simulator process, and the base test puts it into ConfigDB under "env_config"
-for every component.
+for every component. It sits at the bottom layer because every component reads it.
 """
 
 from __future__ import annotations
@@ -12,9 +12,9 @@ import os
 from dataclasses import asdict, dataclass, field
 
 from sampler_uvm.dut.model import SamplerConfig
+from sampler_uvm.dut.ports import LEVELS, PortLevel
 
 ENV_VARIABLE = "SAMPLER_ENV_CONFIG"
-LEVELS = ("top", "block")  # axis_vndf_sampler, or axis_ggx_vndf with u given directly
 SOURCE_PROFILES = ("none", "random", "bursts", "long_idles")
 SINK_PROFILES = ("always", "random", "periodic", "long_stalls", "stall_when_full")
 
@@ -33,7 +33,7 @@ class Profile:
 @dataclass(frozen=True)
 class EnvConfig:
     simulator: str = "verilator"
-    level: str = "top"
+    level: str = "top"  # a key of dut.ports.LEVELS
     rtl: SamplerConfig = field(default_factory=SamplerConfig)
     seed: int = 1
     source: Profile = field(default_factory=Profile)
@@ -44,15 +44,17 @@ class EnvConfig:
 
     def __post_init__(self) -> None:
         if self.level not in LEVELS:
-            raise ValueError(f"level must be one of {LEVELS}, got {self.level!r}")
+            raise ValueError(f"level must be one of {tuple(LEVELS)}, got {self.level!r}")
         if self.source.kind not in SOURCE_PROFILES:
-            raise ValueError(f"source profile must be one of {SOURCE_PROFILES}")
+            raise ValueError(f"source profile must be one of {SOURCE_PROFILES}, got "
+                             f"{self.source.kind!r}")
         if self.sink.kind not in SINK_PROFILES:
-            raise ValueError(f"sink profile must be one of {SINK_PROFILES}")
+            raise ValueError(f"sink profile must be one of {SINK_PROFILES}, got "
+                             f"{self.sink.kind!r}")
 
     @property
-    def toplevel(self) -> str:
-        return "axis_vndf_sampler" if self.level == "top" else "axis_ggx_vndf"
+    def port_level(self) -> PortLevel:
+        return LEVELS[self.level]
 
     def to_json(self) -> str:
         return json.dumps(asdict(self))

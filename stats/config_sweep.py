@@ -22,7 +22,7 @@ import numpy as np
 
 from sampler_uvm.dut import model
 from sampler_uvm.dut.model import SamplerConfig
-from sampler_uvm.scoreboards import sample_discrepancy
+from sampler_uvm.stats import sample_discrepancy
 
 
 @dataclass

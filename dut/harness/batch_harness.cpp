@@ -1,8 +1,10 @@
 // Batch runner for axis_vndf_sampler: streams an array of requests through the Verilated top at
 // one per clock (with optional random backpressure on m_axis_tready) and writes the responses.
-// Built as a shared library by dut/batch.py and called through ctypes:
-//   requests:  n x 6 uint32 {sample_index, pixel_id, alpha, wi_x, wi_y, wi_z}
-//   responses: n x 6 uint32 {h_x, h_y, h_z, error, pixel_id, sample_index}
+// Built as a shared library by dut/batch.py and called through ctypes. It knows no field layout:
+// each request is the 32-bit words of s_axis_tdata then s_axis_tuser, each response those of
+// m_axis_tdata then m_axis_tuser, packed and unpacked by dut/ports.py (TOP):
+//   requests:  n x kRequestWords uint32
+//   responses: n x kResponseWords uint32
 // Returns the number of clock cycles used, -1 if the responses stopped coming (a hang), -2 if
 // the ROM folder cannot be entered. run_batch_u (below) probes the scrambled Sobol point.
 #include <cstdint>
@@ -18,6 +20,10 @@
 namespace {
 
 constexpr int kResetCycles = 3;
+constexpr int kRequestDataWords = 2;   // s_axis_tdata[63:0]
+constexpr int kRequestWords = kRequestDataWords + 4;  // then s_axis_tuser[127:0]
+constexpr int kResponseDataWords = 4;  // m_axis_tdata[127:0]
+constexpr int kResponseWords = kResponseDataWords + 3;  // then m_axis_tuser[64:0]
 constexpr uint64_t kHangCycles = 100000;
 // Callers may run batches on several threads, one model each; the working directory is
 // process-wide, so the ROM-loading first evaluation is done by one thread at a time.
@@ -63,7 +69,9 @@ std::unique_ptr<Vaxis_vndf_sampler> make_model(VerilatedContext& context, const 
 
 void offer(Vaxis_vndf_sampler& top, const uint32_t* request) {
     top.s_axis_tdata = (uint64_t(request[1]) << 32) | request[0];
-    for (int word = 0; word < 4; ++word) top.s_axis_tuser[word] = request[2 + word];
+    for (int word = kRequestDataWords; word < kRequestWords; ++word) {
+        top.s_axis_tuser[word - kRequestDataWords] = request[word];
+    }
     top.s_axis_tlast = 0;
 }
 
@@ -74,6 +82,10 @@ uint32_t reverse32(uint32_t value) {
 }
 
 }  // namespace
+
+// The word counts, so that the Python side can check them against the port description.
+extern "C" int request_words() { return kRequestWords; }
+extern "C" int response_words() { return kResponseWords; }
 
 extern "C" int64_t run_batch(const char* rom_dir, const uint32_t* requests, uint64_t count,
                              uint32_t* responses, double stall_probability, uint64_t seed) {
@@ -88,17 +100,19 @@ extern "C" int64_t run_batch(const char* rom_dir, const uint32_t* requests, uint
         // clock low: offer the next request and decide tready, then read the handshakes the
         // coming rising edge will see (s_axis_tready depends on m_axis_tready combinationally)
         const bool offering = sent < count;
-        if (offering) offer(*top, requests + 6 * sent);
+        if (offering) offer(*top, requests + kRequestWords * sent);
         top->s_axis_tvalid = offering;
         top->m_axis_tready = stall_probability > 0.0 ? !stall(random) : 1;
         falling_edge(*top, *context);
         const bool accepted = offering && top->s_axis_tready;
         if (top->m_axis_tvalid && top->m_axis_tready) {
-            uint32_t* response = responses + 6 * received;
-            for (int word = 0; word < 3; ++word) response[word] = top->m_axis_tdata[word];
-            response[3] = top->m_axis_tuser[2] & 1u;
-            response[4] = top->m_axis_tuser[1];
-            response[5] = top->m_axis_tuser[0];
+            uint32_t* response = responses + kResponseWords * received;
+            for (int word = 0; word < kResponseDataWords; ++word) {
+                response[word] = top->m_axis_tdata[word];
+            }
+            for (int word = kResponseDataWords; word < kResponseWords; ++word) {
+                response[word] = top->m_axis_tuser[word - kResponseDataWords];
+            }
             ++received;
             quiet = 0;
         } else if (++quiet > kHangCycles) {
@@ -124,7 +138,7 @@ extern "C" int64_t run_batch_u(const char* rom_dir, const uint32_t* requests, ui
     uint64_t sent = 0, captured = 0, cycles = 0;
     while (captured < count) {
         const bool offering = sent < count;
-        if (offering) offer(*top, requests + 6 * sent);
+        if (offering) offer(*top, requests + kRequestWords * sent);
         top->s_axis_tvalid = offering;
         top->m_axis_tready = 1;
         falling_edge(*top, *context);

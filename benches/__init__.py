@@ -1,0 +1,1 @@
+"""Benchmarks: each prints its figures beside its baseline, as a ratio, in one run."""

@@ -1,0 +1,68 @@
+"""Transactions per second of a top-level environment test beside a bare cocotb loop driving the
+same DUT with the same requests, in one run: interleaved repeats, median and spread.
+
+    python -m sampler_uvm.benches.bench_env [--count N] [--repeats 5] [--simulator verilator]
+
+Both runs are gap-free with tready always high and both check every response against the
+model; the figure is wall-clock seconds of each cocotb test as cocotb reports it. One run of
+each is noisy on a shared machine (0.44 to 0.77 in three runs), so the ratio is taken per pair
+of neighbouring runs and summarised over the pairs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import xml.etree.ElementTree as ElementTree
+from pathlib import Path
+
+from sampler_uvm.dut import toolchain
+from sampler_uvm.dut.run_config import EnvConfig
+from sampler_uvm.env.runner import default_build_root, run_env_test
+
+TARGET_RATIO = 0.5
+
+
+def _test_seconds(run_dir: Path) -> float:
+    cases = ElementTree.parse(run_dir / "results.xml").getroot().iter("testcase")
+    return sum(float(case.get("time", 0)) for case in cases)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--count", type=int, default=20_000)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--simulator", default="verilator", choices=toolchain.SIMULATORS)
+    parser.add_argument("--seed", type=int, default=1)
+    args = parser.parse_args()
+    build_root = default_build_root()
+    config = EnvConfig(simulator=args.simulator, seed=args.seed, count=args.count,
+                       repro="python -m sampler_uvm.benches.bench_env")
+    print(f"seed {args.seed}, {args.count} requests, {args.simulator}, {args.repeats} "
+          "interleaved pairs")
+    rates: dict[str, list[float]] = {"environment (SoakTest)": [], "bare cocotb loop": []}
+    for repeat in range(args.repeats):
+        env = run_env_test("SoakTest", config, build_root, run_name=f"bench-env-{args.simulator}")
+        if not env.passed:
+            raise SystemExit(f"environment run failed:\n{env.tail()}")
+        bare = run_env_test("BareLoop", config, build_root,
+                            run_name=f"bare-loop-{args.simulator}",
+                            test_module="sampler_uvm.benches.bare_loop")
+        if not bare.passed:
+            raise SystemExit(f"bare loop failed:\n{bare.tail()}")
+        for name, run in zip(rates, (env, bare), strict=True):
+            rates[name].append(args.count / _test_seconds(run.run_dir))
+        print(f"  pair {repeat + 1}: environment / bare loop "
+              f"{rates['environment (SoakTest)'][-1] / rates['bare cocotb loop'][-1]:.2f}",
+              flush=True)
+    ratios = [e / b for e, b in zip(*rates.values(), strict=True)]
+    print(f"{'':28s} {'median req/s':>13s} {'min':>9s} {'max':>9s}")
+    for name, values in rates.items():
+        print(f"{name:28s} {statistics.median(values):13.0f} {min(values):9.0f} "
+              f"{max(values):9.0f}")
+    print(f"environment / bare loop: median {statistics.median(ratios):.2f} (min "
+          f"{min(ratios):.2f}, max {max(ratios):.2f}; target >= {TARGET_RATIO})")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,1 @@
+"""Offline statistics: float64 references, error bounds, discrepancy, nets, chi-square, RMSE."""

@@ -1,0 +1,87 @@
+"""The port description (dut/ports.py): packing and unpacking invert each other on every path
+(one beat, numpy columns, 32-bit words), and the RTL's offsets header says the same layout."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+from sampler_uvm.dut import ports, toolchain
+
+HEADER = toolchain.RTL_DIR / "sampler_ports.vh"
+
+
+def _random_columns(port: ports.Port, rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
+    columns = {}
+    for f in port.fields:
+        width = min(f.width, 63)  # int64 columns: a 64-bit tag is drawn below 2^63
+        low = -(1 << (width - 1)) if f.signed else 0
+        high = (1 << (width - 1)) if f.signed else 1 << width
+        columns[f.name] = rng.integers(low, high, n, dtype=np.int64)
+    return columns
+
+
+ALL_PORTS = {f"{level.name}.{side}": getattr(level, side) for level in ports.LEVELS.values()
+             for side in ("request", "response")}
+ALL_PORTS |= {"owen_scrambler.request": ports.OWEN_SCRAMBLER_REQUEST,
+              "owen_scrambler.response": ports.OWEN_SCRAMBLER_RESPONSE,
+              "sobol.request": ports.SOBOL_REQUEST, "sobol.response": ports.SOBOL_RESPONSE}
+
+
+@pytest.mark.parametrize("name", list(ALL_PORTS))
+def test_pack_unpack_round_trip(name, sampler_seed):
+    port = ALL_PORTS[name]
+    rng = np.random.default_rng(sampler_seed)
+    columns = _random_columns(port, rng, 500)
+    words = port.pack(columns)
+    back = port.unpack(words)
+    for f in port.fields:
+        assert np.array_equal(back[f.name], columns[f.name]), f"{name}: field {f.name}"
+    for i in (0, 1, 499):
+        beat = {bus: words[bus][i] for bus in words}
+        assert port.pack_beat(port.unpack_beat(beat)) == beat, f"{name}: beat {i}"
+        assert port.unpack_beat(beat) == {f.name: int(columns[f.name][i]) for f in port.fields}
+    buses = tuple(b for b in port.widths if b != "tlast")
+    from_words = port.unpack_words(port.pack_words(columns, buses), buses)
+    for f in port.fields:
+        if f.bus in buses:
+            assert np.array_equal(from_words[f.name], columns[f.name]), f"{name}: {f.name} words"
+
+
+def test_fields_do_not_overlap_and_fit_their_bus():
+    for name, port in ALL_PORTS.items():
+        for bus, width in port.widths.items():
+            used = np.zeros(width, dtype=int)
+            for f in port.fields:
+                if f.bus == bus:
+                    used[f.lsb:f.lsb + f.width] += 1
+            assert used.max() <= 1, f"{name}: fields overlap on {bus}"
+
+
+def test_vector_columns_stand_for_their_components():
+    wi = np.array([[1, -2, 3], [-(1 << 31), (1 << 31) - 1, 0]])
+    columns = {"alpha": np.array([5, 6]), "wi": wi, "sample_index": np.array([7, 8]),
+               "pixel_id": np.array([9, 10])}
+    back = ports.TOP.request.unpack(ports.TOP.request.pack(columns))
+    assert np.array_equal(back["wi"], wi)
+    assert back["wi_y"].tolist() == [-2, (1 << 31) - 1]
+
+
+def test_rtl_header_has_the_same_offsets():
+    text = HEADER.read_text()
+    offsets = {name: int(value) for name, value in
+               re.findall(r"localparam integer (\w+)_LSB = (\d+);", text)}
+    expected = {}
+    for level in ports.LEVELS.values():
+        for prefix, port in (("REQ", level.request), ("RESP", level.response)):
+            for f in port.fields:
+                if f.bus != "tlast":
+                    expected.setdefault(f"{prefix}_{f.name.upper()}", set()).add(f.lsb)
+    assert set(offsets) == set(expected), (
+        f"{HEADER.name} names {sorted(set(offsets) ^ set(expected))} that dut/ports.py does not "
+        "(or the reverse)")
+    for name, lsbs in expected.items():
+        assert lsbs == {offsets[name]}, (f"{name}: dut/ports.py says {sorted(lsbs)}, "
+                                         f"{HEADER.name} says {offsets[name]}")
