@@ -12,6 +12,17 @@ nox.options.reuse_existing_virtualenvs = True
 nox.options.sessions = ["ci"]
 
 PYTHON = "3.11"
+# the tests of the main job: every block against the model, the accuracy bounds, and the
+# statistics the report shows (each records its result for it)
+REPORTED_TESTS = (
+    "tests/test_rtl.py", "tests/test_accuracy.py", "tests/test_sampling_rtl.py",
+    "tests/test_chi2.py::test_rtl_high_precision_passes_chi2",
+    "tests/test_chi2.py::test_rtl_paper_config_measured",
+    "tests/test_sample_discrepancy.py::test_rtl_high_precision_passes",
+    "tests/test_sample_discrepancy.py::test_rtl_paper_config_excess_is_its_lut",
+    "tests/test_config_sweep.py::test_sweep_table",
+    "tests/test_convergence.py::test_rtl_converges_like_golden",
+)
 # the sub-packages of sampler_uvm, each a top-level folder (setuptools package-dir)
 PACKAGES = ("dut", "stats", "sequences", "coverage", "scoreboards", "env", "reports", "benches")
 
@@ -78,13 +89,12 @@ def regression(session: nox.Session) -> None:
     regression (simulators x seeds) with its merged coverage and HTML coverage report.
     Arguments go to the regression, e.g. nox -s regression -- --seeds 1 2 3."""
     _install(session, "test")
-    session.run("pytest", "tests/test_rtl.py", "tests/test_accuracy.py", "-m", "not slow",
-                "-k", "not icarus")
+    # the report is built whatever fails; its verdict is the session's status
+    session.run("pytest", *REPORTED_TESTS, "-m", "not slow", "-k", "not icarus",
+                success_codes=[0, 1])
     session.run("python", "-m", "sampler_uvm.env.regression", *session.posargs,
-                success_codes=[0, 1])  # the report is built either way; the status follows
-    session.run("python", "-m", "sampler_uvm.reports.build_report")
-    session.run("python", "-c", "import json, sys; sys.exit(0 if json.load(open('build/env/"
-                "regression.json'))['passed'] else 1)")
+                success_codes=[0, 1])
+    session.run("python", "-m", "sampler_uvm.reports.build_report", "--require-pass")
 
 
 @nox.session(python=PYTHON)

@@ -1,15 +1,15 @@
 """The report a reviewer reads: reports/<run>/index.html, one self-contained file (no web fonts,
 scripts or styles from the network; figures inline as PNG), with a CSV beside every figure.
 
-    python -m sampler_uvm.reports.build_report [--run NAME] [--env build/env] [--seed S]
+    python -m sampler_uvm.reports.build_report [--run NAME] [--env build/env] [--require-pass]
 
-Sections: run metadata and the regression's pass/fail table (from build/env/regression.json),
-functional coverage (merged from the runs' databases), the latency histogram, Fig. 5 of the
-paper from RTL points (pseudo-random, raw Sobol, Owen-scrambled, N = 1024), exact L-infinity
-and L2-star discrepancy against N to 2^16 with fitted slopes, VNDF observed vs expected heat
-maps with residuals and the p-value table (10^6 RTL samples per configuration), the
-pulled-back discrepancy test of both RTL configurations, the samples per pixel each hardware
-configuration supports, and the convergence plot.
+It computes nothing of its own: it renders what the regression wrote (build/env/regression.json,
+the merged coverage database, each run's latencies) and what the tests recorded
+(build/results/, see reports/results.py): the outcome of every test, the paper's Fig. 5 and
+discrepancy against N from RTL points, the VNDF chi-square heat maps and p-values, the
+pulled-back discrepancy test, the samples per pixel each hardware configuration supports and
+the convergence plot, each with the seed and command of the test that asserted it. A summary
+at the top gives the verdict, the failing and missing items first, and the headline figures.
 """
 
 from __future__ import annotations
@@ -20,8 +20,11 @@ import html
 import io
 import json
 import subprocess
+import sys
+from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -29,35 +32,46 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+import yaml  # noqa: E402
 
-from sampler_uvm.coverage.database import merge  # noqa: E402
-from sampler_uvm.dut import (  # noqa: E402
-    batch,
-    fixed_point,  # noqa: E402
-    model,
-)
-from sampler_uvm.reports import coverage_html  # noqa: E402
+from sampler_uvm.coverage.goals import unmet_goals  # noqa: E402
+from sampler_uvm.dut import model  # noqa: E402
+from sampler_uvm.reports import coverage_html, results  # noqa: E402
 from sampler_uvm.scoreboards.scoreboard import LATENCY_FILE  # noqa: E402
-from sampler_uvm.stats import (  # noqa: E402
-    chi2_vndf,
-    config_sweep,
-    convergence,
-    discrepancy,
-    sample_discrepancy,
-)
 
 REPORTS_DIR = Path(__file__).resolve().parent
-DISCREPANCY_LOG2N_MAX = 16  # the exact star discrepancy of 2^16 points takes about a second
-CHI2_CONFIGS = [(0.05, 60.0), (0.5, 45.0), (0.9, 80.0)]
-PULL_BACK_CONFIGS = [(0.02, 0.0), (0.5, 45.0), (0.9, 80.0)]
-PULL_BACK_PIXELS, PULL_BACK_SAMPLES = 64, 1 << 12
-SWEEP_PIXELS = 32
+CHI2_MAPS = [(0.05, 45.0), (0.5, 45.0), (0.9, 80.0)]  # grid points drawn as heat maps
+CONFIG_NAMES = [model.HIGH_PRECISION_CONFIG.name, model.PAPER_CONFIG.name]
+# the test that records each result, for the "not recorded" lines
+PRODUCERS = {
+    "sampling": "tests/test_sampling_rtl.py",
+    "chi2": "tests/test_chi2.py -k rtl",
+    "pulled_back": "tests/test_sample_discrepancy.py -k rtl",
+    "config_sweep": "tests/test_config_sweep.py -k sweep_table",
+    "convergence": "tests/test_convergence.py -k rtl",
+    results.OUTCOMES: "the test suite (nox -s ci, or nox -s regression)",
+}
+
+
+@dataclass
+class Summary:
+    """What the top of the report says: failures, missing inputs, headline figures."""
+
+    failures: list[str] = field(default_factory=list)
+    missing: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+    headlines: list[tuple[str, str]] = field(default_factory=list)
+
+    @property
+    def verdict(self) -> str:
+        return "FAIL" if self.failures else "INCOMPLETE" if self.missing else "PASS"
 
 
 class Report:
     def __init__(self, out_dir: Path):
         self.out_dir = out_dir
         self.sections: list[str] = []
+        self.summary = Summary()
         out_dir.mkdir(parents=True, exist_ok=True)
 
     def figure(self, name: str, fig, table: pd.DataFrame, caption: str) -> None:
@@ -80,14 +94,41 @@ class Report:
     def text(self, text: str) -> None:
         self.sections.append(f"<p>{html.escape(text)}</p>")
 
+    def provenance(self, data: dict[str, Any]) -> None:
+        self.text(f"Recorded by {data['test']} (seed {data['seed']}); reproduce: "
+                  f"{data['reproduce']}")
+
+    def result(self, name: str, producer: str) -> dict[str, Any] | None:
+        """A recorded result, or None with the section and the summary saying it is missing."""
+        data = results.read(name)
+        if data is None:
+            self.summary.missing.append(f"{name}: not recorded (python -m pytest "
+                                        f"{PRODUCERS[producer]})")
+            self.text(f"Not recorded in {results.results_dir()}: run python -m pytest "
+                      f"{PRODUCERS[producer]}.")
+        return data
+
     def write(self, title: str) -> Path:
+        summary = self.summary
+        colour = {"PASS": "#2e7d32", "FAIL": "#c62828", "INCOMPLETE": "#ef6c00"}[summary.verdict]
+        items = ([("FAIL", f) for f in summary.failures] + [("MISSING", m)
+                                                             for m in summary.missing]
+                 + [("WARNING", w) for w in summary.warnings])
+        listed = "".join(f"<li><b>{kind}</b> {html.escape(text)}</li>" for kind, text in items)
+        headlines = "".join(f"<tr><td>{html.escape(k)}</td><td>{html.escape(v)}</td></tr>"
+                            for k, v in summary.headlines)
+        top = (f'<div class="summary"><p class="verdict" style="color:{colour}">Verdict: '
+               f"{summary.verdict}</p>{f'<ul>{listed}</ul>' if listed else ''}"
+               f"<table>{headlines}</table></div>")
         page = f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>{html.escape(title)}</title>
 <style>body {{ font-family: sans-serif; margin: 2em; max-width: 70em; }}
 table {{ border-collapse: collapse; margin-bottom: 1.5em; }}
 td, th {{ border: 1px solid #999; padding: 2px 6px; font-size: 12px; }}
-img {{ max-width: 100%; }} figcaption {{ font-size: 12px; color: #444; }}</style></head>
-<body><h1>{html.escape(title)}</h1>{''.join(self.sections)}</body></html>
+img {{ max-width: 100%; }} figcaption {{ font-size: 12px; color: #444; }}
+.summary {{ border: 2px solid #999; padding: 0.5em 1em; margin-bottom: 2em; }}
+.verdict {{ font-size: 1.6em; font-weight: bold; margin: 0.2em 0; }}</style></head>
+<body><h1>{html.escape(title)}</h1>{top}{''.join(self.sections)}</body></html>
 """
         path = self.out_dir / "index.html"
         path.write_text(page)
@@ -103,35 +144,71 @@ def git_revision() -> str:
 def regression_section(report: Report, env_dir: Path) -> None:
     report.heading("Run")
     summary_file = env_dir / "regression.json"
-    rows = json.loads(summary_file.read_text())["runs"] if summary_file.exists() else []
-    seeds = sorted({r["seed"] for r in rows})
-    simulators = sorted({r["simulator"] for r in rows})
+    regression = json.loads(summary_file.read_text()) if summary_file.exists() else None
+    rows = regression["runs"] if regression else []
     report.table(pd.DataFrame([
         ("git revision", git_revision()),
         ("built", datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")),
-        ("seeds", ", ".join(map(str, seeds)) or "no regression run found"),
-        ("simulators", ", ".join(simulators) or "-"),
+        ("seeds", ", ".join(map(str, sorted({r["seed"] for r in rows}))) or "-"),
+        ("simulators", ", ".join(sorted({r["simulator"] for r in rows})) or "-"),
         ("RTL configurations", f"paper {model.PAPER_CONFIG.parameters}, high precision "
                                f"{model.HIGH_PRECISION_CONFIG.parameters}"),
     ], columns=["item", "value"]))
-    if rows:
-        frame = pd.DataFrame(rows)[["case", "seed", "rtl", "passed", "seconds", "reproduce"]]
-        frame["passed"] = frame["passed"].map({True: "PASS", False: "FAIL"})
-        report.table(frame)
-    else:
+    if regression is None:
+        report.summary.missing.append(f"regression: no {summary_file} (nox -s regression)")
         report.text(f"No regression summary at {summary_file}: run nox -s regression first.")
+        return
+    failed = [r for r in rows if not r["passed"]]
+    report.summary.failures += [f"regression {r['case']} seed {r['seed']}: reproduce "
+                                f"{r['reproduce']}" for r in failed]
+    report.summary.warnings += regression["warnings"]
+    report.summary.headlines.append(("environment regression",
+                                     f"{len(rows) - len(failed)} of {len(rows)} runs passed"))
+    for warning in regression["warnings"]:
+        report.text(f"WARNING: {warning}")
+    frame = pd.DataFrame(sorted(rows, key=lambda r: r["passed"]))
+    frame = frame[["case", "seed", "rtl", "passed", "seconds", "reproduce"]]
+    frame["passed"] = frame["passed"].map({True: "PASS", False: "FAIL"})
+    report.table(frame)
+
+
+def tests_section(report: Report) -> None:
+    report.heading("Tests")
+    data = report.result(results.OUTCOMES, results.OUTCOMES)
+    if data is None:
+        return
+    tests = data["tests"]
+    counts = pd.Series([t["outcome"] for t in tests.values()]).value_counts().to_dict()
+    report.summary.headlines.append(("tests", ", ".join(f"{v} {k}" for k, v in counts.items())
+                                     + f" (seed {data['seed']}, finished {data['finished']})"))
+    bad = {name: t for name, t in tests.items() if t["outcome"] == "failed"}
+    report.summary.failures += [f"test {name}: python -m pytest '{name}' --sampler-seed "
+                                f"{data['seed']}" for name in bad]
+    order = {"failed": 0, "skipped": 1, "passed": 2}
+    report.table(pd.DataFrame(
+        [{"test": name, "outcome": t["outcome"], "seconds": t["seconds"]}
+         for name, t in sorted(tests.items(), key=lambda item: order[item[1]["outcome"]])]))
 
 
 def coverage_section(report: Report, env_dir: Path) -> None:
     report.heading("Functional coverage")
-    files = sorted(str(p) for p in (env_dir / "runs").glob("*/coverage.yml"))
-    if not files:
-        report.text("No coverage databases found under the runs.")
+    merged = env_dir / "coverage" / "merged.yml"
+    if not merged.exists():
+        report.summary.missing.append(f"coverage: no {merged} (nox -s regression)")
+        report.text(f"No merged coverage database at {merged}.")
         return
-    database = merge(files, report.out_dir / "coverage_merged.yml")
-    page = coverage_html.write_html(database, report.out_dir / "coverage.html")
-    body = page.read_text().split("<body>", 1)[1].rsplit("</body>", 1)[0]
-    report.sections.append(body.replace("<h1>", "<h3>").replace("</h1>", "</h3>"))
+    database = yaml.safe_load(merged.read_text())
+    missing = unmet_goals(database)
+    regression = json.loads((env_dir / "regression.json").read_text()) \
+        if (env_dir / "regression.json").exists() else {}
+    judged = not regression.get("soak") and bool(regression.get("coverage", {}).get("runs"))
+    if missing and judged:
+        report.summary.failures.append(f"coverage: {len(missing)} bins below goal")
+    bins = sum(len(e["bins:_hits"]) for e in database.values()
+               if isinstance(e, dict) and "bins:_hits" in e)
+    report.summary.headlines.append(("functional coverage", f"{bins - len(missing)} of {bins} "
+                                     "bins at goal"))
+    report.sections.append(coverage_html.coverage_html(database))
 
 
 def latency_section(report: Report, env_dir: Path) -> None:
@@ -151,203 +228,224 @@ def latency_section(report: Report, env_dir: Path) -> None:
                   "fixed LATENCY, the tail is backpressure")
 
 
-def point_sets(n: int) -> dict[str, np.ndarray]:
-    """(N, 2) points in [0, 1), all read from the RTL: pseudo-random (sample 0 of pixels 0 ..
-    N - 1: one Owen-scrambled point per independently seeded pixel, what a renderer taking one
-    sample per pixel gets), raw Sobol (axis_sobol, Gray order; each power-of-two prefix is the
-    natural-order set) and the Owen-scrambled points of pixel 0 (batch runner u probe)."""
-    index = np.arange(n, dtype=np.uint64)
-    zeros = np.zeros(n, dtype=np.uint64)
-    owen = batch.run_batch_u(index, zeros)
-    across_pixels = batch.run_batch_u(zeros, index)
-    return {"pseudo-random (RTL, sample 0 of N pixels)": np.stack(across_pixels, -1) / 2.0**32,
-            "raw Sobol (RTL axis_sobol)": batch.run_sobol(0, n) / 2.0**32,
-            "Owen-scrambled (RTL, pixel 0)": np.stack(owen, -1) / 2.0**32}
-
-
 def sampling_section(report: Report) -> None:
-    report.heading("Sampling quality of the point sets")
-    points = point_sets(1 << DISCREPANCY_LOG2N_MAX)
+    report.heading("Sampling quality of the RTL's point sets")
+    data = report.result("sampling", "sampling")
+    if data is None:
+        return
     fig, axes = plt.subplots(1, 3, figsize=(12, 4))
-    rows = []
-    for ax, (name, p) in zip(axes, points.items(), strict=True):
-        ax.scatter(p[:1024, 0], p[:1024, 1], s=1.5)
+    points = []
+    for ax, (name, p) in zip(axes, data["fig5"].items(), strict=True):
+        p = np.asarray(p)
+        ax.scatter(p[:, 0], p[:, 1], s=1.5)
         ax.set_title(name, fontsize=9)
         ax.set_aspect("equal")
         ax.set_xlim(0, 1)
         ax.set_ylim(0, 1)
-        rows += [{"set": name, "u0": a, "u1": b} for a, b in p[:1024]]
-    report.figure("fig5_points", fig, pd.DataFrame(rows),
-                  "Fig. 5 of the paper from RTL output: N = 1024 points")
-    sizes = [1 << k for k in range(4, DISCREPANCY_LOG2N_MAX + 1)]
-    measures = {"L-infinity star (exact)": discrepancy.star_exact,
-                "L2-star (Warnock)": discrepancy.l2_star}
-    table = []
+        points += [{"set": name, "u0": a, "u1": b} for a, b in p]
+    report.figure("fig5_points", fig, pd.DataFrame(points),
+                  f"Fig. 5 of the paper from RTL output: N = {len(p)} points (pseudo-random: "
+                  "sample 0 of N pixels; raw Sobol: axis_sobol; Owen-scrambled: pixel 0)")
+    table = pd.DataFrame(data["rows"])
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
-    for ax, (measure, function) in zip(axes, measures.items(), strict=True):
-        for name, p in points.items():
-            values = [function(p[:n]) for n in sizes]
-            slope = np.polyfit(np.log(sizes), np.log(values), 1)[0]
-            ax.loglog(sizes, values, marker="o", label=f"{name.split(' (')[0]} (slope {slope:.2f})")
-            table += [{"measure": measure, "set": name, "N": n, "discrepancy": v,
-                       "fitted_slope": slope} for n, v in zip(sizes, values, strict=True)]
+    for ax, (measure, rows) in zip(axes, table.groupby("measure", sort=False), strict=True):
+        for name, curve in rows.groupby("set", sort=False):
+            ax.loglog(curve.N, curve.discrepancy, marker="o",
+                      label=f"{name} (slope {curve.fitted_slope.iloc[0]:.2f})")
         ax.set_xlabel("N")
         ax.set_ylabel(f"{measure} discrepancy")
         ax.legend(fontsize=8)
-    report.figure("discrepancy", fig, pd.DataFrame(table),
-                  f"Discrepancy of the RTL point sets against N = 2^4 .. 2^{DISCREPANCY_LOG2N_MAX} "
-                  "with fitted log-log slopes (pseudo-random about -0.5, nets about -1 up to "
-                  "logarithms)")
+    report.figure("discrepancy", fig, table,
+                  "Discrepancy of the RTL point sets against N with fitted log-log slopes, "
+                  f"asserted within {data['slope_ranges']}")
+    report.provenance(data)
 
 
-def chi2_section(report: Report, seed: int, samples: int = 10**6) -> None:
-    report.heading("VNDF chi-square (hemisphere stage), RTL high-precision configuration")
-    rng = np.random.default_rng(seed)
-    rows = []
-    fig, axes = plt.subplots(len(CHI2_CONFIGS), 3, figsize=(12, 3 * len(CHI2_CONFIGS)))
-    per_test = chi2_vndf.sidak(0.01, len(CHI2_CONFIGS))
-    for row, (alpha, theta) in enumerate(CHI2_CONFIGS):
-        alpha_q31 = int(fixed_point.q31(alpha))
-        wi_q31 = fixed_point.view_q31(theta)
-        index = rng.integers(0, 1 << 32, samples, dtype=np.uint64)
-        pixel = rng.integers(0, 1 << 32, samples, dtype=np.uint64)
-        h, _ = batch.run_batch(index, pixel, np.full(samples, alpha_q31),
-                               np.tile(wi_q31, (samples, 1)), model.HIGH_PRECISION_CONFIG)
-        result = chi2_vndf.chi2_test(h / 2.0**31, alpha_q31 / 2.0**31, wi_q31 / 2.0**31)
-        residual = (result.observed - result.expected) / np.sqrt(np.maximum(result.expected, 1))
-        for ax, data, title in zip(axes[row], (result.observed, result.expected, residual),
-                                   ("observed", "expected", "residual / sqrt(expected)"),
-                                   strict=True):
-            image = ax.imshow(data, aspect="auto", origin="lower",
-                              extent=(-np.pi, np.pi, -1, 1))
-            ax.set_title(f"alpha {alpha}, {theta:.0f} deg: {title}", fontsize=9)
-            fig.colorbar(image, ax=ax)
-        rows.append({"alpha": alpha, "view_deg": theta, "samples": samples,
-                     "statistic": round(result.statistic, 1), "dof": result.dof,
-                     "p_value": result.p_value, "sidak_threshold": per_test,
-                     "result": "reject" if result.rejects(per_test) else "accept"})
-    report.figure("vndf_chi2", fig, pd.DataFrame(rows),
-                  "Histograms over phi (x) and cos theta (y) of the stretched-frame directions")
-    report.table(pd.DataFrame(rows))
+def chi2_section(report: Report) -> None:
+    report.heading("VNDF chi-square (hemisphere stage)")
+    recorded = {name: report.result(f"chi2_{name}", "chi2") for name in CONFIG_NAMES}
+    table = []
+    for name, data in recorded.items():
+        if data is None:
+            continue
+        rows = data["rows"]
+        table += [{"config": name, **{k: v for k, v in r.items()
+                                      if k not in ("observed", "expected")}} for r in rows]
+        rejected = [r for r in rows if r["result"] == "reject"]
+        report.summary.headlines.append((
+            f"chi-square {name}", f"{len(rejected)} of {len(rows)} grid points rejected at "
+            f"Sidak {rows[0]['sidak_threshold']:.1e}; smallest p "
+            f"{min(r['p_value'] for r in rows):.1e} ({rows[0]['samples']} RTL samples each)"))
+    data = recorded[model.HIGH_PRECISION_CONFIG.name]
+    if data is not None:
+        maps = [r for r in data["rows"] if (r["alpha"], r["view_deg"]) in CHI2_MAPS]
+        fig, axes = plt.subplots(len(maps), 3, figsize=(12, 3 * len(maps)), squeeze=False)
+        for row, r in enumerate(maps):
+            observed, expected = np.asarray(r["observed"]), np.asarray(r["expected"])
+            residual = (observed - expected) / np.sqrt(np.maximum(expected, 1))
+            for ax, values, title in zip(axes[row], (observed, expected, residual),
+                                         ("observed", "expected", "residual / sqrt(expected)"),
+                                         strict=True):
+                image = ax.imshow(values, aspect="auto", origin="lower",
+                                  extent=(-np.pi, np.pi, -1, 1))
+                ax.set_title(f"alpha {r['alpha']}, {r['view_deg']:.0f} deg: {title}",
+                             fontsize=9)
+                fig.colorbar(image, ax=ax)
+        report.figure("vndf_chi2", fig, pd.DataFrame(table),
+                      f"{data['config']}: histograms over phi (x) and cos theta (y) of the "
+                      "stretched-frame directions")
+    if table:
+        report.table(pd.DataFrame(table))
+    for data in recorded.values():
+        if data is not None:
+            report.provenance(data)
 
 
-def sample_discrepancy_section(report: Report, seed: int) -> None:
+def pulled_back_section(report: Report) -> None:
     report.heading("Discrepancy of the RTL's samples pulled back to the unit square")
-    rng = np.random.default_rng(seed)
-    per_test = chi2_vndf.sidak(0.01, len(PULL_BACK_CONFIGS))
-    rows, spread = [], []
-    for config in (model.HIGH_PRECISION_CONFIG, model.PAPER_CONFIG):
-        for alpha, theta in PULL_BACK_CONFIGS:
-            pixels = rng.integers(0, 1 << 32, PULL_BACK_PIXELS, dtype=np.uint64)
-            result = sample_discrepancy.rtl_test(config, alpha, theta, pixels,
-                                                 PULL_BACK_SAMPLES, rng)
-            sets = {f"RTL {config.name}": result.values}
-            if config is model.PAPER_CONFIG:
-                sets["reference (scipy)"] = result.reference
-            spread += [{"alpha": alpha, "view_deg": theta, "set": name, "T2": v}
-                       for name, values in sets.items() for v in values]
-            rows.append({"config": config.name, "alpha": alpha, "view_deg": theta,
-                         "pixels": PULL_BACK_PIXELS, "samples_per_pixel": PULL_BACK_SAMPLES,
-                         "mean_T2": result.mean_t_squared, "reference_T2": result.reference_mean,
-                         "excess": f"{result.excess:+.2%}", "p_value": result.p_value,
-                         "result": "reject" if result.rejects(per_test) else "accept"})
-    spread = pd.DataFrame(spread)
-    fig, axes = plt.subplots(1, len(PULL_BACK_CONFIGS), figsize=(12, 3.5))
-    for ax, (alpha, theta) in zip(axes, PULL_BACK_CONFIGS, strict=True):
-        here = spread[(spread.alpha == alpha) & (spread.view_deg == theta)]
-        bins = np.linspace(here.T2.min(), here.T2.max(), 160)  # shared, so spreads compare
+    recorded = {name: report.result(f"pulled_back_{name}", "pulled_back")
+                for name in CONFIG_NAMES}
+    table, spread = [], []
+    for name, data in recorded.items():
+        if data is None:
+            continue
+        for r in data["rows"]:
+            table.append({"config": name, **{k: v for k, v in r.items()
+                                             if k not in ("T2", "reference")}})
+            spread += [{"alpha": r["alpha"], "view_deg": r["view_deg"], "set": f"RTL {name}",
+                        "T2": v} for v in r["T2"]]
+            if name == model.PAPER_CONFIG.name:
+                spread += [{"alpha": r["alpha"], "view_deg": r["view_deg"],
+                            "set": "reference (scipy)", "T2": v} for v in r["reference"]]
+        rejected = sum(r["result"] == "reject" for r in data["rows"])
+        report.summary.headlines.append((
+            f"pulled-back discrepancy {name}", "T^2 excess " + ", ".join(
+                f"{r['excess']:+.1%}" for r in data["rows"]) + f"; {rejected} of "
+            f"{len(data['rows'])} rejected"))
+    if not table:
+        return
+    spread_frame = pd.DataFrame(spread)
+    views = list(dict.fromkeys(zip(spread_frame.alpha, spread_frame.view_deg, strict=True)))
+    columns = 3
+    rows = -(-len(views) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(12, 2.6 * rows), squeeze=False)
+    for ax, (alpha, theta) in zip(axes.flat, views, strict=False):
+        here = spread_frame[(spread_frame.alpha == alpha) & (spread_frame.view_deg == theta)]
+        # the histograms share bins over the reference's range; a set far outside it (the
+        # paper configuration's +48%) is drawn as its mean
+        reference = here[here.set == "reference (scipy)"].T2
+        low, high = (reference.min(), reference.max()) if len(reference) else \
+            (here.T2.min(), here.T2.max())
+        bins = np.linspace(low - 0.1 * (high - low), high + 0.1 * (high - low), 40)
         for name, group in here.groupby("set"):
-            ax.hist(group.T2, bins=bins, alpha=0.6, label=name)
+            if group.T2.mean() > bins[-1]:
+                ax.axvline(bins[-1], color="black", linestyle=":")
+                ax.text(bins[-1], 0.5, f" {name}: mean {group.T2.mean():.2e} ->",
+                        transform=ax.get_xaxis_transform(), fontsize=7, ha="right")
+            else:
+                ax.hist(group.T2, bins=bins, alpha=0.6, label=name)
         ax.set_title(f"alpha {alpha}, {theta:.0f} deg", fontsize=9)
-        ax.set_xlabel("T^2 per pixel")
-    axes[0].legend(fontsize=8)
-    report.figure("pulled_back_discrepancy", fig, spread,
-                  f"Squared L2-star discrepancy per pixel ({PULL_BACK_SAMPLES} samples) of the "
-                  "pulled-back RTL samples, beside independent reference scrambles")
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(views):]:
+        ax.set_visible(False)
+    axes[0][0].legend(fontsize=7)
+    report.figure("pulled_back_discrepancy", fig, spread_frame,
+                  "Squared L2-star discrepancy T^2 per pixel of the pulled-back RTL samples, "
+                  "beside independent reference scrambles")
     report.text("Each pixel's samples, mapped back through the float64 inverse of the cap map, "
                 "should be its scrambled Sobol net: mean squared L2-star discrepancy against "
                 "scipy's scrambled Sobol (one-sided Welch, Sidak over the grid). The paper "
                 "configuration's excess is its 10-bit bin-centre sin/cos table "
                 "(tests/test_sample_discrepancy.py predicts it to 1%).")
-    report.table(pd.DataFrame(rows))
+    report.table(pd.DataFrame(table))
+    for data in recorded.values():
+        if data is not None:
+            report.provenance(data)
 
 
-def config_sweep_section(report: Report, seed: int) -> None:
+def config_sweep_section(report: Report) -> None:
     report.heading("Samples per pixel each hardware configuration supports")
-    rng = np.random.default_rng(seed)
-    sizes = [1 << k for k in range(6, 17, 2)]
-    per_test = chi2_vndf.sidak(0.01, len(sizes))
-    rows, table = [], []
+    data = report.result("config_sweep", "config_sweep")
+    if data is None:
+        return
+    table = pd.DataFrame(data["rows"])
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for lut_bits in (8, 10, 12):
-        for interp in (0, 1):
-            config = model.SamplerConfig(lut_bits, interp, 3)
-            points = config_sweep.sweep(config, 0.5, 45.0, sizes, SWEEP_PIXELS, rng)
-            ratio = [1.0 + p.result.excess for p in points]
-            ax.loglog(sizes, ratio, marker="o", label=config.name)
-            table += [{"config": config.name, "N": p.n, "T2_excess": p.result.excess,
-                       "p_value": p.result.p_value} for p in points]
-            largest = config_sweep.largest_accepted(points, per_test)
-            rows.append({"config": config.name, "largest N accepted": largest or "none",
-                         f"T^2 excess at N = {sizes[-1]}": f"{points[-1].result.excess:+.1%}"})
+    for name, rows in table.groupby("config", sort=False):
+        ax.loglog(rows.N, 1.0 + rows.T2_excess, marker="o", label=name)
     ax.axhline(1.1, color="grey", linestyle=":", linewidth=1)
     ax.set_xlabel("samples per pixel N")
     ax.set_ylabel("mean T^2 / reference")
     ax.legend(fontsize=8)
-    report.figure("config_sweep", fig, pd.DataFrame(table),
-                  f"Pulled-back squared L2-star discrepancy against N per configuration (bit-exact "
-                  f"model, {SWEEP_PIXELS} pixels, alpha 0.5, 45 deg); a nearest-entry table of "
-                  "2^LUT_BITS bins is invisible to N = 2^LUT_BITS and grows as N^2 beyond")
-    report.table(pd.DataFrame(rows))
+    report.figure("config_sweep", fig, table,
+                  f"Pulled-back squared L2-star discrepancy against N per configuration "
+                  f"(bit-exact model, {data['pixels']} pixels, alpha {data['alpha']}, "
+                  f"{data['view_deg']:.0f} deg); a nearest-entry table of 2^LUT_BITS bins is "
+                  "invisible to N = 2^LUT_BITS and grows as N^2 beyond")
+    largest = data["largest_accepted"]
+    report.summary.headlines.append(("largest N accepted", ", ".join(
+        f"{name} {value or 'none'}" for name, value in largest.items())))
+    report.table(pd.DataFrame([{"config": name, "largest N accepted": value or "none"}
+                               for name, value in largest.items()]))
+    report.provenance(data)
 
 
-def convergence_section(report: Report, seed: int) -> None:
+def convergence_section(report: Report) -> None:
     report.heading("Convergence")
-    alpha_q31 = int(fixed_point.q31(0.5))
-    wi_q31 = fixed_point.view_q31(40.0)
-    alpha, wi = alpha_q31 / 2.0**31, wi_q31 / 2.0**31
-    reference = convergence.reference_value(alpha, wi)
-    log2_max, pixels = 14, 64
-    curves = convergence.golden_curves(alpha, wi, log2_max, pixels, seed, reference)
-    n = 1 << log2_max
-    rtl_pixels = np.random.default_rng(seed + 1).integers(0, 1 << 32, pixels, dtype=np.uint64)
-    h, _ = batch.run_batch(np.tile(np.arange(n, dtype=np.uint64), pixels),
-                           np.repeat(rtl_pixels, n),
-                           np.full(n * pixels, alpha_q31), np.tile(wi_q31, (n * pixels, 1)))
-    curves.append(convergence.rtl_curve(h.reshape(pixels, n, 3), reference, log2_max))
+    recorded = {name: report.result(f"convergence_{name}", "convergence")
+                for name in CONFIG_NAMES}
+    present = [d for d in recorded.values() if d is not None]
+    if not present:
+        return
     fig, ax = plt.subplots(figsize=(7, 4))
     table = []
-    for curve in curves:
-        ax.loglog(curve.counts, curve.rmse, marker=".", label=f"{curve.method} "
-                                                              f"(slope {curve.slope:.2f})")
-        table += [{"method": curve.method, "N": int(c), "rmse": r}
-                  for c, r in zip(curve.counts, curve.rmse, strict=True)]
+    golden_drawn = False
+    for data in present:
+        for curve in data["curves"]:
+            is_rtl = curve["method"] == "RTL"
+            if not is_rtl and golden_drawn:
+                continue
+            label = f"RTL {data['config']}" if is_rtl else curve["method"]
+            ax.loglog(curve["counts"], curve["rmse"], marker=".",
+                      label=f"{label} (slope {curve['slope']:.2f})")
+            table += [{"method": label, "N": int(c), "rmse": r}
+                      for c, r in zip(curve["counts"], curve["rmse"], strict=True)]
+        golden_drawn = True
+        rtl = next(c for c in data["curves"] if c["method"] == "RTL")
+        report.summary.headlines.append((f"convergence RTL {data['config']}",
+                                         f"slope {rtl['slope']:+.2f}, F-test against the "
+                                         f"golden p {data['f_test_p']:.2f} ({data['result']})"))
     ax.set_xlabel("samples per pixel")
-    ax.set_ylabel("RMSE over 64 pixels")
+    ax.set_ylabel(f"RMSE over {present[0]['pixels']} pixels")
     ax.legend(fontsize=8)
     report.figure("convergence", fig, pd.DataFrame(table),
-                  f"RMSE of E[exp(m.d)] under the VNDF (alpha 0.5, 40 deg; reference "
-                  f"{reference:.10f} by extrapolated quadrature)")
+                  f"RMSE of E[exp(m.d)] under the VNDF (alpha {present[0]['alpha']:.2f}, "
+                  f"{present[0]['view_deg']:.0f} deg; reference {present[0]['reference']:.10f} "
+                  "by extrapolated quadrature)")
+    for data in present:
+        report.provenance(data)
 
 
-def main() -> None:
+def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--run", default="latest")
     parser.add_argument("--env", type=Path, default=Path("build") / "env")
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--require-pass", action="store_true",
+                        help="exit 1 unless the verdict is PASS (the main job's status)")
     args = parser.parse_args()
     report = Report(REPORTS_DIR / args.run)
-    for section in (lambda r: regression_section(r, args.env),
-                    lambda r: coverage_section(r, args.env),
-                    lambda r: latency_section(r, args.env),
-                    sampling_section,
-                    lambda r: chi2_section(r, args.seed),
-                    lambda r: sample_discrepancy_section(r, args.seed),
-                    lambda r: config_sweep_section(r, args.seed),
-                    lambda r: convergence_section(r, args.seed)):
+    regression_section(report, args.env)
+    tests_section(report)
+    coverage_section(report, args.env)
+    latency_section(report, args.env)
+    for section in (sampling_section, chi2_section, pulled_back_section, config_sweep_section,
+                    convergence_section):
         section(report)
-    print(f"report: {report.write('sampler-uvm report: ' + args.run)}")
+    path = report.write("sampler-uvm report: " + args.run)
+    print(f"report: {path}; verdict {report.summary.verdict}")
+    for item in report.summary.failures + report.summary.missing:
+        print(f"  {item}")
+    return 1 if args.require_pass and report.summary.verdict != "PASS" else 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

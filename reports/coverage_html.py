@@ -69,7 +69,8 @@ def _cross_heat_map(name: str, bins: dict) -> str:
             f"cell)</h3><table><tr><th></th>{head}</tr>{body}</table>")
 
 
-def write_html(database: dict, path: Path) -> Path:
+def coverage_html(database: dict) -> str:
+    """The status line and every cover point's table and cross's heat map, bins in order."""
     missing = unmet_goals(database)
     sections = []
     for name in sorted(database):
@@ -83,12 +84,16 @@ def write_html(database: dict, path: Path) -> Path:
             sections.append(_point_table(name, bins))
     status = ("all coverage goals met" if not missing else
               f"{len(missing)} bins below goal: " + ", ".join(html.escape(m) for m in missing))
+    return f"<p>{status}</p>{''.join(sections)}"
+
+
+def write_html(database: dict, path: Path) -> Path:
     page = f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>sampler-uvm coverage</title>
 <style>body {{ font-family: sans-serif; margin: 2em; }} table {{ border-collapse: collapse;
 margin-bottom: 1.5em; }} td, th {{ border: 1px solid #999; padding: 2px 6px; font-size: 12px;
 text-align: right; }}</style></head><body>
-<h1>Functional coverage</h1><p>{status}</p>{''.join(sections)}</body></html>
+<h1>Functional coverage</h1>{coverage_html(database)}</body></html>
 """
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(page)

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
-from sampler_uvm.dut import model
+from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.stats import golden
 
 QUADRATURE_NODES = (512, 1024)
@@ -126,4 +126,4 @@ def owen_curve(alpha: float, wi: np.ndarray, log2_max: int, pixels: int,
 def rtl_curve(h_q31: np.ndarray, reference: float, log2_max: int) -> ConvergenceCurve:
     """The RTL's half-vectors, (pixels, N, 3) Q1.31 in sample-index order per pixel."""
     counts = [1 << k for k in range(2, log2_max + 1)]
-    return _curve("RTL", integrand(h_q31 / 2.0**31), reference, counts)
+    return _curve("RTL", integrand(fixed_point.from_q31(h_q31)), reference, counts)

@@ -99,9 +99,8 @@ def pulled_back_samples(sample, alpha: float, theta_degrees: float, pixels: np.n
     sample(sample_index, pixel_id, alpha_q31, wi_q31) -> (h_q31, error) (the batch runner, or
     the model in some configuration), pulled back with the alpha and view it was given (their
     Q1.31 values): (len(pixels) * samples, 2), pixel after pixel."""
-    theta = np.radians(theta_degrees)
     alpha_q31 = int(fixed_point.q31(alpha))
-    wi_q31 = fixed_point.q31([np.sin(theta), 0.0, np.cos(theta)])
+    wi_q31 = fixed_point.view_q31(theta_degrees)
     count = samples * len(pixels)
     h, error = sample(np.tile(np.arange(samples, dtype=np.uint64), len(pixels)),
                       np.repeat(np.asarray(pixels, dtype=np.uint64), samples),
@@ -109,9 +108,10 @@ def pulled_back_samples(sample, alpha: float, theta_degrees: float, pixels: np.n
     if error.any():
         raise AssertionError(f"the sampler flagged {int(error.sum())} of {count} valid requests "
                              f"(alpha {alpha}, view {theta_degrees} deg) as errors")
-    m = h / 2.0**31
+    m = fixed_point.from_q31(h)
     m /= np.linalg.norm(m, axis=-1, keepdims=True)
-    return pull_back(m, alpha_q31 / 2.0**31, np.tile(wi_q31 / 2.0**31, (count, 1)))
+    return pull_back(m, float(fixed_point.from_q31(alpha_q31)),
+                     np.tile(fixed_point.from_q31(wi_q31), (count, 1)))
 
 
 def rtl_test(config: SamplerConfig, alpha: float, theta_degrees: float, pixels: np.ndarray,

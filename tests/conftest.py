@@ -1,8 +1,16 @@
-"""Options shared by the test suite: the random seed and the number of beats per RTL bench."""
+"""Options shared by the test suite (the random seed, the number of beats per RTL bench), the
+figures block printed at the end, and the results the tests record for the report (every
+test's outcome in build/results/pytest.json, each recorded result beside it)."""
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
+from typing import Any
+
 import pytest
+
+from sampler_uvm.reports import results
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -49,3 +57,36 @@ def pytest_terminal_summary(terminalreporter) -> None:
         terminalreporter.section("measured figures (bound beside measurement)")
         for line in _FIGURES:
             terminalreporter.write_line(line)
+
+
+@pytest.fixture
+def record(request: pytest.FixtureRequest, sampler_seed: int) -> Callable[..., None]:
+    """record(name, **data): keep a result for the report, with the test, its seed and the
+    command that reproduces it."""
+    node = request.node.nodeid
+
+    def write(name: str, **data: Any) -> None:
+        results.write(name, {"test": node, "seed": sampler_seed,
+                             "reproduce": f"python -m pytest '{node}' --sampler-seed "
+                                          f"{sampler_seed}", **data})
+
+    return write
+
+
+_OUTCOMES: dict[str, dict[str, Any]] = {}
+
+
+def pytest_runtest_logreport(report: pytest.TestReport) -> None:
+    if report.when == "call" or report.outcome != "passed":
+        entry = _OUTCOMES.setdefault(report.nodeid, {"outcome": "passed", "seconds": 0.0})
+        entry["seconds"] = round(entry["seconds"] + report.duration, 2)
+        if report.outcome != "passed":
+            entry["outcome"] = report.outcome
+            entry["message"] = str(report.longrepr)[-2000:]
+
+
+def pytest_sessionfinish(session: pytest.Session) -> None:
+    if _OUTCOMES:
+        seed = session.config.getoption("--sampler-seed")
+        results.write(results.OUTCOMES, {"seed": seed, "finished": time.strftime(
+            "%Y-%m-%d %H:%M:%S UTC", time.gmtime()), "tests": _OUTCOMES})

@@ -18,7 +18,7 @@ PAPER_INV_SQRT_ERROR = 1.5e-5  # the paper's reported worst absolute error (0.25
 def _inv_sqrt_relative_error(x: np.ndarray, config: model.SamplerConfig) -> np.ndarray:
     mant, exponent = model.inv_sqrt(x, config)
     value = mant / 2.0**30 * np.exp2(exponent)
-    return np.abs(value * np.sqrt(x / 2.0**31) - 1.0)
+    return np.abs(value * np.sqrt(fixed_point.from_q31(x)) - 1.0)
 
 
 def _inv_sqrt_sample(rng: np.random.Generator) -> np.ndarray:
@@ -74,7 +74,7 @@ def test_norm3_within_bound_including_short_vectors(in_width, sampler_seed, figu
     v >>= rng.integers(0, in_width - 2, (n, 1))
     v = v[np.any(v != 0, axis=1)]
     exact = v / np.linalg.norm(v.astype(np.float64), axis=1, keepdims=True)
-    error = np.abs(model.norm3(v, in_width=in_width) / 2.0**31 - exact)
+    error = np.abs(fixed_point.from_q31(model.norm3(v, in_width=in_width)) - exact)
     length = np.linalg.norm(v.astype(np.float64), axis=1) / 2.0 ** (in_width - 1)
     short = length < 2.0**-24
     bound = accuracy.norm3_component_bound(3)
@@ -92,8 +92,8 @@ def test_sincos_within_bound(config_name, sampler_seed, figures):
                               stimulus.random_u32(np.random.default_rng(sampler_seed), 1 << 20))
     cos_phi, sin_phi = model.sincos(u, config)
     phi = 2.0 * np.pi * fixed_point.from_u32(u)
-    error = np.maximum(np.abs(cos_phi / 2.0**31 - np.cos(phi)),
-                       np.abs(sin_phi / 2.0**31 - np.sin(phi)))
+    error = np.maximum(np.abs(fixed_point.from_q31(cos_phi) - np.cos(phi)),
+                       np.abs(fixed_point.from_q31(sin_phi) - np.sin(phi)))
     bound = accuracy.sincos_bound(config)
     figures.append(f"sincos {config.name}: max error {error.max():.3e}, bound {bound:.3e}")
     assert error.max() <= bound

@@ -18,8 +18,7 @@ SAMPLES = 10**6
 
 
 def _view(theta_degrees: float) -> np.ndarray:
-    theta = np.radians(theta_degrees)
-    return np.array([np.sin(theta), 0.0, np.cos(theta)])
+    return fixed_point.direction(np.radians(theta_degrees))
 
 
 def _golden(rng, n, alpha, wi, sampler=golden.vndf_caps):
@@ -87,25 +86,35 @@ def test_mistakes_are_rejected(mistake, sampler_seed):
         assert result.rejects(PER_TEST), (mistake, alpha, theta, result.p_value)
 
 
-def _rtl_p_values(config, seed):
+def _rtl_p_values(config, seed, record):
+    """(alpha, theta, p, zero-cell hits) over the grid; the rows and histograms recorded for the
+    report as chi2_<config>."""
     rng = np.random.default_rng(seed)
-    values = []
+    values, rows = [], []
     for alpha, theta in GRID:
-        alpha_q31, wi_q31 = int(fixed_point.q31(alpha)), fixed_point.q31(_view(theta))
+        alpha_q31, wi_q31 = int(fixed_point.q31(alpha)), fixed_point.view_q31(theta)
         # random pixels and indices: every request its own scramble, so samples are independent
         index = rng.integers(0, 1 << 32, SAMPLES, dtype=np.uint64)
         pixel = rng.integers(0, 1 << 32, SAMPLES, dtype=np.uint64)
         h, error = batch.run_batch(index, pixel, np.full(SAMPLES, alpha_q31),
                                    np.tile(wi_q31, (SAMPLES, 1)), config, seed=seed)
         assert not error.any()
-        result = chi2_vndf.chi2_test(h / 2.0**31, alpha_q31 / 2.0**31, wi_q31 / 2.0**31)
+        result = chi2_vndf.chi2_test(fixed_point.from_q31(h), fixed_point.from_q31(alpha_q31),
+                                     fixed_point.from_q31(wi_q31))
         values.append((alpha, theta, result.p_value, result.zero_cell_hits))
+        rows.append({"alpha": alpha, "view_deg": theta, "samples": SAMPLES,
+                     "statistic": result.statistic, "dof": result.dof,
+                     "p_value": result.p_value, "zero_cell_hits": result.zero_cell_hits,
+                     "sidak_threshold": PER_TEST,
+                     "result": "reject" if result.rejects(PER_TEST) else "accept",
+                     "observed": result.observed, "expected": result.expected})
+    record(f"chi2_{config.name}", config=config.name, rows=rows)
     return values
 
 
 @pytest.mark.rtl
-def test_rtl_high_precision_passes_chi2(sampler_seed, figures):
-    values = _rtl_p_values(model.HIGH_PRECISION_CONFIG, sampler_seed)
+def test_rtl_high_precision_passes_chi2(sampler_seed, figures, record):
+    values = _rtl_p_values(model.HIGH_PRECISION_CONFIG, sampler_seed, record)
     figures.append("chi2 RTL high_precision p-values: " + ", ".join(
         f"a{a}/{t:.0f}deg {p:.1e}" for a, t, p, _ in values) + f" (Sidak per test {PER_TEST:.1e})")
     bad = [v for v in values if v[2] < PER_TEST or v[3]]
@@ -113,10 +122,10 @@ def test_rtl_high_precision_passes_chi2(sampler_seed, figures):
 
 
 @pytest.mark.rtl
-def test_rtl_paper_config_measured(sampler_seed, figures):
+def test_rtl_paper_config_measured(sampler_seed, figures, record):
     """The paper's 10-bit nearest-entry sin/cos table: recorded, not asserted to pass. At 10^6
     samples its azimuth quantization (pi / 1024) is visible to the test at small alpha."""
-    values = _rtl_p_values(model.PAPER_CONFIG, sampler_seed)
+    values = _rtl_p_values(model.PAPER_CONFIG, sampler_seed, record)
     rejected = [f"a{a}/{t:.0f}deg {p:.1e}" for a, t, p, z in values if p < PER_TEST or z]
     figures.append(f"chi2 RTL paper config: {len(rejected)} of {len(values)} grid points "
                    f"rejected at Sidak {PER_TEST:.1e}: {', '.join(rejected) or 'none'}")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sampler_uvm.dut.model import SamplerConfig
-from sampler_uvm.stats import config_sweep
+from sampler_uvm.stats import chi2_vndf, config_sweep
 
 PIXELS = 32
 ACCEPT, REJECT = 0.001, 0.01  # accept strictly (a false rejection is 1 in 1000), reject clearly
@@ -43,3 +43,39 @@ def test_largest_accepted_stops_at_the_first_rejection(sampler_seed):
     points = config_sweep.sweep(SamplerConfig(8, 0, 3), 0.5, 45.0, [1 << 6, 1 << 8, 1 << 12],
                                 PIXELS, rng)
     assert config_sweep.largest_accepted(points, REJECT) == 1 << 8
+
+
+SWEEP_SIZES = [1 << k for k in range(6, 17, 2)]
+SWEEP_CONFIGS = [SamplerConfig(lut_bits, interp, 3) for lut_bits in (8, 10, 12)
+                 for interp in (0, 1)]
+
+
+def test_sweep_table(sampler_seed, figures, record):
+    """The whole table the report shows (LUT_BITS 8/10/12, nearest and interpolated, N = 2^6 ..
+    2^16): every nearest-entry table is accepted up to N = 2^LUT_BITS and rejected from
+    2^(LUT_BITS + 2) on, as derived; the interpolated tables are measured. Acceptance is judged
+    at a Sidak level over the whole table, so that a correct table fails 1 run in 100."""
+    rng = np.random.default_rng(sampler_seed)
+    accept = chi2_vndf.sidak(0.01, len(SWEEP_SIZES) * len(SWEEP_CONFIGS))
+    rows, wrong, largest = [], [], {}
+    for config in SWEEP_CONFIGS:
+        points = config_sweep.sweep(config, 0.5, 45.0, SWEEP_SIZES, PIXELS, rng)
+        for point in points:
+            rows.append({"config": config.name, "lut_bits": config.lut_bits,
+                         "interp": config.interp, "N": point.n,
+                         "T2_excess": point.result.excess, "p_value": point.result.p_value})
+            if config.interp == 0 and point.n <= 1 << config.lut_bits and \
+                    point.result.rejects(accept):
+                wrong.append(f"{config.name} rejected at N = {point.n} (p "
+                             f"{point.result.p_value:.1e})")
+            if config.interp == 0 and point.n >= 1 << (config.lut_bits + 2) and \
+                    not point.result.rejects(REJECT):
+                wrong.append(f"{config.name} accepted at N = {point.n} (p "
+                             f"{point.result.p_value:.1e})")
+        largest[config.name] = config_sweep.largest_accepted(points, REJECT)
+        figures.append(f"config sweep {config.name}: largest N accepted "
+                       f"{largest[config.name] or 'none'}, "
+                       f"T^2 excess at N = {SWEEP_SIZES[-1]}: {points[-1].result.excess:+.1%}")
+    record("config_sweep", alpha=0.5, view_deg=45.0, pixels=PIXELS, sizes=SWEEP_SIZES,
+           reject_level=REJECT, rows=rows, largest_accepted=largest)
+    assert not wrong, "; ".join(wrong) + f"; seed {sampler_seed}"

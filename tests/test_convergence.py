@@ -19,7 +19,7 @@ SIGNIFICANCE = 0.01
 def setup(sampler_seed):
     alpha_q31 = int(fixed_point.q31(0.5))
     wi_q31 = fixed_point.view_q31(40.0)
-    alpha, wi = alpha_q31 / 2.0**31, wi_q31 / 2.0**31
+    alpha, wi = float(fixed_point.from_q31(alpha_q31)), fixed_point.from_q31(wi_q31)
     reference = convergence.reference_value(alpha, wi)
     curves = convergence.golden_curves(alpha, wi, LOG2_MAX, PIXELS, sampler_seed, reference)
     return alpha_q31, wi_q31, reference, {c.method: c for c in curves}
@@ -37,7 +37,7 @@ def test_golden_rates(setup, figures):
 
 @pytest.mark.rtl
 @pytest.mark.parametrize("config_name", list(model.CONFIGS))
-def test_rtl_converges_like_golden(config_name, setup, sampler_seed, figures):
+def test_rtl_converges_like_golden(config_name, setup, sampler_seed, figures, record):
     """The RTL's own pixels (drawn apart from the golden's) converge like the golden."""
     alpha_q31, wi_q31, reference, curves = setup
     n = 1 << LOG2_MAX
@@ -50,6 +50,12 @@ def test_rtl_converges_like_golden(config_name, setup, sampler_seed, figures):
     rtl = convergence.rtl_curve(h.reshape(PIXELS, n, 3), reference, LOG2_MAX)
     owen = curves["Owen-scrambled Sobol (golden)"]
     comparison = convergence.compare(rtl, owen)
+    config = model.CONFIGS[config_name]
+    record(f"convergence_{config.name}", config=config.name, reference=reference, pixels=PIXELS,
+           alpha=float(fixed_point.from_q31(alpha_q31)), view_deg=40.0, f_test_p=comparison.p_value,
+           result="reject" if comparison.rejects(SIGNIFICANCE) else "accept",
+           curves=[{"method": c.method, "counts": c.counts, "rmse": c.rmse, "slope": c.slope}
+                   for c in (*curves.values(), rtl)])
     figures.append(f"convergence RTL {config_name}: slope {rtl.slope:+.2f} (golden Owen "
                    f"{owen.slope:+.2f}); RMSE at N = {n}: {rtl.rmse[-1]:.2e} (golden "
                    f"{owen.rmse[-1]:.2e}), F-test p {comparison.p_value:.2f}")
@@ -62,7 +68,7 @@ def test_golden_false_positive_rate_is_nominal(setup, sampler_seed, figures):
     F-test's p-values are uniform (Kolmogorov-Smirnov at 0.001)."""
     alpha_q31, wi_q31, reference, _ = setup
     rng = np.random.default_rng(sampler_seed)
-    alpha, wi = alpha_q31 / 2.0**31, wi_q31 / 2.0**31
+    alpha, wi = float(fixed_point.from_q31(alpha_q31)), fixed_point.from_q31(wi_q31)
     comparisons = [convergence.compare(
         *(convergence.owen_curve(alpha, wi, LOG2_MAX, PIXELS, rng, reference) for _ in "ab"))
         for _ in range(50)]
@@ -80,7 +86,8 @@ def test_convergence_sees_a_wrong_sampler(mistake, setup, sampler_seed, figures)
     """A wrong sampler converges to another value: at 2^14 samples its RMSE against the
     reference stands far above the correct sampler's."""
     alpha_q31, wi_q31, reference, curves = setup
-    wrong = convergence.owen_curve(alpha_q31 / 2.0**31, wi_q31 / 2.0**31, LOG2_MAX, PIXELS,
+    wrong = convergence.owen_curve(float(fixed_point.from_q31(alpha_q31)),
+                                   fixed_point.from_q31(wi_q31), LOG2_MAX, PIXELS,
                                    np.random.default_rng(sampler_seed + 2), reference,
                                    mistakes.MISTAKES[mistake])
     comparison = convergence.compare(wrong, curves["Owen-scrambled Sobol (golden)"])

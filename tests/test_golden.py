@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from sampler_uvm.dut import fixed_point
 from sampler_uvm.stats import chi2_vndf, golden
 
 CASES = [(0.05, 30.0), (0.3, 60.0), (0.8, 85.0)]
 
 
 def _view(theta_degrees: float) -> np.ndarray:
-    theta = np.radians(theta_degrees)
-    return np.array([np.sin(theta), 0.0, np.cos(theta)])
+    return fixed_point.direction(np.radians(theta_degrees))
 
 
 def _mean_within(values: np.ndarray, target: float) -> None:
@@ -57,7 +57,7 @@ def test_stable_vndf_pdf_equals_the_textbook_form(sampler_seed):
     n = 10**4
     alpha = rng.uniform(0.01, 1.0, n)
     theta = rng.uniform(0.0, np.radians(89.0), n)
-    wi = np.stack([np.sin(theta), np.zeros(n), np.cos(theta)], axis=-1)
+    wi = fixed_point.direction(theta)
     m = golden.vndf_caps(rng.random(n), rng.random(n), alpha, wi)
     g1 = 1.0 / (1.0 + golden.smith_lambda(wi, alpha))
     textbook = g1 * np.maximum(0.0, np.sum(wi * m, axis=-1)) * golden.ggx_d(m, alpha) / wi[:, 2]

@@ -1,26 +1,104 @@
-"""The reviewer's report: built from this checkout, self-contained, a CSV beside every figure."""
+"""The reviewer's report renders what the regression and the tests recorded, computes nothing of
+its own, and says so at the top: the verdict, failing and missing items first. Built here into
+a temporary build root from small recorded inputs of every kind."""
 
 from __future__ import annotations
 
+import json
+import os
 import re
 import subprocess
 import sys
+from pathlib import Path
 
+import numpy as np
 import pytest
 
+from sampler_uvm.reports import results
 from sampler_uvm.reports.build_report import REPORTS_DIR
 
 
-@pytest.mark.rtl
-def test_report_is_self_contained(sampler_seed):
-    run = f"test-{sampler_seed}"
-    subprocess.run([sys.executable, "-m", "sampler_uvm.reports.build_report", "--run", run,
-                    "--seed", str(sampler_seed)], check=True)
+def _build(build_root: Path, run: str) -> tuple[str, str]:
+    result = subprocess.run([sys.executable, "-m", "sampler_uvm.reports.build_report", "--run",
+                             run, "--env", str(build_root / "env")], check=True,
+                            capture_output=True, text=True,
+                            env={**os.environ, "SAMPLER_BUILD_ROOT": str(build_root)})
     page = (REPORTS_DIR / run / "index.html").read_text()
     assert not re.search(r"https?://|<script|<link|@import", page), "fetches from the network"
+    return page, result.stdout
+
+
+def _record(monkeypatch, build_root: Path, name: str, **data) -> None:
+    monkeypatch.setenv("SAMPLER_BUILD_ROOT", str(build_root))
+    results.write(name, {"test": f"tests/x.py::{name}", "seed": 1,
+                         "reproduce": f"python -m pytest tests/x.py -k {name}", **data})
+
+
+def test_nothing_recorded_is_incomplete_and_names_the_producers(tmp_path):
+    page, stdout = _build(tmp_path, "test-empty")
+    assert "Verdict: INCOMPLETE" in page and "verdict INCOMPLETE" in stdout
+    for producer in ("tests/test_chi2.py -k rtl", "tests/test_sampling_rtl.py",
+                     "nox -s regression"):
+        assert producer in page, producer
+
+
+@pytest.fixture
+def recorded(tmp_path, monkeypatch):
+    """A build root with a regression (one run failed) and one result of every kind."""
+    env = tmp_path / "env"
+    (env / "coverage").mkdir(parents=True)
+    (env / "runs" / "a").mkdir(parents=True)
+    (env / "runs" / "a" / "latency.csv").write_text("latency_cycles\n62\n62\n70\n")
+    runs = [{"case": c, "seed": 1, "simulator": "verilator", "level": "top", "rtl": "x",
+             "passed": passed, "seconds": 1.0, "run_dir": "r", "reproduce": f"repro {c}"}
+            for c, passed in (("GoodTest", True), ("BadTest", False))]
+    (env / "regression.json").write_text(json.dumps({"runs": runs, "warnings": [],
+                                                     "soak": False, "passed": False,
+                                                     "coverage": {"runs": 1,
+                                                                  "below_goal": []}}))
+    labels = [f"[{k}/16,{k + 1}/16)" for k in range(16)]
+    (env / "coverage" / "merged.yml").write_text(json.dumps(
+        {"sampler.u0.uniform": {"bins:_hits": {label: 30 for label in sorted(labels)}}}))
+    rng = np.random.default_rng(1)
+    _record(monkeypatch, tmp_path, results.OUTCOMES, finished="now",
+            tests={"tests/a.py::ok": {"outcome": "passed", "seconds": 0.1},
+                   "tests/a.py::broken": {"outcome": "failed", "seconds": 0.1, "message": "x"}})
+    _record(monkeypatch, tmp_path, "sampling", sizes=[16, 32], slope_ranges={},
+            rows=[{"measure": m, "set": s, "N": n, "discrepancy": 1 / n, "fitted_slope": -1}
+                  for m in ("L-inf", "L2") for s in ("a", "b", "c") for n in (16, 32)],
+            fig5={s: rng.random((8, 2)) for s in ("a", "b", "c")})
+    for config in ("lut12_interp1_nr3", "lut10_interp0_nr3"):
+        _record(monkeypatch, tmp_path, f"chi2_{config}", config=config, rows=[
+            {"alpha": 0.5, "view_deg": 45.0, "samples": 10, "statistic": 1.0, "dof": 1,
+             "p_value": 0.5, "zero_cell_hits": 0, "sidak_threshold": 1e-3, "result": "accept",
+             "observed": rng.random((4, 8)), "expected": rng.random((4, 8))}])
+        _record(monkeypatch, tmp_path, f"pulled_back_{config}", config=config, rows=[
+            {"alpha": 0.5, "view_deg": 45.0, "mean_T2": 1.0, "reference_T2": 1.0,
+             "excess": 0.0, "p_value": 0.5, "result": "accept", "T2": rng.random(5),
+             "reference": rng.random(5)}])
+        _record(monkeypatch, tmp_path, f"convergence_{config}", config=config, reference=1.0,
+                pixels=4, alpha=0.5, view_deg=40.0, f_test_p=0.5, result="accept",
+                curves=[{"method": m, "counts": [1, 2, 4], "rmse": [1, 0.5, 0.25],
+                         "slope": -1.0} for m in ("golden", "RTL")])
+    _record(monkeypatch, tmp_path, "config_sweep", alpha=0.5, view_deg=45.0, pixels=4,
+            sizes=[64], reject_level=0.01, largest_accepted={"lut8": 64},
+            rows=[{"config": "lut8", "lut_bits": 8, "interp": 0, "N": 64, "T2_excess": 0.0,
+                   "p_value": 0.5}])
+    return tmp_path
+
+
+def test_failures_first_and_every_figure_with_its_numbers(recorded):
+    page, _ = _build(recorded, "test-recorded")
+    assert "Verdict: FAIL" in page
+    summary = page.split('<div class="summary">', 1)[1].split("</div>", 1)[0]
+    assert summary.index("BadTest") < summary.index("environment regression"), "failures first"
+    assert "tests/a.py::broken" in summary
+    assert page.index("BadTest") < page.index("GoodTest"), "the failed run leads the table"
     figures = re.findall(r'<img alt="([^"]+)" src="data:image/png;base64,', page)
-    assert {"fig5_points", "discrepancy", "vndf_chi2", "pulled_back_discrepancy",
+    assert {"latency", "fig5_points", "discrepancy", "vndf_chi2", "pulled_back_discrepancy",
             "config_sweep", "convergence"} <= set(figures)
     for name in figures:
-        assert (REPORTS_DIR / run / f"{name}.csv").stat().st_size > 0, name
-    assert "git revision" in page and "Functional coverage" in page
+        assert (REPORTS_DIR / "test-recorded" / f"{name}.csv").stat().st_size > 0, name
+    bins = re.findall(r"<td>\[(\d+)/16,", page)
+    assert bins == [str(k) for k in range(16)], f"coverage bins out of numeric order: {bins}"
+    assert "Recorded by tests/x.py::sampling (seed 1)" in page

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from sampler_uvm.dut import model
+from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.stats import chi2_vndf, golden, mistakes
 from sampler_uvm.stats import sample_discrepancy as sd
 
@@ -21,8 +21,7 @@ LUT_BINS = 1 << model.PAPER_CONFIG.lut_bits
 
 
 def _views(theta_degrees: float, n: int) -> np.ndarray:
-    theta = np.radians(theta_degrees)
-    return np.tile([np.sin(theta), 0.0, np.cos(theta)], (n, 1))
+    return np.tile(fixed_point.direction(np.radians(theta_degrees)), (n, 1))
 
 
 def _scrambled_points(n: int, pixels: np.ndarray) -> np.ndarray:
@@ -90,20 +89,27 @@ def test_mistakes_are_rejected(mistake, sampler_seed, figures):
         assert result.rejects(PER_TEST), (mistake, alpha, theta, result)
 
 
-def _rtl_results(config, seed):
-    """Per grid point: the RTL's samples of RTL_PIXELS random pixels pulled back, tested."""
+def _rtl_results(config, seed, record):
+    """Per grid point: the RTL's samples of RTL_PIXELS random pixels pulled back, tested;
+    recorded for the report as pulled_back_<config>."""
     rng = np.random.default_rng(seed)
     results = []
     for alpha, theta in GRID:
         pixels = rng.integers(0, 1 << 32, RTL_PIXELS, dtype=np.uint64)
         results.append((alpha, theta, pixels,
                         sd.rtl_test(config, alpha, theta, pixels, RTL_SAMPLES, rng)))
+    record(f"pulled_back_{config.name}", config=config.name, pixels=RTL_PIXELS,
+           samples_per_pixel=RTL_SAMPLES, sidak_threshold=PER_TEST,
+           rows=[{"alpha": a, "view_deg": t, "mean_T2": r.mean_t_squared,
+                  "reference_T2": r.reference_mean, "excess": r.excess, "p_value": r.p_value,
+                  "result": "reject" if r.rejects(PER_TEST) else "accept", "T2": r.values,
+                  "reference": r.reference} for a, t, _, r in results])
     return results
 
 
 @pytest.mark.rtl
-def test_rtl_high_precision_passes(sampler_seed, figures):
-    results = _rtl_results(model.HIGH_PRECISION_CONFIG, sampler_seed)
+def test_rtl_high_precision_passes(sampler_seed, figures, record):
+    results = _rtl_results(model.HIGH_PRECISION_CONFIG, sampler_seed, record)
     figures.append("pulled-back discrepancy RTL high_precision (T^2 excess, p): " + ", ".join(
         f"a{a}/{t:.0f}deg {r.excess:+.2%} {r.p_value:.2f}" for a, t, _, r in results)
         + f" (Sidak per test {PER_TEST:.1e})")
@@ -112,12 +118,12 @@ def test_rtl_high_precision_passes(sampler_seed, figures):
 
 
 @pytest.mark.rtl
-def test_rtl_paper_config_excess_is_its_lut(sampler_seed, figures):
+def test_rtl_paper_config_excess_is_its_lut(sampler_seed, figures, record):
     """The paper's 10-bit sin/cos table holds sin at bin centres, so the RTL's azimuth is u0
     moved to the centre of its 1/1024 bin: its pulled-back T^2 is rejected against the ideal,
     and equals, within 1%, the T^2 of the design's points with u0 snapped to the bin centres
     (nothing else in the datapath moves the points that much)."""
-    results = _rtl_results(model.PAPER_CONFIG, sampler_seed)
+    results = _rtl_results(model.PAPER_CONFIG, sampler_seed, record)
     for alpha, theta, pixels, result in results:
         snapped = _scrambled_points(RTL_SAMPLES, pixels)
         snapped[:, 0] = (np.floor(snapped[:, 0] * LUT_BINS) + 0.5) / LUT_BINS
