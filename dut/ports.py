@@ -11,6 +11,8 @@ axis_vndf_sampler, GGX_BLOCK is axis_ggx_vndf (u given directly, a 64-bit tag ec
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
+from operator import itemgetter
 
 import numpy as np
 
@@ -57,6 +59,13 @@ class Port:
         """32-bit words of a bus, as Verilator and the batch harness lay it out."""
         return -(-self.widths[bus] // WORD_BITS)
 
+    @cached_property
+    def _beat_layout(self) -> tuple[tuple[str, str, int, int, int, int], ...]:
+        """(name, bus, lsb, mask, sign bit or 0, 2^width) per field: unpack_beat runs once per
+        beat in the environment, so its loop reads no attributes."""
+        return tuple((f.name, f.bus, f.lsb, f.mask, 1 << (f.width - 1) if f.signed else 0,
+                      1 << f.width) for f in self.fields)
+
     def pack_beat(self, values: dict[str, int]) -> dict[str, int]:
         """Bus words of one beat from its field values (missing fields are 0)."""
         words = dict.fromkeys(self.widths, 0)
@@ -67,10 +76,9 @@ class Port:
     def unpack_beat(self, words: dict[str, int]) -> dict[str, int]:
         """Field values of one beat from its bus words (signed fields sign-extended)."""
         values = {}
-        for f in self.fields:
-            value = words[f.bus] >> f.lsb & f.mask
-            values[f.name] = value - (1 << f.width) if f.signed and value >> (f.width - 1) \
-                else value
+        for name, bus, lsb, mask, sign, span in self._beat_layout:
+            value = words[bus] >> lsb & mask
+            values[name] = value - span if value & sign else value
         return values
 
     def pack(self, columns: dict[str, np.ndarray]) -> dict[str, list[int]]:
@@ -286,12 +294,12 @@ class BeatLog:
 
     def __init__(self, port: Port):
         self.names = port.names
+        self._row = itemgetter(*self.names)
         self.rows: list[tuple[int, ...]] = []
         self.cycles: list[int] = []
 
     def append(self, beat: Beat) -> None:
-        values = beat.values
-        self.rows.append(tuple(values[name] for name in self.names))
+        self.rows.append(self._row(beat.values))
         self.cycles.append(beat.cycle)
 
     def __len__(self) -> int:

@@ -16,7 +16,7 @@ from typing import NamedTuple
 
 import cocotb
 from cocotb.clock import Clock
-from cocotb.triggers import Event, FallingEdge, ReadOnly
+from cocotb.triggers import FallingEdge, ReadOnly
 from pyuvm import (
     ConfigDB,
     uvm_analysis_port,
@@ -149,7 +149,9 @@ def pauses(profile: Profile, rng, clock: Callable[[], int],
 class AxisSourceDriver(uvm_driver):
     """Drives s_axis_* with the sequencer's items one at a time, pausing as the source profile
     says; holds each beat (tvalid high, payload still) until its handshake and only then calls
-    item_done. tvalid stays low while rst is high (AXI4-Stream); a beat offered when a reset
+    item_done. It pulls items with try_next_item at the falling edge (no coroutine of its own:
+    the sequence's next item is queued in the same time step as the handshake that finished the
+    last one). tvalid stays low while rst is high (AXI4-Stream); a beat offered when a reset
     rises is dropped with the requests in flight (item_done all the same)."""
 
     def build_phase(self):
@@ -160,36 +162,34 @@ class AxisSourceDriver(uvm_driver):
                            lambda: self.cycle)
         self.drive_export = AnalysisImp("drive_export", self, self.drive)
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
-        self.item = None  # the item being driven, from get_next_item until item_done
+        self.item = None  # the item being driven, from try_next_item until item_done
         self.offering = False
-        self.done = Event()
         self.valid_written: int | None = None
-
-    async def run_phase(self):
-        while True:
-            self.item = await self.seq_item_port.get_next_item()
-            await self.done.wait()
-            self.done.clear()
-            self.item = None
-            self.seq_item_port.item_done()
 
     @property
     def idle(self) -> bool:
         return self.item is None
+
+    def _finish_item(self) -> None:
+        self.offering = False
+        self.item = None
+        self.seq_item_port.item_done()
 
     def drive(self, tick: Tick) -> None:
         dut = self.dut
         self.cycle = tick.cycle
         if tick.in_reset:
             if self.offering:
-                self.offering = False
-                self.done.set()
-        elif not self.offering and self.item is not None and not next(self.gaps):
-            data, user, last = self.item.words
-            dut.s_axis_tdata.value = data
-            dut.s_axis_tuser.value = user
-            dut.s_axis_tlast.value = last
-            self.offering = True
+                self._finish_item()
+        elif not self.offering:
+            if self.item is None:
+                self.item = self.seq_item_port.try_next_item()[1]
+            if self.item is not None and not next(self.gaps):
+                data, user, last = self.item.words
+                dut.s_axis_tdata.value = data
+                dut.s_axis_tuser.value = user
+                dut.s_axis_tlast.value = last
+                self.offering = True
         valid = int(self.offering)
         if valid != self.valid_written:  # writes cost as much as reads: only changes
             dut.s_axis_tvalid.value = valid
@@ -197,8 +197,7 @@ class AxisSourceDriver(uvm_driver):
 
     def write_handshake(self, sample: HandshakeSample) -> None:
         if self.offering and sample.request_taken:
-            self.offering = False
-            self.done.set()
+            self._finish_item()
 
 
 class AxisSinkDriver(uvm_driver):
