@@ -1,10 +1,11 @@
 """The sampler's UVM-lite environment and its tests (pyuvm 5 on cocotb 2.1).
 
 SamplerEnv: source agent (sequencer, driver, monitor) on s_axis, sink agent (tready driver,
-monitor) on m_axis, protocol checker, in-order scoreboard, accuracy checker, latency checker,
-coverage; the same environment serves the top (axis_vndf_sampler) and the GGX block
-(axis_ggx_vndf, u given directly), chosen by EnvConfig.level. Tests are run by
-sampler_uvm.env.runner; each prints its seed and the command that reproduces it.
+monitor) on m_axis, the handshake monitor, protocol checker, handshake checker (the cycle model
+of the shell), in-order scoreboard, accuracy checker, latency checker, coverage; the same
+environment serves the top (axis_vndf_sampler) and the GGX block (axis_ggx_vndf, u given
+directly), chosen by EnvConfig.level. Tests are run by sampler_uvm.env.runner; each prints its
+seed and the command that reproduces it.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from sampler_uvm.env.axis import (
     HandshakeMonitor,
 )
 from sampler_uvm.env.coverage_closure import CoverageDrivenSequence
+from sampler_uvm.scoreboards.handshake import HandshakeChecker
 from sampler_uvm.scoreboards.scoreboard import AccuracyChecker, InOrderScoreboard, LatencyChecker
 from sampler_uvm.sequences import library
 
@@ -49,6 +51,7 @@ class SamplerEnv(uvm_env):
         self.sink = AxisSinkDriver("sink", self)
         self.response_monitor = AxisMonitor("response_monitor", self, "m_axis", level.response)
         self.protocol = AxisProtocolChecker("protocol", self)
+        self.handshake = HandshakeChecker("handshake", self)
         self.scoreboard = InOrderScoreboard("scoreboard", self)
         self.accuracy = AccuracyChecker("accuracy", self)
         self.latency = LatencyChecker("latency", self)
@@ -63,8 +66,8 @@ class SamplerEnv(uvm_env):
         # the drivers first (the source learns its beat was taken), then the checker, then the
         # beat monitors, whose subscribers see each cycle's stalls before its beats
         handshakes = self.handshake_monitor.ap
-        for observer in (self.source, self.sink, self.protocol, self.latency, self.coverage,
-                         self.request_monitor, self.response_monitor):
+        for observer in (self.source, self.sink, self.protocol, self.handshake, self.latency,
+                         self.coverage, self.request_monitor, self.response_monitor):
             handshakes.connect(observer.handshake_export)
         for observer in (self.protocol, self.scoreboard, self.accuracy, self.latency,
                          self.coverage):

@@ -28,6 +28,7 @@ from sampler_uvm.coverage.goals import unmet_goals
 from sampler_uvm.dut import toolchain
 from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env.runner import EnvResult, default_build_root, run_env_test
+from sampler_uvm.scoreboards.handshake import THROUGHPUT_FILE
 
 
 @dataclass(frozen=True)
@@ -82,6 +83,16 @@ def run_case(case: Case, simulator: str, seed: int, out: Path, scale: float = 1.
     config = case_config(case, simulator, seed, out, scale, repro)
     return run_env_test(case.test, config, out, run_name=f"{case.name(simulator)}-{seed}",
                         waves=waves)
+
+
+def _throughput(run_dir: Path) -> dict[str, float]:
+    """The run's beats per cycle and the sink's ready fraction (scoreboards/handshake.py)."""
+    path = run_dir / THROUGHPUT_FILE
+    if not path.exists():
+        return {}
+    figures = json.loads(path.read_text())
+    return {"beats_per_cycle": round(figures["beats_per_cycle"], 4),
+            "sink_ready_fraction": round(figures["sink_ready_fraction"], 4)}
 
 
 class PlanError(Exception):
@@ -167,7 +178,7 @@ def main() -> int:
     summary = {"runs": [{"case": name, "seed": seed, "simulator": config.simulator,
                          "level": config.level, "rtl": config.rtl.name, "passed": result.passed,
                          "seconds": round(seconds, 1), "run_dir": str(result.run_dir),
-                         "reproduce": config.repro}
+                         "reproduce": config.repro, **_throughput(result.run_dir)}
                         for name, seed, result, seconds, config in rows],
                "warnings": warnings, "soak": args.soak}
     args.out.mkdir(parents=True, exist_ok=True)

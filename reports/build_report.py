@@ -167,7 +167,9 @@ def regression_section(report: Report, env_dir: Path) -> None:
     for warning in regression["warnings"]:
         report.text(f"WARNING: {warning}")
     frame = pd.DataFrame(sorted(rows, key=lambda r: r["passed"]))
-    frame = frame[["case", "seed", "rtl", "passed", "seconds", "reproduce"]]
+    columns = ["case", "seed", "rtl", "passed", "seconds", "beats_per_cycle",
+               "sink_ready_fraction", "reproduce"]
+    frame = frame[[c for c in columns if c in frame]]
     frame["passed"] = frame["passed"].map({True: "PASS", False: "FAIL"})
     report.table(frame)
 
