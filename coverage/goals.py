@@ -20,6 +20,9 @@ GOALS: dict[str, int] = {
     "sampler.view": 5,
     "sampler.error": 1,
     "sampler.handshake": 1,
+    "sampler.reset.cycles": 1,
+    "sampler.reset.situation": 1,
+    "sampler.cross.reset": 1,
     "sampler.cross.u1_alpha": 1,
     "sampler.cross.u1_view": 1,
 }

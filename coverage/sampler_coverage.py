@@ -38,6 +38,11 @@ ERROR_BINS = ["alpha<=0", "|wi|<0.5", "stretched view zero"]
 # input_held_skid_full: a request waiting on s_axis_tready because that buffer is full
 HANDSHAKE_BINS = ["back_to_back", "bubble", "stall_pipeline_full", "beat_into_skid",
                   "input_held_skid_full", "reset_during_traffic"]
+# resets (after the first): how long rst was high, and what it met: a reset beginning within
+# LATENCY cycles of the previous one's end, the sink stalling through it, a tlast-delimited
+# packet half delivered (the last request before it without tlast), or none of these
+RESET_CYCLES_BINS = ["1", "2", "3", "4"]  # longer resets count in the situation only
+RESET_SITUATIONS = ["back_to_back", "sink_stalled", "mid_packet", "between_packets"]
 
 
 def u_labels(u: np.ndarray) -> tuple[list[str], list[str | None]]:
@@ -97,6 +102,16 @@ CROSSED = {"sampler.cross.u1_alpha": ("sampler.u1.uniform", "sampler.alpha"),
 REQUEST_POINTS = {name: CoverPoint(name, bins=bins) for name, bins in REQUEST_BINS.items()}
 CROSSES = {name: CoverCross(name, items=list(items)) for name, items in CROSSED.items()}
 HANDSHAKE = CoverPoint("sampler.handshake", bins=HANDSHAKE_BINS)
+RESET_POINTS = {"sampler.reset.cycles": CoverPoint("sampler.reset.cycles",
+                                                   bins=RESET_CYCLES_BINS),
+                "sampler.reset.situation": CoverPoint("sampler.reset.situation",
+                                                      bins=RESET_SITUATIONS)}
+RESET_CROSS = CoverCross("sampler.cross.reset", items=list(RESET_POINTS))
+# every point's bins and every cross's points, for the report
+POINT_BINS = {**REQUEST_BINS, "sampler.handshake": HANDSHAKE_BINS,
+              "sampler.reset.cycles": RESET_CYCLES_BINS,
+              "sampler.reset.situation": RESET_SITUATIONS}
+ALL_CROSSES = {**CROSSED, "sampler.cross.reset": tuple(RESET_POINTS)}
 
 
 def add_hits(item, labels) -> None:
@@ -125,12 +140,15 @@ class SamplerCoverage(uvm_component):
         self.held_since = -2  # last cycle a request waited on s_axis_tready
         self.last_stall = -1  # last cycle m_axis_tready was low
         self.handshakes: list[str] = []  # events since the last batch
+        self.resets: list[tuple[str, str]] = []  # (cycles, situation) since the last batch
+        self.last_request_closed = True  # the last request had tlast (or none came yet)
         self.request_export = AnalysisImp("request_export", self, self.write_request)
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
         self.reset_export = AnalysisImp("reset_export", self, self.write_reset)
 
     def write_request(self, beat: Beat) -> None:
         self.requests.append(beat)
+        self.last_request_closed = bool(beat.values["last"])
         if self.previous_cycle is not None:
             gap = beat.cycle - self.previous_cycle
             self.handshakes.append("back_to_back" if gap == 1 else "bubble")
@@ -157,11 +175,25 @@ class SamplerCoverage(uvm_component):
         if event.dropped > 0:
             self.handshakes.append("reset_during_traffic")
         self.previous_cycle = None
+        if event.since_previous is not None and event.since_previous <= self.latency:
+            situation = "back_to_back"
+        elif event.sink_stalled:
+            situation = "sink_stalled"
+        elif not self.last_request_closed:
+            situation = "mid_packet"
+        else:
+            situation = "between_packets"
+        self.resets.append((str(event.cycles), situation))
+        self.last_request_closed = True
 
     def sample_batch(self) -> None:
         """Count the requests and handshake events since the last batch into the bins."""
         add_hits(HANDSHAKE, self.handshakes)
         self.handshakes = []
+        for k, item in enumerate(RESET_POINTS.values()):
+            add_hits(item, [reset[k] for reset in self.resets])
+        add_hits(RESET_CROSS, self.resets)
+        self.resets = []
         if self.sampled == len(self.requests):
             return
         columns = self.requests.columns(self.sampled, len(self.requests))

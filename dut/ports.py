@@ -282,10 +282,16 @@ class HandshakeSample:
 
 @dataclass(frozen=True)
 class ResetEvent:
-    """A reset that began at cycle while dropped beats were inside the DUT."""
+    """A reset of the run (not the first one), published when it ends: it began at cycle, held
+    rst high for cycles, dropped the beats inside the DUT, found the sink stalling (tready low in
+    every reset cycle) or not, and began since_previous cycles after the previous reset ended
+    (None for the first)."""
 
     cycle: int
+    cycles: int
     dropped: int
+    sink_stalled: bool
+    since_previous: int | None
 
 
 class BeatLog:

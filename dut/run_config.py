@@ -17,6 +17,9 @@ from sampler_uvm.dut.ports import LEVELS, PortLevel
 ENV_VARIABLE = "SAMPLER_ENV_CONFIG"
 SOURCE_PROFILES = ("none", "random", "bursts", "long_idles")
 SINK_PROFILES = ("always", "random", "periodic", "long_stalls", "stall_when_full")
+# checkers a run may leave unconnected, so that a fault proof reaches the one it is about when
+# another would fire first on the same fault
+CHECKERS = ("protocol", "handshake", "scoreboard", "accuracy", "latency")
 
 
 @dataclass(frozen=True)
@@ -41,6 +44,8 @@ class EnvConfig:
     count: int = 2000
     coverage_file: str = ""  # where the run writes its coverage database ("" = nowhere)
     repro: str = ""  # the command that reproduces this run, quoted in every failure
+    checkers_off: tuple[str, ...] = ()  # names from CHECKERS
+    source_valid_in_reset: bool = False  # the source breaks AXI4-Stream: tvalid through reset
 
     def __post_init__(self) -> None:
         if self.level not in LEVELS:
@@ -51,6 +56,9 @@ class EnvConfig:
         if self.sink.kind not in SINK_PROFILES:
             raise ValueError(f"sink profile must be one of {SINK_PROFILES}, got "
                              f"{self.sink.kind!r}")
+        unknown = set(self.checkers_off) - set(CHECKERS)
+        if unknown:
+            raise ValueError(f"checkers_off names {sorted(unknown)}; valid: {CHECKERS}")
 
     @property
     def port_level(self) -> PortLevel:
@@ -63,7 +71,8 @@ class EnvConfig:
     def from_json(cls, text: str) -> EnvConfig:
         data = json.loads(text)
         return cls(**{**data, "rtl": SamplerConfig(**data["rtl"]),
-                      "source": Profile(**data["source"]), "sink": Profile(**data["sink"])})
+                      "source": Profile(**data["source"]), "sink": Profile(**data["sink"]),
+                      "checkers_off": tuple(data["checkers_off"])})
 
     @classmethod
     def from_environment(cls) -> EnvConfig:

@@ -11,6 +11,7 @@ occupancy. Components are connected only through these analysis ports, in connec
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable, Iterator
 from typing import NamedTuple
 
@@ -79,9 +80,9 @@ class CycleScheduler(uvm_component):
 class HandshakeMonitor(uvm_monitor):
     """Publishes each cycle's HandshakeSample on ap: both ports' tvalid and tready as the rising
     edge sees them, and the beats in flight inside the DUT (accepted requests not yet answered).
-    A reset drops them all: when one begins, a ResetEvent goes out on reset_ap first. Nothing
-    transfers while rst is high (a registered tvalid may still read 1 in the first cycle of
-    reset)."""
+    A reset drops them all: when one ends, a ResetEvent goes out on reset_ap before the sample of
+    that cycle. Nothing transfers while rst is high (a registered tvalid may still read 1 in the
+    first cycle of reset)."""
 
     def build_phase(self):
         dut = cocotb.top
@@ -91,16 +92,27 @@ class HandshakeMonitor(uvm_monitor):
         self.handles = (dut.s_axis_tvalid, dut.s_axis_tready, dut.m_axis_tvalid,
                         dut.m_axis_tready)
         self.in_flight = 0
-        self.was_in_reset = True  # the run starts in reset: that one drops nothing
+        self.was_in_reset = True  # the run starts in reset, which is no event
+        self.reset = None  # (start cycle, beats dropped, sink stalled so far) of this reset
+        self.previous_reset_end = None
 
     def write_tick(self, tick: Tick) -> None:
         in_reset = tick.in_reset
-        if in_reset:
-            if not self.was_in_reset:
-                self.reset_ap.write(ResetEvent(tick.cycle, self.in_flight))
-            self.in_flight = 0
-        self.was_in_reset = in_reset
         s_valid, s_ready, m_valid, m_ready = map(_value, self.handles)
+        if in_reset and not self.was_in_reset:
+            self.reset = (tick.cycle, self.in_flight, True)
+        if in_reset:
+            self.in_flight = 0
+            if self.reset is not None:
+                start, dropped, stalled = self.reset
+                self.reset = (start, dropped, stalled and m_ready == 0)
+        elif self.was_in_reset and self.reset is not None:
+            start, dropped, stalled = self.reset
+            since = None if self.previous_reset_end is None else start - self.previous_reset_end
+            self.reset_ap.write(ResetEvent(start, tick.cycle - start, dropped, stalled, since))
+            self.previous_reset_end = tick.cycle
+            self.reset = None
+        self.was_in_reset = in_reset
         request = not in_reset and s_valid == 1 and s_ready == 1
         response = not in_reset and m_valid == 1 and m_ready == 1
         self.ap.write(HandshakeSample(tick.cycle, in_reset, s_valid, s_ready, m_valid, m_ready,
@@ -152,7 +164,9 @@ class AxisSourceDriver(uvm_driver):
     item_done. It pulls items with try_next_item at the falling edge (no coroutine of its own:
     the sequence's next item is queued in the same time step as the handshake that finished the
     last one). tvalid stays low while rst is high (AXI4-Stream); a beat offered when a reset
-    rises is dropped with the requests in flight (item_done all the same)."""
+    rises is dropped with the requests in flight (item_done all the same). A run with
+    source_valid_in_reset breaks that rule on purpose: the beat stays offered through the reset
+    and is sent after it."""
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
@@ -178,7 +192,7 @@ class AxisSourceDriver(uvm_driver):
     def drive(self, tick: Tick) -> None:
         dut = self.dut
         self.cycle = tick.cycle
-        if tick.in_reset:
+        if tick.in_reset and not self.config.source_valid_in_reset:
             if self.offering:
                 self._finish_item()
         elif not self.offering:
@@ -215,6 +229,7 @@ class AxisSinkDriver(uvm_driver):
         self.cycle = 0
         self.in_flight = 0
         self.last_stall = -1
+        self.windows: deque[list] = deque()  # [ready, cycles left] overriding the profile
         self.ready_written: int | None = None
         self.use_profile(self.config.sink)
 
@@ -223,6 +238,11 @@ class AxisSinkDriver(uvm_driver):
         self.stalls = pauses(profile, self.rng, lambda: self.cycle, lambda: self.in_flight,
                              self.latency, self.last_stall)
 
+    def hold(self, ready: bool, cycles: int) -> None:
+        """After the windows already asked for, hold tready at ready for cycles, the profile
+        paused (a test's stall through a reset, or a ready stretch after it)."""
+        self.windows.append([ready, cycles])
+
     def write_handshake(self, sample: HandshakeSample) -> None:
         self.in_flight = sample.in_flight + sample.request_taken - sample.response_taken
 
@@ -230,7 +250,14 @@ class AxisSinkDriver(uvm_driver):
         self.cycle = tick.cycle
         if tick.in_reset:
             self.in_flight = 0
-        stall = next(self.stalls)
+        if self.windows:
+            window = self.windows[0]
+            stall = not window[0]
+            window[1] -= 1
+            if window[1] <= 0:
+                self.windows.popleft()
+        else:
+            stall = next(self.stalls)
         if stall:
             self.last_stall = tick.cycle
         ready = int(not stall)

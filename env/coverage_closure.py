@@ -15,7 +15,8 @@ from sampler_uvm.dut.ports import PortLevel
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.sequences.library import RequestSequence, sample_indices_for
 
-UNSTEERABLE = "sampler.handshake"  # bins hit by the test's traffic and resets, not requests
+# bins hit by the tests' traffic and resets, not by requests
+UNSTEERABLE = ("sampler.handshake", "sampler.reset.", "sampler.cross.reset")
 
 
 class CoverageDrivenSequence(RequestSequence):

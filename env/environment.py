@@ -20,8 +20,8 @@ import pyuvm
 from cocotb.triggers import ClockCycles
 from pyuvm import ConfigDB, uvm_env, uvm_sequencer, uvm_test
 
-from sampler_uvm.coverage.sampler_coverage import SamplerCoverage
-from sampler_uvm.dut.run_config import EnvConfig
+from sampler_uvm.coverage.sampler_coverage import RESET_SITUATIONS, SamplerCoverage
+from sampler_uvm.dut.run_config import CHECKERS, EnvConfig
 from sampler_uvm.env.axis import (
     AxisMonitor,
     AxisProtocolChecker,
@@ -31,11 +31,9 @@ from sampler_uvm.env.axis import (
     HandshakeMonitor,
 )
 from sampler_uvm.env.coverage_closure import CoverageDrivenSequence
-from sampler_uvm.scoreboards.handshake import HandshakeChecker
+from sampler_uvm.scoreboards.handshake import HandshakeChecker, HangChecker
 from sampler_uvm.scoreboards.scoreboard import AccuracyChecker, InOrderScoreboard, LatencyChecker
 from sampler_uvm.sequences import library
-
-HANG_CYCLES = 5_000  # no response for this long while requests are outstanding: a hang
 
 
 class SamplerEnv(uvm_env):
@@ -52,6 +50,7 @@ class SamplerEnv(uvm_env):
         self.response_monitor = AxisMonitor("response_monitor", self, "m_axis", level.response)
         self.protocol = AxisProtocolChecker("protocol", self)
         self.handshake = HandshakeChecker("handshake", self)
+        self.hang = HangChecker("hang", self)
         self.scoreboard = InOrderScoreboard("scoreboard", self)
         self.accuracy = AccuracyChecker("accuracy", self)
         self.latency = LatencyChecker("latency", self)
@@ -65,33 +64,31 @@ class SamplerEnv(uvm_env):
         self.scheduler.sample_ap.connect(self.handshake_monitor.tick_export)
         # the drivers first (the source learns its beat was taken), then the checker, then the
         # beat monitors, whose subscribers see each cycle's stalls before its beats
+        on = {name: getattr(self, name) for name in CHECKERS
+              if name not in self.config.checkers_off}
         handshakes = self.handshake_monitor.ap
-        for observer in (self.source, self.sink, self.protocol, self.handshake, self.latency,
-                         self.coverage, self.request_monitor, self.response_monitor):
-            handshakes.connect(observer.handshake_export)
-        for observer in (self.protocol, self.scoreboard, self.accuracy, self.latency,
+        for observer in (self.source, self.sink, on.get("protocol"), on.get("handshake"),
+                         on.get("latency"), self.hang, self.coverage, self.request_monitor,
+                         self.response_monitor):
+            if observer is not None:
+                handshakes.connect(observer.handshake_export)
+        for observer in (on.get("protocol"), on.get("scoreboard"), on.get("accuracy"),
+                         on.get("latency"), self.coverage):
+            if observer is not None:
+                self.handshake_monitor.reset_ap.connect(observer.reset_export)
+        for observer in (on.get("scoreboard"), on.get("accuracy"), on.get("latency"),
                          self.coverage):
-            self.handshake_monitor.reset_ap.connect(observer.reset_export)
-        for checker in (self.scoreboard, self.accuracy, self.latency, self.coverage):
-            self.request_monitor.ap.connect(checker.request_export)
-        for checker in (self.scoreboard, self.accuracy, self.latency):
-            self.response_monitor.ap.connect(checker.response_export)
+            if observer is not None:
+                self.request_monitor.ap.connect(observer.request_export)
+        for observer in (on.get("scoreboard"), on.get("accuracy"), on.get("latency")):
+            if observer is not None:
+                self.response_monitor.ap.connect(observer.response_export)
 
     async def drained(self) -> None:
         """Wait until the source has nothing left and every accepted request is answered (or
-        dropped by a reset), failing if no response comes for HANG_CYCLES cycles meanwhile."""
-        quiet, responses = 0, self.response_monitor.count
+        dropped by a reset); the hang checker fails the run if that never comes."""
         while not (self.source.idle and self.handshake_monitor.in_flight == 0):
             await ClockCycles(self.dut.clk, 16)
-            progressed = self.response_monitor.count != responses
-            responses = self.response_monitor.count
-            quiet = 0 if progressed else quiet + 16
-            if quiet > HANG_CYCLES:
-                raise AssertionError(
-                    f"hang: no response for {quiet} cycles with "
-                    f"{'a request waiting to be sent' if not self.source.idle else 'none unsent'}"
-                    f" and {self.handshake_monitor.in_flight} in flight; "
-                    f"reproduce: {self.config.repro}")
 
 
 class BaseTest(uvm_test):
@@ -203,6 +200,49 @@ class ResetDuringTrafficTest(BaseTest):
         await self.env.drained()
         await library.RandomSequence("after_reset", half, level, first_tag=half).start(
             self.env.sequencer)
+
+
+@pyuvm.test()
+class ResetStimulusTest(BaseTest):
+    """Resets as a stimulus: every length from 1 to 4 cycles in each situation the reset
+    coverage names: the sink stalling through it (tready low from before it to after it), a
+    tlast-delimited packet half delivered, back to back with a previous reset, and between
+    packets (a whole packet answered). Each comes at a random moment of the traffic and is
+    followed by a ready sink for LATENCY + 16 cycles, so the latency checker asserts that the
+    next requests take exactly LATENCY; the scoreboard and the protocol checker, that no
+    response of a request from before the reset appears."""
+
+    async def run_sequences(self):
+        env, level, clk = self.env, self.config.port_level, cocotb.top.clk
+        latency = int(cocotb.top.LATENCY.value)
+        rng = ConfigDB().get(None, "", "rng")
+        share = max(self.config.count // (4 * len(RESET_SITUATIONS)), 2 * latency)
+        sent = 0
+        for cycles in range(1, 5):
+            for situation in RESET_SITUATIONS:
+                packet = library.PacketSequence(f"{situation}_{cycles}", share, level,
+                                                first_tag=sent)
+                sent += share
+                traffic = cocotb.start_soon(packet.start(env.sequencer))
+                if situation == "between_packets":
+                    await traffic
+                    await env.drained()
+                else:
+                    await ClockCycles(clk, int(rng.integers(latency // 2, share // 2)))
+                if situation == "sink_stalled":
+                    # the first responses are due: the pipeline holds through the reset
+                    await ClockCycles(clk, latency)
+                    env.sink.hold(False, cycles + 4)
+                    await ClockCycles(clk, 2)
+                elif situation == "back_to_back":
+                    first = int(rng.integers(1, 5))
+                    env.scheduler.request_reset(first)
+                    await ClockCycles(clk, first + int(rng.integers(1, latency // 2)))
+                env.scheduler.request_reset(cycles)
+                env.sink.hold(True, latency + 16)
+                await ClockCycles(clk, cycles + 2)  # the reset has happened
+                await traffic
+                await env.drained()
 
 
 @pyuvm.test()

@@ -54,13 +54,14 @@ CASES = [
     Case("CornersTest", "top", "random", "random", 0),
     Case("InvalidInputsTest", "top", "random", "random", 700),
     Case("ResetDuringTrafficTest", "top", "none", "random", 1000),
+    Case("ResetStimulusTest", "top", "none", "random", 1600),
     Case("CoverageClosureTest", "top", "none", "random", 6000),
     Case("SmokeTest", "block", "none", "always", 256),
     Case("RandomTest", "block", "random", "random", 2000),
     Case("CornersTest", "block", "random", "random", 0),
 ]
 ICARUS_CASES = [c for c in CASES if c.level == "top" and (
-    c.test in ("SmokeTest", "ResetDuringTrafficTest")
+    c.test in ("SmokeTest", "ResetDuringTrafficTest", "ResetStimulusTest")
     or (c.test == "RandomTest" and c.source == "random"))]
 SOAK = Case("SoakTest", "top", "random", "random", 100_000)
 

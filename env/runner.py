@@ -30,11 +30,10 @@ class EnvResult:
 
 
 def run_env_test(test: str, config: EnvConfig, build_root: Path, run_name: str | None = None,
-                 rtl_dir: Path = toolchain.RTL_DIR, waves: bool = False,
-                 test_module: str = TEST_MODULE) -> EnvResult:
+                 waves: bool = False, test_module: str = TEST_MODULE,
+                 defines: tuple[str, ...] = (), plusargs: list[str] | None = None) -> EnvResult:
     spec = toolchain.BuildSpec(config.port_level.toplevel, config.simulator, config.rtl,
-                               waves=waves,
-                               rtl_dir=rtl_dir)
+                               waves=waves, defines=defines)
     runner, build_dir = toolchain.build(spec, build_root / "builds")
     run_dir = build_root / "runs" / (run_name or f"{test}-{config.simulator}-{config.seed}")
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -45,7 +44,7 @@ def run_env_test(test: str, config: EnvConfig, build_root: Path, run_name: str |
         results = runner.test(test_module=test_module, test_filter=rf"\b{test}$",
                               hdl_toplevel=config.port_level.toplevel, build_dir=build_dir,
                               test_dir=run_dir, extra_env={ENV_VARIABLE: config.to_json()},
-                              waves=waves, log_file=log_file)
+                              waves=waves, log_file=log_file, plusargs=plusargs or [])
         tests, failed = get_results(results)
         passed = tests == 1 and failed == 0
     except SystemExit:  # the runner exits when a test fails under pytest

@@ -16,20 +16,18 @@ from pathlib import Path
 
 from sampler_uvm.coverage.database import merge
 from sampler_uvm.coverage.goals import GOALS, goal_of, unmet_goals
-from sampler_uvm.coverage.sampler_coverage import CROSSED, HANDSHAKE_BINS, REQUEST_BINS
-
-BIN_ORDER = {**REQUEST_BINS, "sampler.handshake": HANDSHAKE_BINS}
+from sampler_uvm.coverage.sampler_coverage import ALL_CROSSES, POINT_BINS
 
 
 def in_bin_order(name: str, bins: dict) -> dict:
     """A cover point's bins in the order its definition lists them (the YAML database sorts
     them as strings: [0/16, [1/16, [10/16, ...); a cross's cells in its points' orders."""
-    if name in CROSSED:
-        first, second = (BIN_ORDER[item] for item in CROSSED[name])
+    if name in ALL_CROSSES:
+        first, second = (POINT_BINS[item] for item in ALL_CROSSES[name])
         rank = {str((a, b)): i for i, (a, b) in
                 enumerate((a, b) for a in first for b in second)}
     else:
-        rank = {label: i for i, label in enumerate(BIN_ORDER.get(name, []))}
+        rank = {label: i for i, label in enumerate(POINT_BINS.get(name, []))}
     return dict(sorted(bins.items(), key=lambda item: (rank.get(str(item[0]), len(rank)),
                                                         str(item[0]))))
 
@@ -64,7 +62,7 @@ def _cross_heat_map(name: str, bins: dict) -> str:
         f"<tr><th>{html.escape(str(r))}</th>"
         + "".join(_cell(cells.get((r, c), 0), goal, peak) for c in columns) + "</tr>"
         for r in rows)
-    axes = [item.split(".")[1] for item in CROSSED[name]]
+    axes = [item.split(".", 1)[1] for item in ALL_CROSSES[name]]
     return (f"<h3>{html.escape(name)} (rows {axes[0]}, columns {axes[1]}; goal {goal} per "
             f"cell)</h3><table><tr><th></th>{head}</tr>{body}</table>")
 
@@ -78,7 +76,7 @@ def coverage_html(database: dict) -> str:
         if not isinstance(entry, dict) or "bins:_hits" not in entry:
             continue
         bins = in_bin_order(name, entry["bins:_hits"])
-        if name in CROSSED:
+        if name in ALL_CROSSES:
             sections.append(_cross_heat_map(name, bins))
         else:
             sections.append(_point_table(name, bins))

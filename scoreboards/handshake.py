@@ -17,6 +17,7 @@ from sampler_uvm.dut.run_config import EnvConfig
 
 AnalysisImp = uvm_subscriber.uvm_AnalysisImp  # an analysis export that calls one method
 THROUGHPUT_FILE = "throughput.json"
+HANG_CYCLES = 5_000  # no transfer for this long while work is outstanding: a hang
 
 
 class HandshakeChecker(uvm_component):
@@ -97,3 +98,29 @@ class HandshakeChecker(uvm_component):
             f"{figures['beats_per_cycle']:.3f} beats/cycle over {cycles} cycles with the sink "
             f"ready {figures['sink_ready_fraction']:.3f} of them (the model's own, cycle for "
             "cycle)")
+
+
+class HangChecker(uvm_component):
+    """Fails when nothing transfers for HANG_CYCLES cycles while a request waits to be taken or
+    responses are due: the environment's only guard against a DUT that stops, since a sequence
+    waits at each item for its handshake."""
+
+    def build_phase(self):
+        self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
+        self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
+        self.last_transfer = 0
+        self.responses = 0
+
+    def write_handshake(self, sample: HandshakeSample) -> None:
+        if sample.request_taken or sample.response_taken or sample.in_reset:
+            self.last_transfer = sample.cycle
+            self.responses += sample.response_taken
+            return
+        waiting = sample.s_valid == 1
+        if (waiting or sample.in_flight > 0) and sample.cycle - self.last_transfer > HANG_CYCLES:
+            raise AssertionError(
+                f"hang: no response for {sample.cycle - self.last_transfer} cycles with "
+                f"{'a request waiting to be taken' if waiting else 'no request waiting'} and "
+                f"{sample.in_flight} in flight ({self.responses} responses before it, "
+                f"s_axis_tready {sample.s_ready}, m_axis_tvalid {sample.m_valid}); "
+                f"reproduce: {self.config.repro}")

@@ -97,6 +97,15 @@ class BurstSequence(RequestSequence):
         return last
 
 
+class PacketSequence(RequestSequence):
+    """Random requests as one tlast-delimited packet: tlast on the last beat only."""
+
+    def tlast(self, rng, n):
+        last = np.zeros(n, dtype=bool)
+        last[-1:] = True
+        return last
+
+
 class InvalidSequence(RequestSequence):
     """Only bad requests, interleaved with valid ones: alpha <= 0, zero and short view vectors,
     lengths either side of 0.5, and a stretched view that rounds to zero."""

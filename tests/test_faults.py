@@ -1,94 +1,126 @@
-"""Proof that the environment's checkers fire: each test builds a copy of the RTL with one
-deliberate fault (in its own build folder, never in dut/rtl) and asserts that the environment
-fails with the message that names the fault."""
+"""Proof that each of the environment's checkers fires: the faults built into the RTL
+(rtl/sampler_faults.vh, chosen at run time by +sampler_fault=N in one build with SAMPLER_FAULTS
+defined) each fail the environment with the message of the checker the proof is about, and the
+same runs without a fault pass. Where another checker would see the same fault first, the proof
+leaves that one unconnected (checkers_off) and says so."""
 
 from __future__ import annotations
 
 import re
-import shutil
-from pathlib import Path
+from dataclasses import dataclass
 
 import pytest
 
-from sampler_uvm.dut import toolchain
+from sampler_uvm.dut import faults, toolchain
 from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env.runner import default_build_root, run_env_test
 
 FAULT_ROOT = default_build_root() / "faults"
+HEADER = toolchain.RTL_DIR / "sampler_faults.vh"
 
-# name: (file, original text, faulty text, environment test, expected message as a regex)
-FAULTS = {
-    # the paper's u > 0.51 failure: u1 (Q0.32) sign-extended as if it were Q1.31
-    "u_read_as_signed": (
-        "ggx_vndf.v",
-        "wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {1'b0, u1_ws};",
-        "wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {u1_ws[31], u1_ws};",
-        "RandomTest", r"differs from the model[^\n]*\n[^\n]*u1=\d+ \(0\.[5-9]"),
-    # alpha and wi reach the GGX core one cycle after their sample
-    "shim_one_cycle_late": (
-        "axis_vndf_sampler.v",
-        "    .in_alpha(request_u[REQUEST_TUSER_LSB + REQ_ALPHA_LSB +: 32]),\n"
-        "    .in_wi_x(request_u[REQUEST_TUSER_LSB + REQ_WI_X_LSB +: 32]),\n"
-        "    .in_wi_y(request_u[REQUEST_TUSER_LSB + REQ_WI_Y_LSB +: 32]),\n"
-        "    .in_wi_z(request_u[REQUEST_TUSER_LSB + REQ_WI_Z_LSB +: 32]),",
-        "    .in_alpha(late_sideband[31:0]),\n    .in_wi_x(late_sideband[63:32]),\n"
-        "    .in_wi_y(late_sideband[95:64]),\n    .in_wi_z(late_sideband[127:96]),",
-        "RandomTest", r"sideband shim off by -1 cycles"),
-    # the input skid buffer always ready, so a request arriving while it holds one overwrites it
-    "beat_dropped_under_backpressure": (
-        "axis_skid_buffer.v",
-        "assign s_axis_tready = !skid_valid;",
-        "assign s_axis_tready = 1'b1;",
-        "RandomTest", r"1 beat\(s\) lost"),
-    # tvalid toggles while the sink stalls; the pipeline still holds (its enable sees the true
-    # valid), so no beat is lost and only the protocol checker can see it
-    "tvalid_dropped_before_handshake": (
-        "axis_vndf_sampler.v",
-        "    .out_valid(m_axis_tvalid)\n);",
-        "    .out_valid(held_valid)\n);\nreg flicker;\n"
-        "always @(posedge clk) flicker <= rst ? 1'b0 : !flicker;\n"
-        "assign m_axis_tvalid = held_valid && (m_axis_tready || flicker);",
-        "RandomTest", r"tvalid dropped before its handshake"),
+
+@dataclass(frozen=True)
+class Run:
+    test: str = "RandomTest"
+    source: str = "random"
+    sink: str = "random"
+    checkers_off: tuple[str, ...] = ()
+    source_valid_in_reset: bool = False
+    count: int = 1500
+
+    def config(self, seed: int, repro: str) -> EnvConfig:
+        return EnvConfig(seed=seed, count=self.count,
+                         source=Profile(kind=self.source, probability=0.2),
+                         sink=Profile(kind=self.sink, probability=0.4),
+                         checkers_off=self.checkers_off,
+                         source_valid_in_reset=self.source_valid_in_reset, repro=repro)
+
+
+RANDOM = Run()
+NO_HANDSHAKE = Run(checkers_off=("handshake",))
+SMOKE = Run("SmokeTest", "none", "always", count=256)
+SMOKE_NO_HANDSHAKE = Run("SmokeTest", "none", "always", ("handshake",), count=256)
+RESETS = Run("ResetStimulusTest", "none", "random", count=1600)
+RESETS_NO_HANDSHAKE = Run("ResetStimulusTest", "none", "random", ("handshake",), count=1600)
+RESETS_VALID_IN_RESET = Run("ResetStimulusTest", "none", "random", source_valid_in_reset=True,
+                            count=1600)
+
+# (fault, the run, the checker's message as a regex)
+PROOFS = {
+    "scoreboard_u_read_as_signed": (
+        "u_read_as_signed", RANDOM, r"differs from the model[^\n]*\n[^\n]*u1=\d+ \(0\.[5-9]"),
+    "scoreboard_shim": ("shim_one_cycle_late", RANDOM, r"sideband shim off by -1 cycles"),
+    "handshake_overwrite": ("skid_always_ready", RANDOM,
+                            r"s_axis_tready high, the model says low: the skid buffer holds"),
+    "scoreboard_lost_beat": ("skid_always_ready", NO_HANDSHAKE, r"1 beat\(s\) lost"),
+    "handshake_tvalid_low": ("tvalid_flicker", RANDOM, r"m_axis_tvalid low, the model says high"),
+    "protocol_tvalid_dropped": ("tvalid_flicker", NO_HANDSHAKE,
+                                r"tvalid dropped before its handshake"),
+    "handshake_bubble_after_stall": (
+        "skid_extra_stall", RANDOM,
+        r"s_axis_tready low, the model says high: a bubble \d+ cycle\(s\) after the stall"),
+    "handshake_stale_valid_in_reset": ("valid_reset_gated_by_ce", RESETS,
+                                       r"m_axis_tvalid high, the model says low"),
+    # a stale response paired with the first request after the reset is too early for it
+    "latency_stale_response_after_reset": ("valid_reset_gated_by_ce", RESETS_NO_HANDSHAKE,
+                                           r"latency: response \d+ came \d+ cycles after its "
+                                           r"request"),
+    "handshake_beat_taken_in_reset": ("skid_reset_priority", RESETS_VALID_IN_RESET,
+                                      r"s_axis_tready low, the model says high"),
+    "handshake_late_response": ("latency_plus_one", RANDOM,
+                                r"m_axis_tvalid low, the model says high: a response is late"),
+    "latency_plus_one": ("latency_plus_one", SMOKE_NO_HANDSHAKE,
+                         r"latency: response 0 came \d+ cycles after its request .*LATENCY is "
+                         r"\d+ and the sink never stalled"),
+    "handshake_ii_bubble": ("ii_bubble", SMOKE, r"s_axis_tready low, the model says high"),
+    "latency_ii": ("ii_bubble", SMOKE_NO_HANDSHAKE,
+                   r"II: \d+ responses took \d+ cycles from the first request, expected"),
+    "scoreboard_tlast": ("tlast_dropped", RANDOM, r"last\s+expected\s+1 actual\s+0\s+<- differs"),
+    "scoreboard_error_flag": ("error_flipped", RANDOM,
+                              r"error\s+expected\s+\d actual\s+\d\s+<- differs"),
+    "hang": ("hang", NO_HANDSHAKE, r"hang: no response for \d+ cycles"),
+    "protocol_payload_held": ("payload_changes_while_held", RANDOM,
+                              r"payload changed while waiting for tready"),
+    "protocol_invented_response": ("invented_response", SMOKE,
+                                   r"response 1 without a request \(0 requests accepted"),
 }
-TRUE_VALID_ENABLE = ("wire ce = !m_axis_tvalid || m_axis_tready;",
-                     "wire held_valid;\nwire ce = !held_valid || m_axis_tready;")
-LATE_SIDEBAND = ("wire signed [31:0] m_x, m_y, m_z;\nwire error;\nwire [64:0] ids_last;",
-                 "wire signed [31:0] m_x, m_y, m_z;\nwire error;\nwire [64:0] ids_last;\n"
-                 "reg [127:0] late_sideband;\n"
-                 "always @(posedge clk) if (ce) late_sideband <= request_u[REQUEST_TUSER_LSB +: "
-                 "128];")
+CONTROLS = {"random": RANDOM, "random_no_handshake": NO_HANDSHAKE, "smoke": SMOKE,
+            "smoke_no_handshake": SMOKE_NO_HANDSHAKE, "resets": RESETS,
+            "resets_no_handshake": RESETS_NO_HANDSHAKE,
+            "resets_valid_in_reset": RESETS_VALID_IN_RESET}
 
 
-def faulty_rtl(name: str) -> Path:
-    """A copy of dut/rtl with the named fault applied; fails if the original text is gone."""
-    file, original, faulty, _, _ = FAULTS[name]
-    rtl_dir = FAULT_ROOT / name / "rtl"
-    if rtl_dir.exists():
-        shutil.rmtree(rtl_dir)
-    shutil.copytree(toolchain.RTL_DIR, rtl_dir)
-    path = rtl_dir / file
-    text = path.read_text()
-    extra = {"shim_one_cycle_late": [LATE_SIDEBAND],
-             "tvalid_dropped_before_handshake": [TRUE_VALID_ENABLE]}
-    edits = [(original, faulty)] + extra.get(name, [])
-    for old, new in edits:
-        assert text.count(old) == 1, f"fault {name}: the RTL no longer contains {old!r}"
-        text = text.replace(old, new)
-    path.write_text(text)
-    return rtl_dir
+def _run(name: str, run: Run, fault: str | None, seed: int):
+    repro = f"python -m pytest tests/test_faults.py -k {name} --sampler-seed {seed}"
+    return run_env_test(run.test, run.config(seed, repro), FAULT_ROOT, run_name=name,
+                        defines=(faults.DEFINE,),
+                        plusargs=faults.plusargs(fault) if fault else [])
+
+
+def test_header_numbers_are_the_table():
+    defined = {name.lower(): int(number) for name, number in
+               re.findall(r"`define FAULT_(\w+) (\d+)", HEADER.read_text())}
+    assert defined == {name: number for name, (number, _) in faults.FAULTS.items()}
+    assert {fault for fault, _, _ in PROOFS.values()} == set(faults.FAULTS), \
+        "every fault of the table has a proof"
 
 
 @pytest.mark.rtl
-@pytest.mark.parametrize("name", list(FAULTS))
-def test_environment_catches_fault(name, sampler_seed):
-    _, _, _, test, message = FAULTS[name]
-    config = EnvConfig(seed=sampler_seed, count=1500,
-                       source=Profile(kind="random", probability=0.2),
-                       sink=Profile(kind="random", probability=0.4),
-                       repro=f"python -m pytest tests/test_faults.py -k {name} "
-                             f"--sampler-seed {sampler_seed}")
-    result = run_env_test(test, config, FAULT_ROOT / name, run_name="run",
-                          rtl_dir=faulty_rtl(name))
-    assert not result.passed, f"fault {name} went unnoticed; log {result.run_dir / 'sim.log'}"
+@pytest.mark.parametrize("name", list(CONTROLS))
+def test_runs_pass_without_a_fault(name, sampler_seed):
+    """The proofs' runs on the same build with no fault chosen: what fails below is the
+    fault."""
+    result = _run(f"control_{name}", CONTROLS[name], None, sampler_seed)
+    assert result.passed, f"control run {name} failed; log {result.run_dir / 'sim.log'}:\n" \
+                          f"{result.tail()}"
+
+
+@pytest.mark.rtl
+@pytest.mark.parametrize("name", list(PROOFS))
+def test_checker_fires_on_its_fault(name, sampler_seed):
+    fault, run, message = PROOFS[name]
+    result = _run(name, run, fault, sampler_seed)
+    assert not result.passed, (f"fault {fault} ({faults.FAULTS[fault][1]}) went unnoticed; log "
+                               f"{result.run_dir / 'sim.log'}")
     assert re.search(message, result.log), (
-        f"fault {name} failed the run but without {message!r}; log tail:\n{result.tail()}")
+        f"fault {fault} failed the run but without {message!r}; log tail:\n{result.tail()}")

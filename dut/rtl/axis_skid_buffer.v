@@ -23,20 +23,35 @@ module axis_skid_buffer #(
     input  wire             m_axis_tready
 );
 
+`include "sampler_faults.vh"
+
 reg             skid_valid;
 reg [WIDTH-1:0] skid_data;
+// fault sites only (tests/test_faults.py): the skid held a beat last cycle; a cycle counter
+reg             skid_was_valid;
+reg [5:0]       fault_cycle;
 
-assign s_axis_tready = !skid_valid;
-assign m_axis_tvalid = s_axis_tvalid || skid_valid;
+assign s_axis_tready = (!skid_valid
+                        && !(`FAULT(`FAULT_SKID_EXTRA_STALL) && skid_was_valid)
+                        && !(`FAULT(`FAULT_II_BUBBLE) && &fault_cycle))
+                       || `FAULT(`FAULT_SKID_ALWAYS_READY);
+// a beat passes through only when taken (s_axis_tready is always high then, but a fault may
+// lower it)
+assign m_axis_tvalid = (s_axis_tvalid && s_axis_tready) || skid_valid;
 assign m_axis_tdata = skid_valid ? skid_data : s_axis_tdata;
 
 always @(posedge clk) begin
-    if (rst)
+    if (rst && !(`FAULT(`FAULT_SKID_RESET_PRIORITY) && s_axis_tvalid && !m_axis_tready))
         skid_valid <= 1'b0;
     else if (s_axis_tvalid && s_axis_tready && !m_axis_tready)
         skid_valid <= 1'b1;  // taken from upstream while the pipeline holds: keep it
     else if (m_axis_tready)
         skid_valid <= 1'b0;
+end
+
+always @(posedge clk) begin
+    skid_was_valid <= skid_valid;
+    fault_cycle <= rst ? 6'd0 : fault_cycle + 6'd1;
 end
 
 // the datapath register needs no reset: it is read only while skid_valid

@@ -42,6 +42,7 @@ module axis_vndf_sampler #(
 
 `include "sampler_latency.vh"
 `include "sampler_ports.vh"
+`include "sampler_faults.vh"
 
 localparam integer LATENCY = vndf_sampler_latency(NR_ITERS, INTERP);
 // the request as the skid buffer holds it: {tlast, tuser, tdata}
@@ -49,7 +50,12 @@ localparam integer REQUEST_TUSER_LSB = 64;
 localparam integer REQUEST_TLAST_BIT = REQUEST_TUSER_LSB + 128;
 localparam integer REQUEST_WIDTH = REQUEST_TLAST_BIT + 1;
 
-wire ce = !m_axis_tvalid || m_axis_tready;
+// ce holds every stage while a response waits (out_valid and hung are defined with the output
+// below: without faults, out_valid is the pipeline's valid and hung is 0)
+wire out_valid;
+wire hung;
+wire ce = !out_valid || (m_axis_tready && !hung);
+wire pipeline_valid;
 
 wire [REQUEST_WIDTH-1:0] request;
 wire request_valid;
@@ -69,7 +75,7 @@ valid_pipeline #(.DEPTH(LATENCY)) valid (
     .rst(rst),
     .ce(ce),
     .in_valid(request_valid),
-    .out_valid(m_axis_tvalid)
+    .out_valid(pipeline_valid)
 );
 
 // ---- seeds -------------------------------------------------------------------------------
@@ -143,6 +149,11 @@ nested_uniform_scramble #(.AUX_WIDTH(1)) scramble_u1 (
 );
 
 // ---- GGX core ------------------------------------------------------------------------------
+// the fault hands the core alpha and wi one stage after their sample
+reg [127:0] late_sideband;
+always @(posedge clk) if (ce) late_sideband <= request_u[REQUEST_TUSER_LSB +: 128];
+wire [127:0] sideband = `FAULT(`FAULT_SHIM_ONE_CYCLE_LATE) ? late_sideband
+                                                            : request_u[REQUEST_TUSER_LSB +: 128];
 wire signed [31:0] m_x, m_y, m_z;
 wire error;
 wire [64:0] ids_last;  // {tlast, pixel_id, sample_index}
@@ -157,10 +168,10 @@ ggx_vndf #(
     .ce(ce),
     .in_u0(u0),
     .in_u1(u1),
-    .in_alpha(request_u[REQUEST_TUSER_LSB + REQ_ALPHA_LSB +: 32]),
-    .in_wi_x(request_u[REQUEST_TUSER_LSB + REQ_WI_X_LSB +: 32]),
-    .in_wi_y(request_u[REQUEST_TUSER_LSB + REQ_WI_Y_LSB +: 32]),
-    .in_wi_z(request_u[REQUEST_TUSER_LSB + REQ_WI_Z_LSB +: 32]),
+    .in_alpha(sideband[REQ_ALPHA_LSB +: 32]),
+    .in_wi_x(sideband[REQ_WI_X_LSB +: 32]),
+    .in_wi_y(sideband[REQ_WI_Y_LSB +: 32]),
+    .in_wi_z(sideband[REQ_WI_Z_LSB +: 32]),
     .in_aux({request_u[REQUEST_TLAST_BIT], request_u[REQ_PIXEL_ID_LSB +: 32],
              request_u[REQ_SAMPLE_INDEX_LSB +: 32]}),
     .out_m_x(m_x),
@@ -170,14 +181,42 @@ ggx_vndf #(
     .out_aux(ids_last)
 );
 
-assign m_axis_tdata[RESP_M_X_LSB +: 32] = m_x;
-assign m_axis_tdata[RESP_M_Y_LSB +: 32] = m_y;
-assign m_axis_tdata[RESP_M_Z_LSB +: 32] = m_z;
+// ---- output ------------------------------------------------------------------------------
+// {tlast, error, pixel_id, sample_index, m_z, m_y, m_x} as the pipeline delivers it
+wire [161:0] response = {ids_last[64], error, ids_last[63:0], m_z, m_y, m_x};
+
+// fault sites only (tests/test_faults.py): one more output stage (LATENCY_PLUS_ONE), a toggle
+// and the last cycle's wait (TVALID_FLICKER, PAYLOAD_CHANGES_WHILE_HELD), the responses handed
+// over (HANG), the first cycle after reset (INVENTED_RESPONSE)
+reg [161:0] late_response;
+reg late_valid, flicker, waited, after_reset;
+reg [6:0] answered;
+wire late = `FAULT(`FAULT_LATENCY_PLUS_ONE);
+always @(posedge clk) begin
+    if (ce)
+        late_response <= response;
+    late_valid <= rst ? 1'b0 : ce ? pipeline_valid : late_valid;
+    flicker <= rst ? 1'b0 : !flicker;
+    waited <= m_axis_tvalid && !m_axis_tready;
+    after_reset <= rst;
+    answered <= rst ? 7'd0 : answered + {6'd0, m_axis_tvalid && m_axis_tready && !answered[6]};
+end
+assign out_valid = late ? late_valid : pipeline_valid;
+assign hung = `FAULT(`FAULT_HANG) && answered[6];
+wire [161:0] out = late ? late_response : response;
+
+assign m_axis_tvalid = (out_valid && !hung
+                        && !(`FAULT(`FAULT_TVALID_FLICKER) && !m_axis_tready && !flicker))
+                       || (`FAULT(`FAULT_INVENTED_RESPONSE) && after_reset && !rst);
+assign m_axis_tdata[RESP_M_X_LSB +: 32] =
+    out[31:0] ^ {31'd0, `FAULT(`FAULT_PAYLOAD_CHANGES_WHILE_HELD) && waited && flicker};
+assign m_axis_tdata[RESP_M_Y_LSB +: 32] = out[63:32];
+assign m_axis_tdata[RESP_M_Z_LSB +: 32] = out[95:64];
 assign m_axis_tdata[RESP_PAD_LSB +: 32] = 32'd0;
-assign m_axis_tuser[RESP_SAMPLE_INDEX_LSB +: 32] = ids_last[31:0];
-assign m_axis_tuser[RESP_PIXEL_ID_LSB +: 32] = ids_last[63:32];
-assign m_axis_tuser[RESP_ERROR_LSB] = error;
-assign m_axis_tlast = ids_last[64];
+assign m_axis_tuser[RESP_SAMPLE_INDEX_LSB +: 32] = out[127:96];
+assign m_axis_tuser[RESP_PIXEL_ID_LSB +: 32] = out[159:128];
+assign m_axis_tuser[RESP_ERROR_LSB] = out[160] ^ `FAULT(`FAULT_ERROR_FLIPPED);
+assign m_axis_tlast = out[161] && !`FAULT(`FAULT_TLAST_DROPPED);
 
 wire unused = &{1'b0, unused_u1_aux};
 

@@ -40,6 +40,7 @@ module ggx_vndf #(
 `include "sampler_latency.vh"
 `include "sampler_constants.vh"
 `include "fixed_point.vh"
+`include "sampler_faults.vh"
 
 localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
 localparam signed [31:0] ONE = `Q31_ONE;
@@ -106,7 +107,8 @@ wire [AUX_WIDTH-1:0] aux_ws = ws_carry[WS_CARRY-1:97];
 
 // ---- stage 2: the cap height, as 1 - z and h_z at 2^-63 -----------------------------------
 wire [31:0] one_plus_ws_z = 32'h8000_0000 + ws_z;  // in [1, 2^32): 1 + ws_z at 2^-31
-wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {1'b0, u1_ws};
+// the fault is the paper's u > 0.51 failure: u1 (Q0.32) sign-extended as if it were Q1.31
+wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {`FAULT(`FAULT_U_READ_AS_SIGNED) && u1_ws[31], u1_ws};
 
 reg [63:0] one_minus_z_q2, h_z_q2;
 reg signed [31:0] ws_x_q2, ws_y_q2, alpha_q2;

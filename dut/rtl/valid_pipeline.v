@@ -15,19 +15,23 @@ module valid_pipeline #(
     output wire out_valid
 );
 
+`include "sampler_faults.vh"
+
 reg [DEPTH-1:0] valid_q;
+// the fault lets reset act only on an enabled cycle: a stalled pipeline keeps its valid bits
+wire clear = rst && !(`FAULT(`FAULT_VALID_RESET_GATED_BY_CE) && !ce);
 
 generate
     if (DEPTH == 1) begin : single
         always @(posedge clk) begin
-            if (rst)
+            if (clear)
                 valid_q <= 1'b0;
             else if (ce)
                 valid_q <= in_valid;
         end
     end else begin : shift
         always @(posedge clk) begin
-            if (rst)
+            if (clear)
                 valid_q <= {DEPTH{1'b0}};
             else if (ce)
                 valid_q <= {valid_q[DEPTH-2:0], in_valid};
