@@ -26,6 +26,9 @@ FAULTS = {
     "hang": (12, "after 64 responses the output never becomes valid again"),
     "payload_changes_while_held": (13, "m_axis_tdata changes while the beat waits for tready"),
     "invented_response": (14, "m_axis_tvalid high in the first cycle after reset"),
+    "combinational_ready": (15, "s_axis_tready gated by m_axis_tready: the combinational path "
+                                "the skid buffer removes (caught by the RTL benches)"),
+    "tvalid_x": (16, "m_axis_tvalid X after reset (seen by a four-state simulator)"),
 }
 
 

@@ -51,8 +51,8 @@ def icarus_available() -> bool:
     return shutil.which("iverilog") is not None and shutil.which("vvp") is not None
 
 
-def rtl_sources(rtl_dir: Path = RTL_DIR) -> list[Path]:
-    return sorted(rtl_dir.glob("*.v"))
+def rtl_sources() -> list[Path]:
+    return sorted(RTL_DIR.glob("*.v"))
 
 
 @dataclass(frozen=True)
@@ -64,7 +64,6 @@ class BuildSpec:
     config: SamplerConfig = PAPER_CONFIG
     parameters: dict = field(default_factory=dict)  # overrides beyond the config's
     waves: bool = False
-    rtl_dir: Path = RTL_DIR  # another copy of the RTL
     defines: tuple[str, ...] = ()  # Verilog defines, e.g. dut.faults.DEFINE
 
     def all_parameters(self, config_parameters: set[str]) -> dict:
@@ -76,7 +75,7 @@ class BuildSpec:
     def key(self) -> str:
         text = json.dumps(
             [self.toplevel, self.simulator, self.config.name, sorted(self.parameters.items()),
-             self.waves, str(self.rtl_dir), sorted(self.defines)]
+             self.waves, sorted(self.defines)]
         )
         return hashlib.sha1(text.encode()).hexdigest()[:10]
 
@@ -118,8 +117,8 @@ def build(spec: BuildSpec, build_root: Path):
     roms.write_roms(build_dir, spec.config.lut_bits, spec.config.interp)
     runner = get_runner(spec.simulator)
     runner.build(
-        sources=rtl_sources(spec.rtl_dir),
-        includes=[spec.rtl_dir],
+        sources=rtl_sources(),
+        includes=[RTL_DIR],
         hdl_toplevel=spec.toplevel,
         parameters=spec.all_parameters(BLOCK_PARAMETERS.get(spec.toplevel, set())),
         defines=dict.fromkeys(spec.defines, 1),

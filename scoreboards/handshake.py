@@ -50,6 +50,10 @@ class HandshakeChecker(uvm_component):
         model, cycle = self.model, sample.cycle
         if model.known:
             self.checked += 1
+            for name, seen, expected in (("s_axis_tready", sample.s_ready, model.s_ready),
+                                         ("m_axis_tvalid", sample.m_valid, model.m_valid)):
+                if seen is None:
+                    self.fail(cycle, f"{name} is X or Z, the model says {int(expected)}")
             if sample.s_ready != int(model.s_ready):
                 if model.s_ready:
                     self.fail(cycle, "s_axis_tready low, the model says high: a bubble "

@@ -27,9 +27,10 @@ class Run:
     checkers_off: tuple[str, ...] = ()
     source_valid_in_reset: bool = False
     count: int = 1500
+    simulator: str = "verilator"
 
     def config(self, seed: int, repro: str) -> EnvConfig:
-        return EnvConfig(seed=seed, count=self.count,
+        return EnvConfig(simulator=self.simulator, seed=seed, count=self.count,
                          source=Profile(kind=self.source, probability=0.2),
                          sink=Profile(kind=self.sink, probability=0.4),
                          checkers_off=self.checkers_off,
@@ -40,6 +41,9 @@ RANDOM = Run()
 NO_HANDSHAKE = Run(checkers_off=("handshake",))
 SMOKE = Run("SmokeTest", "none", "always", count=256)
 SMOKE_NO_HANDSHAKE = Run("SmokeTest", "none", "always", ("handshake",), count=256)
+SMOKE_ICARUS = Run("SmokeTest", "none", "always", count=256, simulator="icarus")
+SMOKE_ICARUS_NO_HANDSHAKE = Run("SmokeTest", "none", "always", ("handshake",), count=256,
+                                simulator="icarus")
 RESETS = Run("ResetStimulusTest", "none", "random", count=1600)
 RESETS_NO_HANDSHAKE = Run("ResetStimulusTest", "none", "random", ("handshake",), count=1600)
 RESETS_VALID_IN_RESET = Run("ResetStimulusTest", "none", "random", source_valid_in_reset=True,
@@ -83,14 +87,21 @@ PROOFS = {
                               r"payload changed while waiting for tready"),
     "protocol_invented_response": ("invented_response", SMOKE,
                                    r"response 1 without a request \(0 requests accepted"),
+    "handshake_x": ("tvalid_x", SMOKE_ICARUS, r"m_axis_tvalid is X or Z, the model says 0"),
+    "protocol_x_after_reset": ("tvalid_x", SMOKE_ICARUS_NO_HANDSHAKE,
+                               r"tvalid=[xXzZ] tready=1 after reset \(expected 0 or 1\)"),
 }
+PROVEN_ELSEWHERE = {"combinational_ready": "tests/test_rtl.py::test_registered_ready_check_fires"}
 CONTROLS = {"random": RANDOM, "random_no_handshake": NO_HANDSHAKE, "smoke": SMOKE,
             "smoke_no_handshake": SMOKE_NO_HANDSHAKE, "resets": RESETS,
             "resets_no_handshake": RESETS_NO_HANDSHAKE,
-            "resets_valid_in_reset": RESETS_VALID_IN_RESET}
+            "resets_valid_in_reset": RESETS_VALID_IN_RESET, "smoke_icarus": SMOKE_ICARUS,
+            "smoke_icarus_no_handshake": SMOKE_ICARUS_NO_HANDSHAKE}
 
 
 def _run(name: str, run: Run, fault: str | None, seed: int):
+    if run.simulator == "icarus" and not toolchain.icarus_available():
+        pytest.skip(f"{name} needs Icarus: {toolchain.ICARUS_INSTALL_HINT}")
     repro = f"python -m pytest tests/test_faults.py -k {name} --sampler-seed {seed}"
     return run_env_test(run.test, run.config(seed, repro), FAULT_ROOT, run_name=name,
                         defines=(faults.DEFINE,),
@@ -101,8 +112,8 @@ def test_header_numbers_are_the_table():
     defined = {name.lower(): int(number) for name, number in
                re.findall(r"`define FAULT_(\w+) (\d+)", HEADER.read_text())}
     assert defined == {name: number for name, (number, _) in faults.FAULTS.items()}
-    assert {fault for fault, _, _ in PROOFS.values()} == set(faults.FAULTS), \
-        "every fault of the table has a proof"
+    proven = {fault for fault, _, _ in PROOFS.values()} | set(PROVEN_ELSEWHERE)
+    assert proven == set(faults.FAULTS), "every fault of the table has a proof"
 
 
 @pytest.mark.rtl

@@ -5,14 +5,13 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 from dataclasses import asdict
 from pathlib import Path
 
 import pytest
 from cocotb_tools.check_results import get_results
 
-from sampler_uvm.dut import toolchain
+from sampler_uvm.dut import faults, toolchain
 from sampler_uvm.dut.model import CONFIGS, PAPER_CONFIG
 
 BUILD_ROOT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "rtl"
@@ -45,7 +44,8 @@ def _cases():
 
 
 def _run_bench(bench: str, spec: toolchain.BuildSpec, build_root: Path, sampler_seed: int,
-               sampler_count: int, repro: str) -> tuple[int, int, Path]:
+               sampler_count: int, repro: str, plusargs: list[str] | None = None
+               ) -> tuple[int, int, Path]:
     """Build spec and run its cocotb bench: (tests, failed, log file)."""
     runner, build_dir = toolchain.build(spec, build_root)
     log_file = build_dir / f"{bench}.log"
@@ -63,6 +63,7 @@ def _run_bench(bench: str, spec: toolchain.BuildSpec, build_root: Path, sampler_
                 "SAMPLER_REPRO": repro,
             },
             log_file=log_file,
+            plusargs=plusargs or [],
         )
         tests, failed = get_results(results)
     except SystemExit:  # the runner exits when a cocotb test fails; report its log instead
@@ -91,19 +92,13 @@ def test_block_matches_model(bench, toplevel, parameters, config_name, simulator
 @pytest.mark.rtl
 def test_registered_ready_check_fires(sampler_seed):
     """The benches' registered-tready check, proven on a skid buffer whose s_axis_tready is
-    gated by m_axis_tready (the combinational path every block had before the buffer)."""
-    rtl_dir = BUILD_ROOT / "faults" / "combinational_ready" / "rtl"
-    if rtl_dir.exists():
-        shutil.rmtree(rtl_dir)
-    shutil.copytree(toolchain.RTL_DIR, rtl_dir)
-    skid = rtl_dir / "axis_skid_buffer.v"
-    original = "assign s_axis_tready = !skid_valid;"
-    assert skid.read_text().count(original) == 1, f"the skid buffer no longer has {original!r}"
-    skid.write_text(skid.read_text().replace(
-        original, "assign s_axis_tready = !skid_valid && m_axis_tready;"))
-    spec = toolchain.BuildSpec("axis_owen_scrambler", rtl_dir=rtl_dir)
-    tests, failed, log_file = _run_bench("axis_owen_scrambler", spec, rtl_dir.parent, sampler_seed,
-                                         1000, "python -m pytest tests/test_rtl.py -k fires")
+    gated by m_axis_tready (the combinational path every block had before the buffer): the
+    fault build (dut/faults.py) with that fault chosen."""
+    spec = toolchain.BuildSpec("axis_owen_scrambler", defines=(faults.DEFINE,))
+    tests, failed, log_file = _run_bench("axis_owen_scrambler", spec, BUILD_ROOT / "faults",
+                                         sampler_seed, 1000,
+                                         "python -m pytest tests/test_rtl.py -k fires",
+                                         faults.plusargs("combinational_ready"))
     assert failed == 1, f"the combinational tready went unnoticed; log {log_file}"
     assert "s_axis_tready followed m_axis_tready within a cycle" in log_file.read_text()
 

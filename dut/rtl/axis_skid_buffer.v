@@ -33,7 +33,8 @@ reg [5:0]       fault_cycle;
 
 assign s_axis_tready = (!skid_valid
                         && !(`FAULT(`FAULT_SKID_EXTRA_STALL) && skid_was_valid)
-                        && !(`FAULT(`FAULT_II_BUBBLE) && &fault_cycle))
+                        && !(`FAULT(`FAULT_II_BUBBLE) && &fault_cycle)
+                        && !(`FAULT(`FAULT_COMBINATIONAL_READY) && !m_axis_tready))
                        || `FAULT(`FAULT_SKID_ALWAYS_READY);
 // a beat passes through only when taken (s_axis_tready is always high then, but a fault may
 // lower it)

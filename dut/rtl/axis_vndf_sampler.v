@@ -205,9 +205,10 @@ assign out_valid = late ? late_valid : pipeline_valid;
 assign hung = `FAULT(`FAULT_HANG) && answered[6];
 wire [161:0] out = late ? late_response : response;
 
-assign m_axis_tvalid = (out_valid && !hung
-                        && !(`FAULT(`FAULT_TVALID_FLICKER) && !m_axis_tready && !flicker))
-                       || (`FAULT(`FAULT_INVENTED_RESPONSE) && after_reset && !rst);
+assign m_axis_tvalid = `FAULT(`FAULT_TVALID_X) ? 1'bx
+                       : (out_valid && !hung
+                          && !(`FAULT(`FAULT_TVALID_FLICKER) && !m_axis_tready && !flicker))
+                         || (`FAULT(`FAULT_INVENTED_RESPONSE) && after_reset && !rst);
 assign m_axis_tdata[RESP_M_X_LSB +: 32] =
     out[31:0] ^ {31'd0, `FAULT(`FAULT_PAYLOAD_CHANGES_WHILE_HELD) && waited && flicker};
 assign m_axis_tdata[RESP_M_Y_LSB +: 32] = out[63:32];
