@@ -36,9 +36,12 @@ assign s_axis_tready = (!skid_valid
                         && !(`FAULT(`FAULT_II_BUBBLE) && &fault_cycle)
                         && !(`FAULT(`FAULT_COMBINATIONAL_READY) && !m_axis_tready))
                        || `FAULT(`FAULT_SKID_ALWAYS_READY);
-// a beat passes through only when taken (s_axis_tready is always high then, but a fault may
-// lower it)
-assign m_axis_tvalid = (s_axis_tvalid && s_axis_tready) || skid_valid;
+// a fault that lowers s_axis_tready while the skid is empty also stops the pass-through, so that
+// it delays beats instead of duplicating them
+wire ready_lowered_by_fault = `FAULT(`FAULT_SKID_EXTRA_STALL) || `FAULT(`FAULT_II_BUBBLE)
+                              || `FAULT(`FAULT_COMBINATIONAL_READY);
+assign m_axis_tvalid = (s_axis_tvalid && (s_axis_tready || !ready_lowered_by_fault))
+                       || skid_valid;
 assign m_axis_tdata = skid_valid ? skid_data : s_axis_tdata;
 
 always @(posedge clk) begin
