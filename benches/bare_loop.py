@@ -11,13 +11,14 @@ from cocotb.triggers import FallingEdge, ReadOnly
 
 from sampler_uvm.dut.ports import TOP
 from sampler_uvm.dut.run_config import EnvConfig
-from sampler_uvm.sequences import stimulus
+from sampler_uvm.sequences import library, stimulus
 
 
 @cocotb.test()
 async def BareLoop(dut):
     config = EnvConfig.from_environment()
-    requests = stimulus.sampler_requests(np.random.default_rng(config.seed), config.count)
+    requests = stimulus.sampler_requests(config.rng(library.stream_name("random", 0)),
+                                         config.count)
     words = TOP.request.pack({**requests, "last": np.zeros(config.count, dtype=bool)})
     beats = list(zip(words["tdata"], words["tuser"], words["tlast"], strict=True))
     cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())

@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import json
 import os
+import zlib
 from dataclasses import asdict, dataclass, field
+
+import numpy as np
 
 from sampler_uvm.dut.model import SamplerConfig
 from sampler_uvm.dut.ports import LEVELS, PortLevel
@@ -63,6 +66,12 @@ class EnvConfig:
     @property
     def port_level(self) -> PortLevel:
         return LEVELS[self.level]
+
+    def rng(self, stream: str) -> np.random.Generator:
+        """The run's random stream of one user (a sequence, the source's gaps, the sink's
+        stalls), seeded from the run's seed and the stream's name: independent of every other,
+        so what a sequence requests does not depend on when the drivers drew."""
+        return np.random.default_rng([self.seed, zlib.crc32(stream.encode())])
 
     def to_json(self) -> str:
         return json.dumps(asdict(self))

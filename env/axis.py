@@ -172,7 +172,7 @@ class AxisSourceDriver(uvm_driver):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
         self.dut = cocotb.top
         self.cycle = 0
-        self.gaps = pauses(self.config.source, ConfigDB().get(self, "", "rng"),
+        self.gaps = pauses(self.config.source, self.config.rng("source gaps"),
                            lambda: self.cycle)
         self.drive_export = AnalysisImp("drive_export", self, self.drive)
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
@@ -221,7 +221,7 @@ class AxisSinkDriver(uvm_driver):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.rng = ConfigDB().get(self, "", "rng")
+        self.rng = self.config.rng("sink stalls")
         self.dut = cocotb.top
         self.latency = int(self.dut.LATENCY.value)
         self.drive_export = AnalysisImp("drive_export", self, self.drive)

@@ -15,7 +15,6 @@ from dataclasses import replace
 from typing import Any
 
 import cocotb
-import numpy as np
 import pyuvm
 from cocotb.triggers import ClockCycles
 from pyuvm import ConfigDB, uvm_env, uvm_sequencer, uvm_test
@@ -98,7 +97,6 @@ class BaseTest(uvm_test):
     def build_phase(self):
         self.config = EnvConfig.from_environment()
         ConfigDB().set(None, "*", "env_config", self.config)
-        ConfigDB().set(None, "*", "rng", np.random.default_rng(self.config.seed))
         random.seed(self.config.seed)  # nothing here draws from it, but a user extension may
         self.logger.info(f"seed {self.config.seed}; {self.config.rtl.name}, level "
                          f"{self.config.level}, source {self.config.source.kind}, sink "
@@ -215,7 +213,7 @@ class ResetStimulusTest(BaseTest):
     async def run_sequences(self):
         env, level, clk = self.env, self.config.port_level, cocotb.top.clk
         latency = int(cocotb.top.LATENCY.value)
-        rng = ConfigDB().get(None, "", "rng")
+        rng = self.config.rng("reset moments")
         share = max(self.config.count // (4 * len(RESET_SITUATIONS)), 2 * latency)
         sent = 0
         for cycles in range(1, 5):

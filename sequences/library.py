@@ -1,5 +1,6 @@
 """Request sequences. Each builds its requests in numpy (sequences.stimulus) and sends them as
-RequestItems; the numpy Generator comes from ConfigDB, seeded from the run's seed. A sequence
+RequestItems; each sequence draws from a random stream of its own, seeded from the run's seed
+and its name (EnvConfig.rng), so its requests do not depend on the traffic's timing. A sequence
 returns when the driver has handed its last item to the DUT (item_done comes at the
 handshake)."""
 
@@ -16,6 +17,11 @@ from sampler_uvm.sequences.items import items_from_arrays
 _U32 = np.uint64
 
 
+def stream_name(name: str, first_tag: int) -> str:
+    """The random stream (EnvConfig.rng) of the sequence of that name and first tag."""
+    return f"sequence {name} from tag {first_tag}"
+
+
 class RequestSequence(uvm_sequence):
     """Base: sends the items that make_requests() returns."""
 
@@ -27,7 +33,8 @@ class RequestSequence(uvm_sequence):
         self.sent = 0
 
     def rng(self) -> np.random.Generator:
-        return ConfigDB().get(None, "", "rng")
+        config = ConfigDB().get(None, "", "env_config")
+        return config.rng(stream_name(self.get_name(), self.first_tag))
 
     def make_requests(self, rng: np.random.Generator) -> dict[str, np.ndarray]:
         return stimulus.random_requests(self.level, rng, self.count)
