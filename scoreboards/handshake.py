@@ -35,6 +35,7 @@ class HandshakeChecker(uvm_component):
         self.last_response = None
         self.responses = 0
         self.sink_ready = 0  # cycles with m_axis_tready high from the first request on
+        self.sink_ready_in_span = 0  # the same, up to the last response
 
     def fail(self, cycle: int, what: str) -> None:
         raise AssertionError(f"handshake at cycle {cycle}: {what}; reproduce: "
@@ -86,6 +87,7 @@ class HandshakeChecker(uvm_component):
         if sample.response_taken:
             self.responses += 1
             self.last_response = sample.cycle
+            self.sink_ready_in_span = self.sink_ready
 
     def report_phase(self):
         if not self.responses:
@@ -93,7 +95,7 @@ class HandshakeChecker(uvm_component):
         cycles = self.last_response - self.first_request + 1
         figures = {"responses": self.responses, "cycles": cycles,
                    "beats_per_cycle": self.responses / cycles,
-                   "sink_ready_fraction": self.sink_ready / cycles,
+                   "sink_ready_fraction": self.sink_ready_in_span / cycles,
                    "cycles_checked_against_model": self.checked}
         # the run folder is the simulator's working directory: the regression reads this file
         Path(THROUGHPUT_FILE).write_text(json.dumps(figures))
