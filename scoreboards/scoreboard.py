@@ -150,6 +150,7 @@ class AccuracyChecker(uvm_component):
         self.base = 0  # index of the first request of self.responses
         self.worst_ratio = 0.0
         self.checked = 0
+        self.undefined = 0  # valid responses with no float64 reference (a view exactly -z)
         self.request_export = AnalysisImp("request_export", self, self.requests.append)
         self.response_export = AnalysisImp("response_export", self, self.write_response)
         self.reset_export = AnalysisImp("reset_export", self, self.write_reset)
@@ -171,11 +172,20 @@ class AccuracyChecker(uvm_component):
         self.base += len(self.responses)
         answer = np.array(self.responses, dtype=np.int64)
         self.responses = []
-        valid = answer[:, 3] == 0
+        undefined = accuracy.reference_undefined(columns["wi"])
+        self.undefined += int(np.sum(undefined & (answer[:, 3] == 0)))
+        valid = (answer[:, 3] == 0) & ~undefined
         u0, u1 = self.config.port_level.u(columns)
         alpha, wi, m = columns["alpha"][valid], columns["wi"][valid], answer[valid, :3]
-        error = accuracy.ggx_angle_error(u0[valid], u1[valid], alpha, wi, m)
+        with np.errstate(invalid="ignore"):
+            error = accuracy.ggx_angle_error(u0[valid], u1[valid], alpha, wi, m)
         bound = accuracy.ggx_angle_bound(u0[valid], u1[valid], alpha, wi, self.config.rtl)
+        if np.isnan(error).any():
+            i = int(np.nonzero(np.isnan(error))[0][0])
+            raise AssertionError(f"accuracy: no float64 reference for u0={u0[valid][i]} "
+                                 f"u1={u1[valid][i]} alpha={alpha[i]} wi={wi[i].tolist()}, a "
+                                 f"view accuracy.reference_undefined does not name; reproduce: "
+                                 f"{self.config.repro}")
         self.checked += int(valid.sum())
         if len(error):
             self.worst_ratio = max(self.worst_ratio, float(np.max(error / bound)))
@@ -190,7 +200,8 @@ class AccuracyChecker(uvm_component):
     def check_phase(self):
         self.check_batch()
         self.logger.info(f"accuracy: {self.checked} responses within their bound, worst "
-                         f"error/bound {self.worst_ratio:.3f}")
+                         f"error/bound {self.worst_ratio:.3f}; {self.undefined} at a view exactly "
+                         "-z, where the float64 reference is undefined, not judged")
 
 
 class LatencyChecker(uvm_component):

@@ -20,6 +20,22 @@ U_CORNERS = np.array(
 )
 ALPHA_CORNERS = np.array([1, 2, 1 << 10, int(1e-4 * 2**31), int(0.01 * 2**31), 1 << 30,
                           int(0.99 * 2**31), Q31_ONE], dtype=np.int64)
+# (alpha, wi) pairs at the input's extremes and the error predicates' exact edges: view
+# components at -2^31 and 2^31 - 1, |wi| exactly 0.5 (valid) and one LSB below (error), alpha 1
+# whose stretched view rounds to zero (error) beside alpha 2 whose does not, alpha 0, -1 and
+# -2^31, and views exactly along -z (valid; no float64 reference, see stats/accuracy.py)
+_MIN, _HALF = -(1 << 31), 1 << 30
+BOUNDARY_PAIRS = [
+    (_HALF, [_MIN, 0, 0]), (_HALF, [0, _MIN, 0]), (_HALF, [0, 0, _MIN]),
+    (_HALF, [Q31_ONE, Q31_ONE, Q31_ONE]), (_HALF, [_MIN, _MIN, _MIN]),
+    (Q31_ONE, [_MIN, Q31_ONE, _MIN]),
+    (Q31_ONE, [0, 0, _MIN]), (1, [_MIN, _MIN, 0]),
+    (_HALF, [0, 0, _HALF]), (_HALF, [0, 0, _HALF - 1]), (_HALF, [0, _HALF, 0]),
+    (1, [Q31_ONE, 0, 0]), (2, [_HALF, 0, 0]), (1, [0, Q31_ONE, 0]), (2, [0, _HALF, 0]),
+    (0, [0, 0, Q31_ONE]), (1, [0, 0, Q31_ONE]), (-1, [0, 0, Q31_ONE]), (_MIN, [0, 0, Q31_ONE]),
+    (Q31_ONE, [0, 0, Q31_ONE]),
+]
+BOUNDARY_FIRST = 16  # after the corner values and the first invalid requests
 
 
 def random_u32(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -58,6 +74,7 @@ def ggx_requests(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
     alpha = with_corners(ALPHA_CORNERS, random_alpha_q31(rng, n))
     wi = view_vectors(rng, n)
     _add_invalid(rng, alpha, wi)
+    _add_boundaries(alpha, wi)
     return {"u0": u0, "u1": u1, "alpha": alpha, "wi": wi}
 
 
@@ -69,7 +86,16 @@ def sampler_requests(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
     alpha = with_corners(ALPHA_CORNERS, random_alpha_q31(rng, n))
     wi = view_vectors(rng, n)
     _add_invalid(rng, alpha, wi)
+    _add_boundaries(alpha, wi)
     return {"sample_index": sample_index, "pixel_id": pixel_id, "alpha": alpha, "wi": wi}
+
+
+def _add_boundaries(alpha: np.ndarray, wi: np.ndarray) -> None:
+    """The boundary pairs from BOUNDARY_FIRST on, as far as the arrays reach."""
+    rows = range(BOUNDARY_FIRST, min(len(alpha), BOUNDARY_FIRST + len(BOUNDARY_PAIRS)))
+    for row, (a, w) in zip(rows, BOUNDARY_PAIRS, strict=False):
+        alpha[row] = a
+        wi[row] = w
 
 
 def _add_invalid(rng: np.random.Generator, alpha: np.ndarray, wi: np.ndarray) -> None:

@@ -110,8 +110,17 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     return np.minimum(angle + np.sqrt(3.0) * norm3, np.pi)
 
 
+def reference_undefined(wi_q31) -> np.ndarray:
+    """Where the float64 caps method has no answer: a view exactly along -z stretches to -z,
+    the cap shrinks to its pole and h = c + ws = 0 (a NaN direction). ggx_angle_error is NaN
+    exactly there; everything that judges it must count these apart, not compare NaN."""
+    wi = np.asarray(wi_q31)
+    return (wi[:, 0] == 0) & (wi[:, 1] == 0) & (wi[:, 2] < 0)
+
+
 def ggx_angle_error(u0_u32, u1_u32, alpha_q31, wi_q31, m_q31) -> np.ndarray:
-    """Measured angle (radians) between DUT or model output and the float64 caps method."""
+    """Measured angle (radians) between DUT or model output and the float64 caps method (NaN
+    where reference_undefined)."""
     reference = golden.vndf_caps(fixed_point.from_u32(u0_u32), fixed_point.from_u32(u1_u32),
                                  fixed_point.from_q31(alpha_q31), fixed_point.from_q31(wi_q31))
     return golden.angle_between(fixed_point.from_q31(m_q31), reference)

@@ -121,11 +121,15 @@ def test_ggx_vndf_within_derived_bound(config_name, sampler_seed, figures):
     req = stimulus.ggx_requests(rng, n)
     # a dense slice of the cancellation region, which uniform u1 would hardly visit
     req["u1"][-n // 8:] = (1 << 32) - rng.integers(1, 1 << 22, n // 8, dtype=np.uint64)
-    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"])
+    undefined = accuracy.reference_undefined(req["wi"])
+    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"]) & ~undefined
     req = {k: v[valid] for k, v in req.items()}
     m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], config)
     error = accuracy.ggx_angle_error(req["u0"], req["u1"], req["alpha"], req["wi"], m)
     bound = accuracy.ggx_angle_bound(req["u0"], req["u1"], req["alpha"], req["wi"], config)
+    assert not np.isnan(error).any(), "a float64 reference missing where it is defined"
+    figures.append(f"ggx_vndf {config.name}: {int(undefined.sum())} requests at a view exactly "
+                   "-z (no float64 reference) left out")
     cancel = fixed_point.from_u32(req["u1"]) > CANCELLATION_U1
     for name, region in (("regular (u1 <= 1 - 2^-10)", ~cancel),
                          ("cancellation (u1 > 1 - 2^-10)", cancel)):
