@@ -84,7 +84,8 @@ class Port:
     def pack(self, columns: dict[str, np.ndarray]) -> dict[str, list[int]]:
         """Bus words (Python ints) of every beat from numpy columns; a vector column ("wi")
         stands for its components."""
-        n, columns = _expanded(columns)
+        columns = expanded(columns)
+        n = len(next(iter(columns.values())))
         words = {bus: np.zeros((n, self.words(bus)), dtype=np.uint64) for bus in self.widths}
         for f in self.fields:
             if f.name in columns:
@@ -94,7 +95,8 @@ class Port:
     def pack_words(self, columns: dict[str, np.ndarray], buses: tuple[str, ...]) -> np.ndarray:
         """(N, words) uint32: the given buses' 32-bit words side by side, for the batch
         harness."""
-        n, columns = _expanded(columns)
+        columns = expanded(columns)
+        n = len(next(iter(columns.values())))
         blocks = []
         for bus in buses:
             words = np.zeros((n, self.words(bus)), dtype=np.uint64)
@@ -127,13 +129,14 @@ class Port:
         return columns
 
 
-def _expanded(columns: dict[str, np.ndarray]) -> tuple[int, dict[str, np.ndarray]]:
+def expanded(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The columns with each vector column ("wi") replaced by its components."""
     out = dict(columns)
     for vector, parts in VECTORS.items():
         if vector in out:
             array = np.asarray(out.pop(vector))
             out.update({p: array[:, k] for k, p in enumerate(parts)})
-    return len(next(iter(out.values()))), out
+    return out
 
 
 def _insert(words: np.ndarray, f: Field, values: np.ndarray) -> None:
@@ -278,6 +281,11 @@ class HandshakeSample:
     in_flight: int
     request_taken: bool
     response_taken: bool
+
+    @property
+    def in_flight_after(self) -> int:
+        """Beats inside the DUT after this cycle's transfers."""
+        return self.in_flight + self.request_taken - self.response_taken
 
 
 @dataclass(frozen=True)

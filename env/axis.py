@@ -115,9 +115,10 @@ class HandshakeMonitor(uvm_monitor):
         self.was_in_reset = in_reset
         request = not in_reset and s_valid == 1 and s_ready == 1
         response = not in_reset and m_valid == 1 and m_ready == 1
-        self.ap.write(HandshakeSample(tick.cycle, in_reset, s_valid, s_ready, m_valid, m_ready,
-                                      self.in_flight, request, response))
-        self.in_flight += int(request) - int(response)
+        sample = HandshakeSample(tick.cycle, in_reset, s_valid, s_ready, m_valid, m_ready,
+                                 self.in_flight, request, response)
+        self.ap.write(sample)
+        self.in_flight = sample.in_flight_after
 
 
 def pauses(profile: Profile, rng, clock: Callable[[], int],
@@ -244,7 +245,7 @@ class AxisSinkDriver(uvm_driver):
         self.windows.append([ready, cycles])
 
     def write_handshake(self, sample: HandshakeSample) -> None:
-        self.in_flight = sample.in_flight + sample.request_taken - sample.response_taken
+        self.in_flight = sample.in_flight_after
 
     def drive(self, tick: Tick) -> None:
         self.cycle = tick.cycle

@@ -96,6 +96,10 @@ def _throughput(run_dir: Path) -> dict[str, float]:
             "sink_ready_fraction": round(figures["sink_ready_fraction"], 4)}
 
 
+def _cases_of(simulator: str, soak: bool) -> list[Case]:
+    return [SOAK] if soak else CASES if simulator == "verilator" else ICARUS_CASES
+
+
 class PlanError(Exception):
     """A regression plan that would run nothing, or not what was asked."""
 
@@ -117,12 +121,9 @@ def plan_runs(simulators: list[str] | None, seeds: list[int], names: list[str] |
             warnings.append(f"icarus skipped: {toolchain.ICARUS_INSTALL_HINT}")
             continue
         available.append(simulator)
-    candidates = {simulator: [SOAK] if soak else (CASES if simulator == "verilator"
-                                                   else ICARUS_CASES)
-                  for simulator in available}
+    candidates = {simulator: _cases_of(simulator, soak) for simulator in available}
     valid = [c.name(s) for s, cases in candidates.items() for c in cases]
-    every = [c.name(s) for s in toolchain.SIMULATORS for c in
-             ([SOAK] if soak else CASES if s == "verilator" else ICARUS_CASES)]
+    every = [c.name(s) for s in toolchain.SIMULATORS for c in _cases_of(s, soak)]
     for name in names or []:
         if name not in every:
             closest = difflib.get_close_matches(name, every, n=1)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 from pyuvm import uvm_sequence_item
 
-from sampler_uvm.dut.ports import PortLevel
+from sampler_uvm.dut.ports import PortLevel, expanded
 
 
 class RequestItem(uvm_sequence_item):
@@ -31,8 +31,8 @@ def items_from_arrays(arrays: dict[str, np.ndarray], level: PortLevel, first_tag
                "last": np.zeros(n, dtype=bool) if last is None else last}
     port = level.request
     words = port.pack(columns)
-    values = port.unpack(words)
-    rows = zip(*(values[name].tolist() for name in port.names), strict=True)
+    fields = expanded(columns)
+    rows = zip(*(np.asarray(fields[name]).tolist() for name in port.names), strict=True)
     return [RequestItem(f"request #{first_tag + i}", dict(zip(port.names, row, strict=True)),
                         (data, user, tlast))
             for i, (row, data, user, tlast) in enumerate(zip(
