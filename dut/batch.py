@@ -54,7 +54,7 @@ def _verilated(toplevel: str, config: SamplerConfig, build_root: Path) -> tuple[
         build_dir.mkdir(parents=True, exist_ok=True)
         command = [
             verilator, "--cc", "--exe", "--build", "-O3", "-Wall", "--x-assign", "fast",
-            "--x-initial", "fast", "-j", "2", "--top-module", toplevel,
+            "--x-initial", "fast", *toolchain.ONE_CPP_FILE, "-j", "2", "--top-module", toplevel,
             "-Mdir", str(build_dir),
             "-CFLAGS", "-fPIC", "-LDFLAGS", "-shared", "-o", LIBRARY,
             "-MAKEFLAGS", "OPT_FAST=-O3 OPT_SLOW=-O2 OPT_GLOBAL=-O2",
@@ -79,7 +79,7 @@ def _library(config: SamplerConfig, build_root: Path) -> tuple[ctypes.CDLL, Path
                                  ctypes.c_void_p, ctypes.c_double, ctypes.c_uint64]
     handle.run_batch_u.restype = ctypes.c_int64
     handle.run_batch_u.argtypes = [ctypes.c_char_p, ctypes.c_void_p, ctypes.c_uint64,
-                                   ctypes.c_void_p, ctypes.c_int]
+                                   ctypes.c_void_p]
     layout = {"request": (handle.request_words(), REQUEST_WORDS),
               "response": (handle.response_words(), RESPONSE_WORDS)}
     for port, (harness, description) in layout.items():
@@ -102,11 +102,6 @@ def _pack_requests(sample_index, pixel_id, alpha_q31, wi_q31) -> np.ndarray:
     return np.ascontiguousarray(TOP.request.pack_words(columns, BUSES))
 
 
-# The scrambled point leaves the per-dimension scramblers after seeds (2) + shuffle (4) + Sobol
-# (2) + scramble (4) = 12 stages of sampler_latency.vh: valid_pipeline bit 11.
-U_STAGE_VALID_BIT = 11
-
-
 def run_batch_u(sample_index, pixel_id, config: SamplerConfig = PAPER_CONFIG,
                 build_root: Path | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(u0, u1) as u32, read from the RTL's scrambler registers for each request: the points
@@ -115,8 +110,7 @@ def run_batch_u(sample_index, pixel_id, config: SamplerConfig = PAPER_CONFIG,
     n = len(sample_index)
     requests = _pack_requests(sample_index, pixel_id, 1 << 30, [0, 0, (1 << 31) - 1])
     u = np.zeros((n, 2), dtype=np.uint32)
-    cycles = handle.run_batch_u(str(build_dir).encode(), requests.ctypes.data, n, u.ctypes.data,
-                                U_STAGE_VALID_BIT)
+    cycles = handle.run_batch_u(str(build_dir).encode(), requests.ctypes.data, n, u.ctypes.data)
     if cycles < 0:
         raise RuntimeError(f"batch runner u probe returned {cycles} (-1: hang, -2: cannot enter "
                            f"{build_dir})")

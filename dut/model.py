@@ -43,6 +43,10 @@ class SamplerConfig:
     lut_bits: int = 10  # LUT_BITS: sin/cos ROM has 2^lut_bits entries over one period
     interp: int = 0  # INTERP: 1 = linear interpolation between ROM entries
     nr_iters: int = 3  # NR_ITERS: Newton-Raphson iterations in fixed_inv_sqrt_newton
+    # MUL_WIDE x MUL_NARROW: the signed operand widths of the narrowed multiplies (25 x 18 is one
+    # DSP48E1); unsigned operands use one bit less
+    mul_wide: int = 25
+    mul_narrow: int = 18
 
     def __post_init__(self) -> None:
         if not 4 <= self.lut_bits <= 16:
@@ -51,15 +55,25 @@ class SamplerConfig:
             raise ValueError(f"interp must be 0 or 1, got {self.interp}")
         if not 0 <= self.nr_iters <= 6:
             raise ValueError(f"nr_iters must be in [0, 6], got {self.nr_iters}")
+        # the Newton step's shifts are all right shifts inside these limits
+        # and the last one's x q (mul_wide - 1 + 2 (mul_narrow - 1) bits) fits int64
+        if not (18 <= self.mul_narrow < self.mul_wide <= 31
+                and self.mul_wide + 2 * self.mul_narrow <= 65):
+            raise ValueError(f"need 18 <= mul_narrow < mul_wide <= 31 and mul_wide + 2 "
+                             f"mul_narrow <= 65, got mul_narrow {self.mul_narrow}, mul_wide "
+                             f"{self.mul_wide}")
 
     @property
     def parameters(self) -> dict[str, int]:
         """The Verilog parameter overrides for this configuration."""
-        return {"LUT_BITS": self.lut_bits, "INTERP": self.interp, "NR_ITERS": self.nr_iters}
+        return {"LUT_BITS": self.lut_bits, "INTERP": self.interp, "NR_ITERS": self.nr_iters,
+                "MUL_WIDE": self.mul_wide, "MUL_NARROW": self.mul_narrow}
 
     @property
     def name(self) -> str:
-        return f"lut{self.lut_bits}_interp{self.interp}_nr{self.nr_iters}"
+        widths = ("" if (self.mul_wide, self.mul_narrow) == (25, 18)
+                  else f"_mul{self.mul_wide}x{self.mul_narrow}")
+        return f"lut{self.lut_bits}_interp{self.interp}_nr{self.nr_iters}{widths}"
 
 
 PAPER_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3)
@@ -67,6 +81,9 @@ PAPER_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3)
 # the level of the Q1.31 datapath; more iterations buy nothing once Newton has converged.
 HIGH_PRECISION_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=3)
 CONFIGS = {"paper": PAPER_CONFIG, "high_precision": HIGH_PRECISION_CONFIG}
+# The paper's configuration with a narrower wide operand (22 bits): the RTL tests run it so that
+# a width parameter the RTL and the model read differently fails a bit-exact comparison.
+NARROW_WIDTHS_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3, mul_wide=22)
 
 _MASK32 = np.uint64(0xFFFFFFFF)
 # (shift, mask) of the five butterfly stages used by rev32 and the Sobol dimension-1 matrix
@@ -245,21 +262,53 @@ def _inv_sqrt_top_bits(x_q31: np.ndarray, config: SamplerConfig):
     return _newton_inv_sqrt(x_q31 << (exponent << 1), config), exponent
 
 
+def round_half_up(value, drop: int):
+    """value / 2^drop rounded half up (floor(value / 2^drop + 1/2)), for int64 arrays, drop >= 1.
+    Truncation would bias every narrowed operand by half an LSB, and bias does not average out
+    under Monte Carlo; rounding's error is zero-mean."""
+    return (value + (1 << (drop - 1))) >> drop
+
+
+def _saturated_round(value, drop: int, bits: int):
+    """round_half_up to an unsigned bits-wide operand, saturating the one value that rounds up
+    to 2^bits."""
+    return np.minimum(round_half_up(value, drop), (1 << bits) - 1)
+
+
+# |1 - x y^2| stays below 2^-NEWTON_RESIDUAL_SCALE in every iteration (from the ROM seed's 1.5%:
+# 2 * 0.0152 + 0.0152^2 < 2^-5; stats/accuracy.py derives it and tests/test_accuracy.py checks)
+NEWTON_RESIDUAL_SCALE = 5
+
+
 def _newton_inv_sqrt(x_norm: np.ndarray, config: SamplerConfig) -> np.ndarray:
-    """Seed ROM and Newton-Raphson on x_norm in [2^29, 2^31): 1/sqrt(x_norm / 2^31), Q2.30."""
+    """Seed ROM and Newton-Raphson on x_norm in [2^29, 2^31): 1/sqrt(x_norm / 2^31), Q2.30.
+
+    Each step y' = y + y e / 2 with e = 1 - x y^2, every multiply on operands rounded to at most
+    wide (A = mul_wide - 1) x narrow (B = mul_narrow - 1) unsigned bits, so each is one DSP:
+      q = y_h (2 y - y_h)   y^2 less (y - y_h)^2 <= 2^-2B: y_h has B bits, 2 y - y_h A bits
+      r = x q               x at A bits; q at B bits, or 2B bits in the last step (two DSPs),
+                            q at 2^-(bits - 3) so that it may exceed 4
+                            whose residual e = 1 - r is the only one not squared away after it
+      y' = y + y e / 2      y at A bits, e at B bits below 2^-5 (NEWTON_RESIDUAL_SCALE)
+    y itself stays a full Q2.30 register. Scales are noted as 2^-k.
+    """
+    a, b = config.mul_wide - 1, config.mul_narrow - 1
+    x_wide = _saturated_round(x_norm, 31 - a, a)  # 2^-a
     y = roms.INV_SQRT_SEED_TABLE[x_norm >> (31 - roms.INV_SQRT_SEED_BITS)]
-    for _ in range(config.nr_iters):
-        # y <= 2^31 (Newton from a seed below 1/sqrt stays below it), so y^2 <= 2^62,
-        # x_norm * y^2 < 2^31 * 2^32 and y * t < 2^31 * 3 * 2^30: all inside int64.
-        # In place, step by step: t = 3 - x (y^2 >> 30) >> 31, y = (y t) >> 31.
-        t = y * y
-        t >>= 30
-        t *= x_norm
-        t >>= 31
-        np.subtract(3 << 30, t, out=t)
-        t *= y
-        t >>= 31
-        y = t
+    for step in range(config.nr_iters):
+        q_bits = 2 * b if step == config.nr_iters - 1 else b
+        y_narrow = _saturated_round(y, 31 - b, b)  # 2^-(b - 1)
+        y_wide = _saturated_round(y, 31 - a, a)  # 2^-(a - 1)
+        twice_y_less = round_half_up((y << 1) - (y_narrow << (31 - b)), 32 - a)  # 2^-(a - 2)
+        q = y_narrow * twice_y_less  # 2^-(a + b - 3), below 4: a + b - 1 bits
+        # 2^-(q_bits - 3): room up to 8, for a y that overshoots 2 (x near 1/4) must still see
+        # its own r > 1; a q saturated at 4 would hide it
+        q = round_half_up(q, a + b - q_bits)
+        r_scale = a + q_bits - 3
+        residual = (1 << r_scale) - x_wide * q  # e at 2^-r_scale, |e| < 2^-5
+        residual = round_half_up(residual, r_scale - NEWTON_RESIDUAL_SCALE - b)  # 2^-(5 + b)
+        correction = y_wide * residual  # y e at 2^-(a + b + 4)
+        y = y + round_half_up(correction, a + b + 5 - 30)  # y e / 2 at 2^-30
     return y
 
 

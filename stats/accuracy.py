@@ -26,22 +26,53 @@ def inv_sqrt_seed_error() -> float:
                                    np.abs(seed * np.sqrt(high) - 1))))
 
 
-def inv_sqrt_relative_bound(nr_iters: int) -> float:
+def _newton_rounding(config: model.SamplerConfig, last: bool) -> tuple[float, float]:
+    """(|d e|, the relative error one Newton step adds to y) from the operand roundings of
+    model._newton_inv_sqrt, a = mul_wide - 1 and b = mul_narrow - 1 unsigned bits:
+      q = y_h (2 y - y_h) = y^2 - (y - y_h)^2: y_h off by at most 2^-(b-1) (half an LSB, or the
+        saturation at y = 2), so 2^-2(b-1); 2 y - y_h rounded at 2^-(a-2) (half: 2^-(a-1)),
+        times y_h <= 2; q rounded to q_bits at 2^-(q_bits-3): 2^-(q_bits-2)
+      r = x q: x rounded at 2^-a (saturating below 1: 2^-a), times q <= 4 (q ~ 1 / x)
+      e rounded at 2^-(5+b): 2^-(6+b)
+    and y' = y (1 + (e + d e) / 2): relative (1 + e_max) d e / 2, plus y rounded to a bits in y e
+    (2^-a |e| / 2 <= 2^-(a+6)) and y' rounded at 2^-30 (2^-31 of a value >= 1).
+    """
+    a, b = config.mul_wide - 1, config.mul_narrow - 1
+    q_bits = 2 * b if last else b
+    d_q = 2.0 ** (-2 * (b - 1)) + 2.0 ** -(a - 2) + 2.0 ** -(q_bits - 2)
+    d_e = d_q + 4.0 * 2.0**-a + 2.0 ** -(6 + b)
+    e_max = 2.0**-model.NEWTON_RESIDUAL_SCALE
+    return d_e, (1.0 + e_max) * d_e / 2.0 + 2.0 ** -(a + 6) + 2.0**-31
+
+
+def newton_residual_bound(config: model.SamplerConfig) -> float:
+    """Largest |e| = |1 - x y^2| any Newton step of fixed_inv_sqrt_newton can see: with y = (1 +
+    eps) / sqrt x, e = -2 eps - eps^2, plus the step's rounding |d e|. The RTL holds e in
+    NEWTON_RESIDUAL_SCALE's range, so this must stay below 2^-NEWTON_RESIDUAL_SCALE."""
+    error, worst = inv_sqrt_seed_error(), 0.0
+    for step in range(config.nr_iters):
+        d_e, added = _newton_rounding(config, step == config.nr_iters - 1)
+        worst = max(worst, 2.0 * error + error**2 + d_e)
+        error = 1.5 * error**2 + 0.5 * error**3 + added
+    return worst
+
+
+def inv_sqrt_relative_bound(config: model.SamplerConfig) -> float:
     """Bound on |y sqrt(x) - 1| of fixed_inv_sqrt_newton.
 
-    Newton on 1/sqrt maps a relative error e to 1.5 e^2 - 0.5 e^3 (at most 1.5 e^2 + 0.5 |e|^3).
-    Each iteration also truncates three Q2.30 results (y^2, x y^2 and the new y), each at most
-    2^-30 relative to a value >= 1; the next iteration squares the error it inherits, so only the
-    last iteration's truncations survive: at most 3 * 2^-30, and one more 2^-30 of margin for
-    the half-weight term (3 - x y^2) / 2.
+    Newton on 1/sqrt maps a relative error eps to 1.5 eps^2 + 0.5 eps^3 (y' sqrt x = (1 + eps)
+    (1 - eps - eps^2 / 2)), and each step adds its roundings (_newton_rounding); the next step
+    squares what it inherits, so the last step's roundings dominate. With no step, the seed's
+    error.
     """
     error = inv_sqrt_seed_error()
-    for _ in range(nr_iters):
-        error = 1.5 * error**2 + 0.5 * abs(error) ** 3
-    return error + (4 * ULP30 if nr_iters else ULP30)
+    for step in range(config.nr_iters):
+        error = (1.5 * error**2 + 0.5 * error**3
+                 + _newton_rounding(config, step == config.nr_iters - 1)[1])
+    return error
 
 
-def norm3_component_bound(nr_iters: int) -> float:
+def norm3_component_bound(config: model.SamplerConfig) -> float:
     """Bound on each |out_i - v_i / |v|| of fixed_norm3 (in units of 1.0).
 
     The sum of squares (>= 2^60 after alignment) drops 33 bits: relative 2^-27, so 2^-28 on its
@@ -49,7 +80,7 @@ def norm3_component_bound(nr_iters: int) -> float:
     moves each component by at most one LSB of a value >= 2^30 (2^-30, times sqrt 3 for the
     direction); the output rounding is half an LSB of Q1.31.
     """
-    return 2.0**-28 + inv_sqrt_relative_bound(nr_iters) + np.sqrt(3) * ULP30 + 2.0**-32
+    return 2.0**-28 + inv_sqrt_relative_bound(config) + np.sqrt(3) * ULP30 + 2.0**-32
 
 
 def sincos_bound(config: model.SamplerConfig) -> float:
@@ -93,8 +124,8 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     h = np.stack([s * np.cos(phi), s * np.sin(phi), z], -1) + ws
     stretched_h = np.linalg.norm(h * np.stack([alpha, alpha, np.ones_like(alpha)], -1), axis=-1)
 
-    norm3 = norm3_component_bound(config.nr_iters)
-    s_relative = (ULP30 + 2.0**-31 + 2.0**-28) / 2.0 + inv_sqrt_relative_bound(config.nr_iters)
+    norm3 = norm3_component_bound(config)
+    s_relative = (ULP30 + 2.0**-31 + 2.0**-28) / 2.0 + inv_sqrt_relative_bound(config)
     e_lut = np.sqrt(2.0) * sincos_bound(config) * s
     # s^2 = u1 (1 + ws_z)(1 + z) inherits the relative error of 1 + ws_z, which norm3 knows only
     # to norm3 absolute: as the stretched view turns to -z, 1 + ws_z -> 0 and s loses precision

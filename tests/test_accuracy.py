@@ -8,7 +8,7 @@ import os
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.dut import fixed_point, model, roms
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.stats import accuracy
 
@@ -34,7 +34,7 @@ def test_inv_sqrt_within_bound_sampled(nr_iters, sampler_seed, figures):
     config = model.SamplerConfig(nr_iters=nr_iters)
     x = _inv_sqrt_sample(np.random.default_rng(sampler_seed))
     worst = float(_inv_sqrt_relative_error(x, config).max())
-    bound = accuracy.inv_sqrt_relative_bound(nr_iters)
+    bound = accuracy.inv_sqrt_relative_bound(config)
     figures.append(f"inv_sqrt NR_ITERS={nr_iters}: max relative error {worst:.3e} over {len(x)} "
                    f"inputs, bound {bound:.3e} (paper: {PAPER_INV_SQRT_ERROR:.1e})")
     assert worst <= bound, f"relative error {worst:.3e} > bound {bound:.3e}, seed {sampler_seed}"
@@ -42,11 +42,31 @@ def test_inv_sqrt_within_bound_sampled(nr_iters, sampler_seed, figures):
         assert bound < PAPER_INV_SQRT_ERROR
 
 
+@pytest.mark.parametrize("config", [model.PAPER_CONFIG, model.HIGH_PRECISION_CONFIG,
+                                    model.SamplerConfig(nr_iters=1),
+                                    model.SamplerConfig(mul_wide=22, mul_narrow=18),
+                                    model.SamplerConfig(mul_wide=29, mul_narrow=18)],
+                         ids=lambda config: config.name)
+def test_newton_residual_stays_in_its_range(config, sampler_seed):
+    """The RTL holds e = 1 - x y^2 as a signed MUL_NARROW-bit value below 2^-5: the derived
+    bound says it fits, and the first step's residual (the largest) measured on the sample
+    stays inside it."""
+    bound = accuracy.newton_residual_bound(config)
+    assert bound < 2.0**-model.NEWTON_RESIDUAL_SCALE, (
+        f"|e| may reach {bound:.5f} >= 2^-{model.NEWTON_RESIDUAL_SCALE} for {config.name}")
+    x = _inv_sqrt_sample(np.random.default_rng(sampler_seed))
+    mant, exponent = model.inv_sqrt(x, config)
+    x_norm = x << (2 * exponent)
+    seed = roms.INV_SQRT_SEED_TABLE[x_norm >> (31 - roms.INV_SQRT_SEED_BITS)] / 2.0**30
+    residual = np.abs(1.0 - x_norm / 2.0**31 * seed**2)
+    assert residual.max() <= bound, f"seed residual {residual.max():.5f} > bound {bound:.5f}"
+
+
 @pytest.mark.slow
 def test_inv_sqrt_within_bound_exhaustive(figures):
     """Every positive Q1.31 input (2^31 - 1 of them) in chunks: `nox -s exhaustive`."""
     config = model.SamplerConfig(nr_iters=int(os.environ.get("SAMPLER_NR_ITERS", "3")))
-    bound = accuracy.inv_sqrt_relative_bound(config.nr_iters)
+    bound = accuracy.inv_sqrt_relative_bound(config)
     chunk = 1 << 24
     worst, worst_x = 0.0, 0
     for start in range(1, 1 << 31, chunk):
@@ -77,7 +97,7 @@ def test_norm3_within_bound_including_short_vectors(in_width, sampler_seed, figu
     error = np.abs(fixed_point.from_q31(model.norm3(v, in_width=in_width)) - exact)
     length = np.linalg.norm(v.astype(np.float64), axis=1) / 2.0 ** (in_width - 1)
     short = length < 2.0**-24
-    bound = accuracy.norm3_component_bound(3)
+    bound = accuracy.norm3_component_bound(model.PAPER_CONFIG)
     figures.append(f"norm3 IN_WIDTH={in_width}: max component error {error.max():.3e} "
                    f"(vectors shorter than 2^-24 of full scale: {error[short].max():.3e}, "
                    f"{short.sum()} of them), bound {bound:.3e}")

@@ -12,14 +12,15 @@ import pytest
 from cocotb_tools.check_results import get_results
 
 from sampler_uvm.dut import faults, toolchain
-from sampler_uvm.dut.model import CONFIGS, PAPER_CONFIG
+from sampler_uvm.dut.model import CONFIGS, NARROW_WIDTHS_CONFIG, PAPER_CONFIG
 
 BUILD_ROOT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "rtl"
 KERNEL_AUX = {"AUX_WIDTH": 32}
+RTL_CONFIGS = {**CONFIGS, "narrow_widths": NARROW_WIDTHS_CONFIG}
 
 # (bench, toplevel, extra parameters, configurations that change it)
 BLOCKS = [
-    ("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", KERNEL_AUX, ["paper"]),
+    ("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", KERNEL_AUX, ["paper", "narrow_widths"]),
     ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 32}, ["paper"]),
     ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 64}, ["paper"]),
     ("sincos_lut", "sincos_lut", KERNEL_AUX, ["paper", "high_precision"]),
@@ -28,7 +29,7 @@ BLOCKS = [
     ("pixel_seed_hash", "pixel_seed_hash", KERNEL_AUX, ["paper"]),
     ("axis_owen_scrambler", "axis_owen_scrambler", {}, ["paper"]),
     ("axis_sobol", "axis_sobol", {}, ["paper"]),
-    ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision"]),
+    ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision", "narrow_widths"]),
     ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision"]),
 ]
 
@@ -76,7 +77,7 @@ def test_block_matches_model(bench, toplevel, parameters, config_name, simulator
                              sampler_count, request):
     if simulator == "icarus" and not toolchain.icarus_available():
         pytest.skip(toolchain.ICARUS_INSTALL_HINT)
-    config = CONFIGS[config_name]
+    config = RTL_CONFIGS[config_name]
     spec = toolchain.BuildSpec(toplevel, simulator, config, parameters)
     repro = (f"python -m pytest tests/test_rtl.py -k '{request.node.callspec.id}' "
              f"--sampler-seed {sampler_seed} --sampler-count {sampler_count}")

@@ -75,12 +75,6 @@ void offer(Vaxis_vndf_sampler& top, const uint32_t* request) {
     top.s_axis_tlast = 0;
 }
 
-uint32_t reverse32(uint32_t value) {
-    uint32_t out = 0;
-    for (int bit = 0; bit < 32; ++bit) out |= ((value >> bit) & 1u) << (31 - bit);
-    return out;
-}
-
 }  // namespace
 
 // The word counts, so that the Python side can check them against the port description.
@@ -127,10 +121,10 @@ extern "C" int64_t run_batch(const char* rom_dir, const uint32_t* requests, uint
 }
 
 // The u probe: the same stream without backpressure, recording the RTL's (u0, u1) as they leave
-// the per-dimension scramblers (rev of their last Laine-Karras register) when the valid bit of
-// that stage, valid_bit, is set. u_out: n x 2 uint32.
+// the per-dimension scramblers, on the cycles the point stage's valid bit is set (both signals
+// public in the RTL). u_out: n x 2 uint32.
 extern "C" int64_t run_batch_u(const char* rom_dir, const uint32_t* requests, uint64_t count,
-                               uint32_t* u_out, int valid_bit) {
+                               uint32_t* u_out) {
     auto context = std::make_unique<VerilatedContext>();
     auto top = make_model(*context, rom_dir);
     if (!top) return -2;
@@ -145,10 +139,9 @@ extern "C" int64_t run_batch_u(const char* rom_dir, const uint32_t* requests, ui
         const bool accepted = offering && top->s_axis_tready;
         rising_edge(*top, *context);
         sent += accepted;
-        if ((root->axis_vndf_sampler__DOT__valid__DOT__valid_q >> valid_bit) & 1u) {
-            u_out[2 * captured] = reverse32(root->axis_vndf_sampler__DOT__scramble_u0__DOT__lk_q4);
-            u_out[2 * captured + 1] =
-                reverse32(root->axis_vndf_sampler__DOT__scramble_u1__DOT__lk_q4);
+        if (root->axis_vndf_sampler__DOT__point_valid) {
+            u_out[2 * captured] = root->axis_vndf_sampler__DOT__u0;
+            u_out[2 * captured + 1] = root->axis_vndf_sampler__DOT__u1;
             ++captured;
         }
         if (++cycles > count + kHangCycles) return -1;

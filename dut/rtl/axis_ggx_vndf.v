@@ -13,6 +13,8 @@ module axis_ggx_vndf #(
     parameter integer LUT_BITS = 10,  // sin/cos ROM address bits
     parameter integer INTERP = 0,     // 1: interpolate sin/cos between ROM entries
     parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of each inverse square root
+    parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
+    parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
     parameter integer AUX_WIDTH = 64  // tuser bits passed through beside the operands
 ) (
     input  wire                       clk,
@@ -72,6 +74,8 @@ ggx_vndf #(
     .LUT_BITS(LUT_BITS),
     .INTERP(INTERP),
     .NR_ITERS(NR_ITERS),
+    .MUL_WIDE(MUL_WIDE),
+    .MUL_NARROW(MUL_NARROW),
     .AUX_WIDTH(AUX_WIDTH + 1)
 ) core (
     .clk(clk),

@@ -13,7 +13,7 @@
 // (ce = !m_axis_tvalid || m_axis_tready) drives every stage, so backpressure loses nothing; every
 // sideband rides the aux path of the block it waits beside; an input skid buffer makes
 // s_axis_tready a register (no combinational path from m_axis_tready). Latency LATENCY =
-// vndf_sampler_latency(NR_ITERS, INTERP) cycles (62 for the paper's configuration), II = 1.
+// vndf_sampler_latency(NR_ITERS, INTERP) cycles, II = 1.
 // Synchronous active-high rst.
 `resetall
 `timescale 1ns / 1ps
@@ -22,7 +22,9 @@
 module axis_vndf_sampler #(
     parameter integer LUT_BITS = 10,  // sin/cos ROM address bits
     parameter integer INTERP = 0,     // 1: interpolate sin/cos between ROM entries
-    parameter integer NR_ITERS = 3    // Newton-Raphson iterations of each inverse square root
+    parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of each inverse square root
+    parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
+    parameter integer MUL_NARROW = 18 // signed width of a multiply's narrow operand
 ) (
     input  wire         clk,
     input  wire         rst,
@@ -55,6 +57,9 @@ localparam integer REQUEST_WIDTH = REQUEST_TLAST_BIT + 1;
 wire out_valid;
 wire hung;
 wire ce = !out_valid || (m_axis_tready && !hung);
+// the beat in the stage of the scrambled point (the batch runner's u probe reads it), and at
+// the core's output
+wire point_valid /*verilator public_flat_rd*/;
 wire pipeline_valid;
 
 wire [REQUEST_WIDTH-1:0] request;
@@ -70,11 +75,19 @@ axis_skid_buffer #(.WIDTH(REQUEST_WIDTH)) input_skid (
     .m_axis_tready(ce)
 );
 
-valid_pipeline #(.DEPTH(LATENCY)) valid (
+valid_pipeline #(.DEPTH(SCRAMBLED_POINT_LATENCY)) point_stages (
     .clk(clk),
     .rst(rst),
     .ce(ce),
     .in_valid(request_valid),
+    .out_valid(point_valid)
+);
+
+valid_pipeline #(.DEPTH(LATENCY - SCRAMBLED_POINT_LATENCY)) core_stages (
+    .clk(clk),
+    .rst(rst),
+    .ce(ce),
+    .in_valid(point_valid),
     .out_valid(pipeline_valid)
 );
 
@@ -124,7 +137,7 @@ sobol #(.AUX_WIDTH(REQUEST_WIDTH + 64)) point (
 );
 
 // ---- per-dimension scrambling: two identical blocks side by side, so aligned -------------------
-wire [31:0] u0, u1;
+wire [31:0] u0 /*verilator public_flat_rd*/, u1 /*verilator public_flat_rd*/;
 wire [REQUEST_WIDTH-1:0] request_u;
 wire unused_u1_aux;
 
@@ -162,6 +175,8 @@ ggx_vndf #(
     .LUT_BITS(LUT_BITS),
     .INTERP(INTERP),
     .NR_ITERS(NR_ITERS),
+    .MUL_WIDE(MUL_WIDE),
+    .MUL_NARROW(MUL_NARROW),
     .AUX_WIDTH(65)
 ) core (
     .clk(clk),

@@ -1,17 +1,22 @@
 // fixed_inv_sqrt_newton: y = 1/sqrt(x) for x in Q1.31, x > 0 (x <= 0 is read as 2^-31).
 // The input is shifted left by an even 2 * out_exp bits into [0.25, 1), a 64-entry ROM on its
-// six leading bits seeds Newton-Raphson y' = y (3 - x y^2) / 2, NR_ITERS times, one multiply per
-// stage. Out: 1/sqrt(x) = out_mant / 2^30 * 2^out_exp, out_mant unsigned Q2.30 in (1, 2],
-// out_exp in [0, 15]; the normalisation keeps the relative error below 1e-9 over the whole
-// positive range, where the paper's fixed 0.25 x^-0.5 output overflows below x = 1/16.
-// Latency inv_sqrt_latency(NR_ITERS) = 2 + 3 NR_ITERS cycles of ce; in_aux rides alongside.
+// six leading bits seeds Newton-Raphson y' = y + y e / 2 with e = 1 - x y^2, NR_ITERS times.
+// Every multiply takes operands rounded half up to at most MUL_WIDE x MUL_NARROW signed bits
+// (one DSP48E1; unsigned operands one bit less): q = y_h (2 y - y_h) is y^2 to 2^-2B, r = x q
+// with q at B bits (2B in the last step, two DSPs: its residual is the one not squared away),
+// and y e with e below 2^-5. dut/model.py _newton_inv_sqrt is the same arithmetic. Out:
+// 1/sqrt(x) = out_mant / 2^30 * 2^out_exp, out_mant unsigned Q2.30 about (1, 2], out_exp in
+// [0, 15]; relative error bound in stats/accuracy.py (inv_sqrt_relative_bound).
+// Latency inv_sqrt_latency(NR_ITERS) = 2 + 8 NR_ITERS cycles of ce; in_aux rides alongside.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
 
 module fixed_inv_sqrt_newton #(
-    parameter integer NR_ITERS = 3,   // Newton-Raphson iterations after the ROM seed
-    parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
+    parameter integer NR_ITERS = 3,     // Newton-Raphson iterations after the ROM seed
+    parameter integer MUL_WIDE = 25,    // signed width of a multiply's wide operand
+    parameter integer MUL_NARROW = 18,  // signed width of a multiply's narrow operand
+    parameter integer AUX_WIDTH = 1     // sideband bits delayed with the data
 ) (
     input  wire                 clk,
     input  wire                 ce,
@@ -27,7 +32,24 @@ module fixed_inv_sqrt_newton #(
 
 localparam integer LATENCY = inv_sqrt_latency(NR_ITERS);
 localparam integer SEED_BITS = 6;
-localparam [31:0] THREE_Q2_30 = 32'hC0000000;  // 3.0 in Q2.30
+localparam integer A = MUL_WIDE - 1;    // unsigned operand bits, wide
+localparam integer B = MUL_NARROW - 1;  // unsigned operand bits, narrow
+localparam integer RESIDUAL_SCALE = 5;  // |e| < 2^-5 (dut/model.py NEWTON_RESIDUAL_SCALE)
+
+// value / 2^drop rounded half up, as a signed 64-bit value (drop >= 1)
+function signed [63:0] round_half_up(input signed [63:0] value, input integer drop);
+    round_half_up = (value + (64'sd1 <<< (drop - 1))) >>> drop;
+endfunction
+
+// the same for a non-negative value into an unsigned bits-wide operand: the one value that
+// rounds up to 2^bits saturates
+function [63:0] saturated_round(input [63:0] value, input integer drop, input integer bits);
+    reg [63:0] rounded;
+    begin
+        rounded = (value + (64'd1 << (drop - 1))) >> drop;
+        saturated_round = (rounded >> bits) != 64'd0 ? (64'd1 << bits) - 64'd1 : rounded;
+    end
+endfunction
 
 // stage 1: normalise by an even shift so the leading one sits at bit 30 or 29
 wire [31:0] x_positive = ($signed(in_x) > 32'sd0) ? in_x : 32'd1;
@@ -51,16 +73,17 @@ end
 reg [31:0] seed_rom [0:(1 << SEED_BITS) - 1];
 initial $readmemh("inv_sqrt_seed.hex", seed_rom);
 
-// Per iteration k the Newton state lives in index k; index 0 is the seed.
+// Per iteration k the Newton state lives in index k; index 0 is the seed. x is held rounded to
+// A bits (2^-A), the only form the iterations read.
 reg [31:0] y_iter [0:NR_ITERS];
-reg [31:0] x_iter [0:NR_ITERS];
+reg [A-1:0] x_iter [0:NR_ITERS];
 reg [3:0] exp_iter [0:NR_ITERS];
 reg [AUX_WIDTH-1:0] aux_iter [0:NR_ITERS];
 
 always @(posedge clk) begin
     if (ce) begin
         y_iter[0] <= seed_rom[x_norm_q1[30:31-SEED_BITS]];
-        x_iter[0] <= x_norm_q1;
+        x_iter[0] <= A'(saturated_round(64'(x_norm_q1), 31 - A, A));
         exp_iter[0] <= exp_q1;
         aux_iter[0] <= aux_q1;
     end
@@ -69,44 +92,123 @@ end
 genvar k;
 generate
     for (k = 0; k < NR_ITERS; k = k + 1) begin : newton
-        // stage a: y^2 in Q2.30 (y <= 2, so y^2 <= 4 needs 33 bits)
-        wire [63:0] y_sq_full = y_iter[k] * y_iter[k];
-        reg [32:0] y_sq_a;
-        reg [31:0] y_a, x_a;
+        localparam integer Q_BITS = (k == NR_ITERS - 1) ? 2 * B : B;
+        localparam integer R_SCALE = A + Q_BITS - 3;  // r = x q at 2^-R_SCALE, about 1
+        // stage a: y rounded to B bits (2^-(B-1)) and A bits (2^-(A-1))
+        reg [B-1:0] y_narrow_a;
+        reg [A-1:0] y_wide_a;
+        reg [31:0] y_a;
+        reg [A-1:0] x_a;
         reg [3:0] exp_a;
         reg [AUX_WIDTH-1:0] aux_a;
-        // stage b: x y^2 in Q2.30 (about 1)
-        wire [63:0] x_y_sq_full = {32'd0, x_a} * {31'd0, y_sq_a};
-        reg [32:0] x_y_sq_b;
-        reg [31:0] y_b, x_b;
+        // stage b: 2 y - y_h at 2^-(A-2), about y
+        wire [63:0] twice_y_less = 64'(round_half_up(64'({y_a, 1'b0})
+                                                     - 64'({y_narrow_a, {(31 - B){1'b0}}}),
+                                                     32 - A));
+        reg [A-1:0] twice_y_less_b;
+        reg [B-1:0] y_narrow_b;
+        reg [A-1:0] y_wide_b;
+        reg [31:0] y_b;
+        reg [A-1:0] x_b;
         reg [3:0] exp_b;
         reg [AUX_WIDTH-1:0] aux_b;
-        // stage c: y (3 - x y^2) / 2; x y^2 <= 1.03 for any ROM seed, so the factor is positive
-        wire [31:0] three_minus = THREE_Q2_30 - x_y_sq_b[31:0];
-        wire [63:0] y_next_full = y_b * three_minus;
-        // the dropped bits: above each value's proven bound and below its LSB
-        wire unused_bits = &{1'b0, y_sq_full[63], y_sq_full[29:0], x_y_sq_full[63],
-                             x_y_sq_full[30:0], x_y_sq_b[32], y_next_full[63],
-                             y_next_full[30:0]};
+        // stage c: q = y_h (2 y - y_h) at 2^-(A+B-3), below 4
+        reg [A+B-1:0] q_c;
+        reg [A-1:0] y_wide_c;
+        reg [31:0] y_c;
+        reg [A-1:0] x_c;
+        reg [3:0] exp_c;
+        reg [AUX_WIDTH-1:0] aux_c;
+        // stage d: q rounded to Q_BITS at 2^-(Q_BITS-3): room up to 8, so a y overshooting 2
+        // (x near 1/4) still sees its r > 1 (a q saturated at 4 would hide it)
+        reg [Q_BITS-1:0] q_d;
+        reg [A-1:0] y_wide_d;
+        reg [31:0] y_d;
+        reg [A-1:0] x_d;
+        reg [3:0] exp_d;
+        reg [AUX_WIDTH-1:0] aux_d;
+        // stage e: r = x q
+        reg [A+Q_BITS-1:0] r_e;
+        reg [A-1:0] y_wide_e;
+        reg [31:0] y_e;
+        reg [A-1:0] x_e;
+        reg [3:0] exp_e;
+        reg [AUX_WIDTH-1:0] aux_e;
+        // stage f: e = 1 - r rounded to a signed B + 1 bits at 2^-(5+B)
+        wire signed [63:0] residual = round_half_up((64'sd1 <<< R_SCALE) - $signed(64'(r_e)),
+                                                    R_SCALE - RESIDUAL_SCALE - B);
+        reg signed [B:0] residual_f;
+        reg [A-1:0] y_wide_f;
+        reg [31:0] y_f;
+        reg [A-1:0] x_f;
+        reg [3:0] exp_f;
+        reg [AUX_WIDTH-1:0] aux_f;
+        // stage g: y e at 2^-(A+B+4)
+        reg signed [A+B+1:0] correction_g;
+        reg [31:0] y_g;
+        reg [A-1:0] x_g;
+        reg [3:0] exp_g;
+        reg [AUX_WIDTH-1:0] aux_g;
+        // stage h: y' = y + y e / 2 (index k + 1)
+        wire signed [63:0] half_correction = round_half_up(64'(correction_g), A + B + 5 - 30);
+        // the rounded values' bits above their proven bounds
+        wire unused_bits = &{1'b0, twice_y_less[63:A], residual[63:B+1], half_correction[63:32]};
 
         always @(posedge clk) begin
             if (ce) begin
-                y_sq_a <= y_sq_full[62:30];
+                y_narrow_a <= B'(saturated_round(64'(y_iter[k]), 31 - B, B));
+                y_wide_a <= A'(saturated_round(64'(y_iter[k]), 31 - A, A));
                 y_a <= y_iter[k];
                 x_a <= x_iter[k];
                 exp_a <= exp_iter[k];
                 aux_a <= aux_iter[k];
 
-                x_y_sq_b <= x_y_sq_full[63:31];
+                twice_y_less_b <= twice_y_less[A-1:0];
+                y_narrow_b <= y_narrow_a;
+                y_wide_b <= y_wide_a;
                 y_b <= y_a;
                 x_b <= x_a;
                 exp_b <= exp_a;
                 aux_b <= aux_a;
 
-                y_iter[k + 1] <= y_next_full[62:31];
-                x_iter[k + 1] <= x_b;
-                exp_iter[k + 1] <= exp_b;
-                aux_iter[k + 1] <= aux_b;
+                q_c <= y_narrow_b * twice_y_less_b;
+                y_wide_c <= y_wide_b;
+                y_c <= y_b;
+                x_c <= x_b;
+                exp_c <= exp_b;
+                aux_c <= aux_b;
+
+                q_d <= Q_BITS'(round_half_up($signed(64'(q_c)), A + B - Q_BITS));
+                y_wide_d <= y_wide_c;
+                y_d <= y_c;
+                x_d <= x_c;
+                exp_d <= exp_c;
+                aux_d <= aux_c;
+
+                r_e <= x_d * q_d;
+                y_wide_e <= y_wide_d;
+                y_e <= y_d;
+                x_e <= x_d;
+                exp_e <= exp_d;
+                aux_e <= aux_d;
+
+                residual_f <= residual[B:0];
+                y_wide_f <= y_wide_e;
+                y_f <= y_e;
+                x_f <= x_e;
+                exp_f <= exp_e;
+                aux_f <= aux_e;
+
+                correction_g <= $signed({1'b0, y_wide_f}) * residual_f;
+                y_g <= y_f;
+                x_g <= x_f;
+                exp_g <= exp_f;
+                aux_g <= aux_f;
+
+                y_iter[k + 1] <= 32'($signed({1'b0, y_g}) + half_correction);
+                x_iter[k + 1] <= x_g;
+                exp_iter[k + 1] <= exp_g;
+                aux_iter[k + 1] <= aux_g;
             end
         end
     end

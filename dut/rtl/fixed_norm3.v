@@ -13,6 +13,8 @@
 module fixed_norm3 #(
     parameter integer IN_WIDTH = 32,  // input component width, 32..64
     parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of the inverse square root
+    parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
+    parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
     parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
 ) (
     input  wire                        clk,
@@ -121,6 +123,8 @@ wire [CARRY_WIDTH-1:0] carry_out;
 
 fixed_inv_sqrt_newton #(
     .NR_ITERS(NR_ITERS),
+    .MUL_WIDE(MUL_WIDE),
+    .MUL_NARROW(MUL_NARROW),
     .AUX_WIDTH(CARRY_WIDTH)
 ) inv_sqrt (
     .clk(clk),

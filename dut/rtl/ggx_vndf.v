@@ -19,6 +19,8 @@ module ggx_vndf #(
     parameter integer LUT_BITS = 10,  // sin/cos ROM address bits
     parameter integer INTERP = 0,     // 1: interpolate sin/cos between ROM entries
     parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of each inverse square root
+    parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
+    parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
     parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
 ) (
     input  wire                 clk,
@@ -85,6 +87,8 @@ wire [WS_CARRY-1:0] ws_carry;
 fixed_norm3 #(
     .IN_WIDTH(32),
     .NR_ITERS(NR_ITERS),
+    .MUL_WIDE(MUL_WIDE),
+    .MUL_NARROW(MUL_NARROW),
     .AUX_WIDTH(WS_CARRY)
 ) stretched_view (
     .clk(clk),
@@ -198,6 +202,8 @@ wire [IS_CARRY-1:0] is_carry;
 
 fixed_inv_sqrt_newton #(
     .NR_ITERS(NR_ITERS),
+    .MUL_WIDE(MUL_WIDE),
+    .MUL_NARROW(MUL_NARROW),
     .AUX_WIDTH(IS_CARRY)
 ) sine_height (
     .clk(clk),
@@ -315,6 +321,8 @@ wire [AUX_WIDTH:0] m_carry;
 fixed_norm3 #(
     .IN_WIDTH(64),
     .NR_ITERS(NR_ITERS),
+    .MUL_WIDE(MUL_WIDE),
+    .MUL_NARROW(MUL_NARROW),
     .AUX_WIDTH(AUX_WIDTH + 1)
 ) half_vector (
     .clk(clk),

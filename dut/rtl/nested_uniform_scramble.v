@@ -1,8 +1,8 @@
 // nested_uniform_scramble: Owen scrambling by hashing (Burley 2020, after Laine and Karras):
 // out = rev(LK(rev(in_x), in_seed)) with LK: x += seed, then x ^= x * c for the four even
-// constants of sampler_constants.vh, one multiply per stage. In and out: u32. Each output digit
-// depends only on the digits above it, so the map is a nested uniform scramble and a bijection
-// for every seed. Latency LAINE_KARRAS_LATENCY = 4 cycles of ce.
+// constants of sampler_constants.vh, each product from a constant_multiply. In and out: u32.
+// Each output digit depends only on the digits above it, so the map is a nested uniform
+// scramble and a bijection for every seed. Latency LAINE_KARRAS_LATENCY = 4 CONSTANT_MULTIPLY_LATENCY cycles of ce.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -25,30 +25,37 @@ module nested_uniform_scramble #(
 
 localparam integer LATENCY = LAINE_KARRAS_LATENCY;
 
-function [31:0] xor_multiply(input [31:0] value, input [31:0] constant);
-    xor_multiply = value ^ (value * constant);
-endfunction
+localparam [127:0] CONSTANTS = {`LAINE_KARRAS_C3, `LAINE_KARRAS_C2, `LAINE_KARRAS_C1,
+                                 `LAINE_KARRAS_C0};
 
-wire [31:0] seeded = reverse32(in_x) + in_seed;
+// Step k's input x_step[k]; its product x * c_k leaves constant_multiply with x and the
+// sideband beside it, and x ^ x * c_k is the next step's input.
+wire [31:0] x_step [0:4];
+wire [AUX_WIDTH-1:0] aux_step [0:4];
+assign x_step[0] = reverse32(in_x) + in_seed;
+assign aux_step[0] = in_aux;
 
-reg [31:0] lk_q1, lk_q2, lk_q3, lk_q4;
-reg [AUX_WIDTH-1:0] aux_q1, aux_q2, aux_q3, aux_q4;
-
-always @(posedge clk) begin
-    if (ce) begin
-        lk_q1 <= xor_multiply(seeded, `LAINE_KARRAS_C0);
-        lk_q2 <= xor_multiply(lk_q1, `LAINE_KARRAS_C1);
-        lk_q3 <= xor_multiply(lk_q2, `LAINE_KARRAS_C2);
-        lk_q4 <= xor_multiply(lk_q3, `LAINE_KARRAS_C3);
-        aux_q1 <= in_aux;
-        aux_q2 <= aux_q1;
-        aux_q3 <= aux_q2;
-        aux_q4 <= aux_q3;
+genvar k;
+generate
+    for (k = 0; k < 4; k = k + 1) begin : laine_karras
+        wire [31:0] product, x_delayed;
+        constant_multiply #(
+            .CONSTANT(CONSTANTS[32 * k +: 32]),
+            .AUX_WIDTH(AUX_WIDTH + 32)
+        ) step (
+            .clk(clk),
+            .ce(ce),
+            .in_x(x_step[k]),
+            .in_aux({aux_step[k], x_step[k]}),
+            .out_product(product),
+            .out_aux({aux_step[k + 1], x_delayed})
+        );
+        assign x_step[k + 1] = x_delayed ^ product;
     end
-end
+endgenerate
 
-assign out_x = reverse32(lk_q4);
-assign out_aux = aux_q4;
+assign out_x = reverse32(x_step[4]);
+assign out_aux = aux_step[4];
 
 wire unused = &{1'b0, LATENCY[0]};
 

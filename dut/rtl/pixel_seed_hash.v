@@ -2,7 +2,7 @@
 // finaliser) with the offsets of sampler_constants.vh: one for the index shuffle, one per Sobol
 // dimension. Independent avalanche hashes, unlike Burley's hash_combine(s, 0/1), whose two
 // outputs are nearly equal (ALGORITHMS.md section 2). In: pixel_id u32; out: three u32 seeds.
-// Latency PIXEL_SEED_LATENCY = 2 cycles of ce (one multiply each).
+// Latency PIXEL_SEED_LATENCY = 2 CONSTANT_MULTIPLY_LATENCY cycles of ce.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -14,10 +14,10 @@ module pixel_seed_hash #(
     input  wire                 ce,
     input  wire [31:0]          in_pixel_id,
     input  wire [AUX_WIDTH-1:0] in_aux,
-    output reg  [31:0]          out_seed_shuffle,
-    output reg  [31:0]          out_seed_u0,
-    output reg  [31:0]          out_seed_u1,
-    output reg  [AUX_WIDTH-1:0] out_aux
+    output wire [31:0]          out_seed_shuffle,
+    output wire [31:0]          out_seed_u0,
+    output wire [31:0]          out_seed_u1,
+    output wire [AUX_WIDTH-1:0] out_aux
 );
 
 `include "sampler_latency.vh"
@@ -25,40 +25,46 @@ module pixel_seed_hash #(
 
 localparam integer LATENCY = PIXEL_SEED_LATENCY;
 
-// fmix32 split at its second multiply
-function [31:0] fmix32_first(input [31:0] value);
-    reg [31:0] x;
-    begin
-        x = value ^ (value >> 16);
-        fmix32_first = x * `FMIX32_C0;
+localparam [95:0] OFFSETS = {`SEED_OFFSET_U1, `SEED_OFFSET_U0, `SEED_OFFSET_SHUFFLE};
+
+// fmix32: x ^= x >> 16; x *= c0; x ^= x >> 13; x *= c1; x ^= x >> 16, the products from
+// constant_multiply; seed 0 carries the sideband.
+wire [31:0] seed [0:2];
+wire [AUX_WIDTH-1:0] aux_seed [0:2];
+
+genvar k;
+generate
+    for (k = 0; k < 3; k = k + 1) begin : fmix32
+        wire [31:0] hashed = in_pixel_id + OFFSETS[32 * k +: 32];
+        wire [31:0] first_product, second_product;
+        wire [AUX_WIDTH-1:0] aux_first;
+        constant_multiply #(.CONSTANT(`FMIX32_C0), .AUX_WIDTH(AUX_WIDTH)) first (
+            .clk(clk),
+            .ce(ce),
+            .in_x(hashed ^ (hashed >> 16)),
+            .in_aux(in_aux),
+            .out_product(first_product),
+            .out_aux(aux_first)
+        );
+        constant_multiply #(.CONSTANT(`FMIX32_C1), .AUX_WIDTH(AUX_WIDTH)) second (
+            .clk(clk),
+            .ce(ce),
+            .in_x(first_product ^ (first_product >> 13)),
+            .in_aux(aux_first),
+            .out_product(second_product),
+            .out_aux(aux_seed[k])
+        );
+        assign seed[k] = second_product ^ (second_product >> 16);
     end
-endfunction
+endgenerate
 
-function [31:0] fmix32_second(input [31:0] value);
-    reg [31:0] x;
-    begin
-        x = (value ^ (value >> 13)) * `FMIX32_C1;
-        fmix32_second = x ^ (x >> 16);
-    end
-endfunction
+assign out_seed_shuffle = seed[0];
+assign out_seed_u0 = seed[1];
+assign out_seed_u1 = seed[2];
+assign out_aux = aux_seed[0];
 
-reg [31:0] shuffle_q1, u0_q1, u1_q1;
-reg [AUX_WIDTH-1:0] aux_q1;
-
-always @(posedge clk) begin
-    if (ce) begin
-        shuffle_q1 <= fmix32_first(in_pixel_id + `SEED_OFFSET_SHUFFLE);
-        u0_q1 <= fmix32_first(in_pixel_id + `SEED_OFFSET_U0);
-        u1_q1 <= fmix32_first(in_pixel_id + `SEED_OFFSET_U1);
-        aux_q1 <= in_aux;
-        out_seed_shuffle <= fmix32_second(shuffle_q1);
-        out_seed_u0 <= fmix32_second(u0_q1);
-        out_seed_u1 <= fmix32_second(u1_q1);
-        out_aux <= aux_q1;
-    end
-end
-
-wire unused = &{1'b0, LATENCY[0]};
+// the other two seeds' sideband copies are the same bits
+wire unused = &{1'b0, aux_seed[1], aux_seed[2], LATENCY[0]};
 
 endmodule
 

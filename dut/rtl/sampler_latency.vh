@@ -3,8 +3,9 @@
 // its parts' functions, so no cycle count is typed twice. Included inside module bodies.
 
 function integer inv_sqrt_latency(input integer nr_iters);
-    // normalise, seed ROM read, then three multiplies per Newton-Raphson iteration
-    inv_sqrt_latency = 2 + 3 * nr_iters;
+    // normalise, seed ROM read, then per Newton-Raphson iteration eight stages: round y,
+    // 2 y - y_h, q, round q, x q, round e, y e, y + y e / 2
+    inv_sqrt_latency = 2 + 8 * nr_iters;
 endfunction
 
 function integer norm3_latency(input integer nr_iters);
@@ -19,9 +20,13 @@ endfunction
 
 // Fixed latencies; not every including module uses all of them.
 /* verilator lint_off UNUSEDPARAM */
-localparam integer LAINE_KARRAS_LATENCY = 4;  // one xor-multiply per stage, four constants
-localparam integer PIXEL_SEED_LATENCY = 2;    // fmix32: two multiplies
+localparam integer CONSTANT_MULTIPLY_LATENCY = 2;  // digit groups, then their sum
+localparam integer LAINE_KARRAS_LATENCY = 4 * CONSTANT_MULTIPLY_LATENCY;  // four constants
+localparam integer PIXEL_SEED_LATENCY = 2 * CONSTANT_MULTIPLY_LATENCY;    // fmix32: two
 localparam integer SOBOL_LATENCY = 2;         // per-byte partial XORs, then their combination
+// the top's scrambled point (u0, u1): seeds, index shuffle, Sobol, per-dimension scramble
+localparam integer SCRAMBLED_POINT_LATENCY = PIXEL_SEED_LATENCY + LAINE_KARRAS_LATENCY
+                                           + SOBOL_LATENCY + LAINE_KARRAS_LATENCY;
 /* verilator lint_on UNUSEDPARAM */
 
 function integer ggx_vndf_latency(input integer nr_iters, input integer interp);
@@ -32,7 +37,6 @@ function integer ggx_vndf_latency(input integer nr_iters, input integer interp);
 endfunction
 
 function integer vndf_sampler_latency(input integer nr_iters, input integer interp);
-    // seeds, index shuffle, Sobol, per-dimension scramble, GGX core
-    vndf_sampler_latency = PIXEL_SEED_LATENCY + LAINE_KARRAS_LATENCY + SOBOL_LATENCY
-                         + LAINE_KARRAS_LATENCY + ggx_vndf_latency(nr_iters, interp);
+    // the scrambled point, then the GGX core
+    vndf_sampler_latency = SCRAMBLED_POINT_LATENCY + ggx_vndf_latency(nr_iters, interp);
 endfunction
