@@ -78,8 +78,13 @@ def fail_on_mismatch(settings: Settings, what: str, expected: np.ndarray, actual
 
 
 async def start(dut, has_reset: bool) -> None:
+    """Start the clock; a block with a reset (every AXI-Stream block) is reset for three cycles
+    with s_axis_tvalid and m_axis_tready driven low, as AXI4-Stream asks: an undriven tvalid
+    reads X on Icarus and puts an X beat into the valid pipeline the cycle reset ends."""
     cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
     if has_reset:
+        dut.s_axis_tvalid.value = 0
+        dut.m_axis_tready.value = 0
         dut.rst.value = 1
         for _ in range(3):
             await RisingEdge(dut.clk)
@@ -191,6 +196,12 @@ async def run_axis(dut, settings: Settings, beats: list[dict[str, int]], outputs
         dut.s_axis_tvalid.value = int(offering)
         dut.m_axis_tready.value = int(settings.rng.random() < ready_probability)
         await ReadOnly()
+        handshake = (dut.s_axis_tready.value, dut.m_axis_tvalid.value)
+        if not all(value.is_resolvable for value in handshake):
+            raise AssertionError(
+                f"s_axis_tready={handshake[0]} m_axis_tvalid={handshake[1]} at cycle {cycle}: "
+                f"a handshake signal is X or Z after reset; reproduce: {settings.repro}"
+            )
         if offering and dut.s_axis_tready.value == 1:
             in_cycles.append(cycle)
             sent += 1
@@ -203,7 +214,9 @@ async def run_axis(dut, settings: Settings, beats: list[dict[str, int]], outputs
         if cycle > limit:
             raise AssertionError(
                 f"stalled: {sent} of {len(beats)} requests accepted, {len(out_beats)} responses "
-                f"after {cycle} cycles; reproduce: {settings.repro}"
+                f"after {cycle} cycles (last request accepted at cycle "
+                f"{in_cycles[-1] if in_cycles else None}, last response at cycle "
+                f"{out_cycles[-1] if out_cycles else None}); reproduce: {settings.repro}"
             )
     return out_beats, in_cycles, out_cycles
 
