@@ -317,7 +317,10 @@ def norm3(v, config: SamplerConfig = PAPER_CONFIG, in_width: int = 32) -> np.nda
 
     Scale-invariant: the three components are first shifted together so that the largest has its
     leading one at bit 30, which keeps short vectors (|v| down to one LSB) as accurate as long
-    ones. The most negative input is saturated to its negation; v = 0 gives (0, 0, 1).
+    ones. The squares are x_wide x_narrow and the output x_wide times the inverse square root's
+    mantissa at mul_narrow - 1 bits, one DSP each: the wide operand sets the direction, the
+    narrow one only the length. The most negative input is saturated to its negation; v = 0
+    gives (0, 0, 1).
     """
     v = np.asarray(v, dtype=np.int64)
     return np.stack(_norm3(v[:, 0], v[:, 1], v[:, 2], config, in_width), axis=-1)
@@ -339,19 +342,22 @@ def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True)
         n = [c << left for c in components]
         for c in n:
             c >>= right
-    # |n| < 2^31, so the sum of squares is below 3 * 2^62: unsigned 64-bit (a view: the square
-    # of the two's complement pattern is the square mod 2^64, and it is below 2^64).
-    n_u = [c.view(np.uint64) for c in n]
-    sum_sq = n_u[0] * n_u[0]
-    sum_sq += n_u[1] * n_u[1]
-    sum_sq += n_u[2] * n_u[2]
-    sum_sq >>= np.uint64(33)
-    # x in [2^27, 3 * 2^29) unless v = 0, whose rows are overwritten below
-    mant, exponent = _inv_sqrt_top_bits(sum_sq.view(np.int64), config)
-    shift_out = 31 - exponent
-    half = np.int64(1 << 30) >> exponent  # 2^(shift_out - 1)
+    # each component rounded half up to a wide and a narrow signed operand (only 2^31 - 1
+    # rounds past the range and saturates); x_wide x_narrow >= 0, so the sum is below 2^(W+N)
+    w, b = config.mul_wide, config.mul_narrow
+    wide = [np.minimum(round_half_up(c, 32 - w), (1 << (w - 1)) - 1) for c in n]
+    sum_sq = wide[0] * np.minimum(round_half_up(n[0], 32 - b), (1 << (b - 1)) - 1)
+    sum_sq += wide[1] * np.minimum(round_half_up(n[1], 32 - b), (1 << (b - 1)) - 1)
+    sum_sq += wide[2] * np.minimum(round_half_up(n[2], 32 - b), (1 << (b - 1)) - 1)
+    sum_sq >>= w + b - 31  # the top 31 bits: x in [2^27, 3 * 2^29] unless v = 0
+    mant, exponent = _inv_sqrt_top_bits(sum_sq, config)
+    # the mantissa (Q2.30, in (1, 2]) rounded to b - 1 unsigned bits at 2^-(b - 2)
+    mant = _saturated_round(mant, 32 - b, b - 1)
+    # n mant >> (31 - exponent) at full width; n mant = wide mant 2^(64 - w - b) here
+    shift_out = w + b - 33 - exponent
+    half = np.int64(1 << (w + b - 34)) >> exponent  # 2^(shift_out - 1)
     out = []
-    for c in n:
+    for c in wide:
         c *= mant
         c += half
         c >>= shift_out

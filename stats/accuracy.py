@@ -72,15 +72,52 @@ def inv_sqrt_relative_bound(config: model.SamplerConfig) -> float:
     return error
 
 
-def norm3_component_bound(config: model.SamplerConfig) -> float:
-    """Bound on each |out_i - v_i / |v|| of fixed_norm3 (in units of 1.0).
-
-    The sum of squares (>= 2^60 after alignment) drops 33 bits: relative 2^-27, so 2^-28 on its
-    inverse square root; the inverse square root itself; truncating a wide input to 32 bits
-    moves each component by at most one LSB of a value >= 2^30 (2^-30, times sqrt 3 for the
-    direction); the output rounding is half an LSB of Q1.31.
+def _norm3_length_bound(config: model.SamplerConfig) -> float:
+    """Bound on the relative error of the common factor fixed_norm3 scales its wide components
+    by (|out| / |v| - 1 apart from the components' own rounding), w = mul_wide, b = mul_narrow:
+      each aligned component X (largest >= 1/2) rounded to w and b signed bits, off by at most
+      one LSB (half, or the saturation of 2^31 - 1): |a| <= 2^(1-w), |b| <= 2^(1-b); so
+      |sum X_w X_n - sum X^2| <= sqrt(3 S) (|a| + |b|) + 3 |a| |b| with S = sum X^2 >= 1/4,
+      relative 2 sqrt 3 (|a| + |b|) + 12 |a| |b|; the sum's top 31 bits (>= 2^27) drop 2^-27;
+      the inverse square root halves that (a relative d on S is (1 + d)^-1/2 - 1, at most
+      d / 2 / (1 - d)) and adds its own bound; its mantissa (in (1, 2]) rounded to b - 1 bits
+      at 2^-(b-2) is off by 2^-(b-1) relative (the saturation of 2 too).
     """
-    return 2.0**-28 + inv_sqrt_relative_bound(config) + np.sqrt(3) * ULP30 + 2.0**-32
+    w, b = config.mul_wide, config.mul_narrow
+    rounding_a, rounding_b = 2.0 ** (1 - w), 2.0 ** (1 - b)
+    sum_relative = (2.0 * np.sqrt(3.0) * (rounding_a + rounding_b) + 12.0 * rounding_a * rounding_b
+                    + 2.0**-27)
+    inverse = sum_relative / 2.0 / (1.0 - sum_relative)
+    factors = (1.0 + inverse) * (1.0 + inv_sqrt_relative_bound(config)) * (1.0 + 2.0 ** (1 - b))
+    return factors - 1.0
+
+
+def norm3_direction_bound(config: model.SamplerConfig) -> float:
+    """Bound (radians) on the angle between fixed_norm3's out and v. The common factor turns
+    nothing; what does: the wide operands' rounding and a 64-bit input's truncation to 32 bits,
+    each component off by at most 2^(1-w) + 2^-31 on a vector of length >= 1/2; the output's
+    rounding (sqrt 3 2^-32 on |out| >= 1 - L, L the length bound); and the saturation at
+    1 - 2^-31 of a component the length error pushed past it by d <= L + 2^-31, which only a
+    component within d of 1 can reach, so the others are at most sqrt(2 d) and the clip turns
+    the vector by at most sqrt(2 d) d / (1 - d)^2.
+    """
+    length = _norm3_length_bound(config)
+    turned_in = np.arcsin(2.0 * np.sqrt(3.0) * (2.0 ** (1 - config.mul_wide) + 2.0**-31))
+    rounded_out = np.arcsin(np.sqrt(3.0) * 2.0**-32 / (1.0 - length))
+    clip = length + 2.0**-31
+    return float(turned_in + rounded_out + np.sqrt(2.0 * clip) * clip / (1.0 - clip) ** 2)
+
+
+def norm3_component_bound(config: model.SamplerConfig) -> float:
+    """Bound on each |out_i - v_i / |v|| of fixed_norm3 (in units of 1.0): the common factor's
+    relative error (_norm3_length_bound) on a component of at most 1, plus the wide operand's
+    rounding (one LSB of 2^(1-w) on a largest component >= 1/2, so 2^(2-w) on the unit vector,
+    scaled by the factor), a wide input's truncation to 32 bits (one LSB of a value >= 2^30,
+    2^-30, times sqrt 3 for the direction) and the output rounding, half an LSB of Q1.31.
+    """
+    length = _norm3_length_bound(config)
+    return (length + 2.0 ** (2 - config.mul_wide) * (1.0 + length) + np.sqrt(3) * ULP30
+            + 2.0**-32)
 
 
 def sincos_bound(config: model.SamplerConfig) -> float:
@@ -109,8 +146,9 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
                plus one LSB; h_xy truncated at 2^-30, twice for the two terms)
     so |d(A h)| <= alpha (e_lut + e_fix) + e_fix, and the angle is at most
     asin(|d(A h)| / |A h|) (pi when the perturbation can reach the origin), plus the final
-    normalisation's sqrt 3 * norm3 bound. Where h cancels (u1 -> 1) |A h| is small and the
-    bound grows with it: that region is reported on its own, not hidden in a global tolerance.
+    normalisation's direction bound (its length error turns nothing). Where h cancels (u1 -> 1)
+    |A h| is small and the bound grows with it: that region is reported on its own, not hidden
+    in a global tolerance.
     """
     u0 = fixed_point.from_u32(u0_u32)
     u1 = fixed_point.from_u32(u1_u32)
@@ -132,13 +170,18 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     # s * norm3 / (2 (1 + ws_z)) (found by the coverage-driven sequence: alpha 0.0155, wi_z
     # -0.99998 measured 1.14 x the bound without this term)
     e_view = s * norm3 / (2.0 * np.maximum(1.0 + ws[:, 2], 1e-300))
-    e_fix = (np.sqrt(3.0) * norm3 + s_relative * s + e_view + 2.0**-31
+    # and through 1 + z = 1 - ws_z + (1 - u1)(1 + ws_z), whose change is -u1 d ws_z: as the view
+    # turns to +z and u1 -> 1, z -> -1 and s inherits d ws_z / (2 (1 + z)) relative (found when
+    # the narrowed norm3's length error grew d ws_z: alpha 0.63, wi 5 deg from +z, u1 = 0.9999
+    # measured 1.41 x the bound without this term)
+    e_pole = s * norm3 / (2.0 * np.maximum(1.0 + z, 1e-300))
+    e_fix = (np.sqrt(3.0) * norm3 + s_relative * s + e_view + e_pole + 2.0**-31
              + 2.0 * np.sqrt(2.0) * ULP30)
     perturbation = alpha * (e_lut + e_fix) + e_fix
     ratio = perturbation / np.maximum(stretched_h, 1e-300)
     with np.errstate(invalid="ignore"):
         angle = np.where(ratio < 1.0, np.arcsin(np.minimum(ratio, 1.0)), np.pi)
-    return np.minimum(angle + np.sqrt(3.0) * norm3, np.pi)
+    return np.minimum(angle + norm3_direction_bound(config), np.pi)
 
 
 def reference_undefined(wi_q31) -> np.ndarray:

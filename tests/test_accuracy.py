@@ -10,7 +10,7 @@ import pytest
 
 from sampler_uvm.dut import fixed_point, model, roms
 from sampler_uvm.sequences import stimulus
-from sampler_uvm.stats import accuracy
+from sampler_uvm.stats import accuracy, golden
 
 PAPER_INV_SQRT_ERROR = 1.5e-5  # the paper's reported worst absolute error (0.25 x^-0.5 output)
 
@@ -94,15 +94,20 @@ def test_norm3_within_bound_including_short_vectors(in_width, sampler_seed, figu
     v >>= rng.integers(0, in_width - 2, (n, 1))
     v = v[np.any(v != 0, axis=1)]
     exact = v / np.linalg.norm(v.astype(np.float64), axis=1, keepdims=True)
-    error = np.abs(fixed_point.from_q31(model.norm3(v, in_width=in_width)) - exact)
+    out = fixed_point.from_q31(model.norm3(v, in_width=in_width))
+    error = np.abs(out - exact)
+    turned = golden.angle_between(out, exact)
     length = np.linalg.norm(v.astype(np.float64), axis=1) / 2.0 ** (in_width - 1)
     short = length < 2.0**-24
     bound = accuracy.norm3_component_bound(model.PAPER_CONFIG)
+    direction_bound = accuracy.norm3_direction_bound(model.PAPER_CONFIG)
     figures.append(f"norm3 IN_WIDTH={in_width}: max component error {error.max():.3e} "
                    f"(vectors shorter than 2^-24 of full scale: {error[short].max():.3e}, "
-                   f"{short.sum()} of them), bound {bound:.3e}")
+                   f"{short.sum()} of them), bound {bound:.3e}; max angle to v {turned.max():.3e}"
+                   f" rad, bound {direction_bound:.3e}")
     assert short.sum() > 1000
     assert error.max() <= bound
+    assert turned.max() <= direction_bound
 
 
 @pytest.mark.parametrize("config_name", list(model.CONFIGS))

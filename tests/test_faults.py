@@ -39,6 +39,9 @@ class Run:
 
 RANDOM = Run()
 NO_HANDSHAKE = Run(checkers_off=("handshake",))
+# a tvalid that drops under backpressure is also a protocol violation in the same cycle; which
+# checker reports first is the order of subscription, so the handshake proof goes without it
+NO_PROTOCOL = Run(checkers_off=("protocol",))
 SMOKE = Run("SmokeTest", "none", "always", count=256)
 SMOKE_NO_HANDSHAKE = Run("SmokeTest", "none", "always", ("handshake",), count=256)
 SMOKE_ICARUS = Run("SmokeTest", "none", "always", count=256, simulator="icarus")
@@ -58,7 +61,8 @@ PROOFS = {
                             r"s_axis_tready high, the model says low: the skid buffer holds"),
     "scoreboard_lost_beat": ("skid_always_ready", NO_HANDSHAKE,
                              r"\d+ beat\(s\) lost \(or reordered\) before response"),
-    "handshake_tvalid_low": ("tvalid_flicker", RANDOM, r"m_axis_tvalid low, the model says high"),
+    "handshake_tvalid_low": ("tvalid_flicker", NO_PROTOCOL,
+                             r"m_axis_tvalid low, the model says high"),
     "protocol_tvalid_dropped": ("tvalid_flicker", NO_HANDSHAKE,
                                 r"tvalid dropped before its handshake"),
     "handshake_bubble_after_stall": (
@@ -93,7 +97,8 @@ PROOFS = {
                                r"tvalid=[xXzZ] tready=1 after reset \(expected 0 or 1\)"),
 }
 PROVEN_ELSEWHERE = {"combinational_ready": "tests/test_rtl.py::test_registered_ready_check_fires"}
-CONTROLS = {"random": RANDOM, "random_no_handshake": NO_HANDSHAKE, "smoke": SMOKE,
+CONTROLS = {"random": RANDOM, "random_no_handshake": NO_HANDSHAKE,
+            "random_no_protocol": NO_PROTOCOL, "smoke": SMOKE,
             "smoke_no_handshake": SMOKE_NO_HANDSHAKE, "resets": RESETS,
             "resets_no_handshake": RESETS_NO_HANDSHAKE,
             "resets_valid_in_reset": RESETS_VALID_IN_RESET, "smoke_icarus": SMOKE_ICARUS,

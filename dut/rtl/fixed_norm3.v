@@ -1,11 +1,14 @@
 // fixed_norm3: out = v / |v| in Q1.31 for a vector of signed IN_WIDTH-bit integers (any common
 // scale: normalisation is scale-invariant). The three components are shifted together until the
 // largest has its leading one at bit 30, so short vectors (down to one LSB) lose no precision;
-// this is what keeps h = c + ws accurate where it cancels as u1 -> 1. Then the sum of squares
-// (unsigned 64-bit, < 3 * 2^62) feeds fixed_inv_sqrt_newton and each component is scaled with
-// round-half-up and saturated to +-(1 - 2^-31). The most negative input is read as its
-// negation plus one; v = 0 gives (0, 0, 1).
-// Latency norm3_latency(NR_ITERS) = 4 + inv_sqrt_latency(NR_ITERS) cycles of ce.
+// this is what keeps h = c + ws accurate where it cancels as u1 -> 1. Each component is then
+// rounded half up to a MUL_WIDE and a MUL_NARROW signed operand: the squares x_wide x_narrow
+// and the scaling x_wide times the inverse square root's mantissa rounded to MUL_NARROW bits
+// are one DSP each. The wide operand alone sets the direction (2^-(W-1) of the largest
+// component); the narrow one only the length (|out| - 1 about 2^-(N-1)), a common factor that
+// leaves the direction alone. Outputs are rounded half up and saturated to +-(1 - 2^-31).
+// The most negative input is read as its negation plus one; v = 0 gives (0, 0, 1).
+// Latency norm3_latency(NR_ITERS) = 8 + inv_sqrt_latency(NR_ITERS) cycles of ce.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -94,82 +97,162 @@ always @(posedge clk) begin
     end
 end
 
-// stage 3: sum of squares, each below 2^62
-wire [63:0] x_sq = 64'(x_q2 * x_q2);
-wire [63:0] y_sq = 64'(y_q2 * y_q2);
-wire [63:0] z_sq = 64'(z_q2 * z_q2);
+// stage 3: each component rounded half up to a wide (MUL_WIDE) and a narrow (MUL_NARROW)
+// signed operand; only 2^31 - 1 rounds up past the range and saturates. Rounding, not
+// truncation: a truncated operand biases every product, and bias survives Monte Carlo.
+function signed [63:0] round_half_up(input signed [31:0] value, input integer bits);
+    reg signed [63:0] rounded;
+    begin
+        rounded = (64'(value) + (64'sd1 <<< (31 - bits))) >>> (32 - bits);
+        round_half_up = (rounded > (64'sd1 <<< (bits - 1)) - 64'sd1)
+                        ? (64'sd1 <<< (bits - 1)) - 64'sd1 : rounded;
+    end
+endfunction
 
-reg [63:0] sum_sq_q3;
-reg signed [31:0] x_q3, y_q3, z_q3;
+localparam integer SQUARE_WIDTH = MUL_WIDE + MUL_NARROW - 1;  // |x_wide x_narrow| <= 2^(W+N-2)
+localparam integer SUM_WIDTH = MUL_WIDE + MUL_NARROW;         // three squares < 2^(W+N)
+
+reg signed [MUL_WIDE-1:0] x_wide_q3, y_wide_q3, z_wide_q3;
+reg signed [MUL_NARROW-1:0] x_narrow_q3, y_narrow_q3, z_narrow_q3;
 reg zero_q3;
 reg [AUX_WIDTH-1:0] aux_q3;
 
 always @(posedge clk) begin
     if (ce) begin
-        sum_sq_q3 <= x_sq + y_sq + z_sq;
-        x_q3 <= x_q2;
-        y_q3 <= y_q2;
-        z_q3 <= z_q2;
+        x_wide_q3 <= MUL_WIDE'(round_half_up(x_q2, MUL_WIDE));
+        y_wide_q3 <= MUL_WIDE'(round_half_up(y_q2, MUL_WIDE));
+        z_wide_q3 <= MUL_WIDE'(round_half_up(z_q2, MUL_WIDE));
+        x_narrow_q3 <= MUL_NARROW'(round_half_up(x_q2, MUL_NARROW));
+        y_narrow_q3 <= MUL_NARROW'(round_half_up(y_q2, MUL_NARROW));
+        z_narrow_q3 <= MUL_NARROW'(round_half_up(z_q2, MUL_NARROW));
         zero_q3 <= zero_q2;
         aux_q3 <= aux_q2;
     end
 end
 
-// 1/sqrt of the sum's top 31 bits (Q1.31 value sum_sq / 2^64), the vector riding alongside
-localparam integer CARRY_WIDTH = 1 + 3 * 32 + AUX_WIDTH;
+// stage 4: the squares, one DSP each: x_wide x_narrow = x^2 to the narrow operand's rounding,
+// never negative (both roundings keep the sign or give 0)
+reg [SQUARE_WIDTH-1:0] x_sq_q4, y_sq_q4, z_sq_q4;
+
+always @(posedge clk) begin
+    if (ce) begin
+        x_sq_q4 <= SQUARE_WIDTH'(x_wide_q3 * x_narrow_q3);
+        y_sq_q4 <= SQUARE_WIDTH'(y_wide_q3 * y_narrow_q3);
+        z_sq_q4 <= SQUARE_WIDTH'(z_wide_q3 * z_narrow_q3);
+    end
+end
+
+// stage 5: their sum, at least 2^(W+N-4) since the largest |x| >= 2^30
+reg [SUM_WIDTH-1:0] sum_sq_q5;
+
+always @(posedge clk) begin
+    if (ce)
+        sum_sq_q5 <= SUM_WIDTH'(x_sq_q4) + SUM_WIDTH'(y_sq_q4) + SUM_WIDTH'(z_sq_q4);
+end
+
+// 1/sqrt of the sum's top 31 bits (Q1.31, in [2^27, 3 2^29]), then three stages past it
+// (named _p1.._p3): the mantissa rounded to a narrow operand, the products, their rounding.
+localparam integer INV_SQRT_LATENCY = inv_sqrt_latency(NR_ITERS);
 wire [31:0] inv_mant;
 wire [3:0] inv_exp;
-wire [CARRY_WIDTH-1:0] carry_out;
+wire inv_sqrt_aux_unused;
 
 fixed_inv_sqrt_newton #(
     .NR_ITERS(NR_ITERS),
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
-    .AUX_WIDTH(CARRY_WIDTH)
+    .AUX_WIDTH(1)
 ) inv_sqrt (
     .clk(clk),
     .ce(ce),
-    .in_x({1'b0, sum_sq_q3[63:33]}),
-    .in_aux({zero_q3, x_q3, y_q3, z_q3, aux_q3}),
+    .in_x({1'b0, sum_sq_q5[SUM_WIDTH-1 -: 31]}),
+    .in_aux(1'b0),
     .out_mant(inv_mant),
     .out_exp(inv_exp),
-    .out_aux(carry_out)
+    .out_aux(inv_sqrt_aux_unused)
 );
 
-wire zero_is = carry_out[CARRY_WIDTH-1];
-wire signed [31:0] x_is = carry_out[AUX_WIDTH + 64 +: 32];
-wire signed [31:0] y_is = carry_out[AUX_WIDTH + 32 +: 32];
-wire signed [31:0] z_is = carry_out[AUX_WIDTH +: 32];
-wire [AUX_WIDTH-1:0] aux_is = carry_out[AUX_WIDTH-1:0];
+// the wide components wait for the rounded mantissa (stage p1), the flags for the products
+// (stage p2), beside which they enter the output register
+localparam integer COMPONENTS_WIDTH = 3 * MUL_WIDE;
+wire [COMPONENTS_WIDTH-1:0] components_p1;
+wire zero_p2;
+wire [AUX_WIDTH-1:0] aux_p2;
 
-// stage 4: out = n * mant * 2^(exp - 31), rounded half up, saturated
-wire [5:0] out_shift = 6'd31 - {2'd0, inv_exp};
+delay_line #(.WIDTH(COMPONENTS_WIDTH), .DEPTH(2 + INV_SQRT_LATENCY + 1)) components_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data({x_wide_q3, y_wide_q3, z_wide_q3}),
+    .out_data(components_p1)
+);
 
-// |value| < 2^31 and inv_mant <= 2^31, so the product and its rounding fit 64 signed bits
-function signed [31:0] scale(input signed [31:0] value);
-    reg signed [63:0] product;
+delay_line #(.WIDTH(1 + AUX_WIDTH), .DEPTH(2 + INV_SQRT_LATENCY + 2)) flags_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data({zero_q3, aux_q3}),
+    .out_data({zero_p2, aux_p2})
+);
+
+// stage p1: the mantissa (Q2.30, in (1, 2]) rounded half up to MUL_NARROW - 1 unsigned bits at
+// 2^-(N-2); 2 exactly saturates one LSB below
+wire [63:0] mant_rounded = (64'(inv_mant) + (64'd1 << (31 - MUL_NARROW))) >> (32 - MUL_NARROW);
+reg [MUL_NARROW-2:0] mant_narrow_p1;
+reg [3:0] exp_p1;
+
+always @(posedge clk) begin
+    if (ce) begin
+        mant_narrow_p1 <= (mant_rounded >> (MUL_NARROW - 1)) != 64'd0
+                          ? {(MUL_NARROW - 1){1'b1}} : mant_rounded[MUL_NARROW-2:0];
+        exp_p1 <= inv_exp;
+    end
+end
+
+// stage p2: each wide component times the narrow mantissa, one DSP each
+localparam integer PRODUCT_WIDTH = MUL_WIDE + MUL_NARROW;
+wire signed [MUL_WIDE-1:0] x_wide_p1 = components_p1[2 * MUL_WIDE +: MUL_WIDE];
+wire signed [MUL_WIDE-1:0] y_wide_p1 = components_p1[MUL_WIDE +: MUL_WIDE];
+wire signed [MUL_WIDE-1:0] z_wide_p1 = components_p1[0 +: MUL_WIDE];
+wire signed [MUL_NARROW-1:0] mant_signed_p1 = $signed({1'b0, mant_narrow_p1});
+reg signed [PRODUCT_WIDTH-1:0] x_scaled_p2, y_scaled_p2, z_scaled_p2;
+reg [3:0] exp_p2;
+
+always @(posedge clk) begin
+    if (ce) begin
+        x_scaled_p2 <= x_wide_p1 * mant_signed_p1;
+        y_scaled_p2 <= y_wide_p1 * mant_signed_p1;
+        z_scaled_p2 <= z_wide_p1 * mant_signed_p1;
+        exp_p2 <= exp_p1;
+    end
+end
+
+// stage p3: out = x_wide 2^-(W-1) mant_narrow 2^-(N-2) 2^exp in Q1.31, rounded half up and
+// saturated to +-(1 - 2^-31); the shift is at least 1 since W + N >= 37 and exp <= 1 here
+wire [6:0] out_shift = 7'(PRODUCT_WIDTH - 33) - {3'd0, exp_p2};
+
+function signed [31:0] scale(input signed [PRODUCT_WIDTH-1:0] product);
+    reg signed [63:0] rounded;
     begin
-        product = 64'(value * $signed({1'b0, inv_mant})) + (64'sd1 <<< (out_shift - 6'd1));
-        product = product >>> out_shift;
-        if (product > 64'(ONE))
+        rounded = (64'(product) + (64'sd1 <<< (out_shift - 7'd1))) >>> out_shift;
+        if (rounded > 64'(ONE))
             scale = ONE;
-        else if (product < -64'(ONE))
+        else if (rounded < -64'(ONE))
             scale = -ONE;
         else
-            scale = product[31:0];
+            scale = rounded[31:0];
     end
 endfunction
 
 always @(posedge clk) begin
     if (ce) begin
-        out_x <= zero_is ? 32'sd0 : scale(x_is);
-        out_y <= zero_is ? 32'sd0 : scale(y_is);
-        out_z <= zero_is ? ONE : scale(z_is);
-        out_aux <= aux_is;
+        out_x <= zero_p2 ? 32'sd0 : scale(x_scaled_p2);
+        out_y <= zero_p2 ? 32'sd0 : scale(y_scaled_p2);
+        out_z <= zero_p2 ? ONE : scale(z_scaled_p2);
+        out_aux <= aux_p2;
     end
 end
 
-wire unused = &{1'b0, sum_sq_q3[32:0], LATENCY[0]};
+wire unused = &{1'b0, sum_sq_q5[SUM_WIDTH-32:0], inv_sqrt_aux_unused, mant_rounded[63:MUL_NARROW],
+                     LATENCY[0]};
 
 endmodule
 

@@ -9,8 +9,9 @@ function integer inv_sqrt_latency(input integer nr_iters);
 endfunction
 
 function integer norm3_latency(input integer nr_iters);
-    // saturate + leading bit, shift, sum of squares, inverse sqrt, scale + round
-    norm3_latency = 3 + inv_sqrt_latency(nr_iters) + 1;
+    // saturate + leading bit, shift, round operands, squares, sum, inverse sqrt, round the
+    // mantissa, scale, round + saturate
+    norm3_latency = 5 + inv_sqrt_latency(nr_iters) + 3;
 endfunction
 
 function integer sincos_latency(input integer interp);
