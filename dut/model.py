@@ -269,10 +269,11 @@ def round_half_up(value, drop: int):
     return (value + (1 << (drop - 1))) >> drop
 
 
-def _saturated_round(value, drop: int, bits: int):
-    """round_half_up to an unsigned bits-wide operand, saturating the one value that rounds up
-    to 2^bits."""
-    return np.minimum(round_half_up(value, drop), (1 << bits) - 1)
+def round_to_operand(value, drop: int, bits: int):
+    """round_half_up into a signed bits-wide operand (a multiplier port; unsigned values get
+    bits - 1): the value that rounds up past the largest saturates there. The callers' values
+    never fall below the smallest."""
+    return np.minimum(round_half_up(value, drop), (1 << (bits - 1)) - 1)
 
 
 # |1 - x y^2| stays below 2^-NEWTON_RESIDUAL_SCALE in every iteration (from the ROM seed's 1.5%:
@@ -293,12 +294,12 @@ def _newton_inv_sqrt(x_norm: np.ndarray, config: SamplerConfig) -> np.ndarray:
     y itself stays a full Q2.30 register. Scales are noted as 2^-k.
     """
     a, b = config.mul_wide - 1, config.mul_narrow - 1
-    x_wide = _saturated_round(x_norm, 31 - a, a)  # 2^-a
+    x_wide = round_to_operand(x_norm, 31 - a, a + 1)  # 2^-a
     y = roms.INV_SQRT_SEED_TABLE[x_norm >> (31 - roms.INV_SQRT_SEED_BITS)]
     for step in range(config.nr_iters):
         q_bits = 2 * b if step == config.nr_iters - 1 else b
-        y_narrow = _saturated_round(y, 31 - b, b)  # 2^-(b - 1)
-        y_wide = _saturated_round(y, 31 - a, a)  # 2^-(a - 1)
+        y_narrow = round_to_operand(y, 31 - b, b + 1)  # 2^-(b - 1)
+        y_wide = round_to_operand(y, 31 - a, a + 1)  # 2^-(a - 1)
         twice_y_less = round_half_up((y << 1) - (y_narrow << (31 - b)), 32 - a)  # 2^-(a - 2)
         q = y_narrow * twice_y_less  # 2^-(a + b - 3), below 4: a + b - 1 bits
         # 2^-(q_bits - 3): room up to 8, for a y that overshoots 2 (x near 1/4) must still see
@@ -345,14 +346,14 @@ def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True)
     # each component rounded half up to a wide and a narrow signed operand (only 2^31 - 1
     # rounds past the range and saturates); x_wide x_narrow >= 0, so the sum is below 2^(W+N)
     w, b = config.mul_wide, config.mul_narrow
-    wide = [np.minimum(round_half_up(c, 32 - w), (1 << (w - 1)) - 1) for c in n]
-    sum_sq = wide[0] * np.minimum(round_half_up(n[0], 32 - b), (1 << (b - 1)) - 1)
-    sum_sq += wide[1] * np.minimum(round_half_up(n[1], 32 - b), (1 << (b - 1)) - 1)
-    sum_sq += wide[2] * np.minimum(round_half_up(n[2], 32 - b), (1 << (b - 1)) - 1)
+    wide = [round_to_operand(c, 32 - w, w) for c in n]
+    sum_sq = wide[0] * round_to_operand(n[0], 32 - b, b)
+    sum_sq += wide[1] * round_to_operand(n[1], 32 - b, b)
+    sum_sq += wide[2] * round_to_operand(n[2], 32 - b, b)
     sum_sq >>= w + b - 31  # the top 31 bits: x in [2^27, 3 * 2^29] unless v = 0
     mant, exponent = _inv_sqrt_top_bits(sum_sq, config)
     # the mantissa (Q2.30, in (1, 2]) rounded to b - 1 unsigned bits at 2^-(b - 2)
-    mant = _saturated_round(mant, 32 - b, b - 1)
+    mant = round_to_operand(mant, 32 - b, b)
     # n mant >> (31 - exponent) at full width; n mant = wide mant 2^(64 - w - b) here
     shift_out = w + b - 33 - exponent
     half = np.int64(1 << (w + b - 34)) >> exponent  # 2^(shift_out - 1)
@@ -461,17 +462,27 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig,
     small = np.minimum(one_minus_z, one_plus_z)
     large = np.maximum(one_minus_z, one_plus_z)
     shift_even = (64 - bit_length(small)) & ~1
-    small_mant = (small << shift_even.view(np.uint64)) >> np.uint64(32)
-    large_mant = large >> np.uint64(32)
-    # x in [2^28, 2^31) except on the rim (small = 0), where s is set to 0 below
-    x_q31 = ((small_mant * large_mant) >> np.uint64(33)).view(np.int64)
+    small_mant = ((small << shift_even.view(np.uint64)) >> np.uint64(32)).view(np.int64)
+    large_mant = (large >> np.uint64(32)).view(np.int64)
+    # both mantissas (leading one at bit 31 or 30) rounded to unsigned w - 1 and b - 1 bits for
+    # one DSP; x, their product's top 31 bits, in [2^28, 2^31) except on the rim (small = 0),
+    # where s is set to 0 below
+    w, b = config.mul_wide, config.mul_narrow
+    x_q31 = round_to_operand(small_mant, 33 - w, w) * round_to_operand(large_mant, 33 - b, b)
+    x_q31 >>= w + b - 33
     mant, exponent = _inv_sqrt_top_bits(x_q31, config)
-    s = np.minimum((x_q31 * mant) >> (29 + (shift_even >> 1) - exponent), Q31_ONE)
+    # s = x / sqrt(x): x at 2^-(w - 1) times the mantissa at 2^-(b - 2), one DSP, then half the
+    # factor's even shift taken back and the exponent applied, rounded into Q1.31
+    s = round_to_operand(x_q31, 32 - w, w) * round_to_operand(mant, 32 - b, b)
+    s = np.minimum(round_half_up(s, w + b - 35 + (shift_even >> 1) - exponent), Q31_ONE)
     s[small == 0] = 0  # u1 = 0: the rim, s = 0
 
     cos_phi, sin_phi = sincos(u0, config)
-    h_x = ((s * cos_phi) >> 32) + (ws_x >> 1)  # 2^-30
-    h_y = ((s * sin_phi) >> 32) + (ws_y >> 1)
+    # s (2^-(w-1)) times cos and sin (2^-(b-1)), one DSP each, rounded to h at 2^-30: the cap
+    # radius takes the wide operand, since a narrowed cos errs only in proportion to s
+    s_wide = round_to_operand(s, 32 - w, w)
+    h_x = round_half_up(s_wide * round_to_operand(cos_phi, 32 - b, b), w + b - 32) + (ws_x >> 1)
+    h_y = round_half_up(s_wide * round_to_operand(sin_phi, 32 - b, b), w + b - 32) + (ws_y >> 1)
     # |g| < 2^62, so norm3's input saturation cannot act here and is skipped
     m = _norm3(alpha * h_x, alpha * h_y, (h_z >> np.uint64(2)).view(np.int64), config, 64,
                saturate=False)

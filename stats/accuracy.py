@@ -143,7 +143,8 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
       e_lut  = sqrt 2 * sincos_bound * s     (the azimuth table, times the cap radius s)
       e_fix  = |d ws| + |d s| + |d h|         (norm3 of the view: sqrt 3 * norm3 bound; s from
                its relative error, 2^-30 + 2^-31 + 2^-28 on s^2 halved plus the inverse sqrt,
-               plus one LSB; h_xy truncated at 2^-30, twice for the two terms)
+               plus one LSB; s and cos, sin rounded to their multiplier operands; h_xy
+               rounded at 2^-30, twice for the two terms)
     so |d(A h)| <= alpha (e_lut + e_fix) + e_fix, and the angle is at most
     asin(|d(A h)| / |A h|) (pi when the perturbation can reach the origin), plus the final
     normalisation's direction bound (its length error turns nothing). Where h cancels (u1 -> 1)
@@ -163,7 +164,13 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     stretched_h = np.linalg.norm(h * np.stack([alpha, alpha, np.ones_like(alpha)], -1), axis=-1)
 
     norm3 = norm3_component_bound(config)
-    s_relative = (ULP30 + 2.0**-31 + 2.0**-28) / 2.0 + inv_sqrt_relative_bound(config)
+    # s^2 from the factors' mantissas rounded to w - 1 and b - 1 bits (leading one at bit 30 or
+    # 31 of 32 and at bit 31: 2^(2-w) and 2^(1-b) relative), halved by the square root; then
+    # s = s^2 (>= 2^28 at 2^-31, rounded to w - 1 bits: 2^(3-w)) times the mantissa (b - 1
+    # bits of a value in (1, 2]: 2^(1-b))
+    w, b = config.mul_wide, config.mul_narrow
+    s_relative = ((ULP30 + 2.0**-31 + 2.0**-28 + 2.0 ** (2 - w) + 2.0 ** (1 - b)) / 2.0
+                  + inv_sqrt_relative_bound(config) + 2.0 ** (3 - w) + 2.0 ** (1 - b))
     e_lut = np.sqrt(2.0) * sincos_bound(config) * s
     # s^2 = u1 (1 + ws_z)(1 + z) inherits the relative error of 1 + ws_z, which norm3 knows only
     # to norm3 absolute: as the stretched view turns to -z, 1 + ws_z -> 0 and s loses precision
@@ -175,7 +182,10 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     # the narrowed norm3's length error grew d ws_z: alpha 0.63, wi 5 deg from +z, u1 = 0.9999
     # measured 1.41 x the bound without this term)
     e_pole = s * norm3 / (2.0 * np.maximum(1.0 + z, 1e-300))
-    e_fix = (np.sqrt(3.0) * norm3 + s_relative * s + e_view + e_pole + 2.0**-31
+    # s and (cos, sin) rounded to mul_wide and mul_narrow operands for their products: one LSB
+    # each at most (half, or a saturation), 2^(1-w) and 2^(1-b) s per component
+    e_trig = np.sqrt(2.0) * (2.0 ** (1 - w) + 2.0 ** (1 - b) * s)
+    e_fix = (np.sqrt(3.0) * norm3 + s_relative * s + e_view + e_pole + e_trig + 2.0**-31
              + 2.0 * np.sqrt(2.0) * ULP30)
     perturbation = alpha * (e_lut + e_fix) + e_fix
     ratio = perturbation / np.maximum(stretched_h, 1e-300)

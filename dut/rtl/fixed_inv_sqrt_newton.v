@@ -36,21 +36,6 @@ localparam integer A = MUL_WIDE - 1;    // unsigned operand bits, wide
 localparam integer B = MUL_NARROW - 1;  // unsigned operand bits, narrow
 localparam integer RESIDUAL_SCALE = 5;  // |e| < 2^-5 (dut/model.py NEWTON_RESIDUAL_SCALE)
 
-// value / 2^drop rounded half up, as a signed 64-bit value (drop >= 1)
-function signed [63:0] round_half_up(input signed [63:0] value, input integer drop);
-    round_half_up = (value + (64'sd1 <<< (drop - 1))) >>> drop;
-endfunction
-
-// the same for a non-negative value into an unsigned bits-wide operand: the one value that
-// rounds up to 2^bits saturates
-function [63:0] saturated_round(input [63:0] value, input integer drop, input integer bits);
-    reg [63:0] rounded;
-    begin
-        rounded = (value + (64'd1 << (drop - 1))) >> drop;
-        saturated_round = (rounded >> bits) != 64'd0 ? (64'd1 << bits) - 64'd1 : rounded;
-    end
-endfunction
-
 // stage 1: normalise by an even shift so the leading one sits at bit 30 or 29
 wire [31:0] x_positive = ($signed(in_x) > 32'sd0) ? in_x : 32'd1;
 wire [6:0] x_bit_length = bit_length64({32'd0, x_positive});
@@ -83,7 +68,7 @@ reg [AUX_WIDTH-1:0] aux_iter [0:NR_ITERS];
 always @(posedge clk) begin
     if (ce) begin
         y_iter[0] <= seed_rom[x_norm_q1[30:31-SEED_BITS]];
-        x_iter[0] <= A'(saturated_round(64'(x_norm_q1), 31 - A, A));
+        x_iter[0] <= A'(round_to_operand(64'(x_norm_q1), 31 - A, A + 1));
         exp_iter[0] <= exp_q1;
         aux_iter[0] <= aux_q1;
     end
@@ -156,8 +141,8 @@ generate
 
         always @(posedge clk) begin
             if (ce) begin
-                y_narrow_a <= B'(saturated_round(64'(y_iter[k]), 31 - B, B));
-                y_wide_a <= A'(saturated_round(64'(y_iter[k]), 31 - A, A));
+                y_narrow_a <= B'(round_to_operand(64'(y_iter[k]), 31 - B, B + 1));
+                y_wide_a <= A'(round_to_operand(64'(y_iter[k]), 31 - A, A + 1));
                 y_a <= y_iter[k];
                 x_a <= x_iter[k];
                 exp_a <= exp_iter[k];

@@ -100,15 +100,6 @@ end
 // stage 3: each component rounded half up to a wide (MUL_WIDE) and a narrow (MUL_NARROW)
 // signed operand; only 2^31 - 1 rounds up past the range and saturates. Rounding, not
 // truncation: a truncated operand biases every product, and bias survives Monte Carlo.
-function signed [63:0] round_half_up(input signed [31:0] value, input integer bits);
-    reg signed [63:0] rounded;
-    begin
-        rounded = (64'(value) + (64'sd1 <<< (31 - bits))) >>> (32 - bits);
-        round_half_up = (rounded > (64'sd1 <<< (bits - 1)) - 64'sd1)
-                        ? (64'sd1 <<< (bits - 1)) - 64'sd1 : rounded;
-    end
-endfunction
-
 localparam integer SQUARE_WIDTH = MUL_WIDE + MUL_NARROW - 1;  // |x_wide x_narrow| <= 2^(W+N-2)
 localparam integer SUM_WIDTH = MUL_WIDE + MUL_NARROW;         // three squares < 2^(W+N)
 
@@ -119,12 +110,15 @@ reg [AUX_WIDTH-1:0] aux_q3;
 
 always @(posedge clk) begin
     if (ce) begin
-        x_wide_q3 <= MUL_WIDE'(round_half_up(x_q2, MUL_WIDE));
-        y_wide_q3 <= MUL_WIDE'(round_half_up(y_q2, MUL_WIDE));
-        z_wide_q3 <= MUL_WIDE'(round_half_up(z_q2, MUL_WIDE));
-        x_narrow_q3 <= MUL_NARROW'(round_half_up(x_q2, MUL_NARROW));
-        y_narrow_q3 <= MUL_NARROW'(round_half_up(y_q2, MUL_NARROW));
-        z_narrow_q3 <= MUL_NARROW'(round_half_up(z_q2, MUL_NARROW));
+        x_wide_q3 <= MUL_WIDE'(round_to_operand(64'(x_q2), 32 - MUL_WIDE, MUL_WIDE));
+        y_wide_q3 <= MUL_WIDE'(round_to_operand(64'(y_q2), 32 - MUL_WIDE, MUL_WIDE));
+        z_wide_q3 <= MUL_WIDE'(round_to_operand(64'(z_q2), 32 - MUL_WIDE, MUL_WIDE));
+        x_narrow_q3 <= MUL_NARROW'(round_to_operand(64'(x_q2), 32 - MUL_NARROW,
+                                                         MUL_NARROW));
+        y_narrow_q3 <= MUL_NARROW'(round_to_operand(64'(y_q2), 32 - MUL_NARROW,
+                                                         MUL_NARROW));
+        z_narrow_q3 <= MUL_NARROW'(round_to_operand(64'(z_q2), 32 - MUL_NARROW,
+                                                         MUL_NARROW));
         zero_q3 <= zero_q2;
         aux_q3 <= aux_q2;
     end
@@ -193,16 +187,15 @@ delay_line #(.WIDTH(1 + AUX_WIDTH), .DEPTH(2 + INV_SQRT_LATENCY + 2)) flags_dela
     .out_data({zero_p2, aux_p2})
 );
 
-// stage p1: the mantissa (Q2.30, in (1, 2]) rounded half up to MUL_NARROW - 1 unsigned bits at
-// 2^-(N-2); 2 exactly saturates one LSB below
-wire [63:0] mant_rounded = (64'(inv_mant) + (64'd1 << (31 - MUL_NARROW))) >> (32 - MUL_NARROW);
+// stage p1: the mantissa (Q2.30, in (1, 2]) rounded half up to an unsigned MUL_NARROW - 1 bits
+// at 2^-(N-2); 2 exactly saturates one LSB below
 reg [MUL_NARROW-2:0] mant_narrow_p1;
 reg [3:0] exp_p1;
 
 always @(posedge clk) begin
     if (ce) begin
-        mant_narrow_p1 <= (mant_rounded >> (MUL_NARROW - 1)) != 64'd0
-                          ? {(MUL_NARROW - 1){1'b1}} : mant_rounded[MUL_NARROW-2:0];
+        mant_narrow_p1 <= (MUL_NARROW - 1)'(round_to_operand(64'(inv_mant), 32 - MUL_NARROW,
+                                                             MUL_NARROW));
         exp_p1 <= inv_exp;
     end
 end
@@ -232,7 +225,7 @@ wire [6:0] out_shift = 7'(PRODUCT_WIDTH - 33) - {3'd0, exp_p2};
 function signed [31:0] scale(input signed [PRODUCT_WIDTH-1:0] product);
     reg signed [63:0] rounded;
     begin
-        rounded = (64'(product) + (64'sd1 <<< (out_shift - 7'd1))) >>> out_shift;
+        rounded = round_half_up(64'(product), {25'd0, out_shift});
         if (rounded > 64'(ONE))
             scale = ONE;
         else if (rounded < -64'(ONE))
@@ -251,7 +244,7 @@ always @(posedge clk) begin
     end
 end
 
-wire unused = &{1'b0, sum_sq_q5[SUM_WIDTH-32:0], inv_sqrt_aux_unused, mant_rounded[63:MUL_NARROW],
+wire unused = &{1'b0, sum_sq_q5[SUM_WIDTH-32:0], inv_sqrt_aux_unused,
                      LATENCY[0]};
 
 endmodule

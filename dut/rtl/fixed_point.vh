@@ -18,3 +18,22 @@ function [31:0] reverse32(input [31:0] value);
             reverse32[i] = value[31 - i];
     end
 endfunction
+
+// value / 2^drop rounded half up, floor(value / 2^drop + 1/2), drop >= 1. Every narrowed
+// operand and result is rounded, not truncated: truncation biases each by half an LSB, and
+// bias does not average out under Monte Carlo.
+function signed [63:0] round_half_up(input signed [63:0] value, input integer drop);
+    round_half_up = (value + (64'sd1 <<< (drop - 1))) >>> drop;
+endfunction
+
+// round_half_up into a signed operand of `bits` bits (a multiplier port): a value that rounds
+// up past the largest saturates there; callers' values never fall below the smallest
+function signed [63:0] round_to_operand(input signed [63:0] value, input integer drop,
+                                        input integer bits);
+    reg signed [63:0] rounded;
+    begin
+        rounded = round_half_up(value, drop);
+        round_to_operand = (rounded > (64'sd1 <<< (bits - 1)) - 64'sd1)
+                           ? (64'sd1 <<< (bits - 1)) - 64'sd1 : rounded;
+    end
+endfunction

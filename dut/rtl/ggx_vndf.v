@@ -6,7 +6,8 @@
 //                                                          never cancels as u1 -> 1
 //   s = sqrt((1 - z)(1 + z)), 1 + z = 2 - (1 - z)           the smaller factor is exact and
 //                                                          normalised by an even shift
-//   h = (s cos 2 pi u0 + ws_x, s sin 2 pi u0 + ws_y, h_z)   2^-30 (|h| < 2)
+//   h = (s cos 2 pi u0 + ws_x, s sin 2 pi u0 + ws_y, h_z)   2^-30 (|h| < 2); s at MUL_WIDE,
+//                                                          cos and sin at MUL_NARROW bits
 //   m = norm3(alpha h_x, alpha h_y, h_z)                    2^-61, 64-bit components
 // Error (m = (0, 0, 1)): alpha <= 0, |wi| < 0.5, or (alpha wi_x, alpha wi_y, wi_z) all zero.
 // wi_z <= 0 is valid input. dut/model.py ggx_vndf() is the bit-exact reference.
@@ -145,11 +146,6 @@ wire [63:0] small_shifted = small_factor << shift_even;
 reg [31:0] small_mant_q3, large_mant_q3;
 reg [6:0] shift_even_q3;
 reg rim_q3;
-reg [63:0] h_z_q3;
-reg signed [31:0] ws_x_q3, ws_y_q3, alpha_q3;
-reg [31:0] u0_q3;
-reg error_q3;
-reg [AUX_WIDTH-1:0] aux_q3;
 
 always @(posedge clk) begin
     if (ce) begin
@@ -157,48 +153,51 @@ always @(posedge clk) begin
         large_mant_q3 <= large_factor[63:32];  // large_factor < 2^64 unless small_factor = 0 (the rim, s = 0)
         shift_even_q3 <= shift_even;
         rim_q3 <= (small_factor == 64'd0);
-        h_z_q3 <= h_z_q2;
-        ws_x_q3 <= ws_x_q2;
-        ws_y_q3 <= ws_y_q2;
-        alpha_q3 <= alpha_q2;
-        u0_q3 <= u0_q2;
-        error_q3 <= error_q2;
-        aux_q3 <= aux_q2;
     end
 end
 
-// ---- stage 4: the product's top 31 bits as a Q1.31 value for the inverse square root --------
-wire [63:0] s_sq_mant = small_mant_q3 * large_mant_q3;
-
-reg [31:0] s_sq_q4;
+// ---- stage 4: the factors rounded to a wide and a narrow unsigned operand ---------------------
+// (both mantissas have their leading one at bit 31 or 30, so each keeps its relative precision)
+reg [MUL_WIDE-2:0] small_wide_q4;
+reg [MUL_NARROW-2:0] large_narrow_q4;
 reg [6:0] shift_even_q4;
 reg rim_q4;
-reg [63:0] h_z_q4;
-reg signed [31:0] ws_x_q4, ws_y_q4, alpha_q4;
-reg [31:0] u0_q4;
-reg error_q4;
-reg [AUX_WIDTH-1:0] aux_q4;
 
 always @(posedge clk) begin
     if (ce) begin
-        s_sq_q4 <= {1'b0, s_sq_mant[63:33]};
+        small_wide_q4 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_q3), 33 - MUL_WIDE,
+                                                          MUL_WIDE));
+        large_narrow_q4 <= (MUL_NARROW - 1)'(round_to_operand(64'(large_mant_q3), 33 - MUL_NARROW,
+                                                              MUL_NARROW));
         shift_even_q4 <= shift_even_q3;
         rim_q4 <= rim_q3;
-        h_z_q4 <= h_z_q3;
-        ws_x_q4 <= ws_x_q3;
-        ws_y_q4 <= ws_y_q3;
-        alpha_q4 <= alpha_q3;
-        u0_q4 <= u0_q3;
-        error_q4 <= error_q3;
-        aux_q4 <= aux_q3;
     end
 end
 
-// ---- 1/sqrt(s^2 mantissa) ------------------------------------------------------------------
-localparam integer IS_CARRY = AUX_WIDTH + 1 + 32 + 32 + 32 + 32 + 64 + 1 + 7 + 32;
+// ---- stage 5: the product's top 31 bits as a Q1.31 value for the inverse square root --------
+localparam integer FACTORS_WIDTH = MUL_WIDE + MUL_NARROW - 2;  // small x large < 2^(W+N-2)
+wire [FACTORS_WIDTH-1:0] s_sq_product = small_wide_q4 * large_narrow_q4;
+
+reg [31:0] s_sq_q5;
+reg [6:0] shift_even_q5;
+reg rim_q5;
+
+always @(posedge clk) begin
+    if (ce) begin
+        s_sq_q5 <= {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
+        shift_even_q5 <= shift_even_q4;
+        rim_q5 <= rim_q4;
+    end
+end
+
+// ---- 1/sqrt(s^2 mantissa), then three stages (_s1.._s3) to s --------------------------------
+localparam integer INV_SQRT_LATENCY = inv_sqrt_latency(NR_ITERS);
+localparam integer IS_CARRY = 1 + 7 + 32;
 wire [31:0] inv_mant;
 wire [3:0] inv_exp;
-wire [IS_CARRY-1:0] is_carry;
+wire [31:0] s_sq_is;
+wire [6:0] shift_even_is;
+wire rim_is;
 
 fixed_inv_sqrt_newton #(
     .NR_ITERS(NR_ITERS),
@@ -208,47 +207,68 @@ fixed_inv_sqrt_newton #(
 ) sine_height (
     .clk(clk),
     .ce(ce),
-    .in_x(s_sq_q4),
-    .in_aux({aux_q4, error_q4, u0_q4, alpha_q4, ws_y_q4, ws_x_q4, h_z_q4, rim_q4,
-             shift_even_q4, s_sq_q4}),
+    .in_x(s_sq_q5),
+    .in_aux({rim_q5, shift_even_q5, s_sq_q5}),
     .out_mant(inv_mant),
     .out_exp(inv_exp),
-    .out_aux(is_carry)
+    .out_aux({rim_is, shift_even_is, s_sq_is})
 );
 
-wire [31:0] s_sq_is = is_carry[31:0];
-wire [6:0] shift_even_is = is_carry[38:32];
-wire rim_is = is_carry[39];
-wire [63:0] h_z_is = is_carry[103:40];
-wire signed [31:0] ws_x_is = is_carry[135:104];
-wire signed [31:0] ws_y_is = is_carry[167:136];
-wire signed [31:0] alpha_is = is_carry[199:168];
-wire [31:0] u0_is = is_carry[231:200];
-wire error_is = is_carry[232];
-wire [AUX_WIDTH-1:0] aux_is = is_carry[IS_CARRY-1:233];
+// the view, h_z, alpha, u0 and the flags wait from stage 2 to s (stage s3)
+localparam integer CAP_CARRY = AUX_WIDTH + 1 + 32 + 32 + 32 + 32 + 64;
+wire [63:0] h_z_s3;
+wire signed [31:0] ws_x_s3, ws_y_s3, alpha_s3;
+wire [31:0] u0_s3;
+wire error_s3;
+wire [AUX_WIDTH-1:0] aux_s3;
 
-// ---- stage 5: s = s^2 / sqrt(s^2), rescaled into Q1.31 ---------------------------------------
-wire [63:0] s_full = (s_sq_is * inv_mant) >> (7'd29 + {1'b0, shift_even_is[6:1]} - {3'd0, inv_exp});
-wire signed [31:0] s_value = (s_full > 64'(ONE)) ? ONE : s_full[31:0];
+delay_line #(.WIDTH(CAP_CARRY), .DEPTH(3 + INV_SQRT_LATENCY + 3)) cap_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data({aux_q2, error_q2, u0_q2, alpha_q2, ws_y_q2, ws_x_q2, h_z_q2}),
+    .out_data({aux_s3, error_s3, u0_s3, alpha_s3, ws_y_s3, ws_x_s3, h_z_s3})
+);
 
-reg signed [31:0] s_q5;
-reg [63:0] h_z_q5;
-reg signed [31:0] ws_x_q5, ws_y_q5, alpha_q5;
-reg [31:0] u0_q5;
-reg error_q5;
-reg [AUX_WIDTH-1:0] aux_q5;
+// ---- stage s1: s^2 and the mantissa rounded to a wide and a narrow operand, the shift that
+// undoes the factor's normalisation: s = s^2 / sqrt(s^2) ---------------------------------------
+reg [MUL_WIDE-2:0] s_sq_wide_s1;
+reg [MUL_NARROW-2:0] mant_narrow_s1;
+reg [6:0] s_shift_s1;
+reg rim_s1;
 
 always @(posedge clk) begin
     if (ce) begin
-        s_q5 <= rim_is ? 32'sd0 : s_value;
-        h_z_q5 <= h_z_is;
-        ws_x_q5 <= ws_x_is;
-        ws_y_q5 <= ws_y_is;
-        alpha_q5 <= alpha_is;
-        u0_q5 <= u0_is;
-        error_q5 <= error_is;
-        aux_q5 <= aux_is;
+        s_sq_wide_s1 <= (MUL_WIDE - 1)'(round_to_operand(64'(s_sq_is), 32 - MUL_WIDE, MUL_WIDE));
+        mant_narrow_s1 <= (MUL_NARROW - 1)'(round_to_operand(64'(inv_mant), 32 - MUL_NARROW,
+                                                             MUL_NARROW));
+        // s_sq 2^-(W-1) times mant 2^-(N-2) is 2^-(W+N-3); s in Q1.31 also takes back half the
+        // factor's even shift and applies the inverse square root's exponent
+        s_shift_s1 <= 7'(MUL_WIDE + MUL_NARROW - 35) + {1'b0, shift_even_is[6:1]}
+                      - {3'd0, inv_exp};
+        rim_s1 <= rim_is;
     end
+end
+
+// ---- stage s2: the product, one DSP -----------------------------------------------------------
+reg [FACTORS_WIDTH-1:0] s_product_s2;
+reg [6:0] s_shift_s2;
+reg rim_s2;
+
+always @(posedge clk) begin
+    if (ce) begin
+        s_product_s2 <= s_sq_wide_s1 * mant_narrow_s1;
+        s_shift_s2 <= s_shift_s1;
+        rim_s2 <= rim_s1;
+    end
+end
+
+// ---- stage s3: s rounded half up into Q1.31, saturated at 1 - 2^-31 --------------------------
+wire [63:0] s_rounded = 64'(round_half_up(64'(s_product_s2), {25'd0, s_shift_s2}));
+reg signed [31:0] s_s3;
+
+always @(posedge clk) begin
+    if (ce)
+        s_s3 <= rim_s2 ? 32'sd0 : (s_rounded > 64'(ONE)) ? ONE : s_rounded[31:0];
 end
 
 // ---- cos and sin of 2 pi u0 ------------------------------------------------------------------
@@ -263,8 +283,8 @@ sincos_lut #(
 ) azimuth (
     .clk(clk),
     .ce(ce),
-    .in_u(u0_q5),
-    .in_aux({aux_q5, error_q5, alpha_q5, ws_y_q5, ws_x_q5, h_z_q5, s_q5}),
+    .in_u(u0_s3),
+    .in_aux({aux_s3, error_s3, alpha_s3, ws_y_s3, ws_x_s3, h_z_s3, s_s3}),
     .out_cos(cos_phi),
     .out_sin(sin_phi),
     .out_aux(sc_carry)
@@ -278,39 +298,76 @@ wire signed [31:0] alpha_sc = sc_carry[191:160];
 wire error_sc = sc_carry[192];
 wire [AUX_WIDTH-1:0] aux_sc = sc_carry[SC_CARRY-1:193];
 
-// ---- stage 6: h_xy = s (cos, sin) + ws_xy at 2^-30 ----------------------------------------
-wire signed [63:0] s_cos = s_sc * cos_phi;
-wire signed [63:0] s_sin = s_sc * sin_phi;
-
-reg signed [31:0] h_x_q6, h_y_q6;
-reg [63:0] h_z_q6;
-reg signed [31:0] alpha_q6;
-reg error_q6;
-reg [AUX_WIDTH-1:0] aux_q6;
+// ---- stage 6: s rounded to a wide operand, cos and sin to narrow ones ---------------------
+// (the cap radius s, not the unit circle, carries the wide precision: a narrowed cos errs in
+// proportion to s, a narrowed s by its full LSB at the rim)
+localparam integer TRIG_WIDTH = MUL_WIDE + MUL_NARROW - 1;  // |s cos| < 2^(W+N-2)
+reg [MUL_WIDE-2:0] s_wide_q6;
+reg signed [MUL_NARROW-1:0] cos_narrow_q6, sin_narrow_q6;
 
 always @(posedge clk) begin
     if (ce) begin
-        h_x_q6 <= $signed(s_cos[63:32]) + (ws_x_sc >>> 1);  // signed throughout, or >>> is logical
-        h_y_q6 <= $signed(s_sin[63:32]) + (ws_y_sc >>> 1);
-        h_z_q6 <= h_z_sc;
-        alpha_q6 <= alpha_sc;
-        error_q6 <= error_sc;
-        aux_q6 <= aux_sc;
+        s_wide_q6 <= (MUL_WIDE - 1)'(round_to_operand(64'(s_sc), 32 - MUL_WIDE, MUL_WIDE));
+        cos_narrow_q6 <= MUL_NARROW'(round_to_operand(64'(cos_phi), 32 - MUL_NARROW, MUL_NARROW));
+        sin_narrow_q6 <= MUL_NARROW'(round_to_operand(64'(sin_phi), 32 - MUL_NARROW, MUL_NARROW));
     end
 end
 
-// ---- stage 7: unstretch, g = (alpha h_x, alpha h_y, h_z) at 2^-61 ----------------------------
-reg signed [63:0] g_x_q7, g_y_q7, g_z_q7;
-reg error_q7;
-reg [AUX_WIDTH-1:0] aux_q7;
+// ---- stage 7: s cos and s sin at 2^-(W+N-2), one DSP each -----------------------------------
+reg signed [TRIG_WIDTH-1:0] s_cos_q7, s_sin_q7;
 
 always @(posedge clk) begin
     if (ce) begin
-        g_x_q7 <= alpha_q6 * h_x_q6;
-        g_y_q7 <= alpha_q6 * h_y_q6;
-        g_z_q7 <= {2'b00, h_z_q6[63:2]};
-        error_q7 <= error_q6;
-        aux_q7 <= aux_q6;
+        s_cos_q7 <= $signed({1'b0, s_wide_q6}) * cos_narrow_q6;
+        s_sin_q7 <= $signed({1'b0, s_wide_q6}) * sin_narrow_q6;
+    end
+end
+
+// the view, h_z, alpha and the flags wait beside stages 6 and 7
+localparam integer H_CARRY = AUX_WIDTH + 1 + 32 + 64 + 32 + 32;
+wire signed [31:0] ws_x_q7, ws_y_q7, alpha_q7;
+wire [63:0] h_z_q7;
+wire error_q7;
+wire [AUX_WIDTH-1:0] aux_q7;
+
+delay_line #(.WIDTH(H_CARRY), .DEPTH(2)) trig_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data({aux_sc, error_sc, alpha_sc, h_z_sc, ws_y_sc, ws_x_sc}),
+    .out_data({aux_q7, error_q7, alpha_q7, h_z_q7, ws_y_q7, ws_x_q7})
+);
+
+// ---- stage 8: h_xy = s (cos, sin) + ws_xy at 2^-30, the products rounded half up -----------
+reg signed [31:0] h_x_q8, h_y_q8;
+reg [63:0] h_z_q8;
+reg signed [31:0] alpha_q8;
+reg error_q8;
+reg [AUX_WIDTH-1:0] aux_q8;
+
+always @(posedge clk) begin
+    if (ce) begin
+        // signed throughout, or >>> is logical
+        h_x_q8 <= 32'(round_half_up(64'(s_cos_q7), TRIG_WIDTH - 31)) + (ws_x_q7 >>> 1);
+        h_y_q8 <= 32'(round_half_up(64'(s_sin_q7), TRIG_WIDTH - 31)) + (ws_y_q7 >>> 1);
+        h_z_q8 <= h_z_q7;
+        alpha_q8 <= alpha_q7;
+        error_q8 <= error_q7;
+        aux_q8 <= aux_q7;
+    end
+end
+
+// ---- stage 9: unstretch, g = (alpha h_x, alpha h_y, h_z) at 2^-61 ----------------------------
+reg signed [63:0] g_x_q9, g_y_q9, g_z_q9;
+reg error_q9;
+reg [AUX_WIDTH-1:0] aux_q9;
+
+always @(posedge clk) begin
+    if (ce) begin
+        g_x_q9 <= alpha_q8 * h_x_q8;
+        g_y_q9 <= alpha_q8 * h_y_q8;
+        g_z_q9 <= {2'b00, h_z_q8[63:2]};
+        error_q9 <= error_q8;
+        aux_q9 <= aux_q8;
     end
 end
 
@@ -327,17 +384,17 @@ fixed_norm3 #(
 ) half_vector (
     .clk(clk),
     .ce(ce),
-    .in_x(g_x_q7),
-    .in_y(g_y_q7),
-    .in_z(g_z_q7),
-    .in_aux({aux_q7, error_q7}),
+    .in_x(g_x_q9),
+    .in_y(g_y_q9),
+    .in_z(g_z_q9),
+    .in_aux({aux_q9, error_q9}),
     .out_x(m_x),
     .out_y(m_y),
     .out_z(m_z),
     .out_aux(m_carry)
 );
 
-// ---- stage 8: a bad request answers (0, 0, 1) ------------------------------------------------
+// ---- stage 10: a bad request answers (0, 0, 1) ------------------------------------------------
 always @(posedge clk) begin
     if (ce) begin
         out_m_x <= m_carry[0] ? 32'sd0 : m_x;
@@ -350,8 +407,8 @@ end
 
 // bits dropped by the floor shifts above, and those beyond each value's proven bound
 wire unused = &{1'b0, alpha_wi_x[63], alpha_wi_x[30:0], alpha_wi_y[63], alpha_wi_y[30:0],
-                large_factor[64], large_factor[31:0], small_shifted[31:0], s_sq_mant[32:0],
-                shift_even_is[0], s_full[63:32], s_cos[31:0], s_sin[31:0], h_z_q6[1:0],
+                large_factor[64], large_factor[31:0], small_shifted[31:0],
+                s_sq_product[FACTORS_WIDTH-32:0], shift_even_is[0], s_rounded[63:32], h_z_q8[1:0],
                 LATENCY[0]};
 
 endmodule
