@@ -400,8 +400,20 @@ def sincos(u_u32, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, np.
 # GGX visible-normal sampling
 
 
-def _stretched_view(alpha_q31, wi_q31):
-    """Stage 1 of ggx_vndf: v = (alpha wi_x, alpha wi_y, wi_z) as components, and the error."""
+def _alpha_operand(alpha_q31, config: SamplerConfig):
+    """alpha = mant 2^-(mul_narrow - 1) 2^-shift with mant rounded to an unsigned mul_narrow - 1
+    bits after normalising (leading one at bit 30): the stretch needs alpha's relative precision,
+    which a fixed-point alpha loses as it gets small. alpha <= 0 (an error) is read as 1."""
+    alpha = np.maximum(np.asarray(alpha_q31, dtype=np.int64), 1)
+    shift = 31 - _bit_length_below_2_53(alpha)
+    b = config.mul_narrow
+    return round_to_operand(alpha << shift, 32 - b, b), shift
+
+
+def _stretched_view(alpha_q31, wi_q31, config: SamplerConfig):
+    """Stages 1-4 of ggx_vndf: v = (alpha wi_x, alpha wi_y, wi_z) as components, the error, and
+    alpha as (mant, shift). alpha wi is one DSP: alpha's mantissa (narrow) times wi rounded to
+    the wide operand, rounded half up into Q1.31."""
     alpha = np.asarray(alpha_q31, dtype=np.int64)
     wi_x, wi_y, wi_z = np.ascontiguousarray(np.asarray(wi_q31, dtype=np.int64).T)
     # Each square < 2^62, the sum < 3 * 2^62: unsigned 64-bit (squares of the two's complement
@@ -411,22 +423,25 @@ def _stretched_view(alpha_q31, wi_q31):
     sum_sq += sq[1] * sq[1]
     sum_sq += sq[2] * sq[2]
     too_short = sum_sq < np.uint64(1 << 60)
-    v_x = alpha * wi_x
-    v_x >>= 31
-    v_y = alpha * wi_y
-    v_y >>= 31
+    mant, shift = _alpha_operand(alpha, config)
+    w, b = config.mul_wide, config.mul_narrow
+    # mant 2^-(b - 1) 2^-shift times wi 2^-(w - 1), into Q1.31
+    drop = w + b - 33 + shift
+    v_x = round_half_up(mant * round_to_operand(wi_x, 32 - w, w), drop)
+    v_y = round_half_up(mant * round_to_operand(wi_y, 32 - w, w), drop)
     error = (alpha <= 0) | too_short | ((v_x | v_y | wi_z) == 0)
     if error.any():  # a bad request continues as the normal view, keeping the datapath defined
         v_x[error] = 0
         v_y[error] = 0
         wi_z = np.where(error, Q31_ONE, wi_z)
-    return (v_x, v_y, wi_z), error
+    return (v_x, v_y, wi_z), error, (mant, shift)
 
 
-def ggx_vndf_error(alpha_q31, wi_q31) -> np.ndarray:
-    """The error flag axis_ggx_vndf raises: alpha <= 0, |wi| < 0.5, or alpha * wi_xy and wi_z
-    all zero (alpha too small for a grazing view to stretch into a direction)."""
-    return _stretched_view(alpha_q31, wi_q31)[1]
+def ggx_vndf_error(alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG) -> np.ndarray:
+    """The error flag axis_ggx_vndf raises: alpha <= 0, |wi| < 0.5, or alpha * wi_xy (rounded
+    to Q1.31 by the datapath's widths) and wi_z all zero (alpha too small for a grazing view to
+    stretch into a direction)."""
+    return _stretched_view(alpha_q31, wi_q31, config)[1]
 
 
 def ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG):
@@ -445,7 +460,7 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig,
     u0 = _u32(u0_u32)
     u1 = np.asarray(u1_u32).astype(np.uint64)
     alpha = np.asarray(alpha_q31, dtype=np.int64)
-    v, error = _stretched_view(alpha, wi_q31)
+    v, error, (alpha_mant, alpha_shift) = _stretched_view(alpha, wi_q31, config)
     # alpha < 1 keeps alpha wi_xy above -2^31, so only wi_z can need norm3's saturation
     v_x, v_y, v_z = v
     ws_x, ws_y, ws_z = _norm3(v_x, v_y, np.maximum(v_z, -Q31_ONE), config, 32, saturate=False)
@@ -483,9 +498,13 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig,
     s_wide = round_to_operand(s, 32 - w, w)
     h_x = round_half_up(s_wide * round_to_operand(cos_phi, 32 - b, b), w + b - 32) + (ws_x >> 1)
     h_y = round_half_up(s_wide * round_to_operand(sin_phi, 32 - b, b), w + b - 32) + (ws_y >> 1)
-    # |g| < 2^62, so norm3's input saturation cannot act here and is skipped
-    m = _norm3(alpha * h_x, alpha * h_y, (h_z >> np.uint64(2)).view(np.int64), config, 64,
-               saturate=False)
+    # g = (alpha h_x, alpha h_y, h_z) at 2^-61: alpha's mantissa times h rounded to the wide
+    # operand (2^-(w - 2)) is at 2^-(w + b - 3) 2^-shift; |g| < 2^62, so norm3's input
+    # saturation cannot act here and is skipped
+    up = 65 - w - b  # one more than the scale needs, for rounding by shift + 1
+    g_x = round_half_up((alpha_mant * round_to_operand(h_x, 32 - w, w)) << up, alpha_shift + 1)
+    g_y = round_half_up((alpha_mant * round_to_operand(h_y, 32 - w, w)) << up, alpha_shift + 1)
+    m = _norm3(g_x, g_y, (h_z >> np.uint64(2)).view(np.int64), config, 64, saturate=False)
     out = np.empty((len(u0), 3), dtype=np.int32) if out is None else out
     for axis in range(3):
         out[:, axis] = m[axis]

@@ -215,7 +215,7 @@ class PortLevel:
         if self.u_given:
             m = model.ggx_vndf(columns["u0"], columns["u1"], columns["alpha"], columns["wi"],
                                config)
-            error = model.ggx_vndf_error(columns["alpha"], columns["wi"])
+            error = model.ggx_vndf_error(columns["alpha"], columns["wi"], config)
         else:
             m, error = model.sample(columns["sample_index"], columns["pixel_id"],
                                     columns["alpha"], columns["wi"], config)

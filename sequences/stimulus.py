@@ -22,8 +22,9 @@ ALPHA_CORNERS = np.array([1, 2, 1 << 10, int(1e-4 * 2**31), int(0.01 * 2**31), 1
                           int(0.99 * 2**31), Q31_ONE], dtype=np.int64)
 # (alpha, wi) pairs at the input's extremes and the error predicates' exact edges: view
 # components at -2^31 and 2^31 - 1, |wi| exactly 0.5 (valid) and one LSB below (error), alpha 1
-# whose stretched view rounds to zero (error) beside alpha 2 whose does not, alpha 0, -1 and
-# -2^31, and views exactly along -z (valid; no float64 reference, see stats/accuracy.py)
+# whose stretched view rounds to zero (0.375 LSB: error) beside alpha 1 at exactly half an LSB
+# (rounds up: valid) and alpha 2, alpha 0, -1 and -2^31, and views exactly along -z (valid; no
+# float64 reference, see stats/accuracy.py)
 _MIN, _HALF = -(1 << 31), 1 << 30
 BOUNDARY_PAIRS = [
     (_HALF, [_MIN, 0, 0]), (_HALF, [0, _MIN, 0]), (_HALF, [0, 0, _MIN]),
@@ -31,7 +32,7 @@ BOUNDARY_PAIRS = [
     (Q31_ONE, [_MIN, Q31_ONE, _MIN]),
     (Q31_ONE, [0, 0, _MIN]), (1, [_MIN, _MIN, 0]),
     (_HALF, [0, 0, _HALF]), (_HALF, [0, 0, _HALF - 1]), (_HALF, [0, _HALF, 0]),
-    (1, [Q31_ONE, 0, 0]), (2, [_HALF, 0, 0]), (1, [0, Q31_ONE, 0]), (2, [0, _HALF, 0]),
+    (1, [3 << 28, 3 << 28, 0]), (2, [_HALF, 0, 0]), (1, [0, _HALF, 0]), (2, [0, _HALF, 0]),
     (0, [0, 0, Q31_ONE]), (1, [0, 0, Q31_ONE]), (-1, [0, 0, Q31_ONE]), (_MIN, [0, 0, Q31_ONE]),
     (Q31_ONE, [0, 0, Q31_ONE]),
 ]

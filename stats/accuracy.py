@@ -163,12 +163,21 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     h = np.stack([s * np.cos(phi), s * np.sin(phi), z], -1) + ws
     stretched_h = np.linalg.norm(h * np.stack([alpha, alpha, np.ones_like(alpha)], -1), axis=-1)
 
-    norm3 = norm3_component_bound(config)
+    w, b = config.mul_wide, config.mul_narrow
+    # alpha wi: alpha's mantissa rounded to b - 1 bits (relative 2^(1-b), the same for both
+    # components), wi to w bits (2^(1-w) each), the product rounded half up to Q1.31 (2^-32):
+    # |d v| on |v| = |(alpha wi_xy, wi_z)|, which turns the normalised view by at most 2 |d v|/|v|
+    alpha_relative = 2.0 ** (1 - b)
+    wi_xy = np.linalg.norm(wi[:, :2], axis=-1)
+    d_v = (alpha * wi_xy * alpha_relative
+           + np.sqrt(2.0) * (alpha * 2.0 ** (1 - w) * (1.0 + alpha_relative) + 2.0**-32))
+    v_length = np.linalg.norm(wi * np.stack([alpha, alpha, np.ones_like(alpha)], -1), axis=-1)
+    # each component of the view's error: norm3's, plus the stretch's turn
+    norm3 = norm3_component_bound(config) + 2.0 * d_v / np.maximum(v_length, 1e-300)
     # s^2 from the factors' mantissas rounded to w - 1 and b - 1 bits (leading one at bit 30 or
     # 31 of 32 and at bit 31: 2^(2-w) and 2^(1-b) relative), halved by the square root; then
     # s = s^2 (>= 2^28 at 2^-31, rounded to w - 1 bits: 2^(3-w)) times the mantissa (b - 1
     # bits of a value in (1, 2]: 2^(1-b))
-    w, b = config.mul_wide, config.mul_narrow
     s_relative = ((ULP30 + 2.0**-31 + 2.0**-28 + 2.0 ** (2 - w) + 2.0 ** (1 - b)) / 2.0
                   + inv_sqrt_relative_bound(config) + 2.0 ** (3 - w) + 2.0 ** (1 - b))
     e_lut = np.sqrt(2.0) * sincos_bound(config) * s
@@ -187,7 +196,12 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     e_trig = np.sqrt(2.0) * (2.0 ** (1 - w) + 2.0 ** (1 - b) * s)
     e_fix = (np.sqrt(3.0) * norm3 + s_relative * s + e_view + e_pole + e_trig + 2.0**-31
              + 2.0 * np.sqrt(2.0) * ULP30)
-    perturbation = alpha * (e_lut + e_fix) + e_fix
+    # alpha h: alpha's mantissa (relative 2^(1-b)) times h_xy rounded to w bits at 2^-(w-2)
+    # (2^(2-w) each at most), g rounded at 2^-61
+    e_unstretch = (alpha * (np.linalg.norm(h[:, :2], axis=-1) * alpha_relative
+                            + np.sqrt(2.0) * 2.0 ** (2 - w) * (1.0 + alpha_relative))
+                   + np.sqrt(2.0) * 2.0**-62)
+    perturbation = alpha * (e_lut + e_fix) + e_fix + e_unstretch
     ratio = perturbation / np.maximum(stretched_h, 1e-300)
     with np.errstate(invalid="ignore"):
         angle = np.where(ratio < 1.0, np.arcsin(np.minimum(ratio, 1.0)), np.pi)

@@ -147,7 +147,7 @@ def test_ggx_vndf_within_derived_bound(config_name, sampler_seed, figures):
     # a dense slice of the cancellation region, which uniform u1 would hardly visit
     req["u1"][-n // 8:] = (1 << 32) - rng.integers(1, 1 << 22, n // 8, dtype=np.uint64)
     undefined = accuracy.reference_undefined(req["wi"])
-    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"]) & ~undefined
+    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"], config) & ~undefined
     req = {k: v[valid] for k, v in req.items()}
     m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], config)
     error = accuracy.ggx_angle_error(req["u0"], req["u1"], req["alpha"], req["wi"], m)
@@ -187,7 +187,7 @@ def test_ggx_vndf_bound_where_the_stretched_view_turns_to_minus_z(config_name, s
            "wi": wi}
     for key, value in ANTIPARALLEL_FIND.items():
         req[key][0] = value
-    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"])
+    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"], config)
     req = {k: v[valid] for k, v in req.items()}
     m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], config)
     error = accuracy.ggx_angle_error(req["u0"], req["u1"], req["alpha"], req["wi"], m)

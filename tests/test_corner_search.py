@@ -50,7 +50,7 @@ def _bound_search(config: model.SamplerConfig, search_seed: int, bound_scale: fl
         wi = _view_q31(theta, phi, length)[None, :]
         u0_a, u1_a = np.array([u0], dtype=np.uint64), np.array([u1], dtype=np.uint64)
         alpha = np.array([alpha_q31], dtype=np.int64)
-        if model.ggx_vndf_error(alpha, wi)[0]:
+        if model.ggx_vndf_error(alpha, wi, config)[0]:
             return  # flagged requests answer (0, 0, 1); test_rtl checks that
         m = model.ggx_vndf(u0_a, u1_a, alpha, wi, config)
         error = accuracy.ggx_angle_error(u0_a, u1_a, alpha, wi, m)[0]

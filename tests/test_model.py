@@ -145,9 +145,11 @@ def test_golden_caps_matches_reference_vectors(vectors):
 
 
 def test_sample_error_requests_answer_unit_z():
+    """alpha <= 0, |wi| < 0.5, and a grazing view whose stretch rounds to zero (alpha 2^-31
+    times 0.375: below half an LSB) are errors; a view exactly along -z is not."""
     alpha = np.array([0, -5, 1 << 30, 1 << 30, 1 << 30, 1], dtype=np.int64)
     wi = np.array([[0, 0, model.Q31_ONE], [0, 0, model.Q31_ONE], [0, 0, 0],
-                   [0, int(0.3 * 2**31), 0], [0, 0, -model.Q31_ONE], [1 << 30, 0, 0]])
+                   [0, int(0.3 * 2**31), 0], [0, 0, -model.Q31_ONE], [3 << 28, 3 << 28, 0]])
     m, error = model.sample(np.arange(6), np.zeros(6), alpha, wi)
     assert error.tolist() == [True, True, True, True, False, True]
     assert np.all(m[error] == model.UNIT_Z_Q31)

@@ -219,16 +219,24 @@ always @(posedge clk) begin
 end
 
 // stage p3: out = x_wide 2^-(W-1) mant_narrow 2^-(N-2) 2^exp in Q1.31, rounded half up and
-// saturated to +-(1 - 2^-31); the shift is at least 1 since W + N >= 37 and exp <= 1 here
-wire [6:0] out_shift = 7'(PRODUCT_WIDTH - 33) - {3'd0, exp_p2};
+// saturated to +-(1 - 2^-31). The sum of squares is at least 2^27, so exp is 0 or 1 and the
+// rounding shift W + N - 33 - exp one of two: a mux, a short add (round half up is
+// (p >> (d - 1) + 1) >> 1) and bit tests for the saturation, not a barrel shift, a 64-bit add
+// and two compares (that chain bound the block at 51 MHz)
+localparam integer OUT_SHIFT = PRODUCT_WIDTH - 33;  // exp = 0; at least 4 since W + N >= 37
+localparam integer HALVES_WIDTH = PRODUCT_WIDTH - OUT_SHIFT + 2;  // 35 bits, signed
 
-function signed [31:0] scale(input signed [PRODUCT_WIDTH-1:0] product);
-    reg signed [63:0] rounded;
+function signed [31:0] scale(input signed [PRODUCT_WIDTH-1:0] product, input exp_is_one);
+    reg signed [HALVES_WIDTH-1:0] halves, rounded;
     begin
-        rounded = round_half_up(64'(product), {25'd0, out_shift});
-        if (rounded > 64'(ONE))
+        halves = exp_is_one ? HALVES_WIDTH'(product >>> (OUT_SHIFT - 2))
+                            : HALVES_WIDTH'(product >>> (OUT_SHIFT - 1));
+        rounded = (halves + 1) >>> 1;
+        // rounded > ONE or < -ONE: the bits above 31 not all equal to the sign, or exactly -2^31
+        if (!rounded[HALVES_WIDTH-1] && |rounded[HALVES_WIDTH-2:31])
             scale = ONE;
-        else if (rounded < -64'(ONE))
+        else if (rounded[HALVES_WIDTH-1]
+                 && (!(&rounded[HALVES_WIDTH-2:31]) || rounded[30:0] == 31'd0))
             scale = -ONE;
         else
             scale = rounded[31:0];
@@ -237,14 +245,14 @@ endfunction
 
 always @(posedge clk) begin
     if (ce) begin
-        out_x <= zero_p2 ? 32'sd0 : scale(x_scaled_p2);
-        out_y <= zero_p2 ? 32'sd0 : scale(y_scaled_p2);
-        out_z <= zero_p2 ? ONE : scale(z_scaled_p2);
+        out_x <= zero_p2 ? 32'sd0 : scale(x_scaled_p2, exp_p2[0]);
+        out_y <= zero_p2 ? 32'sd0 : scale(y_scaled_p2, exp_p2[0]);
+        out_z <= zero_p2 ? ONE : scale(z_scaled_p2, exp_p2[0]);
         out_aux <= aux_p2;
     end
 end
 
-wire unused = &{1'b0, sum_sq_q5[SUM_WIDTH-32:0], inv_sqrt_aux_unused,
+wire unused = &{1'b0, sum_sq_q5[SUM_WIDTH-32:0], inv_sqrt_aux_unused, exp_p2[3:1],
                      LATENCY[0]};
 
 endmodule

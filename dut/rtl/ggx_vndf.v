@@ -1,7 +1,10 @@
 // ggx_vndf: GGX visible normal by spherical caps (Dupuy and Benyoub, HPG 2023), datapath with
 // clock enable. In: u0, u1 unsigned Q0.32 (u0 azimuth, u1 cap height), alpha and wi Q1.31.
-// Out: unit half-vector m in Q1.31 and an error flag. The steps, with scales 2^-k:
-//   ws = norm3(alpha wi_x, alpha wi_y, wi_z)
+// Out: unit half-vector m in Q1.31 and an error flag. Every data multiply but the exact ones
+// (the cap height's two and |wi|^2 of the error predicate) is one DSP: operands rounded half up
+// to MUL_WIDE x MUL_NARROW signed bits (alpha as a normalised mantissa, so a small roughness
+// keeps its relative precision), each multiply alone in its stage. The steps, scales 2^-k:
+//   ws = norm3(alpha wi_x, alpha wi_y, wi_z)                v rounded into Q1.31
 //   1 - z = u1 (1 + ws_z), h_z = (1 - u1)(1 + ws_z)       exact at 2^-63: h_z = z + ws_z
 //                                                          never cancels as u1 -> 1
 //   s = sqrt((1 - z)(1 + z)), 1 + z = 2 - (1 - z)           the smaller factor is exact and
@@ -9,8 +12,8 @@
 //   h = (s cos 2 pi u0 + ws_x, s sin 2 pi u0 + ws_y, h_z)   2^-30 (|h| < 2); s at MUL_WIDE,
 //                                                          cos and sin at MUL_NARROW bits
 //   m = norm3(alpha h_x, alpha h_y, h_z)                    2^-61, 64-bit components
-// Error (m = (0, 0, 1)): alpha <= 0, |wi| < 0.5, or (alpha wi_x, alpha wi_y, wi_z) all zero.
-// wi_z <= 0 is valid input. dut/model.py ggx_vndf() is the bit-exact reference.
+// Error (m = (0, 0, 1)): alpha <= 0, |wi| < 0.5, or (alpha wi_x, alpha wi_y) rounded to zero
+// with wi_z = 0. wi_z <= 0 is valid input. dut/model.py ggx_vndf() is the bit-exact reference.
 // Latency ggx_vndf_latency(NR_ITERS, INTERP) cycles of ce; in_aux rides alongside.
 `resetall
 `timescale 1ns / 1ps
@@ -48,40 +51,110 @@ module ggx_vndf #(
 localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
 localparam signed [31:0] ONE = `Q31_ONE;
 
-// ---- stage 1: stretch the view vector, flag bad requests --------------------------------
-wire signed [63:0] alpha_wi_x = in_alpha * in_wi_x;
-wire signed [63:0] alpha_wi_y = in_alpha * in_wi_y;
-wire [63:0] wi_x_sq = 64'(in_wi_x * in_wi_x);
-wire [63:0] wi_y_sq = 64'(in_wi_y * in_wi_y);
-wire [63:0] wi_z_sq = 64'(in_wi_z * in_wi_z);
-wire signed [31:0] v_x = alpha_wi_x[62:31];
-wire signed [31:0] v_y = alpha_wi_y[62:31];
-// |wi|^2 < 1/4 is below 2^60 at Q2.62; each square < 2^62 so the sum fits 64 bits
-wire request_error = (in_alpha <= 32'sd0) || (wi_x_sq + wi_y_sq + wi_z_sq < 64'h1000_0000_0000_0000)
-                   || (v_x == 32'sd0 && v_y == 32'sd0 && in_wi_z == 32'sd0);
+// ---- stage 1: alpha normalised (alpha = mant 2^-shift, mant in [1/2, 1)), the view rounded
+// to wide operands, the squares of |wi| for the error predicate ------------------------------
+// (alpha's relative precision is what the stretch needs; a fixed-point alpha of 1e-3 would keep
+// ten bits fewer)
+localparam integer ALPHA_WIDTH = 5 + MUL_NARROW - 1;  // {shift, mant}
+wire [31:0] alpha_positive = (in_alpha > 32'sd0) ? in_alpha : 32'd1;
+wire [4:0] alpha_shift = 5'(7'd31 - bit_length64({32'd0, alpha_positive}));
 
-reg signed [31:0] v_x_q1, v_y_q1, v_z_q1;
-reg [31:0] u0_q1, u1_q1;
-reg signed [31:0] alpha_q1;
-reg error_q1;
-reg [AUX_WIDTH-1:0] aux_q1;
+reg [31:0] alpha_norm_q1;
+reg [4:0] alpha_shift_q1;
+reg alpha_invalid_q1;
+reg signed [MUL_WIDE-1:0] wi_x_wide_q1, wi_y_wide_q1;
+reg signed [31:0] wi_z_q1;
+reg [63:0] wi_x_sq_q1, wi_y_sq_q1, wi_z_sq_q1;
 
 always @(posedge clk) begin
     if (ce) begin
-        // a bad request continues as the normal view so the datapath stays defined
-        v_x_q1 <= request_error ? 32'sd0 : v_x;
-        v_y_q1 <= request_error ? 32'sd0 : v_y;
-        v_z_q1 <= request_error ? ONE : in_wi_z;
-        u0_q1 <= in_u0;
-        u1_q1 <= in_u1;
-        alpha_q1 <= in_alpha;
-        error_q1 <= request_error;
-        aux_q1 <= in_aux;
+        alpha_norm_q1 <= alpha_positive << alpha_shift;
+        alpha_shift_q1 <= alpha_shift;
+        alpha_invalid_q1 <= (in_alpha <= 32'sd0);
+        wi_x_wide_q1 <= MUL_WIDE'(round_to_operand(64'(in_wi_x), 32 - MUL_WIDE, MUL_WIDE));
+        wi_y_wide_q1 <= MUL_WIDE'(round_to_operand(64'(in_wi_y), 32 - MUL_WIDE, MUL_WIDE));
+        wi_z_q1 <= in_wi_z;
+        wi_x_sq_q1 <= 64'(in_wi_x * in_wi_x);
+        wi_y_sq_q1 <= 64'(in_wi_y * in_wi_y);
+        wi_z_sq_q1 <= 64'(in_wi_z * in_wi_z);
     end
 end
 
+// ---- stage 2: alpha's mantissa rounded to a narrow operand; |wi|^2 < 1/4 ----------------------
+reg [MUL_NARROW-2:0] alpha_mant_q2;
+reg [4:0] alpha_shift_q2;
+reg alpha_invalid_q2, too_short_q2;
+reg signed [MUL_WIDE-1:0] wi_x_wide_q2, wi_y_wide_q2;
+reg signed [31:0] wi_z_q2;
+
+always @(posedge clk) begin
+    if (ce) begin
+        alpha_mant_q2 <= (MUL_NARROW - 1)'(round_to_operand(64'(alpha_norm_q1), 32 - MUL_NARROW,
+                                                            MUL_NARROW));
+        alpha_shift_q2 <= alpha_shift_q1;
+        alpha_invalid_q2 <= alpha_invalid_q1;
+        // below 2^60 at Q2.62; each square < 2^62 so the sum fits 64 bits
+        too_short_q2 <= (wi_x_sq_q1 + wi_y_sq_q1 + wi_z_sq_q1 < 64'h1000_0000_0000_0000);
+        wi_x_wide_q2 <= wi_x_wide_q1;
+        wi_y_wide_q2 <= wi_y_wide_q1;
+        wi_z_q2 <= wi_z_q1;
+    end
+end
+
+// ---- stage 3: alpha wi_x and alpha wi_y at 2^-(W+N-2) 2^-shift, one DSP each ------------------
+localparam integer STRETCH_WIDTH = MUL_WIDE + MUL_NARROW - 1;
+wire signed [MUL_NARROW-1:0] alpha_signed_q2 = $signed({1'b0, alpha_mant_q2});
+reg signed [STRETCH_WIDTH-1:0] alpha_wi_x_q3, alpha_wi_y_q3;
+reg [4:0] alpha_shift_q3;
+reg error_q3;
+reg signed [31:0] wi_z_q3;
+reg [MUL_NARROW-2:0] alpha_mant_q3;
+
+always @(posedge clk) begin
+    if (ce) begin
+        alpha_wi_x_q3 <= alpha_signed_q2 * wi_x_wide_q2;
+        alpha_wi_y_q3 <= alpha_signed_q2 * wi_y_wide_q2;
+        alpha_shift_q3 <= alpha_shift_q2;
+        error_q3 <= alpha_invalid_q2 || too_short_q2;
+        wi_z_q3 <= wi_z_q2;
+        alpha_mant_q3 <= alpha_mant_q2;
+    end
+end
+
+// ---- stage 4: the stretched view v in Q1.31, rounded half up; a bad request continues as the
+// normal view so the datapath stays defined ---------------------------------------------------
+wire [6:0] stretch_shift = 7'(MUL_WIDE + MUL_NARROW - 33) + {2'd0, alpha_shift_q3};
+wire signed [31:0] v_x = 32'(round_half_up(64'(alpha_wi_x_q3), {25'd0, stretch_shift}));
+wire signed [31:0] v_y = 32'(round_half_up(64'(alpha_wi_y_q3), {25'd0, stretch_shift}));
+wire request_error = error_q3 || (v_x == 32'sd0 && v_y == 32'sd0 && wi_z_q3 == 32'sd0);
+
+reg signed [31:0] v_x_q4, v_y_q4, v_z_q4;
+reg [ALPHA_WIDTH-1:0] alpha_q4;
+reg error_q4;
+
+always @(posedge clk) begin
+    if (ce) begin
+        v_x_q4 <= request_error ? 32'sd0 : v_x;
+        v_y_q4 <= request_error ? 32'sd0 : v_y;
+        v_z_q4 <= request_error ? ONE : wi_z_q3;
+        alpha_q4 <= {alpha_shift_q3, alpha_mant_q3};
+        error_q4 <= request_error;
+    end
+end
+
+// u0, u1 and aux wait beside stages 1-4
+wire [31:0] u0_q4, u1_q4;
+wire [AUX_WIDTH-1:0] aux_q4;
+
+delay_line #(.WIDTH(AUX_WIDTH + 64), .DEPTH(4)) stretch_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data({in_aux, in_u1, in_u0}),
+    .out_data({aux_q4, u1_q4, u0_q4})
+);
+
 // ---- ws = normalize(v) --------------------------------------------------------------------
-localparam integer WS_CARRY = AUX_WIDTH + 1 + 32 + 32 + 32;
+localparam integer WS_CARRY = AUX_WIDTH + 1 + ALPHA_WIDTH + 32 + 32;
 wire signed [31:0] ws_x, ws_y, ws_z;
 wire [WS_CARRY-1:0] ws_carry;
 
@@ -94,10 +167,10 @@ fixed_norm3 #(
 ) stretched_view (
     .clk(clk),
     .ce(ce),
-    .in_x(v_x_q1),
-    .in_y(v_y_q1),
-    .in_z(v_z_q1),
-    .in_aux({aux_q1, error_q1, alpha_q1, u1_q1, u0_q1}),
+    .in_x(v_x_q4),
+    .in_y(v_y_q4),
+    .in_z(v_z_q4),
+    .in_aux({aux_q4, error_q4, alpha_q4, u1_q4, u0_q4}),
     .out_x(ws_x),
     .out_y(ws_y),
     .out_z(ws_z),
@@ -106,87 +179,88 @@ fixed_norm3 #(
 
 wire [31:0] u0_ws = ws_carry[31:0];
 wire [31:0] u1_ws = ws_carry[63:32];
-wire signed [31:0] alpha_ws = ws_carry[95:64];
-wire error_ws = ws_carry[96];
-wire [AUX_WIDTH-1:0] aux_ws = ws_carry[WS_CARRY-1:97];
+wire [ALPHA_WIDTH-1:0] alpha_ws = ws_carry[64 +: ALPHA_WIDTH];
+wire error_ws = ws_carry[64 + ALPHA_WIDTH];
+wire [AUX_WIDTH-1:0] aux_ws = ws_carry[WS_CARRY-1 -: AUX_WIDTH];
 
-// ---- stage 2: the cap height, as 1 - z and h_z at 2^-63 -----------------------------------
+// ---- stage 5: the cap height, as 1 - z and h_z at 2^-63 -----------------------------------
 wire [31:0] one_plus_ws_z = 32'h8000_0000 + ws_z;  // in [1, 2^32): 1 + ws_z at 2^-31
 // the fault is the paper's u > 0.51 failure: u1 (Q0.32) sign-extended as if it were Q1.31
 wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {`FAULT(`FAULT_U_READ_AS_SIGNED) && u1_ws[31], u1_ws};
 
-reg [63:0] one_minus_z_q2, h_z_q2;
-reg signed [31:0] ws_x_q2, ws_y_q2, alpha_q2;
-reg [31:0] u0_q2;
-reg error_q2;
-reg [AUX_WIDTH-1:0] aux_q2;
+reg [63:0] one_minus_z_q5, h_z_q5;
+reg signed [31:0] ws_x_q5, ws_y_q5;
+reg [ALPHA_WIDTH-1:0] alpha_q5;
+reg [31:0] u0_q5;
+reg error_q5;
+reg [AUX_WIDTH-1:0] aux_q5;
 
 always @(posedge clk) begin
     if (ce) begin
-        one_minus_z_q2 <= u1_ws * one_plus_ws_z;
-        h_z_q2 <= 64'(one_minus_u1 * {1'b0, one_plus_ws_z});
-        ws_x_q2 <= ws_x;
-        ws_y_q2 <= ws_y;
-        alpha_q2 <= alpha_ws;
-        u0_q2 <= u0_ws;
-        error_q2 <= error_ws;
-        aux_q2 <= aux_ws;
+        one_minus_z_q5 <= u1_ws * one_plus_ws_z;
+        h_z_q5 <= 64'(one_minus_u1 * {1'b0, one_plus_ws_z});
+        ws_x_q5 <= ws_x;
+        ws_y_q5 <= ws_y;
+        alpha_q5 <= alpha_ws;
+        u0_q5 <= u0_ws;
+        error_q5 <= error_ws;
+        aux_q5 <= aux_ws;
     end
 end
 
-// ---- stage 3: s^2 = small * large with small = min(1 - z, 1 + z) ----------------------------
-wire [64:0] one_plus_z = 65'h1_0000_0000_0000_0000 - {1'b0, one_minus_z_q2};
-wire small_is_one_minus_z = ({1'b0, one_minus_z_q2} <= one_plus_z);
-wire [63:0] small_factor = small_is_one_minus_z ? one_minus_z_q2 : one_plus_z[63:0];
-wire [64:0] large_factor = small_is_one_minus_z ? one_plus_z : {1'b0, one_minus_z_q2};
+// ---- stage 6: s^2 = small * large with small = min(1 - z, 1 + z) ----------------------------
+wire [64:0] one_plus_z = 65'h1_0000_0000_0000_0000 - {1'b0, one_minus_z_q5};
+wire small_is_one_minus_z = ({1'b0, one_minus_z_q5} <= one_plus_z);
+wire [63:0] small_factor = small_is_one_minus_z ? one_minus_z_q5 : one_plus_z[63:0];
+wire [64:0] large_factor = small_is_one_minus_z ? one_plus_z : {1'b0, one_minus_z_q5};
 wire [6:0] small_bits = bit_length64(small_factor);
 wire [6:0] shift_even = (7'd64 - small_bits) & 7'b111_1110;
 wire [63:0] small_shifted = small_factor << shift_even;
 
-reg [31:0] small_mant_q3, large_mant_q3;
-reg [6:0] shift_even_q3;
-reg rim_q3;
+reg [31:0] small_mant_q6, large_mant_q6;
+reg [6:0] shift_even_q6;
+reg rim_q6;
 
 always @(posedge clk) begin
     if (ce) begin
-        small_mant_q3 <= small_shifted[63:32];
-        large_mant_q3 <= large_factor[63:32];  // large_factor < 2^64 unless small_factor = 0 (the rim, s = 0)
-        shift_even_q3 <= shift_even;
-        rim_q3 <= (small_factor == 64'd0);
+        small_mant_q6 <= small_shifted[63:32];
+        large_mant_q6 <= large_factor[63:32];  // large_factor < 2^64 unless small_factor = 0 (the rim, s = 0)
+        shift_even_q6 <= shift_even;
+        rim_q6 <= (small_factor == 64'd0);
     end
 end
 
-// ---- stage 4: the factors rounded to a wide and a narrow unsigned operand ---------------------
+// ---- stage 7: the factors rounded to a wide and a narrow unsigned operand ---------------------
 // (both mantissas have their leading one at bit 31 or 30, so each keeps its relative precision)
-reg [MUL_WIDE-2:0] small_wide_q4;
-reg [MUL_NARROW-2:0] large_narrow_q4;
-reg [6:0] shift_even_q4;
-reg rim_q4;
+reg [MUL_WIDE-2:0] small_wide_q7;
+reg [MUL_NARROW-2:0] large_narrow_q7;
+reg [6:0] shift_even_q7;
+reg rim_q7;
 
 always @(posedge clk) begin
     if (ce) begin
-        small_wide_q4 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_q3), 33 - MUL_WIDE,
+        small_wide_q7 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_q6), 33 - MUL_WIDE,
                                                           MUL_WIDE));
-        large_narrow_q4 <= (MUL_NARROW - 1)'(round_to_operand(64'(large_mant_q3), 33 - MUL_NARROW,
+        large_narrow_q7 <= (MUL_NARROW - 1)'(round_to_operand(64'(large_mant_q6), 33 - MUL_NARROW,
                                                               MUL_NARROW));
-        shift_even_q4 <= shift_even_q3;
-        rim_q4 <= rim_q3;
+        shift_even_q7 <= shift_even_q6;
+        rim_q7 <= rim_q6;
     end
 end
 
-// ---- stage 5: the product's top 31 bits as a Q1.31 value for the inverse square root --------
+// ---- stage 8: the product's top 31 bits as a Q1.31 value for the inverse square root --------
 localparam integer FACTORS_WIDTH = MUL_WIDE + MUL_NARROW - 2;  // small x large < 2^(W+N-2)
-wire [FACTORS_WIDTH-1:0] s_sq_product = small_wide_q4 * large_narrow_q4;
+wire [FACTORS_WIDTH-1:0] s_sq_product = small_wide_q7 * large_narrow_q7;
 
-reg [31:0] s_sq_q5;
-reg [6:0] shift_even_q5;
-reg rim_q5;
+reg [31:0] s_sq_q8;
+reg [6:0] shift_even_q8;
+reg rim_q8;
 
 always @(posedge clk) begin
     if (ce) begin
-        s_sq_q5 <= {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
-        shift_even_q5 <= shift_even_q4;
-        rim_q5 <= rim_q4;
+        s_sq_q8 <= {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
+        shift_even_q8 <= shift_even_q7;
+        rim_q8 <= rim_q7;
     end
 end
 
@@ -207,17 +281,18 @@ fixed_inv_sqrt_newton #(
 ) sine_height (
     .clk(clk),
     .ce(ce),
-    .in_x(s_sq_q5),
-    .in_aux({rim_q5, shift_even_q5, s_sq_q5}),
+    .in_x(s_sq_q8),
+    .in_aux({rim_q8, shift_even_q8, s_sq_q8}),
     .out_mant(inv_mant),
     .out_exp(inv_exp),
     .out_aux({rim_is, shift_even_is, s_sq_is})
 );
 
-// the view, h_z, alpha, u0 and the flags wait from stage 2 to s (stage s3)
-localparam integer CAP_CARRY = AUX_WIDTH + 1 + 32 + 32 + 32 + 32 + 64;
+// the view, h_z, alpha, u0 and the flags wait from stage 5 to s (stage s3)
+localparam integer CAP_CARRY = AUX_WIDTH + 1 + 32 + ALPHA_WIDTH + 32 + 32 + 64;
 wire [63:0] h_z_s3;
-wire signed [31:0] ws_x_s3, ws_y_s3, alpha_s3;
+wire signed [31:0] ws_x_s3, ws_y_s3;
+wire [ALPHA_WIDTH-1:0] alpha_s3;
 wire [31:0] u0_s3;
 wire error_s3;
 wire [AUX_WIDTH-1:0] aux_s3;
@@ -225,7 +300,7 @@ wire [AUX_WIDTH-1:0] aux_s3;
 delay_line #(.WIDTH(CAP_CARRY), .DEPTH(3 + INV_SQRT_LATENCY + 3)) cap_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({aux_q2, error_q2, u0_q2, alpha_q2, ws_y_q2, ws_x_q2, h_z_q2}),
+    .in_data({aux_q5, error_q5, u0_q5, alpha_q5, ws_y_q5, ws_x_q5, h_z_q5}),
     .out_data({aux_s3, error_s3, u0_s3, alpha_s3, ws_y_s3, ws_x_s3, h_z_s3})
 );
 
@@ -272,7 +347,7 @@ always @(posedge clk) begin
 end
 
 // ---- cos and sin of 2 pi u0 ------------------------------------------------------------------
-localparam integer SC_CARRY = AUX_WIDTH + 1 + 32 + 32 + 32 + 64 + 32;
+localparam integer SC_CARRY = AUX_WIDTH + 1 + ALPHA_WIDTH + 32 + 32 + 64 + 32;
 wire signed [31:0] cos_phi, sin_phi;
 wire [SC_CARRY-1:0] sc_carry;
 
@@ -294,80 +369,122 @@ wire signed [31:0] s_sc = sc_carry[31:0];
 wire [63:0] h_z_sc = sc_carry[95:32];
 wire signed [31:0] ws_x_sc = sc_carry[127:96];
 wire signed [31:0] ws_y_sc = sc_carry[159:128];
-wire signed [31:0] alpha_sc = sc_carry[191:160];
-wire error_sc = sc_carry[192];
-wire [AUX_WIDTH-1:0] aux_sc = sc_carry[SC_CARRY-1:193];
+wire [ALPHA_WIDTH-1:0] alpha_sc = sc_carry[160 +: ALPHA_WIDTH];
+wire error_sc = sc_carry[160 + ALPHA_WIDTH];
+wire [AUX_WIDTH-1:0] aux_sc = sc_carry[SC_CARRY-1 -: AUX_WIDTH];
 
-// ---- stage 6: s rounded to a wide operand, cos and sin to narrow ones ---------------------
+// ---- stage 9: s rounded to a wide operand, cos and sin to narrow ones ---------------------
 // (the cap radius s, not the unit circle, carries the wide precision: a narrowed cos errs in
 // proportion to s, a narrowed s by its full LSB at the rim)
 localparam integer TRIG_WIDTH = MUL_WIDE + MUL_NARROW - 1;  // |s cos| < 2^(W+N-2)
-reg [MUL_WIDE-2:0] s_wide_q6;
-reg signed [MUL_NARROW-1:0] cos_narrow_q6, sin_narrow_q6;
+reg [MUL_WIDE-2:0] s_wide_q9;
+reg signed [MUL_NARROW-1:0] cos_narrow_q9, sin_narrow_q9;
 
 always @(posedge clk) begin
     if (ce) begin
-        s_wide_q6 <= (MUL_WIDE - 1)'(round_to_operand(64'(s_sc), 32 - MUL_WIDE, MUL_WIDE));
-        cos_narrow_q6 <= MUL_NARROW'(round_to_operand(64'(cos_phi), 32 - MUL_NARROW, MUL_NARROW));
-        sin_narrow_q6 <= MUL_NARROW'(round_to_operand(64'(sin_phi), 32 - MUL_NARROW, MUL_NARROW));
+        s_wide_q9 <= (MUL_WIDE - 1)'(round_to_operand(64'(s_sc), 32 - MUL_WIDE, MUL_WIDE));
+        cos_narrow_q9 <= MUL_NARROW'(round_to_operand(64'(cos_phi), 32 - MUL_NARROW, MUL_NARROW));
+        sin_narrow_q9 <= MUL_NARROW'(round_to_operand(64'(sin_phi), 32 - MUL_NARROW, MUL_NARROW));
     end
 end
 
-// ---- stage 7: s cos and s sin at 2^-(W+N-2), one DSP each -----------------------------------
-reg signed [TRIG_WIDTH-1:0] s_cos_q7, s_sin_q7;
+// ---- stage 10: s cos and s sin at 2^-(W+N-2), one DSP each -----------------------------------
+reg signed [TRIG_WIDTH-1:0] s_cos_q10, s_sin_q10;
 
 always @(posedge clk) begin
     if (ce) begin
-        s_cos_q7 <= $signed({1'b0, s_wide_q6}) * cos_narrow_q6;
-        s_sin_q7 <= $signed({1'b0, s_wide_q6}) * sin_narrow_q6;
+        s_cos_q10 <= $signed({1'b0, s_wide_q9}) * cos_narrow_q9;
+        s_sin_q10 <= $signed({1'b0, s_wide_q9}) * sin_narrow_q9;
     end
 end
 
-// the view, h_z, alpha and the flags wait beside stages 6 and 7
-localparam integer H_CARRY = AUX_WIDTH + 1 + 32 + 64 + 32 + 32;
-wire signed [31:0] ws_x_q7, ws_y_q7, alpha_q7;
-wire [63:0] h_z_q7;
-wire error_q7;
-wire [AUX_WIDTH-1:0] aux_q7;
+// the view, h_z, alpha and the flags wait beside stages 9 and 10
+localparam integer H_CARRY = AUX_WIDTH + 1 + ALPHA_WIDTH + 64 + 32 + 32;
+wire signed [31:0] ws_x_q10, ws_y_q10;
+wire [ALPHA_WIDTH-1:0] alpha_q10;
+wire [63:0] h_z_q10;
+wire error_q10;
+wire [AUX_WIDTH-1:0] aux_q10;
 
 delay_line #(.WIDTH(H_CARRY), .DEPTH(2)) trig_delay (
     .clk(clk),
     .ce(ce),
     .in_data({aux_sc, error_sc, alpha_sc, h_z_sc, ws_y_sc, ws_x_sc}),
-    .out_data({aux_q7, error_q7, alpha_q7, h_z_q7, ws_y_q7, ws_x_q7})
+    .out_data({aux_q10, error_q10, alpha_q10, h_z_q10, ws_y_q10, ws_x_q10})
 );
 
-// ---- stage 8: h_xy = s (cos, sin) + ws_xy at 2^-30, the products rounded half up -----------
-reg signed [31:0] h_x_q8, h_y_q8;
-reg [63:0] h_z_q8;
-reg signed [31:0] alpha_q8;
-reg error_q8;
-reg [AUX_WIDTH-1:0] aux_q8;
+// ---- stage 11: h_xy = s (cos, sin) + ws_xy at 2^-30, the products rounded half up -----------
+reg signed [31:0] h_x_q11, h_y_q11;
+reg [63:0] h_z_q11;
+reg [ALPHA_WIDTH-1:0] alpha_q11;
+reg error_q11;
+reg [AUX_WIDTH-1:0] aux_q11;
 
 always @(posedge clk) begin
     if (ce) begin
         // signed throughout, or >>> is logical
-        h_x_q8 <= 32'(round_half_up(64'(s_cos_q7), TRIG_WIDTH - 31)) + (ws_x_q7 >>> 1);
-        h_y_q8 <= 32'(round_half_up(64'(s_sin_q7), TRIG_WIDTH - 31)) + (ws_y_q7 >>> 1);
-        h_z_q8 <= h_z_q7;
-        alpha_q8 <= alpha_q7;
-        error_q8 <= error_q7;
-        aux_q8 <= aux_q7;
+        h_x_q11 <= 32'(round_half_up(64'(s_cos_q10), TRIG_WIDTH - 31)) + (ws_x_q10 >>> 1);
+        h_y_q11 <= 32'(round_half_up(64'(s_sin_q10), TRIG_WIDTH - 31)) + (ws_y_q10 >>> 1);
+        h_z_q11 <= h_z_q10;
+        alpha_q11 <= alpha_q10;
+        error_q11 <= error_q10;
+        aux_q11 <= aux_q10;
     end
 end
 
-// ---- stage 9: unstretch, g = (alpha h_x, alpha h_y, h_z) at 2^-61 ----------------------------
-reg signed [63:0] g_x_q9, g_y_q9, g_z_q9;
-reg error_q9;
-reg [AUX_WIDTH-1:0] aux_q9;
+// ---- stage 12: h_xy rounded to wide operands ------------------------------------------------
+reg signed [MUL_WIDE-1:0] h_x_wide_q12, h_y_wide_q12;
+reg [MUL_NARROW-2:0] alpha_mant_q12;
+reg [4:0] alpha_shift_q12;
 
 always @(posedge clk) begin
     if (ce) begin
-        g_x_q9 <= alpha_q8 * h_x_q8;
-        g_y_q9 <= alpha_q8 * h_y_q8;
-        g_z_q9 <= {2'b00, h_z_q8[63:2]};
-        error_q9 <= error_q8;
-        aux_q9 <= aux_q8;
+        h_x_wide_q12 <= MUL_WIDE'(round_to_operand(64'(h_x_q11), 32 - MUL_WIDE, MUL_WIDE));
+        h_y_wide_q12 <= MUL_WIDE'(round_to_operand(64'(h_y_q11), 32 - MUL_WIDE, MUL_WIDE));
+        {alpha_shift_q12, alpha_mant_q12} <= alpha_q11;
+    end
+end
+
+// ---- stage 13: alpha h_x and alpha h_y at 2^-(W+N-3) 2^-shift, one DSP each -------------------
+localparam integer UNSTRETCH_WIDTH = MUL_WIDE + MUL_NARROW - 1;
+reg signed [UNSTRETCH_WIDTH-1:0] alpha_h_x_q13, alpha_h_y_q13;
+reg [4:0] alpha_shift_q13;
+
+always @(posedge clk) begin
+    if (ce) begin
+        alpha_h_x_q13 <= $signed({1'b0, alpha_mant_q12}) * h_x_wide_q12;
+        alpha_h_y_q13 <= $signed({1'b0, alpha_mant_q12}) * h_y_wide_q12;
+        alpha_shift_q13 <= alpha_shift_q12;
+    end
+end
+
+// h_z and the flags wait beside stages 12 and 13
+wire [63:0] h_z_q13;
+wire error_q13;
+wire [AUX_WIDTH-1:0] aux_q13;
+
+delay_line #(.WIDTH(AUX_WIDTH + 1 + 64), .DEPTH(2)) unstretch_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data({aux_q11, error_q11, h_z_q11}),
+    .out_data({aux_q13, error_q13, h_z_q13})
+);
+
+// ---- stage 14: unstretched, g = (alpha h_x, alpha h_y, h_z) at 2^-61: the products (below
+// 2^(W+N-2)) shifted up by 64 - W - N - shift, rounded half up where the shift is negative ----
+localparam integer UNSTRETCH_UP = 64 - MUL_WIDE - MUL_NARROW + 1;  // one more, for the rounding
+wire [5:0] unstretch_down = {1'b0, alpha_shift_q13} + 6'd1;
+reg signed [63:0] g_x_q14, g_y_q14, g_z_q14;
+reg error_q14;
+reg [AUX_WIDTH-1:0] aux_q14;
+
+always @(posedge clk) begin
+    if (ce) begin
+        g_x_q14 <= round_half_up(64'(alpha_h_x_q13) <<< UNSTRETCH_UP, {26'd0, unstretch_down});
+        g_y_q14 <= round_half_up(64'(alpha_h_y_q13) <<< UNSTRETCH_UP, {26'd0, unstretch_down});
+        g_z_q14 <= {2'b00, h_z_q13[63:2]};
+        error_q14 <= error_q13;
+        aux_q14 <= aux_q13;
     end
 end
 
@@ -384,17 +501,17 @@ fixed_norm3 #(
 ) half_vector (
     .clk(clk),
     .ce(ce),
-    .in_x(g_x_q9),
-    .in_y(g_y_q9),
-    .in_z(g_z_q9),
-    .in_aux({aux_q9, error_q9}),
+    .in_x(g_x_q14),
+    .in_y(g_y_q14),
+    .in_z(g_z_q14),
+    .in_aux({aux_q14, error_q14}),
     .out_x(m_x),
     .out_y(m_y),
     .out_z(m_z),
     .out_aux(m_carry)
 );
 
-// ---- stage 10: a bad request answers (0, 0, 1) ------------------------------------------------
+// ---- stage 15: a bad request answers (0, 0, 1) ------------------------------------------------
 always @(posedge clk) begin
     if (ce) begin
         out_m_x <= m_carry[0] ? 32'sd0 : m_x;
@@ -406,10 +523,9 @@ always @(posedge clk) begin
 end
 
 // bits dropped by the floor shifts above, and those beyond each value's proven bound
-wire unused = &{1'b0, alpha_wi_x[63], alpha_wi_x[30:0], alpha_wi_y[63], alpha_wi_y[30:0],
-                large_factor[64], large_factor[31:0], small_shifted[31:0],
-                s_sq_product[FACTORS_WIDTH-32:0], shift_even_is[0], s_rounded[63:32], h_z_q8[1:0],
-                LATENCY[0]};
+wire unused = &{1'b0, large_factor[64], large_factor[31:0], small_shifted[31:0],
+                s_sq_product[FACTORS_WIDTH-32:0], shift_even_is[0], s_rounded[63:32],
+                h_z_q13[1:0], LATENCY[0]};
 
 endmodule
 

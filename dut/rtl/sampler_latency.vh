@@ -31,11 +31,12 @@ localparam integer SCRAMBLED_POINT_LATENCY = PIXEL_SEED_LATENCY + LAINE_KARRAS_L
 /* verilator lint_on UNUSEDPARAM */
 
 function integer ggx_vndf_latency(input integer nr_iters, input integer interp);
-    // setup, norm3(ws), cap products, factor normalise, round the factors, s^2, inv sqrt,
-    // round s^2 and the mantissa, their product, s, sincos, round s and (cos, sin), their
-    // products, h, alpha h, norm3(m), output select
-    ggx_vndf_latency = 1 + norm3_latency(nr_iters) + 4 + inv_sqrt_latency(nr_iters) + 3
-                     + sincos_latency(interp) + 4 + norm3_latency(nr_iters) + 1;
+    // normalise alpha and round wi, round alpha, alpha wi, v; norm3(ws); cap products, factor
+    // normalise, round the factors, s^2; inv sqrt; round s^2 and the mantissa, their product,
+    // s; sincos; round s and (cos, sin), their products, h; round h, alpha h, g; norm3(m);
+    // output select
+    ggx_vndf_latency = 4 + norm3_latency(nr_iters) + 4 + inv_sqrt_latency(nr_iters) + 3
+                     + sincos_latency(interp) + 3 + 3 + norm3_latency(nr_iters) + 1;
 endfunction
 
 function integer vndf_sampler_latency(input integer nr_iters, input integer interp);
