@@ -140,6 +140,13 @@ def bench(session: nox.Session) -> None:
 
 
 @nox.session(python=PYTHON)
+def bias(session: nox.Session) -> None:
+    """Mean signed error of each output component over 10^7 requests, both configurations."""
+    _install(session)
+    session.run("python", "-m", "sampler_uvm.stats.bias", *session.posargs)
+
+
+@nox.session(python=PYTHON)
 def synth(session: nox.Session) -> None:
     """Yosys synth_xilinx and synth_ecp5 per block and for the top, nextpnr-ecp5 Fmax."""
     _install(session, "synth")

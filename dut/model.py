@@ -47,6 +47,10 @@ class SamplerConfig:
     # DSP48E1); unsigned operands use one bit less
     mul_wide: int = 25
     mul_narrow: int = 18
+    # CAP_WIDTH: the operand that sets the lengths where h = c + ws cancels as u1 -> 1 (the
+    # view's normalisation, the cap radius s), between mul_narrow (one DSP) and mul_wide (the
+    # tail of large errors at u1 -> 1 shrinks about 7x, for 8 more DSP48E1)
+    cap_width: int = 18
 
     def __post_init__(self) -> None:
         if not 4 <= self.lut_bits <= 16:
@@ -62,24 +66,30 @@ class SamplerConfig:
             raise ValueError(f"need 18 <= mul_narrow < mul_wide <= 31 and mul_wide + 2 "
                              f"mul_narrow <= 65, got mul_narrow {self.mul_narrow}, mul_wide "
                              f"{self.mul_wide}")
+        if not self.mul_narrow <= self.cap_width <= self.mul_wide:
+            raise ValueError(f"need mul_narrow <= cap_width <= mul_wide, got cap_width "
+                             f"{self.cap_width}")
 
     @property
     def parameters(self) -> dict[str, int]:
         """The Verilog parameter overrides for this configuration."""
         return {"LUT_BITS": self.lut_bits, "INTERP": self.interp, "NR_ITERS": self.nr_iters,
-                "MUL_WIDE": self.mul_wide, "MUL_NARROW": self.mul_narrow}
+                "MUL_WIDE": self.mul_wide, "MUL_NARROW": self.mul_narrow,
+                "CAP_WIDTH": self.cap_width}
 
     @property
     def name(self) -> str:
         widths = ("" if (self.mul_wide, self.mul_narrow) == (25, 18)
                   else f"_mul{self.mul_wide}x{self.mul_narrow}")
-        return f"lut{self.lut_bits}_interp{self.interp}_nr{self.nr_iters}{widths}"
+        cap = "" if self.cap_width == self.mul_narrow else f"_cap{self.cap_width}"
+        return f"lut{self.lut_bits}_interp{self.interp}_nr{self.nr_iters}{widths}{cap}"
 
 
 PAPER_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3)
 # 4096-entry table with interpolation: the LUT error (2 pi / 4096)^2 / 8 = 2.9e-7 rad drops to
-# the level of the Q1.31 datapath; more iterations buy nothing once Newton has converged.
-HIGH_PRECISION_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=3)
+# the level of the Q1.31 datapath; more iterations buy nothing once Newton has converged. The
+# cap's lengths at the wide width keep that level where h cancels (bias 5e-9 instead of 7e-8).
+HIGH_PRECISION_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=3, cap_width=25)
 CONFIGS = {"paper": PAPER_CONFIG, "high_precision": HIGH_PRECISION_CONFIG}
 # The paper's configuration with a narrower wide operand (22 bits): the RTL tests run it so that
 # a width parameter the RTL and the model read differently fails a bit-exact comparison.
@@ -327,8 +337,10 @@ def norm3(v, config: SamplerConfig = PAPER_CONFIG, in_width: int = 32) -> np.nda
     return np.stack(_norm3(v[:, 0], v[:, 1], v[:, 2], config, in_width), axis=-1)
 
 
-def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True):
-    """norm3 on separate component arrays (int64), returning int64 components."""
+def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True,
+           length_bits: int | None = None):
+    """norm3 on separate component arrays (int64), returning int64 components; length_bits is
+    the length-setting operand's width (LENGTH_WIDTH, default mul_narrow)."""
     limit = (1 << (in_width - 1)) - 1
     components = [np.maximum(c, -limit) for c in (x, y, z)] if saturate else [x, y, z]
     magnitude_bits = np.abs(components[0]) | np.abs(components[1]) | np.abs(components[2])
@@ -345,7 +357,8 @@ def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True)
             c >>= right
     # each component rounded half up to a wide and a narrow signed operand (only 2^31 - 1
     # rounds past the range and saturates); x_wide x_narrow >= 0, so the sum is below 2^(W+N)
-    w, b = config.mul_wide, config.mul_narrow
+    w = config.mul_wide
+    b = config.mul_narrow if length_bits is None else length_bits
     wide = [round_to_operand(c, 32 - w, w) for c in n]
     sum_sq = wide[0] * round_to_operand(n[0], 32 - b, b)
     sum_sq += wide[1] * round_to_operand(n[1], 32 - b, b)
@@ -463,7 +476,10 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig,
     v, error, (alpha_mant, alpha_shift) = _stretched_view(alpha, wi_q31, config)
     # alpha < 1 keeps alpha wi_xy above -2^31, so only wi_z can need norm3's saturation
     v_x, v_y, v_z = v
-    ws_x, ws_y, ws_z = _norm3(v_x, v_y, np.maximum(v_z, -Q31_ONE), config, 32, saturate=False)
+    # the view's length at cap_width: h = c + ws cancels as u1 -> 1, where the cap's radius
+    # (from ws_z) must match |ws_xy|
+    ws_x, ws_y, ws_z = _norm3(v_x, v_y, np.maximum(v_z, -Q31_ONE), config, 32, saturate=False,
+                              length_bits=config.cap_width)
 
     # 1 - z = u1 (1 + ws_z) and h_z = z + ws_z = (1 - u1)(1 + ws_z), both exact at 2^-63:
     # computing h_z directly avoids the cancellation of z + ws_z as u1 -> 1.
@@ -479,17 +495,17 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig,
     shift_even = (64 - bit_length(small)) & ~1
     small_mant = ((small << shift_even.view(np.uint64)) >> np.uint64(32)).view(np.int64)
     large_mant = (large >> np.uint64(32)).view(np.int64)
-    # both mantissas (leading one at bit 31 or 30) rounded to unsigned w - 1 and b - 1 bits for
-    # one DSP; x, their product's top 31 bits, in [2^28, 2^31) except on the rim (small = 0),
-    # where s is set to 0 below
-    w, b = config.mul_wide, config.mul_narrow
-    x_q31 = round_to_operand(small_mant, 33 - w, w) * round_to_operand(large_mant, 33 - b, b)
-    x_q31 >>= w + b - 33
+    # both mantissas (leading one at bit 31 or 30) rounded to unsigned w - 1 and c - 1 bits (c
+    # = cap_width: where h cancels s must match |ws_xy|); x, their product's top 31 bits, in
+    # [2^28, 2^31) except on the rim (small = 0), where s is set to 0 below
+    w, b, c = config.mul_wide, config.mul_narrow, config.cap_width
+    x_q31 = round_to_operand(small_mant, 33 - w, w) * round_to_operand(large_mant, 33 - c, c)
+    x_q31 >>= w + c - 33
     mant, exponent = _inv_sqrt_top_bits(x_q31, config)
-    # s = x / sqrt(x): x at 2^-(w - 1) times the mantissa at 2^-(b - 2), one DSP, then half the
-    # factor's even shift taken back and the exponent applied, rounded into Q1.31
-    s = round_to_operand(x_q31, 32 - w, w) * round_to_operand(mant, 32 - b, b)
-    s = np.minimum(round_half_up(s, w + b - 35 + (shift_even >> 1) - exponent), Q31_ONE)
+    # s = x / sqrt(x): x at 2^-(w - 1) times the mantissa at 2^-(c - 2), then half the factor's
+    # even shift taken back and the exponent applied, rounded into Q1.31
+    s = round_to_operand(x_q31, 32 - w, w) * round_to_operand(mant, 32 - c, c)
+    s = np.minimum(round_half_up(s, w + c - 35 + (shift_even >> 1) - exponent), Q31_ONE)
     s[small == 0] = 0  # u1 = 0: the rim, s = 0
 
     cos_phi, sin_phi = sincos(u0, config)

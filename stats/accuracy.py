@@ -72,7 +72,7 @@ def inv_sqrt_relative_bound(config: model.SamplerConfig) -> float:
     return error
 
 
-def _norm3_length_bound(config: model.SamplerConfig) -> float:
+def _norm3_length_bound(config: model.SamplerConfig, length_bits: int | None = None) -> float:
     """Bound on the relative error of the common factor fixed_norm3 scales its wide components
     by (|out| / |v| - 1 apart from the components' own rounding), w = mul_wide, b = mul_narrow:
       each aligned component X (largest >= 1/2) rounded to w and b signed bits, off by at most
@@ -81,9 +81,11 @@ def _norm3_length_bound(config: model.SamplerConfig) -> float:
       relative 2 sqrt 3 (|a| + |b|) + 12 |a| |b|; the sum's top 31 bits (>= 2^27) drop 2^-27;
       the inverse square root halves that (a relative d on S is (1 + d)^-1/2 - 1, at most
       d / 2 / (1 - d)) and adds its own bound; its mantissa (in (1, 2]) rounded to b - 1 bits
-      at 2^-(b-2) is off by 2^-(b-1) relative (the saturation of 2 too).
+      at 2^-(b-2) is off by 2^-(b-1) relative (the saturation of 2 too). b is the length
+      operand's width: length_bits, or mul_narrow by default.
     """
-    w, b = config.mul_wide, config.mul_narrow
+    w = config.mul_wide
+    b = config.mul_narrow if length_bits is None else length_bits
     rounding_a, rounding_b = 2.0 ** (1 - w), 2.0 ** (1 - b)
     sum_relative = (2.0 * np.sqrt(3.0) * (rounding_a + rounding_b) + 12.0 * rounding_a * rounding_b
                     + 2.0**-27)
@@ -92,7 +94,7 @@ def _norm3_length_bound(config: model.SamplerConfig) -> float:
     return factors - 1.0
 
 
-def norm3_direction_bound(config: model.SamplerConfig) -> float:
+def norm3_direction_bound(config: model.SamplerConfig, length_bits: int | None = None) -> float:
     """Bound (radians) on the angle between fixed_norm3's out and v. The common factor turns
     nothing; what does: the wide operands' rounding and a 64-bit input's truncation to 32 bits,
     each component off by at most 2^(1-w) + 2^-31 on a vector of length >= 1/2; the output's
@@ -101,21 +103,21 @@ def norm3_direction_bound(config: model.SamplerConfig) -> float:
     component within d of 1 can reach, so the others are at most sqrt(2 d) and the clip turns
     the vector by at most sqrt(2 d) d / (1 - d)^2.
     """
-    length = _norm3_length_bound(config)
+    length = _norm3_length_bound(config, length_bits)
     turned_in = np.arcsin(2.0 * np.sqrt(3.0) * (2.0 ** (1 - config.mul_wide) + 2.0**-31))
     rounded_out = np.arcsin(np.sqrt(3.0) * 2.0**-32 / (1.0 - length))
     clip = length + 2.0**-31
     return float(turned_in + rounded_out + np.sqrt(2.0 * clip) * clip / (1.0 - clip) ** 2)
 
 
-def norm3_component_bound(config: model.SamplerConfig) -> float:
+def norm3_component_bound(config: model.SamplerConfig, length_bits: int | None = None) -> float:
     """Bound on each |out_i - v_i / |v|| of fixed_norm3 (in units of 1.0): the common factor's
     relative error (_norm3_length_bound) on a component of at most 1, plus the wide operand's
     rounding (one LSB of 2^(1-w) on a largest component >= 1/2, so 2^(2-w) on the unit vector,
     scaled by the factor), a wide input's truncation to 32 bits (one LSB of a value >= 2^30,
     2^-30, times sqrt 3 for the direction) and the output rounding, half an LSB of Q1.31.
     """
-    length = _norm3_length_bound(config)
+    length = _norm3_length_bound(config, length_bits)
     return (length + 2.0 ** (2 - config.mul_wide) * (1.0 + length) + np.sqrt(3) * ULP30
             + 2.0**-32)
 
@@ -173,13 +175,15 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
            + np.sqrt(2.0) * (alpha * 2.0 ** (1 - w) * (1.0 + alpha_relative) + 2.0**-32))
     v_length = np.linalg.norm(wi * np.stack([alpha, alpha, np.ones_like(alpha)], -1), axis=-1)
     # each component of the view's error: norm3's, plus the stretch's turn
-    norm3 = norm3_component_bound(config) + 2.0 * d_v / np.maximum(v_length, 1e-300)
-    # s^2 from the factors' mantissas rounded to w - 1 and b - 1 bits (leading one at bit 30 or
-    # 31 of 32 and at bit 31: 2^(2-w) and 2^(1-b) relative), halved by the square root; then
-    # s = s^2 (>= 2^28 at 2^-31, rounded to w - 1 bits: 2^(3-w)) times the mantissa (b - 1
-    # bits of a value in (1, 2]: 2^(1-b))
-    s_relative = ((ULP30 + 2.0**-31 + 2.0**-28 + 2.0 ** (2 - w) + 2.0 ** (1 - b)) / 2.0
-                  + inv_sqrt_relative_bound(config) + 2.0 ** (3 - w) + 2.0 ** (1 - b))
+    norm3 = (norm3_component_bound(config, length_bits=config.cap_width)
+             + 2.0 * d_v / np.maximum(v_length, 1e-300))
+    # s^2 from the factors' mantissas rounded to w - 1 and c - 1 bits (c = cap_width; leading
+    # one at bit 30 or 31 of 32 and at bit 31: 2^(2-w) and 2^(1-c) relative), halved by the
+    # square root; then s = s^2 (>= 2^28 at 2^-31, rounded to w - 1 bits: 2^(3-w)) times the
+    # mantissa (c - 1 bits of a value in (1, 2]: 2^(1-c))
+    c = config.cap_width
+    s_relative = ((ULP30 + 2.0**-31 + 2.0**-28 + 2.0 ** (2 - w) + 2.0 ** (1 - c)) / 2.0
+                  + inv_sqrt_relative_bound(config) + 2.0 ** (3 - w) + 2.0 ** (1 - c))
     e_lut = np.sqrt(2.0) * sincos_bound(config) * s
     # s^2 = u1 (1 + ws_z)(1 + z) inherits the relative error of 1 + ws_z, which norm3 knows only
     # to norm3 absolute: as the stretched view turns to -z, 1 + ws_z -> 0 and s loses precision

@@ -10,7 +10,7 @@ import pytest
 
 from sampler_uvm.dut import fixed_point, model, roms
 from sampler_uvm.sequences import stimulus
-from sampler_uvm.stats import accuracy, golden
+from sampler_uvm.stats import accuracy, bias, golden
 
 PAPER_INV_SQRT_ERROR = 1.5e-5  # the paper's reported worst absolute error (0.25 x^-0.5 output)
 
@@ -198,3 +198,28 @@ def test_ggx_vndf_bound_where_the_stretched_view_turns_to_minus_z(config_name, s
         f"{np.median(bound):.3e}, {np.mean(bound >= 1.0):.1%} of bounds >= 1 rad, max "
         f"error/bound {np.max(error / bound):.3f}")
     _assert_within_bound(req, error, bound, sampler_seed)
+
+
+@pytest.mark.parametrize("config_name", list(model.CONFIGS))
+def test_bias_within_target(config_name, sampler_seed, figures):
+    """|mean signed error| + its 99% interval of every component over 10^7 requests within the
+    configuration's target (stats/bias.py; about 15 s each)."""
+    config = model.CONFIGS[config_name]
+    result = bias.measure(config, 10_000_000, sampler_seed)
+    figures.append(bias.table([result]))
+    target = bias.TARGETS[config.name]
+    assert result.worst <= target, (
+        f"{config.name}: bias reaches {result.worst:.3e} > target {target:.0e}\n"
+        f"{bias.table([result])}\nreproduce: python -m sampler_uvm.stats.bias --count 10000000 "
+        f"--seed {sampler_seed} --config {config_name}")
+
+
+def test_bias_measure_sees_a_truncation_left_in(monkeypatch, sampler_seed):
+    """The mistake the measure exists for: every narrowed operand truncated instead of rounded
+    half up. 2^20 requests already put the bias of both configurations past their targets."""
+    monkeypatch.setattr(model, "round_half_up", lambda value, drop: value >> drop)
+    for config in model.CONFIGS.values():
+        result = bias.measure(config, 1 << 20, sampler_seed)
+        assert result.worst > bias.TARGETS[config.name], (
+            f"{config.name}: truncation unseen, bias reaches only {result.worst:.3e}\n"
+            f"{bias.table([result])}")

@@ -15,6 +15,7 @@ module axis_ggx_vndf #(
     parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of each inverse square root
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
+    parameter integer CAP_WIDTH = 18, // signed width of the operands setting |ws| and s
     parameter integer AUX_WIDTH = 64  // tuser bits passed through beside the operands
 ) (
     input  wire                       clk,
@@ -76,6 +77,7 @@ ggx_vndf #(
     .NR_ITERS(NR_ITERS),
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
+    .CAP_WIDTH(CAP_WIDTH),
     .AUX_WIDTH(AUX_WIDTH + 1)
 ) core (
     .clk(clk),

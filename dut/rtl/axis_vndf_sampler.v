@@ -24,7 +24,8 @@ module axis_vndf_sampler #(
     parameter integer INTERP = 0,     // 1: interpolate sin/cos between ROM entries
     parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of each inverse square root
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
-    parameter integer MUL_NARROW = 18 // signed width of a multiply's narrow operand
+    parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
+    parameter integer CAP_WIDTH = 18  // signed width of the operands setting |ws| and s
 ) (
     input  wire         clk,
     input  wire         rst,
@@ -177,6 +178,7 @@ ggx_vndf #(
     .NR_ITERS(NR_ITERS),
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
+    .CAP_WIDTH(CAP_WIDTH),
     .AUX_WIDTH(65)
 ) core (
     .clk(clk),

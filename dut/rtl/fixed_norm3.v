@@ -2,12 +2,13 @@
 // scale: normalisation is scale-invariant). The three components are shifted together until the
 // largest has its leading one at bit 30, so short vectors (down to one LSB) lose no precision;
 // this is what keeps h = c + ws accurate where it cancels as u1 -> 1. Each component is then
-// rounded half up to a MUL_WIDE and a MUL_NARROW signed operand: the squares x_wide x_narrow
-// and the scaling x_wide times the inverse square root's mantissa rounded to MUL_NARROW bits
-// are one DSP each. The wide operand alone sets the direction (2^-(W-1) of the largest
-// component); the narrow one only the length (|out| - 1 about 2^-(N-1)), a common factor that
-// leaves the direction alone. Outputs are rounded half up and saturated to +-(1 - 2^-31).
-// The most negative input is read as its negation plus one; v = 0 gives (0, 0, 1).
+// rounded half up to a MUL_WIDE and a LENGTH_WIDTH signed operand: the squares x_wide x_length
+// and the scaling x_wide times the inverse square root's mantissa at LENGTH_WIDTH bits are one
+// multiply each (one DSP at LENGTH_WIDTH = MUL_NARROW). The wide operand alone sets the
+// direction (2^-(W-1) of the largest component); the length operand only the length (|out| - 1
+// about 2^-(L-1)), a common factor that leaves the direction alone. Outputs are rounded half
+// up and saturated to +-(1 - 2^-31). The most negative input is read as its negation plus
+// one; v = 0 gives (0, 0, 1).
 // Latency norm3_latency(NR_ITERS) = 8 + inv_sqrt_latency(NR_ITERS) cycles of ce.
 `resetall
 `timescale 1ns / 1ps
@@ -18,6 +19,7 @@ module fixed_norm3 #(
     parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of the inverse square root
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
+    parameter integer LENGTH_WIDTH = MUL_NARROW, // signed width of the length-setting operand
     parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
 ) (
     input  wire                        clk,
@@ -97,14 +99,14 @@ always @(posedge clk) begin
     end
 end
 
-// stage 3: each component rounded half up to a wide (MUL_WIDE) and a narrow (MUL_NARROW)
+// stage 3: each component rounded half up to a wide (MUL_WIDE) and a length (LENGTH_WIDTH)
 // signed operand; only 2^31 - 1 rounds up past the range and saturates. Rounding, not
 // truncation: a truncated operand biases every product, and bias survives Monte Carlo.
-localparam integer SQUARE_WIDTH = MUL_WIDE + MUL_NARROW - 1;  // |x_wide x_narrow| <= 2^(W+N-2)
-localparam integer SUM_WIDTH = MUL_WIDE + MUL_NARROW;         // three squares < 2^(W+N)
+localparam integer SQUARE_WIDTH = MUL_WIDE + LENGTH_WIDTH - 1;  // |x_wide x_length| <= 2^(W+L-2)
+localparam integer SUM_WIDTH = MUL_WIDE + LENGTH_WIDTH;         // three squares < 2^(W+L)
 
 reg signed [MUL_WIDE-1:0] x_wide_q3, y_wide_q3, z_wide_q3;
-reg signed [MUL_NARROW-1:0] x_narrow_q3, y_narrow_q3, z_narrow_q3;
+reg signed [LENGTH_WIDTH-1:0] x_length_q3, y_length_q3, z_length_q3;
 reg zero_q3;
 reg [AUX_WIDTH-1:0] aux_q3;
 
@@ -113,30 +115,30 @@ always @(posedge clk) begin
         x_wide_q3 <= MUL_WIDE'(round_to_operand(64'(x_q2), 32 - MUL_WIDE, MUL_WIDE));
         y_wide_q3 <= MUL_WIDE'(round_to_operand(64'(y_q2), 32 - MUL_WIDE, MUL_WIDE));
         z_wide_q3 <= MUL_WIDE'(round_to_operand(64'(z_q2), 32 - MUL_WIDE, MUL_WIDE));
-        x_narrow_q3 <= MUL_NARROW'(round_to_operand(64'(x_q2), 32 - MUL_NARROW,
-                                                         MUL_NARROW));
-        y_narrow_q3 <= MUL_NARROW'(round_to_operand(64'(y_q2), 32 - MUL_NARROW,
-                                                         MUL_NARROW));
-        z_narrow_q3 <= MUL_NARROW'(round_to_operand(64'(z_q2), 32 - MUL_NARROW,
-                                                         MUL_NARROW));
+        x_length_q3 <= LENGTH_WIDTH'(round_to_operand(64'(x_q2), 32 - LENGTH_WIDTH,
+                                                      LENGTH_WIDTH));
+        y_length_q3 <= LENGTH_WIDTH'(round_to_operand(64'(y_q2), 32 - LENGTH_WIDTH,
+                                                      LENGTH_WIDTH));
+        z_length_q3 <= LENGTH_WIDTH'(round_to_operand(64'(z_q2), 32 - LENGTH_WIDTH,
+                                                      LENGTH_WIDTH));
         zero_q3 <= zero_q2;
         aux_q3 <= aux_q2;
     end
 end
 
-// stage 4: the squares, one DSP each: x_wide x_narrow = x^2 to the narrow operand's rounding,
+// stage 4: the squares, one DSP each: x_wide x_length = x^2 to the narrow operand's rounding,
 // never negative (both roundings keep the sign or give 0)
 reg [SQUARE_WIDTH-1:0] x_sq_q4, y_sq_q4, z_sq_q4;
 
 always @(posedge clk) begin
     if (ce) begin
-        x_sq_q4 <= SQUARE_WIDTH'(x_wide_q3 * x_narrow_q3);
-        y_sq_q4 <= SQUARE_WIDTH'(y_wide_q3 * y_narrow_q3);
-        z_sq_q4 <= SQUARE_WIDTH'(z_wide_q3 * z_narrow_q3);
+        x_sq_q4 <= SQUARE_WIDTH'(x_wide_q3 * x_length_q3);
+        y_sq_q4 <= SQUARE_WIDTH'(y_wide_q3 * y_length_q3);
+        z_sq_q4 <= SQUARE_WIDTH'(z_wide_q3 * z_length_q3);
     end
 end
 
-// stage 5: their sum, at least 2^(W+N-4) since the largest |x| >= 2^30
+// stage 5: their sum, at least 2^(W+L-4) since the largest |x| >= 2^30
 reg [SUM_WIDTH-1:0] sum_sq_q5;
 
 always @(posedge clk) begin
@@ -187,25 +189,25 @@ delay_line #(.WIDTH(1 + AUX_WIDTH), .DEPTH(2 + INV_SQRT_LATENCY + 2)) flags_dela
     .out_data({zero_p2, aux_p2})
 );
 
-// stage p1: the mantissa (Q2.30, in (1, 2]) rounded half up to an unsigned MUL_NARROW - 1 bits
-// at 2^-(N-2); 2 exactly saturates one LSB below
-reg [MUL_NARROW-2:0] mant_narrow_p1;
+// stage p1: the mantissa (Q2.30, in (1, 2]) rounded half up to an unsigned LENGTH_WIDTH - 1 bits
+// at 2^-(L-2); 2 exactly saturates one LSB below
+reg [LENGTH_WIDTH-2:0] mant_length_p1;
 reg [3:0] exp_p1;
 
 always @(posedge clk) begin
     if (ce) begin
-        mant_narrow_p1 <= (MUL_NARROW - 1)'(round_to_operand(64'(inv_mant), 32 - MUL_NARROW,
-                                                             MUL_NARROW));
+        mant_length_p1 <= (LENGTH_WIDTH - 1)'(round_to_operand(64'(inv_mant),
+                                                               32 - LENGTH_WIDTH, LENGTH_WIDTH));
         exp_p1 <= inv_exp;
     end
 end
 
 // stage p2: each wide component times the narrow mantissa, one DSP each
-localparam integer PRODUCT_WIDTH = MUL_WIDE + MUL_NARROW;
+localparam integer PRODUCT_WIDTH = MUL_WIDE + LENGTH_WIDTH;
 wire signed [MUL_WIDE-1:0] x_wide_p1 = components_p1[2 * MUL_WIDE +: MUL_WIDE];
 wire signed [MUL_WIDE-1:0] y_wide_p1 = components_p1[MUL_WIDE +: MUL_WIDE];
 wire signed [MUL_WIDE-1:0] z_wide_p1 = components_p1[0 +: MUL_WIDE];
-wire signed [MUL_NARROW-1:0] mant_signed_p1 = $signed({1'b0, mant_narrow_p1});
+wire signed [LENGTH_WIDTH-1:0] mant_signed_p1 = $signed({1'b0, mant_length_p1});
 reg signed [PRODUCT_WIDTH-1:0] x_scaled_p2, y_scaled_p2, z_scaled_p2;
 reg [3:0] exp_p2;
 
@@ -218,12 +220,12 @@ always @(posedge clk) begin
     end
 end
 
-// stage p3: out = x_wide 2^-(W-1) mant_narrow 2^-(N-2) 2^exp in Q1.31, rounded half up and
+// stage p3: out = x_wide 2^-(W-1) mant_length 2^-(L-2) 2^exp in Q1.31, rounded half up and
 // saturated to +-(1 - 2^-31). The sum of squares is at least 2^27, so exp is 0 or 1 and the
-// rounding shift W + N - 33 - exp one of two: a mux, a short add (round half up is
+// rounding shift W + L - 33 - exp one of two: a mux, a short add (round half up is
 // (p >> (d - 1) + 1) >> 1) and bit tests for the saturation, not a barrel shift, a 64-bit add
 // and two compares (that chain bound the block at 51 MHz)
-localparam integer OUT_SHIFT = PRODUCT_WIDTH - 33;  // exp = 0; at least 4 since W + N >= 37
+localparam integer OUT_SHIFT = PRODUCT_WIDTH - 33;  // exp = 0; at least 4 since W + L >= 37
 localparam integer HALVES_WIDTH = PRODUCT_WIDTH - OUT_SHIFT + 2;  // 35 bits, signed
 
 function signed [31:0] scale(input signed [PRODUCT_WIDTH-1:0] product, input exp_is_one);

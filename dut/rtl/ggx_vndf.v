@@ -1,9 +1,11 @@
 // ggx_vndf: GGX visible normal by spherical caps (Dupuy and Benyoub, HPG 2023), datapath with
 // clock enable. In: u0, u1 unsigned Q0.32 (u0 azimuth, u1 cap height), alpha and wi Q1.31.
-// Out: unit half-vector m in Q1.31 and an error flag. Every data multiply but the exact ones
-// (the cap height's two and |wi|^2 of the error predicate) is one DSP: operands rounded half up
-// to MUL_WIDE x MUL_NARROW signed bits (alpha as a normalised mantissa, so a small roughness
-// keeps its relative precision), each multiply alone in its stage. The steps, scales 2^-k:
+// Out: unit half-vector m in Q1.31 and an error flag. Operands are rounded half up to
+// MUL_WIDE x MUL_NARROW signed bits (one DSP) where an error only scales what it multiplies
+// (cos, sin, alpha as a normalised mantissa, the half-vector's length), to MUL_WIDE x CAP_WIDTH
+// where h = c + ws cancels as u1 -> 1 and a length must hold closely (the view's normalisation,
+// the cap radius s), exact for the cap height and |wi|^2 of the error predicate. Each multiply
+// stands alone in its stage. The steps, scales 2^-k:
 //   ws = norm3(alpha wi_x, alpha wi_y, wi_z)                v rounded into Q1.31
 //   1 - z = u1 (1 + ws_z), h_z = (1 - u1)(1 + ws_z)       exact at 2^-63: h_z = z + ws_z
 //                                                          never cancels as u1 -> 1
@@ -25,6 +27,7 @@ module ggx_vndf #(
     parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of each inverse square root
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
+    parameter integer CAP_WIDTH = 18, // signed width of the operands setting |ws| and s
     parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
 ) (
     input  wire                 clk,
@@ -163,6 +166,7 @@ fixed_norm3 #(
     .NR_ITERS(NR_ITERS),
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
+    .LENGTH_WIDTH(CAP_WIDTH),  // h = c + ws cancels as u1 -> 1, where |ws| = 1 must hold
     .AUX_WIDTH(WS_CARRY)
 ) stretched_view (
     .clk(clk),
@@ -230,10 +234,11 @@ always @(posedge clk) begin
     end
 end
 
-// ---- stage 7: the factors rounded to a wide and a narrow unsigned operand ---------------------
-// (both mantissas have their leading one at bit 31 or 30, so each keeps its relative precision)
+// ---- stage 7: the factors rounded to a wide and a CAP_WIDTH unsigned operand ------------------
+// (both mantissas have their leading one at bit 31 or 30, so each keeps its relative precision;
+// where h = c + ws cancels s must match |ws_xy| closely)
 reg [MUL_WIDE-2:0] small_wide_q7;
-reg [MUL_NARROW-2:0] large_narrow_q7;
+reg [CAP_WIDTH-2:0] large_cap_q7;
 reg [6:0] shift_even_q7;
 reg rim_q7;
 
@@ -241,16 +246,16 @@ always @(posedge clk) begin
     if (ce) begin
         small_wide_q7 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_q6), 33 - MUL_WIDE,
                                                           MUL_WIDE));
-        large_narrow_q7 <= (MUL_NARROW - 1)'(round_to_operand(64'(large_mant_q6), 33 - MUL_NARROW,
-                                                              MUL_NARROW));
+        large_cap_q7 <= (CAP_WIDTH - 1)'(round_to_operand(64'(large_mant_q6), 33 - CAP_WIDTH,
+                                                          CAP_WIDTH));
         shift_even_q7 <= shift_even_q6;
         rim_q7 <= rim_q6;
     end
 end
 
 // ---- stage 8: the product's top 31 bits as a Q1.31 value for the inverse square root --------
-localparam integer FACTORS_WIDTH = MUL_WIDE + MUL_NARROW - 2;  // small x large < 2^(W+N-2)
-wire [FACTORS_WIDTH-1:0] s_sq_product = small_wide_q7 * large_narrow_q7;
+localparam integer FACTORS_WIDTH = MUL_WIDE + CAP_WIDTH - 2;  // small x large < 2^(W+C-2)
+wire [FACTORS_WIDTH-1:0] s_sq_product = small_wide_q7 * large_cap_q7;
 
 reg [31:0] s_sq_q8;
 reg [6:0] shift_even_q8;
@@ -304,34 +309,34 @@ delay_line #(.WIDTH(CAP_CARRY), .DEPTH(3 + INV_SQRT_LATENCY + 3)) cap_delay (
     .out_data({aux_s3, error_s3, u0_s3, alpha_s3, ws_y_s3, ws_x_s3, h_z_s3})
 );
 
-// ---- stage s1: s^2 and the mantissa rounded to a wide and a narrow operand, the shift that
+// ---- stage s1: s^2 and the mantissa rounded to a wide and a CAP_WIDTH operand, the shift that
 // undoes the factor's normalisation: s = s^2 / sqrt(s^2) ---------------------------------------
 reg [MUL_WIDE-2:0] s_sq_wide_s1;
-reg [MUL_NARROW-2:0] mant_narrow_s1;
+reg [CAP_WIDTH-2:0] mant_cap_s1;
 reg [6:0] s_shift_s1;
 reg rim_s1;
 
 always @(posedge clk) begin
     if (ce) begin
         s_sq_wide_s1 <= (MUL_WIDE - 1)'(round_to_operand(64'(s_sq_is), 32 - MUL_WIDE, MUL_WIDE));
-        mant_narrow_s1 <= (MUL_NARROW - 1)'(round_to_operand(64'(inv_mant), 32 - MUL_NARROW,
-                                                             MUL_NARROW));
-        // s_sq 2^-(W-1) times mant 2^-(N-2) is 2^-(W+N-3); s in Q1.31 also takes back half the
+        mant_cap_s1 <= (CAP_WIDTH - 1)'(round_to_operand(64'(inv_mant), 32 - CAP_WIDTH,
+                                                         CAP_WIDTH));
+        // s_sq 2^-(W-1) times mant 2^-(C-2) is 2^-(W+C-3); s in Q1.31 also takes back half the
         // factor's even shift and applies the inverse square root's exponent
-        s_shift_s1 <= 7'(MUL_WIDE + MUL_NARROW - 35) + {1'b0, shift_even_is[6:1]}
+        s_shift_s1 <= 7'(MUL_WIDE + CAP_WIDTH - 35) + {1'b0, shift_even_is[6:1]}
                       - {3'd0, inv_exp};
         rim_s1 <= rim_is;
     end
 end
 
-// ---- stage s2: the product, one DSP -----------------------------------------------------------
+// ---- stage s2: the product ------------------------------------------------------------------
 reg [FACTORS_WIDTH-1:0] s_product_s2;
 reg [6:0] s_shift_s2;
 reg rim_s2;
 
 always @(posedge clk) begin
     if (ce) begin
-        s_product_s2 <= s_sq_wide_s1 * mant_narrow_s1;
+        s_product_s2 <= s_sq_wide_s1 * mant_cap_s1;
         s_shift_s2 <= s_shift_s1;
         rim_s2 <= rim_s1;
     end
