@@ -35,7 +35,7 @@ import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
 from sampler_uvm.coverage.goals import unmet_goals  # noqa: E402
-from sampler_uvm.dut import model  # noqa: E402
+from sampler_uvm.dut import model, synth  # noqa: E402
 from sampler_uvm.reports import coverage_html, results  # noqa: E402
 from sampler_uvm.scoreboards.scoreboard import LATENCY_FILE  # noqa: E402
 
@@ -49,6 +49,7 @@ PRODUCERS = {
     "pulled_back": "tests/test_sample_discrepancy.py -k rtl",
     "config_sweep": "tests/test_config_sweep.py -k sweep_table",
     "convergence": "tests/test_convergence.py -k rtl",
+    "bias": "tests/test_accuracy.py -k bias_within_target",
     results.OUTCOMES: "the test suite (nox -s ci, or nox -s regression)",
 }
 
@@ -391,6 +392,52 @@ def config_sweep_section(report: Report) -> None:
     report.provenance(data)
 
 
+def bias_section(report: Report) -> None:
+    report.heading("Bias: mean signed error against float64 caps")
+    for name in CONFIG_NAMES:
+        data = report.result(f"bias_{name}", "bias")
+        if data is None:
+            continue
+        table = pd.DataFrame(data["rows"])
+        worst = float(table["reach"].max())
+        met = worst <= data["target"]
+        report.text(f"{name}: {data['requests']} requests; |mean| + 99% interval reaches "
+                    f"{worst:.3e} against the target {data['target']:.0e} "
+                    f"({'met' if met else 'MISSED'})")
+        report.table(table)
+        report.summary.headlines.append((f"bias {name}", f"{worst:.2e} (target "
+                                                         f"{data['target']:.0e})"))
+        if not met:
+            report.summary.failures.append(f"bias {name}: {worst:.3e} > {data['target']:.0e}")
+        report.provenance(data)
+
+
+def synthesis_section(report: Report) -> None:
+    """The committed synthesis figures of this RTL (dut/synthesis.json, nox -s synth): each
+    block's row, '-' where the RTL changed since it was synthesised, and the tops' targets."""
+    report.heading("Synthesis: cost and clock of each block, and the tops' targets")
+    rows = synth.current_rows()
+    blocks = []
+    for name, row in rows.items():
+        if row is None:
+            blocks.append({"block": name, "status": "stale or never run (nox -s synth -- "
+                                                    f"--only {name})"})
+            continue
+        blocks.append({"block": name, "status": "current", **{f"xc7 {k}": v for k, v in
+                                                              row["xc7"].items()},
+                       **{f"ecp5 {k}": v for k, v in row["ecp5"].items()},
+                       "Fmax MHz": row.get("fmax_mhz"), "LATENCY": row.get("latency")})
+    report.table(pd.DataFrame(blocks))
+    targets = pd.DataFrame(synth.target_rows(rows))
+    report.table(targets)
+    stale = sum(row is None for row in rows.values())
+    if stale:
+        report.summary.warnings.append(f"synthesis: {stale} of {len(rows)} blocks have no "
+                                       "figures for this RTL (nox -s synth)")
+    report.summary.headlines.append(("synthesis targets met", f"{int(targets.met.sum())} of "
+                                                              f"{len(targets)}"))
+
+
 def convergence_section(report: Report) -> None:
     report.heading("Convergence")
     recorded = {name: report.result(f"convergence_{name}", "convergence")
@@ -440,7 +487,7 @@ def main() -> int:
     coverage_section(report, args.env)
     latency_section(report, args.env)
     for section in (sampling_section, chi2_section, pulled_back_section, config_sweep_section,
-                    convergence_section):
+                    convergence_section, bias_section, synthesis_section):
         section(report)
     path = report.write("sampler-uvm report: " + args.run)
     print(f"report: {path}; verdict {report.summary.verdict}")

@@ -201,13 +201,18 @@ def test_ggx_vndf_bound_where_the_stretched_view_turns_to_minus_z(config_name, s
 
 
 @pytest.mark.parametrize("config_name", list(model.CONFIGS))
-def test_bias_within_target(config_name, sampler_seed, figures):
+def test_bias_within_target(config_name, sampler_seed, figures, record):
     """|mean signed error| + its 99% interval of every component over 10^7 requests within the
     configuration's target (stats/bias.py; about 15 s each)."""
     config = model.CONFIGS[config_name]
     result = bias.measure(config, 10_000_000, sampler_seed)
     figures.append(bias.table([result]))
     target = bias.TARGETS[config.name]
+    record(f"bias_{config.name}", config=config.name, requests=result.count, target=target,
+           rows=[{"component": name, "mean": result.mean[axis],
+                  "interval_99": result.half_width[axis],
+                  "reach": abs(result.mean[axis]) + result.half_width[axis]}
+                 for axis, name in enumerate(bias.COMPONENTS)])
     assert result.worst <= target, (
         f"{config.name}: bias reaches {result.worst:.3e} > target {target:.0e}\n"
         f"{bias.table([result])}\nreproduce: python -m sampler_uvm.stats.bias --count 10000000 "

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from sampler_uvm.dut import model
 from sampler_uvm.reports import results
 from sampler_uvm.reports.build_report import REPORTS_DIR
 
@@ -67,7 +68,7 @@ def recorded(tmp_path, monkeypatch):
             rows=[{"measure": m, "set": s, "N": n, "discrepancy": 1 / n, "fitted_slope": -1}
                   for m in ("L-inf", "L2") for s in ("a", "b", "c") for n in (16, 32)],
             fig5={s: rng.random((8, 2)) for s in ("a", "b", "c")})
-    for config in ("lut12_interp1_nr3", "lut10_interp0_nr3"):
+    for config in (model.HIGH_PRECISION_CONFIG.name, model.PAPER_CONFIG.name):
         _record(monkeypatch, tmp_path, f"chi2_{config}", config=config, rows=[
             {"alpha": 0.5, "view_deg": 45.0, "samples": 10, "statistic": 1.0, "dof": 1,
              "p_value": 0.5, "zero_cell_hits": 0, "sidak_threshold": 1e-3, "result": "accept",
@@ -76,6 +77,9 @@ def recorded(tmp_path, monkeypatch):
             {"alpha": 0.5, "view_deg": 45.0, "mean_T2": 1.0, "reference_T2": 1.0,
              "excess": 0.0, "p_value": 0.5, "result": "accept", "T2": rng.random(5),
              "reference": rng.random(5)}])
+        _record(monkeypatch, tmp_path, f"bias_{config}", config=config, requests=10,
+                target=1e-6, rows=[{"component": c, "mean": 1e-7, "interval_99": 1e-7,
+                                    "reach": 2e-7} for c in ("m_x", "m_y", "m_z")])
         _record(monkeypatch, tmp_path, f"convergence_{config}", config=config, reference=1.0,
                 pixels=4, alpha=0.5, view_deg=40.0, f_test_p=0.5, result="accept",
                 curves=[{"method": m, "counts": [1, 2, 4], "rmse": [1, 0.5, 0.25],
@@ -102,3 +106,5 @@ def test_failures_first_and_every_figure_with_its_numbers(recorded):
     bins = re.findall(r"<td>\[(\d+)/16,", page)
     assert bins == [str(k) for k in range(16)], f"coverage bins out of numeric order: {bins}"
     assert "Recorded by tests/x.py::sampling (seed 1)" in page
+    assert f"bias {model.PAPER_CONFIG.name}" in summary
+    assert "Synthesis: cost and clock of each block" in page
