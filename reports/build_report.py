@@ -417,7 +417,7 @@ def synthesis_section(report: Report) -> None:
     block's row, '-' where the RTL changed since it was synthesised, and the tops' targets."""
     report.heading("Synthesis: cost and clock of each block, and the tops' targets")
     rows = synth.current_rows()
-    blocks = []
+    blocks: list[dict[str, Any]] = []
     for name, row in rows.items():
         if row is None:
             blocks.append({"block": name, "status": "stale or never run (nox -s synth -- "
