@@ -43,6 +43,14 @@ class SamplerConfig:
     lut_bits: int = 10  # LUT_BITS: sin/cos ROM has 2^lut_bits entries over one period
     interp: int = 0  # INTERP: 1 = linear interpolation between ROM entries
     nr_iters: int = 3  # NR_ITERS: Newton-Raphson iterations in fixed_inv_sqrt_newton
+    # MUL_WIDE x MUL_NARROW: the signed operand widths of the narrowed multiplies (25 x 18 is one
+    # DSP48E1); unsigned operands use one bit less
+    mul_wide: int = 25
+    mul_narrow: int = 18
+    # CAP_WIDTH: the operand that sets the lengths where h = c + ws cancels as u1 -> 1 (the
+    # view's normalisation, the cap radius s), between mul_narrow (one DSP) and mul_wide (the
+    # tail of large errors at u1 -> 1 shrinks about 7x, for 8 more DSP48E1)
+    cap_width: int = 18
 
     def __post_init__(self) -> None:
         if not 4 <= self.lut_bits <= 16:
@@ -51,22 +59,41 @@ class SamplerConfig:
             raise ValueError(f"interp must be 0 or 1, got {self.interp}")
         if not 0 <= self.nr_iters <= 6:
             raise ValueError(f"nr_iters must be in [0, 6], got {self.nr_iters}")
+        # the Newton step's shifts are all right shifts inside these limits
+        # and the last one's x q (mul_wide - 1 + 2 (mul_narrow - 1) bits) fits int64
+        if not (18 <= self.mul_narrow < self.mul_wide <= 31
+                and self.mul_wide + 2 * self.mul_narrow <= 65):
+            raise ValueError(f"need 18 <= mul_narrow < mul_wide <= 31 and mul_wide + 2 "
+                             f"mul_narrow <= 65, got mul_narrow {self.mul_narrow}, mul_wide "
+                             f"{self.mul_wide}")
+        if not self.mul_narrow <= self.cap_width <= self.mul_wide:
+            raise ValueError(f"need mul_narrow <= cap_width <= mul_wide, got cap_width "
+                             f"{self.cap_width}")
 
     @property
     def parameters(self) -> dict[str, int]:
         """The Verilog parameter overrides for this configuration."""
-        return {"LUT_BITS": self.lut_bits, "INTERP": self.interp, "NR_ITERS": self.nr_iters}
+        return {"LUT_BITS": self.lut_bits, "INTERP": self.interp, "NR_ITERS": self.nr_iters,
+                "MUL_WIDE": self.mul_wide, "MUL_NARROW": self.mul_narrow,
+                "CAP_WIDTH": self.cap_width}
 
     @property
     def name(self) -> str:
-        return f"lut{self.lut_bits}_interp{self.interp}_nr{self.nr_iters}"
+        widths = ("" if (self.mul_wide, self.mul_narrow) == (25, 18)
+                  else f"_mul{self.mul_wide}x{self.mul_narrow}")
+        cap = "" if self.cap_width == self.mul_narrow else f"_cap{self.cap_width}"
+        return f"lut{self.lut_bits}_interp{self.interp}_nr{self.nr_iters}{widths}{cap}"
 
 
 PAPER_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3)
 # 4096-entry table with interpolation: the LUT error (2 pi / 4096)^2 / 8 = 2.9e-7 rad drops to
-# the level of the Q1.31 datapath; more iterations buy nothing once Newton has converged.
-HIGH_PRECISION_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=3)
+# the level of the Q1.31 datapath; more iterations buy nothing once Newton has converged. The
+# cap's lengths at the wide width keep that level where h cancels (bias 5e-9 instead of 7e-8).
+HIGH_PRECISION_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=3, cap_width=25)
 CONFIGS = {"paper": PAPER_CONFIG, "high_precision": HIGH_PRECISION_CONFIG}
+# The paper's configuration with a narrower wide operand (22 bits): the RTL tests run it so that
+# a width parameter the RTL and the model read differently fails a bit-exact comparison.
+NARROW_WIDTHS_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3, mul_wide=22)
 
 _MASK32 = np.uint64(0xFFFFFFFF)
 # (shift, mask) of the five butterfly stages used by rev32 and the Sobol dimension-1 matrix
@@ -245,21 +272,54 @@ def _inv_sqrt_top_bits(x_q31: np.ndarray, config: SamplerConfig):
     return _newton_inv_sqrt(x_q31 << (exponent << 1), config), exponent
 
 
+def round_half_up(value, drop: int):
+    """value / 2^drop rounded half up (floor(value / 2^drop + 1/2)), for int64 arrays, drop >= 1.
+    Truncation would bias every narrowed operand by half an LSB, and bias does not average out
+    under Monte Carlo; rounding's error is zero-mean."""
+    return (value + (1 << (drop - 1))) >> drop
+
+
+def round_to_operand(value, drop: int, bits: int):
+    """round_half_up into a signed bits-wide operand (a multiplier port; unsigned values get
+    bits - 1): the value that rounds up past the largest saturates there. The callers' values
+    never fall below the smallest."""
+    return np.minimum(round_half_up(value, drop), (1 << (bits - 1)) - 1)
+
+
+# |1 - x y^2| stays below 2^-NEWTON_RESIDUAL_SCALE in every iteration (from the ROM seed's 1.5%:
+# 2 * 0.0152 + 0.0152^2 < 2^-5; stats/accuracy.py derives it and tests/test_accuracy.py checks)
+NEWTON_RESIDUAL_SCALE = 5
+
+
 def _newton_inv_sqrt(x_norm: np.ndarray, config: SamplerConfig) -> np.ndarray:
-    """Seed ROM and Newton-Raphson on x_norm in [2^29, 2^31): 1/sqrt(x_norm / 2^31), Q2.30."""
+    """Seed ROM and Newton-Raphson on x_norm in [2^29, 2^31): 1/sqrt(x_norm / 2^31), Q2.30.
+
+    Each step y' = y + y e / 2 with e = 1 - x y^2, every multiply on operands rounded to at most
+    wide (A = mul_wide - 1) x narrow (B = mul_narrow - 1) unsigned bits, so each is one DSP:
+      q = y_h (2 y - y_h)   y^2 less (y - y_h)^2 <= 2^-2B: y_h has B bits, 2 y - y_h A bits
+      r = x q               x at A bits; q at B bits, or 2B bits in the last step (two DSPs),
+                            q at 2^-(bits - 3) so that it may exceed 4
+                            whose residual e = 1 - r is the only one not squared away after it
+      y' = y + y e / 2      y at A bits, e at B bits below 2^-5 (NEWTON_RESIDUAL_SCALE)
+    y itself stays a full Q2.30 register. Scales are noted as 2^-k.
+    """
+    a, b = config.mul_wide - 1, config.mul_narrow - 1
+    x_wide = round_to_operand(x_norm, 31 - a, a + 1)  # 2^-a
     y = roms.INV_SQRT_SEED_TABLE[x_norm >> (31 - roms.INV_SQRT_SEED_BITS)]
-    for _ in range(config.nr_iters):
-        # y <= 2^31 (Newton from a seed below 1/sqrt stays below it), so y^2 <= 2^62,
-        # x_norm * y^2 < 2^31 * 2^32 and y * t < 2^31 * 3 * 2^30: all inside int64.
-        # In place, step by step: t = 3 - x (y^2 >> 30) >> 31, y = (y t) >> 31.
-        t = y * y
-        t >>= 30
-        t *= x_norm
-        t >>= 31
-        np.subtract(3 << 30, t, out=t)
-        t *= y
-        t >>= 31
-        y = t
+    for step in range(config.nr_iters):
+        q_bits = 2 * b if step == config.nr_iters - 1 else b
+        y_narrow = round_to_operand(y, 31 - b, b + 1)  # 2^-(b - 1)
+        y_wide = round_to_operand(y, 31 - a, a + 1)  # 2^-(a - 1)
+        twice_y_less = round_half_up((y << 1) - (y_narrow << (31 - b)), 32 - a)  # 2^-(a - 2)
+        q = y_narrow * twice_y_less  # 2^-(a + b - 3), below 4: a + b - 1 bits
+        # 2^-(q_bits - 3): room up to 8, for a y that overshoots 2 (x near 1/4) must still see
+        # its own r > 1; a q saturated at 4 would hide it
+        q = round_half_up(q, a + b - q_bits)
+        r_scale = a + q_bits - 3
+        residual = (1 << r_scale) - x_wide * q  # e at 2^-r_scale, |e| < 2^-5
+        residual = round_half_up(residual, r_scale - NEWTON_RESIDUAL_SCALE - b)  # 2^-(5 + b)
+        correction = y_wide * residual  # y e at 2^-(a + b + 4)
+        y = y + round_half_up(correction, a + b + 5 - 30)  # y e / 2 at 2^-30
     return y
 
 
@@ -268,14 +328,19 @@ def norm3(v, config: SamplerConfig = PAPER_CONFIG, in_width: int = 32) -> np.nda
 
     Scale-invariant: the three components are first shifted together so that the largest has its
     leading one at bit 30, which keeps short vectors (|v| down to one LSB) as accurate as long
-    ones. The most negative input is saturated to its negation; v = 0 gives (0, 0, 1).
+    ones. The squares are x_wide x_narrow and the output x_wide times the inverse square root's
+    mantissa at mul_narrow - 1 bits, one DSP each: the wide operand sets the direction, the
+    narrow one only the length. The most negative input is saturated to its negation; v = 0
+    gives (0, 0, 1).
     """
     v = np.asarray(v, dtype=np.int64)
     return np.stack(_norm3(v[:, 0], v[:, 1], v[:, 2], config, in_width), axis=-1)
 
 
-def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True):
-    """norm3 on separate component arrays (int64), returning int64 components."""
+def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True,
+           length_bits: int | None = None):
+    """norm3 on separate component arrays (int64), returning int64 components; length_bits is
+    the length-setting operand's width (LENGTH_WIDTH, default mul_narrow)."""
     limit = (1 << (in_width - 1)) - 1
     components = [np.maximum(c, -limit) for c in (x, y, z)] if saturate else [x, y, z]
     magnitude_bits = np.abs(components[0]) | np.abs(components[1]) | np.abs(components[2])
@@ -290,19 +355,23 @@ def _norm3(x, y, z, config: SamplerConfig, in_width: int, saturate: bool = True)
         n = [c << left for c in components]
         for c in n:
             c >>= right
-    # |n| < 2^31, so the sum of squares is below 3 * 2^62: unsigned 64-bit (a view: the square
-    # of the two's complement pattern is the square mod 2^64, and it is below 2^64).
-    n_u = [c.view(np.uint64) for c in n]
-    sum_sq = n_u[0] * n_u[0]
-    sum_sq += n_u[1] * n_u[1]
-    sum_sq += n_u[2] * n_u[2]
-    sum_sq >>= np.uint64(33)
-    # x in [2^27, 3 * 2^29) unless v = 0, whose rows are overwritten below
-    mant, exponent = _inv_sqrt_top_bits(sum_sq.view(np.int64), config)
-    shift_out = 31 - exponent
-    half = np.int64(1 << 30) >> exponent  # 2^(shift_out - 1)
+    # each component rounded half up to a wide and a narrow signed operand (only 2^31 - 1
+    # rounds past the range and saturates); x_wide x_narrow >= 0, so the sum is below 2^(W+N)
+    w = config.mul_wide
+    b = config.mul_narrow if length_bits is None else length_bits
+    wide = [round_to_operand(c, 32 - w, w) for c in n]
+    sum_sq = wide[0] * round_to_operand(n[0], 32 - b, b)
+    sum_sq += wide[1] * round_to_operand(n[1], 32 - b, b)
+    sum_sq += wide[2] * round_to_operand(n[2], 32 - b, b)
+    sum_sq >>= w + b - 31  # the top 31 bits: x in [2^27, 3 * 2^29] unless v = 0
+    mant, exponent = _inv_sqrt_top_bits(sum_sq, config)
+    # the mantissa (Q2.30, in (1, 2]) rounded to b - 1 unsigned bits at 2^-(b - 2)
+    mant = round_to_operand(mant, 32 - b, b)
+    # n mant >> (31 - exponent) at full width; n mant = wide mant 2^(64 - w - b) here
+    shift_out = w + b - 33 - exponent
+    half = np.int64(1 << (w + b - 34)) >> exponent  # 2^(shift_out - 1)
     out = []
-    for c in n:
+    for c in wide:
         c *= mant
         c += half
         c >>= shift_out
@@ -344,8 +413,20 @@ def sincos(u_u32, config: SamplerConfig = PAPER_CONFIG) -> tuple[np.ndarray, np.
 # GGX visible-normal sampling
 
 
-def _stretched_view(alpha_q31, wi_q31):
-    """Stage 1 of ggx_vndf: v = (alpha wi_x, alpha wi_y, wi_z) as components, and the error."""
+def _alpha_operand(alpha_q31, config: SamplerConfig):
+    """alpha = mant 2^-(mul_narrow - 1) 2^-shift with mant rounded to an unsigned mul_narrow - 1
+    bits after normalising (leading one at bit 30): the stretch needs alpha's relative precision,
+    which a fixed-point alpha loses as it gets small. alpha <= 0 (an error) is read as 1."""
+    alpha = np.maximum(np.asarray(alpha_q31, dtype=np.int64), 1)
+    shift = 31 - _bit_length_below_2_53(alpha)
+    b = config.mul_narrow
+    return round_to_operand(alpha << shift, 32 - b, b), shift
+
+
+def _stretched_view(alpha_q31, wi_q31, config: SamplerConfig):
+    """Stages 1-4 of ggx_vndf: v = (alpha wi_x, alpha wi_y, wi_z) as components, the error, and
+    alpha as (mant, shift). alpha wi is one DSP: alpha's mantissa (narrow) times wi rounded to
+    the wide operand, rounded half up into Q1.31."""
     alpha = np.asarray(alpha_q31, dtype=np.int64)
     wi_x, wi_y, wi_z = np.ascontiguousarray(np.asarray(wi_q31, dtype=np.int64).T)
     # Each square < 2^62, the sum < 3 * 2^62: unsigned 64-bit (squares of the two's complement
@@ -355,22 +436,25 @@ def _stretched_view(alpha_q31, wi_q31):
     sum_sq += sq[1] * sq[1]
     sum_sq += sq[2] * sq[2]
     too_short = sum_sq < np.uint64(1 << 60)
-    v_x = alpha * wi_x
-    v_x >>= 31
-    v_y = alpha * wi_y
-    v_y >>= 31
+    mant, shift = _alpha_operand(alpha, config)
+    w, b = config.mul_wide, config.mul_narrow
+    # mant 2^-(b - 1) 2^-shift times wi 2^-(w - 1), into Q1.31
+    drop = w + b - 33 + shift
+    v_x = round_half_up(mant * round_to_operand(wi_x, 32 - w, w), drop)
+    v_y = round_half_up(mant * round_to_operand(wi_y, 32 - w, w), drop)
     error = (alpha <= 0) | too_short | ((v_x | v_y | wi_z) == 0)
     if error.any():  # a bad request continues as the normal view, keeping the datapath defined
         v_x[error] = 0
         v_y[error] = 0
         wi_z = np.where(error, Q31_ONE, wi_z)
-    return (v_x, v_y, wi_z), error
+    return (v_x, v_y, wi_z), error, (mant, shift)
 
 
-def ggx_vndf_error(alpha_q31, wi_q31) -> np.ndarray:
-    """The error flag axis_ggx_vndf raises: alpha <= 0, |wi| < 0.5, or alpha * wi_xy and wi_z
-    all zero (alpha too small for a grazing view to stretch into a direction)."""
-    return _stretched_view(alpha_q31, wi_q31)[1]
+def ggx_vndf_error(alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG) -> np.ndarray:
+    """The error flag axis_ggx_vndf raises: alpha <= 0, |wi| < 0.5, or alpha * wi_xy (rounded
+    to Q1.31 by the datapath's widths) and wi_z all zero (alpha too small for a grazing view to
+    stretch into a direction)."""
+    return _stretched_view(alpha_q31, wi_q31, config)[1]
 
 
 def ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG):
@@ -389,10 +473,13 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig,
     u0 = _u32(u0_u32)
     u1 = np.asarray(u1_u32).astype(np.uint64)
     alpha = np.asarray(alpha_q31, dtype=np.int64)
-    v, error = _stretched_view(alpha, wi_q31)
+    v, error, (alpha_mant, alpha_shift) = _stretched_view(alpha, wi_q31, config)
     # alpha < 1 keeps alpha wi_xy above -2^31, so only wi_z can need norm3's saturation
     v_x, v_y, v_z = v
-    ws_x, ws_y, ws_z = _norm3(v_x, v_y, np.maximum(v_z, -Q31_ONE), config, 32, saturate=False)
+    # the view's length at cap_width: h = c + ws cancels as u1 -> 1, where the cap's radius
+    # (from ws_z) must match |ws_xy|
+    ws_x, ws_y, ws_z = _norm3(v_x, v_y, np.maximum(v_z, -Q31_ONE), config, 32, saturate=False,
+                              length_bits=config.cap_width)
 
     # 1 - z = u1 (1 + ws_z) and h_z = z + ws_z = (1 - u1)(1 + ws_z), both exact at 2^-63:
     # computing h_z directly avoids the cancellation of z + ws_z as u1 -> 1.
@@ -406,20 +493,34 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig,
     small = np.minimum(one_minus_z, one_plus_z)
     large = np.maximum(one_minus_z, one_plus_z)
     shift_even = (64 - bit_length(small)) & ~1
-    small_mant = (small << shift_even.view(np.uint64)) >> np.uint64(32)
-    large_mant = large >> np.uint64(32)
-    # x in [2^28, 2^31) except on the rim (small = 0), where s is set to 0 below
-    x_q31 = ((small_mant * large_mant) >> np.uint64(33)).view(np.int64)
+    small_mant = ((small << shift_even.view(np.uint64)) >> np.uint64(32)).view(np.int64)
+    large_mant = (large >> np.uint64(32)).view(np.int64)
+    # both mantissas (leading one at bit 31 or 30) rounded to unsigned w - 1 and c - 1 bits (c
+    # = cap_width: where h cancels s must match |ws_xy|); x, their product's top 31 bits, in
+    # [2^28, 2^31) except on the rim (small = 0), where s is set to 0 below
+    w, b, c = config.mul_wide, config.mul_narrow, config.cap_width
+    x_q31 = round_to_operand(small_mant, 33 - w, w) * round_to_operand(large_mant, 33 - c, c)
+    x_q31 >>= w + c - 33
     mant, exponent = _inv_sqrt_top_bits(x_q31, config)
-    s = np.minimum((x_q31 * mant) >> (29 + (shift_even >> 1) - exponent), Q31_ONE)
+    # s = x / sqrt(x): x at 2^-(w - 1) times the mantissa at 2^-(c - 2), then half the factor's
+    # even shift taken back and the exponent applied, rounded into Q1.31
+    s = round_to_operand(x_q31, 32 - w, w) * round_to_operand(mant, 32 - c, c)
+    s = np.minimum(round_half_up(s, w + c - 35 + (shift_even >> 1) - exponent), Q31_ONE)
     s[small == 0] = 0  # u1 = 0: the rim, s = 0
 
     cos_phi, sin_phi = sincos(u0, config)
-    h_x = ((s * cos_phi) >> 32) + (ws_x >> 1)  # 2^-30
-    h_y = ((s * sin_phi) >> 32) + (ws_y >> 1)
-    # |g| < 2^62, so norm3's input saturation cannot act here and is skipped
-    m = _norm3(alpha * h_x, alpha * h_y, (h_z >> np.uint64(2)).view(np.int64), config, 64,
-               saturate=False)
+    # s (2^-(w-1)) times cos and sin (2^-(b-1)), one DSP each, rounded to h at 2^-30: the cap
+    # radius takes the wide operand, since a narrowed cos errs only in proportion to s
+    s_wide = round_to_operand(s, 32 - w, w)
+    h_x = round_half_up(s_wide * round_to_operand(cos_phi, 32 - b, b), w + b - 32) + (ws_x >> 1)
+    h_y = round_half_up(s_wide * round_to_operand(sin_phi, 32 - b, b), w + b - 32) + (ws_y >> 1)
+    # g = (alpha h_x, alpha h_y, h_z) at 2^-61: alpha's mantissa times h rounded to the wide
+    # operand (2^-(w - 2)) is at 2^-(w + b - 3) 2^-shift; |g| < 2^62, so norm3's input
+    # saturation cannot act here and is skipped
+    up = 65 - w - b  # one more than the scale needs, for rounding by shift + 1
+    g_x = round_half_up((alpha_mant * round_to_operand(h_x, 32 - w, w)) << up, alpha_shift + 1)
+    g_y = round_half_up((alpha_mant * round_to_operand(h_y, 32 - w, w)) << up, alpha_shift + 1)
+    m = _norm3(g_x, g_y, (h_z >> np.uint64(2)).view(np.int64), config, 64, saturate=False)
     out = np.empty((len(u0), 3), dtype=np.int32) if out is None else out
     for axis in range(3):
         out[:, axis] = m[axis]

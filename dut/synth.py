@@ -110,6 +110,7 @@ TOP_TARGETS = {
 def _blocks() -> list[Block]:
     paper, high = PAPER_CONFIG, HIGH_PRECISION_CONFIG
     return [
+        Block("constant_multiply", "constant_multiply", {"CONSTANT": 0x6C50B47C}),
         Block("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", {"NR_ITERS": 3}),
         Block("fixed_norm3_w32", "fixed_norm3", {"IN_WIDTH": 32, "NR_ITERS": 3}),
         Block("fixed_norm3_w64", "fixed_norm3", {"IN_WIDTH": 64, "NR_ITERS": 3}),

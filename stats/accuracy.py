@@ -26,30 +26,100 @@ def inv_sqrt_seed_error() -> float:
                                    np.abs(seed * np.sqrt(high) - 1))))
 
 
-def inv_sqrt_relative_bound(nr_iters: int) -> float:
+def _newton_rounding(config: model.SamplerConfig, last: bool) -> tuple[float, float]:
+    """(|d e|, the relative error one Newton step adds to y) from the operand roundings of
+    model._newton_inv_sqrt, a = mul_wide - 1 and b = mul_narrow - 1 unsigned bits:
+      q = y_h (2 y - y_h) = y^2 - (y - y_h)^2: y_h off by at most 2^-(b-1) (half an LSB, or the
+        saturation at y = 2), so 2^-2(b-1); 2 y - y_h rounded at 2^-(a-2) (half: 2^-(a-1)),
+        times y_h <= 2; q rounded to q_bits at 2^-(q_bits-3): 2^-(q_bits-2)
+      r = x q: x rounded at 2^-a (saturating below 1: 2^-a), times q <= 4 (q ~ 1 / x)
+      e rounded at 2^-(5+b): 2^-(6+b)
+    and y' = y (1 + (e + d e) / 2): relative (1 + e_max) d e / 2, plus y rounded to a bits in y e
+    (2^-a |e| / 2 <= 2^-(a+6)) and y' rounded at 2^-30 (2^-31 of a value >= 1).
+    """
+    a, b = config.mul_wide - 1, config.mul_narrow - 1
+    q_bits = 2 * b if last else b
+    d_q = 2.0 ** (-2 * (b - 1)) + 2.0 ** -(a - 2) + 2.0 ** -(q_bits - 2)
+    d_e = d_q + 4.0 * 2.0**-a + 2.0 ** -(6 + b)
+    e_max = 2.0**-model.NEWTON_RESIDUAL_SCALE
+    return d_e, (1.0 + e_max) * d_e / 2.0 + 2.0 ** -(a + 6) + 2.0**-31
+
+
+def newton_residual_bound(config: model.SamplerConfig) -> float:
+    """Largest |e| = |1 - x y^2| any Newton step of fixed_inv_sqrt_newton can see: with y = (1 +
+    eps) / sqrt x, e = -2 eps - eps^2, plus the step's rounding |d e|. The RTL holds e in
+    NEWTON_RESIDUAL_SCALE's range, so this must stay below 2^-NEWTON_RESIDUAL_SCALE."""
+    error, worst = inv_sqrt_seed_error(), 0.0
+    for step in range(config.nr_iters):
+        d_e, added = _newton_rounding(config, step == config.nr_iters - 1)
+        worst = max(worst, 2.0 * error + error**2 + d_e)
+        error = 1.5 * error**2 + 0.5 * error**3 + added
+    return worst
+
+
+def inv_sqrt_relative_bound(config: model.SamplerConfig) -> float:
     """Bound on |y sqrt(x) - 1| of fixed_inv_sqrt_newton.
 
-    Newton on 1/sqrt maps a relative error e to 1.5 e^2 - 0.5 e^3 (at most 1.5 e^2 + 0.5 |e|^3).
-    Each iteration also truncates three Q2.30 results (y^2, x y^2 and the new y), each at most
-    2^-30 relative to a value >= 1; the next iteration squares the error it inherits, so only the
-    last iteration's truncations survive: at most 3 * 2^-30, and one more 2^-30 of margin for
-    the half-weight term (3 - x y^2) / 2.
+    Newton on 1/sqrt maps a relative error eps to 1.5 eps^2 + 0.5 eps^3 (y' sqrt x = (1 + eps)
+    (1 - eps - eps^2 / 2)), and each step adds its roundings (_newton_rounding); the next step
+    squares what it inherits, so the last step's roundings dominate. With no step, the seed's
+    error.
     """
     error = inv_sqrt_seed_error()
-    for _ in range(nr_iters):
-        error = 1.5 * error**2 + 0.5 * abs(error) ** 3
-    return error + (4 * ULP30 if nr_iters else ULP30)
+    for step in range(config.nr_iters):
+        error = (1.5 * error**2 + 0.5 * error**3
+                 + _newton_rounding(config, step == config.nr_iters - 1)[1])
+    return error
 
 
-def norm3_component_bound(nr_iters: int) -> float:
-    """Bound on each |out_i - v_i / |v|| of fixed_norm3 (in units of 1.0).
-
-    The sum of squares (>= 2^60 after alignment) drops 33 bits: relative 2^-27, so 2^-28 on its
-    inverse square root; the inverse square root itself; truncating a wide input to 32 bits
-    moves each component by at most one LSB of a value >= 2^30 (2^-30, times sqrt 3 for the
-    direction); the output rounding is half an LSB of Q1.31.
+def _norm3_length_bound(config: model.SamplerConfig, length_bits: int | None = None) -> float:
+    """Bound on the relative error of the common factor fixed_norm3 scales its wide components
+    by (|out| / |v| - 1 apart from the components' own rounding), w = mul_wide, b = mul_narrow:
+      each aligned component X (largest >= 1/2) rounded to w and b signed bits, off by at most
+      one LSB (half, or the saturation of 2^31 - 1): |a| <= 2^(1-w), |b| <= 2^(1-b); so
+      |sum X_w X_n - sum X^2| <= sqrt(3 S) (|a| + |b|) + 3 |a| |b| with S = sum X^2 >= 1/4,
+      relative 2 sqrt 3 (|a| + |b|) + 12 |a| |b|; the sum's top 31 bits (>= 2^27) drop 2^-27;
+      the inverse square root halves that (a relative d on S is (1 + d)^-1/2 - 1, at most
+      d / 2 / (1 - d)) and adds its own bound; its mantissa (in (1, 2]) rounded to b - 1 bits
+      at 2^-(b-2) is off by 2^-(b-1) relative (the saturation of 2 too). b is the length
+      operand's width: length_bits, or mul_narrow by default.
     """
-    return 2.0**-28 + inv_sqrt_relative_bound(nr_iters) + np.sqrt(3) * ULP30 + 2.0**-32
+    w = config.mul_wide
+    b = config.mul_narrow if length_bits is None else length_bits
+    rounding_a, rounding_b = 2.0 ** (1 - w), 2.0 ** (1 - b)
+    sum_relative = (2.0 * np.sqrt(3.0) * (rounding_a + rounding_b) + 12.0 * rounding_a * rounding_b
+                    + 2.0**-27)
+    inverse = sum_relative / 2.0 / (1.0 - sum_relative)
+    factors = (1.0 + inverse) * (1.0 + inv_sqrt_relative_bound(config)) * (1.0 + 2.0 ** (1 - b))
+    return factors - 1.0
+
+
+def norm3_direction_bound(config: model.SamplerConfig, length_bits: int | None = None) -> float:
+    """Bound (radians) on the angle between fixed_norm3's out and v. The common factor turns
+    nothing; what does: the wide operands' rounding and a 64-bit input's truncation to 32 bits,
+    each component off by at most 2^(1-w) + 2^-31 on a vector of length >= 1/2; the output's
+    rounding (sqrt 3 2^-32 on |out| >= 1 - L, L the length bound); and the saturation at
+    1 - 2^-31 of a component the length error pushed past it by d <= L + 2^-31, which only a
+    component within d of 1 can reach, so the others are at most sqrt(2 d) and the clip turns
+    the vector by at most sqrt(2 d) d / (1 - d)^2.
+    """
+    length = _norm3_length_bound(config, length_bits)
+    turned_in = np.arcsin(2.0 * np.sqrt(3.0) * (2.0 ** (1 - config.mul_wide) + 2.0**-31))
+    rounded_out = np.arcsin(np.sqrt(3.0) * 2.0**-32 / (1.0 - length))
+    clip = length + 2.0**-31
+    return float(turned_in + rounded_out + np.sqrt(2.0 * clip) * clip / (1.0 - clip) ** 2)
+
+
+def norm3_component_bound(config: model.SamplerConfig, length_bits: int | None = None) -> float:
+    """Bound on each |out_i - v_i / |v|| of fixed_norm3 (in units of 1.0): the common factor's
+    relative error (_norm3_length_bound) on a component of at most 1, plus the wide operand's
+    rounding (one LSB of 2^(1-w) on a largest component >= 1/2, so 2^(2-w) on the unit vector,
+    scaled by the factor), a wide input's truncation to 32 bits (one LSB of a value >= 2^30,
+    2^-30, times sqrt 3 for the direction) and the output rounding, half an LSB of Q1.31.
+    """
+    length = _norm3_length_bound(config, length_bits)
+    return (length + 2.0 ** (2 - config.mul_wide) * (1.0 + length) + np.sqrt(3) * ULP30
+            + 2.0**-32)
 
 
 def sincos_bound(config: model.SamplerConfig) -> float:
@@ -75,11 +145,13 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
       e_lut  = sqrt 2 * sincos_bound * s     (the azimuth table, times the cap radius s)
       e_fix  = |d ws| + |d s| + |d h|         (norm3 of the view: sqrt 3 * norm3 bound; s from
                its relative error, 2^-30 + 2^-31 + 2^-28 on s^2 halved plus the inverse sqrt,
-               plus one LSB; h_xy truncated at 2^-30, twice for the two terms)
+               plus one LSB; s and cos, sin rounded to their multiplier operands; h_xy
+               rounded at 2^-30, twice for the two terms)
     so |d(A h)| <= alpha (e_lut + e_fix) + e_fix, and the angle is at most
     asin(|d(A h)| / |A h|) (pi when the perturbation can reach the origin), plus the final
-    normalisation's sqrt 3 * norm3 bound. Where h cancels (u1 -> 1) |A h| is small and the
-    bound grows with it: that region is reported on its own, not hidden in a global tolerance.
+    normalisation's direction bound (its length error turns nothing). Where h cancels (u1 -> 1)
+    |A h| is small and the bound grows with it: that region is reported on its own, not hidden
+    in a global tolerance.
     """
     u0 = fixed_point.from_u32(u0_u32)
     u1 = fixed_point.from_u32(u1_u32)
@@ -93,21 +165,51 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     h = np.stack([s * np.cos(phi), s * np.sin(phi), z], -1) + ws
     stretched_h = np.linalg.norm(h * np.stack([alpha, alpha, np.ones_like(alpha)], -1), axis=-1)
 
-    norm3 = norm3_component_bound(config.nr_iters)
-    s_relative = (ULP30 + 2.0**-31 + 2.0**-28) / 2.0 + inv_sqrt_relative_bound(config.nr_iters)
+    w, b = config.mul_wide, config.mul_narrow
+    # alpha wi: alpha's mantissa rounded to b - 1 bits (relative 2^(1-b), the same for both
+    # components), wi to w bits (2^(1-w) each), the product rounded half up to Q1.31 (2^-32):
+    # |d v| on |v| = |(alpha wi_xy, wi_z)|, which turns the normalised view by at most 2 |d v|/|v|
+    alpha_relative = 2.0 ** (1 - b)
+    wi_xy = np.linalg.norm(wi[:, :2], axis=-1)
+    d_v = (alpha * wi_xy * alpha_relative
+           + np.sqrt(2.0) * (alpha * 2.0 ** (1 - w) * (1.0 + alpha_relative) + 2.0**-32))
+    v_length = np.linalg.norm(wi * np.stack([alpha, alpha, np.ones_like(alpha)], -1), axis=-1)
+    # each component of the view's error: norm3's, plus the stretch's turn
+    norm3 = (norm3_component_bound(config, length_bits=config.cap_width)
+             + 2.0 * d_v / np.maximum(v_length, 1e-300))
+    # s^2 from the factors' mantissas rounded to w - 1 and c - 1 bits (c = cap_width; leading
+    # one at bit 30 or 31 of 32 and at bit 31: 2^(2-w) and 2^(1-c) relative), halved by the
+    # square root; then s = s^2 (>= 2^28 at 2^-31, rounded to w - 1 bits: 2^(3-w)) times the
+    # mantissa (c - 1 bits of a value in (1, 2]: 2^(1-c))
+    c = config.cap_width
+    s_relative = ((ULP30 + 2.0**-31 + 2.0**-28 + 2.0 ** (2 - w) + 2.0 ** (1 - c)) / 2.0
+                  + inv_sqrt_relative_bound(config) + 2.0 ** (3 - w) + 2.0 ** (1 - c))
     e_lut = np.sqrt(2.0) * sincos_bound(config) * s
     # s^2 = u1 (1 + ws_z)(1 + z) inherits the relative error of 1 + ws_z, which norm3 knows only
     # to norm3 absolute: as the stretched view turns to -z, 1 + ws_z -> 0 and s loses precision
     # s * norm3 / (2 (1 + ws_z)) (found by the coverage-driven sequence: alpha 0.0155, wi_z
     # -0.99998 measured 1.14 x the bound without this term)
     e_view = s * norm3 / (2.0 * np.maximum(1.0 + ws[:, 2], 1e-300))
-    e_fix = (np.sqrt(3.0) * norm3 + s_relative * s + e_view + 2.0**-31
+    # and through 1 + z = 1 - ws_z + (1 - u1)(1 + ws_z), whose change is -u1 d ws_z: as the view
+    # turns to +z and u1 -> 1, z -> -1 and s inherits d ws_z / (2 (1 + z)) relative (found when
+    # the narrowed norm3's length error grew d ws_z: alpha 0.63, wi 5 deg from +z, u1 = 0.9999
+    # measured 1.41 x the bound without this term)
+    e_pole = s * norm3 / (2.0 * np.maximum(1.0 + z, 1e-300))
+    # s and (cos, sin) rounded to mul_wide and mul_narrow operands for their products: one LSB
+    # each at most (half, or a saturation), 2^(1-w) and 2^(1-b) s per component
+    e_trig = np.sqrt(2.0) * (2.0 ** (1 - w) + 2.0 ** (1 - b) * s)
+    e_fix = (np.sqrt(3.0) * norm3 + s_relative * s + e_view + e_pole + e_trig + 2.0**-31
              + 2.0 * np.sqrt(2.0) * ULP30)
-    perturbation = alpha * (e_lut + e_fix) + e_fix
+    # alpha h: alpha's mantissa (relative 2^(1-b)) times h_xy rounded to w bits at 2^-(w-2)
+    # (2^(2-w) each at most), g rounded at 2^-61
+    e_unstretch = (alpha * (np.linalg.norm(h[:, :2], axis=-1) * alpha_relative
+                            + np.sqrt(2.0) * 2.0 ** (2 - w) * (1.0 + alpha_relative))
+                   + np.sqrt(2.0) * 2.0**-62)
+    perturbation = alpha * (e_lut + e_fix) + e_fix + e_unstretch
     ratio = perturbation / np.maximum(stretched_h, 1e-300)
     with np.errstate(invalid="ignore"):
         angle = np.where(ratio < 1.0, np.arcsin(np.minimum(ratio, 1.0)), np.pi)
-    return np.minimum(angle + np.sqrt(3.0) * norm3, np.pi)
+    return np.minimum(angle + norm3_direction_bound(config), np.pi)
 
 
 def reference_undefined(wi_q31) -> np.ndarray:

@@ -8,9 +8,9 @@ import os
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.dut import fixed_point, model, roms
 from sampler_uvm.sequences import stimulus
-from sampler_uvm.stats import accuracy
+from sampler_uvm.stats import accuracy, bias, golden
 
 PAPER_INV_SQRT_ERROR = 1.5e-5  # the paper's reported worst absolute error (0.25 x^-0.5 output)
 
@@ -34,7 +34,7 @@ def test_inv_sqrt_within_bound_sampled(nr_iters, sampler_seed, figures):
     config = model.SamplerConfig(nr_iters=nr_iters)
     x = _inv_sqrt_sample(np.random.default_rng(sampler_seed))
     worst = float(_inv_sqrt_relative_error(x, config).max())
-    bound = accuracy.inv_sqrt_relative_bound(nr_iters)
+    bound = accuracy.inv_sqrt_relative_bound(config)
     figures.append(f"inv_sqrt NR_ITERS={nr_iters}: max relative error {worst:.3e} over {len(x)} "
                    f"inputs, bound {bound:.3e} (paper: {PAPER_INV_SQRT_ERROR:.1e})")
     assert worst <= bound, f"relative error {worst:.3e} > bound {bound:.3e}, seed {sampler_seed}"
@@ -42,11 +42,31 @@ def test_inv_sqrt_within_bound_sampled(nr_iters, sampler_seed, figures):
         assert bound < PAPER_INV_SQRT_ERROR
 
 
+@pytest.mark.parametrize("config", [model.PAPER_CONFIG, model.HIGH_PRECISION_CONFIG,
+                                    model.SamplerConfig(nr_iters=1),
+                                    model.SamplerConfig(mul_wide=22, mul_narrow=18),
+                                    model.SamplerConfig(mul_wide=29, mul_narrow=18)],
+                         ids=lambda config: config.name)
+def test_newton_residual_stays_in_its_range(config, sampler_seed):
+    """The RTL holds e = 1 - x y^2 as a signed MUL_NARROW-bit value below 2^-5: the derived
+    bound says it fits, and the first step's residual (the largest) measured on the sample
+    stays inside it."""
+    bound = accuracy.newton_residual_bound(config)
+    assert bound < 2.0**-model.NEWTON_RESIDUAL_SCALE, (
+        f"|e| may reach {bound:.5f} >= 2^-{model.NEWTON_RESIDUAL_SCALE} for {config.name}")
+    x = _inv_sqrt_sample(np.random.default_rng(sampler_seed))
+    mant, exponent = model.inv_sqrt(x, config)
+    x_norm = x << (2 * exponent)
+    seed = roms.INV_SQRT_SEED_TABLE[x_norm >> (31 - roms.INV_SQRT_SEED_BITS)] / 2.0**30
+    residual = np.abs(1.0 - x_norm / 2.0**31 * seed**2)
+    assert residual.max() <= bound, f"seed residual {residual.max():.5f} > bound {bound:.5f}"
+
+
 @pytest.mark.slow
 def test_inv_sqrt_within_bound_exhaustive(figures):
     """Every positive Q1.31 input (2^31 - 1 of them) in chunks: `nox -s exhaustive`."""
     config = model.SamplerConfig(nr_iters=int(os.environ.get("SAMPLER_NR_ITERS", "3")))
-    bound = accuracy.inv_sqrt_relative_bound(config.nr_iters)
+    bound = accuracy.inv_sqrt_relative_bound(config)
     chunk = 1 << 24
     worst, worst_x = 0.0, 0
     for start in range(1, 1 << 31, chunk):
@@ -74,15 +94,20 @@ def test_norm3_within_bound_including_short_vectors(in_width, sampler_seed, figu
     v >>= rng.integers(0, in_width - 2, (n, 1))
     v = v[np.any(v != 0, axis=1)]
     exact = v / np.linalg.norm(v.astype(np.float64), axis=1, keepdims=True)
-    error = np.abs(fixed_point.from_q31(model.norm3(v, in_width=in_width)) - exact)
+    out = fixed_point.from_q31(model.norm3(v, in_width=in_width))
+    error = np.abs(out - exact)
+    turned = golden.angle_between(out, exact)
     length = np.linalg.norm(v.astype(np.float64), axis=1) / 2.0 ** (in_width - 1)
     short = length < 2.0**-24
-    bound = accuracy.norm3_component_bound(3)
+    bound = accuracy.norm3_component_bound(model.PAPER_CONFIG)
+    direction_bound = accuracy.norm3_direction_bound(model.PAPER_CONFIG)
     figures.append(f"norm3 IN_WIDTH={in_width}: max component error {error.max():.3e} "
                    f"(vectors shorter than 2^-24 of full scale: {error[short].max():.3e}, "
-                   f"{short.sum()} of them), bound {bound:.3e}")
+                   f"{short.sum()} of them), bound {bound:.3e}; max angle to v {turned.max():.3e}"
+                   f" rad, bound {direction_bound:.3e}")
     assert short.sum() > 1000
     assert error.max() <= bound
+    assert turned.max() <= direction_bound
 
 
 @pytest.mark.parametrize("config_name", list(model.CONFIGS))
@@ -122,7 +147,7 @@ def test_ggx_vndf_within_derived_bound(config_name, sampler_seed, figures):
     # a dense slice of the cancellation region, which uniform u1 would hardly visit
     req["u1"][-n // 8:] = (1 << 32) - rng.integers(1, 1 << 22, n // 8, dtype=np.uint64)
     undefined = accuracy.reference_undefined(req["wi"])
-    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"]) & ~undefined
+    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"], config) & ~undefined
     req = {k: v[valid] for k, v in req.items()}
     m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], config)
     error = accuracy.ggx_angle_error(req["u0"], req["u1"], req["alpha"], req["wi"], m)
@@ -162,7 +187,7 @@ def test_ggx_vndf_bound_where_the_stretched_view_turns_to_minus_z(config_name, s
            "wi": wi}
     for key, value in ANTIPARALLEL_FIND.items():
         req[key][0] = value
-    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"])
+    valid = ~model.ggx_vndf_error(req["alpha"], req["wi"], config)
     req = {k: v[valid] for k, v in req.items()}
     m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], config)
     error = accuracy.ggx_angle_error(req["u0"], req["u1"], req["alpha"], req["wi"], m)
@@ -173,3 +198,33 @@ def test_ggx_vndf_bound_where_the_stretched_view_turns_to_minus_z(config_name, s
         f"{np.median(bound):.3e}, {np.mean(bound >= 1.0):.1%} of bounds >= 1 rad, max "
         f"error/bound {np.max(error / bound):.3f}")
     _assert_within_bound(req, error, bound, sampler_seed)
+
+
+@pytest.mark.parametrize("config_name", list(model.CONFIGS))
+def test_bias_within_target(config_name, sampler_seed, figures, record):
+    """|mean signed error| + its 99% interval of every component over 10^7 requests within the
+    configuration's target (stats/bias.py; about 15 s each)."""
+    config = model.CONFIGS[config_name]
+    result = bias.measure(config, 10_000_000, sampler_seed)
+    figures.append(bias.table([result]))
+    target = bias.TARGETS[config.name]
+    record(f"bias_{config.name}", config=config.name, requests=result.count, target=target,
+           rows=[{"component": name, "mean": result.mean[axis],
+                  "interval_99": result.half_width[axis],
+                  "reach": abs(result.mean[axis]) + result.half_width[axis]}
+                 for axis, name in enumerate(bias.COMPONENTS)])
+    assert result.worst <= target, (
+        f"{config.name}: bias reaches {result.worst:.3e} > target {target:.0e}\n"
+        f"{bias.table([result])}\nreproduce: python -m sampler_uvm.stats.bias --count 10000000 "
+        f"--seed {sampler_seed} --config {config_name}")
+
+
+def test_bias_measure_sees_a_truncation_left_in(monkeypatch, sampler_seed):
+    """The mistake the measure exists for: every narrowed operand truncated instead of rounded
+    half up. 2^20 requests already put the bias of both configurations past their targets."""
+    monkeypatch.setattr(model, "round_half_up", lambda value, drop: value >> drop)
+    for config in model.CONFIGS.values():
+        result = bias.measure(config, 1 << 20, sampler_seed)
+        assert result.worst > bias.TARGETS[config.name], (
+            f"{config.name}: truncation unseen, bias reaches only {result.worst:.3e}\n"
+            f"{bias.table([result])}")
