@@ -147,6 +147,13 @@ def bias(session: nox.Session) -> None:
 
 
 @nox.session(python=PYTHON)
+def mutants(session: nox.Session) -> None:
+    """200 generated RTL mutants against the block benches (killed / survived / stillborn)."""
+    _install(session, "test")
+    session.run("python", "-m", "sampler_uvm.benches.mutation", *session.posargs)
+
+
+@nox.session(python=PYTHON)
 def synth(session: nox.Session) -> None:
     """Yosys synth_xilinx and synth_ecp5 per block and for the top, nextpnr-ecp5 Fmax."""
     _install(session, "synth")

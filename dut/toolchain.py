@@ -21,7 +21,8 @@ from pathlib import Path
 from sampler_uvm.dut import roms
 from sampler_uvm.dut.model import PAPER_CONFIG, SamplerConfig
 
-RTL_DIR = Path(__file__).resolve().parent / "rtl"
+# SAMPLER_RTL_DIR points every build at another copy of the RTL (the mutation session's mutants)
+RTL_DIR = Path(os.environ.get("SAMPLER_RTL_DIR") or Path(__file__).resolve().parent / "rtl")
 SIMULATORS = ("verilator", "icarus")
 ICARUS_INSTALL_HINT = "Icarus Verilog is not installed: apt-get install iverilog (version 11)"
 

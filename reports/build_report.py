@@ -438,6 +438,23 @@ def synthesis_section(report: Report) -> None:
                                                               f"{len(targets)}"))
 
 
+def mutation_section(report: Report) -> None:
+    """The last mutation session's table (nox -s mutants), when there is one: it runs on its own,
+    not in the regression, so its absence leaves the verdict alone."""
+    report.heading("Mutation testing")
+    data = results.read("mutants")
+    if data is None:
+        report.text("No mutation session recorded (nox -s mutants).")
+        return
+    counts = data["counts"]
+    report.text(f"{len(data['rows'])} of {data['candidates']} generated mutants (seed "
+                f"{data['seed']}): killed {counts['killed']}, timeout {counts['timeout']}, "
+                f"survived {counts['survived']}, stillborn {counts['stillborn']}; kill rate "
+                f"{data['kill_rate']:.1%} of those that build. Reproduce: {data['reproduce']}")
+    report.table(pd.DataFrame(data["rows"]))
+    report.summary.headlines.append(("mutants killed", f"{data['kill_rate']:.1%}"))
+
+
 def convergence_section(report: Report) -> None:
     report.heading("Convergence")
     recorded = {name: report.result(f"convergence_{name}", "convergence")
@@ -487,7 +504,7 @@ def main() -> int:
     coverage_section(report, args.env)
     latency_section(report, args.env)
     for section in (sampling_section, chi2_section, pulled_back_section, config_sweep_section,
-                    convergence_section, bias_section, synthesis_section):
+                    convergence_section, bias_section, synthesis_section, mutation_section):
         section(report)
     path = report.write("sampler-uvm report: " + args.run)
     print(f"report: {path}; verdict {report.summary.verdict}")

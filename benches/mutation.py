@@ -1,0 +1,173 @@
+"""The mutation session (nox -s mutants): sampled single-point mutants of the RTL (dut/mutate.py),
+each run against the RTL benches of every block that contains the mutated module, on Verilator,
+smallest block first, stopping at the first failure (-x), several mutants at once, each with a
+timeout.
+
+Verdicts: killed (a bench failed: the mutant changed a response, a latency or a handshake),
+survived (every bench passed), stillborn (Verilator -Wall or the build rejects it: the gate's lint
+would stop it before any test) and timeout (counted as killed: the gate would hang on it, and the
+benches' hang checks fire long before the timeout). The kill rate is killed / (killed + survived);
+a survivor is either a gap in the tests or an equivalent mutant, which this session cannot tell
+apart by itself: each needs its note.
+
+    python -m sampler_uvm.benches.mutation --count 200 --jobs 2 --seed 1
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from sampler_uvm.dut import mutate, toolchain
+from sampler_uvm.reports import results
+
+REPO = Path(__file__).resolve().parents[1]
+RTL_TESTS = REPO / "tests" / "test_rtl.py"
+VERDICTS = ("killed", "survived", "stillborn", "timeout")
+
+
+@dataclass
+class Outcome:
+    mutant: mutate.Mutant
+    verdict: str
+    killed_by: str | None
+    seconds: float
+    detail: str
+
+
+def hierarchy(rtl_dir: Path) -> dict[str, set[str]]:
+    """module -> every module inside it, itself included (instances found by name)."""
+    texts = {p.stem: p.read_text() for p in rtl_dir.glob("*.v")}
+    direct = {name: {other for other in texts if other != name
+                     and re.search(rf"^\s*{other}\s*(#|\w+\s*\()", text, re.M)}
+              for name, text in texts.items()}
+
+    def inside(name: str) -> set[str]:
+        found = {name}
+        for child in direct[name]:
+            found |= inside(child)
+        return found
+
+    return {name: inside(name) for name in texts}
+
+
+def bench_cases() -> list[str]:
+    """The Verilator case ids of tests/test_rtl.py's block benches, in their order (kernels
+    first, the top last)."""
+    listing = subprocess.run(
+        [sys.executable, "-m", "pytest", str(RTL_TESTS), "--collect-only", "-q",
+         "-p", "no:cacheprovider", "-k", "test_block_matches_model and verilator"],
+        cwd=REPO, capture_output=True, text=True, check=True).stdout
+    return re.findall(r"test_block_matches_model\[([^\]]+)\]", listing)
+
+
+def cases_for(mutant: mutate.Mutant, cases: list[str], modules: dict[str, set[str]]) -> list[str]:
+    module = Path(mutant.file).stem
+    # a case id starts with its toplevel's name (the bench is named after it)
+    tops = sorted(modules, key=len, reverse=True)
+    chosen = []
+    for case in cases:
+        top = next(t for t in tops if case.startswith(t))
+        if module in modules[top]:
+            chosen.append(case)
+    return chosen
+
+
+def run_mutant(mutant: mutate.Mutant, cases: list[str], work: Path, count: int,
+               timeout_s: float) -> Outcome:
+    started = time.monotonic()
+    if not cases:
+        return Outcome(mutant, "survived", None, 0.0, "no bench contains this module")
+    rtl = mutant.apply(toolchain.RTL_DIR, work / "rtl")
+    env = {**os.environ, "SAMPLER_RTL_DIR": str(rtl), "SAMPLER_BUILD_ROOT": str(work / "build")}
+    command = [sys.executable, "-m", "pytest", str(RTL_TESTS), "-x", "-q", "-p",
+               "no:cacheprovider", "--sampler-count", str(count), "-k", " or ".join(cases)]
+    try:
+        result = subprocess.run(command, cwd=REPO, env=env, capture_output=True, text=True,
+                                timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        return Outcome(mutant, "timeout", None, time.monotonic() - started,
+                       f"no verdict within {timeout_s:.0f} s")
+    seconds = time.monotonic() - started
+    output = result.stdout + result.stderr
+    if result.returncode == 0:
+        return Outcome(mutant, "survived", None, seconds, f"{len(cases)} benches passed")
+    failed = re.search(r"FAILED \S+\[([^\]]+)\]", output)
+    if "cocotb tests failed" in output and failed:
+        return Outcome(mutant, "killed", failed.group(1), seconds,
+                       next((line.strip() for line in output.splitlines()
+                             if "differ" in line or "stalled" in line or "took" in line), ""))
+    return Outcome(mutant, "stillborn", None, seconds,
+                   next((line.strip() for line in output.splitlines() if "%Error" in line),
+                        output.strip().splitlines()[-1] if output.strip() else ""))
+
+
+def table(outcomes: list[Outcome]) -> str:
+    lines = [f"{'mutant':<44}{'verdict':<11}{'s':>6}  diff / killed by"]
+    for o in outcomes:
+        lines.append(f"{o.mutant.name:<44}{o.verdict:<11}{o.seconds:>6.0f}  {o.mutant.diff()}"
+                     + (f"  [{o.killed_by}]" if o.killed_by else ""))
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--count", type=int, default=200, help="mutants sampled")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--jobs", type=int, default=2, help="mutants run at once")
+    parser.add_argument("--beats", type=int, default=2000, help="requests per bench")
+    parser.add_argument("--timeout", type=float, default=900, help="seconds per mutant")
+    parser.add_argument("--out", type=Path, default=Path("build") / "mutants")
+    args = parser.parse_args(argv)
+    mutants = mutate.sample(toolchain.RTL_DIR, args.count, args.seed)
+    print(f"{len(mutants)} of {len(mutate.candidates(toolchain.RTL_DIR))} candidate mutants, "
+          f"seed {args.seed}; reproduce: python -m sampler_uvm.benches.mutation --count "
+          f"{args.count} --seed {args.seed}", flush=True)
+    cases = bench_cases()
+    modules = hierarchy(toolchain.RTL_DIR)
+    outcomes: list[Outcome] = []
+    started = time.monotonic()
+    with ThreadPoolExecutor(args.jobs) as pool:
+        futures = {pool.submit(run_mutant, m, cases_for(m, cases, modules),
+                               args.out.resolve() / f"m{i:04d}", args.beats, args.timeout): m
+                   for i, m in enumerate(mutants)}
+        for done, future in enumerate(as_completed(futures), start=1):
+            outcome = future.result()
+            outcomes.append(outcome)
+            rate = done / (time.monotonic() - started)
+            print(f"[{done}/{len(mutants)}] {outcome.mutant.diff()}: {outcome.verdict}"
+                  f"{f' by {outcome.killed_by}' if outcome.killed_by else ''} "
+                  f"({outcome.seconds:.0f} s; ETA {(len(mutants) - done) / rate:.0f} s)",
+                  flush=True)
+    outcomes.sort(key=lambda o: o.mutant.name)
+    counts = {v: sum(o.verdict == v for o in outcomes) for v in VERDICTS}
+    judged = counts["killed"] + counts["timeout"] + counts["survived"]
+    rate = (counts["killed"] + counts["timeout"]) / judged if judged else float("nan")
+    print(table(outcomes))
+    print(f"killed {counts['killed']}, timeout {counts['timeout']}, survived "
+          f"{counts['survived']}, stillborn {counts['stillborn']}: kill rate {rate:.1%} of the "
+          f"{judged} that build (target >= 95% of the non-equivalent ones)")
+    args.out.mkdir(parents=True, exist_ok=True)
+    record = {"seed": args.seed, "counts": counts, "kill_rate": rate, "candidates": len(
+        mutate.candidates(toolchain.RTL_DIR)), "reproduce": f"python -m sampler_uvm.benches."
+        f"mutation --count {args.count} --seed {args.seed}",
+        "rows": [{"mutant": o.mutant.name, "diff": o.mutant.diff(), "verdict": o.verdict,
+                  "killed by": o.killed_by or "", "seconds": round(o.seconds, 1),
+                  "detail": o.detail} for o in outcomes]}
+    (args.out / "results.json").write_text(json.dumps(
+        {**record, "outcomes": [{**asdict(o), "mutant": asdict(o.mutant)} for o in outcomes]},
+        indent=1))
+    results.write("mutants", record)  # for the report's mutation section
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
