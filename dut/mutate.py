@@ -117,12 +117,16 @@ def candidates(rtl_dir: Path) -> list[Mutant]:
     """Every mutant site of every module file, in file and line order."""
     found = []
     for path in sorted(rtl_dir.glob("*.v")):
-        in_comment = False
+        in_comment = in_unused = False
         for number, line in enumerate(path.read_text().split("\n"), start=1):
             code, in_comment = _code(line, in_comment)
             stripped = code.strip()
-            # directives, parameters, ports and the fault sites are not behaviour to mutate; a
-            # declaration is, right of its '=' (a continuous assignment), not its widths
+            if in_unused or stripped.startswith("wire unused"):
+                in_unused = ";" not in code  # the idiom may run over several lines
+                continue
+            # directives, parameters, ports, the fault sites and the unused-bits idiom are not
+            # behaviour to mutate (a mutant there is equivalent by construction); a declaration
+            # is, right of its '=' (a continuous assignment), not its widths
             if (not stripped or "FAULT" in code
                     or stripped.startswith(("`", "module", "parameter", "localparam", "input",
                                             "output", "integer", "genvar", "function",
