@@ -43,22 +43,6 @@ class Outcome:
     detail: str
 
 
-def hierarchy(rtl_dir: Path) -> dict[str, set[str]]:
-    """module -> every module inside it, itself included (instances found by name)."""
-    texts = {p.stem: p.read_text() for p in rtl_dir.glob("*.v")}
-    direct = {name: {other for other in texts if other != name
-                     and re.search(rf"^\s*{other}\s*(#|\w+\s*\()", text, re.M)}
-              for name, text in texts.items()}
-
-    def inside(name: str) -> set[str]:
-        found = {name}
-        for child in direct[name]:
-            found |= inside(child)
-        return found
-
-    return {name: inside(name) for name in texts}
-
-
 def bench_cases() -> list[str]:
     """The Verilator case ids of tests/test_rtl.py's block benches, in their order (kernels
     first, the top last)."""
@@ -132,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
           f"seed {args.seed}; reproduce: python -m sampler_uvm.benches.mutation --count "
           f"{args.count} --seed {args.seed}", flush=True)
     cases = bench_cases()
-    modules = hierarchy(toolchain.RTL_DIR)
+    modules = toolchain.module_hierarchy(toolchain.RTL_DIR)
     outcomes: list[Outcome] = []
     started = time.monotonic()
     with ThreadPoolExecutor(args.jobs) as pool:

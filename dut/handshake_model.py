@@ -1,7 +1,7 @@
 """Cycle model of the AXI-Stream shell of the clock-enabled blocks (axis_vndf_sampler,
 axis_ggx_vndf): an input skid buffer (rtl/axis_skid_buffer.v: s_axis_tready = !skid_valid) in
 front of a LATENCY-stage pipeline whose registers all move on ce = !m_axis_tvalid ||
-m_axis_tready, its valid bits cleared by rst (rtl/valid_pipeline.v).
+m_axis_tready, its valid bits cleared by rst (rtl/axis_pipeline_shell.v).
 
 From the tvalid the source drives and the tready the sink drives in each cycle it predicts the
 DUT's s_axis_tready and m_axis_tvalid of every cycle, so that a checker can name the cycle where

@@ -6,9 +6,10 @@ speed 6) Fmax as the median over placement seeds 1, 2 and 3.
     python -m sampler_uvm.dut.synth --table            # the committed figures, no tool run
     python -m sampler_uvm.dut.synth --mult-ceiling     # the ECP5 18x18 multiplier's ceiling
 
-Every row is kept in dut/synthesis.json under a key hashing the RTL, the ROM generator, the
-block's parameters and this flow, so a rerun synthesises only what changed and a fresh clone's
-report shows the figures of the RTL it holds (a row whose key no longer matches is stale).
+Every row is kept in dut/synthesis.json under a key hashing the RTL of its design (its modules
+and headers), the ROM generator, the block's parameters and this flow, so a rerun synthesises
+only what changed and a fresh clone's report shows the figures of the RTL it holds (a row whose
+key no longer matches is stale).
 Blocks are placed out of context (nextpnr --out-of-context: no IO buffers), so a top with more
 ports than the package has pins still gets a figure. A block that does not fit the device is
 reported with what it needs against what the device has, and the run goes on.
@@ -50,10 +51,11 @@ class Block:
     config: SamplerConfig = PAPER_CONFIG
 
     def cache_key(self) -> str:
-        """sha256 of everything the figures depend on: RTL, ROM generator, parameters, flow."""
+        """sha256 of everything the figures depend on: the RTL of the block's design (its
+        modules and headers, so an edit elsewhere keeps its row), the ROM generator, the
+        parameters, the flow."""
         digest = hashlib.sha256()
-        sources = sorted(toolchain.RTL_DIR.glob("*.v")) + sorted(toolchain.RTL_DIR.glob("*.vh"))
-        for path in [*sources, Path(roms.__file__)]:
+        for path in [*toolchain.design_sources(self.toplevel), Path(roms.__file__)]:
             digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
         digest.update(json.dumps({"toplevel": self.toplevel, "parameters": self.parameters,
                                   "config": self.config.parameters, "flow": FLOW_VERSION,

@@ -13,6 +13,7 @@ import ctypes
 import hashlib
 import json
 import os
+import re
 import shutil
 import subprocess
 from dataclasses import dataclass, field
@@ -59,6 +60,38 @@ def icarus_available() -> bool:
 
 def rtl_sources() -> list[Path]:
     return sorted(RTL_DIR.glob("*.v"))
+
+
+def module_hierarchy(rtl_dir: Path | None = None) -> dict[str, set[str]]:
+    """module -> every module inside it, itself included (instances found by name; one module
+    per file, the file named after it), in rtl_dir or RTL_DIR."""
+    texts = {p.stem: p.read_text() for p in (rtl_dir or RTL_DIR).glob("*.v")}
+    direct = {name: {other for other in texts if other != name
+                     and re.search(rf"^\s*{other}\s*(#|\w+\s*\()", text, re.M)}
+              for name, text in texts.items()}
+
+    def inside(name: str) -> set[str]:
+        found = {name}
+        for child in direct[name]:
+            found |= inside(child)
+        return found
+
+    return {name: inside(name) for name in texts}
+
+
+def design_sources(toplevel: str, rtl_dir: Path | None = None) -> list[Path]:
+    """The files a module's design reads: its own and its instances' .v files and every header
+    they include, so a figure keyed by them changes only when its design does."""
+    rtl_dir = rtl_dir or RTL_DIR
+    files = {rtl_dir / f"{name}.v" for name in module_hierarchy(rtl_dir)[toplevel]}
+    pending = list(files)
+    while pending:
+        for header in re.findall(r'^\s*`include\s+"([^"]+)"', pending.pop().read_text(), re.M):
+            path = rtl_dir / header
+            if path not in files:
+                files.add(path)
+                pending.append(path)
+    return sorted(files)
 
 
 @dataclass(frozen=True)

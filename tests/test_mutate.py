@@ -49,7 +49,7 @@ def test_runner_reports_a_sobol_mutant_killed(tmp_path):
                   if m.file == "sobol.v" and m.original == "^"
                   and "x1_lane" in (toolchain.RTL_DIR / m.file).read_text().split("\n")[m.line - 1])
     cases = mutation.cases_for(mutant, mutation.bench_cases(),
-                               mutation.hierarchy(toolchain.RTL_DIR))
+                               toolchain.module_hierarchy(toolchain.RTL_DIR))
     assert cases and all(c.startswith(("sobol", "axis_sobol", "axis_owen", "axis_vndf"))
                          for c in cases), cases
     outcome = mutation.run_mutant(mutant, cases[:1], tmp_path, count=500, timeout_s=600)

@@ -4,7 +4,7 @@
 // m_axis_tuser = {error, aux}; tlast passes through. One beat per clock; a global clock enable
 // (ce = !m_axis_tvalid || m_axis_tready) holds every stage while the output waits, so
 // nothing is lost or reordered under backpressure; an input skid buffer makes s_axis_tready a
-// register. Latency ggx_vndf_latency(NR_ITERS, INTERP).
+// register (axis_pipeline_shell). Latency ggx_vndf_latency(NR_ITERS, INTERP).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -39,33 +39,28 @@ module axis_ggx_vndf #(
 
 localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
 
-wire ce = !m_axis_tvalid || m_axis_tready;
-
 // the request as the skid buffer holds it: {tlast, tuser, tdata}
 localparam integer BEAT_TUSER_LSB = 64;
 localparam integer BEAT_TLAST_BIT = BEAT_TUSER_LSB + 128 + AUX_WIDTH;
 localparam integer BEAT_WIDTH = BEAT_TLAST_BIT + 1;
+wire ce;
 wire [BEAT_WIDTH-1:0] beat;
-wire beat_valid;
-axis_skid_buffer #(.WIDTH(BEAT_WIDTH)) input_skid (
+wire [LATENCY-1:0] stage_valid;
+
+axis_pipeline_shell #(.WIDTH(BEAT_WIDTH), .LATENCY(LATENCY)) shell (
     .clk(clk),
     .rst(rst),
     .s_axis_tdata({s_axis_tlast, s_axis_tuser, s_axis_tdata}),
     .s_axis_tvalid(s_axis_tvalid),
     .s_axis_tready(s_axis_tready),
-    .m_axis_tdata(beat),
-    .m_axis_tvalid(beat_valid),
-    .m_axis_tready(ce)
-);
-wire [128+AUX_WIDTH-1:0] operands = beat[BEAT_TUSER_LSB +: 128 + AUX_WIDTH];
-
-valid_pipeline #(.DEPTH(LATENCY)) valid (
-    .clk(clk),
-    .rst(rst),
+    .out_valid(m_axis_tvalid),
+    .out_ready(m_axis_tready),
     .ce(ce),
-    .in_valid(beat_valid),
-    .out_valid(m_axis_tvalid)
+    .request(beat),
+    .stage_valid(stage_valid)
 );
+assign m_axis_tvalid = stage_valid[LATENCY-1];
+wire [128+AUX_WIDTH-1:0] operands = beat[BEAT_TUSER_LSB +: 128 + AUX_WIDTH];
 
 wire signed [31:0] m_x, m_y, m_z;
 wire error;

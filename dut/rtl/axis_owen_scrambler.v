@@ -1,7 +1,8 @@
 // axis_owen_scrambler: AXI-Stream wrapper of nested_uniform_scramble. In: s_axis_tdata =
 // {seed, x}, both u32. Out: m_axis_tdata = rev(LK(rev(x), seed)), u32; tlast passes through.
 // One beat per clock; a global clock enable (ce = !m_axis_tvalid || m_axis_tready) holds every
-// stage while the output waits, behind an input skid buffer (s_axis_tready is a register).
+// stage while the output waits, behind an input skid buffer (s_axis_tready is a register;
+// both in axis_pipeline_shell).
 // Latency LAINE_KARRAS_LATENCY = 4 cycles.
 `resetall
 `timescale 1ns / 1ps
@@ -26,29 +27,24 @@ module axis_owen_scrambler (
 
 localparam integer LATENCY = LAINE_KARRAS_LATENCY;
 
-wire ce = !m_axis_tvalid || m_axis_tready;
-
 // {tlast, seed, x}
+wire ce;
 wire [64:0] beat;
-wire beat_valid;
-axis_skid_buffer #(.WIDTH(65)) input_skid (
+wire [LATENCY-1:0] stage_valid;
+
+axis_pipeline_shell #(.WIDTH(65), .LATENCY(LATENCY)) shell (
     .clk(clk),
     .rst(rst),
     .s_axis_tdata({s_axis_tlast, s_axis_tdata}),
     .s_axis_tvalid(s_axis_tvalid),
     .s_axis_tready(s_axis_tready),
-    .m_axis_tdata(beat),
-    .m_axis_tvalid(beat_valid),
-    .m_axis_tready(ce)
-);
-
-valid_pipeline #(.DEPTH(LATENCY)) valid (
-    .clk(clk),
-    .rst(rst),
+    .out_valid(m_axis_tvalid),
+    .out_ready(m_axis_tready),
     .ce(ce),
-    .in_valid(beat_valid),
-    .out_valid(m_axis_tvalid)
+    .request(beat),
+    .stage_valid(stage_valid)
 );
+assign m_axis_tvalid = stage_valid[LATENCY-1];
 
 nested_uniform_scramble #(.AUX_WIDTH(1)) scramble (
     .clk(clk),

@@ -12,7 +12,8 @@
 // grazing wi to stretch into a direction; wi_z <= 0 is valid. A global clock enable
 // (ce = !m_axis_tvalid || m_axis_tready) drives every stage, so backpressure loses nothing; every
 // sideband rides the aux path of the block it waits beside; an input skid buffer makes
-// s_axis_tready a register (no combinational path from m_axis_tready). Latency LATENCY =
+// s_axis_tready a register (no combinational path from m_axis_tready; both in
+// axis_pipeline_shell). Latency LATENCY =
 // vndf_sampler_latency(NR_ITERS, INTERP) cycles, II = 1.
 // Synchronous active-high rst.
 `resetall
@@ -53,44 +54,31 @@ localparam integer REQUEST_TUSER_LSB = 64;
 localparam integer REQUEST_TLAST_BIT = REQUEST_TUSER_LSB + 128;
 localparam integer REQUEST_WIDTH = REQUEST_TLAST_BIT + 1;
 
-// ce holds every stage while a response waits (out_valid and hung are defined with the output
-// below: without faults, out_valid is the pipeline's valid and hung is 0)
+// the shell's clock enable holds every stage while a response waits (out_valid and hung are
+// defined with the output below: without faults, out_valid is the pipeline's valid and hung is 0)
 wire out_valid;
 wire hung;
-wire ce = !out_valid || (m_axis_tready && !hung);
-// the beat in the stage of the scrambled point (the batch runner's u probe reads it), and at
-// the core's output
-wire point_valid /*verilator public_flat_rd*/;
-wire pipeline_valid;
-
+wire ce;
 wire [REQUEST_WIDTH-1:0] request;
-wire request_valid;
-axis_skid_buffer #(.WIDTH(REQUEST_WIDTH)) input_skid (
+wire [LATENCY-1:0] stage_valid;
+
+axis_pipeline_shell #(.WIDTH(REQUEST_WIDTH), .LATENCY(LATENCY)) shell (
     .clk(clk),
     .rst(rst),
     .s_axis_tdata({s_axis_tlast, s_axis_tuser, s_axis_tdata}),
     .s_axis_tvalid(s_axis_tvalid),
     .s_axis_tready(s_axis_tready),
-    .m_axis_tdata(request),
-    .m_axis_tvalid(request_valid),
-    .m_axis_tready(ce)
+    .out_valid(out_valid),
+    .out_ready(m_axis_tready && !hung),
+    .ce(ce),
+    .request(request),
+    .stage_valid(stage_valid)
 );
 
-valid_pipeline #(.DEPTH(SCRAMBLED_POINT_LATENCY)) point_stages (
-    .clk(clk),
-    .rst(rst),
-    .ce(ce),
-    .in_valid(request_valid),
-    .out_valid(point_valid)
-);
-
-valid_pipeline #(.DEPTH(LATENCY - SCRAMBLED_POINT_LATENCY)) core_stages (
-    .clk(clk),
-    .rst(rst),
-    .ce(ce),
-    .in_valid(point_valid),
-    .out_valid(pipeline_valid)
-);
+// the beat in the stage of the scrambled point (the batch runner's u probe reads it), and at
+// the core's output
+wire point_valid /*verilator public_flat_rd*/ = stage_valid[SCRAMBLED_POINT_LATENCY-1];
+wire pipeline_valid = stage_valid[LATENCY-1];
 
 // ---- seeds -------------------------------------------------------------------------------
 wire [31:0] seed_shuffle_sd, seed_u0_sd, seed_u1_sd;

@@ -19,7 +19,7 @@ module constant_multiply #(
     input  wire [31:0]          in_x,
     input  wire [AUX_WIDTH-1:0] in_aux,
     output reg  [31:0]          out_product,
-    output reg  [AUX_WIDTH-1:0] out_aux
+    output wire [AUX_WIDTH-1:0] out_aux
 );
 
 `include "sampler_latency.vh"
@@ -78,7 +78,6 @@ function [31:0] group_sum(input [31:0] x, input integer group);
 endfunction
 
 reg [31:0] group_q1 [0:GROUPS-1];
-reg [AUX_WIDTH-1:0] aux_q1;
 
 genvar g;
 generate
@@ -91,14 +90,17 @@ generate
 endgenerate
 
 always @(posedge clk) begin
-    if (ce) begin
-        aux_q1 <= in_aux;
+    if (ce)
         out_product <= group_q1[0] + group_q1[1] + group_q1[2] + group_q1[3];
-        out_aux <= aux_q1;
-    end
 end
 
-wire unused = &{1'b0, LATENCY[0]};
+// aux waits beside the whole block
+delay_line #(.WIDTH(AUX_WIDTH), .DEPTH(LATENCY)) aux_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data(in_aux),
+    .out_data(out_aux)
+);
 
 endmodule
 

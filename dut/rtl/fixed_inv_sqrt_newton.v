@@ -43,36 +43,40 @@ wire [6:0] leading_zero_pairs = (7'd32 - x_bit_length - 7'd1) >> 1;
 wire [3:0] exponent = leading_zero_pairs[3:0];
 
 reg [31:0] x_norm_q1;
-reg [3:0] exp_q1;
-reg [AUX_WIDTH-1:0] aux_q1;
 
 always @(posedge clk) begin
-    if (ce) begin
+    if (ce)
         x_norm_q1 <= x_positive << {exponent, 1'b0};
-        exp_q1 <= exponent;
-        aux_q1 <= in_aux;
-    end
 end
+
+// the exponent and aux wait beside the whole computation
+delay_line #(.WIDTH(4 + AUX_WIDTH), .DEPTH(LATENCY)) exponent_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data({exponent, in_aux}),
+    .out_data({out_exp, out_aux})
+);
 
 // stage 2: seed from the ROM (indices below 16 are unreachable: x_norm >= 0.25)
 reg [31:0] seed_rom [0:(1 << SEED_BITS) - 1];
 initial $readmemh("inv_sqrt_seed.hex", seed_rom);
 
-// Per iteration k the Newton state lives in index k; index 0 is the seed. x is held rounded to
-// A bits (2^-A), the only form the iterations read.
+// Iteration k reads y_iter[k] and x_iter[k] (registered at cycle 2 + 8 k; index 0 is the seed)
+// in its stages _a.._h, cycles 3 + 8 k .. 10 + 8 k, the last writing y_iter[k + 1]. x is held
+// rounded to A bits (2^-A), the only form the iterations read; x_iter holds iteration k's at
+// [k A +: A].
 reg [31:0] y_iter [0:NR_ITERS];
-reg [A-1:0] x_iter [0:NR_ITERS];
-reg [3:0] exp_iter [0:NR_ITERS];
-reg [AUX_WIDTH-1:0] aux_iter [0:NR_ITERS];
+wire [NR_ITERS*A-1:0] x_iter;
+reg [A-1:0] x_q2;
 
 always @(posedge clk) begin
     if (ce) begin
         y_iter[0] <= seed_rom[x_norm_q1[30:31-SEED_BITS]];
-        x_iter[0] <= A'(round_to_operand(64'(x_norm_q1), 31 - A, A + 1));
-        exp_iter[0] <= exp_q1;
-        aux_iter[0] <= aux_q1;
+        x_q2 <= A'(round_to_operand(64'(x_norm_q1), 31 - A, A + 1));
     end
 end
+
+assign x_iter[0 +: A] = x_q2;
 
 genvar k;
 generate
@@ -83,57 +87,28 @@ generate
         reg [B-1:0] y_narrow_a;
         reg [A-1:0] y_wide_a;
         reg [31:0] y_a;
-        reg [A-1:0] x_a;
-        reg [3:0] exp_a;
-        reg [AUX_WIDTH-1:0] aux_a;
         // stage b: 2 y - y_h at 2^-(A-2), about y
         wire [63:0] twice_y_less = 64'(round_half_up(64'({y_a, 1'b0})
                                                      - 64'({y_narrow_a, {(31 - B){1'b0}}}),
                                                      32 - A));
         reg [A-1:0] twice_y_less_b;
-        reg [B-1:0] y_narrow_b;
-        reg [A-1:0] y_wide_b;
-        reg [31:0] y_b;
-        reg [A-1:0] x_b;
-        reg [3:0] exp_b;
-        reg [AUX_WIDTH-1:0] aux_b;
+        wire [B-1:0] y_narrow_b;
         // stage c: q = y_h (2 y - y_h) at 2^-(A+B-3), below 4
         reg [A+B-1:0] q_c;
-        reg [A-1:0] y_wide_c;
-        reg [31:0] y_c;
-        reg [A-1:0] x_c;
-        reg [3:0] exp_c;
-        reg [AUX_WIDTH-1:0] aux_c;
         // stage d: q rounded to Q_BITS at 2^-(Q_BITS-3): room up to 8, so a y overshooting 2
         // (x near 1/4) still sees its r > 1 (a q saturated at 4 would hide it)
         reg [Q_BITS-1:0] q_d;
-        reg [A-1:0] y_wide_d;
-        reg [31:0] y_d;
-        reg [A-1:0] x_d;
-        reg [3:0] exp_d;
-        reg [AUX_WIDTH-1:0] aux_d;
+        wire [A-1:0] x_d;
         // stage e: r = x q
         reg [A+Q_BITS-1:0] r_e;
-        reg [A-1:0] y_wide_e;
-        reg [31:0] y_e;
-        reg [A-1:0] x_e;
-        reg [3:0] exp_e;
-        reg [AUX_WIDTH-1:0] aux_e;
         // stage f: e = 1 - r rounded to a signed B + 1 bits at 2^-(5+B)
         wire signed [63:0] residual = round_half_up((64'sd1 <<< R_SCALE) - $signed(64'(r_e)),
                                                     R_SCALE - RESIDUAL_SCALE - B);
         reg signed [B:0] residual_f;
-        reg [A-1:0] y_wide_f;
-        reg [31:0] y_f;
-        reg [A-1:0] x_f;
-        reg [3:0] exp_f;
-        reg [AUX_WIDTH-1:0] aux_f;
+        wire [A-1:0] y_wide_f;
         // stage g: y e at 2^-(A+B+4)
         reg signed [A+B+1:0] correction_g;
-        reg [31:0] y_g;
-        reg [A-1:0] x_g;
-        reg [3:0] exp_g;
-        reg [AUX_WIDTH-1:0] aux_g;
+        wire [31:0] y_g;
         // stage h: y' = y + y e / 2 (index k + 1)
         wire signed [63:0] half_correction = round_half_up(64'(correction_g), A + B + 5 - 30);
         // the rounded values' bits above their proven bounds
@@ -144,67 +119,41 @@ generate
                 y_narrow_a <= B'(round_to_operand(64'(y_iter[k]), 31 - B, B + 1));
                 y_wide_a <= A'(round_to_operand(64'(y_iter[k]), 31 - A, A + 1));
                 y_a <= y_iter[k];
-                x_a <= x_iter[k];
-                exp_a <= exp_iter[k];
-                aux_a <= aux_iter[k];
-
                 twice_y_less_b <= twice_y_less[A-1:0];
-                y_narrow_b <= y_narrow_a;
-                y_wide_b <= y_wide_a;
-                y_b <= y_a;
-                x_b <= x_a;
-                exp_b <= exp_a;
-                aux_b <= aux_a;
-
                 q_c <= y_narrow_b * twice_y_less_b;
-                y_wide_c <= y_wide_b;
-                y_c <= y_b;
-                x_c <= x_b;
-                exp_c <= exp_b;
-                aux_c <= aux_b;
-
                 q_d <= Q_BITS'(round_half_up($signed(64'(q_c)), A + B - Q_BITS));
-                y_wide_d <= y_wide_c;
-                y_d <= y_c;
-                x_d <= x_c;
-                exp_d <= exp_c;
-                aux_d <= aux_c;
-
                 r_e <= x_d * q_d;
-                y_wide_e <= y_wide_d;
-                y_e <= y_d;
-                x_e <= x_d;
-                exp_e <= exp_d;
-                aux_e <= aux_d;
-
                 residual_f <= residual[B:0];
-                y_wide_f <= y_wide_e;
-                y_f <= y_e;
-                x_f <= x_e;
-                exp_f <= exp_e;
-                aux_f <= aux_e;
-
                 correction_g <= $signed({1'b0, y_wide_f}) * residual_f;
-                y_g <= y_f;
-                x_g <= x_f;
-                exp_g <= exp_f;
-                aux_g <= aux_f;
-
                 y_iter[k + 1] <= 32'($signed({1'b0, y_g}) + half_correction);
-                x_iter[k + 1] <= x_g;
-                exp_iter[k + 1] <= exp_g;
-                aux_iter[k + 1] <= aux_g;
             end
+        end
+
+        // y and its roundings wait from stage a for the stages that read them
+        delay_line #(.WIDTH(B), .DEPTH(1)) y_narrow_delay (
+            .clk(clk), .ce(ce), .in_data(y_narrow_a), .out_data(y_narrow_b)
+        );
+        delay_line #(.WIDTH(A), .DEPTH(5)) y_wide_delay (
+            .clk(clk), .ce(ce), .in_data(y_wide_a), .out_data(y_wide_f)
+        );
+        delay_line #(.WIDTH(32), .DEPTH(6)) y_delay (
+            .clk(clk), .ce(ce), .in_data(y_a), .out_data(y_g)
+        );
+        // x waits four cycles for stage d; the next iteration reads it eight cycles on
+        delay_line #(.WIDTH(A), .DEPTH(4)) x_delay (
+            .clk(clk), .ce(ce), .in_data(x_iter[k*A +: A]), .out_data(x_d)
+        );
+        if (k < NR_ITERS - 1) begin : next_x
+            delay_line #(.WIDTH(A), .DEPTH(4)) x_next_delay (
+                .clk(clk), .ce(ce), .in_data(x_d), .out_data(x_iter[(k+1)*A +: A])
+            );
         end
     end
 endgenerate
 
 assign out_mant = y_iter[NR_ITERS];
-assign out_exp = exp_iter[NR_ITERS];
-assign out_aux = aux_iter[NR_ITERS];
 
-// The last iteration's x is not needed; LATENCY documents the depth for parents.
-wire unused = &{1'b0, x_iter[NR_ITERS], leading_zero_pairs[6:4], LATENCY[0]};
+wire unused = &{1'b0, leading_zero_pairs[6:4]};
 
 endmodule
 

@@ -31,7 +31,7 @@ module fixed_norm3 #(
     output reg  signed [31:0]          out_x,
     output reg  signed [31:0]          out_y,
     output reg  signed [31:0]          out_z,
-    output reg  [AUX_WIDTH-1:0]        out_aux
+    output wire [AUX_WIDTH-1:0]        out_aux
 );
 
 `include "sampler_latency.vh"
@@ -59,7 +59,6 @@ wire [63:0] magnitude_bits_64 = 64'(magnitude_bits);
 
 reg signed [IN_WIDTH-1:0] x_q1, y_q1, z_q1;
 reg [6:0] bit_length_q1;
-reg [AUX_WIDTH-1:0] aux_q1;
 
 always @(posedge clk) begin
     if (ce) begin
@@ -67,7 +66,6 @@ always @(posedge clk) begin
         y_q1 <= y_sat;
         z_q1 <= z_sat;
         bit_length_q1 <= bit_length64(magnitude_bits_64);
-        aux_q1 <= in_aux;
     end
 end
 
@@ -87,7 +85,6 @@ endfunction
 
 reg signed [31:0] x_q2, y_q2, z_q2;
 reg zero_q2;
-reg [AUX_WIDTH-1:0] aux_q2;
 
 always @(posedge clk) begin
     if (ce) begin
@@ -95,7 +92,6 @@ always @(posedge clk) begin
         y_q2 <= align(y_q1, bit_length_q1);
         z_q2 <= align(z_q1, bit_length_q1);
         zero_q2 <= (bit_length_q1 == 7'd0);
-        aux_q2 <= aux_q1;
     end
 end
 
@@ -107,8 +103,6 @@ localparam integer SUM_WIDTH = MUL_WIDE + LENGTH_WIDTH;         // three squares
 
 reg signed [MUL_WIDE-1:0] x_wide_q3, y_wide_q3, z_wide_q3;
 reg signed [LENGTH_WIDTH-1:0] x_length_q3, y_length_q3, z_length_q3;
-reg zero_q3;
-reg [AUX_WIDTH-1:0] aux_q3;
 
 always @(posedge clk) begin
     if (ce) begin
@@ -121,8 +115,6 @@ always @(posedge clk) begin
                                                       LENGTH_WIDTH));
         z_length_q3 <= LENGTH_WIDTH'(round_to_operand(64'(z_q2), 32 - LENGTH_WIDTH,
                                                       LENGTH_WIDTH));
-        zero_q3 <= zero_q2;
-        aux_q3 <= aux_q2;
     end
 end
 
@@ -146,9 +138,10 @@ always @(posedge clk) begin
         sum_sq_q5 <= SUM_WIDTH'(x_sq_q4) + SUM_WIDTH'(y_sq_q4) + SUM_WIDTH'(z_sq_q4);
 end
 
-// 1/sqrt of the sum's top 31 bits (Q1.31, in [2^27, 3 2^29]), then three stages past it
-// (named _p1.._p3): the mantissa rounded to a narrow operand, the products, their rounding.
-localparam integer INV_SQRT_LATENCY = inv_sqrt_latency(NR_ITERS);
+// 1/sqrt of the sum's top 31 bits (Q1.31, in [2^27, 3 2^29]), ready at INV_SQRT_CYCLE, then
+// three stages past it, _pN at cycle INV_SQRT_CYCLE + N: the mantissa rounded to a narrow
+// operand, the products, their rounding.
+localparam integer INV_SQRT_CYCLE = 5 + inv_sqrt_latency(NR_ITERS);
 wire [31:0] inv_mant;
 wire [3:0] inv_exp;
 wire inv_sqrt_aux_unused;
@@ -168,25 +161,31 @@ fixed_inv_sqrt_newton #(
     .out_aux(inv_sqrt_aux_unused)
 );
 
-// the wide components wait for the rounded mantissa (stage p1), the flags for the products
-// (stage p2), beside which they enter the output register
+// the wide components wait for the rounded mantissa (stage p1), the zero flag for the products
+// (stage p2), beside which it enters the output register; aux waits beside the whole block
 localparam integer COMPONENTS_WIDTH = 3 * MUL_WIDE;
 wire [COMPONENTS_WIDTH-1:0] components_p1;
 wire zero_p2;
-wire [AUX_WIDTH-1:0] aux_p2;
 
-delay_line #(.WIDTH(COMPONENTS_WIDTH), .DEPTH(2 + INV_SQRT_LATENCY + 1)) components_delay (
+delay_line #(.WIDTH(COMPONENTS_WIDTH), .DEPTH(INV_SQRT_CYCLE + 1 - 3)) components_delay (
     .clk(clk),
     .ce(ce),
     .in_data({x_wide_q3, y_wide_q3, z_wide_q3}),
     .out_data(components_p1)
 );
 
-delay_line #(.WIDTH(1 + AUX_WIDTH), .DEPTH(2 + INV_SQRT_LATENCY + 2)) flags_delay (
+delay_line #(.WIDTH(1), .DEPTH(INV_SQRT_CYCLE + 2 - 2)) zero_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({zero_q3, aux_q3}),
-    .out_data({zero_p2, aux_p2})
+    .in_data(zero_q2),
+    .out_data(zero_p2)
+);
+
+delay_line #(.WIDTH(AUX_WIDTH), .DEPTH(LATENCY)) aux_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data(in_aux),
+    .out_data(out_aux)
 );
 
 // stage p1: the mantissa (Q2.30, in (1, 2]) rounded half up to an unsigned LENGTH_WIDTH - 1 bits
@@ -250,12 +249,10 @@ always @(posedge clk) begin
         out_x <= zero_p2 ? 32'sd0 : scale(x_scaled_p2, exp_p2[0]);
         out_y <= zero_p2 ? 32'sd0 : scale(y_scaled_p2, exp_p2[0]);
         out_z <= zero_p2 ? ONE : scale(z_scaled_p2, exp_p2[0]);
-        out_aux <= aux_p2;
     end
 end
 
-wire unused = &{1'b0, sum_sq_q5[SUM_WIDTH-32:0], inv_sqrt_aux_unused, exp_p2[3:1],
-                     LATENCY[0]};
+wire unused = &{1'b0, sum_sq_q5[SUM_WIDTH-32:0], inv_sqrt_aux_unused, exp_p2[3:1]};
 
 endmodule
 

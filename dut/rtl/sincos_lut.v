@@ -20,7 +20,7 @@ module sincos_lut #(
     input  wire [AUX_WIDTH-1:0] in_aux,
     output reg  signed [31:0]   out_cos,
     output reg  signed [31:0]   out_sin,
-    output reg  [AUX_WIDTH-1:0] out_aux
+    output wire [AUX_WIDTH-1:0] out_aux
 );
 
 `include "sampler_latency.vh"
@@ -48,14 +48,12 @@ wire [LUT_BITS-1:0] cos_index = sin_index + LUT_BITS'(ENTRIES / 4);
 // stage 1: registered ROM reads
 reg [WORD_WIDTH-1:0] sin_word_q1, cos_word_q1;
 reg [FRAC_BITS-1:0] frac_q1;
-reg [AUX_WIDTH-1:0] aux_q1;
 
 always @(posedge clk) begin
     if (ce) begin
         sin_word_q1 <= rom[sin_index];
         cos_word_q1 <= rom[cos_index];
         frac_q1 <= in_u[FRAC_BITS-1:0];
-        aux_q1 <= in_aux;
     end
 end
 
@@ -81,20 +79,24 @@ generate
             if (ce) begin
                 out_cos <= interpolate(cos_word_q1);
                 out_sin <= interpolate(sin_word_q1);
-                out_aux <= aux_q1;
             end
         end
     end else begin : nearest
         always @(*) begin
             out_cos = cos_word_q1;
             out_sin = sin_word_q1;
-            out_aux = aux_q1;
         end
         wire unused_frac = &{1'b0, frac_q1};
     end
 endgenerate
 
-wire unused = &{1'b0, LATENCY[0]};
+// aux waits beside the whole block
+delay_line #(.WIDTH(AUX_WIDTH), .DEPTH(LATENCY)) aux_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data(in_aux),
+    .out_data(out_aux)
+);
 
 endmodule
 

@@ -15,7 +15,7 @@ module sobol #(
     input  wire [AUX_WIDTH-1:0] in_aux,
     output reg  [31:0]          out_x0,
     output reg  [31:0]          out_x1,
-    output reg  [AUX_WIDTH-1:0] out_aux
+    output wire [AUX_WIDTH-1:0] out_aux
 );
 
 `include "sampler_latency.vh"
@@ -26,7 +26,6 @@ localparam integer LATENCY = SOBOL_LATENCY;
 // stage 1: per-lane partial points (lane b covers index bits 8b .. 8b + 7)
 reg [31:0] x0_lane_q1 [0:3];
 reg [31:0] x1_lane_q1 [0:3];
-reg [AUX_WIDTH-1:0] aux_q1;
 
 integer lane;
 always @(posedge clk) begin
@@ -35,7 +34,6 @@ always @(posedge clk) begin
             x0_lane_q1[lane] <= sobol_point(0, in_index & (32'hFF << (8 * lane)));
             x1_lane_q1[lane] <= sobol_point(1, in_index & (32'hFF << (8 * lane)));
         end
-        aux_q1 <= in_aux;
     end
 end
 
@@ -44,11 +42,16 @@ always @(posedge clk) begin
     if (ce) begin
         out_x0 <= x0_lane_q1[0] ^ x0_lane_q1[1] ^ x0_lane_q1[2] ^ x0_lane_q1[3];
         out_x1 <= x1_lane_q1[0] ^ x1_lane_q1[1] ^ x1_lane_q1[2] ^ x1_lane_q1[3];
-        out_aux <= aux_q1;
     end
 end
 
-wire unused = &{1'b0, LATENCY[0]};
+// aux waits beside the whole block
+delay_line #(.WIDTH(AUX_WIDTH), .DEPTH(LATENCY)) aux_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data(in_aux),
+    .out_data(out_aux)
+);
 
 endmodule
 

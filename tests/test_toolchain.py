@@ -1,0 +1,33 @@
+"""The design closure that keys the synthesis cache: a block's figures depend on its own modules
+and headers, so an edit elsewhere in the RTL keeps its committed row."""
+
+import shutil
+
+from sampler_uvm.dut import synth, toolchain
+
+
+def test_design_sources_are_the_modules_inside_and_their_headers():
+    names = {p.name for p in toolchain.design_sources("axis_owen_scrambler")}
+    assert {"axis_owen_scrambler.v", "axis_pipeline_shell.v", "axis_skid_buffer.v",
+            "nested_uniform_scramble.v", "constant_multiply.v", "sampler_latency.vh",
+            "sampler_faults.vh"} <= names, names
+    assert "ggx_vndf.v" not in names and "sobol.v" not in names, names
+    top = {p.name for p in toolchain.design_sources("axis_vndf_sampler")}
+    every_module = {p.name for p in toolchain.rtl_sources()} - {"axis_ggx_vndf.v",
+                                                                 "axis_owen_scrambler.v",
+                                                                 "axis_sobol.v"}
+    assert every_module <= top, every_module - top
+
+
+def test_an_edit_outside_a_block_keeps_its_key_and_one_inside_changes_it(tmp_path, monkeypatch):
+    rtl = tmp_path / "rtl"
+    shutil.copytree(toolchain.RTL_DIR, rtl)
+    monkeypatch.setattr(toolchain, "RTL_DIR", rtl)
+    block = next(b for b in synth._blocks() if b.name == "sobol")
+    before = block.cache_key()
+    with (rtl / "ggx_vndf.v").open("a") as f:
+        f.write("// an edit outside sobol's design\n")
+    assert block.cache_key() == before
+    with (rtl / "sampler_latency.vh").open("a") as f:
+        f.write("// an edit to a header sobol includes\n")
+    assert block.cache_key() != before
