@@ -242,9 +242,13 @@ def _norm3_inputs(rng: np.random.Generator, n: int, width: int) -> np.ndarray:
     limit = (1 << (width - 1)) - 1
     raw = rng.integers(-limit, limit, (n, 3), dtype=np.int64, endpoint=True)
     v = raw >> rng.integers(0, width - 1, (n, 1))  # magnitudes from one LSB to full scale
+    # the output saturates to -(1 - 2^-31) from below it (-5 on an axis rounds to -2^31 - 2^13)
+    # and from exactly -2^31 (the last three, one per component: about 3 in 10^5 vectors round
+    # there, so random stimulus misses it; found by search over the model)
     corners = np.array([[0, 0, 0], [1, 0, 0], [0, -1, 0], [0, 0, 1], [limit, limit, limit],
                         [-limit - 1, 0, 0], [-limit - 1, -limit - 1, -limit - 1],
-                        [1 << 7, -(1 << 7), 1 << 6], [3, 4, 0]], dtype=np.int64)
+                        [1 << 7, -(1 << 7), 1 << 6], [3, 4, 0], [-5, 0, 0], [0, 0, -5],
+                        [-1694685, 4, 6], [4, -2626565, -6], [7, -8, -393213]], dtype=np.int64)
     v[: len(corners)] = corners
     return v
 
