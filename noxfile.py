@@ -148,7 +148,8 @@ def bias(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def mutants(session: nox.Session) -> None:
-    """200 generated RTL mutants against the block benches (killed / survived / stillborn)."""
+    """200 generated RTL mutants against the block benches (killed / survived / stillborn);
+    `-- --catalogue`: the curated mutants, every test that kills each."""
     _install(session, "test")
     session.run("python", "-m", "sampler_uvm.benches.mutation", *session.posargs)
 

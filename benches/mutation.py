@@ -10,7 +10,14 @@ benches' hang checks fire long before the timeout). The kill rate is killed / (k
 a survivor is either a gap in the tests or an equivalent mutant, which this session cannot tell
 apart by itself: each needs its note.
 
+The curated catalogue (mutant_catalogue.toml, --catalogue) runs each of its mutants against every
+block bench containing its module and the top-level environment's runs (the control runs of
+tests/test_faults.py, on a build of the mutant), all of them, and lists every test that kills
+it; a built-in fault's killers are the proofs of tests/test_faults.py that see it. Each must be
+killed, by at least two tests unless its entry says why only one can see it.
+
     python -m sampler_uvm.benches.mutation --count 200 --jobs 2 --seed 1
+    python -m sampler_uvm.benches.mutation --catalogue --jobs 2
 """
 
 from __future__ import annotations
@@ -22,6 +29,7 @@ import re
 import subprocess
 import sys
 import time
+import tomllib
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -31,7 +39,11 @@ from sampler_uvm.reports import results
 
 REPO = Path(__file__).resolve().parents[1]
 RTL_TESTS = REPO / "tests" / "test_rtl.py"
+CATALOGUE = Path(__file__).with_name("mutant_catalogue.toml")
 VERDICTS = ("killed", "survived", "stillborn", "timeout")
+# the environment's runs a catalogue mutant meets at the top: all checkers, resets, a source
+# driving tvalid in reset, the gap-free smoke run (tests/test_faults.py CONTROLS)
+ENV_CONTROLS = ("random", "resets", "resets_valid_in_reset", "smoke")
 
 
 @dataclass
@@ -94,6 +106,133 @@ def run_mutant(mutant: mutate.Mutant, cases: list[str], work: Path, count: int,
                         output.strip().splitlines()[-1] if output.strip() else ""))
 
 
+@dataclass(frozen=True)
+class Entry:
+    """One curated mutant: a source edit (mutant) or a fault built into the RTL (fault)."""
+
+    name: str
+    kind: str
+    why: str
+    mutant: mutate.Mutant | None = None
+    fault: str | None = None
+    one_killer: str = ""
+    gate: bool = False
+
+    def diff(self) -> str:
+        return self.mutant.diff() if self.mutant else f"built-in fault {self.fault}"
+
+
+def catalogue(rtl_dir: Path | None = None) -> list[Entry]:
+    """The curated mutants, located in rtl_dir (default the RTL in use)."""
+    entries = []
+    for item in tomllib.loads(CATALOGUE.read_text())["mutant"]:
+        common = {"name": item["name"], "kind": item["class"], "why": item["why"],
+                  "one_killer": item.get("one_killer", ""), "gate": item.get("gate", False)}
+        if "fault" in item:
+            entries.append(Entry(**common, fault=item["fault"]))
+        else:
+            mutant = mutate.locate(rtl_dir or toolchain.RTL_DIR, item["file"], item["original"],
+                                   item["replacement"], item["class"], item.get("line_with"),
+                                   item.get("above"))
+            entries.append(Entry(**common, mutant=mutant))
+    return entries
+
+
+@dataclass
+class CatalogueOutcome:
+    entry: Entry
+    killers: list[str]
+    seconds: float
+    detail: str
+
+    @property
+    def verdict(self) -> str:
+        if self.killers:
+            return "killed" if len(self.killers) >= 2 or self.entry.one_killer else "one killer"
+        if self.detail.startswith("no verdict"):
+            return "timeout"
+        return "stillborn" if self.detail.startswith("%Error") else "survived"
+
+
+def _pytest_outcomes(command: list[str], env: dict, timeout_s: float) -> tuple[dict, str]:
+    """node id -> PASSED / FAILED / ERROR of one pytest run (-rA), and its output."""
+    try:
+        result = subprocess.run(command + ["-rA", "-p", "no:cacheprovider"], cwd=REPO, env=env,
+                                capture_output=True, text=True, timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        return {}, f"no verdict within {timeout_s:.0f} s"
+    output = result.stdout + result.stderr
+    return dict((node, state) for state, node in
+                re.findall(r"^(PASSED|FAILED|ERROR) (\S+)", output, re.M)), output
+
+
+def run_entry(entry: Entry, cases: list[str], modules: dict[str, set[str]], work: Path,
+              count: int, timeout_s: float) -> CatalogueOutcome:
+    """Every test that kills one curated mutant (no -x: all of them run)."""
+    started = time.monotonic()
+    if entry.fault is not None:
+        from sampler_uvm.tests.test_faults import PROOFS
+
+        proofs = [name for name, (fault, _, _) in PROOFS.items() if fault == entry.fault]
+        nodes = [f"tests/test_faults.py::test_checker_fires_on_its_fault[{p}]" for p in proofs]
+        states, output = _pytest_outcomes([sys.executable, "-m", "pytest", "-q", *nodes],
+                                          dict(os.environ), timeout_s)
+        killers = [f"proof {p}" for p, n in zip(proofs, nodes, strict=True)
+                   if states.get(n) == "PASSED"]
+        return CatalogueOutcome(entry, killers, time.monotonic() - started,
+                                f"{len(proofs)} proofs of the fault")
+    assert entry.mutant is not None
+    rtl = entry.mutant.apply(toolchain.RTL_DIR, work / "rtl")
+    env = {**os.environ, "SAMPLER_RTL_DIR": str(rtl), "SAMPLER_BUILD_ROOT": str(work / "build")}
+    benches = cases_for(entry.mutant, cases, modules)
+    nodes = [f"tests/test_rtl.py::test_block_matches_model[{c}]" for c in benches]
+    nodes += [f"tests/test_faults.py::test_runs_pass_without_a_fault[{c}]" for c in ENV_CONTROLS]
+    states, output = _pytest_outcomes([sys.executable, "-m", "pytest", "-q", "--sampler-count",
+                                       str(count), *nodes], env, timeout_s)
+    seconds = time.monotonic() - started
+    if not states:  # a timeout, or pytest itself failed
+        return CatalogueOutcome(entry, [], seconds, output.strip().splitlines()[-1]
+                                if output.strip() else "no output")
+    build_error = next((line.strip() for line in output.splitlines() if "%Error" in line), "")
+    if build_error and "PASSED" not in states.values():
+        return CatalogueOutcome(entry, [], seconds, build_error)
+    killers = [node.split("::")[-1] for node in nodes if states.get(node) in ("FAILED", "ERROR")]
+    return CatalogueOutcome(entry, killers, seconds, f"{len(nodes)} tests")
+
+
+def run_catalogue(args: argparse.Namespace) -> int:
+    entries = catalogue()
+    print(f"{len(entries)} curated mutants ({CATALOGUE.name}); reproduce: python -m "
+          f"sampler_uvm.benches.mutation --catalogue", flush=True)
+    cases = bench_cases()
+    modules = toolchain.module_hierarchy()
+    outcomes: list[CatalogueOutcome] = []
+    with ThreadPoolExecutor(args.jobs) as pool:
+        futures = [pool.submit(run_entry, e, cases, modules, args.out.resolve() / f"c_{e.name}",
+                               args.beats, args.timeout) for e in entries]
+        for done, future in enumerate(as_completed(futures), start=1):
+            outcome = future.result()
+            outcomes.append(outcome)
+            print(f"[{done}/{len(entries)}] {outcome.entry.name} ({outcome.entry.diff()}): "
+                  f"{outcome.verdict}, {len(outcome.killers)} killer(s) "
+                  f"({outcome.seconds:.0f} s)", flush=True)
+    order = {e.name: i for i, e in enumerate(entries)}
+    outcomes.sort(key=lambda o: order[o.entry.name])
+    rows = [{"mutant": o.entry.name, "class": o.entry.kind, "diff": o.entry.diff(),
+             "verdict": o.verdict, "killed by": ", ".join(o.killers),
+             "why only one": o.entry.one_killer, "seconds": round(o.seconds, 1)}
+            for o in outcomes]
+    for row in rows:
+        print(f"{row['mutant']:<36}{row['verdict']:<11}{row['killed by']}")
+    complete = all(o.verdict == "killed" for o in outcomes)
+    print(f"{sum(o.verdict == 'killed' for o in outcomes)} of {len(outcomes)} curated mutants "
+          f"killed as required (every one, by two tests unless its entry says why one)")
+    results.write("mutant_catalogue", {"rows": rows, "complete": complete,
+                                       "reproduce": "python -m sampler_uvm.benches.mutation "
+                                                    "--catalogue"})
+    return 0 if complete else 1
+
+
 def table(outcomes: list[Outcome]) -> str:
     lines = [f"{'mutant':<44}{'verdict':<11}{'s':>6}  diff / killed by"]
     for o in outcomes:
@@ -110,7 +249,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--beats", type=int, default=2000, help="requests per bench")
     parser.add_argument("--timeout", type=float, default=900, help="seconds per mutant")
     parser.add_argument("--out", type=Path, default=Path("build") / "mutants")
+    parser.add_argument("--catalogue", action="store_true",
+                        help="run the curated catalogue instead of a sample, every killer listed")
     args = parser.parse_args(argv)
+    if args.catalogue:
+        return run_catalogue(args)
     mutants = mutate.sample(toolchain.RTL_DIR, args.count, args.seed)
     print(f"{len(mutants)} of {len(mutate.candidates(toolchain.RTL_DIR))} candidate mutants, "
           f"seed {args.seed}; reproduce: python -m sampler_uvm.benches.mutation --count "

@@ -144,6 +144,30 @@ def candidates(rtl_dir: Path) -> list[Mutant]:
     return found
 
 
+def locate(rtl_dir: Path, file: str, original: str, replacement: str, operator: str,
+           line_with: str | None = None, above: str | None = None) -> Mutant:
+    """A mutant named by text rather than by line number, so it survives edits elsewhere in
+    the file: the one line containing line_with, or the nearest line holding original above the
+    one line containing above (for a construct such as `if (ce)` that many lines share); the
+    change is at original's first column in that line."""
+    lines = (rtl_dir / file).read_text().split("\n")
+    key = line_with if line_with is not None else above
+    if key is None:
+        raise ValueError(f"{file}: a catalogue mutant needs line_with or above")
+    hits = [i for i, text in enumerate(lines) if key in text]
+    if len(hits) != 1:
+        raise ValueError(f"{file}: {key!r} is on {len(hits)} lines (lines "
+                         f"{[i + 1 for i in hits]}), expected exactly one")
+    index = hits[0]
+    if line_with is None:
+        index = next((i for i in range(index - 1, -1, -1) if original in lines[i]), -1)
+        if index < 0:
+            raise ValueError(f"{file}: no {original!r} above the line with {above!r}")
+    if original not in lines[index]:
+        raise ValueError(f"{file}:{index + 1}: {original!r} not in {lines[index]!r}")
+    return Mutant(file, index + 1, lines[index].index(original), original, replacement, operator)
+
+
 def sample(rtl_dir: Path, count: int, seed: int) -> list[Mutant]:
     """count mutants drawn without replacement from all candidates, every class represented
     when count allows, in a seeded order."""

@@ -455,6 +455,21 @@ def mutation_section(report: Report) -> None:
     report.summary.headlines.append(("mutants killed", f"{data['kill_rate']:.1%}"))
 
 
+def mutant_catalogue_section(report: Report) -> None:
+    """The curated catalogue's last run (nox -s mutants -- --catalogue): every test that killed
+    each mutant. It runs on its own, so its absence leaves the verdict alone."""
+    report.heading("Curated mutants")
+    data = results.read("mutant_catalogue")
+    if data is None:
+        report.text("No catalogue run recorded (nox -s mutants -- --catalogue).")
+        return
+    killed = sum(row["verdict"] == "killed" for row in data["rows"])
+    report.text(f"{killed} of {len(data['rows'])} curated mutants killed as required (by two "
+                f"tests or more, or one where the entry says why). Reproduce: "
+                f"{data['reproduce']}")
+    report.table(pd.DataFrame(data["rows"]))
+
+
 def convergence_section(report: Report) -> None:
     report.heading("Convergence")
     recorded = {name: report.result(f"convergence_{name}", "convergence")
@@ -504,7 +519,8 @@ def main() -> int:
     coverage_section(report, args.env)
     latency_section(report, args.env)
     for section in (sampling_section, chi2_section, pulled_back_section, config_sweep_section,
-                    convergence_section, bias_section, synthesis_section, mutation_section):
+                    convergence_section, bias_section, synthesis_section, mutation_section,
+                    mutant_catalogue_section):
         section(report)
     path = report.write("sampler-uvm report: " + args.run)
     print(f"report: {path}; verdict {report.summary.verdict}")

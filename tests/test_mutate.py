@@ -1,6 +1,6 @@
 """The mutant generator (dut/mutate.py) and the mutation session's runner (benches/mutation.py):
-enough sites of every class, none in a comment, one change per mutant, and a mutant the sobol
-bench must see reported killed by it."""
+enough sites of every class, none in a comment, one change per mutant; the curated catalogue
+found by text, spanning the classes, and its gate slice killed."""
 
 from __future__ import annotations
 
@@ -39,20 +39,43 @@ def test_sample_is_seeded_and_spans_the_classes():
     assert {m.operator for m in first} == set(mutate.CLASSES)
 
 
+def test_catalogue_names_one_line_per_mutant_and_spans_the_classes():
+    """Every curated edit is found by its text alone (so line numbers may move), changes what it
+    says, and the catalogue holds every class the generator has, a sideband delay and the
+    reset and stall bugs."""
+    entries = mutation.catalogue()
+    edits = [e.mutant for e in entries if e.mutant is not None]
+    for m in edits:
+        line = (toolchain.RTL_DIR / m.file).read_text().split("\n")[m.line - 1]
+        assert line[m.column:m.column + len(m.original)] == m.original, m.diff()
+    assert set(mutate.CLASSES) <= {e.kind for e in entries}
+    assert {"sideband delay", "handshake"} <= {e.kind for e in entries}
+    assert {"valid_reset_gated_by_ce", "skid_reset_priority", "skid_extra_stall"} <= {
+        e.name for e in entries}
+    assert any(e.gate for e in entries)
+
+
+def test_locate_refuses_a_text_that_names_no_line_or_several():
+    with pytest.raises(ValueError, match="on 0 lines"):
+        mutate.locate(toolchain.RTL_DIR, "sobol.v", "^", "|", "logic", line_with="no such text")
+    with pytest.raises(ValueError, match="expected exactly one"):
+        mutate.locate(toolchain.RTL_DIR, "fixed_norm3.v", "if (ce)", "if (1'b1)", "enable",
+                      line_with="if (ce)")
+
+
+GATE_SLICE = [e for e in mutation.catalogue() if e.gate]
+
+
 @pytest.mark.rtl
-def test_runner_reports_a_sobol_mutant_killed(tmp_path):
-    """sobol's second dimension with one partial XOR turned into OR: wrong wherever two bytes'
-    direction numbers overlap, and the runner must say so, naming the bench that saw it. (The
-    same mutant in the first dimension is equivalent: van der Corput's bytes set disjoint bits,
-    where OR is XOR.)"""
-    mutant = next(m for m in mutate.candidates(toolchain.RTL_DIR)
-                  if m.file == "sobol.v" and m.original == "^"
-                  and "x1_lane" in (toolchain.RTL_DIR / m.file).read_text().split("\n")[m.line - 1])
-    cases = mutation.cases_for(mutant, mutation.bench_cases(),
-                               toolchain.module_hierarchy(toolchain.RTL_DIR))
-    assert cases and all(c.startswith(("sobol", "axis_sobol", "axis_owen", "axis_vndf"))
-                         for c in cases), cases
-    outcome = mutation.run_mutant(mutant, cases[:1], tmp_path, count=500, timeout_s=600)
-    assert outcome.verdict == "killed", (f"{mutant.diff()}: {outcome.verdict} "
-                                         f"({outcome.detail})")
-    assert outcome.killed_by == cases[0]
+@pytest.mark.parametrize("entry", GATE_SLICE, ids=[e.name for e in GATE_SLICE])
+def test_catalogue_gate_slice_is_killed(entry, tmp_path):
+    """The catalogue's fastest slice, on the block benches of the smallest blocks that contain
+    each mutant (the full catalogue, every killer listed: nox -s mutants -- --catalogue)."""
+    assert entry.mutant is not None
+    cases = mutation.cases_for(entry.mutant, mutation.bench_cases(),
+                               toolchain.module_hierarchy())
+    assert cases, f"{entry.diff()}: no bench contains {entry.mutant.file}"
+    outcome = mutation.run_mutant(entry.mutant, cases[:2], tmp_path, count=500, timeout_s=600)
+    assert outcome.verdict == "killed", (f"{entry.name} ({entry.diff()}: {entry.why}) "
+                                         f"{outcome.verdict}: {outcome.detail}; reproduce: "
+                                         f"python -m sampler_uvm.benches.mutation --catalogue")
