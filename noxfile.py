@@ -151,6 +151,7 @@ def mutants(session: nox.Session) -> None:
     """200 generated RTL mutants against the block benches (killed / survived / stillborn);
     `-- --catalogue`: the curated mutants, every test that kills each."""
     _install(session, "test")
+    session.run("pytest", "tests/test_mutate.py", "-m", "slow")  # the equivalence judge's proof
     session.run("python", "-m", "sampler_uvm.benches.mutation", *session.posargs)
 
 

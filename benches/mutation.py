@@ -8,7 +8,9 @@ survived (every bench passed), stillborn (Verilator -Wall or the build rejects i
 would stop it before any test) and timeout (counted as killed: the gate would hang on it, and the
 benches' hang checks fire long before the timeout). The kill rate is killed / (killed + survived);
 a survivor is either a gap in the tests or an equivalent mutant, which this session cannot tell
-apart by itself: each needs its note.
+apart by itself: with --equivalence each survivor inside the top is run through the batch
+runner against the original (benches/equivalence.py: 10^6 requests, both configurations, with
+backpressure); the same responses and cycles make it equivalent, and the kill rate leaves it out.
 
 The curated catalogue (mutant_catalogue.toml, --catalogue) runs each of its mutants against every
 block bench containing its module and the top-level environment's runs (the control runs of
@@ -34,13 +36,14 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from sampler_uvm.benches import equivalence
 from sampler_uvm.dut import mutate, toolchain
 from sampler_uvm.reports import results
 
 REPO = Path(__file__).resolve().parents[1]
 RTL_TESTS = REPO / "tests" / "test_rtl.py"
 CATALOGUE = Path(__file__).with_name("mutant_catalogue.toml")
-VERDICTS = ("killed", "survived", "stillborn", "timeout")
+VERDICTS = ("killed", "survived", "equivalent", "stillborn", "timeout")
 # the environment's runs a catalogue mutant meets at the top: all checkers, resets, a source
 # driving tvalid in reset, the gap-free smoke run (tests/test_faults.py CONTROLS)
 ENV_CONTROLS = ("random", "resets", "resets_valid_in_reset", "smoke")
@@ -233,6 +236,20 @@ def run_catalogue(args: argparse.Namespace) -> int:
     return 0 if complete else 1
 
 
+def judge_survivors(outcomes: list[Outcome], work: Path, modules: dict[str, set[str]]) -> None:
+    """Survivors inside the top become equivalent when the batch runner sees no difference;
+    the others keep survived with what the comparison saw (a gap in the tests)."""
+    inside = modules[equivalence.TOP]
+    survivors = [o for o in outcomes if o.verdict == "survived"
+                 and Path(o.mutant.file).stem in inside]
+    for number, outcome in enumerate(survivors, start=1):
+        same, seen = equivalence.check(outcome.mutant, work / f"e{number:03d}")
+        outcome.verdict = "equivalent" if same else "survived"
+        outcome.detail = seen
+        print(f"[equivalence {number}/{len(survivors)}] {outcome.mutant.diff()}: "
+              f"{outcome.verdict} ({seen})", flush=True)
+
+
 def table(outcomes: list[Outcome]) -> str:
     lines = [f"{'mutant':<44}{'verdict':<11}{'s':>6}  diff / killed by"]
     for o in outcomes:
@@ -249,17 +266,27 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--beats", type=int, default=2000, help="requests per bench")
     parser.add_argument("--timeout", type=float, default=900, help="seconds per mutant")
     parser.add_argument("--out", type=Path, default=Path("build") / "mutants")
+    parser.add_argument("--equivalence", action="store_true",
+                        help="judge each survivor inside the top by the batch runner")
+    parser.add_argument("--judge", type=Path, metavar="RESULTS_JSON",
+                        help="judge the survivors of a saved session by the batch runner")
     parser.add_argument("--catalogue", action="store_true",
                         help="run the curated catalogue instead of a sample, every killer listed")
     args = parser.parse_args(argv)
     if args.catalogue:
         return run_catalogue(args)
+    modules = toolchain.module_hierarchy(toolchain.RTL_DIR)
+    if args.judge:
+        saved = json.loads(args.judge.read_text())
+        saved_outcomes = [Outcome(mutate.Mutant(**o["mutant"]), o["verdict"], o["killed_by"],
+                                  o["seconds"], o["detail"]) for o in saved["outcomes"]]
+        judge_survivors(saved_outcomes, args.out.resolve() / "equivalence", modules)
+        args.seed, args.count, args.equivalence = saved["seed"], saved["sampled"], True
+        return record_session(saved_outcomes, args, saved["sampled"], final=True)
     mutants = mutate.sample(toolchain.RTL_DIR, args.count, args.seed)
     print(f"{len(mutants)} of {len(mutate.candidates(toolchain.RTL_DIR))} candidate mutants, "
-          f"seed {args.seed}; reproduce: python -m sampler_uvm.benches.mutation --count "
-          f"{args.count} --seed {args.seed}", flush=True)
+          f"seed {args.seed}; reproduce: {_reproduce(args)}", flush=True)
     cases = bench_cases()
-    modules = toolchain.module_hierarchy(toolchain.RTL_DIR)
     outcomes: list[Outcome] = []
     started = time.monotonic()
     with ThreadPoolExecutor(args.jobs) as pool:
@@ -274,21 +301,40 @@ def main(argv: list[str] | None = None) -> int:
                   f"{f' by {outcome.killed_by}' if outcome.killed_by else ''} "
                   f"({outcome.seconds:.0f} s; ETA {(len(mutants) - done) / rate:.0f} s)",
                   flush=True)
-    outcomes.sort(key=lambda o: o.mutant.name)
+            # written as it goes, so a run stopped early still leaves what it judged
+            record_session(outcomes, args, len(mutants), final=False)
+    if args.equivalence:
+        judge_survivors(outcomes, args.out.resolve() / "equivalence", modules)
+    return record_session(outcomes, args, len(mutants), final=True)
+
+
+def _reproduce(args: argparse.Namespace) -> str:
+    return (f"python -m sampler_uvm.benches.mutation --count {args.count} --seed {args.seed}"
+            f"{' --equivalence' if args.equivalence else ''}")
+
+
+def record_session(outcomes: list[Outcome], args: argparse.Namespace, sampled: int,
+                   final: bool) -> int:
+    """Counts, kill rate and rows to build/mutants/results.json and the report's results; the
+    table and the summary printed once the session is over."""
+    outcomes = sorted(outcomes, key=lambda o: o.mutant.name)
     counts = {v: sum(o.verdict == v for o in outcomes) for v in VERDICTS}
     judged = counts["killed"] + counts["timeout"] + counts["survived"]
     rate = (counts["killed"] + counts["timeout"]) / judged if judged else float("nan")
-    print(table(outcomes))
-    print(f"killed {counts['killed']}, timeout {counts['timeout']}, survived "
-          f"{counts['survived']}, stillborn {counts['stillborn']}: kill rate {rate:.1%} of the "
-          f"{judged} that build (target >= 95% of the non-equivalent ones)")
+    if final:
+        print(table(outcomes))
+        print(f"killed {counts['killed']}, timeout {counts['timeout']}, survived "
+              f"{counts['survived']}, equivalent {counts['equivalent']}, stillborn "
+              f"{counts['stillborn']} of {len(outcomes)} run ({sampled} sampled): kill rate "
+              f"{rate:.1%} of the {judged} that build and are not shown equivalent "
+              f"(target >= 95%)")
     args.out.mkdir(parents=True, exist_ok=True)
-    record = {"seed": args.seed, "counts": counts, "kill_rate": rate, "candidates": len(
-        mutate.candidates(toolchain.RTL_DIR)), "reproduce": f"python -m sampler_uvm.benches."
-        f"mutation --count {args.count} --seed {args.seed}",
-        "rows": [{"mutant": o.mutant.name, "diff": o.mutant.diff(), "verdict": o.verdict,
-                  "killed by": o.killed_by or "", "seconds": round(o.seconds, 1),
-                  "detail": o.detail} for o in outcomes]}
+    record = {"seed": args.seed, "sampled": sampled, "run": len(outcomes), "counts": counts,
+              "kill_rate": rate, "candidates": len(mutate.candidates(toolchain.RTL_DIR)),
+              "reproduce": _reproduce(args),
+              "rows": [{"mutant": o.mutant.name, "diff": o.mutant.diff(), "verdict": o.verdict,
+                        "killed by": o.killed_by or "", "seconds": round(o.seconds, 1),
+                        "detail": o.detail} for o in outcomes]}
     (args.out / "results.json").write_text(json.dumps(
         {**record, "outcomes": [{**asdict(o), "mutant": asdict(o.mutant)} for o in outcomes]},
         indent=1))

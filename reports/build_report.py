@@ -447,10 +447,12 @@ def mutation_section(report: Report) -> None:
         report.text("No mutation session recorded (nox -s mutants).")
         return
     counts = data["counts"]
-    report.text(f"{len(data['rows'])} of {data['candidates']} generated mutants (seed "
+    report.text(f"{len(data['rows'])} run of {data.get('sampled', len(data['rows']))} sampled "
+                f"from {data['candidates']} generated mutants (seed "
                 f"{data['seed']}): killed {counts['killed']}, timeout {counts['timeout']}, "
-                f"survived {counts['survived']}, stillborn {counts['stillborn']}; kill rate "
-                f"{data['kill_rate']:.1%} of those that build. Reproduce: {data['reproduce']}")
+                f"survived {counts['survived']}, equivalent {counts.get('equivalent', 0)}, "
+                f"stillborn {counts['stillborn']}; kill rate {data['kill_rate']:.1%} of those "
+                f"that build and are not shown equivalent. Reproduce: {data['reproduce']}")
     report.table(pd.DataFrame(data["rows"]))
     report.summary.headlines.append(("mutants killed", f"{data['kill_rate']:.1%}"))
 
