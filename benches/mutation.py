@@ -32,6 +32,7 @@ import subprocess
 import sys
 import time
 import tomllib
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -236,9 +237,11 @@ def run_catalogue(args: argparse.Namespace) -> int:
     return 0 if complete else 1
 
 
-def judge_survivors(outcomes: list[Outcome], work: Path, modules: dict[str, set[str]]) -> None:
+def judge_survivors(outcomes: list[Outcome], work: Path, modules: dict[str, set[str]],
+                    progress: Callable[[], object]) -> None:
     """Survivors inside the top become equivalent when the batch runner sees no difference;
-    the others keep survived with what the comparison saw (a gap in the tests)."""
+    the others keep survived with what the comparison saw (a gap in the tests). progress is
+    called after each judgement (the session's record is rewritten)."""
     inside = modules[equivalence.TOP]
     survivors = [o for o in outcomes if o.verdict == "survived"
                  and Path(o.mutant.file).stem in inside]
@@ -248,6 +251,7 @@ def judge_survivors(outcomes: list[Outcome], work: Path, modules: dict[str, set[
         outcome.detail = seen
         print(f"[equivalence {number}/{len(survivors)}] {outcome.mutant.diff()}: "
               f"{outcome.verdict} ({seen})", flush=True)
+        progress()
 
 
 def table(outcomes: list[Outcome]) -> str:
@@ -280,8 +284,9 @@ def main(argv: list[str] | None = None) -> int:
         saved = json.loads(args.judge.read_text())
         saved_outcomes = [Outcome(mutate.Mutant(**o["mutant"]), o["verdict"], o["killed_by"],
                                   o["seconds"], o["detail"]) for o in saved["outcomes"]]
-        judge_survivors(saved_outcomes, args.out.resolve() / "equivalence", modules)
         args.seed, args.count, args.equivalence = saved["seed"], saved["sampled"], True
+        judge_survivors(saved_outcomes, args.out.resolve() / "equivalence", modules,
+                        lambda: record_session(saved_outcomes, args, saved["sampled"], False))
         return record_session(saved_outcomes, args, saved["sampled"], final=True)
     mutants = mutate.sample(toolchain.RTL_DIR, args.count, args.seed)
     print(f"{len(mutants)} of {len(mutate.candidates(toolchain.RTL_DIR))} candidate mutants, "
@@ -304,7 +309,8 @@ def main(argv: list[str] | None = None) -> int:
             # written as it goes, so a run stopped early still leaves what it judged
             record_session(outcomes, args, len(mutants), final=False)
     if args.equivalence:
-        judge_survivors(outcomes, args.out.resolve() / "equivalence", modules)
+        judge_survivors(outcomes, args.out.resolve() / "equivalence", modules,
+                        lambda: record_session(outcomes, args, len(mutants), False))
     return record_session(outcomes, args, len(mutants), final=True)
 
 

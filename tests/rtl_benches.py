@@ -383,8 +383,57 @@ async def axis_sobol(dut):
                 "last": np.concatenate([np.arange(c) == c - 1 for _, c in commands if c])}
     compare_port(settings, "axis_sobol in Gray-code order", ports.SOBOL_RESPONSE, expected,
                  port_values(ports.SOBOL_RESPONSE, out), {"n": index})
+    await _sobol_reset_mid_stream(dut, settings)
     await check_ready_is_registered(dut, settings, port_beats(
         ports.SOBOL_REQUEST, {"start": np.zeros(1), "count": np.ones(1)})[0])
+
+
+async def _sobol_reset_mid_stream(dut, settings: Settings) -> None:
+    """A reset (two cycles, source idle, sink ready) while a stream is half sent ends it: no
+    point leaves until the next command, whose points start afresh."""
+
+    async def command(start_index: int, count: int) -> None:
+        beat = port_beats(ports.SOBOL_REQUEST, {"start": np.array([start_index], np.uint64),
+                                                "count": np.array([count], np.uint64)})[0]
+        for name, value in beat.items():
+            getattr(dut, name).value = value
+        dut.s_axis_tvalid.value = 1
+        while True:  # s_axis_tready is a register: read before the edge that takes the beat
+            taken = dut.s_axis_tready.value == 1
+            await FallingEdge(dut.clk)
+            if taken:
+                break
+        dut.s_axis_tvalid.value = 0
+
+    await FallingEdge(dut.clk)
+    dut.m_axis_tready.value = 1
+    await command(0, 100)
+    for _ in range(10):
+        await FallingEdge(dut.clk)
+    dut.rst.value = 1
+    for _ in range(2):
+        await FallingEdge(dut.clk)
+    dut.rst.value = 0
+    for cycle in range(32):
+        if dut.m_axis_tvalid.value != 0:
+            raise AssertionError(f"m_axis_tvalid high {cycle} cycle(s) after a reset in the middle "
+                                 f"of a 100-point stream, expected low until the next command: "
+                                 f"the stream outlived the reset; reproduce: {settings.repro}")
+        await FallingEdge(dut.clk)
+    await command(5, 3)
+    points = []
+    for _ in range(64):
+        if dut.m_axis_tvalid.value == 1:
+            points.append({"m_axis_tdata": int(dut.m_axis_tdata.value),
+                           "m_axis_tlast": int(dut.m_axis_tlast.value)})
+            if len(points) == 3:
+                break
+        await FallingEdge(dut.clk)
+    gray = model.sobol_gray(np.arange(5, 8, dtype=np.uint64)).astype(np.int64)
+    compare_port(settings, "axis_sobol's first command after a reset mid-stream",
+                 ports.SOBOL_RESPONSE, {"x0": gray[:, 0], "x1": gray[:, 1],
+                                        "last": np.array([0, 0, 1])},
+                 port_values(ports.SOBOL_RESPONSE, points), {"n": np.arange(5, 8)})
 
 
 def _angular_report(m_actual: np.ndarray, requests: dict[str, np.ndarray]) -> str:
