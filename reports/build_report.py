@@ -412,6 +412,15 @@ def bias_section(report: Report) -> None:
         report.provenance(data)
 
 
+def _critical_path_text(path: dict | None) -> str:
+    """What binds a block's clock: from register to register, the RTL lines, logic / routing."""
+    if not path:
+        return ""
+    through = f" via {', '.join(path['through'])}" if path["through"] else ""
+    return (f"{path['from']} -> {path['to']}{through} ({path['ns']:.1f} ns: "
+            f"{path['logic_ns']:.1f} logic, {path['routing_ns']:.1f} routing)")
+
+
 def synthesis_section(report: Report) -> None:
     """The committed synthesis figures of this RTL (dut/synthesis.json, nox -s synth): each
     block's row, '-' where the RTL changed since it was synthesised, and the tops' targets."""
@@ -426,7 +435,8 @@ def synthesis_section(report: Report) -> None:
         blocks.append({"block": name, "status": "current", **{f"xc7 {k}": v for k, v in
                                                               row["xc7"].items()},
                        **{f"ecp5 {k}": v for k, v in row["ecp5"].items()},
-                       "Fmax MHz": row.get("fmax_mhz"), "LATENCY": row.get("latency")})
+                       "Fmax MHz": row.get("fmax_mhz"), "LATENCY": row.get("latency"),
+                       "critical path": _critical_path_text(row.get("critical_path"))})
     report.table(pd.DataFrame(blocks))
     targets = pd.DataFrame(synth.target_rows(rows))
     report.table(targets)

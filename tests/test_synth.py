@@ -1,0 +1,35 @@
+"""The synthesis table's reading of nextpnr: the critical path a row reports, from a log in
+nextpnr-ecp5's own format."""
+
+from sampler_uvm.dut import synth
+
+LOG = """Info: Critical path report for clock 'clk' (posedge -> posedge):
+Info:       type curr  total name
+Info:   clk-to-q  0.52  0.52 Source shell.input_skid.skid_valid_TRELLIS_FF_Q.Q
+Info:    routing  0.94  1.47 Net m_axis_tready_LUT4_D_Z[0] (74,9) -> (67,9)
+Info:                          Sink shell.input_skid.skid_data_LUT4_Z.C
+Info:                          Defined in:
+Info:                               /work/main/dut/rtl/axis_skid_buffer.v:30.17-30.27
+Info:      logic  0.24  1.71 Source shell.input_skid.skid_data_LUT4_Z.F
+Info:    routing  1.15  2.85 Net x (67,9) -> (67,8)
+Info:                          Sink step.group_q1[0]_CCU2C_S0$CCU2_COMB0.B
+Info:                          Defined in:
+Info:                               /work/main/dut/rtl/constant_multiply.v:74.37-74.51
+Info:                               /share/lattice/arith_map_ccu2c.v:74.7-80.4
+Info:      logic  0.45  3.30 Source step.group_q1[0]_CCU2C_S0$CCU2_COMB0.FCO
+Info:                          Defined in:
+Info:                               /work/main/dut/rtl/constant_multiply.v:74.54-74.68
+Info:      setup  0.10  3.40 Source step.group_q1[0]_TRELLIS_FF_Q_29.DI
+Info: Max frequency for clock 'clk': 294.12 MHz (PASS at 200.00 MHz)
+"""
+
+
+def test_critical_path_names_its_registers_lines_and_split():
+    path = synth.critical_path(LOG)
+    assert path == {"ns": 3.40, "from": "shell.input_skid.skid_valid", "to": "step.group_q1[0]",
+                    "logic_ns": 1.31, "routing_ns": 2.09,
+                    "through": ["axis_skid_buffer.v:30", "constant_multiply.v:74"]}
+
+
+def test_a_log_without_a_path_gives_none():
+    assert synth.critical_path("Info: no interior timing paths\n") is None
