@@ -25,6 +25,7 @@ killed, by at least two tests unless its entry says why only one can see it.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import re
@@ -71,14 +72,14 @@ def bench_cases() -> list[str]:
 
 def cases_for(mutant: mutate.Mutant, cases: list[str], modules: dict[str, set[str]]) -> list[str]:
     module = Path(mutant.file).stem
-    # a case id starts with its toplevel's name (the bench is named after it)
-    tops = sorted(modules, key=len, reverse=True)
-    chosen = []
-    for case in cases:
-        top = next(t for t in tops if case.startswith(t))
-        if module in modules[top]:
-            chosen.append(case)
-    return chosen
+    return [case for case in cases if module in modules[_case_top(case, tuple(modules))]]
+
+
+@functools.cache
+def _case_top(case: str, modules: tuple[str, ...]) -> str:
+    """The toplevel a case id names: the longest module name it starts with (a case id is its
+    bench's toplevel, then the parameters and the simulator)."""
+    return max((m for m in modules if case.startswith(m)), key=len)
 
 
 def run_mutant(mutant: mutate.Mutant, cases: list[str], work: Path, count: int,
@@ -285,11 +286,13 @@ def main(argv: list[str] | None = None) -> int:
         saved_outcomes = [Outcome(mutate.Mutant(**o["mutant"]), o["verdict"], o["killed_by"],
                                   o["seconds"], o["detail"]) for o in saved["outcomes"]]
         args.seed, args.count, args.equivalence = saved["seed"], saved["sampled"], True
+        args.candidates = saved["candidates"]
         judge_survivors(saved_outcomes, args.out.resolve() / "equivalence", modules,
                         lambda: record_session(saved_outcomes, args, saved["sampled"], False))
         return record_session(saved_outcomes, args, saved["sampled"], final=True)
     mutants = mutate.sample(toolchain.RTL_DIR, args.count, args.seed)
-    print(f"{len(mutants)} of {len(mutate.candidates(toolchain.RTL_DIR))} candidate mutants, "
+    args.candidates = len(mutate.candidates(toolchain.RTL_DIR))
+    print(f"{len(mutants)} of {args.candidates} candidate mutants, "
           f"seed {args.seed}; reproduce: {_reproduce(args)}", flush=True)
     cases = bench_cases()
     outcomes: list[Outcome] = []
@@ -336,7 +339,7 @@ def record_session(outcomes: list[Outcome], args: argparse.Namespace, sampled: i
               f"(target >= 95%)")
     args.out.mkdir(parents=True, exist_ok=True)
     record = {"seed": args.seed, "sampled": sampled, "run": len(outcomes), "counts": counts,
-              "kill_rate": rate, "candidates": len(mutate.candidates(toolchain.RTL_DIR)),
+              "kill_rate": rate, "candidates": args.candidates,
               "reproduce": _reproduce(args),
               "rows": [{"mutant": o.mutant.name, "diff": o.mutant.diff(), "verdict": o.verdict,
                         "killed by": o.killed_by or "", "seconds": round(o.seconds, 1),

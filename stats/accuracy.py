@@ -157,13 +157,15 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     u1 = fixed_point.from_u32(u1_u32)
     alpha = fixed_point.from_q31(alpha_q31)
     wi = fixed_point.from_q31(wi_q31)
-    ws = wi * np.stack([alpha, alpha, np.ones_like(alpha)], -1)
-    ws /= np.linalg.norm(ws, axis=-1, keepdims=True)
+    stretch = np.stack([alpha, alpha, np.ones_like(alpha)], -1)  # A as a row per sample
+    v = wi * stretch
+    v_length = np.linalg.norm(v, axis=-1)
+    ws = v / v_length[:, None]
     z = (1.0 - u1) * (1.0 + ws[:, 2]) - ws[:, 2]
     s = np.sqrt(np.clip(1.0 - z * z, 0.0, 1.0))
     phi = 2.0 * np.pi * u0
     h = np.stack([s * np.cos(phi), s * np.sin(phi), z], -1) + ws
-    stretched_h = np.linalg.norm(h * np.stack([alpha, alpha, np.ones_like(alpha)], -1), axis=-1)
+    stretched_h = np.linalg.norm(h * stretch, axis=-1)
 
     w, b = config.mul_wide, config.mul_narrow
     # alpha wi: alpha's mantissa rounded to b - 1 bits (relative 2^(1-b), the same for both
@@ -173,7 +175,6 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     wi_xy = np.linalg.norm(wi[:, :2], axis=-1)
     d_v = (alpha * wi_xy * alpha_relative
            + np.sqrt(2.0) * (alpha * 2.0 ** (1 - w) * (1.0 + alpha_relative) + 2.0**-32))
-    v_length = np.linalg.norm(wi * np.stack([alpha, alpha, np.ones_like(alpha)], -1), axis=-1)
     # each component of the view's error: norm3's, plus the stretch's turn
     norm3 = (norm3_component_bound(config, length_bits=config.cap_width)
              + 2.0 * d_v / np.maximum(v_length, 1e-300))
