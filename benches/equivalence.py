@@ -16,6 +16,7 @@ import argparse
 import os
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -52,6 +53,21 @@ def _responses(rtl: Path, build_root: Path, count: int, config: str, out: Path) 
                    capture_output=True, text=True)
 
 
+def _original(root: Path, count: int, config: str) -> Path:
+    """The original RTL's responses, computed once per session folder."""
+    path = root / f"original-{config}-{count}.npz"
+    if not path.exists():
+        _responses(toolchain.RTL_DIR, root / "original-build", count, config, path)
+    return path
+
+
+def prepare(root: Path, count: int = 10**6, configs: tuple[str, ...] = tuple(CONFIGS)) -> None:
+    """The original's responses of every configuration, before checks run side by side."""
+    root.mkdir(parents=True, exist_ok=True)
+    with ThreadPoolExecutor(len(configs)) as pool:
+        list(pool.map(lambda name: _original(root, count, name), configs))
+
+
 def check(mutant: mutate.Mutant, work: Path, count: int = 10**6,
           configs: tuple[str, ...] = tuple(CONFIGS)) -> tuple[bool, str]:
     """(equivalent, what was seen) for one mutant inside the top."""
@@ -59,9 +75,7 @@ def check(mutant: mutate.Mutant, work: Path, count: int = 10**6,
         raise ValueError(f"{mutant.diff()}: {mutant.file} is not inside {TOP}")
     rtl = mutant.apply(toolchain.RTL_DIR, work / "rtl")
     for name in configs:
-        original = work.parent / f"original-{name}-{count}.npz"  # shared by the session
-        if not original.exists():
-            _responses(toolchain.RTL_DIR, work.parent / "original-build", count, name, original)
+        original = _original(work.parent, count, name)  # shared by the session
         mutated = work / f"mutant-{name}.npz"
         try:
             _responses(rtl, work / "build", count, name, mutated)

@@ -239,20 +239,25 @@ def run_catalogue(args: argparse.Namespace) -> int:
 
 
 def judge_survivors(outcomes: list[Outcome], work: Path, modules: dict[str, set[str]],
-                    progress: Callable[[], object]) -> None:
+                    jobs: int, progress: Callable[[], object]) -> None:
     """Survivors inside the top become equivalent when the batch runner sees no difference;
-    the others keep survived with what the comparison saw (a gap in the tests). progress is
-    called after each judgement (the session's record is rewritten)."""
+    the others keep survived with what the comparison saw (a gap in the tests). jobs survivors
+    are judged at once; progress is called after each judgement (the record is rewritten)."""
     inside = modules[equivalence.TOP]
     survivors = [o for o in outcomes if o.verdict == "survived"
                  and Path(o.mutant.file).stem in inside]
-    for number, outcome in enumerate(survivors, start=1):
-        same, seen = equivalence.check(outcome.mutant, work / f"e{number:03d}")
-        outcome.verdict = "equivalent" if same else "survived"
-        outcome.detail = seen
-        print(f"[equivalence {number}/{len(survivors)}] {outcome.mutant.diff()}: "
-              f"{outcome.verdict} ({seen})", flush=True)
-        progress()
+    equivalence.prepare(work)
+    with ThreadPoolExecutor(jobs) as pool:
+        futures = {pool.submit(equivalence.check, o.mutant, work / f"e{number:03d}"): o
+                   for number, o in enumerate(survivors, start=1)}
+        for done, future in enumerate(as_completed(futures), start=1):
+            outcome = futures[future]
+            same, seen = future.result()
+            outcome.verdict = "equivalent" if same else "survived"
+            outcome.detail = seen
+            print(f"[equivalence {done}/{len(survivors)}] {outcome.mutant.diff()}: "
+                  f"{outcome.verdict} ({seen})", flush=True)
+            progress()
 
 
 def table(outcomes: list[Outcome]) -> str:
@@ -287,7 +292,7 @@ def main(argv: list[str] | None = None) -> int:
                                   o["seconds"], o["detail"]) for o in saved["outcomes"]]
         args.seed, args.count, args.equivalence = saved["seed"], saved["sampled"], True
         args.candidates = saved["candidates"]
-        judge_survivors(saved_outcomes, args.out.resolve() / "equivalence", modules,
+        judge_survivors(saved_outcomes, args.out.resolve() / "equivalence", modules, args.jobs,
                         lambda: record_session(saved_outcomes, args, saved["sampled"], False))
         return record_session(saved_outcomes, args, saved["sampled"], final=True)
     mutants = mutate.sample(toolchain.RTL_DIR, args.count, args.seed)
@@ -312,7 +317,7 @@ def main(argv: list[str] | None = None) -> int:
             # written as it goes, so a run stopped early still leaves what it judged
             record_session(outcomes, args, len(mutants), final=False)
     if args.equivalence:
-        judge_survivors(outcomes, args.out.resolve() / "equivalence", modules,
+        judge_survivors(outcomes, args.out.resolve() / "equivalence", modules, args.jobs,
                         lambda: record_session(outcomes, args, len(mutants), False))
     return record_session(outcomes, args, len(mutants), final=True)
 
