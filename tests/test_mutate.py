@@ -19,6 +19,23 @@ def test_candidates_cover_every_class_outside_comments():
         assert line[m.column:m.column + len(m.original)] == m.original, m.diff()
         assert "//" not in line[:m.column], f"{m.diff()} is inside a comment"
         assert "FAULT" not in line, f"{m.diff()} is a fault site"
+    fault_only = {(path.name, number) for path in toolchain.RTL_DIR.glob("*.v")
+                  for number in _fault_build_lines(path)}
+    assert fault_only, "the top and the skid buffer keep their fault registers in `ifdef blocks"
+    inside = [m.diff() for m in found if (m.file, m.line) in fault_only]
+    assert not inside, f"mutants of logic only a fault build has: {inside}"
+
+
+def _fault_build_lines(path):
+    """Line numbers between `ifdef SAMPLER_FAULTS and its `endif."""
+    inside = False
+    for number, line in enumerate(path.read_text().split("\n"), start=1):
+        if line.startswith("`ifdef SAMPLER_FAULTS"):
+            inside = True
+        elif inside and line.startswith("`endif"):
+            inside = False
+        elif inside:
+            yield number
 
 
 def test_each_mutant_changes_one_site(tmp_path):

@@ -27,9 +27,19 @@ module axis_skid_buffer #(
 
 reg             skid_valid;
 reg [WIDTH-1:0] skid_data;
+`ifdef SAMPLER_FAULTS
 // fault sites only (tests/test_faults.py): the skid held a beat last cycle; a cycle counter
 reg             skid_was_valid;
 reg [5:0]       fault_cycle;
+
+always @(posedge clk) begin
+    skid_was_valid <= skid_valid;
+    fault_cycle <= rst ? 6'd0 : fault_cycle + 6'd1;
+end
+`else
+wire            skid_was_valid = 1'b0;
+wire [5:0]      fault_cycle = 6'd0;
+`endif
 
 assign s_axis_tready = (!skid_valid
                         && !(`FAULT(`FAULT_SKID_EXTRA_STALL) && skid_was_valid)
@@ -37,11 +47,10 @@ assign s_axis_tready = (!skid_valid
                         && !(`FAULT(`FAULT_COMBINATIONAL_READY) && !m_axis_tready))
                        || `FAULT(`FAULT_SKID_ALWAYS_READY);
 // a fault that lowers s_axis_tready while the skid is empty also stops the pass-through, so that
-// it delays beats instead of duplicating them
-wire ready_lowered_by_fault = `FAULT(`FAULT_SKID_EXTRA_STALL) || `FAULT(`FAULT_II_BUBBLE)
-                              || `FAULT(`FAULT_COMBINATIONAL_READY);
-assign m_axis_tvalid = (s_axis_tvalid && (s_axis_tready || !ready_lowered_by_fault))
-                       || skid_valid;
+// it delays beats instead of duplicating them (without faults a beat always passes)
+wire pass_through = s_axis_tready || !(`FAULT(`FAULT_SKID_EXTRA_STALL) || `FAULT(`FAULT_II_BUBBLE)
+                                       || `FAULT(`FAULT_COMBINATIONAL_READY));
+assign m_axis_tvalid = (s_axis_tvalid && pass_through) || skid_valid;
 assign m_axis_tdata = skid_valid ? skid_data : s_axis_tdata;
 
 always @(posedge clk) begin
@@ -51,11 +60,6 @@ always @(posedge clk) begin
         skid_valid <= 1'b1;  // taken from upstream while the pipeline holds: keep it
     else if (m_axis_tready)
         skid_valid <= 1'b0;
-end
-
-always @(posedge clk) begin
-    skid_was_valid <= skid_valid;
-    fault_cycle <= rst ? 6'd0 : fault_cycle + 6'd1;
 end
 
 // the datapath register needs no reset: it is read only while skid_valid

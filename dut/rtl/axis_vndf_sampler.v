@@ -152,8 +152,12 @@ nested_uniform_scramble #(.AUX_WIDTH(1)) scramble_u1 (
 
 // ---- GGX core ------------------------------------------------------------------------------
 // the fault hands the core alpha and wi one stage after their sample
+`ifdef SAMPLER_FAULTS
 reg [127:0] late_sideband;
 always @(posedge clk) if (ce) late_sideband <= request_u[REQUEST_TUSER_LSB +: 128];
+`else
+wire [127:0] late_sideband = 128'd0;
+`endif
 wire [127:0] sideband = `FAULT(`FAULT_SHIM_ONE_CYCLE_LATE) ? late_sideband
                                                             : request_u[REQUEST_TUSER_LSB +: 128];
 wire signed [31:0] m_x, m_y, m_z;
@@ -190,13 +194,13 @@ ggx_vndf #(
 // {tlast, error, pixel_id, sample_index, m_z, m_y, m_x} as the pipeline delivers it
 wire [161:0] response = {ids_last[64], error, ids_last[63:0], m_z, m_y, m_x};
 
+`ifdef SAMPLER_FAULTS
 // fault sites only (tests/test_faults.py): one more output stage (LATENCY_PLUS_ONE), a toggle
 // and the last cycle's wait (TVALID_FLICKER, PAYLOAD_CHANGES_WHILE_HELD), the responses handed
 // over (HANG), the first cycle after reset (INVENTED_RESPONSE)
 reg [161:0] late_response;
 reg late_valid, flicker, waited, after_reset;
 reg [6:0] answered;
-wire late = `FAULT(`FAULT_LATENCY_PLUS_ONE);
 always @(posedge clk) begin
     if (ce)
         late_response <= response;
@@ -206,8 +210,15 @@ always @(posedge clk) begin
     after_reset <= rst;
     answered <= rst ? 7'd0 : answered + {6'd0, m_axis_tvalid && m_axis_tready && !answered[6]};
 end
+wire hang_reached = answered[6];  // 64 responses handed over
+`else
+wire [161:0] late_response = 162'd0;
+wire late_valid = 1'b0, flicker = 1'b0, waited = 1'b0, after_reset = 1'b0;
+wire hang_reached = 1'b0;
+`endif
+wire late = `FAULT(`FAULT_LATENCY_PLUS_ONE);
 assign out_valid = late ? late_valid : pipeline_valid;
-assign hung = `FAULT(`FAULT_HANG) && answered[6];
+assign hung = `FAULT(`FAULT_HANG) && hang_reached;
 wire [161:0] out = late ? late_response : response;
 
 assign m_axis_tvalid = `FAULT(`FAULT_TVALID_X) ? 1'bx
