@@ -1,10 +1,10 @@
 // constant_multiply: out_product = in_x * CONSTANT mod 2^32 in fabric adders, no DSP. The
 // constant is written in canonical signed digits (no two adjacent digits nonzero, so at most 16
 // in 32 bits; 9 to 14 for the hash constants), each digit adds or subtracts in_x shifted to its
-// place. Stage 1 sums the digits in groups of DIGITS_PER_GROUP, stage 2 sums the groups: at most
-// three chained 32-bit adders per stage. Bit-exact: the hashes stay what the model says, and the
-// DSPs are left to the data multiplies (the hashes' 18 constant multiplies would take 54 DSP48E1
-// even as 16 x 16 partial products). In and out: u32. Latency CONSTANT_MULTIPLY_LATENCY = 2
+// place. Stage 1 sums the digits in groups of four, stage 2 sums the four groups, each as a
+// balanced tree: two 32-bit adders deep per stage. Bit-exact: the hashes stay what the model
+// says, and the DSPs are left to the data multiplies (the hashes' 18 constant multiplies would
+// take 54 DSP48E1 even as 16 x 16 partial products). In and out: u32. Latency CONSTANT_MULTIPLY_LATENCY = 2
 // cycles of ce; in_aux rides alongside.
 `resetall
 `timescale 1ns / 1ps
@@ -25,7 +25,6 @@ module constant_multiply #(
 `include "sampler_latency.vh"
 
 localparam integer LATENCY = CONSTANT_MULTIPLY_LATENCY;
-localparam integer DIGITS_PER_GROUP = 4;
 localparam integer GROUPS = 4;  // 16 digits at most
 
 // {minus, plus}: bit k of plus (minus) set where the digit of 2^k is +1 (-1). A digit at 2^32
@@ -58,25 +57,79 @@ localparam [63:0] DIGITS = signed_digits(CONSTANT);
 localparam [31:0] PLUS = DIGITS[31:0];
 localparam [31:0] MINUS = DIGITS[63:32];
 
-// The sum of the digits numbered group * DIGITS_PER_GROUP .. + DIGITS_PER_GROUP - 1, counted
-// from the least significant nonzero digit.
-function [31:0] group_sum(input [31:0] x, input integer group);
-    reg [31:0] sum;
+// The sums are balanced trees whose every node adds or subtracts its two children: their signs
+// are known at elaboration (a digit's, or a node's below), so each node is one adder and four
+// terms are two adders deep, not three in a chain (the chain bound the hashes at 88 MHz).
+localparam [1:0] EMPTY = 2'd0, POSITIVE = 2'd1, NEGATIVE = 2'd2;
+
+function [1:0] node_sign(input [1:0] a, input [1:0] b);
+    node_sign = (a == EMPTY) ? b : (b == EMPTY) ? a
+              : (a == NEGATIVE && b == NEGATIVE) ? NEGATIVE : POSITIVE;
+endfunction
+
+// a node's magnitude from its children's: the sum taken with node_sign's sign
+function [31:0] node_value(input [31:0] a, input [1:0] a_sign, input [31:0] b,
+                           input [1:0] b_sign);
+    if (a_sign == EMPTY)
+        node_value = b;
+    else if (b_sign == EMPTY)
+        node_value = a;
+    else if (a_sign == b_sign)
+        node_value = a + b;
+    else if (a_sign == POSITIVE)
+        node_value = a - b;
+    else
+        node_value = b - a;
+endfunction
+
+// digit n, counted from the least significant nonzero one: its sign, and x shifted to its place
+function [1:0] digit_sign(input integer n);
     integer k, digit;
     begin
-        sum = 32'd0;
+        digit_sign = EMPTY;
         digit = 0;
         for (k = 0; k < 32; k = k + 1) begin
             if (PLUS[k] || MINUS[k]) begin
-                if (digit / DIGITS_PER_GROUP == group)
-                    sum = PLUS[k] ? sum + (x << k) : sum - (x << k);
+                if (digit == n)
+                    digit_sign = PLUS[k] ? POSITIVE : NEGATIVE;
                 digit = digit + 1;
             end
         end
-        group_sum = sum;
     end
 endfunction
 
+function [31:0] digit_term(input [31:0] x, input integer n);
+    integer k, digit;
+    begin
+        digit_term = 32'd0;
+        digit = 0;
+        for (k = 0; k < 32; k = k + 1) begin
+            if (PLUS[k] || MINUS[k]) begin
+                if (digit == n)
+                    digit_term = x << k;
+                digit = digit + 1;
+            end
+        end
+    end
+endfunction
+
+// group g, digits 4 g .. 4 g + 3: its sign and its magnitude
+function [1:0] group_sign(input integer g);
+    group_sign = node_sign(node_sign(digit_sign(4 * g), digit_sign(4 * g + 1)),
+                           node_sign(digit_sign(4 * g + 2), digit_sign(4 * g + 3)));
+endfunction
+
+function [31:0] group_value(input [31:0] x, input integer g);
+    group_value = node_value(
+        node_value(digit_term(x, 4 * g), digit_sign(4 * g),
+                   digit_term(x, 4 * g + 1), digit_sign(4 * g + 1)),
+        node_sign(digit_sign(4 * g), digit_sign(4 * g + 1)),
+        node_value(digit_term(x, 4 * g + 2), digit_sign(4 * g + 2),
+                   digit_term(x, 4 * g + 3), digit_sign(4 * g + 3)),
+        node_sign(digit_sign(4 * g + 2), digit_sign(4 * g + 3)));
+endfunction
+
+// stage 1: each group's magnitude
 reg [31:0] group_q1 [0:GROUPS-1];
 
 genvar g;
@@ -84,14 +137,23 @@ generate
     for (g = 0; g < GROUPS; g = g + 1) begin : groups
         always @(posedge clk) begin
             if (ce)
-                group_q1[g] <= group_sum(in_x, g);
+                group_q1[g] <= group_value(in_x, g);
         end
     end
 endgenerate
 
+// stage 2: the groups' tree; a root of negative sign (a constant of negative digits only) is
+// negated, one adder more
+localparam [1:0] LOW_SIGN = node_sign(group_sign(0), group_sign(1));
+localparam [1:0] HIGH_SIGN = node_sign(group_sign(2), group_sign(3));
+wire [31:0] product_magnitude = node_value(
+    node_value(group_q1[0], group_sign(0), group_q1[1], group_sign(1)), LOW_SIGN,
+    node_value(group_q1[2], group_sign(2), group_q1[3], group_sign(3)), HIGH_SIGN);
+
 always @(posedge clk) begin
     if (ce)
-        out_product <= group_q1[0] + group_q1[1] + group_q1[2] + group_q1[3];
+        out_product <= (node_sign(LOW_SIGN, HIGH_SIGN) == NEGATIVE) ? -product_magnitude
+                                                                   : product_magnitude;
 end
 
 // aux waits beside the whole block
