@@ -29,6 +29,7 @@ import functools
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -82,6 +83,21 @@ def _case_top(case: str, modules: tuple[str, ...]) -> str:
     return max((m for m in modules if case.startswith(m)), key=len)
 
 
+def _run_in_group(command: list[str], env: dict, timeout_s: float
+                  ) -> subprocess.CompletedProcess[str]:
+    """command in a process group of its own, the whole group killed on timeout: a mutant that
+    hangs a simulator must not leave it running under a pytest that was killed."""
+    with subprocess.Popen(command, cwd=REPO, env=env, stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True, start_new_session=True) as process:
+        try:
+            stdout, stderr = process.communicate(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.communicate()
+            raise
+    return subprocess.CompletedProcess(command, process.returncode, stdout, stderr)
+
+
 def run_mutant(mutant: mutate.Mutant, cases: list[str], work: Path, count: int,
                timeout_s: float) -> Outcome:
     started = time.monotonic()
@@ -92,8 +108,7 @@ def run_mutant(mutant: mutate.Mutant, cases: list[str], work: Path, count: int,
     command = [sys.executable, "-m", "pytest", str(RTL_TESTS), "-x", "-q", "-p",
                "no:cacheprovider", "--sampler-count", str(count), "-k", " or ".join(cases)]
     try:
-        result = subprocess.run(command, cwd=REPO, env=env, capture_output=True, text=True,
-                                timeout=timeout_s)
+        result = _run_in_group(command, env, timeout_s)
     except subprocess.TimeoutExpired:
         return Outcome(mutant, "timeout", None, time.monotonic() - started,
                        f"no verdict within {timeout_s:.0f} s")
@@ -162,8 +177,7 @@ class CatalogueOutcome:
 def _pytest_outcomes(command: list[str], env: dict, timeout_s: float) -> tuple[dict, str]:
     """node id -> PASSED / FAILED / ERROR of one pytest run (-rA), and its output."""
     try:
-        result = subprocess.run(command + ["-rA", "-p", "no:cacheprovider"], cwd=REPO, env=env,
-                                capture_output=True, text=True, timeout=timeout_s)
+        result = _run_in_group(command + ["-rA", "-p", "no:cacheprovider"], env, timeout_s)
     except subprocess.TimeoutExpired:
         return {}, f"no verdict within {timeout_s:.0f} s"
     output = result.stdout + result.stderr
