@@ -15,7 +15,8 @@ backpressure); the same responses and cycles make it equivalent, and the kill ra
 The curated catalogue (mutant_catalogue.toml, --catalogue) runs each of its mutants against every
 block bench containing its module and the top-level environment's runs (the control runs of
 tests/test_faults.py, on a build of the mutant), all of them, and lists every test that kills
-it; a built-in fault's killers are the proofs of tests/test_faults.py that see it. Each must be
+it; a built-in fault's killers are the proofs that see it (tests/test_faults.py for the
+environment's checkers, tests/test_rtl.py BENCH_PROOFS for the block benches'). Each must be
 killed, by at least two tests unless its entry says why only one can see it.
 
     python -m sampler_uvm.benches.mutation --count 200 --jobs 2 --seed 1
@@ -191,13 +192,16 @@ def run_entry(entry: Entry, cases: list[str], modules: dict[str, set[str]], work
     started = time.monotonic()
     if entry.fault is not None:
         from sampler_uvm.tests.test_faults import PROOFS
+        from sampler_uvm.tests.test_rtl import BENCH_PROOFS
 
-        proofs = [name for name, (fault, _, _) in PROOFS.items() if fault == entry.fault]
-        nodes = [f"tests/test_faults.py::test_checker_fires_on_its_fault[{p}]" for p in proofs]
-        states, output = _pytest_outcomes([sys.executable, "-m", "pytest", "-q", *nodes],
+        proofs = {f"tests/test_faults.py::test_checker_fires_on_its_fault[{name}]": name
+                  for name, (fault, _, _) in PROOFS.items() if fault == entry.fault}
+        proofs |= {f"tests/test_rtl.py::test_bench_check_fires[{name}]": f"bench {name}"
+                   for name, (fault, _, _) in BENCH_PROOFS.items() if fault == entry.fault}
+        states, output = _pytest_outcomes([sys.executable, "-m", "pytest", "-q", *proofs],
                                           dict(os.environ), timeout_s)
-        killers = [f"proof {p}" for p, n in zip(proofs, nodes, strict=True)
-                   if states.get(n) == "PASSED"]
+        killers = [f"proof {name}" for node, name in proofs.items()
+                   if states.get(node) == "PASSED"]
         return CatalogueOutcome(entry, killers, time.monotonic() - started,
                                 f"{len(proofs)} proofs of the fault")
     assert entry.mutant is not None

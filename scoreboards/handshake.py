@@ -11,7 +11,7 @@ from pathlib import Path
 import cocotb
 from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 
-from sampler_uvm.dut.handshake_model import HandshakeModel
+from sampler_uvm.dut.handshake_model import HandshakeTracker
 from sampler_uvm.dut.ports import HandshakeSample
 from sampler_uvm.dut.run_config import EnvConfig
 
@@ -26,60 +26,25 @@ class HandshakeChecker(uvm_component):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.model = HandshakeModel(int(cocotb.top.LATENCY.value))
+        self.tracker = HandshakeTracker(int(cocotb.top.LATENCY.value))
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
-        self.last_stall = None  # last cycle the pipeline held (m_axis_tvalid high, tready low)
-        self.skid_taken_at = None  # cycle the model's skid buffer took its beat
-        self.checked = 0
         self.first_request = None
         self.last_response = None
         self.responses = 0
         self.sink_ready = 0  # cycles with m_axis_tready high from the first request on
         self.sink_ready_in_span = 0  # the same, up to the last response
 
-    def fail(self, cycle: int, what: str) -> None:
-        raise AssertionError(f"handshake at cycle {cycle}: {what}; reproduce: "
-                             f"{self.config.repro}")
-
-    def _stall_context(self, cycle: int) -> str:
-        if self.last_stall is None:
-            return "no stall before it"
-        return (f"{cycle - self.last_stall - 1} cycle(s) after the stall that ended at cycle "
-                f"{self.last_stall}")
-
     def write_handshake(self, sample: HandshakeSample) -> None:
-        model, cycle = self.model, sample.cycle
-        if model.known:
-            self.checked += 1
-            for name, seen, expected in (("s_axis_tready", sample.s_ready, model.s_ready),
-                                         ("m_axis_tvalid", sample.m_valid, model.m_valid)):
-                if seen is None:
-                    self.fail(cycle, f"{name} is X or Z, the model says {int(expected)}")
-            if sample.s_ready != int(model.s_ready):
-                if model.s_ready:
-                    self.fail(cycle, "s_axis_tready low, the model says high: a bubble "
-                                     + self._stall_context(cycle))
-                self.fail(cycle, f"s_axis_tready high, the model says low: the skid buffer "
-                                 f"holds the beat it took at cycle {self.skid_taken_at}, so a "
-                                 "beat offered now could overwrite it")
-            if sample.m_valid != int(model.m_valid):
-                if model.m_valid:
-                    self.fail(cycle, f"m_axis_tvalid low, the model says high: a response is "
-                                     f"late or lost ({model.occupancy} beats inside, "
-                                     + self._stall_context(cycle) + ")")
-                self.fail(cycle, f"m_axis_tvalid high, the model says low: an early or invented "
-                                 f"response ({model.occupancy} beats inside)")
         self._account(sample)
-        was_skid = model.skid_valid
-        model.clock(sample.in_reset, sample.s_valid == 1, sample.m_ready == 1)
-        if model.skid_valid and not was_skid:
-            self.skid_taken_at = cycle
+        error = self.tracker.step(sample.cycle, sample.in_reset, sample.s_valid, sample.m_ready,
+                                  sample.s_ready, sample.m_valid)
+        if error:
+            raise AssertionError(f"handshake at cycle {sample.cycle}: {error}; reproduce: "
+                                 f"{self.config.repro}")
 
     def _account(self, sample: HandshakeSample) -> None:
         if sample.in_reset:
             return
-        if sample.m_valid == 1 and sample.m_ready != 1:
-            self.last_stall = sample.cycle
         if sample.request_taken and self.first_request is None:
             self.first_request = sample.cycle
         if self.first_request is not None:
@@ -96,11 +61,11 @@ class HandshakeChecker(uvm_component):
         figures = {"responses": self.responses, "cycles": cycles,
                    "beats_per_cycle": self.responses / cycles,
                    "sink_ready_fraction": self.sink_ready_in_span / cycles,
-                   "cycles_checked_against_model": self.checked}
+                   "cycles_checked_against_model": self.tracker.checked}
         # the run folder is the simulator's working directory: the regression reads this file
         Path(THROUGHPUT_FILE).write_text(json.dumps(figures))
         self.logger.info(
-            f"handshake: {self.checked} cycles equal to the cycle model; throughput "
+            f"handshake: {self.tracker.checked} cycles equal to the cycle model; throughput "
             f"{figures['beats_per_cycle']:.3f} beats/cycle over {cycles} cycles with the sink "
             f"ready {figures['sink_ready_fraction']:.3f} of them (the model's own, cycle for "
             "cycle)")

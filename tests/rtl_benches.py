@@ -19,6 +19,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge, Timer
 
 from sampler_uvm.dut import model, ports
+from sampler_uvm.dut.handshake_model import HandshakeTracker
 from sampler_uvm.dut.ports import GGX_BLOCK, TOP, Port
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.stats import accuracy
@@ -30,6 +31,8 @@ class Settings:
         self.count = int(os.environ.get("SAMPLER_COUNT", "10000"))
         self.config = model.SamplerConfig(**json.loads(os.environ.get("SAMPLER_CONFIG", "{}")))
         self.repro = os.environ.get("SAMPLER_REPRO", "(no reproduce command given)")
+        # off only in the proofs that the benches' other checks see a fault on their own
+        self.handshake_check = os.environ.get("SAMPLER_HANDSHAKE_CHECK", "1") == "1"
         self.rng = np.random.default_rng(self.seed)
 
 
@@ -221,6 +224,125 @@ async def run_axis(dut, settings: Settings, beats: list[dict[str, int]], outputs
     return out_beats, in_cycles, out_cycles
 
 
+async def check_handshake(dut, settings: Settings) -> None:
+    """Every cycle's s_axis_tready and m_axis_tvalid of a block with the pipeline shell against
+    its cycle model (dut/handshake_model.py), from the first reset on: a bubble, a lost cycle or
+    a response that outlives a reset fails at the cycle it happens. Samples once the bench has
+    driven the cycle's inputs (they hold until the rising edge); runs until cancelled."""
+    if not settings.handshake_check:
+        dut._log.warning("the handshake check is off (SAMPLER_HANDSHAKE_CHECK=0)")
+        return
+    tracker = HandshakeTracker(int(dut.LATENCY.value.to_unsigned()))
+    cycle = 0
+    while True:
+        await FallingEdge(dut.clk)
+        await ReadOnly()
+        error = tracker.step(cycle, _read(dut.rst) == 1, _read(dut.s_axis_tvalid),
+                             _read(dut.m_axis_tready), _read(dut.s_axis_tready),
+                             _read(dut.m_axis_tvalid))
+        if error:
+            raise AssertionError(f"handshake at bench cycle {cycle}: {error}; reproduce: "
+                                 f"{settings.repro}")
+        cycle += 1
+
+
+async def start_shell(dut, settings: Settings):
+    """Start the clock and the handshake check, then reset: the check sees the reset edges.
+    Returns the check's task (cancel it before driving between clock edges)."""
+    task = cocotb.start_soon(check_handshake(dut, settings))
+    await start(dut, has_reset=True)
+    return task
+
+
+async def check_reset_under_stall(dut, settings: Settings, beats: list[dict[str, int]],
+                                  outputs: list[str]) -> list[dict[str, int]]:
+    """Resets while the sink holds tready low, after part of a burst of beats was delivered
+    (pipeline and skid buffer hold beats): 1 to 4 cycles long with the source idle through the
+    reset (AXI4-Stream), then one with a beat held on s_axis through the reset (the block must
+    drop it), then two back to back. After each reset no response may leave until a fresh
+    request (beats[k] after reset k), whose response must leave exactly LATENCY cycles after it
+    was taken. Returns those responses, values of the signals named in outputs."""
+    latency = int(dut.LATENCY.value.to_unsigned())
+    rng = settings.rng
+    resets = [(length, False, 0) for length in (1, 2, 3, 4)] + [(1, True, 0), (1, False, 1)]
+    responses = []
+    cycle = 0
+
+    async def clock(what: str) -> None:
+        nonlocal cycle
+        await FallingEdge(dut.clk)
+        cycle += 1
+        if cycle > 100 * (len(resets) + latency) + 10 * len(beats):
+            raise AssertionError(f"reset under stall: stuck while {what}; reproduce: "
+                                 f"{settings.repro}")
+
+    for reset_number, (length, valid_in_reset, gap_after) in enumerate(resets):
+        delivered, offered = int(rng.integers(0, latency + 1)), 0
+        stalled_for = 0
+        await FallingEdge(dut.clk)
+        while stalled_for < latency + 3:  # long enough to fill the pipeline and the skid
+            beat = beats[offered % len(beats)]
+            for name, value in beat.items():
+                getattr(dut, name).value = value
+            dut.s_axis_tvalid.value = 1
+            dut.m_axis_tready.value = int(delivered > 0)
+            await ReadOnly()
+            taken = dut.s_axis_tready.value == 1
+            delivered -= int(dut.m_axis_tvalid.value == 1 and delivered > 0)
+            stalled_for += int(delivered == 0)
+            offered += int(taken)
+            await clock("filling before a reset")
+        dut.s_axis_tvalid.value = int(valid_in_reset)
+        dut.rst.value = 1
+        for _ in range(length):
+            await clock("in reset")
+        if gap_after:  # a second reset one cycle after the first
+            dut.rst.value = 0
+            for _ in range(gap_after):
+                await clock("between back-to-back resets")
+            dut.rst.value = 1
+            await clock("in the second of back-to-back resets")
+        dut.rst.value = 0
+        dut.s_axis_tvalid.value = 0
+        dut.m_axis_tready.value = 1
+        for quiet in range(latency + 2):
+            await ReadOnly()
+            if dut.m_axis_tvalid.value != 0:
+                raise AssertionError(
+                    f"reset {reset_number} ({length} cycle(s), sink stalled through it, "
+                    f"{'a beat held on s_axis' if valid_in_reset else 'source idle'} in reset): "
+                    f"m_axis_tvalid high {quiet} cycle(s) after it with no request since, "
+                    f"expected low: a response of a request from before the reset; reproduce: "
+                    f"{settings.repro}")
+            await clock("waiting after a reset")
+        for name, value in beats[reset_number].items():
+            getattr(dut, name).value = value
+        dut.s_axis_tvalid.value = 1
+        await ReadOnly()
+        if dut.s_axis_tready.value != 1:
+            raise AssertionError(f"s_axis_tready low {latency + 2} cycles after reset "
+                                 f"{reset_number} with nothing inside; reproduce: "
+                                 f"{settings.repro}")
+        await clock("offering the first request after a reset")
+        dut.s_axis_tvalid.value = 0
+        waited = 1  # cycles since the edge that took the request
+        await ReadOnly()
+        while dut.m_axis_tvalid.value != 1 and waited <= latency:
+            await clock("waiting for the first response after a reset")
+            waited += 1
+            await ReadOnly()
+        if dut.m_axis_tvalid.value != 1 or waited != latency:
+            raise AssertionError(
+                f"the first request after reset {reset_number} answered after "
+                f"{waited if dut.m_axis_tvalid.value == 1 else 'more than ' + str(latency)} "
+                f"cycles, LATENCY says {latency}; reproduce: {settings.repro}")
+        responses.append({name: _read(getattr(dut, name)) for name in outputs})
+        await clock("taking the first response after a reset")
+    dut._log.info("%d resets under a stalled sink: nothing from before them left, the next "
+                  "request answered after LATENCY %d", len(resets), latency)
+    return responses
+
+
 def _inv_sqrt_inputs(rng: np.random.Generator, n: int) -> np.ndarray:
     corners = np.array([0, 1, 2, 3, (1 << 29) - 1, 1 << 29, (1 << 31) - 1, (1 << 30) - 1, 1 << 30,
                         1 << 16, -1, -(1 << 31)], dtype=np.int64)
@@ -351,13 +473,16 @@ async def axis_owen_scrambler(dut):
     seed = stimulus.random_u32(settings.rng, len(x))
     last = settings.rng.random(len(x)) < 0.1
     beats = port_beats(ports.OWEN_SCRAMBLER_REQUEST, {"x": x, "seed": seed, "last": last})
-    await start(dut, has_reset=True)
-    out, _, _ = await run_axis(dut, settings, beats, port_signals(ports.OWEN_SCRAMBLER_RESPONSE),
-                               0.7, 0.7)
-    expected = {"x": model.nested_uniform_scramble(x, seed).astype(np.int64),
-                "last": last.astype(np.int64)}
+    signals = port_signals(ports.OWEN_SCRAMBLER_RESPONSE)
+    handshake = await start_shell(dut, settings)
+    out, _, _ = await run_axis(dut, settings, beats, signals, 0.7, 0.7)
+    out += await check_reset_under_stall(dut, settings, beats, signals)
+    req = _again({"x": x, "seed": seed, "last": last}, len(out))
+    expected = {"x": model.nested_uniform_scramble(req["x"], req["seed"]).astype(np.int64),
+                "last": req["last"].astype(np.int64)}
     compare_port(settings, "axis_owen_scrambler", ports.OWEN_SCRAMBLER_RESPONSE, expected,
-                 port_values(ports.OWEN_SCRAMBLER_RESPONSE, out), {"x": x, "seed": seed})
+                 port_values(ports.OWEN_SCRAMBLER_RESPONSE, out), req)
+    handshake.cancel()
     await check_ready_is_registered(dut, settings, beats[0])
 
 
@@ -450,14 +575,18 @@ async def axis_ggx_vndf(dut):
     n = len(req["u0"])
     req["tag"] = np.arange(n, dtype=np.int64)
     req["last"] = settings.rng.random(n) < 0.05
-    await start(dut, has_reset=True)
-    out, _, _ = await run_axis(dut, settings, port_beats(GGX_BLOCK.request, req),
-                               port_signals(GGX_BLOCK.response), 0.8, 0.6)
+    beats = port_beats(GGX_BLOCK.request, req)
+    signals = port_signals(GGX_BLOCK.response)
+    handshake = await start_shell(dut, settings)
+    out, _, _ = await run_axis(dut, settings, beats, signals, 0.8, 0.6)
+    out += await check_reset_under_stall(dut, settings, beats, signals)
+    req = _again(req, len(out))
     actual = port_values(GGX_BLOCK.response, out)
     compare_port(settings, "axis_ggx_vndf", GGX_BLOCK.response,
                  GGX_BLOCK.expected(req, settings.config), actual, req,
                  _angular_report(actual["m"], req))
-    await check_ready_is_registered(dut, settings, port_beats(GGX_BLOCK.request, req)[0])
+    handshake.cancel()
+    await check_ready_is_registered(dut, settings, beats[0])
 
 
 @cocotb.test()
@@ -468,7 +597,7 @@ async def axis_vndf_sampler(dut):
     req["last"] = settings.rng.random(n) < 0.05
     beats = port_beats(TOP.request, req)
     signals = port_signals(TOP.response)
-    await start(dut, has_reset=True)
+    handshake = await start_shell(dut, settings)
     # first a gap-free stretch with tready high: LATENCY and II = 1
     burst = min(n, 256)
     out, in_cycles, out_cycles = await run_axis(dut, settings, beats[:burst], signals, 1.0, 1.0)
@@ -482,6 +611,16 @@ async def axis_vndf_sampler(dut):
         )
     dut._log.info("LATENCY %d and II = 1 confirmed over %d back-to-back requests", latency, burst)
     rest, _, _ = await run_axis(dut, settings, beats[burst:], signals, 0.8, 0.6)
+    out += rest + await check_reset_under_stall(dut, settings, beats, signals)
+    req = _again(req, len(out))
     compare_port(settings, "axis_vndf_sampler", TOP.response,
-                 TOP.expected(req, settings.config), port_values(TOP.response, out + rest), req)
+                 TOP.expected(req, settings.config), port_values(TOP.response, out), req)
+    handshake.cancel()
     await check_ready_is_registered(dut, settings, beats[0])
+
+
+def _again(requests: dict[str, np.ndarray], n: int) -> dict[str, np.ndarray]:
+    """The requests of a run whose n responses answer every request once, then the first ones
+    again (the fresh requests after the resets of check_reset_under_stall)."""
+    rows = np.arange(n) % len(next(iter(requests.values())))
+    return {name: column[rows] for name, column in requests.items()}

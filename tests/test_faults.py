@@ -96,7 +96,7 @@ PROOFS = {
     "protocol_x_after_reset": ("tvalid_x", SMOKE_ICARUS_NO_HANDSHAKE,
                                r"tvalid=[xXzZ] tready=1 after reset \(expected 0 or 1\)"),
 }
-PROVEN_ELSEWHERE = {"combinational_ready": "tests/test_rtl.py::test_registered_ready_check_fires"}
+PROVEN_ELSEWHERE = {"combinational_ready": "tests/test_rtl.py::test_bench_check_fires"}
 CONTROLS = {"random": RANDOM, "random_no_handshake": NO_HANDSHAKE,
             "random_no_protocol": NO_PROTOCOL, "smoke": SMOKE,
             "smoke_no_handshake": SMOKE_NO_HANDSHAKE, "resets": RESETS,

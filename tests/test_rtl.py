@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from dataclasses import asdict
 from pathlib import Path
 
@@ -45,11 +46,13 @@ def _cases():
 
 
 def _run_bench(bench: str, spec: toolchain.BuildSpec, build_root: Path, sampler_seed: int,
-               sampler_count: int, repro: str, plusargs: list[str] | None = None
+               sampler_count: int, repro: str, plusargs: list[str] | None = None,
+               extra_env: dict[str, str] | None = None, log_name: str | None = None
                ) -> tuple[int, int, Path]:
-    """Build spec and run its cocotb bench: (tests, failed, log file)."""
+    """Build spec and run its cocotb bench: (tests, failed, log file, named log_name or after
+    the bench)."""
     runner, build_dir = toolchain.build(spec, build_root)
-    log_file = build_dir / f"{bench}.log"
+    log_file = build_dir / f"{log_name or bench}.log"
     try:
         results = runner.test(
             test_module="sampler_uvm.tests.rtl_benches",
@@ -62,6 +65,7 @@ def _run_bench(bench: str, spec: toolchain.BuildSpec, build_root: Path, sampler_
                 "SAMPLER_COUNT": str(sampler_count),
                 "SAMPLER_CONFIG": json.dumps(asdict(spec.config)),
                 "SAMPLER_REPRO": repro,
+                **(extra_env or {}),
             },
             log_file=log_file,
             plusargs=plusargs or [],
@@ -90,18 +94,44 @@ def test_block_matches_model(bench, toplevel, parameters, config_name, simulator
                     f"failed; log {log_file}:\n{log_tail}\nreproduce: {repro}", pytrace=False)
 
 
+# The block benches' own checks of the pipeline shell, each proven on a fault of the fault build
+# (dut/faults.py) of axis_owen_scrambler, the smallest block with the shell: name: (fault, what
+# the bench log must say, whether the bench's cycle-model check of the handshake runs; off, the
+# bench's other checks must see the fault alone). With it on, a stale valid bit after a reset is
+# seen by both it and the reset check in the same cycle, whichever runs first reports it.
+BENCH_PROOFS = {
+    "registered_ready": ("combinational_ready",
+                         r"s_axis_tready followed m_axis_tready within a cycle", False),
+    "handshake_combinational_ready": ("combinational_ready",
+                                      r"s_axis_tready low, the model says high", True),
+    "handshake_bubble_after_stall": (
+        "skid_extra_stall", r"s_axis_tready low, the model says high: a bubble \d+ cycle", True),
+    "reset_stale_valid": ("valid_reset_gated_by_ce",
+                          r"with no request since, expected low: a response of a request from "
+                          r"before the reset", False),
+    "reset_beat_taken_in_reset": ("skid_reset_priority",
+                                  r"a beat held on s_axis in reset\): m_axis_tvalid high", False),
+    "handshake_beat_taken_in_reset": ("skid_reset_priority",
+                                      r"s_axis_tready low, the model says high", True),
+}
+
+
 @pytest.mark.rtl
-def test_registered_ready_check_fires(sampler_seed):
-    """The benches' registered-tready check, proven on a skid buffer whose s_axis_tready is
-    gated by m_axis_tready (the combinational path every block had before the buffer): the
-    fault build (dut/faults.py) with that fault chosen."""
+@pytest.mark.parametrize("proof", list(BENCH_PROOFS))
+def test_bench_check_fires(proof, sampler_seed):
+    """Each shell check of the block benches fails the bench on its fault, with its message."""
+    fault, pattern, handshake_check = BENCH_PROOFS[proof]
     spec = toolchain.BuildSpec("axis_owen_scrambler", defines=(faults.DEFINE,))
-    tests, failed, log_file = _run_bench("axis_owen_scrambler", spec, BUILD_ROOT / "faults",
-                                         sampler_seed, 1000,
-                                         "python -m pytest tests/test_rtl.py -k fires",
-                                         faults.plusargs("combinational_ready"))
-    assert failed == 1, f"the combinational tready went unnoticed; log {log_file}"
-    assert "s_axis_tready followed m_axis_tready within a cycle" in log_file.read_text()
+    tests, failed, log_file = _run_bench(
+        "axis_owen_scrambler", spec, BUILD_ROOT / "faults", sampler_seed, 1000,
+        f"python -m pytest tests/test_rtl.py -k 'test_bench_check_fires and {proof}' "
+        f"--sampler-seed {sampler_seed}",
+        faults.plusargs(fault), {"SAMPLER_HANDSHAKE_CHECK": str(int(handshake_check))},
+        log_name=f"proof_{proof}")
+    log = log_file.read_text()
+    assert failed == 1, f"fault {fault} went unnoticed by the bench; log {log_file}"
+    assert re.search(pattern, log), (f"fault {fault} failed the bench, but not with /{pattern}/; "
+                                     f"log {log_file}")
 
 
 def test_paper_config_is_the_rtl_default():
