@@ -23,6 +23,9 @@ REPORTED_TESTS = (
     "tests/test_config_sweep.py::test_sweep_table",
     "tests/test_convergence.py::test_rtl_converges_like_golden",
 )
+# pytest-xdist: a worker per core; the tests that share a module's or session's computed result
+# carry an xdist_group mark, so one worker runs them and computes it once
+PARALLEL = ("-n", "auto", "--dist", "loadgroup")
 # the sub-packages of sampler_uvm, each a top-level folder (setuptools package-dir)
 PACKAGES = ("dut", "stats", "sequences", "coverage", "scoreboards", "env", "reports", "benches")
 
@@ -80,7 +83,7 @@ def unit(session: nox.Session) -> None:
 def rtl(session: nox.Session) -> None:
     """Every RTL block against the bit-exact model on Verilator and Icarus, both configurations."""
     _install(session, "test")
-    session.run("pytest", "tests/test_rtl.py", *session.posargs)
+    session.run("pytest", *PARALLEL, "tests/test_rtl.py", *session.posargs)
 
 
 @nox.session(python=PYTHON)
@@ -90,7 +93,7 @@ def regression(session: nox.Session) -> None:
     Arguments go to the regression, e.g. nox -s regression -- --seeds 1 2 3."""
     _install(session, "test")
     # the report is built whatever fails; its verdict is the session's status
-    session.run("pytest", *REPORTED_TESTS, "-m", "not slow", "-k", "not icarus",
+    session.run("pytest", *PARALLEL, *REPORTED_TESTS, "-m", "not slow", "-k", "not icarus",
                 success_codes=[0, 1])
     session.run("python", "-m", "sampler_uvm.env.regression", *session.posargs,
                 success_codes=[0, 1])
@@ -168,4 +171,4 @@ def ci(session: nox.Session) -> None:
     _install(session, "lint", "test")
     _lint_steps(session)
     _mypy_steps(session)
-    session.run("pytest", "-m", "not slow", *session.posargs)
+    session.run("pytest", *PARALLEL, "-m", "not slow", *session.posargs)

@@ -8,6 +8,7 @@ The bit-exact model reads the same tables from here, so RTL and model cannot dis
 from __future__ import annotations
 
 import argparse
+import os
 from functools import cache
 from pathlib import Path
 
@@ -68,10 +69,20 @@ def write_roms(out_dir: Path, lut_bits: int, interp: int) -> list[Path]:
     else:
         words, width = table, 32
     sincos_path = out_dir / sincos_file_name(lut_bits, interp)
-    sincos_path.write_text(_hex_words(words, width))
+    _write_if_changed(sincos_path, _hex_words(words, width))
     seed_path = out_dir / INV_SQRT_SEED_FILE
-    seed_path.write_text(_hex_words(INV_SQRT_SEED_TABLE, 32))
+    _write_if_changed(seed_path, _hex_words(INV_SQRT_SEED_TABLE, 32))
     return [sincos_path, seed_path]
+
+
+def _write_if_changed(path: Path, text: str) -> None:
+    """A simulation running from the same folder may be reading the file: leave it alone when
+    it already holds text, else replace it whole (never half written)."""
+    if path.exists() and path.read_text() == text:
+        return
+    partial = path.with_suffix(f".{os.getpid()}.tmp")
+    partial.write_text(text)
+    partial.replace(path)
 
 
 def main() -> None:

@@ -19,6 +19,8 @@ import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from filelock import FileLock
+
 from sampler_uvm.dut import roms
 from sampler_uvm.dut.model import PAPER_CONFIG, SamplerConfig
 
@@ -152,22 +154,30 @@ def build(spec: BuildSpec, build_root: Path):
     else:
         raise ValueError(f"unknown simulator {spec.simulator!r}; expected one of {SIMULATORS}")
     build_dir = build_root / f"{spec.toplevel}-{spec.simulator}-{spec.config.name}-{spec.key}"
-    roms.write_roms(build_dir, spec.config.lut_bits, spec.config.interp)
     runner = get_runner(spec.simulator)
-    runner.build(
-        sources=rtl_sources(),
-        includes=[RTL_DIR],
-        hdl_toplevel=spec.toplevel,
-        parameters=spec.all_parameters(BLOCK_PARAMETERS.get(spec.toplevel, set())),
-        defines=dict.fromkeys(spec.defines, 1),
-        build_dir=build_dir,
-        build_args=build_args,
-        timescale=("1ns", "1ps"),
-        waves=spec.waves,
-        always=False,
-        log_file=build_dir / "build.log",
-    )
+    with build_lock(build_dir):
+        roms.write_roms(build_dir, spec.config.lut_bits, spec.config.interp)
+        runner.build(
+            sources=rtl_sources(),
+            includes=[RTL_DIR],
+            hdl_toplevel=spec.toplevel,
+            parameters=spec.all_parameters(BLOCK_PARAMETERS.get(spec.toplevel, set())),
+            defines=dict.fromkeys(spec.defines, 1),
+            build_dir=build_dir,
+            build_args=build_args,
+            timescale=("1ns", "1ps"),
+            waves=spec.waves,
+            always=False,
+            log_file=build_dir / "build.log",
+        )
     return runner, build_dir
+
+
+def build_lock(build_dir: Path) -> FileLock:
+    """Held while a build folder is written: test workers running at once (pytest-xdist) that
+    need the same build make it once, the others wait for it and reuse it."""
+    build_dir.parent.mkdir(parents=True, exist_ok=True)
+    return FileLock(build_dir.with_name(build_dir.name + ".lock"))
 
 
 def compiled_library(source: Path, build_root: Path) -> ctypes.CDLL:

@@ -4,6 +4,7 @@ test's outcome in build/results/pytest.json, each recorded result beside it)."""
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable
 from typing import Any
@@ -44,12 +45,24 @@ def sampler_count(request: pytest.FixtureRequest) -> int:
 
 
 _FIGURES: list[str] = []
+FIGURE = "figure"  # user property of a test report: one measured figure
 
 
-@pytest.fixture(scope="session")
-def figures():
+class Figures:
+    """figures.append(line): a measured figure, carried in the test's report (so it reaches the
+    controlling process from a pytest-xdist worker) and printed at the end of the run."""
+
+    def __init__(self, node: pytest.Item):
+        self._node = node
+
+    def append(self, line: str) -> None:
+        self._node.user_properties.append((FIGURE, line))
+
+
+@pytest.fixture
+def figures(request: pytest.FixtureRequest) -> Figures:
     """Measured figures a test reports beside its bound; printed at the end of the run."""
-    return _FIGURES
+    return Figures(request.node)
 
 
 def pytest_terminal_summary(terminalreporter) -> None:
@@ -74,9 +87,16 @@ def record(request: pytest.FixtureRequest, sampler_seed: int) -> Callable[..., N
 
 
 _OUTCOMES: dict[str, dict[str, Any]] = {}
+IN_WORKER = "PYTEST_XDIST_WORKER" in os.environ  # the controlling process writes the outcomes
 
 
 def pytest_runtest_logreport(report: pytest.TestReport) -> None:
+    """Collects outcomes and figures in the controlling process (a pytest-xdist worker's reports
+    arrive there too)."""
+    if IN_WORKER:
+        return
+    if report.when == "call":
+        _FIGURES.extend(value for key, value in report.user_properties if key == FIGURE)
     if report.when == "call" or report.outcome != "passed":
         entry = _OUTCOMES.setdefault(report.nodeid, {"outcome": "passed", "seconds": 0.0})
         entry["seconds"] = round(entry["seconds"] + report.duration, 2)

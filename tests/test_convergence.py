@@ -10,6 +10,8 @@ from scipy import stats
 from sampler_uvm.dut import batch, fixed_point, model
 from sampler_uvm.stats import convergence, mistakes
 
+# the curves are computed once per module: one pytest-xdist worker runs its tests
+pytestmark = pytest.mark.xdist_group("convergence")
 LOG2_MAX = 14
 PIXELS = 64
 SIGNIFICANCE = 0.01

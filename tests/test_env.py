@@ -14,6 +14,8 @@ from sampler_uvm.env.runner import default_build_root
 from sampler_uvm.reports import coverage_html
 
 OUT = default_build_root()
+# the coverage test merges the runs of every case: one pytest-xdist worker runs them all
+pytestmark = pytest.mark.xdist_group("env_runs")
 PLAN = [(case, "verilator") for case in CASES] + [(case, "icarus") for case in ICARUS_CASES]
 
 
