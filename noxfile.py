@@ -143,6 +143,14 @@ def bench(session: nox.Session) -> None:
 
 
 @nox.session(python=PYTHON)
+def distributed(session: nox.Session) -> None:
+    """The regression on 1 and 2 Dask workers (efficiency), and the modelled wall time of a
+    nightly on 8 / 32 / 128 workers; `-- --scheduler ADDRESS` is for the regression itself."""
+    _install(session)
+    session.run("python", "-m", "sampler_uvm.benches.bench_distributed", *session.posargs)
+
+
+@nox.session(python=PYTHON)
 def bias(session: nox.Session) -> None:
     """Mean signed error of each output component over 10^7 requests, both configurations."""
     _install(session)

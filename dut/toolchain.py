@@ -64,6 +64,14 @@ def rtl_sources() -> list[Path]:
     return sorted(RTL_DIR.glob("*.v"))
 
 
+def rtl_digest() -> str:
+    """SHA-1 of every RTL file a build compiles or includes (RTL_DIR's .v and .vh)."""
+    digest = hashlib.sha1()
+    for path in sorted([*RTL_DIR.glob("*.v"), *RTL_DIR.glob("*.vh")]):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()
+
+
 def module_hierarchy(rtl_dir: Path | None = None) -> dict[str, set[str]]:
     """module -> every module inside it, itself included (instances found by name; one module
     per file, the file named after it), in rtl_dir or RTL_DIR."""
@@ -114,9 +122,11 @@ class BuildSpec:
 
     @property
     def key(self) -> str:
+        """Names the build: the RTL's digest and everything the build is made with, so a worker
+        that finds the folder reuses it and an RTL edit builds afresh."""
         text = json.dumps(
             [self.toplevel, self.simulator, self.config.name, sorted(self.parameters.items()),
-             self.waves, sorted(self.defines)]
+             self.waves, sorted(self.defines), rtl_digest()]
         )
         return hashlib.sha1(text.encode()).hexdigest()[:10]
 

@@ -4,6 +4,11 @@
 
     python -m sampler_uvm.env.regression [--seeds 1 2] [--simulators verilator icarus]
         [--cases NAME ...] [--scale 1.0] [--out build/env]
+        [--scheduler tcp://HOST:8786 | --workers N] [--resume]
+
+Each run is a task on Dask distributed (env/distributed.py): a local cluster of one worker per
+core unless --scheduler (or $SAMPLER_DASK_SCHEDULER) names a running one. Rows are journaled
+as they finish (regression.journal.jsonl); --resume keeps those an interrupted run finished.
 
 Exit status 1 if a run failed or (in a full regression) a coverage goal was missed; every
 failing row prints the command that reproduces it. Status 2 for a plan that runs nothing: an
@@ -27,6 +32,7 @@ from sampler_uvm.coverage.database import merge
 from sampler_uvm.coverage.goals import unmet_goals
 from sampler_uvm.dut import toolchain
 from sampler_uvm.dut.run_config import EnvConfig, Profile
+from sampler_uvm.env import distributed
 from sampler_uvm.env.runner import EnvResult, default_build_root, run_env_test
 from sampler_uvm.scoreboards.handshake import THROUGHPUT_FILE
 
@@ -64,6 +70,7 @@ ICARUS_CASES = [c for c in CASES if c.level == "top" and (
     c.test in ("SmokeTest", "ResetDuringTrafficTest", "ResetStimulusTest")
     or (c.test == "RandomTest" and c.source == "random"))]
 SOAK = Case("SoakTest", "top", "random", "random", 100_000)
+JOURNAL = "regression.journal.jsonl"  # each run's row as it finishes (--resume reads it)
 
 
 def case_config(case: Case, simulator: str, seed: int, out: Path, scale: float = 1.0,
@@ -141,6 +148,33 @@ def plan_runs(simulators: list[str] | None, seeds: list[int], names: list[str] |
     return plan, warnings
 
 
+def regression_task(case: Case, simulator: str, seed: int, out: str, scale: float,
+                    waves: bool) -> dict:
+    """One run, on whichever worker Dask gives it: its summary row, with its coverage database
+    (YAML text) so the client merges it without a shared file system."""
+    start = time.monotonic()
+    result = run_case(case, simulator, seed, Path(out), scale, waves=waves)
+    config = case_config(case, simulator, seed, Path(out), scale)
+    coverage = Path(config.coverage_file)
+    return {"case": case.name(simulator), "seed": seed, "simulator": simulator,
+            "level": config.level, "rtl": config.rtl.name, "passed": result.passed,
+            "seconds": round(time.monotonic() - start, 1), "run_dir": str(result.run_dir),
+            "reproduce": config.repro, **_throughput(result.run_dir),
+            "coverage": coverage.read_text() if result.passed and coverage.exists() else None,
+            "log_tail": "" if result.passed else result.tail(30)}
+
+
+def regression_tasks(plan: list[tuple[Case, str, int]], out: Path, scale: float,
+                     waves: bool) -> list[distributed.Task]:
+    """A task per run of the plan, keyed by the run and the RTL it runs (a resumed run after an
+    RTL edit runs everything again)."""
+    rtl = toolchain.rtl_digest()[:10]
+    return [distributed.Task(
+        f"{case.name(simulator)}-{seed}-x{scale:g}-rtl{rtl}", regression_task,
+        (case, simulator, seed, str(out.resolve()), scale, waves),
+        case_config(case, simulator, seed, out, scale).repro) for case, simulator, seed in plan]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=[1])
@@ -152,6 +186,11 @@ def main() -> int:
     parser.add_argument("--soak", action="store_true", help="run only the 10^5-request soak")
     parser.add_argument("--waves", action="store_true", help="record waves in each run folder")
     parser.add_argument("--out", type=Path, default=default_build_root())
+    parser.add_argument("--scheduler", help="Dask scheduler address (default: "
+                        f"${distributed.SCHEDULER_VARIABLE}, else a local cluster)")
+    parser.add_argument("--workers", type=int, help="local cluster workers (default: cores)")
+    parser.add_argument("--resume", action="store_true",
+                        help="keep the runs an interrupted regression finished (its journal)")
     args = parser.parse_args()
     try:
         plan, warnings = plan_runs(args.simulators, args.seeds, args.cases, args.soak)
@@ -160,33 +199,38 @@ def main() -> int:
         return 2
     for warning in warnings:
         print(f"WARNING: {warning}")
-    rows, files = [], []
-    for number, (case, simulator, seed) in enumerate(plan, 1):
-        start = time.monotonic()
-        print(f"[{number}/{len(plan)}] {case.name(simulator)} seed {seed} ...", flush=True)
-        result = run_case(case, simulator, seed, args.out, args.scale, waves=args.waves)
-        config = case_config(case, simulator, seed, args.out, args.scale)
-        rows.append((case.name(simulator), seed, result, time.monotonic() - start, config))
-        if result.passed:
-            files.append(config.coverage_file)
-        else:
-            print(result.tail(30))
+    tasks = regression_tasks(plan, args.out, args.scale, args.waves)
+    journal = distributed.Journal(args.out / JOURNAL, args.resume)
+    with distributed.connect(args.scheduler, args.workers) as client:
+        results = distributed.run(client, tasks, journal, "regression", _describe)
+    rows = [results[task.key] for task in tasks]
+    return _summarise(rows, warnings, args)
+
+
+def _describe(task: distributed.Task, row: dict) -> str:
+    verdict = "PASS" if row["passed"] else f"FAIL; reproduce: {row['reproduce']}"
+    return f"{row['case']} seed {row['seed']} {verdict} ({row['seconds']:.0f} s)"
+
+
+def _summarise(rows: list[dict], warnings: list[str], args: argparse.Namespace) -> int:
+    """The summary table, regression.json and the merged coverage of the passing runs."""
     print(f"\n{'case':60s} {'seed':>5s} {'result':>7s} {'seconds':>8s}")
-    for name, seed, result, seconds, _ in rows:
-        print(f"{name:60s} {seed:5d} {'PASS' if result.passed else 'FAIL':>7s} {seconds:8.1f}")
+    for row in rows:
+        print(f"{row['case']:60s} {row['seed']:5d} {'PASS' if row['passed'] else 'FAIL':>7s} "
+              f"{row['seconds']:8.1f}")
     for warning in warnings:
         print(f"{'WARNING: ' + warning:60s}")
-    failed = [r for r in rows if not r[2].passed]
-    summary = {"runs": [{"case": name, "seed": seed, "simulator": config.simulator,
-                         "level": config.level, "rtl": config.rtl.name, "passed": result.passed,
-                         "seconds": round(seconds, 1), "run_dir": str(result.run_dir),
-                         "reproduce": config.repro, **_throughput(result.run_dir)}
-                        for name, seed, result, seconds, config in rows],
-               "warnings": warnings, "soak": args.soak}
-    args.out.mkdir(parents=True, exist_ok=True)
-    for name, seed, result, _, config in failed:
-        print(f"FAILED {name} seed {seed}: log {result.run_dir / 'sim.log'}; reproduce: "
-              f"{config.repro}")
+    failed = [row for row in rows if not row["passed"]]
+    for row in failed:
+        print(f"FAILED {row['case']} seed {row['seed']}: log {row['run_dir']}/sim.log\n"
+              f"{row['log_tail']}\nreproduce: {row['reproduce']}")
+    files = []
+    for row in rows:
+        if row["coverage"] is not None:
+            path = args.out / "coverage" / "runs" / f"{row['case']}-{row['seed']}.yml"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(row["coverage"])
+            files.append(str(path))
     missing = []
     if files:
         merged = args.out / "coverage" / "merged.yml"
@@ -199,8 +243,12 @@ def main() -> int:
             missing = []
         for line in missing:
             print(f"  below goal: {line}")
-    summary["coverage"] = {"runs": len(files), "below_goal": missing}
-    summary["passed"] = not failed and not missing
+    summary = {"runs": [{k: v for k, v in row.items() if k not in ("coverage", "log_tail")}
+                        for row in rows],
+               "warnings": warnings, "soak": args.soak,
+               "coverage": {"runs": len(files), "below_goal": missing},
+               "passed": not failed and not missing}
+    args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "regression.json").write_text(json.dumps(summary, indent=1))
     print(f"{len(rows) - len(failed)} passed, {len(failed)} failed")
     return 0 if summary["passed"] else 1

@@ -98,10 +98,15 @@ def cell_integrals(ws: np.ndarray, gauss_nodes: int = GAUSS_NODES
 
 def chi2_test(m: np.ndarray, alpha: float, wi: np.ndarray) -> Chi2Result:
     """Chi-square test of half-vectors m (N, 3, floats) sampled for one (alpha, wi)."""
+    return chi2_of_counts(histogram(to_hemisphere(m, alpha)), alpha, wi)
+
+
+def chi2_of_counts(observed: np.ndarray, alpha: float, wi: np.ndarray) -> Chi2Result:
+    """The test of a histogram (COS_CELLS, PHI_CELLS) of samples for one (alpha, wi): the sum
+    of the histograms of a run's shards tests the whole run."""
     ws = stretched_view(alpha, np.asarray(wi, dtype=np.float64))
-    observed = histogram(to_hemisphere(m, alpha))
     integrals, zero = cell_integrals(ws)
-    expected = integrals * len(m)
+    expected = integrals * int(observed.sum())
     zero_hits = int(observed[zero].sum())
     order = np.argsort(expected[~zero], kind="stable")
     exp_sorted, obs_sorted = expected[~zero][order], observed[~zero][order]

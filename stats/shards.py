@@ -1,0 +1,55 @@
+"""Statistics in shards: a run's requests as a pure function of (seed, request number), so the
+run split into shards anywhere, in any order, on any machine, is the same run; and the
+histogram of one shard of RTL half-vectors at a grid point (stats/chi2_vndf.py), whose integer
+counts sum to the whole run's histogram bit for bit.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from sampler_uvm.dut import batch, fixed_point
+from sampler_uvm.dut.model import CONFIGS
+from sampler_uvm.stats import chi2_vndf
+
+_GOLDEN_GAMMA = np.uint64(0x9E3779B97F4A7C15)
+
+
+def _splitmix64(x: np.ndarray) -> np.ndarray:
+    """SplitMix64's finaliser (Steele, Lea and Flood 2014): consecutive inputs to independent-
+    looking 64-bit outputs."""
+    with np.errstate(over="ignore"):
+        z = x + _GOLDEN_GAMMA
+        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        return z ^ (z >> np.uint64(31))
+
+
+def independent_requests(seed: int, start: int, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """(sample_index, pixel_id) of requests start .. start + count - 1 of the run `seed`, u32
+    each: every request its own pixel and index, hence its own scramble, so the samples are
+    independent (as the chi-square test asks)."""
+    if not 0 <= seed < 1 << 24:
+        raise ValueError(f"seed {seed} outside 0 .. 2^24 - 1 (it fills the top bits of the hash)")
+    number = np.arange(start, start + count, dtype=np.uint64) | (np.uint64(seed) << np.uint64(40))
+    bits = _splitmix64(number)
+    return bits & np.uint64(0xFFFFFFFF), bits >> np.uint64(32)
+
+
+def rtl_histogram(config_name: str, alpha_q31: int, wi_q31: list[int], seed: int, start: int,
+                  count: int, build_root: str | None = None) -> list[list[int]]:
+    """The chi-square histogram (stats/chi2_vndf.py cells) of the RTL's half-vectors for
+    requests start .. start + count - 1 of the run `seed` at one (alpha, wi), from the batch
+    runner; a list of lists, so it travels as JSON."""
+    config = CONFIGS[config_name]
+    index, pixel = independent_requests(seed, start, count)
+    h, error = batch.run_batch(index, pixel, np.full(count, alpha_q31),
+                               np.tile(np.asarray(wi_q31, dtype=np.int64), (count, 1)), config,
+                               build_root=Path(build_root) if build_root else None, workers=1)
+    if error.any():
+        raise ValueError(f"{int(error.sum())} error responses at alpha_q31 {alpha_q31}, wi_q31 "
+                         f"{wi_q31}: not a valid grid point")
+    n = chi2_vndf.to_hemisphere(fixed_point.from_q31(h), float(fixed_point.from_q31(alpha_q31)))
+    return chi2_vndf.histogram(n).tolist()

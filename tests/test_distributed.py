@@ -1,0 +1,116 @@
+"""The distributed engine (env/distributed.py) on a LocalCluster of two small workers: the
+sharded chi-square histogram equals the unsharded one bit for bit, a worker killed mid-task
+loses and repeats nothing, a resumed run runs only what had not finished, a task that raises
+is reported with its key and command."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from sampler_uvm.dut import batch, fixed_point
+from sampler_uvm.env import distributed
+from sampler_uvm.stats import chi2_vndf, shards
+
+pytestmark = pytest.mark.xdist_group("dask")  # one cluster per module, on one worker
+ALPHA_Q31 = int(fixed_point.q31(0.5))
+WI_Q31 = fixed_point.view_q31(40.0).tolist()
+BUILD_ROOT = str(batch.default_build_root().resolve())
+
+
+def _tasks(seed: int, samples: int, shard: int, alpha_q31: int = ALPHA_Q31
+           ) -> list[distributed.Task]:
+    return [distributed.Task(f"chi2-s{seed}-{start}", shards.rtl_histogram,
+                             ("paper", alpha_q31, WI_Q31, seed, start,
+                              min(shard, samples - start), BUILD_ROOT),
+                             f"python -c 'from sampler_uvm.stats import shards; "
+                             f"shards.rtl_histogram(\"paper\", {alpha_q31}, {WI_Q31}, {seed}, "
+                             f"{start}, {min(shard, samples - start)})'")
+            for start in range(0, samples, shard)]
+
+
+def _merged(results: dict, tasks: list[distributed.Task]) -> np.ndarray:
+    return sum(np.array(results[task.key], dtype=np.int64) for task in tasks)
+
+
+@pytest.fixture(scope="module")
+def client():
+    batch.run_batch(np.zeros(1, np.uint64), np.zeros(1, np.uint64), ALPHA_Q31,
+                    np.array([WI_Q31]))  # the batch runner built once, before the workers
+    with distributed.connect(workers=2) as client:
+        yield client
+
+
+def test_sharded_histogram_equals_the_unsharded_one(client, tmp_path, sampler_seed):
+    samples = 120_000
+    tasks = _tasks(sampler_seed, samples, 25_000)  # five shards, the last one short
+    results = distributed.run(client, tasks, distributed.Journal(tmp_path / "j.jsonl", False),
+                              "chi2")
+    sharded = _merged(results, tasks)
+    whole = np.array(shards.rtl_histogram("paper", ALPHA_Q31, WI_Q31, sampler_seed, 0, samples,
+                                          BUILD_ROOT))
+    assert sharded.sum() == samples
+    assert np.array_equal(sharded, whole), (
+        f"sharded histogram differs from the unsharded one in {int((sharded != whole).sum())} "
+        f"cells (seed {sampler_seed})")
+    alpha, wi = float(fixed_point.from_q31(ALPHA_Q31)), fixed_point.from_q31(WI_Q31)
+    assert (chi2_vndf.chi2_of_counts(sharded, alpha, wi).p_value
+            == chi2_vndf.chi2_of_counts(whole, alpha, wi).p_value)
+
+
+def test_resume_runs_only_what_had_not_finished(client, tmp_path, sampler_seed):
+    tasks = _tasks(sampler_seed, 40_000, 10_000)
+    journal_path = tmp_path / "j.jsonl"
+    first = distributed.run(client, tasks[:2], distributed.Journal(journal_path, False), "chi2")
+    with journal_path.open("a") as journal:
+        journal.write('{"key": "chi2-s1-20000", "res')  # a line cut by the interruption
+    journal = distributed.Journal(journal_path, resume=True)
+    assert set(journal.finished) == {t.key for t in tasks[:2]}
+    results = distributed.run(client, tasks, journal, "chi2")
+    assert {k: results[k] for k in first} == first
+    keys = [line for line in journal_path.read_text().splitlines() if '"result"' in line]
+    assert len(keys) == len(tasks), "every task journaled once, the resumed ones not again"
+
+
+def test_failing_task_reports_its_key_and_command(client, tmp_path):
+    tasks = _tasks(1, 1000, 1000, alpha_q31=0)  # alpha 0: every response an error
+    with pytest.raises(distributed.TaskFailed, match=r"chi2-s1-0: ValueError: 1000 error "
+                       r"responses .*reproduce: python -c 'from sampler_uvm.stats import"):
+        distributed.run(client, tasks, distributed.Journal(tmp_path / "j.jsonl", False), "chi2")
+    journal = distributed.Journal(tmp_path / "j.jsonl", resume=True)
+    assert not journal.finished, "a failed task is not finished: a resume runs it again"
+
+
+def test_killed_worker_loses_and_repeats_nothing(tmp_path, sampler_seed):
+    """One of two worker processes killed (SIGKILL) while both are busy: its task runs again
+    elsewhere, and every task's result arrives once and sums to the unsharded histogram."""
+    tasks = _tasks(sampler_seed, 3_200_000, 400_000)  # eight shards of about a second each
+    killed: list[int] = []
+    with distributed.connect(workers=2) as client:
+        def kill_one_busy_worker() -> None:
+            deadline = time.monotonic() + 30
+            while time.monotonic() < deadline:
+                busy = [address for address, keys in client.processing().items() if keys]
+                if len(busy) == 2:
+                    pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+                    os.kill(pid, signal.SIGKILL)
+                    killed.append(pid)
+                    return
+                time.sleep(0.05)
+
+        killer = threading.Thread(target=kill_one_busy_worker)
+        killer.start()
+        results = distributed.run(client, tasks,
+                                  distributed.Journal(tmp_path / "j.jsonl", False), "chi2")
+        killer.join()
+    assert killed, "no moment with both workers busy: the worker was never killed"
+    journaled = [line for line in (tmp_path / "j.jsonl").read_text().splitlines()]
+    assert len(journaled) == len(tasks) and set(results) == {t.key for t in tasks}
+    whole = np.array(shards.rtl_histogram("paper", ALPHA_Q31, WI_Q31, sampler_seed, 0,
+                                          3_200_000, BUILD_ROOT))
+    assert np.array_equal(_merged(results, tasks), whole)
