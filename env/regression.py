@@ -3,7 +3,7 @@
 (sampler_uvm.reports) renders them.
 
     python -m sampler_uvm.env.regression [--seeds 1 2] [--simulators verilator icarus]
-        [--cases NAME ...] [--scale 1.0] [--out build/env]
+        [--cases NAME ...] [--scale 1.0] [--configs paper high_precision] [--out build/env]
         [--scheduler tcp://HOST:8786 | --workers N] [--resume]
 
 Each run is a task on Dask distributed (env/distributed.py): a local cluster of one worker per
@@ -31,6 +31,7 @@ from pathlib import Path
 from sampler_uvm.coverage.database import merge
 from sampler_uvm.coverage.goals import unmet_goals
 from sampler_uvm.dut import toolchain
+from sampler_uvm.dut.model import CONFIGS
 from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env import distributed
 from sampler_uvm.env.runner import EnvResult, default_build_root, run_env_test
@@ -70,26 +71,35 @@ ICARUS_CASES = [c for c in CASES if c.level == "top" and (
     c.test in ("SmokeTest", "ResetDuringTrafficTest", "ResetStimulusTest")
     or (c.test == "RandomTest" and c.source == "random"))]
 SOAK = Case("SoakTest", "top", "random", "random", 100_000)
+DEFAULT_RTL = "paper"  # the configuration of a run unless --configs says otherwise
 JOURNAL = "regression.journal.jsonl"  # each run's row as it finishes (--resume reads it)
 
 
 def case_config(case: Case, simulator: str, seed: int, out: Path, scale: float = 1.0,
-                repro: str | None = None) -> EnvConfig:
-    name = case.name(simulator)
+                repro: str | None = None, rtl: str = DEFAULT_RTL) -> EnvConfig:
+    """The run of case on simulator with seed, of the RTL in configuration rtl (CONFIGS)."""
+    name = run_name(case, simulator, seed, rtl)
+    configs = "" if rtl == DEFAULT_RTL else f" --configs {rtl}"
     return EnvConfig(
         simulator=simulator, level=case.level, seed=seed, count=int(case.count * scale),
         source=Profile(kind=case.source, probability=0.3),
-        sink=Profile(kind=case.sink, probability=0.3),
-        coverage_file=str((out / "runs" / f"{name}-{seed}" / "coverage.yml").resolve()),
-        repro=repro or (f"python -m sampler_uvm.env.regression --cases {name} --seeds {seed} "
-                        "--waves"),
+        sink=Profile(kind=case.sink, probability=0.3), rtl=CONFIGS[rtl],
+        coverage_file=str((out / "runs" / name / "coverage.yml").resolve()),
+        repro=repro or (f"python -m sampler_uvm.env.regression --cases {case.name(simulator)} "
+                        f"--seeds {seed}{configs} --waves"),
     )
 
 
+def run_name(case: Case, simulator: str, seed: int, rtl: str = DEFAULT_RTL) -> str:
+    """The run's folder: the paper's configuration keeps the plain name."""
+    return f"{case.name(simulator)}-{seed}" + ("" if rtl == DEFAULT_RTL else f"-{rtl}")
+
+
 def run_case(case: Case, simulator: str, seed: int, out: Path, scale: float = 1.0,
-             repro: str | None = None, waves: bool = False) -> EnvResult:
-    config = case_config(case, simulator, seed, out, scale, repro)
-    return run_env_test(case.test, config, out, run_name=f"{case.name(simulator)}-{seed}",
+             repro: str | None = None, waves: bool = False, rtl: str = DEFAULT_RTL
+             ) -> EnvResult:
+    config = case_config(case, simulator, seed, out, scale, repro, rtl)
+    return run_env_test(case.test, config, out, run_name=run_name(case, simulator, seed, rtl),
                         waves=waves)
 
 
@@ -148,13 +158,13 @@ def plan_runs(simulators: list[str] | None, seeds: list[int], names: list[str] |
     return plan, warnings
 
 
-def regression_task(case: Case, simulator: str, seed: int, out: str, scale: float,
+def regression_task(case: Case, simulator: str, seed: int, rtl: str, out: str, scale: float,
                     waves: bool) -> dict:
     """One run, on whichever worker Dask gives it: its summary row, with its coverage database
     (YAML text) so the client merges it without a shared file system."""
     start = time.monotonic()
-    result = run_case(case, simulator, seed, Path(out), scale, waves=waves)
-    config = case_config(case, simulator, seed, Path(out), scale)
+    result = run_case(case, simulator, seed, Path(out), scale, waves=waves, rtl=rtl)
+    config = case_config(case, simulator, seed, Path(out), scale, rtl=rtl)
     coverage = Path(config.coverage_file)
     return {"case": case.name(simulator), "seed": seed, "simulator": simulator,
             "level": config.level, "rtl": config.rtl.name, "passed": result.passed,
@@ -164,15 +174,16 @@ def regression_task(case: Case, simulator: str, seed: int, out: str, scale: floa
             "log_tail": "" if result.passed else result.tail(30)}
 
 
-def regression_tasks(plan: list[tuple[Case, str, int]], out: Path, scale: float,
-                     waves: bool) -> list[distributed.Task]:
-    """A task per run of the plan, keyed by the run and the RTL it runs (a resumed run after an
-    RTL edit runs everything again)."""
-    rtl = toolchain.rtl_digest()[:10]
+def regression_tasks(plan: list[tuple[Case, str, int]], out: Path, scale: float, waves: bool,
+                     configs: tuple[str, ...] = (DEFAULT_RTL,)) -> list[distributed.Task]:
+    """A task per run of the plan and RTL configuration, keyed by the run and the RTL it runs
+    (a resumed run after an RTL edit runs everything again)."""
+    digest = toolchain.rtl_digest()[:10]
     return [distributed.Task(
-        f"{case.name(simulator)}-{seed}-x{scale:g}-rtl{rtl}", regression_task,
-        (case, simulator, seed, str(out.resolve()), scale, waves),
-        case_config(case, simulator, seed, out, scale).repro) for case, simulator, seed in plan]
+        f"{run_name(case, simulator, seed, rtl)}-x{scale:g}-rtl{digest}", regression_task,
+        (case, simulator, seed, rtl, str(out.resolve()), scale, waves),
+        case_config(case, simulator, seed, out, scale, rtl=rtl).repro)
+        for rtl in configs for case, simulator, seed in plan]
 
 
 def main() -> int:
@@ -183,6 +194,8 @@ def main() -> int:
                              "Icarus only where installed)")
     parser.add_argument("--cases", nargs="+", help="case names to run (default: all)")
     parser.add_argument("--scale", type=float, default=1.0, help="multiply request counts")
+    parser.add_argument("--configs", nargs="+", default=[DEFAULT_RTL], choices=list(CONFIGS),
+                        help=f"RTL configurations (default: {DEFAULT_RTL})")
     parser.add_argument("--soak", action="store_true", help="run only the 10^5-request soak")
     parser.add_argument("--waves", action="store_true", help="record waves in each run folder")
     parser.add_argument("--out", type=Path, default=default_build_root())
@@ -199,7 +212,7 @@ def main() -> int:
         return 2
     for warning in warnings:
         print(f"WARNING: {warning}")
-    tasks = regression_tasks(plan, args.out, args.scale, args.waves)
+    tasks = regression_tasks(plan, args.out, args.scale, args.waves, tuple(args.configs))
     journal = distributed.Journal(args.out / JOURNAL, args.resume)
     with distributed.connect(args.scheduler, args.workers) as client:
         results = distributed.run(client, tasks, journal, "regression", _describe)
@@ -209,15 +222,15 @@ def main() -> int:
 
 def _describe(task: distributed.Task, row: dict) -> str:
     verdict = "PASS" if row["passed"] else f"FAIL; reproduce: {row['reproduce']}"
-    return f"{row['case']} seed {row['seed']} {verdict} ({row['seconds']:.0f} s)"
+    return f"{row['case']} {row['rtl']} seed {row['seed']} {verdict} ({row['seconds']:.0f} s)"
 
 
 def _summarise(rows: list[dict], warnings: list[str], args: argparse.Namespace) -> int:
     """The summary table, regression.json and the merged coverage of the passing runs."""
-    print(f"\n{'case':60s} {'seed':>5s} {'result':>7s} {'seconds':>8s}")
+    print(f"\n{'case':56s} {'rtl':>24s} {'seed':>5s} {'result':>7s} {'seconds':>8s}")
     for row in rows:
-        print(f"{row['case']:60s} {row['seed']:5d} {'PASS' if row['passed'] else 'FAIL':>7s} "
-              f"{row['seconds']:8.1f}")
+        print(f"{row['case']:56s} {row['rtl']:>24s} {row['seed']:5d} "
+              f"{'PASS' if row['passed'] else 'FAIL':>7s} {row['seconds']:8.1f}")
     for warning in warnings:
         print(f"{'WARNING: ' + warning:60s}")
     failed = [row for row in rows if not row["passed"]]
@@ -227,7 +240,7 @@ def _summarise(rows: list[dict], warnings: list[str], args: argparse.Namespace) 
     files = []
     for row in rows:
         if row["coverage"] is not None:
-            path = args.out / "coverage" / "runs" / f"{row['case']}-{row['seed']}.yml"
+            path = args.out / "coverage" / "runs" / f"{row['case']}-{row['seed']}-{row['rtl']}.yml"
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(row["coverage"])
             files.append(str(path))
