@@ -149,3 +149,65 @@ def run(client: Client, tasks: list[Task], journal: Journal, label: str,
         raise TaskFailed(f"{len(failures)} of {len(tasks)} {label} tasks raised:\n  "
                          + "\n  ".join(failures))
     return results
+
+
+def chi2_tasks(config_name: str, alpha_q31: int, wi_q31: list[int], seed: int, samples: int,
+               shard: int, build_root: str | None = None) -> list[Task]:
+    """The shards of one chi-square run of the RTL at a grid point (stats/shards.py)."""
+    from sampler_uvm.stats import shards
+
+    tasks = []
+    for start in range(0, samples, shard):
+        count = min(shard, samples - start)
+        tasks.append(Task(
+            f"chi2-{config_name}-a{alpha_q31}-w{'_'.join(map(str, wi_q31))}-s{seed}-{start}",
+            shards.rtl_histogram,
+            (config_name, alpha_q31, list(wi_q31), seed, start, count, build_root),
+            f"python -c 'from sampler_uvm.stats import shards; shards.rtl_histogram("
+            f"\"{config_name}\", {alpha_q31}, {list(wi_q31)}, {seed}, {start}, {count})'"))
+    return tasks
+
+
+def main() -> int:
+    """A chi-square run of the RTL at one grid point, sharded over the cluster."""
+    import argparse
+
+    import numpy as np
+
+    from sampler_uvm.dut import batch, fixed_point
+    from sampler_uvm.dut.model import CONFIGS
+    from sampler_uvm.stats import chi2_vndf
+
+    parser = argparse.ArgumentParser(description=main.__doc__)
+    parser.add_argument("--config", default="paper", choices=list(CONFIGS))
+    parser.add_argument("--alpha", type=float, default=0.5)
+    parser.add_argument("--view", type=float, default=40.0, help="view angle, degrees")
+    parser.add_argument("--samples", type=int, default=10**8)
+    parser.add_argument("--shard", type=int, default=10**6, help="requests per task")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--scheduler")
+    parser.add_argument("--workers", type=int)
+    parser.add_argument("--resume", action="store_true")
+    parser.add_argument("--out", type=Path, default=Path("build") / "distributed")
+    args = parser.parse_args()
+    alpha_q31, wi_q31 = int(fixed_point.q31(args.alpha)), fixed_point.view_q31(args.view).tolist()
+    print(f"chi-square of the RTL ({args.config}) at alpha {args.alpha}, view {args.view} deg: "
+          f"{args.samples} requests in shards of {args.shard}, seed {args.seed}", flush=True)
+    tasks = chi2_tasks(args.config, alpha_q31, wi_q31, args.seed, args.samples, args.shard,
+                       str(batch.default_build_root().resolve()))
+    journal = Journal(args.out / f"chi2-{args.config}-{args.alpha}-{args.view}-{args.seed}"
+                      f"-{args.samples}.jsonl", args.resume)
+    with connect(args.scheduler, args.workers) as client:
+        results = run(client, tasks, journal, "chi2")
+    counts = sum(np.array(results[task.key], dtype=np.int64) for task in tasks)
+    result = chi2_vndf.chi2_of_counts(counts, float(fixed_point.from_q31(alpha_q31)),
+                                      fixed_point.from_q31(wi_q31))
+    print(f"statistic {result.statistic:.1f}, dof {result.dof}, p {result.p_value:.3g}, "
+          f"zero-cell hits {result.zero_cell_hits}; reproduce: python -m "
+          f"sampler_uvm.env.distributed --config {args.config} --alpha {args.alpha} --view "
+          f"{args.view} --samples {args.samples} --shard {args.shard} --seed {args.seed}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -25,13 +25,7 @@ BUILD_ROOT = str(batch.default_build_root().resolve())
 
 def _tasks(seed: int, samples: int, shard: int, alpha_q31: int = ALPHA_Q31
            ) -> list[distributed.Task]:
-    return [distributed.Task(f"chi2-s{seed}-{start}", shards.rtl_histogram,
-                             ("paper", alpha_q31, WI_Q31, seed, start,
-                              min(shard, samples - start), BUILD_ROOT),
-                             f"python -c 'from sampler_uvm.stats import shards; "
-                             f"shards.rtl_histogram(\"paper\", {alpha_q31}, {WI_Q31}, {seed}, "
-                             f"{start}, {min(shard, samples - start)})'")
-            for start in range(0, samples, shard)]
+    return distributed.chi2_tasks("paper", alpha_q31, WI_Q31, seed, samples, shard, BUILD_ROOT)
 
 
 def _merged(results: dict, tasks: list[distributed.Task]) -> np.ndarray:
@@ -68,7 +62,7 @@ def test_resume_runs_only_what_had_not_finished(client, tmp_path, sampler_seed):
     journal_path = tmp_path / "j.jsonl"
     first = distributed.run(client, tasks[:2], distributed.Journal(journal_path, False), "chi2")
     with journal_path.open("a") as journal:
-        journal.write('{"key": "chi2-s1-20000", "res')  # a line cut by the interruption
+        journal.write(f'{{"key": "{tasks[2].key}", "res')  # a line cut by the interruption
     journal = distributed.Journal(journal_path, resume=True)
     assert set(journal.finished) == {t.key for t in tasks[:2]}
     results = distributed.run(client, tasks, journal, "chi2")
@@ -79,8 +73,8 @@ def test_resume_runs_only_what_had_not_finished(client, tmp_path, sampler_seed):
 
 def test_failing_task_reports_its_key_and_command(client, tmp_path):
     tasks = _tasks(1, 1000, 1000, alpha_q31=0)  # alpha 0: every response an error
-    with pytest.raises(distributed.TaskFailed, match=r"chi2-s1-0: ValueError: 1000 error "
-                       r"responses .*reproduce: python -c 'from sampler_uvm.stats import"):
+    with pytest.raises(distributed.TaskFailed, match=r"chi2-paper-a0-\S+-s1-0: ValueError: 1000 "
+                       r"error responses .*reproduce: python -c 'from sampler_uvm.stats import"):
         distributed.run(client, tasks, distributed.Journal(tmp_path / "j.jsonl", False), "chi2")
     journal = distributed.Journal(tmp_path / "j.jsonl", resume=True)
     assert not journal.finished, "a failed task is not finished: a resume runs it again"
