@@ -24,6 +24,12 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                     help="record waves (FST, or VCD without liblz4-dev) in each run folder")
 
 
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Icarus runs first (the slowest simulator, up to 6x Verilator): started early, they end
+    before the short tests do, so the pytest-xdist workers finish together."""
+    items.sort(key=lambda item: "icarus" not in item.nodeid)
+
+
 def pytest_report_header(config: pytest.Config) -> str:
     return (f"sampler: seed {config.getoption('--sampler-seed')}, "
             f"{config.getoption('--sampler-count')} beats per RTL bench")

@@ -1,5 +1,6 @@
 """RTL against the bit-exact model: every block of dut/rtl, on Verilator and Icarus, in each
-configuration it depends on; >= 10^4 random beats plus corners per run (see rtl_benches.py)."""
+configuration it depends on; 10^4 random beats plus corners per Verilator run, a quarter of
+those on Icarus (see rtl_benches.py)."""
 
 from __future__ import annotations
 
@@ -18,6 +19,10 @@ from sampler_uvm.dut.model import CONFIGS, NARROW_WIDTHS_CONFIG, PAPER_CONFIG
 BUILD_ROOT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "rtl"
 KERNEL_AUX = {"AUX_WIDTH": 32}
 RTL_CONFIGS = {**CONFIGS, "narrow_widths": NARROW_WIDTHS_CONFIG}
+# Icarus, the second simulator, is there for four-state X and agreement with Verilator on the
+# same corners and seed: it runs this share of the random beats (the corners all), since it
+# simulates the top 6x slower than Verilator (230 s against 35 s at 10^4 beats)
+ICARUS_SHARE = 4
 
 # (bench, toplevel, extra parameters, configurations that change it)
 BLOCKS = [
@@ -85,9 +90,9 @@ def test_block_matches_model(bench, toplevel, parameters, config_name, simulator
     spec = toolchain.BuildSpec(toplevel, simulator, config, parameters)
     repro = (f"python -m pytest tests/test_rtl.py -k '{request.node.callspec.id}' "
              f"--sampler-seed {sampler_seed} --sampler-count {sampler_count}")
-    print(f"seed {sampler_seed}; reproduce: {repro}")
-    tests, failed, log_file = _run_bench(bench, spec, BUILD_ROOT, sampler_seed, sampler_count,
-                                         repro)
+    beats = sampler_count // ICARUS_SHARE if simulator == "icarus" else sampler_count
+    print(f"seed {sampler_seed}, {beats} random beats; reproduce: {repro}")
+    tests, failed, log_file = _run_bench(bench, spec, BUILD_ROOT, sampler_seed, beats, repro)
     if tests != 1 or failed:
         log_tail = "\n".join(log_file.read_text().splitlines()[-80:])
         pytest.fail(f"{bench} on {simulator} ({config.name}): {failed} of {tests} cocotb tests "
