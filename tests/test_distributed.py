@@ -1,7 +1,8 @@
 """The distributed engine (env/distributed.py) on a LocalCluster of two small workers: the
 sharded chi-square histogram equals the unsharded one bit for bit, a worker killed mid-task
 loses and repeats nothing, a resumed run runs only what had not finished, a task that raises
-is reported with its key and command."""
+is reported with its key and command; and merged coverage databases of shards equal the
+unsharded run's."""
 
 from __future__ import annotations
 
@@ -12,7 +13,10 @@ import time
 
 import numpy as np
 import pytest
+from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
 
+from sampler_uvm.coverage.database import merge
+from sampler_uvm.coverage.sampler_coverage import add_hits
 from sampler_uvm.dut import batch, fixed_point
 from sampler_uvm.env import distributed
 from sampler_uvm.stats import chi2_vndf, shards
@@ -21,6 +25,7 @@ pytestmark = pytest.mark.xdist_group("dask")  # one cluster per module, on one w
 ALPHA_Q31 = int(fixed_point.q31(0.5))
 WI_Q31 = fixed_point.view_q31(40.0).tolist()
 BUILD_ROOT = str(batch.default_build_root().resolve())
+COVERAGE_PREFIX = "sharding_test"
 
 
 def _tasks(seed: int, samples: int, shard: int, alpha_q31: int = ALPHA_Q31
@@ -108,3 +113,42 @@ def test_killed_worker_loses_and_repeats_nothing(tmp_path, sampler_seed):
     whole = np.array(shards.rtl_histogram("paper", ALPHA_Q31, WI_Q31, sampler_seed, 0,
                                           3_200_000, BUILD_ROOT))
     assert np.array_equal(_merged(results, tasks), whole)
+
+
+def _coverage_database(path, labels_a: list[str], labels_b: list[str]) -> str:
+    """A run's coverage database of two cover points and their cross, hits counted from the
+    labels, exported as YAML (cocotb-coverage's own format, the one runs write)."""
+    for name in [name for name in coverage_db if name.startswith(COVERAGE_PREFIX)]:
+        del coverage_db[name]
+    point_a = CoverPoint(f"{COVERAGE_PREFIX}.a", bins=["a0", "a1", "a2"])
+    point_b = CoverPoint(f"{COVERAGE_PREFIX}.b", bins=["b0", "b1"])
+    cross = CoverCross(f"{COVERAGE_PREFIX}.cross",
+                       items=[f"{COVERAGE_PREFIX}.a", f"{COVERAGE_PREFIX}.b"])
+    add_hits(point_a, labels_a)
+    add_hits(point_b, labels_b)
+    add_hits(cross, list(zip(labels_a, labels_b, strict=True)))
+    coverage_db.export_to_yaml(filename=str(path))
+    return str(path)
+
+
+def _hits(database: dict) -> dict:
+    return {name: item["bins:_hits"] for name, item in database.items()
+            if name.startswith(COVERAGE_PREFIX) and "bins:_hits" in item}
+
+
+def test_merged_coverage_of_shards_equals_the_unsharded_run(tmp_path, sampler_seed):
+    """Coverage databases are sums: four runs' databases merged, in any order or grouping,
+    count what one run sampling all their requests counts."""
+    rng = np.random.default_rng(sampler_seed)
+    labels_a = [f"a{k}" for k in rng.integers(0, 3, 2000)]
+    labels_b = [f"b{k}" for k in rng.integers(0, 2, 2000)]
+    shards_files = [_coverage_database(tmp_path / f"shard{k}.yml", labels_a[k::4],
+                                       labels_b[k::4]) for k in range(4)]
+    whole = _hits(merge([_coverage_database(tmp_path / "whole.yml", labels_a, labels_b)],
+                        tmp_path / "whole_merged.yml"))
+    assert _hits(merge(shards_files, tmp_path / "m.yml")) == whole
+    assert _hits(merge(shards_files[::-1], tmp_path / "reversed.yml")) == whole
+    halves = [tmp_path / "half0.yml", tmp_path / "half1.yml"]
+    merge(shards_files[:2], halves[0])
+    merge(shards_files[2:], halves[1])
+    assert _hits(merge([str(h) for h in halves], tmp_path / "of_halves.yml")) == whole
