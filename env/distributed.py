@@ -199,7 +199,7 @@ def main() -> int:
                       f"-{args.samples}.jsonl", args.resume)
     with connect(args.scheduler, args.workers) as client:
         results = run(client, tasks, journal, "chi2")
-    counts = sum(np.array(results[task.key], dtype=np.int64) for task in tasks)
+    counts = np.sum([np.array(results[task.key], dtype=np.int64) for task in tasks], axis=0)
     result = chi2_vndf.chi2_of_counts(counts, float(fixed_point.from_q31(alpha_q31)),
                                       fixed_point.from_q31(wi_q31))
     print(f"statistic {result.statistic:.1f}, dof {result.dof}, p {result.p_value:.3g}, "
