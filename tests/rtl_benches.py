@@ -5,7 +5,10 @@ come in environment variables (SAMPLER_SEED, SAMPLER_COUNT, SAMPLER_CONFIG, SAMP
 Kernels (clock enable, no handshake) get a random clock enable and a tag on in_aux, which
 checks both their LATENCY and that the sideband stays aligned. AXI-Stream blocks get random
 valid gaps and random backpressure, and a check that their s_axis_tready is a register; the top
-also gets a gap-free stretch that checks II = 1 and the LATENCY it declares.
+also gets a gap-free stretch that checks II = 1 and the LATENCY it declares. The blocks with the
+pipeline shell (the top, axis_ggx_vndf, axis_owen_scrambler) have every cycle's s_axis_tready
+and m_axis_tvalid compared with the shell's cycle model, and resets under a stalled sink after
+which nothing from before may leave and the next request answers after exactly LATENCY.
 """
 
 from __future__ import annotations
