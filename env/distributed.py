@@ -168,6 +168,29 @@ def chi2_tasks(config_name: str, alpha_q31: int, wi_q31: list[int], seed: int, s
     return tasks
 
 
+def config_sweep_tasks(configs: list[tuple[int, int, int]], alpha: float, theta_degrees: float,
+                       sizes: list[int], pixels: int, seed: int) -> list[Task]:
+    """A task per (LUT_BITS, INTERP, NR_ITERS) of the configuration sweep (stats/shards.py)."""
+    from sampler_uvm.stats import shards
+
+    return [Task(f"sweep-lut{lut}-i{interp}-nr{nr}-a{alpha}-v{theta_degrees}-p{pixels}-s{seed}",
+                 shards.config_sweep_rows,
+                 (lut, interp, nr, alpha, theta_degrees, list(sizes), pixels, seed),
+                 f"python -c 'from sampler_uvm.stats import shards; print(shards."
+                 f"config_sweep_rows({lut}, {interp}, {nr}, {alpha}, {theta_degrees}, "
+                 f"{list(sizes)}, {pixels}, {seed}))'")
+            for lut, interp, nr in configs]
+
+
+def discrepancy_tasks(sizes: list[int]) -> list[Task]:
+    """A task per N of the RTL point sets' discrepancy sweep (stats/shards.py)."""
+    from sampler_uvm.stats import shards
+
+    return [Task(f"discrepancy-n{n}", shards.discrepancy_of_prefix, (n,),
+                 f"python -c 'from sampler_uvm.stats import shards; "
+                 f"print(shards.discrepancy_of_prefix({n}))'") for n in sizes]
+
+
 def main() -> int:
     """A chi-square run of the RTL at one grid point, sharded over the cluster."""
     import argparse

@@ -46,11 +46,12 @@ def sweep(config: SamplerConfig, alpha: float, theta_degrees: float, sizes: list
         sample_discrepancy.reference_t_squared(n, pixels, rng))) for n in sizes]
 
 
-def largest_accepted(points: list[SweepPoint], significance: float) -> int | None:
-    """The largest N up to which every tested N is accepted (None if the first is rejected)."""
+def largest_accepted(p_values: dict[int, float], significance: float) -> int | None:
+    """The largest N up to which every tested N (a key, its p-value the value) is accepted
+    (None if the first is rejected)."""
     accepted = None
-    for point in sorted(points, key=lambda p: p.n):
-        if point.result.rejects(significance):
+    for n in sorted(p_values):
+        if p_values[n] < significance:
             break
-        accepted = point.n
+        accepted = n
     return accepted

@@ -1,7 +1,8 @@
-"""Statistics in shards: a run's requests as a pure function of (seed, request number), so the
-run split into shards anywhere, in any order, on any machine, is the same run; and the
-histogram of one shard of RTL half-vectors at a grid point (stats/chi2_vndf.py), whose integer
-counts sum to the whole run's histogram bit for bit.
+"""Statistics in shards, each a pure function of its arguments, so a run split into tasks
+anywhere, in any order, on any machine (env/distributed.py), is the same run: a run's requests
+as a hash of (seed, request number) and the chi-square histogram of one shard of RTL
+half-vectors at a grid point (stats/chi2_vndf.py), whose integer counts sum to the whole run's
+bit for bit; one configuration of the configuration sweep; one N of the discrepancy sweep.
 """
 
 from __future__ import annotations
@@ -11,8 +12,8 @@ from pathlib import Path
 import numpy as np
 
 from sampler_uvm.dut import batch, fixed_point
-from sampler_uvm.dut.model import CONFIGS
-from sampler_uvm.stats import chi2_vndf
+from sampler_uvm.dut.model import CONFIGS, SamplerConfig
+from sampler_uvm.stats import chi2_vndf, config_sweep, discrepancy
 
 _GOLDEN_GAMMA = np.uint64(0x9E3779B97F4A7C15)
 
@@ -53,3 +54,39 @@ def rtl_histogram(config_name: str, alpha_q31: int, wi_q31: list[int], seed: int
                          f"{wi_q31}: not a valid grid point")
     n = chi2_vndf.to_hemisphere(fixed_point.from_q31(h), float(fixed_point.from_q31(alpha_q31)))
     return chi2_vndf.histogram(n).tolist()
+
+
+def config_sweep_rows(lut_bits: int, interp: int, nr_iters: int, alpha: float,
+                      theta_degrees: float, sizes: list[int], pixels: int, seed: int
+                      ) -> list[dict]:
+    """One configuration's rows of the configuration sweep (stats/config_sweep.py), from a
+    generator seeded by (seed, the configuration), so the sweep's configurations run in any
+    order, anywhere, with the same rows."""
+    config = SamplerConfig(lut_bits, interp, nr_iters)
+    rng = np.random.default_rng([seed, lut_bits, interp, nr_iters])
+    return [{"config": config.name, "lut_bits": lut_bits, "interp": interp, "N": point.n,
+             "T2_excess": point.result.excess, "p_value": point.result.p_value}
+            for point in config_sweep.sweep(config, alpha, theta_degrees, sizes, pixels, rng)]
+
+
+DISCREPANCY_MEASURES = {"L-infinity star (exact)": discrepancy.star_exact,
+                        "L2-star (Warnock)": discrepancy.l2_star}
+
+
+def rtl_point_sets(n: int) -> dict[str, np.ndarray]:
+    """The RTL's first n points of each kind, in [0, 1)^2: pseudo-random (sample 0 of pixels
+    0 .. n - 1), raw Sobol (axis_sobol), Owen-scrambled (pixel 0's samples 0 .. n - 1)."""
+    index = np.arange(n, dtype=np.uint64)
+    zeros = np.zeros(n, dtype=np.uint64)
+    return {name: fixed_point.from_u32(points) for name, points in (
+        ("pseudo-random", np.stack(batch.run_batch_u(zeros, index), -1)),
+        ("raw Sobol", batch.run_sobol(0, n)),
+        ("Owen-scrambled", np.stack(batch.run_batch_u(index, zeros), -1)))}
+
+
+def discrepancy_of_prefix(n: int) -> dict[str, dict[str, float]]:
+    """Every measure of the first n RTL points of every kind: one point of the discrepancy
+    sweep against N (tests/test_sampling_rtl.py), a pure function of n."""
+    sets = rtl_point_sets(n)
+    return {measure: {name: function(points) for name, points in sets.items()}
+            for measure, function in DISCREPANCY_MEASURES.items()}

@@ -42,7 +42,8 @@ def test_largest_accepted_stops_at_the_first_rejection(sampler_seed):
     rng = np.random.default_rng(sampler_seed)
     points = config_sweep.sweep(SamplerConfig(8, 0, 3), 0.5, 45.0, [1 << 6, 1 << 8, 1 << 12],
                                 PIXELS, rng)
-    assert config_sweep.largest_accepted(points, REJECT) == 1 << 8
+    p_values = {point.n: point.result.p_value for point in points}
+    assert config_sweep.largest_accepted(p_values, REJECT) == 1 << 8
 
 
 SWEEP_SIZES = [1 << k for k in range(6, 17, 2)]
@@ -72,7 +73,8 @@ def test_sweep_table(sampler_seed, figures, record):
                     not point.result.rejects(REJECT):
                 wrong.append(f"{config.name} accepted at N = {point.n} (p "
                              f"{point.result.p_value:.1e})")
-        largest[config.name] = config_sweep.largest_accepted(points, REJECT)
+        largest[config.name] = config_sweep.largest_accepted(
+            {point.n: point.result.p_value for point in points}, REJECT)
         figures.append(f"config sweep {config.name}: largest N accepted "
                        f"{largest[config.name] or 'none'}, "
                        f"T^2 excess at N = {SWEEP_SIZES[-1]}: {points[-1].result.excess:+.1%}")

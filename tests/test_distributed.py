@@ -1,7 +1,8 @@
 """The distributed engine (env/distributed.py) on a LocalCluster of two small workers: the
 sharded chi-square histogram equals the unsharded one bit for bit, a worker killed mid-task
 loses and repeats nothing, a resumed run runs only what had not finished, a task that raises
-is reported with its key and command; and merged coverage databases of shards equal the
+is reported with its key and command; the configuration and discrepancy sweeps spread over
+the workers equal the sequential ones; merged coverage databases of shards equal the
 unsharded run's."""
 
 from __future__ import annotations
@@ -60,6 +61,27 @@ def test_sharded_histogram_equals_the_unsharded_one(client, tmp_path, sampler_se
     alpha, wi = float(fixed_point.from_q31(ALPHA_Q31)), fixed_point.from_q31(WI_Q31)
     assert (chi2_vndf.chi2_of_counts(sharded, alpha, wi).p_value
             == chi2_vndf.chi2_of_counts(whole, alpha, wi).p_value)
+
+
+def test_distributed_sweeps_equal_the_sequential_ones(client, tmp_path, sampler_seed):
+    """The configuration sweep a configuration per task, the discrepancy sweep an N per task:
+    the same rows, float for float, as run one after the other in this process."""
+    configs, sizes = [(8, 0, 3), (8, 1, 3)], [64, 256]
+    tasks = distributed.config_sweep_tasks(configs, 0.5, 45.0, sizes, 8, sampler_seed)
+    rows = distributed.run(client, tasks, distributed.Journal(tmp_path / "s.jsonl", False),
+                           "sweep")
+    for task, (lut, interp, nr) in zip(tasks, configs, strict=True):
+        assert rows[task.key] == shards.config_sweep_rows(lut, interp, nr, 0.5, 45.0, sizes, 8,
+                                                          sampler_seed)
+    prefixes = [1 << k for k in range(4, 11)]
+    tasks = distributed.discrepancy_tasks(prefixes)
+    values = distributed.run(client, tasks, distributed.Journal(tmp_path / "d.jsonl", False),
+                             "discrepancy")
+    sets = shards.rtl_point_sets(prefixes[-1])
+    for task, n in zip(tasks, prefixes, strict=True):
+        for measure, function in shards.DISCREPANCY_MEASURES.items():
+            for name, points in sets.items():
+                assert values[task.key][measure][name] == function(points[:n]), (measure, name, n)
 
 
 def test_resume_runs_only_what_had_not_finished(client, tmp_path, sampler_seed):

@@ -8,8 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import batch, fixed_point
-from sampler_uvm.stats import discrepancy
+from sampler_uvm.stats import shards
 
 LOG2N_MAX = 16  # the exact star discrepancy of 2^16 points takes about a second
 SIZES = [1 << k for k in range(4, LOG2N_MAX + 1)]
@@ -19,19 +18,10 @@ SLOPES = {"pseudo-random": (-0.65, -0.35), "raw Sobol": (-1.2, -0.8),
           "Owen-scrambled": (-1.2, -0.8)}
 
 
-def point_sets(n: int) -> dict[str, np.ndarray]:
-    index = np.arange(n, dtype=np.uint64)
-    zeros = np.zeros(n, dtype=np.uint64)
-    return {"pseudo-random": np.stack(batch.run_batch_u(zeros, index), -1),
-            "raw Sobol": batch.run_sobol(0, n), "Owen-scrambled":
-            np.stack(batch.run_batch_u(index, zeros), -1)}
-
-
 @pytest.mark.rtl
 def test_rtl_point_sets_converge_at_their_rates(figures, record):
-    sets = {name: fixed_point.from_u32(p) for name, p in point_sets(SIZES[-1]).items()}
-    measures = {"L-infinity star (exact)": discrepancy.star_exact,
-                "L2-star (Warnock)": discrepancy.l2_star}
+    sets = shards.rtl_point_sets(SIZES[-1])  # a prefix of n points is the sweep's point at n
+    measures = shards.DISCREPANCY_MEASURES
     rows, slopes = [], {}
     for measure, function in measures.items():
         for name, points in sets.items():
