@@ -3,8 +3,8 @@ repeats with median and spread, and the parallel efficiency T1 / (2 T2); then a 
 nightly regression's wall time on 8, 32 and 128 workers from the measured task durations and
 compile times.
 
-    python -m sampler_uvm.benches.bench_distributed [--repeats 5] [--scale 0.25]
-        [--nightly-seeds 20]
+    python -m sampler_uvm.benches.bench_distributed [--repeats 5] [--scale 0.1]
+        [--nightly-seeds 20] [--simulators verilator icarus]
 
 The model schedules the nightly's tasks (the plan x seeds) longest first onto the free worker
 (LPT list scheduling, within 4/3 of the optimum), under two build caches: shared (a build made
@@ -85,14 +85,17 @@ def schedule(durations: list[tuple[float, tuple]], compile_time: dict, workers: 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--scale", type=float, default=0.25, help="request counts x this")
+    parser.add_argument("--scale", type=float, default=0.1, help="request counts x this")
     parser.add_argument("--nightly-seeds", type=int, default=20)
+    parser.add_argument("--simulators", nargs="+", default=["verilator"],
+                        help="the plan's simulators (Icarus runs take minutes each)")
     parser.add_argument("--out", type=Path, default=default_build_root().parent / "bench-dask")
     args = parser.parse_args()
-    plan, warnings = regression.plan_runs(None, [1], None, False)
+    plan, warnings = regression.plan_runs(args.simulators, [1], None, False)
     for warning in warnings:
         print(f"WARNING: {warning}")
-    print(f"{len(plan)} runs (the full regression plan at scale {args.scale}), {args.repeats} "
+    print(f"{len(plan)} runs (the regression plan on {', '.join(args.simulators)} at scale "
+          f"{args.scale}), {args.repeats} "
           "interleaved repeats of 1 then 2 workers; builds warmed first, cold compile timed "
           "separately", flush=True)
     specs = _builds(plan)
