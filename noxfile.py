@@ -144,9 +144,10 @@ def bench(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def distributed(session: nox.Session) -> None:
-    """The regression on 1 and 2 Dask workers (efficiency), and the modelled wall time of a
-    nightly on 8 / 32 / 128 workers; `-- --scheduler ADDRESS` is for the regression itself."""
-    _install(session)
+    """A worker killed during a real regression; the regression on 1 and 2 Dask workers
+    (efficiency) and the modelled wall time of a nightly on 8 / 32 / 128 workers."""
+    _install(session, "test")
+    session.run("pytest", "tests/test_distributed.py", "-m", "slow")  # a worker killed mid-run
     session.run("python", "-m", "sampler_uvm.benches.bench_distributed", *session.posargs)
 
 

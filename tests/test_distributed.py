@@ -19,7 +19,7 @@ from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
 from sampler_uvm.coverage.database import merge
 from sampler_uvm.coverage.sampler_coverage import add_hits
 from sampler_uvm.dut import batch, fixed_point
-from sampler_uvm.env import distributed
+from sampler_uvm.env import distributed, regression
 from sampler_uvm.stats import chi2_vndf, shards
 
 pytestmark = pytest.mark.xdist_group("dask")  # one cluster per module, on one worker
@@ -107,29 +107,43 @@ def test_failing_task_reports_its_key_and_command(client, tmp_path):
     assert not journal.finished, "a failed task is not finished: a resume runs it again"
 
 
+class _Killer(threading.Thread):
+    """Kills (SIGKILL) one worker process of the client's cluster at the first moment both
+    workers have a task running; pids: the process it killed."""
+
+    def __init__(self, client):
+        super().__init__()
+        self.client = client
+        self.pids: list[int] = []
+
+    def run(self) -> None:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            busy = [address for address, keys in self.client.processing().items() if keys]
+            if len(busy) == 2:
+                pid = self.client.run(os.getpid, workers=[busy[0]])[busy[0]]
+                os.kill(pid, signal.SIGKILL)
+                self.pids.append(pid)
+                return
+            time.sleep(0.05)
+
+
+def _kill_one_busy_worker_in_background(client) -> _Killer:
+    killer = _Killer(client)
+    killer.start()
+    return killer
+
+
 def test_killed_worker_loses_and_repeats_nothing(tmp_path, sampler_seed):
     """One of two worker processes killed (SIGKILL) while both are busy: its task runs again
     elsewhere, and every task's result arrives once and sums to the unsharded histogram."""
     tasks = _tasks(sampler_seed, 3_200_000, 400_000)  # eight shards of about a second each
-    killed: list[int] = []
     with distributed.connect(workers=2) as client:
-        def kill_one_busy_worker() -> None:
-            deadline = time.monotonic() + 30
-            while time.monotonic() < deadline:
-                busy = [address for address, keys in client.processing().items() if keys]
-                if len(busy) == 2:
-                    pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
-                    os.kill(pid, signal.SIGKILL)
-                    killed.append(pid)
-                    return
-                time.sleep(0.05)
-
-        killer = threading.Thread(target=kill_one_busy_worker)
-        killer.start()
+        killer = _kill_one_busy_worker_in_background(client)
         results = distributed.run(client, tasks,
                                   distributed.Journal(tmp_path / "j.jsonl", False), "chi2")
         killer.join()
-    assert killed, "no moment with both workers busy: the worker was never killed"
+    assert killer.pids, "no moment with both workers busy: the worker was never killed"
     journaled = [line for line in (tmp_path / "j.jsonl").read_text().splitlines()]
     assert len(journaled) == len(tasks) and set(results) == {t.key for t in tasks}
     whole = np.array(shards.rtl_histogram("paper", ALPHA_Q31, WI_Q31, sampler_seed, 0,
@@ -174,3 +188,24 @@ def test_merged_coverage_of_shards_equals_the_unsharded_run(tmp_path, sampler_se
     merge(shards_files[:2], halves[0])
     merge(shards_files[2:], halves[1])
     assert _hits(merge([str(h) for h in halves], tmp_path / "of_halves.yml")) == whole
+
+
+@pytest.mark.slow
+@pytest.mark.rtl
+def test_killed_worker_during_a_regression(tmp_path, sampler_seed):
+    """The environment regression's own tasks (SmokeTest at the top, four seeds) on two
+    workers, one killed while both run: every run's row arrives once, and every run passes
+    (nox -s distributed; a minute or two, so not in the gate)."""
+    plan = [(case, "verilator", sampler_seed + k) for k in range(4)
+            for case in regression.CASES if case.test == "SmokeTest" and case.level == "top"]
+    tasks = regression.regression_tasks(plan, tmp_path, 1.0, waves=False)
+    journal_path = tmp_path / "regression.journal.jsonl"
+    with distributed.connect(workers=2) as client:
+        killed = _kill_one_busy_worker_in_background(client)
+        rows = distributed.run(client, tasks, distributed.Journal(journal_path, False),
+                               "regression")
+        killed.join()
+    assert killed.pids, "no moment with both workers busy: the worker was never killed"
+    assert len(journal_path.read_text().splitlines()) == len(tasks) == len(rows)
+    failed = [row["reproduce"] for row in rows.values() if not row["passed"]]
+    assert not failed, f"runs failed after the kill: {failed}"
