@@ -23,6 +23,8 @@ from __future__ import annotations
 import argparse
 import difflib
 import json
+import os
+import shutil
 import sys
 import time
 from dataclasses import dataclass
@@ -72,13 +74,16 @@ ICARUS_CASES = [c for c in CASES if c.level == "top" and (
     or (c.test == "RandomTest" and c.source == "random"))]
 SOAK = Case("SoakTest", "top", "random", "random", 100_000)
 DEFAULT_RTL = "paper"  # the configuration of a run unless --configs says otherwise
+ATTEMPT = ".attempt-"  # a run folder's suffix while a worker (its pid follows) runs it
 JOURNAL = "regression.journal.jsonl"  # each run's row as it finishes (--resume reads it)
 
 
 def case_config(case: Case, simulator: str, seed: int, out: Path, scale: float = 1.0,
-                repro: str | None = None, rtl: str = DEFAULT_RTL) -> EnvConfig:
-    """The run of case on simulator with seed, of the RTL in configuration rtl (CONFIGS)."""
-    name = run_name(case, simulator, seed, rtl)
+                repro: str | None = None, rtl: str = DEFAULT_RTL,
+                folder: str | None = None) -> EnvConfig:
+    """The run of case on simulator with seed, of the RTL in configuration rtl (CONFIGS), in
+    out/runs/folder (default: its run_name)."""
+    name = folder or run_name(case, simulator, seed, rtl)
     configs = "" if rtl == DEFAULT_RTL else f" --configs {rtl}"
     return EnvConfig(
         simulator=simulator, level=case.level, seed=seed, count=int(case.count * scale),
@@ -96,11 +101,11 @@ def run_name(case: Case, simulator: str, seed: int, rtl: str = DEFAULT_RTL) -> s
 
 
 def run_case(case: Case, simulator: str, seed: int, out: Path, scale: float = 1.0,
-             repro: str | None = None, waves: bool = False, rtl: str = DEFAULT_RTL
-             ) -> EnvResult:
-    config = case_config(case, simulator, seed, out, scale, repro, rtl)
-    return run_env_test(case.test, config, out, run_name=run_name(case, simulator, seed, rtl),
-                        waves=waves)
+             repro: str | None = None, waves: bool = False, rtl: str = DEFAULT_RTL,
+             folder: str | None = None) -> EnvResult:
+    config = case_config(case, simulator, seed, out, scale, repro, rtl, folder)
+    return run_env_test(case.test, config, out,
+                        run_name=folder or run_name(case, simulator, seed, rtl), waves=waves)
 
 
 def _throughput(run_dir: Path) -> dict[str, float]:
@@ -161,17 +166,42 @@ def plan_runs(simulators: list[str] | None, seeds: list[int], names: list[str] |
 def regression_task(case: Case, simulator: str, seed: int, rtl: str, out: str, scale: float,
                     waves: bool) -> dict:
     """One run, on whichever worker Dask gives it: its summary row, with its coverage database
-    (YAML text) so the client merges it without a shared file system."""
+    (YAML text) so the client merges it without a shared file system.
+
+    The run happens in a folder of this attempt and takes the run's own name only when it has
+    finished: a worker killed mid-run can leave its simulator running on as an orphan, which
+    must not write into the folder of the attempt Dask starts elsewhere. Attempts of processes
+    no longer alive are removed first."""
     start = time.monotonic()
-    result = run_case(case, simulator, seed, Path(out), scale, waves=waves, rtl=rtl)
-    config = case_config(case, simulator, seed, Path(out), scale, rtl=rtl)
+    runs = Path(out) / "runs"
+    final = runs / run_name(case, simulator, seed, rtl)
+    for stale in runs.glob(f"{final.name}{ATTEMPT}*"):
+        if not _alive(int(stale.name.rsplit(ATTEMPT, 1)[1])):
+            shutil.rmtree(stale, ignore_errors=True)
+    attempt = f"{final.name}{ATTEMPT}{os.getpid()}"
+    result = run_case(case, simulator, seed, Path(out), scale, waves=waves, rtl=rtl,
+                      folder=attempt)
+    config = case_config(case, simulator, seed, Path(out), scale, rtl=rtl, folder=attempt)
     coverage = Path(config.coverage_file)
-    return {"case": case.name(simulator), "seed": seed, "simulator": simulator,
-            "level": config.level, "rtl": config.rtl.name, "passed": result.passed,
-            "seconds": round(time.monotonic() - start, 1), "run_dir": str(result.run_dir),
-            "reproduce": config.repro, **_throughput(result.run_dir),
-            "coverage": coverage.read_text() if result.passed and coverage.exists() else None,
-            "log_tail": "" if result.passed else result.tail(30)}
+    row = {"case": case.name(simulator), "seed": seed, "simulator": simulator,
+           "level": config.level, "rtl": config.rtl.name, "passed": result.passed,
+           "seconds": round(time.monotonic() - start, 1), "run_dir": str(final),
+           "reproduce": config.repro, **_throughput(result.run_dir),
+           "coverage": coverage.read_text() if result.passed and coverage.exists() else None,
+           "log_tail": "" if result.passed else result.tail(30)}
+    shutil.rmtree(final, ignore_errors=True)
+    os.replace(result.run_dir, final)
+    return row
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def regression_tasks(plan: list[tuple[Case, str, int]], out: Path, scale: float, waves: bool,

@@ -11,6 +11,7 @@ import os
 import signal
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -209,3 +210,6 @@ def test_killed_worker_during_a_regression(tmp_path, sampler_seed):
     assert len(journal_path.read_text().splitlines()) == len(tasks) == len(rows)
     failed = [row["reproduce"] for row in rows.values() if not row["passed"]]
     assert not failed, f"runs failed after the kill: {failed}"
+    folders = sorted(p.name for p in (tmp_path / "runs").iterdir())
+    assert folders == sorted(Path(row["run_dir"]).name for row in rows.values()), (
+        f"run folders left beside the runs' own (an attempt of the killed worker): {folders}")
