@@ -24,16 +24,14 @@ from pathlib import Path
 
 from sampler_uvm.dut import toolchain
 from sampler_uvm.env import distributed, regression
-from sampler_uvm.env.runner import default_build_root
+from sampler_uvm.env.runner import build_spec, default_build_root
 
 
-def _builds(plan) -> dict[tuple[str, str], toolchain.BuildSpec]:
-    specs = {}
-    for case, simulator, seed in plan:
-        config = regression.case_config(case, simulator, seed, Path("unused"))
-        specs[(config.port_level.toplevel, simulator)] = toolchain.BuildSpec(
-            config.port_level.toplevel, simulator, config.rtl)
-    return specs
+def _build_of_each_run(plan, out: Path) -> list[tuple[tuple[str, str], toolchain.BuildSpec]]:
+    """((top level, simulator), build spec) of the build each run of the plan needs."""
+    specs = [build_spec(regression.case_config(case, simulator, seed, out))
+             for case, simulator, seed in plan]
+    return [((spec.toplevel, spec.simulator), spec) for spec in specs]
 
 
 def compile_seconds(specs: dict) -> dict[tuple[str, str], float]:
@@ -98,7 +96,8 @@ def main() -> None:
           f"{args.scale}), {args.repeats} "
           "interleaved repeats of 1 then 2 workers; builds warmed first, cold compile timed "
           "separately", flush=True)
-    specs = _builds(plan)
+    builds = _build_of_each_run(plan, args.out)
+    specs = dict(builds)
     compile_time = compile_seconds(specs)
     for spec in specs.values():
         toolchain.build(spec, args.out / "builds")  # warm: the timed runs reuse them
@@ -120,21 +119,21 @@ def main() -> None:
         print(f"{label:26s}{statistics.median(values):9.2f}{min(values):9.2f}"
               f"{max(values):9.2f}")
     tasks = regression.regression_tasks(plan, args.out, args.scale, waves=False)
-    build_of = {t.key: (regression.case_config(c, s, d, args.out).port_level.toplevel, s)
-                for t, (c, s, d) in zip(tasks, plan, strict=True)}
-    nightly = [(durations[key], build_of[key]) for key in durations] * args.nightly_seeds
+    nightly = [(durations[task.key], key) for task, (key, _) in
+               zip(tasks, builds, strict=True)] * args.nightly_seeds
     total = sum(seconds for seconds, _ in nightly)
     longest = max(seconds + compile_time[build] for seconds, build in nightly)
     print(f"\nmodel: nightly = {len(plan)} runs x {args.nightly_seeds} seeds = {len(nightly)} "
           f"tasks, {total / 60:.1f} min of simulation, builds {sum(compile_time.values()):.0f} s")
     print(f"{'workers':>8s}{'shared cache (s)':>18s}{'per-worker cache (s)':>22s}"
           f"{'bound (s)':>11s}{'efficiency':>12s}")
+    one_worker = schedule(nightly, compile_time, 1, shared_cache=True)
     for workers in (1, 2, 8, 32, 128):
         shared = schedule(nightly, compile_time, workers, shared_cache=True)
         own = schedule(nightly, compile_time, workers, shared_cache=False)
         bound = max(longest, total / workers)
         print(f"{workers:8d}{shared:18.0f}{own:22.0f}{bound:11.0f}"
-              f"{schedule(nightly, compile_time, 1, True) / (workers * shared):12.2f}")
+              f"{one_worker / (workers * shared):12.2f}")
 
 
 if __name__ == "__main__":

@@ -37,9 +37,8 @@ RESPONSE_WORDS = sum(TOP.response.words(bus) for bus in BUSES)
 
 
 def _build_dir(toplevel: str, config: SamplerConfig, build_root: Path) -> Path:
-    sources = (sorted(toolchain.rtl_sources()) + sorted(toolchain.RTL_DIR.glob("*.vh"))
-               + [HARNESSES[toplevel]])
-    digest = hashlib.sha1(b"".join(p.read_bytes() for p in sources)).hexdigest()[:10]
+    digest = hashlib.sha1(toolchain.rtl_digest().encode()
+                          + HARNESSES[toplevel].read_bytes()).hexdigest()[:10]
     return build_root / f"{toplevel}-{config.name}-{digest}"
 
 

@@ -13,6 +13,7 @@ that reproduces it, and is run again on resume.
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import sys
@@ -23,7 +24,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from distributed import Client, LocalCluster, as_completed
+
+from sampler_uvm.dut import batch, fixed_point
+from sampler_uvm.dut.model import CONFIGS
+from sampler_uvm.stats import chi2_vndf, shards
 
 SCHEDULER_VARIABLE = "SAMPLER_DASK_SCHEDULER"
 
@@ -154,8 +160,6 @@ def run(client: Client, tasks: list[Task], journal: Journal, label: str,
 def chi2_tasks(config_name: str, alpha_q31: int, wi_q31: list[int], seed: int, samples: int,
                shard: int, build_root: str | None = None) -> list[Task]:
     """The shards of one chi-square run of the RTL at a grid point (stats/shards.py)."""
-    from sampler_uvm.stats import shards
-
     tasks = []
     for start in range(0, samples, shard):
         count = min(shard, samples - start)
@@ -171,8 +175,6 @@ def chi2_tasks(config_name: str, alpha_q31: int, wi_q31: list[int], seed: int, s
 def config_sweep_tasks(configs: list[tuple[int, int, int]], alpha: float, theta_degrees: float,
                        sizes: list[int], pixels: int, seed: int) -> list[Task]:
     """A task per (LUT_BITS, INTERP, NR_ITERS) of the configuration sweep (stats/shards.py)."""
-    from sampler_uvm.stats import shards
-
     return [Task(f"sweep-lut{lut}-i{interp}-nr{nr}-a{alpha}-v{theta_degrees}-p{pixels}-s{seed}",
                  shards.config_sweep_rows,
                  (lut, interp, nr, alpha, theta_degrees, list(sizes), pixels, seed),
@@ -184,8 +186,6 @@ def config_sweep_tasks(configs: list[tuple[int, int, int]], alpha: float, theta_
 
 def discrepancy_tasks(sizes: list[int]) -> list[Task]:
     """A task per N of the RTL point sets' discrepancy sweep (stats/shards.py)."""
-    from sampler_uvm.stats import shards
-
     return [Task(f"discrepancy-n{n}", shards.discrepancy_of_prefix, (n,),
                  f"python -c 'from sampler_uvm.stats import shards; "
                  f"print(shards.discrepancy_of_prefix({n}))'") for n in sizes]
@@ -193,14 +193,6 @@ def discrepancy_tasks(sizes: list[int]) -> list[Task]:
 
 def main() -> int:
     """A chi-square run of the RTL at one grid point, sharded over the cluster."""
-    import argparse
-
-    import numpy as np
-
-    from sampler_uvm.dut import batch, fixed_point
-    from sampler_uvm.dut.model import CONFIGS
-    from sampler_uvm.stats import chi2_vndf
-
     parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("--config", default="paper", choices=list(CONFIGS))
     parser.add_argument("--alpha", type=float, default=0.5)

@@ -101,11 +101,11 @@ def run_name(case: Case, simulator: str, seed: int, rtl: str = DEFAULT_RTL) -> s
 
 
 def run_case(case: Case, simulator: str, seed: int, out: Path, scale: float = 1.0,
-             repro: str | None = None, waves: bool = False, rtl: str = DEFAULT_RTL,
-             folder: str | None = None) -> EnvResult:
-    config = case_config(case, simulator, seed, out, scale, repro, rtl, folder)
-    return run_env_test(case.test, config, out,
-                        run_name=folder or run_name(case, simulator, seed, rtl), waves=waves)
+             repro: str | None = None, waves: bool = False, rtl: str = DEFAULT_RTL
+             ) -> EnvResult:
+    config = case_config(case, simulator, seed, out, scale, repro, rtl)
+    return run_env_test(case.test, config, out, run_name=run_name(case, simulator, seed, rtl),
+                        waves=waves)
 
 
 def _throughput(run_dir: Path) -> dict[str, float]:
@@ -179,9 +179,8 @@ def regression_task(case: Case, simulator: str, seed: int, rtl: str, out: str, s
         if not _alive(int(stale.name.rsplit(ATTEMPT, 1)[1])):
             shutil.rmtree(stale, ignore_errors=True)
     attempt = f"{final.name}{ATTEMPT}{os.getpid()}"
-    result = run_case(case, simulator, seed, Path(out), scale, waves=waves, rtl=rtl,
-                      folder=attempt)
     config = case_config(case, simulator, seed, Path(out), scale, rtl=rtl, folder=attempt)
+    result = run_env_test(case.test, config, Path(out), run_name=attempt, waves=waves)
     coverage = Path(config.coverage_file)
     row = {"case": case.name(simulator), "seed": seed, "simulator": simulator,
            "level": config.level, "rtl": config.rtl.name, "passed": result.passed,

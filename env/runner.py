@@ -29,11 +29,17 @@ class EnvResult:
         return "\n".join(self.log.splitlines()[-lines:])
 
 
+def build_spec(config: EnvConfig, waves: bool = False,
+               defines: tuple[str, ...] = ()) -> toolchain.BuildSpec:
+    """The simulator build an environment run of config needs."""
+    return toolchain.BuildSpec(config.port_level.toplevel, config.simulator, config.rtl,
+                               waves=waves, defines=defines)
+
+
 def run_env_test(test: str, config: EnvConfig, build_root: Path, run_name: str | None = None,
                  waves: bool = False, test_module: str = TEST_MODULE,
                  defines: tuple[str, ...] = (), plusargs: list[str] | None = None) -> EnvResult:
-    spec = toolchain.BuildSpec(config.port_level.toplevel, config.simulator, config.rtl,
-                               waves=waves, defines=defines)
+    spec = build_spec(config, waves, defines)
     runner, build_dir = toolchain.build(spec, build_root / "builds")
     run_dir = build_root / "runs" / (run_name or f"{test}-{config.simulator}-{config.seed}")
     run_dir.mkdir(parents=True, exist_ok=True)

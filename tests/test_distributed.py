@@ -129,23 +129,18 @@ class _Killer(threading.Thread):
             time.sleep(0.05)
 
 
-def _kill_one_busy_worker_in_background(client) -> _Killer:
-    killer = _Killer(client)
-    killer.start()
-    return killer
-
-
 def test_killed_worker_loses_and_repeats_nothing(tmp_path, sampler_seed):
     """One of two worker processes killed (SIGKILL) while both are busy: its task runs again
     elsewhere, and every task's result arrives once and sums to the unsharded histogram."""
     tasks = _tasks(sampler_seed, 3_200_000, 400_000)  # eight shards of about a second each
     with distributed.connect(workers=2) as client:
-        killer = _kill_one_busy_worker_in_background(client)
+        killer = _Killer(client)
+        killer.start()
         results = distributed.run(client, tasks,
                                   distributed.Journal(tmp_path / "j.jsonl", False), "chi2")
         killer.join()
     assert killer.pids, "no moment with both workers busy: the worker was never killed"
-    journaled = [line for line in (tmp_path / "j.jsonl").read_text().splitlines()]
+    journaled = (tmp_path / "j.jsonl").read_text().splitlines()
     assert len(journaled) == len(tasks) and set(results) == {t.key for t in tasks}
     whole = np.array(shards.rtl_histogram("paper", ALPHA_Q31, WI_Q31, sampler_seed, 0,
                                           3_200_000, BUILD_ROOT))
@@ -202,7 +197,8 @@ def test_killed_worker_during_a_regression(tmp_path, sampler_seed):
     tasks = regression.regression_tasks(plan, tmp_path, 1.0, waves=False)
     journal_path = tmp_path / "regression.journal.jsonl"
     with distributed.connect(workers=2) as client:
-        killed = _kill_one_busy_worker_in_background(client)
+        killed = _Killer(client)
+        killed.start()
         rows = distributed.run(client, tasks, distributed.Journal(journal_path, False),
                                "regression")
         killed.join()
