@@ -346,6 +346,64 @@ async def check_reset_under_stall(dut, settings: Settings, beats: list[dict[str,
     return responses
 
 
+def _operand_range(width: int, signed: bool) -> tuple[int, int]:
+    return (-(1 << (width - 1)), (1 << (width - 1)) - 1) if signed else (0, (1 << width) - 1)
+
+
+@cocotb.test()
+async def pipelined_multiply(dut):
+    """Every product exact, as Python integers (operands reach 36 bits, products 68): the
+    operands' extremes and digit boundaries paired with each other, then random operands, under
+    a random clock enable; the product of the operands entered MULTIPLY_LATENCY enabled cycles
+    before."""
+    settings = Settings()
+    widths = [int(dut.A_WIDTH.value.to_signed()), int(dut.B_WIDTH.value.to_signed())]
+    signs = [bool(int(dut.A_SIGNED.value.to_signed())), bool(int(dut.B_SIGNED.value.to_signed()))]
+    latency = int(dut.LATENCY.value.to_signed())
+    ranges = [_operand_range(w, s) for w, s in zip(widths, signs, strict=True)]
+    corners = [sorted({low, low + 1, -1 if low < 0 else 1, 0, high - 1, high,
+                       *[v for v in ((1 << 17) - 1, 1 << 17, (1 << 18) - 1, 1 << 18, -(1 << 17),
+                                     -(1 << 18)) if low <= v <= high]})
+               for low, high in ranges]
+    pairs = [(a, b) for a in corners[0] for b in corners[1]]
+    pairs += [(int(settings.rng.integers(ranges[0][0], ranges[0][1], endpoint=True)),
+               int(settings.rng.integers(ranges[1][0], ranges[1][1], endpoint=True)))
+              for _ in range(settings.count)]
+    product_width = widths[0] + widths[1]
+    await start(dut, has_reset=False)
+    in_flight: list[tuple[int, int] | None] = [None] * (latency - 1)
+    checked = 0
+    fed = 0
+    while checked < len(pairs):
+        await FallingEdge(dut.clk)
+        enable = settings.rng.random() < 0.8
+        dut.ce.value = int(enable)
+        if not enable:
+            continue
+        operands = pairs[fed] if fed < len(pairs) else (0, 0)
+        dut.in_a.value = operands[0] & _mask(widths[0])
+        dut.in_b.value = operands[1] & _mask(widths[1])
+        fed += 1
+        in_flight.append(operands)
+        await RisingEdge(dut.clk)
+        await ReadOnly()
+        done = in_flight.pop(0)
+        if done is None or checked >= len(pairs):
+            continue
+        expected = done[0] * done[1] & _mask(product_width)
+        actual = _read(dut.out_product)
+        if actual != expected:
+            raise AssertionError(
+                f"pipelined_multiply {widths[0]}{'s' if signs[0] else 'u'} x {widths[1]}"
+                f"{'s' if signs[1] else 'u'} (SPLIT {int(dut.SPLIT.value.to_signed())}): "
+                f"{done[0]} * {done[1]} expected {expected:#x}, got "
+                f"{'X' if actual is None else hex(actual)} (pair {checked} of {len(pairs)}, "
+                f"seed {settings.seed}); reproduce: {settings.repro}")
+        checked += 1
+    dut._log.info("%d products exact (%d corner pairs), LATENCY %d", checked,
+                  len(corners[0]) * len(corners[1]), latency)
+
+
 def _inv_sqrt_inputs(rng: np.random.Generator, n: int) -> np.ndarray:
     corners = np.array([0, 1, 2, 3, (1 << 29) - 1, 1 << 29, (1 << 31) - 1, (1 << 30) - 1, 1 << 30,
                         1 << 16, -1, -(1 << 31)], dtype=np.int64)

@@ -99,6 +99,49 @@ def test_block_matches_model(bench, toplevel, parameters, config_name, simulator
                     f"failed; log {log_file}:\n{log_tail}\nreproduce: {repro}", pytrace=False)
 
 
+# pipelined_multiply at the datapath's shapes: (A_WIDTH, B_WIDTH, A_SIGNED, B_SIGNED) of the
+# narrow x wide products, Newton's y e (unsigned x signed, a digit boundary in the signed
+# operand) and its last x q, the interpolation, the cap height; each split into 18 x 18 partial
+# products (ECP5) on both simulators, and whole (DSP48E1) on Verilator
+MULTIPLY_SHAPES = [(25, 18, 1, 1), (17, 24, 0, 0), (24, 19, 0, 1), (24, 34, 0, 0),
+                   (33, 20, 1, 0), (32, 33, 0, 0)]
+# the random share beside the corner pairs (every operand's extremes and digit boundaries
+# against each other), which are where a digit's sign or weight goes wrong
+MULTIPLY_SHARE = 10
+
+
+def _multiply_cases():
+    for simulator in toolchain.SIMULATORS:
+        for split in (1, 0):
+            if split == 0 and simulator != "verilator":
+                continue
+            for a_width, b_width, a_signed, b_signed in MULTIPLY_SHAPES:
+                shape = (f"{a_width}{'s' if a_signed else 'u'}x{b_width}"
+                         f"{'s' if b_signed else 'u'}")
+                yield pytest.param(
+                    {"A_WIDTH": a_width, "B_WIDTH": b_width, "A_SIGNED": a_signed,
+                     "B_SIGNED": b_signed, "SPLIT": split}, simulator,
+                    id=f"{shape}-split{split}-{simulator}", marks=pytest.mark.rtl)
+
+
+@pytest.mark.parametrize("parameters, simulator", list(_multiply_cases()))
+def test_pipelined_multiply_exact(parameters, simulator, sampler_seed, sampler_count, request):
+    if simulator == "icarus" and not toolchain.icarus_available():
+        pytest.skip(toolchain.ICARUS_INSTALL_HINT)
+    spec = toolchain.BuildSpec("pipelined_multiply", simulator, PAPER_CONFIG, parameters)
+    repro = (f"python -m pytest tests/test_rtl.py -k '{request.node.callspec.id}' "
+             f"--sampler-seed {sampler_seed} --sampler-count {sampler_count}")
+    beats = sampler_count // MULTIPLY_SHARE
+    print(f"seed {sampler_seed}, {beats} random products; reproduce: {repro}")
+    tests, failed, log_file = _run_bench("pipelined_multiply", spec, BUILD_ROOT, sampler_seed,
+                                         beats, repro)
+    if tests != 1 or failed:
+        log_tail = "\n".join(log_file.read_text().splitlines()[-40:])
+        pytest.fail(f"pipelined_multiply {request.node.callspec.id}: {failed} of {tests} cocotb "
+                    f"tests failed; log {log_file}:\n{log_tail}\nreproduce: {repro}",
+                    pytrace=False)
+
+
 # The block benches' own checks of the pipeline shell, each proven on a fault of the fault build
 # (dut/faults.py) of axis_owen_scrambler, the smallest block with the shell: name: (fault, what
 # the bench log must say, whether the bench's cycle-model check of the handshake runs; off, the

@@ -26,7 +26,8 @@ module axis_vndf_sampler #(
     parameter integer NR_ITERS = 3,   // Newton-Raphson iterations of each inverse square root
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
-    parameter integer CAP_WIDTH = 18  // signed width of the operands setting |ws| and s
+    parameter integer CAP_WIDTH = 18, // signed width of the operands setting |ws| and s
+    parameter integer MUL_SPLIT = 1   // pipelined_multiply SPLIT: 1 for ECP5, 0 for DSP48E1
 ) (
     input  wire         clk,
     input  wire         rst,
@@ -171,6 +172,7 @@ ggx_vndf #(
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
     .CAP_WIDTH(CAP_WIDTH),
+    .MUL_SPLIT(MUL_SPLIT),
     .AUX_WIDTH(65)
 ) core (
     .clk(clk),

@@ -4,10 +4,11 @@
 // Every multiply takes operands rounded half up to at most MUL_WIDE x MUL_NARROW signed bits
 // (one DSP48E1; unsigned operands one bit less): q = y_h (2 y - y_h) is y^2 to 2^-2B, r = x q
 // with q at B bits (2B in the last step, two DSPs: its residual is the one not squared away),
-// and y e with e below 2^-5. dut/model.py _newton_inv_sqrt is the same arithmetic. Out:
+// and y e with e below 2^-5, each a pipelined_multiply of its own. dut/model.py
+// _newton_inv_sqrt is the same arithmetic. Out:
 // 1/sqrt(x) = out_mant / 2^30 * 2^out_exp, out_mant unsigned Q2.30 about (1, 2], out_exp in
 // [0, 15]; relative error bound in stats/accuracy.py (inv_sqrt_relative_bound).
-// Latency inv_sqrt_latency(NR_ITERS) = 2 + 8 NR_ITERS cycles of ce; in_aux rides alongside.
+// Latency inv_sqrt_latency(NR_ITERS) = 2 + 11 NR_ITERS cycles of ce; in_aux rides alongside.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -16,6 +17,7 @@ module fixed_inv_sqrt_newton #(
     parameter integer NR_ITERS = 3,     // Newton-Raphson iterations after the ROM seed
     parameter integer MUL_WIDE = 25,    // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18,  // signed width of a multiply's narrow operand
+    parameter integer MUL_SPLIT = 1,    // pipelined_multiply SPLIT: 1 for ECP5, 0 for DSP48E1
     parameter integer AUX_WIDTH = 1     // sideband bits delayed with the data
 ) (
     input  wire                 clk,
@@ -61,10 +63,10 @@ delay_line #(.WIDTH(4 + AUX_WIDTH), .DEPTH(LATENCY)) exponent_delay (
 reg [31:0] seed_rom [0:(1 << SEED_BITS) - 1];
 initial $readmemh("inv_sqrt_seed.hex", seed_rom);
 
-// Iteration k reads y_iter[k] and x_iter[k] (registered at cycle 2 + 8 k; index 0 is the seed)
-// in its stages _a.._h, cycles 3 + 8 k .. 10 + 8 k, the last writing y_iter[k + 1]. x is held
-// rounded to A bits (2^-A), the only form the iterations read; x_iter holds iteration k's at
-// [k A +: A].
+// Iteration k reads y_iter[k] and x_iter[k] (registered at cycle 2 + 11 k; index 0 is the
+// seed) in its stages _a.._k, cycles 3 + 11 k .. 13 + 11 k, the last writing y_iter[k + 1]; each
+// product is ready MULTIPLY_LATENCY cycles after its operands. x is held rounded to A bits
+// (2^-A), the only form the iterations read; x_iter holds iteration k's at [k A +: A].
 reg [31:0] y_iter [0:NR_ITERS];
 wire [NR_ITERS*A-1:0] x_iter;
 reg [A-1:0] x_q2;
@@ -93,24 +95,24 @@ generate
                                                      32 - A));
         reg [A-1:0] twice_y_less_b;
         wire [B-1:0] y_narrow_b;
-        // stage c: q = y_h (2 y - y_h) at 2^-(A+B-3), below 4
-        reg [A+B-1:0] q_c;
-        // stage d: q rounded to Q_BITS at 2^-(Q_BITS-3): room up to 8, so a y overshooting 2
+        // stages c, d: q = y_h (2 y - y_h) at 2^-(A+B-3), below 4
+        wire [A+B-1:0] q_d;
+        // stage e: q rounded to Q_BITS at 2^-(Q_BITS-3): room up to 8, so a y overshooting 2
         // (x near 1/4) still sees its r > 1 (a q saturated at 4 would hide it)
-        reg [Q_BITS-1:0] q_d;
-        wire [A-1:0] x_d;
-        // stage e: r = x q
-        reg [A+Q_BITS-1:0] r_e;
-        // stage f: e = 1 - r rounded to a signed B + 1 bits at 2^-(5+B)
-        wire signed [63:0] residual = round_half_up((64'sd1 <<< R_SCALE) - $signed(64'(r_e)),
+        reg [Q_BITS-1:0] q_e;
+        wire [A-1:0] x_e;
+        // stages f, g: r = x q
+        wire [A+Q_BITS-1:0] r_g;
+        // stage h: e = 1 - r rounded to a signed B + 1 bits at 2^-(5+B)
+        wire signed [63:0] residual = round_half_up((64'sd1 <<< R_SCALE) - $signed(64'(r_g)),
                                                     R_SCALE - RESIDUAL_SCALE - B);
-        reg signed [B:0] residual_f;
-        wire [A-1:0] y_wide_f;
-        // stage g: y e at 2^-(A+B+4)
-        reg signed [A+B+1:0] correction_g;
-        wire [31:0] y_g;
-        // stage h: y' = y + y e / 2 (index k + 1)
-        wire signed [63:0] half_correction = round_half_up(64'(correction_g), A + B + 5 - 30);
+        reg signed [B:0] residual_h;
+        wire [A-1:0] y_wide_h;
+        // stages i, j: y e at 2^-(A+B+4)
+        wire signed [A+B:0] correction_j;
+        wire [31:0] y_j;
+        // stage k: y' = y + y e / 2 (index k + 1)
+        wire signed [63:0] half_correction = round_half_up(64'(correction_j), A + B + 5 - 30);
         // the rounded values' bits above their proven bounds
         wire unused_bits = &{1'b0, twice_y_less[63:A], residual[63:B+1], half_correction[63:32]};
 
@@ -120,32 +122,45 @@ generate
                 y_wide_a <= A'(round_to_operand(64'(y_iter[k]), 31 - A, A + 1));
                 y_a <= y_iter[k];
                 twice_y_less_b <= twice_y_less[A-1:0];
-                q_c <= y_narrow_b * twice_y_less_b;
-                q_d <= Q_BITS'(round_half_up($signed(64'(q_c)), A + B - Q_BITS));
-                r_e <= x_d * q_d;
-                residual_f <= residual[B:0];
-                correction_g <= $signed({1'b0, y_wide_f}) * residual_f;
-                y_iter[k + 1] <= 32'($signed({1'b0, y_g}) + half_correction);
+                q_e <= Q_BITS'(round_half_up($signed(64'(q_d)), A + B - Q_BITS));
+                residual_h <= residual[B:0];
+                y_iter[k + 1] <= 32'($signed({1'b0, y_j}) + half_correction);
             end
         end
+
+        pipelined_multiply #(
+            .A_WIDTH(B), .B_WIDTH(A), .A_SIGNED(0), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
+        ) square (
+            .clk(clk), .ce(ce), .in_a(y_narrow_b), .in_b(twice_y_less_b), .out_product(q_d)
+        );
+        pipelined_multiply #(
+            .A_WIDTH(A), .B_WIDTH(Q_BITS), .A_SIGNED(0), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
+        ) residual_product (
+            .clk(clk), .ce(ce), .in_a(x_e), .in_b(q_e), .out_product(r_g)
+        );
+        pipelined_multiply #(
+            .A_WIDTH(A), .B_WIDTH(B + 1), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
+        ) correction (
+            .clk(clk), .ce(ce), .in_a(y_wide_h), .in_b(residual_h), .out_product(correction_j)
+        );
 
         // y and its roundings wait from stage a for the stages that read them
         delay_line #(.WIDTH(B), .DEPTH(1)) y_narrow_delay (
             .clk(clk), .ce(ce), .in_data(y_narrow_a), .out_data(y_narrow_b)
         );
-        delay_line #(.WIDTH(A), .DEPTH(5)) y_wide_delay (
-            .clk(clk), .ce(ce), .in_data(y_wide_a), .out_data(y_wide_f)
+        delay_line #(.WIDTH(A), .DEPTH(7)) y_wide_delay (
+            .clk(clk), .ce(ce), .in_data(y_wide_a), .out_data(y_wide_h)
         );
-        delay_line #(.WIDTH(32), .DEPTH(6)) y_delay (
-            .clk(clk), .ce(ce), .in_data(y_a), .out_data(y_g)
+        delay_line #(.WIDTH(32), .DEPTH(9)) y_delay (
+            .clk(clk), .ce(ce), .in_data(y_a), .out_data(y_j)
         );
-        // x waits four cycles for stage d; the next iteration reads it eight cycles on
-        delay_line #(.WIDTH(A), .DEPTH(4)) x_delay (
-            .clk(clk), .ce(ce), .in_data(x_iter[k*A +: A]), .out_data(x_d)
+        // x waits five cycles for stage e; the next iteration reads it eleven cycles on
+        delay_line #(.WIDTH(A), .DEPTH(5)) x_delay (
+            .clk(clk), .ce(ce), .in_data(x_iter[k*A +: A]), .out_data(x_e)
         );
         if (k < NR_ITERS - 1) begin : next_x
-            delay_line #(.WIDTH(A), .DEPTH(4)) x_next_delay (
-                .clk(clk), .ce(ce), .in_data(x_d), .out_data(x_iter[(k+1)*A +: A])
+            delay_line #(.WIDTH(A), .DEPTH(6)) x_next_delay (
+                .clk(clk), .ce(ce), .in_data(x_e), .out_data(x_iter[(k+1)*A +: A])
             );
         end
     end

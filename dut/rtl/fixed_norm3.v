@@ -9,7 +9,7 @@
 // about 2^-(L-1)), a common factor that leaves the direction alone. Outputs are rounded half
 // up and saturated to +-(1 - 2^-31). The most negative input is read as its negation plus
 // one; v = 0 gives (0, 0, 1).
-// Latency norm3_latency(NR_ITERS) = 8 + inv_sqrt_latency(NR_ITERS) cycles of ce.
+// Latency norm3_latency(NR_ITERS) = 13 + inv_sqrt_latency(NR_ITERS) cycles of ce.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -20,6 +20,7 @@ module fixed_norm3 #(
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
     parameter integer LENGTH_WIDTH = MUL_NARROW, // signed width of the length-setting operand
+    parameter integer MUL_SPLIT = 1,  // pipelined_multiply SPLIT: 1 for ECP5, 0 for DSP48E1
     parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
 ) (
     input  wire                        clk,
@@ -42,7 +43,8 @@ localparam integer LATENCY = norm3_latency(NR_ITERS);
 localparam signed [IN_WIDTH-1:0] IN_LIMIT = {1'b0, {(IN_WIDTH - 1){1'b1}}};
 localparam signed [31:0] ONE = `Q31_ONE;
 
-// stage 1: saturate the most negative value, find the leading bit of the largest magnitude
+// stage 1: saturate the most negative value, the magnitudes' OR; stage 2: the leading bit of
+// the largest magnitude
 function signed [IN_WIDTH-1:0] saturate(input signed [IN_WIDTH-1:0] value);
     saturate = (value < -IN_LIMIT) ? -IN_LIMIT : value;
 endfunction
@@ -54,94 +56,109 @@ endfunction
 wire signed [IN_WIDTH-1:0] x_sat = saturate(in_x);
 wire signed [IN_WIDTH-1:0] y_sat = saturate(in_y);
 wire signed [IN_WIDTH-1:0] z_sat = saturate(in_z);
-wire [IN_WIDTH-1:0] magnitude_bits = magnitude(x_sat) | magnitude(y_sat) | magnitude(z_sat);
-wire [63:0] magnitude_bits_64 = 64'(magnitude_bits);
 
-reg signed [IN_WIDTH-1:0] x_q1, y_q1, z_q1;
-reg [6:0] bit_length_q1;
+reg signed [IN_WIDTH-1:0] x_q1, y_q1, z_q1, x_q2, y_q2, z_q2;
+reg [IN_WIDTH-1:0] magnitude_bits_q1;
+reg [6:0] bit_length_q2;
 
 always @(posedge clk) begin
     if (ce) begin
         x_q1 <= x_sat;
         y_q1 <= y_sat;
         z_q1 <= z_sat;
-        bit_length_q1 <= bit_length64(magnitude_bits_64);
+        magnitude_bits_q1 <= magnitude(x_sat) | magnitude(y_sat) | magnitude(z_sat);
+        x_q2 <= x_q1;
+        y_q2 <= y_q1;
+        z_q2 <= z_q1;
+        bit_length_q2 <= bit_length64(64'(magnitude_bits_q1));
     end
 end
 
-// stage 2: common shift bringing the leading bit to position 30 (left for short vectors,
-// right, truncating, for wide inputs)
-function signed [31:0] align(input signed [IN_WIDTH-1:0] value, input [6:0] bit_length);
-    reg signed [63:0] wide;
-    begin
-        wide = 64'(value);
-        if (bit_length <= 7'd31)
-            wide = wide <<< (7'd31 - bit_length);
-        else
-            wide = wide >>> (bit_length - 7'd31);
-        align = wide[31:0];
-    end
+// stages 3 and 4: the common shift bringing the leading bit to position 30 (left for short
+// vectors, right, truncating, for wide inputs), by whole bytes and then by the rest: one
+// 64-bit barrel shifter in a stage bound the block at 76 MHz. Two floor shifts are one.
+wire shift_left = (bit_length_q2 <= 7'd31);
+wire [6:0] shift_amount = shift_left ? 7'd31 - bit_length_q2 : bit_length_q2 - 7'd31;
+
+function signed [63:0] coarse_align(input signed [IN_WIDTH-1:0] value, input left,
+                                    input [3:0] bytes);
+    coarse_align = left ? 64'(value) <<< {bytes, 3'd0} : 64'(value) >>> {bytes, 3'd0};
 endfunction
 
-reg signed [31:0] x_q2, y_q2, z_q2;
-reg zero_q2;
+function signed [63:0] fine_align(input signed [63:0] wide, input left, input [2:0] bits);
+    fine_align = left ? wide <<< bits : wide >>> bits;
+endfunction
+
+reg signed [63:0] x_wide_shift_q3, y_wide_shift_q3, z_wide_shift_q3;
+reg shift_left_q3;
+reg [2:0] fine_amount_q3;
+reg zero_q3;
+reg signed [31:0] x_q4, y_q4, z_q4;
 
 always @(posedge clk) begin
     if (ce) begin
-        x_q2 <= align(x_q1, bit_length_q1);
-        y_q2 <= align(y_q1, bit_length_q1);
-        z_q2 <= align(z_q1, bit_length_q1);
-        zero_q2 <= (bit_length_q1 == 7'd0);
+        x_wide_shift_q3 <= coarse_align(x_q2, shift_left, shift_amount[6:3]);
+        y_wide_shift_q3 <= coarse_align(y_q2, shift_left, shift_amount[6:3]);
+        z_wide_shift_q3 <= coarse_align(z_q2, shift_left, shift_amount[6:3]);
+        shift_left_q3 <= shift_left;
+        fine_amount_q3 <= shift_amount[2:0];
+        zero_q3 <= (bit_length_q2 == 7'd0);
+        x_q4 <= 32'(fine_align(x_wide_shift_q3, shift_left_q3, fine_amount_q3));
+        y_q4 <= 32'(fine_align(y_wide_shift_q3, shift_left_q3, fine_amount_q3));
+        z_q4 <= 32'(fine_align(z_wide_shift_q3, shift_left_q3, fine_amount_q3));
     end
 end
 
-// stage 3: each component rounded half up to a wide (MUL_WIDE) and a length (LENGTH_WIDTH)
+// stage 5: each component rounded half up to a wide (MUL_WIDE) and a length (LENGTH_WIDTH)
 // signed operand; only 2^31 - 1 rounds up past the range and saturates. Rounding, not
 // truncation: a truncated operand biases every product, and bias survives Monte Carlo.
 localparam integer SQUARE_WIDTH = MUL_WIDE + LENGTH_WIDTH - 1;  // |x_wide x_length| <= 2^(W+L-2)
 localparam integer SUM_WIDTH = MUL_WIDE + LENGTH_WIDTH;         // three squares < 2^(W+L)
 
-reg signed [MUL_WIDE-1:0] x_wide_q3, y_wide_q3, z_wide_q3;
-reg signed [LENGTH_WIDTH-1:0] x_length_q3, y_length_q3, z_length_q3;
+reg signed [MUL_WIDE-1:0] x_wide_q5, y_wide_q5, z_wide_q5;
+reg signed [LENGTH_WIDTH-1:0] x_length_q5, y_length_q5, z_length_q5;
 
 always @(posedge clk) begin
     if (ce) begin
-        x_wide_q3 <= MUL_WIDE'(round_to_operand(64'(x_q2), 32 - MUL_WIDE, MUL_WIDE));
-        y_wide_q3 <= MUL_WIDE'(round_to_operand(64'(y_q2), 32 - MUL_WIDE, MUL_WIDE));
-        z_wide_q3 <= MUL_WIDE'(round_to_operand(64'(z_q2), 32 - MUL_WIDE, MUL_WIDE));
-        x_length_q3 <= LENGTH_WIDTH'(round_to_operand(64'(x_q2), 32 - LENGTH_WIDTH,
+        x_wide_q5 <= MUL_WIDE'(round_to_operand(64'(x_q4), 32 - MUL_WIDE, MUL_WIDE));
+        y_wide_q5 <= MUL_WIDE'(round_to_operand(64'(y_q4), 32 - MUL_WIDE, MUL_WIDE));
+        z_wide_q5 <= MUL_WIDE'(round_to_operand(64'(z_q4), 32 - MUL_WIDE, MUL_WIDE));
+        x_length_q5 <= LENGTH_WIDTH'(round_to_operand(64'(x_q4), 32 - LENGTH_WIDTH,
                                                       LENGTH_WIDTH));
-        y_length_q3 <= LENGTH_WIDTH'(round_to_operand(64'(y_q2), 32 - LENGTH_WIDTH,
+        y_length_q5 <= LENGTH_WIDTH'(round_to_operand(64'(y_q4), 32 - LENGTH_WIDTH,
                                                       LENGTH_WIDTH));
-        z_length_q3 <= LENGTH_WIDTH'(round_to_operand(64'(z_q2), 32 - LENGTH_WIDTH,
+        z_length_q5 <= LENGTH_WIDTH'(round_to_operand(64'(z_q4), 32 - LENGTH_WIDTH,
                                                       LENGTH_WIDTH));
     end
 end
 
-// stage 4: the squares, one DSP each: x_wide x_length = x^2 to the narrow operand's rounding,
-// never negative (both roundings keep the sign or give 0)
-reg [SQUARE_WIDTH-1:0] x_sq_q4, y_sq_q4, z_sq_q4;
+// stages 6 and 7: the squares, one DSP each: x_wide x x_length = x^2 to the narrow operand's
+// rounding, never negative (both roundings keep the sign or give 0)
+wire [SUM_WIDTH-1:0] x_sq_q7, y_sq_q7, z_sq_q7;
 
-always @(posedge clk) begin
-    if (ce) begin
-        x_sq_q4 <= SQUARE_WIDTH'(x_wide_q3 * x_length_q3);
-        y_sq_q4 <= SQUARE_WIDTH'(y_wide_q3 * y_length_q3);
-        z_sq_q4 <= SQUARE_WIDTH'(z_wide_q3 * z_length_q3);
-    end
-end
+pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) x_square (
+    .clk(clk), .ce(ce), .in_a(x_wide_q5), .in_b(x_length_q5), .out_product(x_sq_q7)
+);
+pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) y_square (
+    .clk(clk), .ce(ce), .in_a(y_wide_q5), .in_b(y_length_q5), .out_product(y_sq_q7)
+);
+pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) z_square (
+    .clk(clk), .ce(ce), .in_a(z_wide_q5), .in_b(z_length_q5), .out_product(z_sq_q7)
+);
 
-// stage 5: their sum, at least 2^(W+L-4) since the largest |x| >= 2^30
-reg [SUM_WIDTH-1:0] sum_sq_q5;
+// stage 8: their sum, at least 2^(W+L-4) since the largest |x| >= 2^30
+reg [SUM_WIDTH-1:0] sum_sq_q8;
 
 always @(posedge clk) begin
     if (ce)
-        sum_sq_q5 <= SUM_WIDTH'(x_sq_q4) + SUM_WIDTH'(y_sq_q4) + SUM_WIDTH'(z_sq_q4);
+        sum_sq_q8 <= SUM_WIDTH'(x_sq_q7[SQUARE_WIDTH-1:0]) + SUM_WIDTH'(y_sq_q7[SQUARE_WIDTH-1:0])
+                     + SUM_WIDTH'(z_sq_q7[SQUARE_WIDTH-1:0]);
 end
 
 // 1/sqrt of the sum's top 31 bits (Q1.31, in [2^27, 3 2^29]), ready at INV_SQRT_CYCLE, then
-// three stages past it, _pN at cycle INV_SQRT_CYCLE + N: the mantissa rounded to a narrow
-// operand, the products, their rounding.
-localparam integer INV_SQRT_CYCLE = 5 + inv_sqrt_latency(NR_ITERS);
+// five stages past it, _pN at cycle INV_SQRT_CYCLE + N: the mantissa rounded to a narrow
+// operand, the products (two), their rounding, the saturation.
+localparam integer INV_SQRT_CYCLE = 8 + inv_sqrt_latency(NR_ITERS);
 wire [31:0] inv_mant;
 wire [3:0] inv_exp;
 wire inv_sqrt_aux_unused;
@@ -150,35 +167,37 @@ fixed_inv_sqrt_newton #(
     .NR_ITERS(NR_ITERS),
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
+    .MUL_SPLIT(MUL_SPLIT),
     .AUX_WIDTH(1)
 ) inv_sqrt (
     .clk(clk),
     .ce(ce),
-    .in_x({1'b0, sum_sq_q5[SUM_WIDTH-1 -: 31]}),
+    .in_x({1'b0, sum_sq_q8[SUM_WIDTH-1 -: 31]}),
     .in_aux(1'b0),
     .out_mant(inv_mant),
     .out_exp(inv_exp),
     .out_aux(inv_sqrt_aux_unused)
 );
 
-// the wide components wait for the rounded mantissa (stage p1), the zero flag for the products
-// (stage p2), beside which it enters the output register; aux waits beside the whole block
+// the wide components wait for the rounded mantissa (stage p1), the zero flag for the rounded
+// products (stage p4), beside which it enters the output register; aux waits beside the whole
+// block
 localparam integer COMPONENTS_WIDTH = 3 * MUL_WIDE;
 wire [COMPONENTS_WIDTH-1:0] components_p1;
-wire zero_p2;
+wire zero_p4;
 
-delay_line #(.WIDTH(COMPONENTS_WIDTH), .DEPTH(INV_SQRT_CYCLE + 1 - 3)) components_delay (
+delay_line #(.WIDTH(COMPONENTS_WIDTH), .DEPTH(INV_SQRT_CYCLE + 1 - 5)) components_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({x_wide_q3, y_wide_q3, z_wide_q3}),
+    .in_data({x_wide_q5, y_wide_q5, z_wide_q5}),
     .out_data(components_p1)
 );
 
-delay_line #(.WIDTH(1), .DEPTH(INV_SQRT_CYCLE + 2 - 2)) zero_delay (
+delay_line #(.WIDTH(1), .DEPTH(INV_SQRT_CYCLE + 4 - 3)) zero_delay (
     .clk(clk),
     .ce(ce),
-    .in_data(zero_q2),
-    .out_data(zero_p2)
+    .in_data(zero_q3),
+    .out_data(zero_p4)
 );
 
 delay_line #(.WIDTH(AUX_WIDTH), .DEPTH(LATENCY)) aux_delay (
@@ -201,58 +220,84 @@ always @(posedge clk) begin
     end
 end
 
-// stage p2: each wide component times the narrow mantissa, one DSP each
+// stages p2 and p3: each wide component times the narrow mantissa, one DSP each; the exponent
+// waits beside them
 localparam integer PRODUCT_WIDTH = MUL_WIDE + LENGTH_WIDTH;
 wire signed [MUL_WIDE-1:0] x_wide_p1 = components_p1[2 * MUL_WIDE +: MUL_WIDE];
 wire signed [MUL_WIDE-1:0] y_wide_p1 = components_p1[MUL_WIDE +: MUL_WIDE];
 wire signed [MUL_WIDE-1:0] z_wide_p1 = components_p1[0 +: MUL_WIDE];
 wire signed [LENGTH_WIDTH-1:0] mant_signed_p1 = $signed({1'b0, mant_length_p1});
-reg signed [PRODUCT_WIDTH-1:0] x_scaled_p2, y_scaled_p2, z_scaled_p2;
-reg [3:0] exp_p2;
+wire signed [PRODUCT_WIDTH-1:0] x_scaled_p3, y_scaled_p3, z_scaled_p3;
+wire [3:0] exp_p3;
 
-always @(posedge clk) begin
-    if (ce) begin
-        x_scaled_p2 <= x_wide_p1 * mant_signed_p1;
-        y_scaled_p2 <= y_wide_p1 * mant_signed_p1;
-        z_scaled_p2 <= z_wide_p1 * mant_signed_p1;
-        exp_p2 <= exp_p1;
-    end
-end
+pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) x_scale (
+    .clk(clk), .ce(ce), .in_a(x_wide_p1), .in_b(mant_signed_p1), .out_product(x_scaled_p3)
+);
+pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) y_scale (
+    .clk(clk), .ce(ce), .in_a(y_wide_p1), .in_b(mant_signed_p1), .out_product(y_scaled_p3)
+);
+pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) z_scale (
+    .clk(clk), .ce(ce), .in_a(z_wide_p1), .in_b(mant_signed_p1), .out_product(z_scaled_p3)
+);
 
-// stage p3: out = x_wide 2^-(W-1) mant_length 2^-(L-2) 2^exp in Q1.31, rounded half up and
-// saturated to +-(1 - 2^-31). The sum of squares is at least 2^27, so exp is 0 or 1 and the
-// rounding shift W + L - 33 - exp one of two: a mux, a short add (round half up is
-// (p >> (d - 1) + 1) >> 1) and bit tests for the saturation, not a barrel shift, a 64-bit add
-// and two compares (that chain bound the block at 51 MHz)
+delay_line #(.WIDTH(4), .DEPTH(MULTIPLY_LATENCY)) exponent_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data(exp_p1),
+    .out_data(exp_p3)
+);
+
+// stage p4: out = x_wide 2^-(W-1) mant_length 2^-(L-2) 2^exp in Q1.31, rounded half up. The
+// sum of squares is at least 2^27, so exp is 0 or 1 and the rounding shift W + L - 33 - exp one
+// of two: a mux and a short add (round half up is (p >> (d - 1) + 1) >> 1), not a barrel shift
+// and a 64-bit add
 localparam integer OUT_SHIFT = PRODUCT_WIDTH - 33;  // exp = 0; at least 4 since W + L >= 37
 localparam integer HALVES_WIDTH = PRODUCT_WIDTH - OUT_SHIFT + 2;  // 35 bits, signed
 
-function signed [31:0] scale(input signed [PRODUCT_WIDTH-1:0] product, input exp_is_one);
-    reg signed [HALVES_WIDTH-1:0] halves, rounded;
+function signed [HALVES_WIDTH-1:0] round_scaled(input signed [PRODUCT_WIDTH-1:0] product,
+                                                input exp_is_one);
+    reg signed [HALVES_WIDTH-1:0] halves;
     begin
         halves = exp_is_one ? HALVES_WIDTH'(product >>> (OUT_SHIFT - 2))
                             : HALVES_WIDTH'(product >>> (OUT_SHIFT - 1));
-        rounded = (halves + 1) >>> 1;
-        // rounded > ONE or < -ONE: the bits above 31 not all equal to the sign, or exactly -2^31
-        if (!rounded[HALVES_WIDTH-1] && |rounded[HALVES_WIDTH-2:31])
-            scale = ONE;
-        else if (rounded[HALVES_WIDTH-1]
-                 && (!(&rounded[HALVES_WIDTH-2:31]) || rounded[30:0] == 31'd0))
-            scale = -ONE;
-        else
-            scale = rounded[31:0];
+        round_scaled = (halves + 1) >>> 1;
     end
+endfunction
+
+reg signed [HALVES_WIDTH-1:0] x_rounded_p4, y_rounded_p4, z_rounded_p4;
+
+always @(posedge clk) begin
+    if (ce) begin
+        x_rounded_p4 <= round_scaled(x_scaled_p3, exp_p3[0]);
+        y_rounded_p4 <= round_scaled(y_scaled_p3, exp_p3[0]);
+        z_rounded_p4 <= round_scaled(z_scaled_p3, exp_p3[0]);
+    end
+end
+
+// stage p5, the output register: saturated to +-(1 - 2^-31) by bit tests, not compares (with
+// the rounding in the same stage they bound the block at 73 MHz); v = 0 gives (0, 0, 1)
+function signed [31:0] saturate_q31(input signed [HALVES_WIDTH-1:0] rounded);
+    // rounded > ONE or < -ONE: the bits above 31 not all equal to the sign, or exactly -2^31
+    if (!rounded[HALVES_WIDTH-1] && |rounded[HALVES_WIDTH-2:31])
+        saturate_q31 = ONE;
+    else if (rounded[HALVES_WIDTH-1]
+             && (!(&rounded[HALVES_WIDTH-2:31]) || rounded[30:0] == 31'd0))
+        saturate_q31 = -ONE;
+    else
+        saturate_q31 = rounded[31:0];
 endfunction
 
 always @(posedge clk) begin
     if (ce) begin
-        out_x <= zero_p2 ? 32'sd0 : scale(x_scaled_p2, exp_p2[0]);
-        out_y <= zero_p2 ? 32'sd0 : scale(y_scaled_p2, exp_p2[0]);
-        out_z <= zero_p2 ? ONE : scale(z_scaled_p2, exp_p2[0]);
+        out_x <= zero_p4 ? 32'sd0 : saturate_q31(x_rounded_p4);
+        out_y <= zero_p4 ? 32'sd0 : saturate_q31(y_rounded_p4);
+        out_z <= zero_p4 ? ONE : saturate_q31(z_rounded_p4);
     end
 end
 
-wire unused = &{1'b0, sum_sq_q5[SUM_WIDTH-32:0], inv_sqrt_aux_unused, exp_p2[3:1]};
+wire unused = &{1'b0, sum_sq_q8[SUM_WIDTH-32:0], inv_sqrt_aux_unused, exp_p3[3:1],
+                x_sq_q7[SUM_WIDTH-1:SQUARE_WIDTH], y_sq_q7[SUM_WIDTH-1:SQUARE_WIDTH],
+                z_sq_q7[SUM_WIDTH-1:SQUARE_WIDTH]};
 
 endmodule
 

@@ -22,8 +22,14 @@ endfunction
 // value / 2^drop rounded half up, floor(value / 2^drop + 1/2), drop >= 1. Every narrowed
 // operand and result is rounded, not truncated: truncation biases each by half an LSB, and
 // bias does not average out under Monte Carlo.
+function signed [63:0] half_up_bias(input integer drop);
+    // what round_half_up adds before its shift: a rounding by a variable shift splits into two
+    // stages, the bias (an add) and the shift (a barrel shifter), which chained bind the clock
+    half_up_bias = 64'sd1 <<< (drop - 1);
+endfunction
+
 function signed [63:0] round_half_up(input signed [63:0] value, input integer drop);
-    round_half_up = (value + (64'sd1 <<< (drop - 1))) >>> drop;
+    round_half_up = (value + half_up_bias(drop)) >>> drop;
 endfunction
 
 // round_half_up into a signed operand of `bits` bits (a multiplier port): a value that rounds

@@ -5,7 +5,9 @@
 // (cos, sin, alpha as a normalised mantissa, the half-vector's length), to MUL_WIDE x CAP_WIDTH
 // where h = c + ws cancels as u1 -> 1 and a length must hold closely (the view's normalisation,
 // the cap radius s), exact for the cap height and |wi|^2 of the error predicate. Each multiply
-// stands alone in its stage. The steps, scales 2^-k:
+// is a pipelined_multiply of its own, and no stage chains two carry chains or a barrel shift
+// with an add (a variable rounding shift takes two stages: the bias, then the shift). The steps,
+// scales 2^-k:
 //   ws = norm3(alpha wi_x, alpha wi_y, wi_z)                v rounded into Q1.31
 //   1 - z = u1 (1 + ws_z), h_z = (1 - u1)(1 + ws_z)       exact at 2^-63: h_z = z + ws_z
 //                                                          never cancels as u1 -> 1
@@ -28,6 +30,7 @@ module ggx_vndf #(
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
     parameter integer CAP_WIDTH = 18, // signed width of the operands setting |ws| and s
+    parameter integer MUL_SPLIT = 1,  // pipelined_multiply SPLIT: 1 for ECP5, 0 for DSP48E1
     parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
 ) (
     input  wire                 clk,
@@ -58,13 +61,14 @@ localparam signed [31:0] ONE = `Q31_ONE;
 // and the stages after it count from there: _cN (the cap) is cycle WS_CYCLE + N, _sN (s) is
 // INV_SQRT_CYCLE + N, _hN (the half-vector) is AZIMUTH_CYCLE + N; the output register is cycle
 // LATENCY. Values out of a block carry its section's suffix (_ws, _is, _az).
-localparam integer WS_CYCLE = 4 + norm3_latency(NR_ITERS);
-localparam integer INV_SQRT_CYCLE = WS_CYCLE + 4 + inv_sqrt_latency(NR_ITERS);
-localparam integer S_CYCLE = INV_SQRT_CYCLE + 3;
+localparam integer WS_CYCLE = ggx_view_cycles() + norm3_latency(NR_ITERS);
+localparam integer INV_SQRT_CYCLE = WS_CYCLE + ggx_cap_cycles() + inv_sqrt_latency(NR_ITERS);
+localparam integer S_CYCLE = INV_SQRT_CYCLE + ggx_radius_cycles();
 localparam integer AZIMUTH_CYCLE = S_CYCLE + sincos_latency(INTERP);
+localparam integer VIEW_CYCLES = ggx_view_cycles();  // the stretched view enters norm3
 
 // ---- stage 1: alpha normalised (alpha = mant 2^-shift, mant in [1/2, 1)), the view rounded
-// to wide operands, the squares of |wi| for the error predicate ------------------------------
+// to wide operands ------------------------------------------------------------------------------
 // (alpha's relative precision is what the stretch needs; a fixed-point alpha of 1e-3 would keep
 // ten bits fewer)
 localparam integer ALPHA_WIDTH = 5 + MUL_NARROW - 1;  // {shift, mant}
@@ -74,7 +78,6 @@ wire [4:0] alpha_shift = 5'(7'd31 - bit_length64({32'd0, alpha_positive}));
 reg [31:0] alpha_norm_q1;
 reg alpha_invalid_q1;
 reg signed [MUL_WIDE-1:0] wi_x_wide_q1, wi_y_wide_q1;
-reg [63:0] wi_x_sq_q1, wi_y_sq_q1, wi_z_sq_q1;
 
 always @(posedge clk) begin
     if (ce) begin
@@ -82,68 +85,104 @@ always @(posedge clk) begin
         alpha_invalid_q1 <= (in_alpha <= 32'sd0);
         wi_x_wide_q1 <= MUL_WIDE'(round_to_operand(64'(in_wi_x), 32 - MUL_WIDE, MUL_WIDE));
         wi_y_wide_q1 <= MUL_WIDE'(round_to_operand(64'(in_wi_y), 32 - MUL_WIDE, MUL_WIDE));
-        wi_x_sq_q1 <= 64'(in_wi_x * in_wi_x);
-        wi_y_sq_q1 <= 64'(in_wi_y * in_wi_y);
-        wi_z_sq_q1 <= 64'(in_wi_z * in_wi_z);
     end
 end
 
-// ---- stage 2: alpha's mantissa rounded to a narrow operand; alpha <= 0 or |wi|^2 < 1/4 --------
+// ---- stages 1 and 2: the squares of wi for the error predicate, exact, at Q2.62 ---------------
+wire [63:0] wi_x_sq_q2, wi_y_sq_q2, wi_z_sq_q2;
+
+pipelined_multiply #(.A_WIDTH(32), .B_WIDTH(32), .SPLIT(MUL_SPLIT)) wi_x_square (
+    .clk(clk), .ce(ce), .in_a(in_wi_x), .in_b(in_wi_x), .out_product(wi_x_sq_q2)
+);
+pipelined_multiply #(.A_WIDTH(32), .B_WIDTH(32), .SPLIT(MUL_SPLIT)) wi_y_square (
+    .clk(clk), .ce(ce), .in_a(in_wi_y), .in_b(in_wi_y), .out_product(wi_y_sq_q2)
+);
+pipelined_multiply #(.A_WIDTH(32), .B_WIDTH(32), .SPLIT(MUL_SPLIT)) wi_z_square (
+    .clk(clk), .ce(ce), .in_a(in_wi_z), .in_b(in_wi_z), .out_product(wi_z_sq_q2)
+);
+
+// ---- stage 2: alpha's mantissa rounded to a narrow operand -----------------------------------
 reg [MUL_NARROW-2:0] alpha_mant_q2;
-reg invalid_q2;
 
 always @(posedge clk) begin
-    if (ce) begin
+    if (ce)
         alpha_mant_q2 <= (MUL_NARROW - 1)'(round_to_operand(64'(alpha_norm_q1), 32 - MUL_NARROW,
                                                             MUL_NARROW));
-        // below 2^60 at Q2.62; each square < 2^62 so the sum fits 64 bits
-        invalid_q2 <= alpha_invalid_q1
-                      || (wi_x_sq_q1 + wi_y_sq_q1 + wi_z_sq_q1 < 64'h1000_0000_0000_0000);
+end
+
+// ---- stage 3: |wi|^2, each square < 2^62 so the sum fits 64 bits; stage 4: alpha <= 0 or
+// |wi|^2 < 1/4 (below 2^60 at Q2.62) ---------------------------------------------------------
+localparam integer SQUARES_CYCLE = MULTIPLY_LATENCY;
+reg [63:0] wi_sq_sum_q3;
+reg invalid_q4;
+wire alpha_invalid_q3;
+
+always @(posedge clk) begin
+    if (ce) begin
+        wi_sq_sum_q3 <= wi_x_sq_q2 + wi_y_sq_q2 + wi_z_sq_q2;
+        invalid_q4 <= alpha_invalid_q3 || (wi_sq_sum_q3 < 64'h1000_0000_0000_0000);
     end
 end
 
-// ---- stage 3: alpha wi_x and alpha wi_y at 2^-(W+N-2) 2^-shift, one DSP each ------------------
+// ---- stages 3 and 4: alpha wi_x and alpha wi_y at 2^-(W+N-2) 2^-shift, one DSP each -----------
 localparam integer STRETCH_WIDTH = MUL_WIDE + MUL_NARROW - 1;
 wire signed [MUL_WIDE-1:0] wi_x_wide_q2, wi_y_wide_q2;
-wire signed [MUL_NARROW-1:0] alpha_signed_q2 = $signed({1'b0, alpha_mant_q2});
-reg signed [STRETCH_WIDTH-1:0] alpha_wi_x_q3, alpha_wi_y_q3;
+wire signed [STRETCH_WIDTH-1:0] alpha_wi_x_q4, alpha_wi_y_q4;
+
+pipelined_multiply #(
+    .A_WIDTH(MUL_NARROW - 1), .B_WIDTH(MUL_WIDE), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
+) alpha_wi_x (
+    .clk(clk), .ce(ce), .in_a(alpha_mant_q2), .in_b(wi_x_wide_q2), .out_product(alpha_wi_x_q4)
+);
+pipelined_multiply #(
+    .A_WIDTH(MUL_NARROW - 1), .B_WIDTH(MUL_WIDE), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
+) alpha_wi_y (
+    .clk(clk), .ce(ce), .in_a(alpha_mant_q2), .in_b(wi_y_wide_q2), .out_product(alpha_wi_y_q4)
+);
+
+// ---- stages 5 and 6: the stretched view v in Q1.31, rounded half up: the bias, then the shift --
+localparam integer STRETCH_CYCLE = 2 + MULTIPLY_LATENCY;  // the products
+wire [4:0] alpha_shift_q4;
+wire [6:0] stretch_shift = 7'(MUL_WIDE + MUL_NARROW - 33) + {2'd0, alpha_shift_q4};
+reg signed [63:0] v_x_biased_q5, v_y_biased_q5;
+reg [6:0] stretch_shift_q5;
+reg signed [31:0] v_x_q6, v_y_q6;
 
 always @(posedge clk) begin
     if (ce) begin
-        alpha_wi_x_q3 <= alpha_signed_q2 * wi_x_wide_q2;
-        alpha_wi_y_q3 <= alpha_signed_q2 * wi_y_wide_q2;
+        v_x_biased_q5 <= 64'(alpha_wi_x_q4) + half_up_bias({25'd0, stretch_shift});
+        v_y_biased_q5 <= 64'(alpha_wi_y_q4) + half_up_bias({25'd0, stretch_shift});
+        stretch_shift_q5 <= stretch_shift;
+        v_x_q6 <= 32'(v_x_biased_q5 >>> stretch_shift_q5);
+        v_y_q6 <= 32'(v_y_biased_q5 >>> stretch_shift_q5);
     end
 end
 
-// ---- stage 4: the stretched view v in Q1.31, rounded half up; a bad request continues as the
-// normal view so the datapath stays defined ---------------------------------------------------
-wire [4:0] alpha_shift_q3;
-wire [MUL_NARROW-2:0] alpha_mant_q3;
-wire signed [31:0] wi_z_q3;
-wire invalid_q3;
-wire [6:0] stretch_shift = 7'(MUL_WIDE + MUL_NARROW - 33) + {2'd0, alpha_shift_q3};
-wire signed [31:0] v_x = 32'(round_half_up(64'(alpha_wi_x_q3), {25'd0, stretch_shift}));
-wire signed [31:0] v_y = 32'(round_half_up(64'(alpha_wi_y_q3), {25'd0, stretch_shift}));
-wire request_error = invalid_q3 || (v_x == 32'sd0 && v_y == 32'sd0 && wi_z_q3 == 32'sd0);
+// ---- stage 7: a bad request continues as the normal view so the datapath stays defined -------
+wire signed [31:0] wi_z_q6;
+wire invalid_q6;
+wire request_error = invalid_q6 || (v_x_q6 == 32'sd0 && v_y_q6 == 32'sd0 && wi_z_q6 == 32'sd0);
 
-reg signed [31:0] v_x_q4, v_y_q4, v_z_q4;
-reg error_q4;
+reg signed [31:0] v_x_q7, v_y_q7, v_z_q7;
+reg error_q7;
 
 always @(posedge clk) begin
     if (ce) begin
-        v_x_q4 <= request_error ? 32'sd0 : v_x;
-        v_y_q4 <= request_error ? 32'sd0 : v_y;
-        v_z_q4 <= request_error ? ONE : wi_z_q3;
-        error_q4 <= request_error;
+        v_x_q7 <= request_error ? 32'sd0 : v_x_q6;
+        v_y_q7 <= request_error ? 32'sd0 : v_y_q6;
+        v_z_q7 <= request_error ? ONE : wi_z_q6;
+        error_q7 <= request_error;
     end
 end
 
-// what waits beside stages 1-4: the rounded view for alpha's mantissa, the mantissa and the
-// flag for the products, alpha's shift and wi_z for the stretch, alpha for the norm3's aux,
-// u0, u1 and aux for the cap
-wire [ALPHA_WIDTH-1:0] alpha_q4;
-wire [31:0] u0_q4, u1_q4;
-wire [AUX_WIDTH-1:0] aux_q4;
+// what waits beside stages 1-7: the rounded view for alpha's mantissa; alpha's flag for the
+// sum of squares, the predicate for the stretched view; alpha's shift for the stretch, wi_z
+// beside it; alpha for the norm3's aux; u0, u1 and aux for the cap
+wire [ALPHA_WIDTH-1:0] alpha_q7;
+wire [4:0] alpha_shift_q2;
+wire signed [31:0] wi_z_q2;
+wire [31:0] u0_q7, u1_q7;
+wire [AUX_WIDTH-1:0] aux_q7;
 
 delay_line #(.WIDTH(2 * MUL_WIDE), .DEPTH(1)) view_operand_delay (
     .clk(clk),
@@ -152,32 +191,53 @@ delay_line #(.WIDTH(2 * MUL_WIDE), .DEPTH(1)) view_operand_delay (
     .out_data({wi_y_wide_q2, wi_x_wide_q2})
 );
 
-delay_line #(.WIDTH(1 + MUL_NARROW - 1), .DEPTH(1)) mantissa_delay (
+delay_line #(.WIDTH(1), .DEPTH(SQUARES_CYCLE + 1 - 1)) alpha_flag_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({invalid_q2, alpha_mant_q2}),
-    .out_data({invalid_q3, alpha_mant_q3})
+    .in_data(alpha_invalid_q1),
+    .out_data(alpha_invalid_q3)
 );
 
-delay_line #(.WIDTH(5 + 32), .DEPTH(3)) stretch_delay (
+delay_line #(.WIDTH(1), .DEPTH(VIEW_CYCLES - 1 - (SQUARES_CYCLE + 2))) predicate_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data(invalid_q4),
+    .out_data(invalid_q6)
+);
+
+delay_line #(.WIDTH(5 + 32), .DEPTH(2)) shift_delay (
     .clk(clk),
     .ce(ce),
     .in_data({alpha_shift, in_wi_z}),
-    .out_data({alpha_shift_q3, wi_z_q3})
+    .out_data({alpha_shift_q2, wi_z_q2})
 );
 
-delay_line #(.WIDTH(ALPHA_WIDTH), .DEPTH(1)) alpha_delay (
+delay_line #(.WIDTH(5), .DEPTH(STRETCH_CYCLE - 2)) stretch_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({alpha_shift_q3, alpha_mant_q3}),
-    .out_data(alpha_q4)
+    .in_data(alpha_shift_q2),
+    .out_data(alpha_shift_q4)
 );
 
-delay_line #(.WIDTH(AUX_WIDTH + 64), .DEPTH(4)) request_delay (
+delay_line #(.WIDTH(32), .DEPTH(VIEW_CYCLES - 1 - 2)) wi_z_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data(wi_z_q2),
+    .out_data(wi_z_q6)
+);
+
+delay_line #(.WIDTH(ALPHA_WIDTH), .DEPTH(VIEW_CYCLES - 2)) alpha_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data({alpha_shift_q2, alpha_mant_q2}),
+    .out_data(alpha_q7)
+);
+
+delay_line #(.WIDTH(AUX_WIDTH + 64), .DEPTH(VIEW_CYCLES)) request_delay (
     .clk(clk),
     .ce(ce),
     .in_data({in_aux, in_u1, in_u0}),
-    .out_data({aux_q4, u1_q4, u0_q4})
+    .out_data({aux_q7, u1_q7, u0_q7})
 );
 
 // ---- ws = normalize(v), at WS_CYCLE --------------------------------------------------------
@@ -193,91 +253,113 @@ fixed_norm3 #(
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
     .LENGTH_WIDTH(CAP_WIDTH),  // h = c + ws cancels as u1 -> 1, where |ws| = 1 must hold
+    .MUL_SPLIT(MUL_SPLIT),
     .AUX_WIDTH(AUX_WIDTH + 1 + ALPHA_WIDTH + 64)
 ) stretched_view (
     .clk(clk),
     .ce(ce),
-    .in_x(v_x_q4),
-    .in_y(v_y_q4),
-    .in_z(v_z_q4),
-    .in_aux({aux_q4, error_q4, alpha_q4, u1_q4, u0_q4}),
+    .in_x(v_x_q7),
+    .in_y(v_y_q7),
+    .in_z(v_z_q7),
+    .in_aux({aux_q7, error_q7, alpha_q7, u1_q7, u0_q7}),
     .out_x(ws_x),
     .out_y(ws_y),
     .out_z(ws_z),
     .out_aux({aux_ws, error_ws, alpha_ws, u1_ws, u0_ws})
 );
 
-// ---- stage c1: the cap height, as 1 - z and h_z at 2^-63 ----------------------------------
+// ---- stages c1 and c2: the cap height, as 1 - z and h_z at 2^-63 ----------------------------
 wire [31:0] one_plus_ws_z = 32'h8000_0000 + ws_z;  // in [1, 2^32): 1 + ws_z at 2^-31
 // the fault is the paper's u > 0.51 failure: u1 (Q0.32) sign-extended as if it were Q1.31
 wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {`FAULT(`FAULT_U_READ_AS_SIGNED) && u1_ws[31], u1_ws};
+wire [63:0] one_minus_z_c2;
+wire [64:0] h_z_product_c2;
 
-reg [63:0] one_minus_z_c1, h_z_c1;
+pipelined_multiply #(
+    .A_WIDTH(32), .B_WIDTH(32), .A_SIGNED(0), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
+) cap_height (
+    .clk(clk), .ce(ce), .in_a(u1_ws), .in_b(one_plus_ws_z), .out_product(one_minus_z_c2)
+);
+pipelined_multiply #(
+    .A_WIDTH(33), .B_WIDTH(32), .A_SIGNED(0), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
+) cap_h_z (
+    .clk(clk), .ce(ce), .in_a(one_minus_u1), .in_b(one_plus_ws_z), .out_product(h_z_product_c2)
+);
+wire [63:0] h_z_c2 = h_z_product_c2[63:0];
+
+// ---- stage c3: the smaller of 1 - z and 1 + z = 2 - (1 - z); 1 - z is the smaller exactly
+// when it is at most 1 (2^63), a bit test, not a 65-bit compare --------------------------------
+localparam integer HEIGHT_CYCLE = MULTIPLY_LATENCY;  // c2
+wire [64:0] one_plus_z = 65'h1_0000_0000_0000_0000 - {1'b0, one_minus_z_c2};
+wire small_is_one_minus_z = !one_minus_z_c2[63] || (one_minus_z_c2[62:0] == 63'd0);
+
+reg [63:0] small_factor_c3;
+reg [31:0] large_mant_c3;
 
 always @(posedge clk) begin
     if (ce) begin
-        one_minus_z_c1 <= u1_ws * one_plus_ws_z;
-        h_z_c1 <= 64'(one_minus_u1 * {1'b0, one_plus_ws_z});
+        small_factor_c3 <= small_is_one_minus_z ? one_minus_z_c2 : one_plus_z[63:0];
+        // the large factor < 2^64 unless the small one is 0 (the rim, s = 0)
+        large_mant_c3 <= small_is_one_minus_z ? one_plus_z[63:32] : one_minus_z_c2[63:32];
     end
 end
 
-// ---- stage c2: s^2 = small * large with small = min(1 - z, 1 + z) ---------------------------
-wire [64:0] one_plus_z = 65'h1_0000_0000_0000_0000 - {1'b0, one_minus_z_c1};
-wire small_is_one_minus_z = ({1'b0, one_minus_z_c1} <= one_plus_z);
-wire [63:0] small_factor = small_is_one_minus_z ? one_minus_z_c1 : one_plus_z[63:0];
-wire [64:0] large_factor = small_is_one_minus_z ? one_plus_z : {1'b0, one_minus_z_c1};
-wire [6:0] small_bits = bit_length64(small_factor);
-wire [6:0] shift_even = (7'd64 - small_bits) & 7'b111_1110;
-wire [63:0] small_shifted = small_factor << shift_even;
-
-reg [31:0] small_mant_c2, large_mant_c2;
-reg [6:0] shift_even_c2;
-reg rim_c2;
+// ---- stage c4: the small factor's even normalising shift; stage c5: the shift ----------------
+wire [6:0] small_bits = bit_length64(small_factor_c3);
+reg [63:0] small_factor_c4;
+reg [31:0] large_mant_c4, large_mant_c5;
+reg [6:0] shift_even_c4;
+reg rim_c4;
+wire [63:0] small_shifted = small_factor_c4 << shift_even_c4;
+reg [31:0] small_mant_c5;
 
 always @(posedge clk) begin
     if (ce) begin
-        small_mant_c2 <= small_shifted[63:32];
-        large_mant_c2 <= large_factor[63:32];  // large_factor < 2^64 unless small_factor = 0 (the rim, s = 0)
-        shift_even_c2 <= shift_even;
-        rim_c2 <= (small_factor == 64'd0);
+        small_factor_c4 <= small_factor_c3;
+        large_mant_c4 <= large_mant_c3;
+        shift_even_c4 <= (7'd64 - small_bits) & 7'b111_1110;
+        rim_c4 <= (small_factor_c3 == 64'd0);
+        small_mant_c5 <= small_shifted[63:32];
+        large_mant_c5 <= large_mant_c4;
     end
 end
 
-// ---- stage c3: the factors rounded to a wide and a CAP_WIDTH unsigned operand ------------------
+// ---- stage c6: the factors rounded to a wide and a CAP_WIDTH unsigned operand ------------------
 // (both mantissas have their leading one at bit 31 or 30, so each keeps its relative precision;
 // where h = c + ws cancels s must match |ws_xy| closely)
-reg [MUL_WIDE-2:0] small_wide_c3;
-reg [CAP_WIDTH-2:0] large_cap_c3;
+reg [MUL_WIDE-2:0] small_wide_c6;
+reg [CAP_WIDTH-2:0] large_cap_c6;
 
 always @(posedge clk) begin
     if (ce) begin
-        small_wide_c3 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_c2), 33 - MUL_WIDE,
+        small_wide_c6 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_c5), 33 - MUL_WIDE,
                                                           MUL_WIDE));
-        large_cap_c3 <= (CAP_WIDTH - 1)'(round_to_operand(64'(large_mant_c2), 33 - CAP_WIDTH,
+        large_cap_c6 <= (CAP_WIDTH - 1)'(round_to_operand(64'(large_mant_c5), 33 - CAP_WIDTH,
                                                           CAP_WIDTH));
     end
 end
 
-// ---- stage c4: the product's top 31 bits as a Q1.31 value for the inverse square root --------
+// ---- stages c7 and c8: the product, its top 31 bits a Q1.31 value for the inverse square root
 localparam integer FACTORS_WIDTH = MUL_WIDE + CAP_WIDTH - 2;  // small x large < 2^(W+C-2)
-wire [FACTORS_WIDTH-1:0] s_sq_product = small_wide_c3 * large_cap_c3;
+wire [FACTORS_WIDTH-1:0] s_sq_product;
 
-reg [31:0] s_sq_c4;
+pipelined_multiply #(
+    .A_WIDTH(MUL_WIDE - 1), .B_WIDTH(CAP_WIDTH - 1), .A_SIGNED(0), .B_SIGNED(0),
+    .SPLIT(MUL_SPLIT)
+) cap_factors (
+    .clk(clk), .ce(ce), .in_a(small_wide_c6), .in_b(large_cap_c6), .out_product(s_sq_product)
+);
+wire [31:0] s_sq_c8 = {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
 
-always @(posedge clk) begin
-    if (ce)
-        s_sq_c4 <= {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
-end
+// the factor's normalisation and the rim wait beside stages c5 to c8
+wire [6:0] shift_even_c8;
+wire rim_c8;
 
-// the factor's normalisation and the rim wait beside stages c3 and c4
-wire [6:0] shift_even_c4;
-wire rim_c4;
-
-delay_line #(.WIDTH(7 + 1), .DEPTH(2)) factor_delay (
+delay_line #(.WIDTH(7 + 1), .DEPTH(ggx_cap_cycles() - (MULTIPLY_LATENCY + 2))) factor_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({shift_even_c2, rim_c2}),
-    .out_data({shift_even_c4, rim_c4})
+    .in_data({shift_even_c4, rim_c4}),
+    .out_data({shift_even_c8, rim_c8})
 );
 
 // ---- 1/sqrt(s^2 mantissa), at INV_SQRT_CYCLE ------------------------------------------------
@@ -291,12 +373,13 @@ fixed_inv_sqrt_newton #(
     .NR_ITERS(NR_ITERS),
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
+    .MUL_SPLIT(MUL_SPLIT),
     .AUX_WIDTH(1 + 7 + 32)
 ) sine_height (
     .clk(clk),
     .ce(ce),
-    .in_x(s_sq_c4),
-    .in_aux({rim_c4, shift_even_c4, s_sq_c4}),
+    .in_x(s_sq_c8),
+    .in_aux({rim_c8, shift_even_c8, s_sq_c8}),
     .out_mant(inv_mant),
     .out_exp(inv_exp),
     .out_aux({rim_is, shift_even_is, s_sq_is})
@@ -320,62 +403,71 @@ always @(posedge clk) begin
     end
 end
 
-// ---- stage s2: the product ------------------------------------------------------------------
-reg [FACTORS_WIDTH-1:0] s_product_s2;
+// ---- stages s2 and s3: the product ------------------------------------------------------------
+wire [FACTORS_WIDTH-1:0] s_product_s3;
 
-always @(posedge clk) begin
-    if (ce)
-        s_product_s2 <= s_sq_wide_s1 * mant_cap_s1;
-end
+pipelined_multiply #(
+    .A_WIDTH(MUL_WIDE - 1), .B_WIDTH(CAP_WIDTH - 1), .A_SIGNED(0), .B_SIGNED(0),
+    .SPLIT(MUL_SPLIT)
+) radius (
+    .clk(clk), .ce(ce), .in_a(s_sq_wide_s1), .in_b(mant_cap_s1), .out_product(s_product_s3)
+);
 
-// the shift waits beside the product, the rim beside stages s1 and s2
-wire [6:0] s_shift_s2;
-wire rim_s2;
+// the shift waits beside the product, the rim beside stages s1 to s5
+wire [6:0] s_shift_s3;
+wire rim_s5;
 
-delay_line #(.WIDTH(7), .DEPTH(1)) s_shift_delay (
+delay_line #(.WIDTH(7), .DEPTH(MULTIPLY_LATENCY)) s_shift_delay (
     .clk(clk),
     .ce(ce),
     .in_data(s_shift_s1),
-    .out_data(s_shift_s2)
+    .out_data(s_shift_s3)
 );
 
-delay_line #(.WIDTH(1), .DEPTH(2)) rim_delay (
+delay_line #(.WIDTH(1), .DEPTH(ggx_radius_cycles() - 1)) rim_delay (
     .clk(clk),
     .ce(ce),
     .in_data(rim_is),
-    .out_data(rim_s2)
+    .out_data(rim_s5)
 );
 
-// ---- stage s3: s rounded half up into Q1.31, saturated at 1 - 2^-31 --------------------------
-wire [63:0] s_rounded = 64'(round_half_up(64'(s_product_s2), {25'd0, s_shift_s2}));
-reg signed [31:0] s_s3;
+// ---- stages s4 to s6: s rounded half up into Q1.31 (the bias, the shift), saturated at
+// 1 - 2^-31 (anything at or above 2^31) ----------------------------------------------------------
+reg [63:0] s_biased_s4;
+reg [6:0] s_shift_s4;
+reg [63:0] s_rounded_s5;
+reg signed [31:0] s_s6;
 
 always @(posedge clk) begin
-    if (ce)
-        s_s3 <= rim_s2 ? 32'sd0 : (s_rounded > 64'(ONE)) ? ONE : s_rounded[31:0];
+    if (ce) begin
+        s_biased_s4 <= 64'(s_product_s3) + 64'(half_up_bias({25'd0, s_shift_s3}));
+        s_shift_s4 <= s_shift_s3;
+        s_rounded_s5 <= 64'($signed(s_biased_s4) >>> s_shift_s4);
+        s_s6 <= rim_s5 ? 32'sd0 : (|s_rounded_s5[63:31]) ? ONE : s_rounded_s5[31:0];
+    end
 end
 
-// the view, h_z, alpha, u0 and the flags wait from WS_CYCLE (h_z from c1) to s (stage s3)
+// the view, h_z, alpha, u0 and the flags wait from WS_CYCLE (h_z from c2) to s (stage s6)
 localparam integer CAP_CARRY = AUX_WIDTH + 1 + 32 + ALPHA_WIDTH + 32 + 32;
-wire [63:0] h_z_s3;
-wire signed [31:0] ws_x_s3, ws_y_s3;
-wire [ALPHA_WIDTH-1:0] alpha_s3;
-wire [31:0] u0_s3;
-wire error_s3;
-wire [AUX_WIDTH-1:0] aux_s3;
+wire [63:0] h_z_s6;
+wire signed [31:0] ws_x_s6, ws_y_s6;
+wire [ALPHA_WIDTH-1:0] alpha_s6;
+wire [31:0] u0_s6;
+wire error_s6;
+wire [AUX_WIDTH-1:0] aux_s6;
 
 delay_line #(.WIDTH(CAP_CARRY), .DEPTH(S_CYCLE - WS_CYCLE)) cap_delay (
     .clk(clk),
     .ce(ce),
     .in_data({aux_ws, error_ws, u0_ws, alpha_ws, ws_y, ws_x}),
-    .out_data({aux_s3, error_s3, u0_s3, alpha_s3, ws_y_s3, ws_x_s3})
+    .out_data({aux_s6, error_s6, u0_s6, alpha_s6, ws_y_s6, ws_x_s6})
 );
 
-delay_line #(.WIDTH(64), .DEPTH(S_CYCLE - (WS_CYCLE + 1))) h_z_delay (
+delay_line #(.WIDTH(64), .DEPTH(S_CYCLE - (WS_CYCLE + HEIGHT_CYCLE))) h_z_delay (
     .clk(clk),
     .ce(ce),
-    .in_data(h_z_c1),
-    .out_data(h_z_s3)
+    .in_data(h_z_c2),
+    .out_data(h_z_s6)
 );
 
 // ---- cos and sin of 2 pi u0, at AZIMUTH_CYCLE -------------------------------------------------
@@ -390,12 +482,13 @@ wire [AUX_WIDTH-1:0] aux_az;
 sincos_lut #(
     .LUT_BITS(LUT_BITS),
     .INTERP(INTERP),
+    .MUL_SPLIT(MUL_SPLIT),
     .AUX_WIDTH(AUX_WIDTH + 1 + ALPHA_WIDTH + 32 + 32 + 64 + 32)
 ) azimuth (
     .clk(clk),
     .ce(ce),
-    .in_u(u0_s3),
-    .in_aux({aux_s3, error_s3, alpha_s3, ws_y_s3, ws_x_s3, h_z_s3, s_s3}),
+    .in_u(u0_s6),
+    .in_aux({aux_s6, error_s6, alpha_s6, ws_y_s6, ws_x_s6, h_z_s6, s_s6}),
     .out_cos(cos_phi),
     .out_sin(sin_phi),
     .out_aux({aux_az, error_az, alpha_az, ws_y_az, ws_x_az, h_z_az, s_az})
@@ -416,97 +509,121 @@ always @(posedge clk) begin
     end
 end
 
-// ---- stage h2: s cos and s sin at 2^-(W+N-2), one DSP each -----------------------------------
-reg signed [TRIG_WIDTH-1:0] s_cos_h2, s_sin_h2;
+// ---- stages h2 and h3: s cos and s sin at 2^-(W+N-2), one DSP each ------------------------------
+wire signed [TRIG_WIDTH-1:0] s_cos_h3, s_sin_h3;
 
-always @(posedge clk) begin
-    if (ce) begin
-        s_cos_h2 <= $signed({1'b0, s_wide_h1}) * cos_narrow_h1;
-        s_sin_h2 <= $signed({1'b0, s_wide_h1}) * sin_narrow_h1;
-    end
-end
+pipelined_multiply #(
+    .A_WIDTH(MUL_WIDE - 1), .B_WIDTH(MUL_NARROW), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
+) s_cos (
+    .clk(clk), .ce(ce), .in_a(s_wide_h1), .in_b(cos_narrow_h1), .out_product(s_cos_h3)
+);
+pipelined_multiply #(
+    .A_WIDTH(MUL_WIDE - 1), .B_WIDTH(MUL_NARROW), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
+) s_sin (
+    .clk(clk), .ce(ce), .in_a(s_wide_h1), .in_b(sin_narrow_h1), .out_product(s_sin_h3)
+);
 
-// ---- stage h3: h_xy = s (cos, sin) + ws_xy at 2^-30, the products rounded half up -----------
-wire signed [31:0] ws_x_h2, ws_y_h2;
-reg signed [31:0] h_x_h3, h_y_h3;
+// ---- stage h4: the products rounded half up to 2^-30; stage h5: h_xy = s (cos, sin) + ws_xy ---
+localparam integer TRIG_CYCLE = 1 + MULTIPLY_LATENCY;  // h3
+wire signed [31:0] ws_x_h4, ws_y_h4;
+reg signed [31:0] s_cos_h4, s_sin_h4;
+reg signed [31:0] h_x_h5, h_y_h5;
 
 always @(posedge clk) begin
     if (ce) begin
         // signed throughout, or >>> is logical
-        h_x_h3 <= 32'(round_half_up(64'(s_cos_h2), TRIG_WIDTH - 31)) + (ws_x_h2 >>> 1);
-        h_y_h3 <= 32'(round_half_up(64'(s_sin_h2), TRIG_WIDTH - 31)) + (ws_y_h2 >>> 1);
+        s_cos_h4 <= 32'(round_half_up(64'(s_cos_h3), TRIG_WIDTH - 31));
+        s_sin_h4 <= 32'(round_half_up(64'(s_sin_h3), TRIG_WIDTH - 31));
+        h_x_h5 <= s_cos_h4 + (ws_x_h4 >>> 1);
+        h_y_h5 <= s_sin_h4 + (ws_y_h4 >>> 1);
     end
 end
 
-// ---- stage h4: h_xy rounded to wide operands ------------------------------------------------
-reg signed [MUL_WIDE-1:0] h_x_wide_h4, h_y_wide_h4;
+// ---- stage h6: h_xy rounded to wide operands ------------------------------------------------
+reg signed [MUL_WIDE-1:0] h_x_wide_h6, h_y_wide_h6;
 
 always @(posedge clk) begin
     if (ce) begin
-        h_x_wide_h4 <= MUL_WIDE'(round_to_operand(64'(h_x_h3), 32 - MUL_WIDE, MUL_WIDE));
-        h_y_wide_h4 <= MUL_WIDE'(round_to_operand(64'(h_y_h3), 32 - MUL_WIDE, MUL_WIDE));
+        h_x_wide_h6 <= MUL_WIDE'(round_to_operand(64'(h_x_h5), 32 - MUL_WIDE, MUL_WIDE));
+        h_y_wide_h6 <= MUL_WIDE'(round_to_operand(64'(h_y_h5), 32 - MUL_WIDE, MUL_WIDE));
     end
 end
 
-// ---- stage h5: alpha h_x and alpha h_y at 2^-(W+N-3) 2^-shift, one DSP each -------------------
+// ---- stages h7 and h8: alpha h_x and alpha h_y at 2^-(W+N-3) 2^-shift, one DSP each ------------
 localparam integer UNSTRETCH_WIDTH = MUL_WIDE + MUL_NARROW - 1;
-wire [MUL_NARROW-2:0] alpha_mant_h4;
-reg signed [UNSTRETCH_WIDTH-1:0] alpha_h_x_h5, alpha_h_y_h5;
+localparam integer WIDE_H_CYCLE = TRIG_CYCLE + 3;  // h6
+wire [MUL_NARROW-2:0] alpha_mant_h6;
+wire signed [UNSTRETCH_WIDTH-1:0] alpha_h_x_h8, alpha_h_y_h8;
 
-always @(posedge clk) begin
-    if (ce) begin
-        alpha_h_x_h5 <= $signed({1'b0, alpha_mant_h4}) * h_x_wide_h4;
-        alpha_h_y_h5 <= $signed({1'b0, alpha_mant_h4}) * h_y_wide_h4;
-    end
-end
+pipelined_multiply #(
+    .A_WIDTH(MUL_NARROW - 1), .B_WIDTH(MUL_WIDE), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
+) alpha_h_x (
+    .clk(clk), .ce(ce), .in_a(alpha_mant_h6), .in_b(h_x_wide_h6), .out_product(alpha_h_x_h8)
+);
+pipelined_multiply #(
+    .A_WIDTH(MUL_NARROW - 1), .B_WIDTH(MUL_WIDE), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
+) alpha_h_y (
+    .clk(clk), .ce(ce), .in_a(alpha_mant_h6), .in_b(h_y_wide_h6), .out_product(alpha_h_y_h8)
+);
 
-// ---- stage h6: unstretched, g = (alpha h_x, alpha h_y, h_z) at 2^-61: the products (below
-// 2^(W+N-2)) shifted up by 64 - W - N - shift, rounded half up where the shift is negative ----
+// ---- stages h9 and h10: unstretched, g = (alpha h_x, alpha h_y, h_z) at 2^-61: the products
+// (below 2^(W+N-2)) shifted up by 64 - W - N - shift, rounded half up where the shift is
+// negative (the bias, then the shift) --------------------------------------------------------
 localparam integer UNSTRETCH_UP = 64 - MUL_WIDE - MUL_NARROW + 1;  // one more, for the rounding
-wire [4:0] alpha_shift_h5;
-wire [63:0] h_z_h5;
-wire [5:0] unstretch_down = {1'b0, alpha_shift_h5} + 6'd1;
-reg signed [63:0] g_x_h6, g_y_h6, g_z_h6;
+localparam integer PRODUCTS_H_CYCLE = WIDE_H_CYCLE + MULTIPLY_LATENCY;  // h8
+wire [4:0] alpha_shift_h8;
+wire [63:0] h_z_h8;
+wire [5:0] unstretch_down = {1'b0, alpha_shift_h8} + 6'd1;
+reg signed [63:0] g_x_biased_h9, g_y_biased_h9;
+reg [5:0] unstretch_down_h9;
+reg [63:0] h_z_h9;
+reg signed [63:0] g_x_h10, g_y_h10, g_z_h10;
 
 always @(posedge clk) begin
     if (ce) begin
-        g_x_h6 <= round_half_up(64'(alpha_h_x_h5) <<< UNSTRETCH_UP, {26'd0, unstretch_down});
-        g_y_h6 <= round_half_up(64'(alpha_h_y_h5) <<< UNSTRETCH_UP, {26'd0, unstretch_down});
-        g_z_h6 <= {2'b00, h_z_h5[63:2]};
+        g_x_biased_h9 <= (64'(alpha_h_x_h8) <<< UNSTRETCH_UP)
+                         + half_up_bias({26'd0, unstretch_down});
+        g_y_biased_h9 <= (64'(alpha_h_y_h8) <<< UNSTRETCH_UP)
+                         + half_up_bias({26'd0, unstretch_down});
+        unstretch_down_h9 <= unstretch_down;
+        h_z_h9 <= h_z_h8;
+        g_x_h10 <= g_x_biased_h9 >>> unstretch_down_h9;
+        g_y_h10 <= g_y_biased_h9 >>> unstretch_down_h9;
+        g_z_h10 <= {2'b00, h_z_h9[63:2]};
     end
 end
 
-// what waits from AZIMUTH_CYCLE: the view for h (stage h3), alpha's mantissa for the products
-// (h5), its shift and h_z for g (h6), the flags beside g
-wire error_h6;
-wire [AUX_WIDTH-1:0] aux_h6;
+// what waits from AZIMUTH_CYCLE: the view for h (stage h4), alpha's mantissa for the products
+// (h6), its shift and h_z for g (h8), the flags beside g (h10)
+wire error_h10;
+wire [AUX_WIDTH-1:0] aux_h10;
 
-delay_line #(.WIDTH(64), .DEPTH(2)) trig_delay (
+delay_line #(.WIDTH(64), .DEPTH(TRIG_CYCLE + 1)) trig_delay (
     .clk(clk),
     .ce(ce),
     .in_data({ws_y_az, ws_x_az}),
-    .out_data({ws_y_h2, ws_x_h2})
+    .out_data({ws_y_h4, ws_x_h4})
 );
 
-delay_line #(.WIDTH(MUL_NARROW - 1), .DEPTH(4)) alpha_mantissa_delay (
+delay_line #(.WIDTH(MUL_NARROW - 1), .DEPTH(WIDE_H_CYCLE)) alpha_mantissa_delay (
     .clk(clk),
     .ce(ce),
     .in_data(alpha_az[MUL_NARROW-2:0]),
-    .out_data(alpha_mant_h4)
+    .out_data(alpha_mant_h6)
 );
 
-delay_line #(.WIDTH(5 + 64), .DEPTH(5)) unstretch_delay (
+delay_line #(.WIDTH(5 + 64), .DEPTH(PRODUCTS_H_CYCLE)) unstretch_delay (
     .clk(clk),
     .ce(ce),
     .in_data({alpha_az[ALPHA_WIDTH-1 -: 5], h_z_az}),
-    .out_data({alpha_shift_h5, h_z_h5})
+    .out_data({alpha_shift_h8, h_z_h8})
 );
 
-delay_line #(.WIDTH(AUX_WIDTH + 1), .DEPTH(6)) flags_delay (
+delay_line #(.WIDTH(AUX_WIDTH + 1), .DEPTH(ggx_half_vector_cycles())) flags_delay (
     .clk(clk),
     .ce(ce),
     .in_data({aux_az, error_az}),
-    .out_data({aux_h6, error_h6})
+    .out_data({aux_h10, error_h10})
 );
 
 // ---- m = normalize(g) ----------------------------------------------------------------------
@@ -519,14 +636,15 @@ fixed_norm3 #(
     .NR_ITERS(NR_ITERS),
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
+    .MUL_SPLIT(MUL_SPLIT),
     .AUX_WIDTH(AUX_WIDTH + 1)
 ) half_vector (
     .clk(clk),
     .ce(ce),
-    .in_x(g_x_h6),
-    .in_y(g_y_h6),
-    .in_z(g_z_h6),
-    .in_aux({aux_h6, error_h6}),
+    .in_x(g_x_h10),
+    .in_y(g_y_h10),
+    .in_z(g_z_h10),
+    .in_aux({aux_h10, error_h10}),
     .out_x(m_x),
     .out_y(m_y),
     .out_z(m_z),
@@ -546,9 +664,9 @@ end
 
 // bits dropped by the floor shifts above, and those beyond each value's proven bound; LATENCY
 // and AZIMUTH_CYCLE document cycles for parents and readers
-wire unused = &{1'b0, large_factor[64], large_factor[31:0], small_shifted[31:0],
-                s_sq_product[FACTORS_WIDTH-32:0], shift_even_is[0], s_rounded[63:32],
-                h_z_h5[1:0], LATENCY[0], AZIMUTH_CYCLE[0]};
+wire unused = &{1'b0, one_plus_z[64], small_shifted[31:0], h_z_product_c2[64],
+                s_sq_product[FACTORS_WIDTH-32:0], shift_even_is[0], h_z_h9[1:0], LATENCY[0],
+                AZIMUTH_CYCLE[0]};
 
 endmodule
 

@@ -2,21 +2,25 @@
 // Each block declares its LATENCY localparam by calling its function here and a parent adds
 // its parts' functions, so no cycle count is typed twice. Included inside module bodies.
 
+/* verilator lint_off UNUSEDPARAM */
+localparam integer MULTIPLY_LATENCY = 2;  // pipelined_multiply: partial products, their sum
+/* verilator lint_on UNUSEDPARAM */
+
 function integer inv_sqrt_latency(input integer nr_iters);
-    // normalise, seed ROM read, then per Newton-Raphson iteration eight stages: round y,
-    // 2 y - y_h, q, round q, x q, round e, y e, y + y e / 2
-    inv_sqrt_latency = 2 + 8 * nr_iters;
+    // normalise, seed ROM read, then per Newton-Raphson iteration: round y, 2 y - y_h, q,
+    // round q, x q, round e, y e, y + y e / 2
+    inv_sqrt_latency = 2 + (5 + 3 * MULTIPLY_LATENCY) * nr_iters;
 endfunction
 
 function integer norm3_latency(input integer nr_iters);
-    // saturate + leading bit, shift, round operands, squares, sum, inverse sqrt, round the
-    // mantissa, scale, round + saturate
-    norm3_latency = 5 + inv_sqrt_latency(nr_iters) + 3;
+    // saturate + magnitudes, leading bit, shift by bytes, by bits, round operands, squares,
+    // sum, inverse sqrt, round the mantissa, scale, round, saturate
+    norm3_latency = 6 + MULTIPLY_LATENCY + inv_sqrt_latency(nr_iters) + 3 + MULTIPLY_LATENCY;
 endfunction
 
 function integer sincos_latency(input integer interp);
-    // ROM read, plus one multiply-add stage when interpolating
-    sincos_latency = (interp != 0) ? 2 : 1;
+    // ROM read, plus when interpolating: low and delta, the product, the sum
+    sincos_latency = (interp != 0) ? 3 + MULTIPLY_LATENCY : 1;
 endfunction
 
 // Fixed latencies; not every including module uses all of them.
@@ -30,13 +34,36 @@ localparam integer SCRAMBLED_POINT_LATENCY = PIXEL_SEED_LATENCY + LAINE_KARRAS_L
                                            + SOBOL_LATENCY + LAINE_KARRAS_LATENCY;
 /* verilator lint_on UNUSEDPARAM */
 
+// ggx_vndf's sections between the blocks it waits on (ggx_vndf.v names their stages)
+function integer ggx_view_cycles();
+    // normalise alpha and round wi, round alpha, alpha wi, the rounding's bias, its shift, the
+    // error select
+    ggx_view_cycles = 5 + MULTIPLY_LATENCY;
+endfunction
+
+function integer ggx_cap_cycles();
+    // 1 - z and h_z, the smaller factor, its normalising shift, the shift, the factors rounded,
+    // s^2
+    ggx_cap_cycles = 4 + 2 * MULTIPLY_LATENCY;
+endfunction
+
+function integer ggx_radius_cycles();
+    // s^2 and the mantissa rounded, their product, the rounding's bias, its shift, saturation
+    ggx_radius_cycles = 4 + MULTIPLY_LATENCY;
+endfunction
+
+function integer ggx_half_vector_cycles();
+    // s, cos and sin rounded, s cos and s sin, their rounding, h, h rounded, alpha h, the
+    // unstretch's bias, its shift
+    ggx_half_vector_cycles = 6 + 2 * MULTIPLY_LATENCY;
+endfunction
+
 function integer ggx_vndf_latency(input integer nr_iters, input integer interp);
-    // normalise alpha and round wi, round alpha, alpha wi, v; norm3(ws); cap products, factor
-    // normalise, round the factors, s^2; inv sqrt; round s^2 and the mantissa, their product,
-    // s; sincos; round s and (cos, sin), their products, h; round h, alpha h, g; norm3(m);
+    // the view's stretch, norm3(ws), the cap, inv sqrt, s, sincos, h and g, norm3(m), the
     // output select
-    ggx_vndf_latency = 4 + norm3_latency(nr_iters) + 4 + inv_sqrt_latency(nr_iters) + 3
-                     + sincos_latency(interp) + 3 + 3 + norm3_latency(nr_iters) + 1;
+    ggx_vndf_latency = ggx_view_cycles() + norm3_latency(nr_iters) + ggx_cap_cycles()
+                     + inv_sqrt_latency(nr_iters) + ggx_radius_cycles() + sincos_latency(interp)
+                     + ggx_half_vector_cycles() + norm3_latency(nr_iters) + 1;
 endfunction
 
 function integer vndf_sampler_latency(input integer nr_iters, input integer interp);

@@ -4,7 +4,7 @@
 // pi / 2^LUT_BITS (3.1e-3 rad for the paper's 10 bits). With INTERP = 1 each 64-bit word holds
 // {sin[k + 1], sin[k]} and the low 32 - LUT_BITS bits of u interpolate linearly: error at most
 // (2 pi / 2^LUT_BITS)^2 / 8. The ROM file comes from dut/roms.py (sincos_lut_bNN_iI.hex).
-// Latency sincos_latency(INTERP) = 1 (+1 with INTERP) cycles of ce.
+// Latency sincos_latency(INTERP): 1 cycle of ce, 3 + MULTIPLY_LATENCY with INTERP.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -12,6 +12,7 @@
 module sincos_lut #(
     parameter integer LUT_BITS = 10,  // ROM address bits: 2^LUT_BITS entries per period
     parameter integer INTERP = 0,     // 1: linear interpolation between entries
+    parameter integer MUL_SPLIT = 1,  // pipelined_multiply SPLIT: 1 for ECP5, 0 for DSP48E1
     parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
 ) (
     input  wire                 clk,
@@ -59,26 +60,53 @@ end
 
 generate
     if (INTERP != 0) begin : interpolated
-        // stage 2: low + ((high - low) * frac) >> FRAC_BITS, floor; stays between the two.
-        // |delta| < 2^33 and frac < 2^FRAC_BITS (<= 2^28), so the product fits 64 bits.
-        // The floor shift leaves the step's top bits as copies of its sign: unused by design.
-        /* verilator lint_off UNUSEDSIGNAL */
-        function signed [31:0] interpolate(input [63:0] word);
-            reg signed [32:0] low, delta;
-            reg signed [63:0] step;
-            begin
-                low = 33'($signed(word[31:0]));
-                delta = 33'($signed(word[63:32])) - low;
-                step = 64'(delta * $signed({1'b0, frac_q1})) >>> FRAC_BITS;
-                interpolate = 32'(low + 33'(step));
+        // low + ((high - low) * frac) >> FRAC_BITS, floor; stays between the two. Stage 2: low
+        // and delta (|delta| < 2^32, 33 bits signed); stages 3 and 4: the product, one
+        // pipelined_multiply per component, exact; stage 5: the floor shift and the sum. The
+        // shift leaves the step's top bits as copies of its sign: unused by design.
+        localparam integer PRODUCT_WIDTH = 33 + FRAC_BITS;
+        reg signed [32:0] cos_low_q2, sin_low_q2, cos_delta_q2, sin_delta_q2;
+        reg [FRAC_BITS-1:0] frac_q2;
+        wire signed [32:0] cos_low_q4, sin_low_q4;
+        wire signed [PRODUCT_WIDTH-1:0] cos_step_q4, sin_step_q4;
+
+        always @(posedge clk) begin
+            if (ce) begin
+                cos_low_q2 <= 33'($signed(cos_word_q1[31:0]));
+                sin_low_q2 <= 33'($signed(sin_word_q1[31:0]));
+                cos_delta_q2 <= 33'($signed(cos_word_q1[63:32])) - 33'($signed(cos_word_q1[31:0]));
+                sin_delta_q2 <= 33'($signed(sin_word_q1[63:32])) - 33'($signed(sin_word_q1[31:0]));
+                frac_q2 <= frac_q1;
             end
-        endfunction
+        end
+
+        pipelined_multiply #(
+            .A_WIDTH(33), .B_WIDTH(FRAC_BITS), .A_SIGNED(1), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
+        ) cos_step (
+            .clk(clk), .ce(ce), .in_a(cos_delta_q2), .in_b(frac_q2), .out_product(cos_step_q4)
+        );
+        pipelined_multiply #(
+            .A_WIDTH(33), .B_WIDTH(FRAC_BITS), .A_SIGNED(1), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
+        ) sin_step (
+            .clk(clk), .ce(ce), .in_a(sin_delta_q2), .in_b(frac_q2), .out_product(sin_step_q4)
+        );
+
+        delay_line #(.WIDTH(66), .DEPTH(MULTIPLY_LATENCY)) low_delay (
+            .clk(clk),
+            .ce(ce),
+            .in_data({cos_low_q2, sin_low_q2}),
+            .out_data({cos_low_q4, sin_low_q4})
+        );
+
+        /* verilator lint_off UNUSEDSIGNAL */
+        wire signed [PRODUCT_WIDTH-1:0] cos_floor = cos_step_q4 >>> FRAC_BITS;
+        wire signed [PRODUCT_WIDTH-1:0] sin_floor = sin_step_q4 >>> FRAC_BITS;
         /* verilator lint_on UNUSEDSIGNAL */
 
         always @(posedge clk) begin
             if (ce) begin
-                out_cos <= interpolate(cos_word_q1);
-                out_sin <= interpolate(sin_word_q1);
+                out_cos <= 32'(cos_low_q4 + cos_floor[32:0]);
+                out_sin <= 32'(sin_low_q4 + sin_floor[32:0]);
             end
         end
     end else begin : nearest
