@@ -3,7 +3,7 @@
 // One beat per clock; a global clock enable (ce = !m_axis_tvalid || m_axis_tready) holds every
 // stage while the output waits, behind an input skid buffer (s_axis_tready is a register;
 // both in axis_pipeline_shell).
-// Latency LAINE_KARRAS_LATENCY = 4 cycles.
+// Latency LAINE_KARRAS_LATENCY cycles (sampler_latency.vh).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none

@@ -49,8 +49,12 @@ function signed [IN_WIDTH-1:0] saturate(input signed [IN_WIDTH-1:0] value);
     saturate = (value < -IN_LIMIT) ? -IN_LIMIT : value;
 endfunction
 
-function [IN_WIDTH-1:0] magnitude(input signed [IN_WIDTH-1:0] value);
-    magnitude = value[IN_WIDTH-1] ? -value : value;
+// |saturate(value)|, the negation beside the test for the most negative value, not after it
+function [IN_WIDTH-1:0] saturated_magnitude(input signed [IN_WIDTH-1:0] value);
+    if (value == {1'b1, {(IN_WIDTH - 1){1'b0}}})
+        saturated_magnitude = IN_LIMIT;
+    else
+        saturated_magnitude = value[IN_WIDTH-1] ? -value : value;
 endfunction
 
 wire signed [IN_WIDTH-1:0] x_sat = saturate(in_x);
@@ -66,7 +70,8 @@ always @(posedge clk) begin
         x_q1 <= x_sat;
         y_q1 <= y_sat;
         z_q1 <= z_sat;
-        magnitude_bits_q1 <= magnitude(x_sat) | magnitude(y_sat) | magnitude(z_sat);
+        magnitude_bits_q1 <= saturated_magnitude(in_x) | saturated_magnitude(in_y)
+                             | saturated_magnitude(in_z);
         x_q2 <= x_q1;
         y_q2 <= y_q1;
         z_q2 <= z_q1;

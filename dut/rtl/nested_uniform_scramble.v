@@ -2,7 +2,8 @@
 // out = rev(LK(rev(in_x), in_seed)) with LK: x += seed, then x ^= x * c for the four even
 // constants of sampler_constants.vh, each product from a constant_multiply. In and out: u32.
 // Each output digit depends only on the digits above it, so the map is a nested uniform
-// scramble and a bijection for every seed. Latency LAINE_KARRAS_LATENCY = 4 CONSTANT_MULTIPLY_LATENCY cycles of ce.
+// scramble and a bijection for every seed. Latency LAINE_KARRAS_LATENCY = 1 + 4
+// CONSTANT_MULTIPLY_LATENCY cycles of ce.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -32,8 +33,20 @@ localparam [127:0] CONSTANTS = {`LAINE_KARRAS_C3, `LAINE_KARRAS_C2, `LAINE_KARRA
 // sideband beside it, and x ^ x * c_k is the next step's input.
 wire [31:0] x_step [0:4];
 wire [AUX_WIDTH-1:0] aux_step [0:4];
-assign x_step[0] = reverse32(in_x) + in_seed;
-assign aux_step[0] = in_aux;
+// stage 1: rev(x) + seed, a register of its own: its carry chain ahead of the first product's
+// adders, behind a skid buffer's mux, bound axis_owen_scrambler at 105 MHz
+reg [31:0] x_seeded_q1;
+reg [AUX_WIDTH-1:0] aux_q1;
+
+always @(posedge clk) begin
+    if (ce) begin
+        x_seeded_q1 <= reverse32(in_x) + in_seed;
+        aux_q1 <= in_aux;
+    end
+end
+
+assign x_step[0] = x_seeded_q1;
+assign aux_step[0] = aux_q1;
 
 genvar k;
 generate

@@ -2,7 +2,7 @@
 // finaliser) with the offsets of sampler_constants.vh: one for the index shuffle, one per Sobol
 // dimension. Independent avalanche hashes, unlike Burley's hash_combine(s, 0/1), whose two
 // outputs are nearly equal (ALGORITHMS.md section 2). In: pixel_id u32; out: three u32 seeds.
-// Latency PIXEL_SEED_LATENCY = 2 CONSTANT_MULTIPLY_LATENCY cycles of ce.
+// Latency PIXEL_SEED_LATENCY = 1 + 2 CONSTANT_MULTIPLY_LATENCY cycles of ce.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -35,14 +35,24 @@ wire [AUX_WIDTH-1:0] aux_seed [0:2];
 genvar k;
 generate
     for (k = 0; k < 3; k = k + 1) begin : fmix32
+        // stage 1: pixel_id + offset and its first xor-shift, a register of their own (the
+        // add's carry chain ahead of the first product's adders binds the top's input)
         wire [31:0] hashed = in_pixel_id + OFFSETS[32 * k +: 32];
+        reg [31:0] mixed_q1;
+        reg [AUX_WIDTH-1:0] aux_q1;
+        always @(posedge clk) begin
+            if (ce) begin
+                mixed_q1 <= hashed ^ (hashed >> 16);
+                aux_q1 <= in_aux;
+            end
+        end
         wire [31:0] first_product, second_product;
         wire [AUX_WIDTH-1:0] aux_first;
         constant_multiply #(.CONSTANT(`FMIX32_C0), .AUX_WIDTH(AUX_WIDTH)) first (
             .clk(clk),
             .ce(ce),
-            .in_x(hashed ^ (hashed >> 16)),
-            .in_aux(in_aux),
+            .in_x(mixed_q1),
+            .in_aux(aux_q1),
             .out_product(first_product),
             .out_aux(aux_first)
         );

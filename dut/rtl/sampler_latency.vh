@@ -19,15 +19,17 @@ function integer norm3_latency(input integer nr_iters);
 endfunction
 
 function integer sincos_latency(input integer interp);
-    // ROM read, plus when interpolating: low and delta, the product, the sum
-    sincos_latency = (interp != 0) ? 3 + MULTIPLY_LATENCY : 1;
+    // ROM read, its output register, plus when interpolating: low and delta, the product, the sum
+    sincos_latency = (interp != 0) ? 4 + MULTIPLY_LATENCY : 2;
 endfunction
 
 // Fixed latencies; not every including module uses all of them.
 /* verilator lint_off UNUSEDPARAM */
 localparam integer CONSTANT_MULTIPLY_LATENCY = 2;  // digit groups, then their sum
-localparam integer LAINE_KARRAS_LATENCY = 4 * CONSTANT_MULTIPLY_LATENCY;  // four constants
-localparam integer PIXEL_SEED_LATENCY = 2 * CONSTANT_MULTIPLY_LATENCY;    // fmix32: two
+// rev(x) + seed, then four constants
+localparam integer LAINE_KARRAS_LATENCY = 1 + 4 * CONSTANT_MULTIPLY_LATENCY;
+// pixel_id + offset and its xor-shift, then fmix32's two constants
+localparam integer PIXEL_SEED_LATENCY = 1 + 2 * CONSTANT_MULTIPLY_LATENCY;
 localparam integer SOBOL_LATENCY = 2;         // per-byte partial XORs, then their combination
 // the top's scrambled point (u0, u1): seeds, index shuffle, Sobol, per-dimension scramble
 localparam integer SCRAMBLED_POINT_LATENCY = PIXEL_SEED_LATENCY + LAINE_KARRAS_LATENCY

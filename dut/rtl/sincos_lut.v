@@ -4,7 +4,7 @@
 // pi / 2^LUT_BITS (3.1e-3 rad for the paper's 10 bits). With INTERP = 1 each 64-bit word holds
 // {sin[k + 1], sin[k]} and the low 32 - LUT_BITS bits of u interpolate linearly: error at most
 // (2 pi / 2^LUT_BITS)^2 / 8. The ROM file comes from dut/roms.py (sincos_lut_bNN_iI.hex).
-// Latency sincos_latency(INTERP): 1 cycle of ce, 3 + MULTIPLY_LATENCY with INTERP.
+// Latency sincos_latency(INTERP): 2 cycles of ce, 4 + MULTIPLY_LATENCY with INTERP.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -46,75 +46,80 @@ initial $readmemh(ROM_FILE, rom);
 wire [LUT_BITS-1:0] sin_index = in_u[31 -: LUT_BITS];
 wire [LUT_BITS-1:0] cos_index = sin_index + LUT_BITS'(ENTRIES / 4);
 
-// stage 1: registered ROM reads
-reg [WORD_WIDTH-1:0] sin_word_q1, cos_word_q1;
-reg [FRAC_BITS-1:0] frac_q1;
+// stage 1: registered ROM reads; stage 2: the block RAM's output register (with no logic
+// between the two, synthesis maps it into the RAM; its clock-to-out otherwise takes most of the
+// next stage: the interpolation's subtract after it bound the block at 92 MHz)
+reg [WORD_WIDTH-1:0] sin_read_q1, cos_read_q1, sin_word_q2, cos_word_q2;
+reg [FRAC_BITS-1:0] frac_q1, frac_q2;
 
 always @(posedge clk) begin
     if (ce) begin
-        sin_word_q1 <= rom[sin_index];
-        cos_word_q1 <= rom[cos_index];
+        sin_read_q1 <= rom[sin_index];
+        cos_read_q1 <= rom[cos_index];
         frac_q1 <= in_u[FRAC_BITS-1:0];
+        sin_word_q2 <= sin_read_q1;
+        cos_word_q2 <= cos_read_q1;
+        frac_q2 <= frac_q1;
     end
 end
 
 generate
     if (INTERP != 0) begin : interpolated
-        // low + ((high - low) * frac) >> FRAC_BITS, floor; stays between the two. Stage 2: low
-        // and delta (|delta| < 2^32, 33 bits signed); stages 3 and 4: the product, one
-        // pipelined_multiply per component, exact; stage 5: the floor shift and the sum. The
+        // low + ((high - low) * frac) >> FRAC_BITS, floor; stays between the two. Stage 3: low
+        // and delta (|delta| < 2^32, 33 bits signed); stages 4 and 5: the product, one
+        // pipelined_multiply per component, exact; stage 6: the floor shift and the sum. The
         // shift leaves the step's top bits as copies of its sign: unused by design.
         localparam integer PRODUCT_WIDTH = 33 + FRAC_BITS;
-        reg signed [32:0] cos_low_q2, sin_low_q2, cos_delta_q2, sin_delta_q2;
-        reg [FRAC_BITS-1:0] frac_q2;
-        wire signed [32:0] cos_low_q4, sin_low_q4;
-        wire signed [PRODUCT_WIDTH-1:0] cos_step_q4, sin_step_q4;
+        reg signed [32:0] cos_low_q3, sin_low_q3, cos_delta_q3, sin_delta_q3;
+        reg [FRAC_BITS-1:0] frac_q3;
+        wire signed [32:0] cos_low_q5, sin_low_q5;
+        wire signed [PRODUCT_WIDTH-1:0] cos_step_q5, sin_step_q5;
 
         always @(posedge clk) begin
             if (ce) begin
-                cos_low_q2 <= 33'($signed(cos_word_q1[31:0]));
-                sin_low_q2 <= 33'($signed(sin_word_q1[31:0]));
-                cos_delta_q2 <= 33'($signed(cos_word_q1[63:32])) - 33'($signed(cos_word_q1[31:0]));
-                sin_delta_q2 <= 33'($signed(sin_word_q1[63:32])) - 33'($signed(sin_word_q1[31:0]));
-                frac_q2 <= frac_q1;
+                cos_low_q3 <= 33'($signed(cos_word_q2[31:0]));
+                sin_low_q3 <= 33'($signed(sin_word_q2[31:0]));
+                cos_delta_q3 <= 33'($signed(cos_word_q2[63:32])) - 33'($signed(cos_word_q2[31:0]));
+                sin_delta_q3 <= 33'($signed(sin_word_q2[63:32])) - 33'($signed(sin_word_q2[31:0]));
+                frac_q3 <= frac_q2;
             end
         end
 
         pipelined_multiply #(
             .A_WIDTH(33), .B_WIDTH(FRAC_BITS), .A_SIGNED(1), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
         ) cos_step (
-            .clk(clk), .ce(ce), .in_a(cos_delta_q2), .in_b(frac_q2), .out_product(cos_step_q4)
+            .clk(clk), .ce(ce), .in_a(cos_delta_q3), .in_b(frac_q3), .out_product(cos_step_q5)
         );
         pipelined_multiply #(
             .A_WIDTH(33), .B_WIDTH(FRAC_BITS), .A_SIGNED(1), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
         ) sin_step (
-            .clk(clk), .ce(ce), .in_a(sin_delta_q2), .in_b(frac_q2), .out_product(sin_step_q4)
+            .clk(clk), .ce(ce), .in_a(sin_delta_q3), .in_b(frac_q3), .out_product(sin_step_q5)
         );
 
         delay_line #(.WIDTH(66), .DEPTH(MULTIPLY_LATENCY)) low_delay (
             .clk(clk),
             .ce(ce),
-            .in_data({cos_low_q2, sin_low_q2}),
-            .out_data({cos_low_q4, sin_low_q4})
+            .in_data({cos_low_q3, sin_low_q3}),
+            .out_data({cos_low_q5, sin_low_q5})
         );
 
         /* verilator lint_off UNUSEDSIGNAL */
-        wire signed [PRODUCT_WIDTH-1:0] cos_floor = cos_step_q4 >>> FRAC_BITS;
-        wire signed [PRODUCT_WIDTH-1:0] sin_floor = sin_step_q4 >>> FRAC_BITS;
+        wire signed [PRODUCT_WIDTH-1:0] cos_floor = cos_step_q5 >>> FRAC_BITS;
+        wire signed [PRODUCT_WIDTH-1:0] sin_floor = sin_step_q5 >>> FRAC_BITS;
         /* verilator lint_on UNUSEDSIGNAL */
 
         always @(posedge clk) begin
             if (ce) begin
-                out_cos <= 32'(cos_low_q4 + cos_floor[32:0]);
-                out_sin <= 32'(sin_low_q4 + sin_floor[32:0]);
+                out_cos <= 32'(cos_low_q5 + cos_floor[32:0]);
+                out_sin <= 32'(sin_low_q5 + sin_floor[32:0]);
             end
         end
     end else begin : nearest
         always @(*) begin
-            out_cos = cos_word_q1;
-            out_sin = sin_word_q1;
+            out_cos = cos_word_q2;
+            out_sin = sin_word_q2;
         end
-        wire unused_frac = &{1'b0, frac_q1};
+        wire unused_frac = &{1'b0, frac_q2};
     end
 endgenerate
 
