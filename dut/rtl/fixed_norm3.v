@@ -43,8 +43,9 @@ localparam integer LATENCY = norm3_latency(NR_ITERS);
 localparam signed [IN_WIDTH-1:0] IN_LIMIT = {1'b0, {(IN_WIDTH - 1){1'b1}}};
 localparam signed [31:0] ONE = `Q31_ONE;
 
-// stage 1: saturate the most negative value, the magnitudes' OR; stage 2: the leading bit of
-// the largest magnitude
+// stage 1: saturate the most negative value, the magnitudes' OR; stage 2: the common shift
+// bringing the largest magnitude's leading bit to position 30 (left for short vectors, right,
+// truncating, for wide inputs)
 function signed [IN_WIDTH-1:0] saturate(input signed [IN_WIDTH-1:0] value);
     saturate = (value < -IN_LIMIT) ? -IN_LIMIT : value;
 endfunction
@@ -57,13 +58,28 @@ function [IN_WIDTH-1:0] saturated_magnitude(input signed [IN_WIDTH-1:0] value);
         saturated_magnitude = value[IN_WIDTH-1] ? -value : value;
 endfunction
 
+// {left, amount} for a leading one at bit i: left by 30 - i, or right by i - 30; a constant per
+// position, so the priority encoder yields the shift itself, with no subtract after it. Zero:
+// any shift of zeros is zero.
+function [7:0] align_shift(input [IN_WIDTH-1:0] magnitude_bits);
+    integer i;
+    begin
+        align_shift = {1'b1, 7'd31};
+        for (i = 0; i < IN_WIDTH; i = i + 1)
+            if (magnitude_bits[i])
+                align_shift = (i <= 30) ? {1'b1, 7'(30 - i)} : {1'b0, 7'(i - 30)};
+    end
+endfunction
+
 wire signed [IN_WIDTH-1:0] x_sat = saturate(in_x);
 wire signed [IN_WIDTH-1:0] y_sat = saturate(in_y);
 wire signed [IN_WIDTH-1:0] z_sat = saturate(in_z);
 
 reg signed [IN_WIDTH-1:0] x_q1, y_q1, z_q1, x_q2, y_q2, z_q2;
 reg [IN_WIDTH-1:0] magnitude_bits_q1;
-reg [6:0] bit_length_q2;
+reg shift_left_q2;
+reg [6:0] shift_amount_q2;
+reg zero_q2;
 
 always @(posedge clk) begin
     if (ce) begin
@@ -75,16 +91,14 @@ always @(posedge clk) begin
         x_q2 <= x_q1;
         y_q2 <= y_q1;
         z_q2 <= z_q1;
-        bit_length_q2 <= bit_length64(64'(magnitude_bits_q1));
+        {shift_left_q2, shift_amount_q2} <= align_shift(magnitude_bits_q1);
+        zero_q2 <= (magnitude_bits_q1 == {IN_WIDTH{1'b0}});
     end
 end
 
-// stages 3 and 4: the common shift bringing the leading bit to position 30 (left for short
-// vectors, right, truncating, for wide inputs), by whole bytes and then by the rest: one
-// 64-bit barrel shifter in a stage bound the block at 76 MHz. Two floor shifts are one.
-wire shift_left = (bit_length_q2 <= 7'd31);
-wire [6:0] shift_amount = shift_left ? 7'd31 - bit_length_q2 : bit_length_q2 - 7'd31;
-
+// stages 3 and 4: the shift, by whole bytes and then by the rest: one 64-bit barrel shifter in
+// a stage, after the subtract that gave its amount, bound the block at 76 MHz. Two floor shifts
+// are one.
 function signed [63:0] coarse_align(input signed [IN_WIDTH-1:0] value, input left,
                                     input [3:0] bytes);
     coarse_align = left ? 64'(value) <<< {bytes, 3'd0} : 64'(value) >>> {bytes, 3'd0};
@@ -102,12 +116,12 @@ reg signed [31:0] x_q4, y_q4, z_q4;
 
 always @(posedge clk) begin
     if (ce) begin
-        x_wide_shift_q3 <= coarse_align(x_q2, shift_left, shift_amount[6:3]);
-        y_wide_shift_q3 <= coarse_align(y_q2, shift_left, shift_amount[6:3]);
-        z_wide_shift_q3 <= coarse_align(z_q2, shift_left, shift_amount[6:3]);
-        shift_left_q3 <= shift_left;
-        fine_amount_q3 <= shift_amount[2:0];
-        zero_q3 <= (bit_length_q2 == 7'd0);
+        x_wide_shift_q3 <= coarse_align(x_q2, shift_left_q2, shift_amount_q2[6:3]);
+        y_wide_shift_q3 <= coarse_align(y_q2, shift_left_q2, shift_amount_q2[6:3]);
+        z_wide_shift_q3 <= coarse_align(z_q2, shift_left_q2, shift_amount_q2[6:3]);
+        shift_left_q3 <= shift_left_q2;
+        fine_amount_q3 <= shift_amount_q2[2:0];
+        zero_q3 <= zero_q2;
         x_q4 <= 32'(fine_align(x_wide_shift_q3, shift_left_q3, fine_amount_q3));
         y_q4 <= 32'(fine_align(y_wide_shift_q3, shift_left_q3, fine_amount_q3));
         z_q4 <= 32'(fine_align(z_wide_shift_q3, shift_left_q3, fine_amount_q3));
