@@ -33,3 +33,14 @@ def test_critical_path_names_its_registers_lines_and_split():
 
 def test_a_log_without_a_path_gives_none():
     assert synth.critical_path("Info: no interior timing paths\n") is None
+
+
+def test_xc7_keeps_products_whole_where_the_design_multiplies():
+    """The split into 18 x 18 partial products is ECP5's; on xc7 a DSP48E1 takes a whole
+    25 x 18 product, and the split form would need twice the DSPs."""
+    blocks = {b.name: b for b in synth._blocks()}
+    top = blocks["axis_vndf_sampler_paper"]
+    assert top.family_parameters("xc7")["MUL_SPLIT"] == 0
+    assert "MUL_SPLIT" not in top.family_parameters("ecp5")
+    assert top.family_parameters("ecp5") == top.parameters
+    assert "MUL_SPLIT" not in blocks["sobol"].family_parameters("xc7")  # no multiply in it

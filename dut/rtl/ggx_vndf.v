@@ -67,24 +67,29 @@ localparam integer S_CYCLE = INV_SQRT_CYCLE + ggx_radius_cycles();
 localparam integer AZIMUTH_CYCLE = S_CYCLE + sincos_latency(INTERP);
 localparam integer VIEW_CYCLES = ggx_view_cycles();  // the stretched view enters norm3
 
-// ---- stage 1: alpha normalised (alpha = mant 2^-shift, mant in [1/2, 1)), the view rounded
-// to wide operands ------------------------------------------------------------------------------
+// ---- stages 1 and 2: alpha normalised (alpha = mant 2^-shift, mant in [1/2, 1)): its shift,
+// then the shifted alpha; stage 1 also rounds the view to wide operands -------------------------
 // (alpha's relative precision is what the stretch needs; a fixed-point alpha of 1e-3 would keep
-// ten bits fewer)
+// ten bits fewer. The leading-bit search runs on in_alpha beside the test alpha > 0, and the
+// shift waits for the next stage: the three chained bound the block)
 localparam integer ALPHA_WIDTH = 5 + MUL_NARROW - 1;  // {shift, mant}
-wire [31:0] alpha_positive = (in_alpha > 32'sd0) ? in_alpha : 32'd1;
-wire [4:0] alpha_shift = 5'(7'd31 - bit_length64({32'd0, alpha_positive}));
+wire alpha_valid = (in_alpha > 32'sd0);
+wire [4:0] alpha_shift = alpha_valid ? 5'(7'd31 - bit_length64({32'd0, in_alpha})) : 5'd30;
 
-reg [31:0] alpha_norm_q1;
+reg [31:0] alpha_positive_q1;
+reg [4:0] alpha_shift_q1;
 reg alpha_invalid_q1;
 reg signed [MUL_WIDE-1:0] wi_x_wide_q1, wi_y_wide_q1;
+reg [31:0] alpha_norm_q2;
 
 always @(posedge clk) begin
     if (ce) begin
-        alpha_norm_q1 <= alpha_positive << alpha_shift;
-        alpha_invalid_q1 <= (in_alpha <= 32'sd0);
+        alpha_positive_q1 <= alpha_valid ? in_alpha : 32'd1;
+        alpha_shift_q1 <= alpha_shift;
+        alpha_invalid_q1 <= !alpha_valid;
         wi_x_wide_q1 <= MUL_WIDE'(round_to_operand(64'(in_wi_x), 32 - MUL_WIDE, MUL_WIDE));
         wi_y_wide_q1 <= MUL_WIDE'(round_to_operand(64'(in_wi_y), 32 - MUL_WIDE, MUL_WIDE));
+        alpha_norm_q2 <= alpha_positive_q1 << alpha_shift_q1;
     end
 end
 
@@ -101,12 +106,12 @@ pipelined_multiply #(.A_WIDTH(32), .B_WIDTH(32), .SPLIT(MUL_SPLIT)) wi_z_square 
     .clk(clk), .ce(ce), .in_a(in_wi_z), .in_b(in_wi_z), .out_product(wi_z_sq_q2)
 );
 
-// ---- stage 2: alpha's mantissa rounded to a narrow operand -----------------------------------
-reg [MUL_NARROW-2:0] alpha_mant_q2;
+// ---- stage 3: alpha's mantissa rounded to a narrow operand -----------------------------------
+reg [MUL_NARROW-2:0] alpha_mant_q3;
 
 always @(posedge clk) begin
     if (ce)
-        alpha_mant_q2 <= (MUL_NARROW - 1)'(round_to_operand(64'(alpha_norm_q1), 32 - MUL_NARROW,
+        alpha_mant_q3 <= (MUL_NARROW - 1)'(round_to_operand(64'(alpha_norm_q2), 32 - MUL_NARROW,
                                                             MUL_NARROW));
 end
 
@@ -124,71 +129,70 @@ always @(posedge clk) begin
     end
 end
 
-// ---- stages 3 and 4: alpha wi_x and alpha wi_y at 2^-(W+N-2) 2^-shift, one DSP each -----------
+// ---- stages 4 and 5: alpha wi_x and alpha wi_y at 2^-(W+N-2) 2^-shift, one DSP each -----------
 localparam integer STRETCH_WIDTH = MUL_WIDE + MUL_NARROW - 1;
-wire signed [MUL_WIDE-1:0] wi_x_wide_q2, wi_y_wide_q2;
-wire signed [STRETCH_WIDTH-1:0] alpha_wi_x_q4, alpha_wi_y_q4;
+wire signed [MUL_WIDE-1:0] wi_x_wide_q3, wi_y_wide_q3;
+wire signed [STRETCH_WIDTH-1:0] alpha_wi_x_q5, alpha_wi_y_q5;
 
 pipelined_multiply #(
     .A_WIDTH(MUL_NARROW - 1), .B_WIDTH(MUL_WIDE), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
 ) alpha_wi_x (
-    .clk(clk), .ce(ce), .in_a(alpha_mant_q2), .in_b(wi_x_wide_q2), .out_product(alpha_wi_x_q4)
+    .clk(clk), .ce(ce), .in_a(alpha_mant_q3), .in_b(wi_x_wide_q3), .out_product(alpha_wi_x_q5)
 );
 pipelined_multiply #(
     .A_WIDTH(MUL_NARROW - 1), .B_WIDTH(MUL_WIDE), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
 ) alpha_wi_y (
-    .clk(clk), .ce(ce), .in_a(alpha_mant_q2), .in_b(wi_y_wide_q2), .out_product(alpha_wi_y_q4)
+    .clk(clk), .ce(ce), .in_a(alpha_mant_q3), .in_b(wi_y_wide_q3), .out_product(alpha_wi_y_q5)
 );
 
-// ---- stages 5 and 6: the stretched view v in Q1.31, rounded half up: the bias, then the shift --
-localparam integer STRETCH_CYCLE = 2 + MULTIPLY_LATENCY;  // the products
-wire [4:0] alpha_shift_q4;
-wire [6:0] stretch_shift = 7'(MUL_WIDE + MUL_NARROW - 33) + {2'd0, alpha_shift_q4};
-reg signed [63:0] v_x_biased_q5, v_y_biased_q5;
-reg [6:0] stretch_shift_q5;
-reg signed [31:0] v_x_q6, v_y_q6;
+// ---- stages 6 and 7: the stretched view v in Q1.31, rounded half up: the bias, then the shift --
+localparam integer STRETCH_CYCLE = 3 + MULTIPLY_LATENCY;  // the products
+wire [4:0] alpha_shift_q5;
+wire [6:0] stretch_shift = 7'(MUL_WIDE + MUL_NARROW - 33) + {2'd0, alpha_shift_q5};
+reg signed [63:0] v_x_biased_q6, v_y_biased_q6;
+reg [6:0] stretch_shift_q6;
+reg signed [31:0] v_x_q7, v_y_q7;
 
 always @(posedge clk) begin
     if (ce) begin
-        v_x_biased_q5 <= 64'(alpha_wi_x_q4) + half_up_bias({25'd0, stretch_shift});
-        v_y_biased_q5 <= 64'(alpha_wi_y_q4) + half_up_bias({25'd0, stretch_shift});
-        stretch_shift_q5 <= stretch_shift;
-        v_x_q6 <= 32'(v_x_biased_q5 >>> stretch_shift_q5);
-        v_y_q6 <= 32'(v_y_biased_q5 >>> stretch_shift_q5);
+        v_x_biased_q6 <= 64'(alpha_wi_x_q5) + half_up_bias({25'd0, stretch_shift});
+        v_y_biased_q6 <= 64'(alpha_wi_y_q5) + half_up_bias({25'd0, stretch_shift});
+        stretch_shift_q6 <= stretch_shift;
+        v_x_q7 <= 32'(v_x_biased_q6 >>> stretch_shift_q6);
+        v_y_q7 <= 32'(v_y_biased_q6 >>> stretch_shift_q6);
     end
 end
 
-// ---- stage 7: a bad request continues as the normal view so the datapath stays defined -------
-wire signed [31:0] wi_z_q6;
-wire invalid_q6;
-wire request_error = invalid_q6 || (v_x_q6 == 32'sd0 && v_y_q6 == 32'sd0 && wi_z_q6 == 32'sd0);
+// ---- stage 8: a bad request continues as the normal view so the datapath stays defined -------
+wire signed [31:0] wi_z_q7;
+wire invalid_q7;
+wire request_error = invalid_q7 || (v_x_q7 == 32'sd0 && v_y_q7 == 32'sd0 && wi_z_q7 == 32'sd0);
 
-reg signed [31:0] v_x_q7, v_y_q7, v_z_q7;
-reg error_q7;
+reg signed [31:0] v_x_q8, v_y_q8, v_z_q8;
+reg error_q8;
 
 always @(posedge clk) begin
     if (ce) begin
-        v_x_q7 <= request_error ? 32'sd0 : v_x_q6;
-        v_y_q7 <= request_error ? 32'sd0 : v_y_q6;
-        v_z_q7 <= request_error ? ONE : wi_z_q6;
-        error_q7 <= request_error;
+        v_x_q8 <= request_error ? 32'sd0 : v_x_q7;
+        v_y_q8 <= request_error ? 32'sd0 : v_y_q7;
+        v_z_q8 <= request_error ? ONE : wi_z_q7;
+        error_q8 <= request_error;
     end
 end
 
-// what waits beside stages 1-7: the rounded view for alpha's mantissa; alpha's flag for the
-// sum of squares, the predicate for the stretched view; alpha's shift for the stretch, wi_z
-// beside it; alpha for the norm3's aux; u0, u1 and aux for the cap
-wire [ALPHA_WIDTH-1:0] alpha_q7;
-wire [4:0] alpha_shift_q2;
-wire signed [31:0] wi_z_q2;
-wire [31:0] u0_q7, u1_q7;
-wire [AUX_WIDTH-1:0] aux_q7;
+// what waits beside stages 1-8: the rounded view for alpha's mantissa; alpha's flag for the
+// sum of squares, the predicate for the stretched view; alpha's shift for its mantissa, for the
+// stretch and for the norm3's aux; wi_z for the stretched view; u0, u1 and aux for the cap
+wire [ALPHA_WIDTH-1:0] alpha_q8;
+wire [4:0] alpha_shift_q3;
+wire [31:0] u0_q8, u1_q8;
+wire [AUX_WIDTH-1:0] aux_q8;
 
-delay_line #(.WIDTH(2 * MUL_WIDE), .DEPTH(1)) view_operand_delay (
+delay_line #(.WIDTH(2 * MUL_WIDE), .DEPTH(2)) view_operand_delay (
     .clk(clk),
     .ce(ce),
     .in_data({wi_y_wide_q1, wi_x_wide_q1}),
-    .out_data({wi_y_wide_q2, wi_x_wide_q2})
+    .out_data({wi_y_wide_q3, wi_x_wide_q3})
 );
 
 delay_line #(.WIDTH(1), .DEPTH(SQUARES_CYCLE + 1 - 1)) alpha_flag_delay (
@@ -202,42 +206,42 @@ delay_line #(.WIDTH(1), .DEPTH(VIEW_CYCLES - 1 - (SQUARES_CYCLE + 2))) predicate
     .clk(clk),
     .ce(ce),
     .in_data(invalid_q4),
-    .out_data(invalid_q6)
+    .out_data(invalid_q7)
 );
 
-delay_line #(.WIDTH(5 + 32), .DEPTH(2)) shift_delay (
+delay_line #(.WIDTH(5), .DEPTH(2)) shift_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({alpha_shift, in_wi_z}),
-    .out_data({alpha_shift_q2, wi_z_q2})
+    .in_data(alpha_shift_q1),
+    .out_data(alpha_shift_q3)
 );
 
-delay_line #(.WIDTH(5), .DEPTH(STRETCH_CYCLE - 2)) stretch_delay (
+delay_line #(.WIDTH(5), .DEPTH(STRETCH_CYCLE - 3)) stretch_delay (
     .clk(clk),
     .ce(ce),
-    .in_data(alpha_shift_q2),
-    .out_data(alpha_shift_q4)
+    .in_data(alpha_shift_q3),
+    .out_data(alpha_shift_q5)
 );
 
-delay_line #(.WIDTH(32), .DEPTH(VIEW_CYCLES - 1 - 2)) wi_z_delay (
+delay_line #(.WIDTH(32), .DEPTH(VIEW_CYCLES - 1)) wi_z_delay (
     .clk(clk),
     .ce(ce),
-    .in_data(wi_z_q2),
-    .out_data(wi_z_q6)
+    .in_data(in_wi_z),
+    .out_data(wi_z_q7)
 );
 
-delay_line #(.WIDTH(ALPHA_WIDTH), .DEPTH(VIEW_CYCLES - 2)) alpha_delay (
+delay_line #(.WIDTH(ALPHA_WIDTH), .DEPTH(VIEW_CYCLES - 3)) alpha_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({alpha_shift_q2, alpha_mant_q2}),
-    .out_data(alpha_q7)
+    .in_data({alpha_shift_q3, alpha_mant_q3}),
+    .out_data(alpha_q8)
 );
 
 delay_line #(.WIDTH(AUX_WIDTH + 64), .DEPTH(VIEW_CYCLES)) request_delay (
     .clk(clk),
     .ce(ce),
     .in_data({in_aux, in_u1, in_u0}),
-    .out_data({aux_q7, u1_q7, u0_q7})
+    .out_data({aux_q8, u1_q8, u0_q8})
 );
 
 // ---- ws = normalize(v), at WS_CYCLE --------------------------------------------------------
@@ -258,10 +262,10 @@ fixed_norm3 #(
 ) stretched_view (
     .clk(clk),
     .ce(ce),
-    .in_x(v_x_q7),
-    .in_y(v_y_q7),
-    .in_z(v_z_q7),
-    .in_aux({aux_q7, error_q7, alpha_q7, u1_q7, u0_q7}),
+    .in_x(v_x_q8),
+    .in_y(v_y_q8),
+    .in_z(v_z_q8),
+    .in_aux({aux_q8, error_q8, alpha_q8, u1_q8, u0_q8}),
     .out_x(ws_x),
     .out_y(ws_y),
     .out_z(ws_z),
