@@ -309,7 +309,18 @@ always @(posedge clk) begin
 end
 
 // ---- stage c4: the small factor's even normalising shift; stage c5: the shift ----------------
-wire [6:0] small_bits = bit_length64(small_factor_c3);
+// (64 - bit length, rounded down to even: a constant per leading-one position, so the priority
+// encoder gives the shift itself, with no subtract after it; 64 for a zero factor)
+function [6:0] even_normalising_shift(input [63:0] factor);
+    integer i;
+    begin
+        even_normalising_shift = 7'd64;
+        for (i = 0; i < 64; i = i + 1)
+            if (factor[i])
+                even_normalising_shift = 7'((63 - i) & ~1);
+    end
+endfunction
+
 reg [63:0] small_factor_c4;
 reg [31:0] large_mant_c4, large_mant_c5;
 reg [6:0] shift_even_c4;
@@ -321,7 +332,7 @@ always @(posedge clk) begin
     if (ce) begin
         small_factor_c4 <= small_factor_c3;
         large_mant_c4 <= large_mant_c3;
-        shift_even_c4 <= (7'd64 - small_bits) & 7'b111_1110;
+        shift_even_c4 <= even_normalising_shift(small_factor_c3);
         rim_c4 <= (small_factor_c3 == 64'd0);
         small_mant_c5 <= small_shifted[63:32];
         large_mant_c5 <= large_mant_c4;
