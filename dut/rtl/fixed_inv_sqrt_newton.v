@@ -8,7 +8,7 @@
 // _newton_inv_sqrt is the same arithmetic. Out:
 // 1/sqrt(x) = out_mant / 2^30 * 2^out_exp, out_mant unsigned Q2.30 about (1, 2], out_exp in
 // [0, 15]; relative error bound in stats/accuracy.py (inv_sqrt_relative_bound).
-// Latency inv_sqrt_latency(NR_ITERS) = 2 + 11 NR_ITERS cycles of ce; in_aux rides alongside.
+// Latency inv_sqrt_latency(NR_ITERS) = 2 + 14 NR_ITERS cycles of ce; in_aux rides alongside.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -63,8 +63,8 @@ delay_line #(.WIDTH(4 + AUX_WIDTH), .DEPTH(LATENCY)) exponent_delay (
 reg [31:0] seed_rom [0:(1 << SEED_BITS) - 1];
 initial $readmemh("inv_sqrt_seed.hex", seed_rom);
 
-// Iteration k reads y_iter[k] and x_iter[k] (registered at cycle 2 + 11 k; index 0 is the
-// seed) in its stages _a.._k, cycles 3 + 11 k .. 13 + 11 k, the last writing y_iter[k + 1]; each
+// Iteration k reads y_iter[k] and x_iter[k] (registered at cycle 2 + 14 k; index 0 is the
+// seed) in its stages _a.._n, cycles 3 + 14 k .. 16 + 14 k, the last writing y_iter[k + 1]; each
 // product is ready MULTIPLY_LATENCY cycles after its operands. x is held rounded to A bits
 // (2^-A), the only form the iterations read; x_iter holds iteration k's at [k A +: A].
 reg [31:0] y_iter [0:NR_ITERS];
@@ -95,24 +95,24 @@ generate
                                                      32 - A));
         reg [A-1:0] twice_y_less_b;
         wire [B-1:0] y_narrow_b;
-        // stages c, d: q = y_h (2 y - y_h) at 2^-(A+B-3), below 4
-        wire [A+B-1:0] q_d;
-        // stage e: q rounded to Q_BITS at 2^-(Q_BITS-3): room up to 8, so a y overshooting 2
+        // stages c to e: q = y_h (2 y - y_h) at 2^-(A+B-3), below 4
+        wire [A+B-1:0] q_e;
+        // stage f: q rounded to Q_BITS at 2^-(Q_BITS-3): room up to 8, so a y overshooting 2
         // (x near 1/4) still sees its r > 1 (a q saturated at 4 would hide it)
-        reg [Q_BITS-1:0] q_e;
-        wire [A-1:0] x_e;
-        // stages f, g: r = x q
-        wire [A+Q_BITS-1:0] r_g;
-        // stage h: e = 1 - r rounded to a signed B + 1 bits at 2^-(5+B)
-        wire signed [63:0] residual = round_half_up((64'sd1 <<< R_SCALE) - $signed(64'(r_g)),
+        reg [Q_BITS-1:0] q_f;
+        wire [A-1:0] x_f;
+        // stages g to i: r = x q
+        wire [A+Q_BITS-1:0] r_i;
+        // stage j: e = 1 - r rounded to a signed B + 1 bits at 2^-(5+B)
+        wire signed [63:0] residual = round_half_up((64'sd1 <<< R_SCALE) - $signed(64'(r_i)),
                                                     R_SCALE - RESIDUAL_SCALE - B);
-        reg signed [B:0] residual_h;
-        wire [A-1:0] y_wide_h;
-        // stages i, j: y e at 2^-(A+B+4)
-        wire signed [A+B:0] correction_j;
-        wire [31:0] y_j;
-        // stage k: y' = y + y e / 2 (index k + 1)
-        wire signed [63:0] half_correction = round_half_up(64'(correction_j), A + B + 5 - 30);
+        reg signed [B:0] residual_j;
+        wire [A-1:0] y_wide_j;
+        // stages k to m: y e at 2^-(A+B+4)
+        wire signed [A+B:0] correction_m;
+        wire [31:0] y_m;
+        // stage n: y' = y + y e / 2 (index k + 1)
+        wire signed [63:0] half_correction = round_half_up(64'(correction_m), A + B + 5 - 30);
         // the rounded values' bits above their proven bounds
         wire unused_bits = &{1'b0, twice_y_less[63:A], residual[63:B+1], half_correction[63:32]};
 
@@ -122,45 +122,45 @@ generate
                 y_wide_a <= A'(round_to_operand(64'(y_iter[k]), 31 - A, A + 1));
                 y_a <= y_iter[k];
                 twice_y_less_b <= twice_y_less[A-1:0];
-                q_e <= Q_BITS'(round_half_up($signed(64'(q_d)), A + B - Q_BITS));
-                residual_h <= residual[B:0];
-                y_iter[k + 1] <= 32'($signed({1'b0, y_j}) + half_correction);
+                q_f <= Q_BITS'(round_half_up($signed(64'(q_e)), A + B - Q_BITS));
+                residual_j <= residual[B:0];
+                y_iter[k + 1] <= 32'($signed({1'b0, y_m}) + half_correction);
             end
         end
 
         pipelined_multiply #(
             .A_WIDTH(B), .B_WIDTH(A), .A_SIGNED(0), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
         ) square (
-            .clk(clk), .ce(ce), .in_a(y_narrow_b), .in_b(twice_y_less_b), .out_product(q_d)
+            .clk(clk), .ce(ce), .in_a(y_narrow_b), .in_b(twice_y_less_b), .out_product(q_e)
         );
         pipelined_multiply #(
             .A_WIDTH(A), .B_WIDTH(Q_BITS), .A_SIGNED(0), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
         ) residual_product (
-            .clk(clk), .ce(ce), .in_a(x_e), .in_b(q_e), .out_product(r_g)
+            .clk(clk), .ce(ce), .in_a(x_f), .in_b(q_f), .out_product(r_i)
         );
         pipelined_multiply #(
             .A_WIDTH(A), .B_WIDTH(B + 1), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
         ) correction (
-            .clk(clk), .ce(ce), .in_a(y_wide_h), .in_b(residual_h), .out_product(correction_j)
+            .clk(clk), .ce(ce), .in_a(y_wide_j), .in_b(residual_j), .out_product(correction_m)
         );
 
         // y and its roundings wait from stage a for the stages that read them
         delay_line #(.WIDTH(B), .DEPTH(1)) y_narrow_delay (
             .clk(clk), .ce(ce), .in_data(y_narrow_a), .out_data(y_narrow_b)
         );
-        delay_line #(.WIDTH(A), .DEPTH(7)) y_wide_delay (
-            .clk(clk), .ce(ce), .in_data(y_wide_a), .out_data(y_wide_h)
+        delay_line #(.WIDTH(A), .DEPTH(3 + 2 * MULTIPLY_LATENCY)) y_wide_delay (
+            .clk(clk), .ce(ce), .in_data(y_wide_a), .out_data(y_wide_j)
         );
-        delay_line #(.WIDTH(32), .DEPTH(9)) y_delay (
-            .clk(clk), .ce(ce), .in_data(y_a), .out_data(y_j)
+        delay_line #(.WIDTH(32), .DEPTH(3 + 3 * MULTIPLY_LATENCY)) y_delay (
+            .clk(clk), .ce(ce), .in_data(y_a), .out_data(y_m)
         );
-        // x waits five cycles for stage e; the next iteration reads it eleven cycles on
-        delay_line #(.WIDTH(A), .DEPTH(5)) x_delay (
-            .clk(clk), .ce(ce), .in_data(x_iter[k*A +: A]), .out_data(x_e)
+        // x waits for stage f; the next iteration reads it an iteration on
+        delay_line #(.WIDTH(A), .DEPTH(3 + MULTIPLY_LATENCY)) x_delay (
+            .clk(clk), .ce(ce), .in_data(x_iter[k*A +: A]), .out_data(x_f)
         );
         if (k < NR_ITERS - 1) begin : next_x
-            delay_line #(.WIDTH(A), .DEPTH(6)) x_next_delay (
-                .clk(clk), .ce(ce), .in_data(x_e), .out_data(x_iter[(k+1)*A +: A])
+            delay_line #(.WIDTH(A), .DEPTH(2 + 2 * MULTIPLY_LATENCY)) x_next_delay (
+                .clk(clk), .ce(ce), .in_data(x_f), .out_data(x_iter[(k+1)*A +: A])
             );
         end
     end

@@ -9,7 +9,7 @@
 // about 2^-(L-1)), a common factor that leaves the direction alone. Outputs are rounded half
 // up and saturated to +-(1 - 2^-31). The most negative input is read as its negation plus
 // one; v = 0 gives (0, 0, 1).
-// Latency norm3_latency(NR_ITERS) = 13 + inv_sqrt_latency(NR_ITERS) cycles of ce.
+// Latency norm3_latency(NR_ITERS) = 9 + 2 MULTIPLY_LATENCY + inv_sqrt_latency(NR_ITERS) cycles of ce.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -151,33 +151,33 @@ always @(posedge clk) begin
     end
 end
 
-// stages 6 and 7: the squares, one DSP each: x_wide x x_length = x^2 to the narrow operand's
+// stages 6 to 8: the squares, one DSP each: x_wide x x_length = x^2 to the narrow operand's
 // rounding, never negative (both roundings keep the sign or give 0)
-wire [SUM_WIDTH-1:0] x_sq_q7, y_sq_q7, z_sq_q7;
+wire [SUM_WIDTH-1:0] x_sq_q8, y_sq_q8, z_sq_q8;
 
 pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) x_square (
-    .clk(clk), .ce(ce), .in_a(x_wide_q5), .in_b(x_length_q5), .out_product(x_sq_q7)
+    .clk(clk), .ce(ce), .in_a(x_wide_q5), .in_b(x_length_q5), .out_product(x_sq_q8)
 );
 pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) y_square (
-    .clk(clk), .ce(ce), .in_a(y_wide_q5), .in_b(y_length_q5), .out_product(y_sq_q7)
+    .clk(clk), .ce(ce), .in_a(y_wide_q5), .in_b(y_length_q5), .out_product(y_sq_q8)
 );
 pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) z_square (
-    .clk(clk), .ce(ce), .in_a(z_wide_q5), .in_b(z_length_q5), .out_product(z_sq_q7)
+    .clk(clk), .ce(ce), .in_a(z_wide_q5), .in_b(z_length_q5), .out_product(z_sq_q8)
 );
 
-// stage 8: their sum, at least 2^(W+L-4) since the largest |x| >= 2^30
-reg [SUM_WIDTH-1:0] sum_sq_q8;
+// stage 9: their sum, at least 2^(W+L-4) since the largest |x| >= 2^30
+reg [SUM_WIDTH-1:0] sum_sq_q9;
 
 always @(posedge clk) begin
     if (ce)
-        sum_sq_q8 <= SUM_WIDTH'(x_sq_q7[SQUARE_WIDTH-1:0]) + SUM_WIDTH'(y_sq_q7[SQUARE_WIDTH-1:0])
-                     + SUM_WIDTH'(z_sq_q7[SQUARE_WIDTH-1:0]);
+        sum_sq_q9 <= SUM_WIDTH'(x_sq_q8[SQUARE_WIDTH-1:0]) + SUM_WIDTH'(y_sq_q8[SQUARE_WIDTH-1:0])
+                     + SUM_WIDTH'(z_sq_q8[SQUARE_WIDTH-1:0]);
 end
 
 // 1/sqrt of the sum's top 31 bits (Q1.31, in [2^27, 3 2^29]), ready at INV_SQRT_CYCLE, then
-// five stages past it, _pN at cycle INV_SQRT_CYCLE + N: the mantissa rounded to a narrow
-// operand, the products (two), their rounding, the saturation.
-localparam integer INV_SQRT_CYCLE = 8 + inv_sqrt_latency(NR_ITERS);
+// stages past it, _pN at cycle INV_SQRT_CYCLE + N: the mantissa rounded to a narrow operand,
+// the products, their rounding, the saturation.
+localparam integer INV_SQRT_CYCLE = 6 + MULTIPLY_LATENCY + inv_sqrt_latency(NR_ITERS);
 wire [31:0] inv_mant;
 wire [3:0] inv_exp;
 wire inv_sqrt_aux_unused;
@@ -191,7 +191,7 @@ fixed_inv_sqrt_newton #(
 ) inv_sqrt (
     .clk(clk),
     .ce(ce),
-    .in_x({1'b0, sum_sq_q8[SUM_WIDTH-1 -: 31]}),
+    .in_x({1'b0, sum_sq_q9[SUM_WIDTH-1 -: 31]}),
     .in_aux(1'b0),
     .out_mant(inv_mant),
     .out_exp(inv_exp),
@@ -199,11 +199,11 @@ fixed_inv_sqrt_newton #(
 );
 
 // the wide components wait for the rounded mantissa (stage p1), the zero flag for the rounded
-// products (stage p4), beside which it enters the output register; aux waits beside the whole
+// products (stage p5), beside which it enters the output register; aux waits beside the whole
 // block
 localparam integer COMPONENTS_WIDTH = 3 * MUL_WIDE;
 wire [COMPONENTS_WIDTH-1:0] components_p1;
-wire zero_p4;
+wire zero_p5;
 
 delay_line #(.WIDTH(COMPONENTS_WIDTH), .DEPTH(INV_SQRT_CYCLE + 1 - 5)) components_delay (
     .clk(clk),
@@ -212,11 +212,11 @@ delay_line #(.WIDTH(COMPONENTS_WIDTH), .DEPTH(INV_SQRT_CYCLE + 1 - 5)) component
     .out_data(components_p1)
 );
 
-delay_line #(.WIDTH(1), .DEPTH(INV_SQRT_CYCLE + 4 - 3)) zero_delay (
+delay_line #(.WIDTH(1), .DEPTH(INV_SQRT_CYCLE + 2 + MULTIPLY_LATENCY - 3)) zero_delay (
     .clk(clk),
     .ce(ce),
     .in_data(zero_q3),
-    .out_data(zero_p4)
+    .out_data(zero_p5)
 );
 
 delay_line #(.WIDTH(AUX_WIDTH), .DEPTH(LATENCY)) aux_delay (
@@ -239,34 +239,34 @@ always @(posedge clk) begin
     end
 end
 
-// stages p2 and p3: each wide component times the narrow mantissa, one DSP each; the exponent
+// stages p2 to p4: each wide component times the narrow mantissa, one DSP each; the exponent
 // waits beside them
 localparam integer PRODUCT_WIDTH = MUL_WIDE + LENGTH_WIDTH;
 wire signed [MUL_WIDE-1:0] x_wide_p1 = components_p1[2 * MUL_WIDE +: MUL_WIDE];
 wire signed [MUL_WIDE-1:0] y_wide_p1 = components_p1[MUL_WIDE +: MUL_WIDE];
 wire signed [MUL_WIDE-1:0] z_wide_p1 = components_p1[0 +: MUL_WIDE];
 wire signed [LENGTH_WIDTH-1:0] mant_signed_p1 = $signed({1'b0, mant_length_p1});
-wire signed [PRODUCT_WIDTH-1:0] x_scaled_p3, y_scaled_p3, z_scaled_p3;
-wire [3:0] exp_p3;
+wire signed [PRODUCT_WIDTH-1:0] x_scaled_p4, y_scaled_p4, z_scaled_p4;
+wire [3:0] exp_p4;
 
 pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) x_scale (
-    .clk(clk), .ce(ce), .in_a(x_wide_p1), .in_b(mant_signed_p1), .out_product(x_scaled_p3)
+    .clk(clk), .ce(ce), .in_a(x_wide_p1), .in_b(mant_signed_p1), .out_product(x_scaled_p4)
 );
 pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) y_scale (
-    .clk(clk), .ce(ce), .in_a(y_wide_p1), .in_b(mant_signed_p1), .out_product(y_scaled_p3)
+    .clk(clk), .ce(ce), .in_a(y_wide_p1), .in_b(mant_signed_p1), .out_product(y_scaled_p4)
 );
 pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) z_scale (
-    .clk(clk), .ce(ce), .in_a(z_wide_p1), .in_b(mant_signed_p1), .out_product(z_scaled_p3)
+    .clk(clk), .ce(ce), .in_a(z_wide_p1), .in_b(mant_signed_p1), .out_product(z_scaled_p4)
 );
 
 delay_line #(.WIDTH(4), .DEPTH(MULTIPLY_LATENCY)) exponent_delay (
     .clk(clk),
     .ce(ce),
     .in_data(exp_p1),
-    .out_data(exp_p3)
+    .out_data(exp_p4)
 );
 
-// stage p4: out = x_wide 2^-(W-1) mant_length 2^-(L-2) 2^exp in Q1.31, rounded half up. The
+// stage p5: out = x_wide 2^-(W-1) mant_length 2^-(L-2) 2^exp in Q1.31, rounded half up. The
 // sum of squares is at least 2^27, so exp is 0 or 1 and the rounding shift W + L - 33 - exp one
 // of two: a mux and a short add (round half up is (p >> (d - 1) + 1) >> 1), not a barrel shift
 // and a 64-bit add
@@ -283,17 +283,17 @@ function signed [HALVES_WIDTH-1:0] round_scaled(input signed [PRODUCT_WIDTH-1:0]
     end
 endfunction
 
-reg signed [HALVES_WIDTH-1:0] x_rounded_p4, y_rounded_p4, z_rounded_p4;
+reg signed [HALVES_WIDTH-1:0] x_rounded_p5, y_rounded_p5, z_rounded_p5;
 
 always @(posedge clk) begin
     if (ce) begin
-        x_rounded_p4 <= round_scaled(x_scaled_p3, exp_p3[0]);
-        y_rounded_p4 <= round_scaled(y_scaled_p3, exp_p3[0]);
-        z_rounded_p4 <= round_scaled(z_scaled_p3, exp_p3[0]);
+        x_rounded_p5 <= round_scaled(x_scaled_p4, exp_p4[0]);
+        y_rounded_p5 <= round_scaled(y_scaled_p4, exp_p4[0]);
+        z_rounded_p5 <= round_scaled(z_scaled_p4, exp_p4[0]);
     end
 end
 
-// stage p5, the output register: saturated to +-(1 - 2^-31) by bit tests, not compares (with
+// stage p6, the output register: saturated to +-(1 - 2^-31) by bit tests, not compares (with
 // the rounding in the same stage they bound the block at 73 MHz); v = 0 gives (0, 0, 1)
 function signed [31:0] saturate_q31(input signed [HALVES_WIDTH-1:0] rounded);
     // rounded > ONE or < -ONE: the bits above 31 not all equal to the sign, or exactly -2^31
@@ -308,15 +308,15 @@ endfunction
 
 always @(posedge clk) begin
     if (ce) begin
-        out_x <= zero_p4 ? 32'sd0 : saturate_q31(x_rounded_p4);
-        out_y <= zero_p4 ? 32'sd0 : saturate_q31(y_rounded_p4);
-        out_z <= zero_p4 ? ONE : saturate_q31(z_rounded_p4);
+        out_x <= zero_p5 ? 32'sd0 : saturate_q31(x_rounded_p5);
+        out_y <= zero_p5 ? 32'sd0 : saturate_q31(y_rounded_p5);
+        out_z <= zero_p5 ? ONE : saturate_q31(z_rounded_p5);
     end
 end
 
-wire unused = &{1'b0, sum_sq_q8[SUM_WIDTH-32:0], inv_sqrt_aux_unused, exp_p3[3:1],
-                x_sq_q7[SUM_WIDTH-1:SQUARE_WIDTH], y_sq_q7[SUM_WIDTH-1:SQUARE_WIDTH],
-                z_sq_q7[SUM_WIDTH-1:SQUARE_WIDTH]};
+wire unused = &{1'b0, sum_sq_q9[SUM_WIDTH-32:0], inv_sqrt_aux_unused, exp_p4[3:1],
+                x_sq_q8[SUM_WIDTH-1:SQUARE_WIDTH], y_sq_q8[SUM_WIDTH-1:SQUARE_WIDTH],
+                z_sq_q8[SUM_WIDTH-1:SQUARE_WIDTH]};
 
 endmodule
 

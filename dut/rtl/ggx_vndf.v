@@ -93,17 +93,17 @@ always @(posedge clk) begin
     end
 end
 
-// ---- stages 1 and 2: the squares of wi for the error predicate, exact, at Q2.62 ---------------
-wire [63:0] wi_x_sq_q2, wi_y_sq_q2, wi_z_sq_q2;
+// ---- stages 1 to 3: the squares of wi for the error predicate, exact, at Q2.62 ---------------
+wire [63:0] wi_x_sq_q3, wi_y_sq_q3, wi_z_sq_q3;
 
 pipelined_multiply #(.A_WIDTH(32), .B_WIDTH(32), .SPLIT(MUL_SPLIT)) wi_x_square (
-    .clk(clk), .ce(ce), .in_a(in_wi_x), .in_b(in_wi_x), .out_product(wi_x_sq_q2)
+    .clk(clk), .ce(ce), .in_a(in_wi_x), .in_b(in_wi_x), .out_product(wi_x_sq_q3)
 );
 pipelined_multiply #(.A_WIDTH(32), .B_WIDTH(32), .SPLIT(MUL_SPLIT)) wi_y_square (
-    .clk(clk), .ce(ce), .in_a(in_wi_y), .in_b(in_wi_y), .out_product(wi_y_sq_q2)
+    .clk(clk), .ce(ce), .in_a(in_wi_y), .in_b(in_wi_y), .out_product(wi_y_sq_q3)
 );
 pipelined_multiply #(.A_WIDTH(32), .B_WIDTH(32), .SPLIT(MUL_SPLIT)) wi_z_square (
-    .clk(clk), .ce(ce), .in_a(in_wi_z), .in_b(in_wi_z), .out_product(wi_z_sq_q2)
+    .clk(clk), .ce(ce), .in_a(in_wi_z), .in_b(in_wi_z), .out_product(wi_z_sq_q3)
 );
 
 // ---- stage 3: alpha's mantissa rounded to a narrow operand -----------------------------------
@@ -115,78 +115,78 @@ always @(posedge clk) begin
                                                             MUL_NARROW));
 end
 
-// ---- stage 3: |wi|^2, each square < 2^62 so the sum fits 64 bits; stage 4: alpha <= 0 or
+// ---- stage 4: |wi|^2, each square < 2^62 so the sum fits 64 bits; stage 5: alpha <= 0 or
 // |wi|^2 < 1/4 (below 2^60 at Q2.62) ---------------------------------------------------------
 localparam integer SQUARES_CYCLE = MULTIPLY_LATENCY;
-reg [63:0] wi_sq_sum_q3;
-reg invalid_q4;
-wire alpha_invalid_q3;
+reg [63:0] wi_sq_sum_q4;
+reg invalid_q5;
+wire alpha_invalid_q4;
 
 always @(posedge clk) begin
     if (ce) begin
-        wi_sq_sum_q3 <= wi_x_sq_q2 + wi_y_sq_q2 + wi_z_sq_q2;
-        invalid_q4 <= alpha_invalid_q3 || (wi_sq_sum_q3 < 64'h1000_0000_0000_0000);
+        wi_sq_sum_q4 <= wi_x_sq_q3 + wi_y_sq_q3 + wi_z_sq_q3;
+        invalid_q5 <= alpha_invalid_q4 || (wi_sq_sum_q4 < 64'h1000_0000_0000_0000);
     end
 end
 
-// ---- stages 4 and 5: alpha wi_x and alpha wi_y at 2^-(W+N-2) 2^-shift, one DSP each -----------
+// ---- stages 4 to 6: alpha wi_x and alpha wi_y at 2^-(W+N-2) 2^-shift, one DSP each -----------
 localparam integer STRETCH_WIDTH = MUL_WIDE + MUL_NARROW - 1;
 wire signed [MUL_WIDE-1:0] wi_x_wide_q3, wi_y_wide_q3;
-wire signed [STRETCH_WIDTH-1:0] alpha_wi_x_q5, alpha_wi_y_q5;
+wire signed [STRETCH_WIDTH-1:0] alpha_wi_x_q6, alpha_wi_y_q6;
 
 pipelined_multiply #(
     .A_WIDTH(MUL_NARROW - 1), .B_WIDTH(MUL_WIDE), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
 ) alpha_wi_x (
-    .clk(clk), .ce(ce), .in_a(alpha_mant_q3), .in_b(wi_x_wide_q3), .out_product(alpha_wi_x_q5)
+    .clk(clk), .ce(ce), .in_a(alpha_mant_q3), .in_b(wi_x_wide_q3), .out_product(alpha_wi_x_q6)
 );
 pipelined_multiply #(
     .A_WIDTH(MUL_NARROW - 1), .B_WIDTH(MUL_WIDE), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
 ) alpha_wi_y (
-    .clk(clk), .ce(ce), .in_a(alpha_mant_q3), .in_b(wi_y_wide_q3), .out_product(alpha_wi_y_q5)
+    .clk(clk), .ce(ce), .in_a(alpha_mant_q3), .in_b(wi_y_wide_q3), .out_product(alpha_wi_y_q6)
 );
 
-// ---- stages 6 and 7: the stretched view v in Q1.31, rounded half up: the bias, then the shift --
+// ---- stages 7 and 8: the stretched view v in Q1.31, rounded half up: the bias, then the shift --
 localparam integer STRETCH_CYCLE = 3 + MULTIPLY_LATENCY;  // the products
-wire [4:0] alpha_shift_q5;
-wire [6:0] stretch_shift = 7'(MUL_WIDE + MUL_NARROW - 33) + {2'd0, alpha_shift_q5};
-reg signed [63:0] v_x_biased_q6, v_y_biased_q6;
-reg [6:0] stretch_shift_q6;
-reg signed [31:0] v_x_q7, v_y_q7;
+wire [4:0] alpha_shift_q6;
+wire [6:0] stretch_shift = 7'(MUL_WIDE + MUL_NARROW - 33) + {2'd0, alpha_shift_q6};
+reg signed [63:0] v_x_biased_q7, v_y_biased_q7;
+reg [6:0] stretch_shift_q7;
+reg signed [31:0] v_x_q8, v_y_q8;
 
 always @(posedge clk) begin
     if (ce) begin
-        v_x_biased_q6 <= 64'(alpha_wi_x_q5) + half_up_bias({25'd0, stretch_shift});
-        v_y_biased_q6 <= 64'(alpha_wi_y_q5) + half_up_bias({25'd0, stretch_shift});
-        stretch_shift_q6 <= stretch_shift;
-        v_x_q7 <= 32'(v_x_biased_q6 >>> stretch_shift_q6);
-        v_y_q7 <= 32'(v_y_biased_q6 >>> stretch_shift_q6);
+        v_x_biased_q7 <= 64'(alpha_wi_x_q6) + half_up_bias({25'd0, stretch_shift});
+        v_y_biased_q7 <= 64'(alpha_wi_y_q6) + half_up_bias({25'd0, stretch_shift});
+        stretch_shift_q7 <= stretch_shift;
+        v_x_q8 <= 32'(v_x_biased_q7 >>> stretch_shift_q7);
+        v_y_q8 <= 32'(v_y_biased_q7 >>> stretch_shift_q7);
     end
 end
 
-// ---- stage 8: a bad request continues as the normal view so the datapath stays defined -------
-wire signed [31:0] wi_z_q7;
-wire invalid_q7;
-wire request_error = invalid_q7 || (v_x_q7 == 32'sd0 && v_y_q7 == 32'sd0 && wi_z_q7 == 32'sd0);
+// ---- stage 9: a bad request continues as the normal view so the datapath stays defined -------
+wire signed [31:0] wi_z_q8;
+wire invalid_q8;
+wire request_error = invalid_q8 || (v_x_q8 == 32'sd0 && v_y_q8 == 32'sd0 && wi_z_q8 == 32'sd0);
 
-reg signed [31:0] v_x_q8, v_y_q8, v_z_q8;
-reg error_q8;
+reg signed [31:0] v_x_q9, v_y_q9, v_z_q9;
+reg error_q9;
 
 always @(posedge clk) begin
     if (ce) begin
-        v_x_q8 <= request_error ? 32'sd0 : v_x_q7;
-        v_y_q8 <= request_error ? 32'sd0 : v_y_q7;
-        v_z_q8 <= request_error ? ONE : wi_z_q7;
-        error_q8 <= request_error;
+        v_x_q9 <= request_error ? 32'sd0 : v_x_q8;
+        v_y_q9 <= request_error ? 32'sd0 : v_y_q8;
+        v_z_q9 <= request_error ? ONE : wi_z_q8;
+        error_q9 <= request_error;
     end
 end
 
-// what waits beside stages 1-8: the rounded view for alpha's mantissa; alpha's flag for the
+// what waits beside stages 1-9: the rounded view for alpha's mantissa; alpha's flag for the
 // sum of squares, the predicate for the stretched view; alpha's shift for its mantissa, for the
 // stretch and for the norm3's aux; wi_z for the stretched view; u0, u1 and aux for the cap
-wire [ALPHA_WIDTH-1:0] alpha_q8;
+wire [ALPHA_WIDTH-1:0] alpha_q9;
 wire [4:0] alpha_shift_q3;
-wire [31:0] u0_q8, u1_q8;
-wire [AUX_WIDTH-1:0] aux_q8;
+wire [31:0] u0_q9, u1_q9;
+wire [AUX_WIDTH-1:0] aux_q9;
 
 delay_line #(.WIDTH(2 * MUL_WIDE), .DEPTH(2)) view_operand_delay (
     .clk(clk),
@@ -199,14 +199,14 @@ delay_line #(.WIDTH(1), .DEPTH(SQUARES_CYCLE + 1 - 1)) alpha_flag_delay (
     .clk(clk),
     .ce(ce),
     .in_data(alpha_invalid_q1),
-    .out_data(alpha_invalid_q3)
+    .out_data(alpha_invalid_q4)
 );
 
 delay_line #(.WIDTH(1), .DEPTH(VIEW_CYCLES - 1 - (SQUARES_CYCLE + 2))) predicate_delay (
     .clk(clk),
     .ce(ce),
-    .in_data(invalid_q4),
-    .out_data(invalid_q7)
+    .in_data(invalid_q5),
+    .out_data(invalid_q8)
 );
 
 delay_line #(.WIDTH(5), .DEPTH(2)) shift_delay (
@@ -220,28 +220,28 @@ delay_line #(.WIDTH(5), .DEPTH(STRETCH_CYCLE - 3)) stretch_delay (
     .clk(clk),
     .ce(ce),
     .in_data(alpha_shift_q3),
-    .out_data(alpha_shift_q5)
+    .out_data(alpha_shift_q6)
 );
 
 delay_line #(.WIDTH(32), .DEPTH(VIEW_CYCLES - 1)) wi_z_delay (
     .clk(clk),
     .ce(ce),
     .in_data(in_wi_z),
-    .out_data(wi_z_q7)
+    .out_data(wi_z_q8)
 );
 
 delay_line #(.WIDTH(ALPHA_WIDTH), .DEPTH(VIEW_CYCLES - 3)) alpha_delay (
     .clk(clk),
     .ce(ce),
     .in_data({alpha_shift_q3, alpha_mant_q3}),
-    .out_data(alpha_q8)
+    .out_data(alpha_q9)
 );
 
 delay_line #(.WIDTH(AUX_WIDTH + 64), .DEPTH(VIEW_CYCLES)) request_delay (
     .clk(clk),
     .ce(ce),
     .in_data({in_aux, in_u1, in_u0}),
-    .out_data({aux_q8, u1_q8, u0_q8})
+    .out_data({aux_q9, u1_q9, u0_q9})
 );
 
 // ---- ws = normalize(v), at WS_CYCLE --------------------------------------------------------
@@ -262,53 +262,53 @@ fixed_norm3 #(
 ) stretched_view (
     .clk(clk),
     .ce(ce),
-    .in_x(v_x_q8),
-    .in_y(v_y_q8),
-    .in_z(v_z_q8),
-    .in_aux({aux_q8, error_q8, alpha_q8, u1_q8, u0_q8}),
+    .in_x(v_x_q9),
+    .in_y(v_y_q9),
+    .in_z(v_z_q9),
+    .in_aux({aux_q9, error_q9, alpha_q9, u1_q9, u0_q9}),
     .out_x(ws_x),
     .out_y(ws_y),
     .out_z(ws_z),
     .out_aux({aux_ws, error_ws, alpha_ws, u1_ws, u0_ws})
 );
 
-// ---- stages c1 and c2: the cap height, as 1 - z and h_z at 2^-63 ----------------------------
+// ---- stages c1 to c3: the cap height, as 1 - z and h_z at 2^-63 ----------------------------
 wire [31:0] one_plus_ws_z = 32'h8000_0000 + ws_z;  // in [1, 2^32): 1 + ws_z at 2^-31
 // the fault is the paper's u > 0.51 failure: u1 (Q0.32) sign-extended as if it were Q1.31
 wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {`FAULT(`FAULT_U_READ_AS_SIGNED) && u1_ws[31], u1_ws};
-wire [63:0] one_minus_z_c2;
-wire [64:0] h_z_product_c2;
+wire [63:0] one_minus_z_c3;
+wire [64:0] h_z_product_c3;
 
 pipelined_multiply #(
     .A_WIDTH(32), .B_WIDTH(32), .A_SIGNED(0), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
 ) cap_height (
-    .clk(clk), .ce(ce), .in_a(u1_ws), .in_b(one_plus_ws_z), .out_product(one_minus_z_c2)
+    .clk(clk), .ce(ce), .in_a(u1_ws), .in_b(one_plus_ws_z), .out_product(one_minus_z_c3)
 );
 pipelined_multiply #(
     .A_WIDTH(33), .B_WIDTH(32), .A_SIGNED(0), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
 ) cap_h_z (
-    .clk(clk), .ce(ce), .in_a(one_minus_u1), .in_b(one_plus_ws_z), .out_product(h_z_product_c2)
+    .clk(clk), .ce(ce), .in_a(one_minus_u1), .in_b(one_plus_ws_z), .out_product(h_z_product_c3)
 );
-wire [63:0] h_z_c2 = h_z_product_c2[63:0];
+wire [63:0] h_z_c3 = h_z_product_c3[63:0];
 
-// ---- stage c3: the smaller of 1 - z and 1 + z = 2 - (1 - z); 1 - z is the smaller exactly
+// ---- stage c4: the smaller of 1 - z and 1 + z = 2 - (1 - z); 1 - z is the smaller exactly
 // when it is at most 1 (2^63), a bit test, not a 65-bit compare --------------------------------
-localparam integer HEIGHT_CYCLE = MULTIPLY_LATENCY;  // c2
-wire [64:0] one_plus_z = 65'h1_0000_0000_0000_0000 - {1'b0, one_minus_z_c2};
-wire small_is_one_minus_z = !one_minus_z_c2[63] || (one_minus_z_c2[62:0] == 63'd0);
+localparam integer HEIGHT_CYCLE = MULTIPLY_LATENCY;  // c3
+wire [64:0] one_plus_z = 65'h1_0000_0000_0000_0000 - {1'b0, one_minus_z_c3};
+wire small_is_one_minus_z = !one_minus_z_c3[63] || (one_minus_z_c3[62:0] == 63'd0);
 
-reg [63:0] small_factor_c3;
-reg [31:0] large_mant_c3;
+reg [63:0] small_factor_c4;
+reg [31:0] large_mant_c4;
 
 always @(posedge clk) begin
     if (ce) begin
-        small_factor_c3 <= small_is_one_minus_z ? one_minus_z_c2 : one_plus_z[63:0];
+        small_factor_c4 <= small_is_one_minus_z ? one_minus_z_c3 : one_plus_z[63:0];
         // the large factor < 2^64 unless the small one is 0 (the rim, s = 0)
-        large_mant_c3 <= small_is_one_minus_z ? one_plus_z[63:32] : one_minus_z_c2[63:32];
+        large_mant_c4 <= small_is_one_minus_z ? one_plus_z[63:32] : one_minus_z_c3[63:32];
     end
 end
 
-// ---- stage c4: the small factor's even normalising shift; stage c5: the shift ----------------
+// ---- stage c5: the small factor's even normalising shift; stage c6: the shift ----------------
 // (64 - bit length, rounded down to even: a constant per leading-one position, so the priority
 // encoder gives the shift itself, with no subtract after it; 64 for a zero factor)
 function [6:0] even_normalising_shift(input [63:0] factor);
@@ -321,40 +321,40 @@ function [6:0] even_normalising_shift(input [63:0] factor);
     end
 endfunction
 
-reg [63:0] small_factor_c4;
-reg [31:0] large_mant_c4, large_mant_c5;
-reg [6:0] shift_even_c4;
-reg rim_c4;
-wire [63:0] small_shifted = small_factor_c4 << shift_even_c4;
-reg [31:0] small_mant_c5;
+reg [63:0] small_factor_c5;
+reg [31:0] large_mant_c5, large_mant_c6;
+reg [6:0] shift_even_c5;
+reg rim_c5;
+wire [63:0] small_shifted = small_factor_c5 << shift_even_c5;
+reg [31:0] small_mant_c6;
 
 always @(posedge clk) begin
     if (ce) begin
-        small_factor_c4 <= small_factor_c3;
-        large_mant_c4 <= large_mant_c3;
-        shift_even_c4 <= even_normalising_shift(small_factor_c3);
-        rim_c4 <= (small_factor_c3 == 64'd0);
-        small_mant_c5 <= small_shifted[63:32];
+        small_factor_c5 <= small_factor_c4;
         large_mant_c5 <= large_mant_c4;
+        shift_even_c5 <= even_normalising_shift(small_factor_c4);
+        rim_c5 <= (small_factor_c4 == 64'd0);
+        small_mant_c6 <= small_shifted[63:32];
+        large_mant_c6 <= large_mant_c5;
     end
 end
 
-// ---- stage c6: the factors rounded to a wide and a CAP_WIDTH unsigned operand ------------------
+// ---- stage c7: the factors rounded to a wide and a CAP_WIDTH unsigned operand ------------------
 // (both mantissas have their leading one at bit 31 or 30, so each keeps its relative precision;
 // where h = c + ws cancels s must match |ws_xy| closely)
-reg [MUL_WIDE-2:0] small_wide_c6;
-reg [CAP_WIDTH-2:0] large_cap_c6;
+reg [MUL_WIDE-2:0] small_wide_c7;
+reg [CAP_WIDTH-2:0] large_cap_c7;
 
 always @(posedge clk) begin
     if (ce) begin
-        small_wide_c6 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_c5), 33 - MUL_WIDE,
+        small_wide_c7 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_c6), 33 - MUL_WIDE,
                                                           MUL_WIDE));
-        large_cap_c6 <= (CAP_WIDTH - 1)'(round_to_operand(64'(large_mant_c5), 33 - CAP_WIDTH,
+        large_cap_c7 <= (CAP_WIDTH - 1)'(round_to_operand(64'(large_mant_c6), 33 - CAP_WIDTH,
                                                           CAP_WIDTH));
     end
 end
 
-// ---- stages c7 and c8: the product, its top 31 bits a Q1.31 value for the inverse square root
+// ---- stages c8 to c10: the product, its top 31 bits a Q1.31 value for the inverse square root
 localparam integer FACTORS_WIDTH = MUL_WIDE + CAP_WIDTH - 2;  // small x large < 2^(W+C-2)
 wire [FACTORS_WIDTH-1:0] s_sq_product;
 
@@ -362,19 +362,19 @@ pipelined_multiply #(
     .A_WIDTH(MUL_WIDE - 1), .B_WIDTH(CAP_WIDTH - 1), .A_SIGNED(0), .B_SIGNED(0),
     .SPLIT(MUL_SPLIT)
 ) cap_factors (
-    .clk(clk), .ce(ce), .in_a(small_wide_c6), .in_b(large_cap_c6), .out_product(s_sq_product)
+    .clk(clk), .ce(ce), .in_a(small_wide_c7), .in_b(large_cap_c7), .out_product(s_sq_product)
 );
-wire [31:0] s_sq_c8 = {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
+wire [31:0] s_sq_c10 = {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
 
-// the factor's normalisation and the rim wait beside stages c5 to c8
-wire [6:0] shift_even_c8;
-wire rim_c8;
+// the factor's normalisation and the rim wait beside stages c6 to c10
+wire [6:0] shift_even_c10;
+wire rim_c10;
 
 delay_line #(.WIDTH(7 + 1), .DEPTH(ggx_cap_cycles() - (MULTIPLY_LATENCY + 2))) factor_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({shift_even_c4, rim_c4}),
-    .out_data({shift_even_c8, rim_c8})
+    .in_data({shift_even_c5, rim_c5}),
+    .out_data({shift_even_c10, rim_c10})
 );
 
 // ---- 1/sqrt(s^2 mantissa), at INV_SQRT_CYCLE ------------------------------------------------
@@ -393,8 +393,8 @@ fixed_inv_sqrt_newton #(
 ) sine_height (
     .clk(clk),
     .ce(ce),
-    .in_x(s_sq_c8),
-    .in_aux({rim_c8, shift_even_c8, s_sq_c8}),
+    .in_x(s_sq_c10),
+    .in_aux({rim_c10, shift_even_c10, s_sq_c10}),
     .out_mant(inv_mant),
     .out_exp(inv_exp),
     .out_aux({rim_is, shift_even_is, s_sq_is})
@@ -418,71 +418,71 @@ always @(posedge clk) begin
     end
 end
 
-// ---- stages s2 and s3: the product ------------------------------------------------------------
-wire [FACTORS_WIDTH-1:0] s_product_s3;
+// ---- stages s2 to s4: the product ------------------------------------------------------------
+wire [FACTORS_WIDTH-1:0] s_product_s4;
 
 pipelined_multiply #(
     .A_WIDTH(MUL_WIDE - 1), .B_WIDTH(CAP_WIDTH - 1), .A_SIGNED(0), .B_SIGNED(0),
     .SPLIT(MUL_SPLIT)
 ) radius (
-    .clk(clk), .ce(ce), .in_a(s_sq_wide_s1), .in_b(mant_cap_s1), .out_product(s_product_s3)
+    .clk(clk), .ce(ce), .in_a(s_sq_wide_s1), .in_b(mant_cap_s1), .out_product(s_product_s4)
 );
 
-// the shift waits beside the product, the rim beside stages s1 to s5
-wire [6:0] s_shift_s3;
-wire rim_s5;
+// the shift waits beside the product, the rim beside stages s1 to s6
+wire [6:0] s_shift_s4;
+wire rim_s6;
 
 delay_line #(.WIDTH(7), .DEPTH(MULTIPLY_LATENCY)) s_shift_delay (
     .clk(clk),
     .ce(ce),
     .in_data(s_shift_s1),
-    .out_data(s_shift_s3)
+    .out_data(s_shift_s4)
 );
 
 delay_line #(.WIDTH(1), .DEPTH(ggx_radius_cycles() - 1)) rim_delay (
     .clk(clk),
     .ce(ce),
     .in_data(rim_is),
-    .out_data(rim_s5)
+    .out_data(rim_s6)
 );
 
-// ---- stages s4 to s6: s rounded half up into Q1.31 (the bias, the shift), saturated at
+// ---- stages s5 to s7: s rounded half up into Q1.31 (the bias, the shift), saturated at
 // 1 - 2^-31 (anything at or above 2^31) ----------------------------------------------------------
-reg [63:0] s_biased_s4;
-reg [6:0] s_shift_s4;
-reg [63:0] s_rounded_s5;
-reg signed [31:0] s_s6;
+reg [63:0] s_biased_s5;
+reg [6:0] s_shift_s5;
+reg [63:0] s_rounded_s6;
+reg signed [31:0] s_s7;
 
 always @(posedge clk) begin
     if (ce) begin
-        s_biased_s4 <= 64'(s_product_s3) + 64'(half_up_bias({25'd0, s_shift_s3}));
-        s_shift_s4 <= s_shift_s3;
-        s_rounded_s5 <= 64'($signed(s_biased_s4) >>> s_shift_s4);
-        s_s6 <= rim_s5 ? 32'sd0 : (|s_rounded_s5[63:31]) ? ONE : s_rounded_s5[31:0];
+        s_biased_s5 <= 64'(s_product_s4) + 64'(half_up_bias({25'd0, s_shift_s4}));
+        s_shift_s5 <= s_shift_s4;
+        s_rounded_s6 <= 64'($signed(s_biased_s5) >>> s_shift_s5);
+        s_s7 <= rim_s6 ? 32'sd0 : (|s_rounded_s6[63:31]) ? ONE : s_rounded_s6[31:0];
     end
 end
 
-// the view, h_z, alpha, u0 and the flags wait from WS_CYCLE (h_z from c2) to s (stage s6)
+// the view, h_z, alpha, u0 and the flags wait from WS_CYCLE (h_z from c3) to s (stage s7)
 localparam integer CAP_CARRY = AUX_WIDTH + 1 + 32 + ALPHA_WIDTH + 32 + 32;
-wire [63:0] h_z_s6;
-wire signed [31:0] ws_x_s6, ws_y_s6;
-wire [ALPHA_WIDTH-1:0] alpha_s6;
-wire [31:0] u0_s6;
-wire error_s6;
-wire [AUX_WIDTH-1:0] aux_s6;
+wire [63:0] h_z_s7;
+wire signed [31:0] ws_x_s7, ws_y_s7;
+wire [ALPHA_WIDTH-1:0] alpha_s7;
+wire [31:0] u0_s7;
+wire error_s7;
+wire [AUX_WIDTH-1:0] aux_s7;
 
 delay_line #(.WIDTH(CAP_CARRY), .DEPTH(S_CYCLE - WS_CYCLE)) cap_delay (
     .clk(clk),
     .ce(ce),
     .in_data({aux_ws, error_ws, u0_ws, alpha_ws, ws_y, ws_x}),
-    .out_data({aux_s6, error_s6, u0_s6, alpha_s6, ws_y_s6, ws_x_s6})
+    .out_data({aux_s7, error_s7, u0_s7, alpha_s7, ws_y_s7, ws_x_s7})
 );
 
 delay_line #(.WIDTH(64), .DEPTH(S_CYCLE - (WS_CYCLE + HEIGHT_CYCLE))) h_z_delay (
     .clk(clk),
     .ce(ce),
-    .in_data(h_z_c2),
-    .out_data(h_z_s6)
+    .in_data(h_z_c3),
+    .out_data(h_z_s7)
 );
 
 // ---- cos and sin of 2 pi u0, at AZIMUTH_CYCLE -------------------------------------------------
@@ -502,8 +502,8 @@ sincos_lut #(
 ) azimuth (
     .clk(clk),
     .ce(ce),
-    .in_u(u0_s6),
-    .in_aux({aux_s6, error_s6, alpha_s6, ws_y_s6, ws_x_s6, h_z_s6, s_s6}),
+    .in_u(u0_s7),
+    .in_aux({aux_s7, error_s7, alpha_s7, ws_y_s7, ws_x_s7, h_z_s7, s_s7}),
     .out_cos(cos_phi),
     .out_sin(sin_phi),
     .out_aux({aux_az, error_az, alpha_az, ws_y_az, ws_x_az, h_z_az, s_az})
@@ -524,121 +524,121 @@ always @(posedge clk) begin
     end
 end
 
-// ---- stages h2 and h3: s cos and s sin at 2^-(W+N-2), one DSP each ------------------------------
-wire signed [TRIG_WIDTH-1:0] s_cos_h3, s_sin_h3;
+// ---- stages h2 to h4: s cos and s sin at 2^-(W+N-2), one DSP each ------------------------------
+wire signed [TRIG_WIDTH-1:0] s_cos_h4, s_sin_h4;
 
 pipelined_multiply #(
     .A_WIDTH(MUL_WIDE - 1), .B_WIDTH(MUL_NARROW), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
 ) s_cos (
-    .clk(clk), .ce(ce), .in_a(s_wide_h1), .in_b(cos_narrow_h1), .out_product(s_cos_h3)
+    .clk(clk), .ce(ce), .in_a(s_wide_h1), .in_b(cos_narrow_h1), .out_product(s_cos_h4)
 );
 pipelined_multiply #(
     .A_WIDTH(MUL_WIDE - 1), .B_WIDTH(MUL_NARROW), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
 ) s_sin (
-    .clk(clk), .ce(ce), .in_a(s_wide_h1), .in_b(sin_narrow_h1), .out_product(s_sin_h3)
+    .clk(clk), .ce(ce), .in_a(s_wide_h1), .in_b(sin_narrow_h1), .out_product(s_sin_h4)
 );
 
-// ---- stage h4: the products rounded half up to 2^-30; stage h5: h_xy = s (cos, sin) + ws_xy ---
-localparam integer TRIG_CYCLE = 1 + MULTIPLY_LATENCY;  // h3
-wire signed [31:0] ws_x_h4, ws_y_h4;
-reg signed [31:0] s_cos_h4, s_sin_h4;
-reg signed [31:0] h_x_h5, h_y_h5;
+// ---- stage h5: the products rounded half up to 2^-30; stage h6: h_xy = s (cos, sin) + ws_xy ---
+localparam integer TRIG_CYCLE = 1 + MULTIPLY_LATENCY;  // h4
+wire signed [31:0] ws_x_h5, ws_y_h5;
+reg signed [31:0] s_cos_h5, s_sin_h5;
+reg signed [31:0] h_x_h6, h_y_h6;
 
 always @(posedge clk) begin
     if (ce) begin
         // signed throughout, or >>> is logical
-        s_cos_h4 <= 32'(round_half_up(64'(s_cos_h3), TRIG_WIDTH - 31));
-        s_sin_h4 <= 32'(round_half_up(64'(s_sin_h3), TRIG_WIDTH - 31));
-        h_x_h5 <= s_cos_h4 + (ws_x_h4 >>> 1);
-        h_y_h5 <= s_sin_h4 + (ws_y_h4 >>> 1);
+        s_cos_h5 <= 32'(round_half_up(64'(s_cos_h4), TRIG_WIDTH - 31));
+        s_sin_h5 <= 32'(round_half_up(64'(s_sin_h4), TRIG_WIDTH - 31));
+        h_x_h6 <= s_cos_h5 + (ws_x_h5 >>> 1);
+        h_y_h6 <= s_sin_h5 + (ws_y_h5 >>> 1);
     end
 end
 
-// ---- stage h6: h_xy rounded to wide operands ------------------------------------------------
-reg signed [MUL_WIDE-1:0] h_x_wide_h6, h_y_wide_h6;
+// ---- stage h7: h_xy rounded to wide operands ------------------------------------------------
+reg signed [MUL_WIDE-1:0] h_x_wide_h7, h_y_wide_h7;
 
 always @(posedge clk) begin
     if (ce) begin
-        h_x_wide_h6 <= MUL_WIDE'(round_to_operand(64'(h_x_h5), 32 - MUL_WIDE, MUL_WIDE));
-        h_y_wide_h6 <= MUL_WIDE'(round_to_operand(64'(h_y_h5), 32 - MUL_WIDE, MUL_WIDE));
+        h_x_wide_h7 <= MUL_WIDE'(round_to_operand(64'(h_x_h6), 32 - MUL_WIDE, MUL_WIDE));
+        h_y_wide_h7 <= MUL_WIDE'(round_to_operand(64'(h_y_h6), 32 - MUL_WIDE, MUL_WIDE));
     end
 end
 
-// ---- stages h7 and h8: alpha h_x and alpha h_y at 2^-(W+N-3) 2^-shift, one DSP each ------------
+// ---- stages h8 to h10: alpha h_x and alpha h_y at 2^-(W+N-3) 2^-shift, one DSP each ------------
 localparam integer UNSTRETCH_WIDTH = MUL_WIDE + MUL_NARROW - 1;
-localparam integer WIDE_H_CYCLE = TRIG_CYCLE + 3;  // h6
-wire [MUL_NARROW-2:0] alpha_mant_h6;
-wire signed [UNSTRETCH_WIDTH-1:0] alpha_h_x_h8, alpha_h_y_h8;
+localparam integer WIDE_H_CYCLE = TRIG_CYCLE + 3;  // h7
+wire [MUL_NARROW-2:0] alpha_mant_h7;
+wire signed [UNSTRETCH_WIDTH-1:0] alpha_h_x_h10, alpha_h_y_h10;
 
 pipelined_multiply #(
     .A_WIDTH(MUL_NARROW - 1), .B_WIDTH(MUL_WIDE), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
 ) alpha_h_x (
-    .clk(clk), .ce(ce), .in_a(alpha_mant_h6), .in_b(h_x_wide_h6), .out_product(alpha_h_x_h8)
+    .clk(clk), .ce(ce), .in_a(alpha_mant_h7), .in_b(h_x_wide_h7), .out_product(alpha_h_x_h10)
 );
 pipelined_multiply #(
     .A_WIDTH(MUL_NARROW - 1), .B_WIDTH(MUL_WIDE), .A_SIGNED(0), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
 ) alpha_h_y (
-    .clk(clk), .ce(ce), .in_a(alpha_mant_h6), .in_b(h_y_wide_h6), .out_product(alpha_h_y_h8)
+    .clk(clk), .ce(ce), .in_a(alpha_mant_h7), .in_b(h_y_wide_h7), .out_product(alpha_h_y_h10)
 );
 
-// ---- stages h9 and h10: unstretched, g = (alpha h_x, alpha h_y, h_z) at 2^-61: the products
+// ---- stages h11 and h12: unstretched, g = (alpha h_x, alpha h_y, h_z) at 2^-61: the products
 // (below 2^(W+N-2)) shifted up by 64 - W - N - shift, rounded half up where the shift is
 // negative (the bias, then the shift) --------------------------------------------------------
 localparam integer UNSTRETCH_UP = 64 - MUL_WIDE - MUL_NARROW + 1;  // one more, for the rounding
-localparam integer PRODUCTS_H_CYCLE = WIDE_H_CYCLE + MULTIPLY_LATENCY;  // h8
-wire [4:0] alpha_shift_h8;
-wire [63:0] h_z_h8;
-wire [5:0] unstretch_down = {1'b0, alpha_shift_h8} + 6'd1;
-reg signed [63:0] g_x_biased_h9, g_y_biased_h9;
-reg [5:0] unstretch_down_h9;
-reg [63:0] h_z_h9;
-reg signed [63:0] g_x_h10, g_y_h10, g_z_h10;
+localparam integer PRODUCTS_H_CYCLE = WIDE_H_CYCLE + MULTIPLY_LATENCY;  // h10
+wire [4:0] alpha_shift_h10;
+wire [63:0] h_z_h10;
+wire [5:0] unstretch_down = {1'b0, alpha_shift_h10} + 6'd1;
+reg signed [63:0] g_x_biased_h11, g_y_biased_h11;
+reg [5:0] unstretch_down_h11;
+reg [63:0] h_z_h11;
+reg signed [63:0] g_x_h12, g_y_h12, g_z_h12;
 
 always @(posedge clk) begin
     if (ce) begin
-        g_x_biased_h9 <= (64'(alpha_h_x_h8) <<< UNSTRETCH_UP)
+        g_x_biased_h11 <= (64'(alpha_h_x_h10) <<< UNSTRETCH_UP)
                          + half_up_bias({26'd0, unstretch_down});
-        g_y_biased_h9 <= (64'(alpha_h_y_h8) <<< UNSTRETCH_UP)
+        g_y_biased_h11 <= (64'(alpha_h_y_h10) <<< UNSTRETCH_UP)
                          + half_up_bias({26'd0, unstretch_down});
-        unstretch_down_h9 <= unstretch_down;
-        h_z_h9 <= h_z_h8;
-        g_x_h10 <= g_x_biased_h9 >>> unstretch_down_h9;
-        g_y_h10 <= g_y_biased_h9 >>> unstretch_down_h9;
-        g_z_h10 <= {2'b00, h_z_h9[63:2]};
+        unstretch_down_h11 <= unstretch_down;
+        h_z_h11 <= h_z_h10;
+        g_x_h12 <= g_x_biased_h11 >>> unstretch_down_h11;
+        g_y_h12 <= g_y_biased_h11 >>> unstretch_down_h11;
+        g_z_h12 <= {2'b00, h_z_h11[63:2]};
     end
 end
 
-// what waits from AZIMUTH_CYCLE: the view for h (stage h4), alpha's mantissa for the products
-// (h6), its shift and h_z for g (h8), the flags beside g (h10)
-wire error_h10;
-wire [AUX_WIDTH-1:0] aux_h10;
+// what waits from AZIMUTH_CYCLE: the view for h (stage h5), alpha's mantissa for the products
+// (h7), its shift and h_z for g (h10), the flags beside g (h12)
+wire error_h12;
+wire [AUX_WIDTH-1:0] aux_h12;
 
 delay_line #(.WIDTH(64), .DEPTH(TRIG_CYCLE + 1)) trig_delay (
     .clk(clk),
     .ce(ce),
     .in_data({ws_y_az, ws_x_az}),
-    .out_data({ws_y_h4, ws_x_h4})
+    .out_data({ws_y_h5, ws_x_h5})
 );
 
 delay_line #(.WIDTH(MUL_NARROW - 1), .DEPTH(WIDE_H_CYCLE)) alpha_mantissa_delay (
     .clk(clk),
     .ce(ce),
     .in_data(alpha_az[MUL_NARROW-2:0]),
-    .out_data(alpha_mant_h6)
+    .out_data(alpha_mant_h7)
 );
 
 delay_line #(.WIDTH(5 + 64), .DEPTH(PRODUCTS_H_CYCLE)) unstretch_delay (
     .clk(clk),
     .ce(ce),
     .in_data({alpha_az[ALPHA_WIDTH-1 -: 5], h_z_az}),
-    .out_data({alpha_shift_h8, h_z_h8})
+    .out_data({alpha_shift_h10, h_z_h10})
 );
 
 delay_line #(.WIDTH(AUX_WIDTH + 1), .DEPTH(ggx_half_vector_cycles())) flags_delay (
     .clk(clk),
     .ce(ce),
     .in_data({aux_az, error_az}),
-    .out_data({aux_h10, error_h10})
+    .out_data({aux_h12, error_h12})
 );
 
 // ---- m = normalize(g) ----------------------------------------------------------------------
@@ -656,10 +656,10 @@ fixed_norm3 #(
 ) half_vector (
     .clk(clk),
     .ce(ce),
-    .in_x(g_x_h10),
-    .in_y(g_y_h10),
-    .in_z(g_z_h10),
-    .in_aux({aux_h10, error_h10}),
+    .in_x(g_x_h12),
+    .in_y(g_y_h12),
+    .in_z(g_z_h12),
+    .in_aux({aux_h12, error_h12}),
     .out_x(m_x),
     .out_y(m_y),
     .out_z(m_z),
@@ -679,8 +679,8 @@ end
 
 // bits dropped by the floor shifts above, and those beyond each value's proven bound; LATENCY
 // and AZIMUTH_CYCLE document cycles for parents and readers
-wire unused = &{1'b0, one_plus_z[64], small_shifted[31:0], h_z_product_c2[64],
-                s_sq_product[FACTORS_WIDTH-32:0], shift_even_is[0], h_z_h9[1:0], LATENCY[0],
+wire unused = &{1'b0, one_plus_z[64], small_shifted[31:0], h_z_product_c3[64],
+                s_sq_product[FACTORS_WIDTH-32:0], shift_even_is[0], h_z_h11[1:0], LATENCY[0],
                 AZIMUTH_CYCLE[0]};
 
 endmodule

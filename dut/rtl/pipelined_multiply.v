@@ -1,13 +1,15 @@
 // pipelined_multiply: out_product = in_a * in_b, exact, as A_WIDTH + B_WIDTH bits (two's
-// complement when either operand is signed), in two stages of ce. With SPLIT = 1 each operand is
-// cut into 18-bit digits (the low ones unsigned, the top one carrying the operand's sign) and
-// every pair of digits is one 18 x 18 partial product in the first stage, one MULT18X18D on
-// ECP5: Yosys leaves that multiplier combinational, so a product that needs two of them and
-// their adder in one stage binds the clock (about 105 MHz at speed 6, against 143 MHz for one).
-// The second stage sums the shifted partial products. With SPLIT = 0 the product is whole in
-// the first stage and registered again in the second, the form a DSP48E1 (25 x 18 signed) takes
-// with its own multiplier and output registers; xc7 needs twice the DSPs for the split form.
-// Latency MULTIPLY_LATENCY = 2 cycles of ce either way.
+// complement when either operand is signed), in three stages of ce. The first registers the
+// operands, whose only loads are the multipliers, so placement can put them beside the DSPs
+// (from registers shared with other logic, the routing into a multiplier bound norm3 at 120
+// MHz). With SPLIT = 1 each operand is cut into 18-bit digits (the low ones unsigned, the top
+// one carrying the operand's sign) and every pair of digits is one 18 x 18 partial product in
+// the second stage, one MULT18X18D on ECP5: Yosys leaves that multiplier combinational, so a
+// product that needs two of them and their adder in one stage binds the clock (about 105 MHz at
+// speed 6, against 143 MHz for one). The third stage sums the shifted partial products. With
+// SPLIT = 0 the product is whole in the second stage and registered again in the third, the form
+// a DSP48E1 (25 x 18 signed) takes with its own input, multiplier and output registers; xc7
+// needs twice the DSPs for the split form. Latency MULTIPLY_LATENCY = 3 cycles of ce either way.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -43,16 +45,27 @@ localparam integer B_DIGIT_WIDTH = (SPLIT != 0) ? DIGIT : B_WIDTH;
 localparam integer PARTIAL_WIDTH = A_DIGIT_WIDTH + B_DIGIT_WIDTH + 2;  // two sign bits
 localparam integer PARTIALS = A_DIGITS * B_DIGITS;
 
+// stage 1: the operands
+reg [A_WIDTH-1:0] a_q1;
+reg [B_WIDTH-1:0] b_q1;
+
+always @(posedge clk) begin
+    if (ce) begin
+        a_q1 <= in_a;
+        b_q1 <= in_b;
+    end
+end
+
 // the operands extended to whole digits, by their sign or by zeros
 wire [A_DIGITS*A_DIGIT_WIDTH-1:0] a_digits =
-    (A_DIGITS * A_DIGIT_WIDTH)'((A_SIGNED != 0) ? $signed(in_a) : $signed({1'b0, in_a}));
+    (A_DIGITS * A_DIGIT_WIDTH)'((A_SIGNED != 0) ? $signed(a_q1) : $signed({1'b0, a_q1}));
 wire [B_DIGITS*B_DIGIT_WIDTH-1:0] b_digits =
-    (B_DIGITS * B_DIGIT_WIDTH)'((B_SIGNED != 0) ? $signed(in_b) : $signed({1'b0, in_b}));
+    (B_DIGITS * B_DIGIT_WIDTH)'((B_SIGNED != 0) ? $signed(b_q1) : $signed({1'b0, b_q1}));
 
-// stage 1: each digit pair's product; a digit is read as a signed number one bit wider, its top
+// stage 2: each digit pair's product; a digit is read as a signed number one bit wider, its top
 // bit the operand's sign for the top digit and 0 below it (so 0 x 18 unsigned still fits one
 // 18 x 18 signed multiplier: Yosys maps a known-zero top bit to the unsigned mode)
-reg [PARTIALS*PARTIAL_WIDTH-1:0] partials_q1;
+reg [PARTIALS*PARTIAL_WIDTH-1:0] partials_q2;
 
 genvar i, j;
 generate
@@ -68,14 +81,14 @@ generate
                                                      b_digits[j * B_DIGIT_WIDTH +: B_DIGIT_WIDTH]};
             always @(posedge clk) begin
                 if (ce)
-                    partials_q1[(i * B_DIGITS + j) * PARTIAL_WIDTH +: PARTIAL_WIDTH]
+                    partials_q2[(i * B_DIGITS + j) * PARTIAL_WIDTH +: PARTIAL_WIDTH]
                         <= a_value * b_value;
             end
         end
     end
 endgenerate
 
-// stage 2: the partial products, sign-extended and shifted to their digits' weight, summed
+// stage 3: the partial products, sign-extended and shifted to their digits' weight, summed
 // modulo 2^PRODUCT_WIDTH (the exact product fits)
 function [PRODUCT_WIDTH-1:0] sum_partials(input [PARTIALS*PARTIAL_WIDTH-1:0] partials);
     integer a, b;
@@ -93,7 +106,7 @@ endfunction
 
 always @(posedge clk) begin
     if (ce)
-        out_product <= sum_partials(partials_q1);
+        out_product <= sum_partials(partials_q2);
 end
 
 wire unused = &{1'b0, LATENCY[0]};  // LATENCY documents the cycles for the bench

@@ -66,14 +66,14 @@ end
 generate
     if (INTERP != 0) begin : interpolated
         // low + ((high - low) * frac) >> FRAC_BITS, floor; stays between the two. Stage 3: low
-        // and delta (|delta| < 2^32, 33 bits signed); stages 4 and 5: the product, one
-        // pipelined_multiply per component, exact; stage 6: the floor shift and the sum. The
+        // and delta (|delta| < 2^32, 33 bits signed); stages 4 to 6: the product, one
+        // pipelined_multiply per component, exact; stage 7: the floor shift and the sum. The
         // shift leaves the step's top bits as copies of its sign: unused by design.
         localparam integer PRODUCT_WIDTH = 33 + FRAC_BITS;
         reg signed [32:0] cos_low_q3, sin_low_q3, cos_delta_q3, sin_delta_q3;
         reg [FRAC_BITS-1:0] frac_q3;
-        wire signed [32:0] cos_low_q5, sin_low_q5;
-        wire signed [PRODUCT_WIDTH-1:0] cos_step_q5, sin_step_q5;
+        wire signed [32:0] cos_low_q6, sin_low_q6;
+        wire signed [PRODUCT_WIDTH-1:0] cos_step_q6, sin_step_q6;
 
         always @(posedge clk) begin
             if (ce) begin
@@ -88,30 +88,30 @@ generate
         pipelined_multiply #(
             .A_WIDTH(33), .B_WIDTH(FRAC_BITS), .A_SIGNED(1), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
         ) cos_step (
-            .clk(clk), .ce(ce), .in_a(cos_delta_q3), .in_b(frac_q3), .out_product(cos_step_q5)
+            .clk(clk), .ce(ce), .in_a(cos_delta_q3), .in_b(frac_q3), .out_product(cos_step_q6)
         );
         pipelined_multiply #(
             .A_WIDTH(33), .B_WIDTH(FRAC_BITS), .A_SIGNED(1), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
         ) sin_step (
-            .clk(clk), .ce(ce), .in_a(sin_delta_q3), .in_b(frac_q3), .out_product(sin_step_q5)
+            .clk(clk), .ce(ce), .in_a(sin_delta_q3), .in_b(frac_q3), .out_product(sin_step_q6)
         );
 
         delay_line #(.WIDTH(66), .DEPTH(MULTIPLY_LATENCY)) low_delay (
             .clk(clk),
             .ce(ce),
             .in_data({cos_low_q3, sin_low_q3}),
-            .out_data({cos_low_q5, sin_low_q5})
+            .out_data({cos_low_q6, sin_low_q6})
         );
 
         /* verilator lint_off UNUSEDSIGNAL */
-        wire signed [PRODUCT_WIDTH-1:0] cos_floor = cos_step_q5 >>> FRAC_BITS;
-        wire signed [PRODUCT_WIDTH-1:0] sin_floor = sin_step_q5 >>> FRAC_BITS;
+        wire signed [PRODUCT_WIDTH-1:0] cos_floor = cos_step_q6 >>> FRAC_BITS;
+        wire signed [PRODUCT_WIDTH-1:0] sin_floor = sin_step_q6 >>> FRAC_BITS;
         /* verilator lint_on UNUSEDSIGNAL */
 
         always @(posedge clk) begin
             if (ce) begin
-                out_cos <= 32'(cos_low_q5 + cos_floor[32:0]);
-                out_sin <= 32'(sin_low_q5 + sin_floor[32:0]);
+                out_cos <= 32'(cos_low_q6 + cos_floor[32:0]);
+                out_sin <= 32'(sin_low_q6 + sin_floor[32:0]);
             end
         end
     end else begin : nearest
