@@ -13,9 +13,10 @@ function integer inv_sqrt_latency(input integer nr_iters);
 endfunction
 
 function integer norm3_latency(input integer nr_iters);
-    // saturate + magnitudes, leading bit, shift by bytes, by bits, round operands, squares,
-    // sum, inverse sqrt, round the mantissa, scale, round, saturate
-    norm3_latency = 6 + MULTIPLY_LATENCY + inv_sqrt_latency(nr_iters) + 3 + MULTIPLY_LATENCY;
+    // saturate + magnitudes, the shift per byte, from the highest byte, shift by bytes, by
+    // bits, round operands, squares, sum, inverse sqrt, round the mantissa, scale, round,
+    // saturate
+    norm3_latency = 7 + MULTIPLY_LATENCY + inv_sqrt_latency(nr_iters) + 3 + MULTIPLY_LATENCY;
 endfunction
 
 function integer sincos_latency(input integer interp);
