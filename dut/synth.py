@@ -42,8 +42,9 @@ SEEDS = (1, 2, 3)
 FLOW_VERSION = 2
 # A design with pipelined multiplies keeps each product whole on xc7, where one DSP48E1 takes
 # 25 x 18 with its own registers; ECP5 gets the default 18 x 18 partial products (one
-# MULT18X18D each, whose multiplier Yosys leaves combinational)
-XC7_WHOLE_PRODUCTS = {"MUL_SPLIT": 0}
+# MULT18X18D each, whose multiplier Yosys leaves combinational). The parameter is the
+# multiply's SPLIT, handed down as MUL_SPLIT by every block above it.
+XC7_SPLIT = 0
 TABLE_FILE = Path(__file__).with_name("synthesis.json")
 
 
@@ -59,7 +60,10 @@ class Block:
         where the design has pipelined multiplies (the same arithmetic, bit for bit)."""
         splits = any(p.name == "pipelined_multiply.v"
                      for p in toolchain.design_sources(self.toplevel))
-        return {**self.parameters, **(XC7_WHOLE_PRODUCTS if family == "xc7" and splits else {})}
+        if family != "xc7" or not splits:
+            return dict(self.parameters)
+        name = "SPLIT" if self.toplevel == "pipelined_multiply" else "MUL_SPLIT"
+        return {**self.parameters, name: XC7_SPLIT}
 
     def cache_key(self) -> str:
         """sha256 of everything the figures depend on: the RTL of the block's design (its
@@ -125,6 +129,7 @@ def _blocks() -> list[Block]:
     paper, high = PAPER_CONFIG, HIGH_PRECISION_CONFIG
     return [
         Block("constant_multiply", "constant_multiply", {"CONSTANT": 0x6C50B47C}),
+        Block("pipelined_multiply", "pipelined_multiply", {"A_WIDTH": 25, "B_WIDTH": 18}),
         Block("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", {"NR_ITERS": 3}),
         Block("fixed_norm3_w32", "fixed_norm3", {"IN_WIDTH": 32, "NR_ITERS": 3}),
         Block("fixed_norm3_w64", "fixed_norm3", {"IN_WIDTH": 64, "NR_ITERS": 3}),
@@ -449,6 +454,10 @@ def main() -> int:
                       f"{SEEDS}: {values}", flush=True)
         return 0
     table = load_table()
+    names = [b.name for b in _blocks()]
+    unknown = sorted(set(args.only or []) - set(names))
+    if unknown:
+        parser.error(f"no block named {', '.join(unknown)}; the blocks: {', '.join(names)}")
     blocks = [b for b in _blocks() if not args.only or b.name in args.only]
     failures = 0
     for index, block in enumerate([] if args.table else blocks, 1):

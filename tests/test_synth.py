@@ -44,3 +44,4 @@ def test_xc7_keeps_products_whole_where_the_design_multiplies():
     assert "MUL_SPLIT" not in top.family_parameters("ecp5")
     assert top.family_parameters("ecp5") == top.parameters
     assert "MUL_SPLIT" not in blocks["sobol"].family_parameters("xc7")  # no multiply in it
+    assert blocks["pipelined_multiply"].family_parameters("xc7")["SPLIT"] == 0
