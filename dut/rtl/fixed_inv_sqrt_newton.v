@@ -8,7 +8,7 @@
 // _newton_inv_sqrt is the same arithmetic. Out:
 // 1/sqrt(x) = out_mant / 2^30 * 2^out_exp, out_mant unsigned Q2.30 about (1, 2], out_exp in
 // [0, 15]; relative error bound in stats/accuracy.py (inv_sqrt_relative_bound).
-// Latency inv_sqrt_latency(NR_ITERS) = 2 + 14 NR_ITERS cycles of ce; in_aux rides alongside.
+// Latency inv_sqrt_latency(NR_ITERS) = 3 + 14 NR_ITERS cycles of ce; in_aux rides alongside.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -38,17 +38,23 @@ localparam integer A = MUL_WIDE - 1;    // unsigned operand bits, wide
 localparam integer B = MUL_NARROW - 1;  // unsigned operand bits, narrow
 localparam integer RESIDUAL_SCALE = 5;  // |e| < 2^-5 (dut/model.py NEWTON_RESIDUAL_SCALE)
 
-// stage 1: normalise by an even shift so the leading one sits at bit 30 or 29
-wire [31:0] x_positive = ($signed(in_x) > 32'sd0) ? in_x : 32'd1;
-wire [6:0] x_bit_length = bit_length64({32'd0, x_positive});
+// stages 1 and 2: normalise by an even shift so the leading one sits at bit 30 or 29: the
+// shift's exponent from the leading-one search on in_x beside the test x > 0, then the shift
+// (the test, the search and the barrel shift chained bound norm3 at 113 MHz)
+wire x_valid = ($signed(in_x) > 32'sd0);
+wire [6:0] x_bit_length = x_valid ? bit_length64({32'd0, in_x}) : 7'd1;
 wire [6:0] leading_zero_pairs = (7'd32 - x_bit_length - 7'd1) >> 1;
 wire [3:0] exponent = leading_zero_pairs[3:0];
 
-reg [31:0] x_norm_q1;
+reg [31:0] x_positive_q1, x_norm_q2;
+reg [3:0] exponent_q1;
 
 always @(posedge clk) begin
-    if (ce)
-        x_norm_q1 <= x_positive << {exponent, 1'b0};
+    if (ce) begin
+        x_positive_q1 <= x_valid ? in_x : 32'd1;
+        exponent_q1 <= exponent;
+        x_norm_q2 <= x_positive_q1 << {exponent_q1, 1'b0};
+    end
 end
 
 // the exponent and aux wait beside the whole computation
@@ -59,26 +65,26 @@ delay_line #(.WIDTH(4 + AUX_WIDTH), .DEPTH(LATENCY)) exponent_delay (
     .out_data({out_exp, out_aux})
 );
 
-// stage 2: seed from the ROM (indices below 16 are unreachable: x_norm >= 0.25)
+// stage 3: seed from the ROM (indices below 16 are unreachable: x_norm >= 0.25)
 reg [31:0] seed_rom [0:(1 << SEED_BITS) - 1];
 initial $readmemh("inv_sqrt_seed.hex", seed_rom);
 
-// Iteration k reads y_iter[k] and x_iter[k] (registered at cycle 2 + 14 k; index 0 is the
-// seed) in its stages _a.._n, cycles 3 + 14 k .. 16 + 14 k, the last writing y_iter[k + 1]; each
+// Iteration k reads y_iter[k] and x_iter[k] (registered at cycle 3 + 14 k; index 0 is the
+// seed) in its stages _a.._n, cycles 4 + 14 k .. 17 + 14 k, the last writing y_iter[k + 1]; each
 // product is ready MULTIPLY_LATENCY cycles after its operands. x is held rounded to A bits
 // (2^-A), the only form the iterations read; x_iter holds iteration k's at [k A +: A].
 reg [31:0] y_iter [0:NR_ITERS];
 wire [NR_ITERS*A-1:0] x_iter;
-reg [A-1:0] x_q2;
+reg [A-1:0] x_q3;
 
 always @(posedge clk) begin
     if (ce) begin
-        y_iter[0] <= seed_rom[x_norm_q1[30:31-SEED_BITS]];
-        x_q2 <= A'(round_to_operand(64'(x_norm_q1), 31 - A, A + 1));
+        y_iter[0] <= seed_rom[x_norm_q2[30:31-SEED_BITS]];
+        x_q3 <= A'(round_to_operand(64'(x_norm_q2), 31 - A, A + 1));
     end
 end
 
-assign x_iter[0 +: A] = x_q2;
+assign x_iter[0 +: A] = x_q3;
 
 genvar k;
 generate

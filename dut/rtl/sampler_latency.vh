@@ -7,9 +7,9 @@ localparam integer MULTIPLY_LATENCY = 3;  // pipelined_multiply: operands, parti
 /* verilator lint_on UNUSEDPARAM */
 
 function integer inv_sqrt_latency(input integer nr_iters);
-    // normalise, seed ROM read, then per Newton-Raphson iteration: round y, 2 y - y_h, q,
-    // round q, x q, round e, y e, y + y e / 2
-    inv_sqrt_latency = 2 + (5 + 3 * MULTIPLY_LATENCY) * nr_iters;
+    // the normalising exponent, the shift, seed ROM read, then per Newton-Raphson iteration:
+    // round y, 2 y - y_h, q, round q, x q, round e, y e, y + y e / 2
+    inv_sqrt_latency = 3 + (5 + 3 * MULTIPLY_LATENCY) * nr_iters;
 endfunction
 
 function integer norm3_latency(input integer nr_iters);
