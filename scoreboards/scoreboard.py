@@ -121,13 +121,29 @@ class InOrderScoreboard(uvm_component):
                         f"mismatches equals the model with alpha/wi of request j{offset:+d} and "
                         "the sample of request j")
         index, _, actual, _ = self.mismatches[0]
-        for offset in offsets:
-            if 0 <= index + offset < len(self.requests) and self._matches(
-                    index, actual, index + offset, False):
-                what = "lost" if offset > 0 else "duplicated"
-                return (f"{abs(offset)} beat(s) {what} (or reordered) before response {index}: "
-                        f"it is the model's response to request {index + offset}")
-        return "no misalignment of up to +-3 requests explains it: a data path error"
+        answered = self._answered_request(index, actual)
+        if answered is not None:
+            offset = answered - index
+            what = "lost" if offset > 0 else "duplicated"
+            return (f"{abs(offset)} beat(s) {what} (or reordered) before response {index}: "
+                    f"it is the model's response to request {answered}")
+        return (f"no sideband skew of up to +-{SKEW_SEARCH} cycles explains it, and it is the "
+                "model's response to no other request: a data path error")
+
+    def _answered_request(self, index: int, actual: dict) -> int | None:
+        """The other request whose model response this one is, nearest to index first: among
+        the requests carrying the identity fields the response echoes (pixel_id and
+        sample_index, or the tag), or every request when the port echoes none. However many
+        beats a stall lost before it (a deeper pipeline loses more), the answer is found."""
+        request_names = set(self.config.port_level.request.names) - {"last"}
+        identity = [n for n in self.config.port_level.response.names if n in request_names]
+        columns = self.requests.columns(0, len(self.requests))
+        same = np.ones(len(self.requests), dtype=bool)
+        for name in identity:
+            same &= columns[name] == actual[name]
+        candidates = sorted((j for j in np.nonzero(same)[0].tolist() if j != index),
+                            key=lambda j: abs(j - index))
+        return next((j for j in candidates if self._matches(index, actual, j, False)), None)
 
     def check_phase(self):
         if self.mismatches:

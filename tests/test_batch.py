@@ -29,10 +29,16 @@ def test_batch_runner_matches_model(config_name, stall_probability, sampler_seed
         f"error {error[bad[0]]}; reproduce: python -m pytest tests/test_batch.py "
         f"--sampler-seed {sampler_seed}")
     if stall_probability == 0.0:  # gap-free: one response per clock after the pipeline fills
+        # the fill: one request alone takes the pipeline's latency and the harness's handshake
+        _, _, fill = batch.stream_batch(req["sample_index"][:1], req["pixel_id"][:1],
+                                        req["alpha"][:1], req["wi"][:1], config,
+                                        stall_probability=0.0, seed=sampler_seed)
         share = -(-len(h) // (os.cpu_count() or 1))  # the longest share, one per core
-        assert cycles <= share + 200, (
+        assert cycles <= fill + share - 1, (
             f"{cycles} cycles for the longest share of {share} gap-free requests: the pipeline "
-            f"lost throughput (expected at most {share + 200})")
+            f"lost throughput (expected at most {fill + share - 1}: {fill} for the first, one "
+            f"per clock after it); reproduce: python -m pytest tests/test_batch.py "
+            f"--sampler-seed {sampler_seed}")
 
 
 @pytest.mark.rtl
