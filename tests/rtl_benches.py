@@ -388,7 +388,7 @@ async def pipelined_multiply(dut):
         await RisingEdge(dut.clk)
         await ReadOnly()
         done = in_flight.pop(0)
-        if done is None or checked >= len(pairs):
+        if done is None:
             continue
         expected = done[0] * done[1] & _mask(product_width)
         actual = _read(dut.out_product)

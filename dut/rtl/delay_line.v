@@ -27,9 +27,9 @@ generate
         assign out_data = in_data;
         wire unused = &{1'b0, clk, ce};
     end else if (DEPTH >= RAM_MIN_DEPTH) begin : circular
-        // written at write_address, read DEPTH - 2 entries behind it into read_q, which
-        // out_q registers again (the block RAM's output register: its clock-to-out would
-        // otherwise start the reader's stage)
+        // written at write_address, read DEPTH - 2 entries behind it into read_q (the RAM's
+        // synchronous read), which out_q registers again: the RAM's clock-to-out then has a
+        // stage to itself instead of starting the reader's
         localparam integer ADDRESS_BITS = $clog2(DEPTH);
         localparam integer ENTRIES = 1 << ADDRESS_BITS;
         reg [WIDTH-1:0] buffer [0:ENTRIES-1];
