@@ -26,6 +26,9 @@ from sampler_uvm.dut.model import PAPER_CONFIG, SamplerConfig
 
 # SAMPLER_RTL_DIR points every build at another copy of the RTL (the mutation session's mutants)
 RTL_DIR = Path(os.environ.get("SAMPLER_RTL_DIR") or Path(__file__).resolve().parent / "rtl")
+# models of vendor primitives the RTL instantiates for one family only (ECP5's MULT18X18D),
+# compiled into every simulation and never read by synthesis, which has the real cells
+SIMULATION_MODEL_DIR = Path(__file__).resolve().parent / "rtl" / "sim"
 SIMULATORS = ("verilator", "icarus")
 ICARUS_INSTALL_HINT = "Icarus Verilog is not installed: apt-get install iverilog (version 11)"
 
@@ -64,10 +67,15 @@ def rtl_sources() -> list[Path]:
     return sorted(RTL_DIR.glob("*.v"))
 
 
+def simulation_sources() -> list[Path]:
+    """What a simulator compiles: the RTL and the models of the vendor primitives."""
+    return [*rtl_sources(), *sorted(SIMULATION_MODEL_DIR.glob("*.v"))]
+
+
 def rtl_digest() -> str:
-    """SHA-1 of every RTL file a build compiles or includes (RTL_DIR's .v and .vh)."""
+    """SHA-1 of every file a build compiles or includes (RTL_DIR's .v and .vh, the models)."""
     digest = hashlib.sha1()
-    for path in sorted([*RTL_DIR.glob("*.v"), *RTL_DIR.glob("*.vh")]):
+    for path in sorted([*simulation_sources(), *RTL_DIR.glob("*.vh")]):
         digest.update(path.name.encode() + b"\0" + path.read_bytes())
     return digest.hexdigest()
 
@@ -168,7 +176,7 @@ def build(spec: BuildSpec, build_root: Path):
     with build_lock(build_dir):
         roms.write_roms(build_dir, spec.config.lut_bits, spec.config.interp)
         runner.build(
-            sources=rtl_sources(),
+            sources=simulation_sources(),
             includes=[RTL_DIR],
             hdl_toplevel=spec.toplevel,
             parameters=spec.all_parameters(BLOCK_PARAMETERS.get(spec.toplevel, set())),

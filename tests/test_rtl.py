@@ -101,32 +101,30 @@ def test_block_matches_model(bench, toplevel, parameters, config_name, simulator
 
 # pipelined_multiply at the datapath's shapes: (A_WIDTH, B_WIDTH, A_SIGNED, B_SIGNED) of the
 # narrow x wide products, Newton's y e (unsigned x signed, a digit boundary in the signed
-# operand) and its last x q, the interpolation, the cap height; each split into 18 x 18 partial
-# products (ECP5) on Verilator, the first and the last (two and four partial products) on
-# Icarus too, and whole (DSP48E1) the first and the last x q
-MULTIPLY_SHAPES = [(25, 18, 1, 1), (17, 24, 0, 0), (24, 19, 0, 1), (24, 34, 0, 0),
-                   (33, 20, 1, 0), (32, 33, 0, 0)]
-MULTIPLY_ICARUS_SHAPES = [(25, 18, 1, 1), (32, 33, 0, 0)]
-MULTIPLY_WHOLE_SHAPES = [(25, 18, 1, 1), (24, 34, 0, 0)]
+# operand) and its last x q, the interpolation, the cap height. Every block's bench runs the
+# 18 x 18 digits inferred (SPLIT 1) at all of them; here, four of them in that form on Verilator
+# and the first and the last (two and four partial products) on Icarus, three on the
+# MULT18X18D model (SPLIT 2: the digits' signs as the primitive's SIGNEDA/B, its 36-bit
+# product extended) and two whole (DSP48E1)
+MULTIPLY_SHAPES = {
+    (1, "verilator"): [(25, 18, 1, 1), (24, 19, 0, 1), (33, 20, 1, 0), (32, 33, 0, 0)],
+    (1, "icarus"): [(25, 18, 1, 1), (32, 33, 0, 0)],
+    (2, "verilator"): [(24, 19, 0, 1), (33, 20, 1, 0), (32, 33, 0, 0)],
+    (0, "verilator"): [(25, 18, 1, 1), (24, 34, 0, 0)],
+}
 # the random share beside the corner pairs (every operand's extremes and digit boundaries
 # against each other), which are where a digit's sign or weight goes wrong
 MULTIPLY_SHARE = 10
 
 
 def _multiply_cases():
-    for simulator in toolchain.SIMULATORS:
-        for split in (1, 0):
-            if split == 0 and simulator != "verilator":
-                continue
-            shapes = (MULTIPLY_WHOLE_SHAPES if split == 0 else
-                      MULTIPLY_SHAPES if simulator == "verilator" else MULTIPLY_ICARUS_SHAPES)
-            for a_width, b_width, a_signed, b_signed in shapes:
-                shape = (f"{a_width}{'s' if a_signed else 'u'}x{b_width}"
-                         f"{'s' if b_signed else 'u'}")
-                yield pytest.param(
-                    {"A_WIDTH": a_width, "B_WIDTH": b_width, "A_SIGNED": a_signed,
-                     "B_SIGNED": b_signed, "SPLIT": split}, simulator,
-                    id=f"{shape}-split{split}-{simulator}", marks=pytest.mark.rtl)
+    for (split, simulator), shapes in MULTIPLY_SHAPES.items():
+        for a_width, b_width, a_signed, b_signed in shapes:
+            shape = f"{a_width}{'s' if a_signed else 'u'}x{b_width}{'s' if b_signed else 'u'}"
+            yield pytest.param(
+                {"A_WIDTH": a_width, "B_WIDTH": b_width, "A_SIGNED": a_signed,
+                 "B_SIGNED": b_signed, "SPLIT": split}, simulator,
+                id=f"{shape}-split{split}-{simulator}", marks=pytest.mark.rtl)
 
 
 @pytest.mark.parametrize("parameters, simulator", list(_multiply_cases()))

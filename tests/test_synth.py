@@ -35,13 +35,17 @@ def test_a_log_without_a_path_gives_none():
     assert synth.critical_path("Info: no interior timing paths\n") is None
 
 
-def test_xc7_keeps_products_whole_where_the_design_multiplies():
-    """The split into 18 x 18 partial products is ECP5's; on xc7 a DSP48E1 takes a whole
-    25 x 18 product, and the split form would need twice the DSPs."""
+def test_each_family_gets_its_form_of_the_multiplies():
+    """On xc7 a DSP48E1 takes a whole 25 x 18 product (the split form would need twice the
+    DSPs); on ECP5 the 18 x 18 partial products sit on MULT18X18D primitives with their own
+    registers; a block without multiplies keeps its parameters, its script and its key."""
     blocks = {b.name: b for b in synth._blocks()}
     top = blocks["axis_vndf_sampler_paper"]
     assert top.family_parameters("xc7")["MUL_SPLIT"] == 0
-    assert "MUL_SPLIT" not in top.family_parameters("ecp5")
-    assert top.family_parameters("ecp5") == top.parameters
-    assert "MUL_SPLIT" not in blocks["sobol"].family_parameters("xc7")  # no multiply in it
+    assert top.family_parameters("ecp5")["MUL_SPLIT"] == 2
     assert blocks["pipelined_multiply"].family_parameters("xc7")["SPLIT"] == 0
+    assert blocks["pipelined_multiply"].family_parameters("ecp5")["SPLIT"] == 2
+    sobol = blocks["sobol"]  # no multiply in it
+    assert sobol.family_parameters("xc7") == sobol.family_parameters("ecp5") == sobol.parameters
+    assert "cells_bb_ecp5" in synth._yosys_script(top, "ecp5", "synth_ecp5", "stat.txt")
+    assert "cells_bb_ecp5" not in synth._yosys_script(sobol, "ecp5", "synth_ecp5", "stat.txt")

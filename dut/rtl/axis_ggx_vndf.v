@@ -16,7 +16,7 @@ module axis_ggx_vndf #(
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
     parameter integer CAP_WIDTH = 18, // signed width of the operands setting |ws| and s
-    parameter integer MUL_SPLIT = 1,  // pipelined_multiply SPLIT: 1 for ECP5, 0 for DSP48E1
+    parameter integer MUL_SPLIT = 1,  // pipelined_multiply SPLIT: 0 DSP48E1, 1 18x18 digits, 2 MULT18X18D
     parameter integer AUX_WIDTH = 64  // tuser bits passed through beside the operands
 ) (
     input  wire                       clk,

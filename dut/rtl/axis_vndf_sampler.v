@@ -27,7 +27,7 @@ module axis_vndf_sampler #(
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
     parameter integer CAP_WIDTH = 18, // signed width of the operands setting |ws| and s
-    parameter integer MUL_SPLIT = 1   // pipelined_multiply SPLIT: 1 for ECP5, 0 for DSP48E1
+    parameter integer MUL_SPLIT = 1   // pipelined_multiply SPLIT: 0 DSP48E1, 1 18x18 digits, 2 MULT18X18D
 ) (
     input  wire         clk,
     input  wire         rst,

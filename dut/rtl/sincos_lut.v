@@ -12,7 +12,7 @@
 module sincos_lut #(
     parameter integer LUT_BITS = 10,  // ROM address bits: 2^LUT_BITS entries per period
     parameter integer INTERP = 0,     // 1: linear interpolation between entries
-    parameter integer MUL_SPLIT = 1,  // pipelined_multiply SPLIT: 1 for ECP5, 0 for DSP48E1
+    parameter integer MUL_SPLIT = 1,  // pipelined_multiply SPLIT: 0 DSP48E1, 1 18x18 digits, 2 MULT18X18D
     parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
 ) (
     input  wire                 clk,
