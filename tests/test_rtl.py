@@ -24,25 +24,34 @@ RTL_CONFIGS = {**CONFIGS, "narrow_widths": NARROW_WIDTHS_CONFIG}
 # simulates the top 6x slower than Verilator (230 s against 35 s at 10^4 beats)
 ICARUS_SHARE = 4
 
-# (bench, toplevel, extra parameters, configurations that change it)
+# (bench, toplevel, extra parameters, configurations that change it, simulators)
+BOTH = toolchain.SIMULATORS
 BLOCKS = [
-    ("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", KERNEL_AUX, ["paper", "narrow_widths"]),
-    ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 32}, ["paper"]),
-    ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 64}, ["paper"]),
-    ("sincos_lut", "sincos_lut", KERNEL_AUX, ["paper", "high_precision"]),
-    ("sobol", "sobol", KERNEL_AUX, ["paper"]),
-    ("nested_uniform_scramble", "nested_uniform_scramble", KERNEL_AUX, ["paper"]),
-    ("pixel_seed_hash", "pixel_seed_hash", KERNEL_AUX, ["paper"]),
-    ("axis_owen_scrambler", "axis_owen_scrambler", {}, ["paper"]),
-    ("axis_sobol", "axis_sobol", {}, ["paper"]),
-    ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision", "narrow_widths"]),
-    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision"]),
+    ("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", KERNEL_AUX, ["paper", "narrow_widths"],
+     BOTH),
+    ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 32}, ["paper"], BOTH),
+    ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 64}, ["paper"], BOTH),
+    ("sincos_lut", "sincos_lut", KERNEL_AUX, ["paper", "high_precision"], BOTH),
+    ("sobol", "sobol", KERNEL_AUX, ["paper"], BOTH),
+    ("nested_uniform_scramble", "nested_uniform_scramble", KERNEL_AUX, ["paper"], BOTH),
+    ("pixel_seed_hash", "pixel_seed_hash", KERNEL_AUX, ["paper"], BOTH),
+    ("axis_owen_scrambler", "axis_owen_scrambler", {}, ["paper"], BOTH),
+    ("axis_sobol", "axis_sobol", {}, ["paper"], BOTH),
+    ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision", "narrow_widths"], BOTH),
+    # the top as ECP5 synthesis builds it (its multiplies on the MULT18X18D model) on Verilator
+    # in the paper configuration, which Icarus and the environment's tests run in the
+    # inferred form
+    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision"], ("icarus",)),
+    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["high_precision"], ("verilator",)),
+    ("axis_vndf_sampler", "axis_vndf_sampler", {"MUL_SPLIT": 2}, ["paper"], ("verilator",)),
 ]
 
 
 def _cases():
     for simulator in toolchain.SIMULATORS:
-        for bench, toplevel, parameters, configs in BLOCKS:
+        for bench, toplevel, parameters, configs, simulators in BLOCKS:
+            if simulator not in simulators:
+                continue
             for config_name in configs:
                 extra = "-".join(f"{k}{v}" for k, v in parameters.items() if k != "AUX_WIDTH")
                 case_id = "-".join(filter(None, [bench, extra, config_name, simulator]))
