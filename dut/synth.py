@@ -404,9 +404,11 @@ endmodule
 def _mult_registered() -> str:
     def pins(name: str, n: int, signal: str) -> str:
         return ", ".join(f".{name}{k}({signal}[{k}])" for k in range(n))
-    return f"""module mult18_registered (input wire clk, input wire signed [17:0] a, b,
-                          output reg signed [35:0] p);
-reg signed [17:0] a_q, b_q;
+    # unsigned declarations: the primitive's SIGNEDA/B carry the signs (yowasp Yosys 0.70 exits
+    # 1 without a message, its JSON cut short, when signed registers drive the primitive's pins)
+    return f"""module mult18_registered (input wire clk, input wire [17:0] a, b,
+                          output reg [35:0] p);
+reg [17:0] a_q, b_q;
 wire [35:0] product;
 always @(posedge clk) begin a_q <= a; b_q <= b; p <= product; end
 MULT18X18D #(.REG_INPUTA_CLK("CLK0"), .REG_INPUTB_CLK("CLK0"), .REG_OUTPUT_CLK("CLK0"),
