@@ -22,6 +22,7 @@ REPORTED_TESTS = (
     "tests/test_sample_discrepancy.py::test_rtl_paper_config_excess_is_its_lut",
     "tests/test_config_sweep.py::test_sweep_table",
     "tests/test_convergence.py::test_rtl_converges_like_golden",
+    "tests/test_stability.py::test_gate_slice_finds_the_known_failures",
 )
 # pytest-xdist: a worker per core; the tests that share a module's or session's computed result
 # carry an xdist_group mark, so one worker runs them and computes it once
@@ -156,6 +157,14 @@ def bias(session: nox.Session) -> None:
     """Mean signed error of each output component over 10^7 requests, both configurations."""
     _install(session)
     session.run("python", "-m", "sampler_uvm.stats.bias", *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def stability(session: nox.Session) -> None:
+    """Stability maps of every sampling method over the full grid (stats/stability.py), recorded
+    for the report (about a minute)."""
+    _install(session, "test")
+    session.run("pytest", "tests/test_stability.py", "-m", "slow", "-s", *session.posargs)
 
 
 @nox.session(python=PYTHON)

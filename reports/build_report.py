@@ -38,6 +38,7 @@ from sampler_uvm.coverage.goals import unmet_goals  # noqa: E402
 from sampler_uvm.dut import model, synth  # noqa: E402
 from sampler_uvm.reports import coverage_html, results  # noqa: E402
 from sampler_uvm.scoreboards.scoreboard import LATENCY_FILE  # noqa: E402
+from sampler_uvm.stats import stability  # noqa: E402
 
 REPORTS_DIR = Path(__file__).resolve().parent
 CHI2_MAPS = [(0.05, 45.0), (0.5, 45.0), (0.9, 80.0)]  # grid points drawn as heat maps
@@ -50,6 +51,7 @@ PRODUCERS = {
     "config_sweep": "tests/test_config_sweep.py -k sweep_table",
     "convergence": "tests/test_convergence.py -k rtl",
     "bias": "tests/test_accuracy.py -k bias_within_target",
+    "stability": "tests/test_stability.py -k gate_slice",
     results.OUTCOMES: "the test suite (nox -s ci, or nox -s regression)",
 }
 
@@ -412,6 +414,54 @@ def bias_section(report: Report) -> None:
         report.provenance(data)
 
 
+def stability_section(report: Report) -> None:
+    """The maps of nox -s stability where that ran, else the gate's slice."""
+    report.heading("Where methods fail: stability maps")
+    data = results.read("stability_full") or report.result("stability_gate", "stability")
+    if data is None:
+        return
+    cells = pd.DataFrame(data["cells"])
+    names = list(data["methods"])
+    columns = 5
+    rows = -(-len(names) // columns)
+    alphas = sorted(cells["alpha"].unique())
+    views = sorted(cells["view_degrees"].unique())
+    for measure in stability.MEASURES:
+        fig, axes = plt.subplots(rows, columns, figsize=(3.2 * columns, 2.6 * rows),
+                                 squeeze=False, sharex=True, sharey=True)
+        for ax, name in zip(axes.flat, names, strict=False):
+            own = cells[cells["method"] == name].pivot(index="view_degrees", columns="alpha",
+                                                       values=measure)
+            values = own.reindex(index=views, columns=alphas).to_numpy(dtype=float)
+            with np.errstate(divide="ignore"):
+                shown = np.log10(np.where(values > 0, values, np.nan))
+            image = ax.imshow(shown, aspect="auto", origin="lower", cmap="magma")
+            ax.set_title(name, fontsize=8)
+            ax.set_xticks(range(len(alphas)), [f"{a:.0e}" for a in alphas], fontsize=6,
+                          rotation=90)
+            ax.set_yticks(range(len(views)), [f"{v:g}" for v in views], fontsize=6)
+            fig.colorbar(image, ax=ax)
+        for ax in list(axes.flat)[len(names):]:
+            ax.set_visible(False)
+        fig.supxlabel("alpha")
+        fig.supylabel("view angle (degrees)")
+        report.figure(f"stability_{measure}", fig,
+                      cells[["method", "alpha", "view_degrees", measure]],
+                      f"log10 of {measure} ({stability.FAILURE_RULES[measure][1]}; white: 0 "
+                      f"or not measured), {data['grid']} grid, seed {data['seed']}")
+    failures = pd.DataFrame(data["failures"])
+    report.text(f"Where each method fails ({data['grid']} grid): the failing cells of each "
+                "measure, the region they cover and the first values (the largest alpha, the "
+                "smallest view angle) at which the failure appears. Views above 90 degrees are "
+                "below the horizon, where the VNDF is not defined (the caller flips or rejects).")
+    report.table(failures)
+    report.table(pd.DataFrame(data["chi2"]))
+    report.summary.headlines.append((
+        "stability", f"{len(failures)} failure regions over {len(names)} methods "
+                     f"({data['grid']} grid)"))
+    report.provenance(data)
+
+
 def _critical_path_text(path: dict | None) -> str:
     """What binds a block's clock: from register to register, the RTL lines, logic / routing."""
     if not path:
@@ -531,7 +581,8 @@ def main() -> int:
     coverage_section(report, args.env)
     latency_section(report, args.env)
     for section in (sampling_section, chi2_section, pulled_back_section, config_sweep_section,
-                    convergence_section, bias_section, synthesis_section, mutation_section,
+                    convergence_section, bias_section, stability_section, synthesis_section,
+                    mutation_section,
                     mutant_catalogue_section):
         section(report)
     path = report.write("sampler-uvm report: " + args.run)

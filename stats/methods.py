@@ -45,6 +45,7 @@ class Method:
     mapping: str  # the (u0, u1) -> m map it computes: a key of REFERENCE_PDFS
     arithmetic: str  # "float32", "float64", or the fixed-point configuration's name
     sample: Sampler
+    claims_pdf: bool = True  # False: its pdf is NaN (the hardware returns directions only)
 
 
 # each mapping's density, in float64: what a claimed pdf is compared with
@@ -126,10 +127,7 @@ def _rtl(config: model.SamplerConfig) -> Sampler:
     def sample(u0, u1, alpha, wi):
         u0, u1, alpha, wi = _inputs(u0, u1, alpha, wi)
         m_q31 = model.ggx_vndf(*rtl_inputs(u0, u1, alpha, wi), config)
-        m = fixed_point.from_q31(m_q31)
-        # the hardware claims no density: a renderer evaluates the VNDF's at the m it returns
-        with np.errstate(all="ignore"):
-            return m, golden.vndf_pdf(m, alpha, wi)
+        return fixed_point.from_q31(m_q31), np.full(len(u0), np.nan)
     return sample
 
 
@@ -139,7 +137,8 @@ RTL_CONFIGS = {"paper": model.PAPER_CONFIG, "high_precision": model.HIGH_PRECISI
 
 def all_methods() -> dict[str, Method]:
     """Every method by name: <mapping>_f32 and _f64 compiled, <mapping>_golden (numpy
-    float64), rtl_<configuration> (the bit-exact model)."""
+    float64), rtl_<configuration> (the bit-exact model, which claims no density: a renderer
+    evaluates one at the m it returns)."""
     methods = {}
     for index, mapping in enumerate(compiled_mappings()):
         for single, suffix in ((True, "f32"), (False, "f64")):
@@ -150,7 +149,8 @@ def all_methods() -> dict[str, Method]:
                                               _golden(mapping))
     for config_name, config in RTL_CONFIGS.items():
         methods[f"rtl_{config_name}"] = Method(f"rtl_{config_name}", "dupuy_benyoub2023",
-                                               f"Q1.31 {config_name}", _rtl(config))
+                                               f"Q1.31 {config_name}", _rtl(config),
+                                               claims_pdf=False)
     return methods
 
 
@@ -225,4 +225,58 @@ def reference_sample(mapping: str, u0, u1, alpha, wi) -> np.ndarray:
             except ZeroDivisionError:
                 continue
             out[i] = [float(c) for c in m]
+    return out
+
+
+def _mp_ggx_d(m: list, alpha) -> mpmath.mpf:
+    if not m[2] > 0:
+        return mpmath.mpf(0)
+    a2 = alpha * alpha
+    t = (m[0] ** 2 + m[1] ** 2) / a2 + m[2] ** 2
+    return 1 / (mpmath.pi * a2 * t * t)
+
+
+def _mp_visible_pdf(m: list, alpha, wi: list, k) -> mpmath.mpf:
+    cos_wi_m = max(mpmath.mpf(0), sum(w * c for w, c in zip(wi, m, strict=True)))
+    stretched = mpmath.sqrt((alpha * wi[0]) ** 2 + (alpha * wi[1]) ** 2 + wi[2] ** 2)
+    return 2 * cos_wi_m * _mp_ggx_d(m, alpha) / (k * wi[2] + stretched)
+
+
+def _mp_bounded_pdf(m: list, alpha, wi: list) -> mpmath.mpf:
+    """As golden.vndf_bounded_pdf: the truncated cap keeps c_z >= -k ws_z, c the cap point
+    behind the stretched normal n, c = 2 (n.ws) n - ws."""
+    k = mpmath.mpf(1)
+    if wi[2] > 0:
+        a = min(mpmath.mpf(1), max(mpmath.mpf(0), alpha))
+        s = 1 + mpmath.sqrt(wi[0] ** 2 + wi[1] ** 2)
+        k = (1 - a * a) * s * s / (s * s + a * a * wi[2] ** 2)
+    ws = _mp_normalize([alpha * wi[0], alpha * wi[1], wi[2]])
+    n = _mp_normalize([m[0] / alpha, m[1] / alpha, m[2]])
+    cos_n_ws = sum(a * b for a, b in zip(n, ws, strict=True))
+    if not (cos_n_ws > 0 and 2 * cos_n_ws * n[2] - ws[2] >= -k * ws[2]):
+        return mpmath.mpf(0)
+    return _mp_visible_pdf(m, alpha, wi, k)
+
+
+_MP_PDFS = {"walter2007": lambda m, alpha, wi: _mp_ggx_d(m, alpha) * max(mpmath.mpf(0), m[2]),
+            "heitz2018": lambda m, alpha, wi: _mp_visible_pdf(m, alpha, wi, 1),
+            "dupuy_benyoub2023": lambda m, alpha, wi: _mp_visible_pdf(m, alpha, wi, 1),
+            "eto_tokuyoshi2023": _mp_bounded_pdf}
+
+
+def reference_pdf(mapping: str, m, alpha, wi) -> np.ndarray:
+    """The mapping's density at the given half-vectors (normalised first), at
+    REFERENCE_DIGITS digits, rounded to float64: what a method's claimed pdf for its own m is
+    measured by. NaN where m is not finite or has no length. One point at a time, as
+    reference_sample."""
+    m = np.asarray(m, dtype=np.float64).reshape(-1, 3)
+    _, _, alpha, wi = _inputs(np.zeros(len(m)), np.zeros(len(m)), alpha, wi)
+    out = np.full(len(m), np.nan)
+    function = _MP_PDFS[mapping]
+    with mpmath.workdps(REFERENCE_DIGITS):
+        for i in range(len(m)):
+            if not np.isfinite(m[i]).all() or not m[i].any() or not alpha[i] > 0:
+                continue
+            out[i] = float(function(_mp_normalize([mpmath.mpf(c) for c in m[i]]),
+                                    mpmath.mpf(alpha[i]), [mpmath.mpf(c) for c in wi[i]]))
     return out
