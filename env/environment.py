@@ -158,12 +158,14 @@ class BackpressureTest(BaseTest):
 
 @pyuvm.test()
 class CornersTest(BaseTest):
-    """Directed corners; at top level also u0 and u1 aimed at the 0.5 and 0.51 boundaries and
-    both ends, through the inverted scrambling chain."""
+    """Directed corners, then the corner corpus the searches found (sequences/corpus.py); at
+    top level also u0 and u1 aimed at the 0.5 and 0.51 boundaries and both ends, through the
+    inverted scrambling chain."""
 
     async def run_sequences(self):
         level = self.config.port_level
         await library.CornerSequence("corners", 0, level).start(self.env.sequencer)
+        await library.CorpusSequence("corpus", 0, level).start(self.env.sequencer)
         if not level.u_given:
             ranges = [(0.0, 2**-20), (0.5 - 2**-10, 0.5), (0.5, 0.51), (0.51, 0.52),
                       (1 - 2**-20, 1.0)]

@@ -11,7 +11,7 @@ from pyuvm import ConfigDB, uvm_sequence
 
 from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.dut.ports import PortLevel
-from sampler_uvm.sequences import stimulus
+from sampler_uvm.sequences import corpus, stimulus
 from sampler_uvm.sequences.items import items_from_arrays
 
 _U32 = np.uint64
@@ -151,6 +151,53 @@ class UTargetedSequence(RequestSequence):
             target = _uniform_u32(rng, n, *self.u1_range)
             arrays["sample_index"] = sample_indices_for(pixel_id=pixel, u1=target)
         return arrays
+
+
+
+class CorpusSequence(RequestSequence):
+    """Directed: every request of the corner corpus (sequences/corner_corpus.json) at this
+    level (corpus_requests)."""
+
+    def make_requests(self, rng):
+        arrays = corpus_requests(self.level)
+        self.count = len(arrays["alpha"])
+        return arrays
+
+
+def corpus_requests(level_u_given: bool | PortLevel,
+                    entries: dict[str, list[dict]] | None = None) -> dict[str, np.ndarray]:
+    """The corpus as request arrays. For the GGX core (u given): its own entries, and the top
+    entries' (u0, u1) from the model's scrambled Sobol. For the top: its own entries, and each
+    GGX entry twice, at pixel 0 with the sample index that gives its u0 and the one that gives
+    its u1 (one index cannot give both), with its alpha and view."""
+    u_given = level_u_given.u_given if isinstance(level_u_given, PortLevel) else level_u_given
+    column = _corpus_column
+    data = entries if entries is not None else corpus.load()
+    ggx, top = data["ggx"], data["top"]
+
+    index = column(top, "sample_index", _U32)
+    pixel = column(top, "pixel_id", _U32)
+    if u_given:
+        top_u0, top_u1 = model.scrambled_sobol(index, pixel)
+        return {"u0": np.concatenate([column(ggx, "u0_u32", _U32), top_u0.astype(_U32)]),
+                "u1": np.concatenate([column(ggx, "u1_u32", _U32), top_u1.astype(_U32)]),
+                "alpha": np.concatenate([column(ggx, "alpha_q31", np.int64),
+                                         column(top, "alpha_q31", np.int64)]),
+                "wi": np.concatenate([column(ggx, "wi_q31", np.int64),
+                                      column(top, "wi_q31", np.int64)])}
+    pixel_zero = np.zeros(len(ggx), dtype=_U32)
+    by_u0 = sample_indices_for(u0=column(ggx, "u0_u32", _U32), pixel_id=pixel_zero)
+    by_u1 = sample_indices_for(pixel_id=pixel_zero, u1=column(ggx, "u1_u32", _U32))
+    alpha = column(ggx, "alpha_q31", np.int64)
+    wi = column(ggx, "wi_q31", np.int64)
+    return {"sample_index": np.concatenate([index, by_u0, by_u1]),
+            "pixel_id": np.concatenate([pixel, pixel_zero, pixel_zero]),
+            "alpha": np.concatenate([column(top, "alpha_q31", np.int64), alpha, alpha]),
+            "wi": np.concatenate([column(top, "wi_q31", np.int64), wi, wi])}
+
+def _corpus_column(rows: list[dict], name: str, dtype) -> np.ndarray:
+    values = np.array([r[name] for r in rows], dtype=dtype)
+    return values.reshape(-1, 3) if name == "wi_q31" else values.reshape(-1)
 
 
 def sample_indices_for(u0=None, pixel_id=None, u1=None) -> np.ndarray:
