@@ -23,9 +23,11 @@ endfunction
 // operand and result is rounded, not truncated: truncation biases each by half an LSB, and
 // bias does not average out under Monte Carlo.
 function signed [63:0] half_up_bias(input integer drop);
-    // what round_half_up adds before its shift: a rounding by a variable shift splits into two
-    // stages, the bias (an add) and the shift (a barrel shifter), which chained bind the clock
-    half_up_bias = 64'sd1 <<< (drop - 1);
+    // what round_half_up adds before its shift, 2^(drop - 1) (0 for drop = 0): a rounding by a
+    // variable shift splits into two stages, the bias (an add) and the shift (a barrel
+    // shifter), which chained bind the clock. Decoded from drop itself and halved (a logical
+    // shift), not from drop - 1: a subtract before the decoder chains a carry into the add
+    half_up_bias = (64'sd1 <<< drop) >> 1;
 endfunction
 
 function signed [63:0] round_half_up(input signed [63:0] value, input integer drop);

@@ -147,17 +147,16 @@ pipelined_multiply #(
 
 // ---- stages 7 and 8: the stretched view v in Q1.31, rounded half up: the bias, then the shift --
 localparam integer STRETCH_CYCLE = 3 + MULTIPLY_LATENCY;  // the products
-wire [4:0] alpha_shift_q6;
-wire [6:0] stretch_shift = 7'(MUL_WIDE + MUL_NARROW - 33) + {2'd0, alpha_shift_q6};
+wire [6:0] stretch_shift_q6;  // from stretch_delay
 reg signed [63:0] v_x_biased_q7, v_y_biased_q7;
 reg [6:0] stretch_shift_q7;
 reg signed [31:0] v_x_q8, v_y_q8;
 
 always @(posedge clk) begin
     if (ce) begin
-        v_x_biased_q7 <= 64'(alpha_wi_x_q6) + half_up_bias({25'd0, stretch_shift});
-        v_y_biased_q7 <= 64'(alpha_wi_y_q6) + half_up_bias({25'd0, stretch_shift});
-        stretch_shift_q7 <= stretch_shift;
+        v_x_biased_q7 <= 64'(alpha_wi_x_q6) + half_up_bias({25'd0, stretch_shift_q6});
+        v_y_biased_q7 <= 64'(alpha_wi_y_q6) + half_up_bias({25'd0, stretch_shift_q6});
+        stretch_shift_q7 <= stretch_shift_q6;
         v_x_q8 <= 32'(v_x_biased_q7 >>> stretch_shift_q7);
         v_y_q8 <= 32'(v_y_biased_q7 >>> stretch_shift_q7);
     end
@@ -216,11 +215,15 @@ delay_line #(.WIDTH(5), .DEPTH(2)) shift_delay (
     .out_data(alpha_shift_q3)
 );
 
-delay_line #(.WIDTH(5), .DEPTH(STRETCH_CYCLE - 3)) stretch_delay (
+// the stretch's shift, added to its constant where it enters its delay line (stage 3): the
+// stage of the bias then holds the decoder and one add
+wire [6:0] stretch_shift_q3 = 7'(MUL_WIDE + MUL_NARROW - 33) + {2'd0, alpha_shift_q3};
+
+delay_line #(.WIDTH(7), .DEPTH(STRETCH_CYCLE - 3)) stretch_delay (
     .clk(clk),
     .ce(ce),
-    .in_data(alpha_shift_q3),
-    .out_data(alpha_shift_q6)
+    .in_data(stretch_shift_q3),
+    .out_data(stretch_shift_q6)
 );
 
 delay_line #(.WIDTH(32), .DEPTH(VIEW_CYCLES - 1)) wi_z_delay (
@@ -586,9 +589,10 @@ pipelined_multiply #(
 // negative (the bias, then the shift) --------------------------------------------------------
 localparam integer UNSTRETCH_UP = 64 - MUL_WIDE - MUL_NARROW + 1;  // one more, for the rounding
 localparam integer PRODUCTS_H_CYCLE = WIDE_H_CYCLE + MULTIPLY_LATENCY;  // h10
-wire [4:0] alpha_shift_h10;
+// the shift, one more, added where it enters its delay line, as the stretch's
+wire [5:0] unstretch_down_az = {1'b0, alpha_az[ALPHA_WIDTH-1 -: 5]} + 6'd1;
+wire [5:0] unstretch_down_h10;
 wire [63:0] h_z_h10;
-wire [5:0] unstretch_down = {1'b0, alpha_shift_h10} + 6'd1;
 reg signed [63:0] g_x_biased_h11, g_y_biased_h11;
 reg [5:0] unstretch_down_h11;
 reg [63:0] h_z_h11;
@@ -597,10 +601,10 @@ reg signed [63:0] g_x_h12, g_y_h12, g_z_h12;
 always @(posedge clk) begin
     if (ce) begin
         g_x_biased_h11 <= (64'(alpha_h_x_h10) <<< UNSTRETCH_UP)
-                         + half_up_bias({26'd0, unstretch_down});
+                         + half_up_bias({26'd0, unstretch_down_h10});
         g_y_biased_h11 <= (64'(alpha_h_y_h10) <<< UNSTRETCH_UP)
-                         + half_up_bias({26'd0, unstretch_down});
-        unstretch_down_h11 <= unstretch_down;
+                         + half_up_bias({26'd0, unstretch_down_h10});
+        unstretch_down_h11 <= unstretch_down_h10;
         h_z_h11 <= h_z_h10;
         g_x_h12 <= g_x_biased_h11 >>> unstretch_down_h11;
         g_y_h12 <= g_y_biased_h11 >>> unstretch_down_h11;
@@ -627,11 +631,11 @@ delay_line #(.WIDTH(MUL_NARROW - 1), .DEPTH(WIDE_H_CYCLE)) alpha_mantissa_delay 
     .out_data(alpha_mant_h7)
 );
 
-delay_line #(.WIDTH(5 + 64), .DEPTH(PRODUCTS_H_CYCLE)) unstretch_delay (
+delay_line #(.WIDTH(6 + 64), .DEPTH(PRODUCTS_H_CYCLE)) unstretch_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({alpha_az[ALPHA_WIDTH-1 -: 5], h_z_az}),
-    .out_data({alpha_shift_h10, h_z_h10})
+    .in_data({unstretch_down_az, h_z_az}),
+    .out_data({unstretch_down_h10, h_z_h10})
 );
 
 delay_line #(.WIDTH(AUX_WIDTH + 1), .DEPTH(ggx_half_vector_cycles())) flags_delay (
