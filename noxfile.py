@@ -23,6 +23,7 @@ REPORTED_TESTS = (
     "tests/test_config_sweep.py::test_sweep_table",
     "tests/test_convergence.py::test_rtl_converges_like_golden",
     "tests/test_stability.py::test_gate_slice_finds_the_known_failures",
+    "tests/test_scrambles.py::test_scrambles_keep_the_net_and_converge_like_owen",
 )
 # pytest-xdist: a worker per core; the tests that share a module's or session's computed result
 # carry an xdist_group mark, so one worker runs them and computes it once
@@ -161,10 +162,11 @@ def bias(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def stability(session: nox.Session) -> None:
-    """Stability maps of every sampling method over the full grid (stats/stability.py), recorded
-    for the report (about a minute)."""
+    """Stability maps of every sampling method over the full grid (stats/stability.py) and the
+    scrambles compared to N = 2^18 (stats/scrambles.py), recorded for the report (a minute)."""
     _install(session, "test")
-    session.run("pytest", "tests/test_stability.py", "-m", "slow", "-s", *session.posargs)
+    session.run("pytest", "tests/test_stability.py", "tests/test_scrambles.py", "-m", "slow",
+                "-s", *session.posargs)
 
 
 @nox.session(python=PYTHON)
