@@ -22,6 +22,9 @@ COS_CELLS = 128
 CELL_AREA = (2 * np.pi / PHI_CELLS) * (2.0 / COS_CELLS)  # steradians: the cells preserve area
 POOL_MINIMUM = 5.0
 GAUSS_NODES = 4  # per cell and axis
+# the bounded VNDF's density jumps to 0 at its cut, inside the cells it crosses: 4 nodes leave
+# 0.4% of the mass there (alpha 1 at normal incidence), 16 nodes 0.1%
+BOUNDED_GAUSS_NODES = 16
 
 
 @dataclass
@@ -48,9 +51,15 @@ def to_hemisphere(m: np.ndarray, alpha: float) -> np.ndarray:
     return n / np.linalg.norm(n, axis=1, keepdims=True)
 
 
-def hemisphere_pdf(n: np.ndarray, ws: np.ndarray) -> np.ndarray:
-    """p(n) = 2 max(0, ws.n) / (pi (1 + ws_z)) on n_z > 0, 0 below; integrates to 1."""
-    return np.where(n[..., 2] > 0, 2.0 * np.maximum(0.0, n @ ws) / (np.pi * (1.0 + ws[2])), 0.0)
+def hemisphere_pdf(n: np.ndarray, ws: np.ndarray, lower_scale: float = 1.0) -> np.ndarray:
+    """p(n) = 2 max(0, ws.n) / (pi (1 + ws_z)) on n_z > 0, 0 below; integrates to 1. With
+    lower_scale k < 1, the bounded VNDF's (Eto & Tokuyoshi 2023): the cap cut at z = -k ws_z,
+    p(n) = 2 max(0, ws.n) / (pi (1 + k ws_z)) where the cap point behind n, c = 2 (n.ws) n -
+    ws, has c_z >= -k ws_z, 0 elsewhere (for k = 1 that is n_z > 0 again)."""
+    cos_n_ws = n @ ws
+    inside = (n[..., 2] > 0) & (2.0 * cos_n_ws * n[..., 2] - ws[2] >= -lower_scale * ws[2])
+    return np.where(inside, 2.0 * np.maximum(0.0, cos_n_ws) / (np.pi * (1.0 + lower_scale * ws[2])),
+                    0.0)
 
 
 def histogram(n: np.ndarray) -> np.ndarray:
@@ -76,7 +85,7 @@ def cell_points(nodes: np.ndarray) -> np.ndarray:
         cos[:, None, :, None] + 0 * phi[None, :, None, :]), axis=-1)
 
 
-def cell_integrals(ws: np.ndarray, gauss_nodes: int = GAUSS_NODES
+def cell_integrals(ws: np.ndarray, gauss_nodes: int = GAUSS_NODES, lower_scale: float = 1.0
                    ) -> tuple[np.ndarray, np.ndarray]:
     """(integral of p over each (cos theta, phi) cell by gauss_nodes^2-point Gauss-Legendre,
     and the cells where p is zero throughout: below the horizon, or behind the terminator with
@@ -87,7 +96,7 @@ def cell_integrals(ws: np.ndarray, gauss_nodes: int = GAUSS_NODES
     nodes, node_weights = np.polynomial.legendre.leggauss(gauss_nodes)
     n = cell_points((1 + nodes) / 2)
     weights = node_weights[:, None] * node_weights[None, :] / 4 * CELL_AREA
-    integrals = np.sum(hemisphere_pdf(n, ws) * weights, axis=(2, 3))
+    integrals = np.sum(hemisphere_pdf(n, ws, lower_scale) * weights, axis=(2, 3))
     # ws.n is linear in n; on a 9 x 9 grid over each cell it cannot rise by more than ~1e-4
     # between grid points, so a maximum below -0.01 means the whole cell is behind it
     grid = cell_points(np.linspace(0.0, 1.0, 9))
@@ -96,16 +105,20 @@ def cell_integrals(ws: np.ndarray, gauss_nodes: int = GAUSS_NODES
     return integrals, below_horizon | behind
 
 
-def chi2_test(m: np.ndarray, alpha: float, wi: np.ndarray) -> Chi2Result:
-    """Chi-square test of half-vectors m (N, 3, floats) sampled for one (alpha, wi)."""
-    return chi2_of_counts(histogram(to_hemisphere(m, alpha)), alpha, wi)
+def chi2_test(m: np.ndarray, alpha: float, wi: np.ndarray, lower_scale: float = 1.0
+              ) -> Chi2Result:
+    """Chi-square test of half-vectors m (N, 3, floats) sampled for one (alpha, wi); with
+    lower_scale k < 1 against the bounded VNDF cut at k (hemisphere_pdf)."""
+    return chi2_of_counts(histogram(to_hemisphere(m, alpha)), alpha, wi, lower_scale)
 
 
-def chi2_of_counts(observed: np.ndarray, alpha: float, wi: np.ndarray) -> Chi2Result:
+def chi2_of_counts(observed: np.ndarray, alpha: float, wi: np.ndarray,
+                   lower_scale: float = 1.0) -> Chi2Result:
     """The test of a histogram (COS_CELLS, PHI_CELLS) of samples for one (alpha, wi): the sum
     of the histograms of a run's shards tests the whole run."""
     ws = stretched_view(alpha, np.asarray(wi, dtype=np.float64))
-    integrals, zero = cell_integrals(ws)
+    nodes = GAUSS_NODES if lower_scale >= 1.0 else BOUNDED_GAUSS_NODES
+    integrals, zero = cell_integrals(ws, nodes, lower_scale)
     expected = integrals * int(observed.sum())
     zero_hits = int(observed[zero].sum())
     order = np.argsort(expected[~zero], kind="stable")

@@ -16,7 +16,7 @@ position: no symmetry hides an error); its points are every pair of the u edges 
   method's own m (50 digits, methods.reference_pdf), where that density is positive (the
   model of the RTL claims no pdf: its zero_pdf and pdf are NaN, not measured);
 and on a coarser grid the chi-square p-value (stats/chi2_vndf.py, the stretched-frame test) of
-N random samples against the mapping's own density.
+N random samples against the mapping's own density (the bounded one's cut at its k).
 
 A cell fails a measure by FAILURE_RULES; failure_table says, per method and measure, the
 region of the failing cells and the first values (the largest alpha, the smallest view angle)
@@ -136,34 +136,30 @@ def measure_cell(method: methods.Method, sampled: tuple[np.ndarray, np.ndarray],
     return measures
 
 
-def _chi2_hemisphere_view(mapping: str, alpha: float, wi: np.ndarray) -> np.ndarray | None:
-    """The stretched view whose VNDF hemisphere density the mapping's samples follow: walter2007's
-    D(m) cos theta_m is the VNDF at normal incidence; the bounded mapping has no such density
-    (its truncated cap), so it has no chi-square here."""
+def _chi2_density(mapping: str, alpha: float, wi: np.ndarray) -> tuple[np.ndarray, float]:
+    """(the view, the cut k) of the stretched-frame VNDF density the mapping's samples follow
+    (chi2_vndf.hemisphere_pdf): walter2007's D(m) cos theta_m is the VNDF at normal incidence;
+    the bounded mapping's is the VNDF's cut at k (golden's bounded k); the others the VNDF."""
     if mapping == "walter2007":
-        return np.array([0.0, 0.0, 1.0])
+        return np.array([0.0, 0.0, 1.0]), 1.0
     if mapping == "eto_tokuyoshi2023":
-        return None
-    return wi
+        return wi, float(golden._bounded_k(np.array([alpha]), wi[None, :])[0])
+    return wi, 1.0
 
 
 def chi2_cells(grid: Grid, every: dict[str, methods.Method], seed: int) -> list[dict]:
     rows = []
+    cells = [(alpha, theta) for alpha in grid.chi2_alphas for theta in grid.chi2_views_degrees]
+    significance = chi2_vndf.sidak(FAILURE_RULES["chi2"][0], len(cells))
     for name, method in every.items():
-        hemisphere_views = [(alpha, theta, _chi2_hemisphere_view(method.mapping, alpha,
-                                                                 view(theta)))
-                            for alpha in grid.chi2_alphas for theta in grid.chi2_views_degrees]
-        tested = [cell for cell in hemisphere_views if cell[2] is not None]
-        significance = chi2_vndf.sidak(FAILURE_RULES["chi2"][0], max(len(tested), 1))
-        for index, (alpha, theta, hemisphere_view) in enumerate(hemisphere_views):
-            if hemisphere_view is None:
-                continue
+        for index, (alpha, theta) in enumerate(cells):
+            hemisphere_view, lower_scale = _chi2_density(method.mapping, alpha, view(theta))
             rng = np.random.default_rng([seed, index])
             u0, u1 = rng.random(grid.chi2_samples), rng.random(grid.chi2_samples)
             wi = np.broadcast_to(view(theta), (grid.chi2_samples, 3))
             m, _ = method.sample(u0, u1, np.full(grid.chi2_samples, alpha), wi)
             finite = np.isfinite(m).all(axis=1)
-            result = chi2_vndf.chi2_test(m[finite], alpha, hemisphere_view)
+            result = chi2_vndf.chi2_test(m[finite], alpha, hemisphere_view, lower_scale)
             rows.append({"method": name, "alpha": alpha, "view_degrees": theta,
                          "samples": grid.chi2_samples, "p_value": result.p_value,
                          "zero_cell_hits": result.zero_cell_hits,

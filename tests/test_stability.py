@@ -8,8 +8,12 @@ import dataclasses
 
 import numpy as np
 import pytest
+from hypothesis import given, seed, settings, target
+from hypothesis import strategies as st
 
-from sampler_uvm.stats import methods, stability
+from sampler_uvm.dut import fixed_point
+from sampler_uvm.sequences import corpus
+from sampler_uvm.stats import golden, methods, stability
 
 
 def _cells(maps: dict, method: str) -> list[dict]:
@@ -75,6 +79,51 @@ def test_the_failure_table_flags_an_injected_fault(sampler_seed):
     angle = _failing(maps, "faulty", "angle")
     assert nan is not None and nan["cells"] == f"{len(maps['cells'])} of {len(maps['cells'])}"
     assert angle is not None and angle["first_alpha"] == 1e-4, maps["failures"]
+
+
+# u at the edges of the maps and anywhere, alpha over the maps' range, views above the horizon
+U = st.one_of(st.sampled_from(stability.U_EDGES), st.floats(0.0, 1.0, exclude_max=True))
+FAILURE_SEARCH = {"u0": U, "u1": U, "alpha": st.floats(1e-4, 1.0),
+                  "theta_degrees": st.floats(0.0, 89.99)}
+# float32 directions: a few ulps of 2^-24 per step, below 1e-6 rad where nothing goes wrong
+FLOAT32_FAILURE_RAD = 1e-5
+
+
+@pytest.mark.parametrize("mapping", list(methods.REFERENCE_PDFS))
+def test_search_finds_where_float32_fails(mapping, sampler_seed, request):
+    """hypothesis, steered towards the largest angle between the float32 method and its float64
+    one, must find a failure (an angle over 1e-5 rad, or no answer); the worst request goes to
+    the corner corpus as the RTL would receive it, so the RTL is replayed there too."""
+    every = methods.all_methods()
+    single, double = every[f"{mapping}_f32"], every[f"{mapping}_f64"]
+    worst: dict = {"angle": -1.0}
+
+    @seed(sampler_seed)
+    @settings(max_examples=400, deadline=None, database=None)
+    @given(**FAILURE_SEARCH)
+    def search(u0, u1, alpha, theta_degrees):
+        wi = fixed_point.direction(np.radians(theta_degrees), np.radians(30.0))[None, :]
+        m32, _ = single.sample([u0], [u1], [alpha], wi)
+        m64, _ = double.sample([u0], [u1], [alpha], wi)
+        with np.errstate(invalid="ignore"):
+            angle = float(golden.angle_between(m32, m64)[0])
+        angle = np.pi if not np.isfinite(angle) else angle  # no answer: the worst there is
+        target(np.log10(max(angle, 1e-18)), label="log10 angle, float32 to float64")
+        if angle > worst["angle"]:
+            worst.update(angle=angle, at=(u0, u1, alpha, wi[0]))
+
+    search()
+    u0, u1, alpha, wi = worst["at"]
+    u0_u32, u1_u32, alpha_q31, wi_q31 = methods.rtl_inputs([u0], [u1], [alpha], wi[None, :])
+    corpus.add("ggx", [{"u0_u32": u0_u32[0], "u1_u32": u1_u32[0], "alpha_q31": alpha_q31[0],
+                        "wi_q31": wi_q31[0].tolist()}],
+               f"{request.node.nodeid} --sampler-seed {sampler_seed}",
+               f"{mapping} float32: largest angle to float64 found, {worst['angle']:.3g} rad at "
+               f"u0 {u0!r}, u1 {u1!r}, alpha {alpha!r}")
+    assert worst["angle"] > FLOAT32_FAILURE_RAD, (
+        f"{mapping}: the search expected a float32 failure over {FLOAT32_FAILURE_RAD} rad, found "
+        f"at most {worst['angle']:.3g} at {worst['at']}; reproduce: python -m pytest "
+        f"tests/test_stability.py -k {mapping} --sampler-seed {sampler_seed}")
 
 
 @pytest.mark.slow
