@@ -450,13 +450,35 @@ def stability_section(report: Report) -> None:
                       cells[["method", "alpha", "view_degrees", measure]],
                       f"log10 of {measure} ({stability.FAILURE_RULES[measure][1]}; white: 0 "
                       f"or not measured), {data['grid']} grid, seed {data['seed']}")
+    chi2 = pd.DataFrame(data["chi2"])
+    chi2_alphas = sorted(chi2["alpha"].unique())
+    chi2_views = sorted(chi2["view_degrees"].unique())
+    fig, axes = plt.subplots(rows, columns, figsize=(3.2 * columns, 2.6 * rows), squeeze=False,
+                             sharex=True, sharey=True)
+    for ax, name in zip(axes.flat, names, strict=False):
+        own = chi2[chi2["method"] == name].pivot(index="view_degrees", columns="alpha",
+                                                 values="p_value")
+        values = own.reindex(index=chi2_views, columns=chi2_alphas).to_numpy(dtype=float)
+        with np.errstate(divide="ignore"):
+            image = ax.imshow(np.log10(values), aspect="auto", origin="lower", cmap="viridis",
+                              vmin=-6, vmax=0)
+        ax.set_title(name, fontsize=8)
+        ax.set_xticks(range(len(chi2_alphas)), [f"{a:g}" for a in chi2_alphas], fontsize=6)
+        ax.set_yticks(range(len(chi2_views)), [f"{v:g}" for v in chi2_views], fontsize=6)
+        fig.colorbar(image, ax=ax)
+    for ax in list(axes.flat)[len(names):]:
+        ax.set_visible(False)
+    fig.supxlabel("alpha")
+    fig.supylabel("view angle (degrees)")
+    report.figure("stability_chi2", fig, chi2,
+                  f"log10 of the chi-square p-value of {int(chi2['samples'].iloc[0])} samples "
+                  "against each mapping's own density (clipped at -6)")
     failures = pd.DataFrame(data["failures"])
     report.text(f"Where each method fails ({data['grid']} grid): the failing cells of each "
                 "measure, the region they cover and the first values (the largest alpha, the "
                 "smallest view angle) at which the failure appears. Views above 90 degrees are "
                 "below the horizon, where the VNDF is not defined (the caller flips or rejects).")
     report.table(failures)
-    report.table(pd.DataFrame(data["chi2"]))
     report.summary.headlines.append((
         "stability", f"{len(failures)} failure regions over {len(names)} methods "
                      f"({data['grid']} grid)"))
