@@ -525,6 +525,32 @@ def scrambles_section(report: Report) -> None:
     report.provenance(data)
 
 
+def samplers_section(report: Report) -> None:
+    """nox -s bench's samplers benchmark, where it ran on this machine (not part of the gate)."""
+    data = results.read("samplers_bench")
+    if data is None:
+        return
+    report.heading("Software beside hardware: samples/s against accuracy")
+    table = pd.DataFrame(data["rows"])
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for row in data["rows"]:
+        accuracy, rate = row["angle_p999"], row["samples_per_s"]
+        if not (np.isfinite(accuracy) and np.isfinite(rate)) or accuracy <= 0:
+            continue
+        ax.scatter(accuracy, rate)
+        ax.annotate(row["method"], (accuracy, rate), fontsize=7)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("angle error, 99.9th percentile (rad), against its mapping's float64 golden")
+    ax.set_ylabel("samples/s (median of interleaved repeats)")
+    report.figure("samplers", fig, table,
+                  "every sampler on this machine (rows without a finite figure are in the table "
+                  "only: float64 against itself, Mitsuba's mapping without a golden, FPGA rows "
+                  "without a committed Fmax)")
+    report.table(table)
+    report.provenance(data)
+
+
 def _critical_path_text(path: dict | None) -> str:
     """What binds a block's clock: from register to register, the RTL lines, logic / routing."""
     if not path:
@@ -645,7 +671,7 @@ def main() -> int:
     latency_section(report, args.env)
     for section in (sampling_section, chi2_section, pulled_back_section, config_sweep_section,
                     convergence_section, bias_section, stability_section, scrambles_section,
-                    synthesis_section, mutation_section,
+                    samplers_section, synthesis_section, mutation_section,
                     mutant_catalogue_section):
         section(report)
     path = report.write("sampler-uvm report: " + args.run)

@@ -1,0 +1,182 @@
+"""Software beside hardware: samples per second and accuracy of every way this project can draw
+GGX visible normals, measured side by side on this machine in one run.
+
+    python -m sampler_uvm.benches.bench_samplers [--count N] [--repeats R] [--seed S]
+
+The same requests for all (random pixels and sample indices, log-uniform alpha 0.01-1, views 0-89
+degrees): u0, u1 from the model's scrambled Sobol, given to the software samplers as floats and
+to the hardware as the requests themselves. Each row's accuracy is measured against the float64
+golden of its own mapping (caps or Heitz 2018; Mitsuba's, Heitz & d'Eon 2014, has none here, so
+its claimed pdf is checked against the VNDF instead): the angle error's median, 99.9th
+percentile and maximum, and the mean signed error of each component with its 99% interval
+(its bias). Rates are the median over interleaved repeats (every method once per round), with
+their spread (min-max), and their ratio to the numpy float64 golden, the software a renderer
+author would write first. The FPGA rows are the committed synthesis figures (nox -s synth):
+Fmax times one sample per clock, with the bit-exact model's accuracy (the RTL equals it bit for
+bit).
+
+Mitsuba 3 (the `mitsuba` wheel, extra "software"): its llvm variants stop in this machine's
+libLLVM 15 ("Cannot select fmaximum") and libLLVM 14 is too old for Dr.Jit, so the fastest
+variant that runs here is scalar_rgb, one Python call per sample.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from collections.abc import Callable
+
+import numpy as np
+from scipy.stats import norm
+
+from sampler_uvm.dut import batch, fixed_point, model, synth
+from sampler_uvm.reports import results
+from sampler_uvm.sequences import stimulus
+from sampler_uvm.stats import golden, methods
+
+MITSUBA_SHARE = 16  # Mitsuba's scalar variant samples this share of the requests (one call each)
+Z99 = float(norm.ppf(0.995))
+
+
+def mitsuba_sampler() -> tuple[Callable | None, str]:
+    """(sample(u0, u1, alpha, wi) -> (m, pdf), mapping it matches) or (None, why not)."""
+    try:
+        import mitsuba as mi  # noqa: PLC0415  (optional: the "software" extra)
+    except ImportError:
+        return None, "not installed (pip install '.[software]')"
+    mi.set_variant("scalar_rgb")
+
+    def sample(u0, u1, alpha, wi):
+        m = np.empty((len(u0), 3))
+        pdf = np.empty(len(u0))
+        for i in range(len(u0)):  # scalar_rgb: one call per sample (see the module docstring)
+            distribution = mi.MicrofacetDistribution(mi.MicrofacetType.GGX, float(alpha[i]),
+                                                     True)
+            normal, density = distribution.sample(mi.Vector3f(*wi[i]),
+                                                  mi.Point2f(float(u0[i]), float(u1[i])))
+            m[i] = [normal[0], normal[1], normal[2]]
+            pdf[i] = density
+        return m, pdf
+
+    return sample, "scalar_rgb"
+
+
+def accuracy(m: np.ndarray, reference: np.ndarray) -> dict[str, float]:
+    with np.errstate(invalid="ignore"):
+        angle = golden.angle_between(m, reference)
+    finite = np.isfinite(angle)
+    error = (m - reference)[finite]
+    half_width = Z99 * error.std(axis=0, ddof=1) / np.sqrt(len(error))
+    reach = np.abs(error.mean(axis=0)) + half_width
+    return {"angle_median": float(np.median(angle[finite])),
+            "angle_p999": float(np.quantile(angle[finite], 0.999)),
+            "angle_max": float(angle[finite].max()), "no_answer": int((~finite).sum()),
+            "bias_reach": float(reach.max())}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--count", type=int, default=1 << 18)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--seed", type=int, default=1)
+    args = parser.parse_args()
+    command = (f"python -m sampler_uvm.benches.bench_samplers --count {args.count} --repeats "
+               f"{args.repeats} --seed {args.seed}")
+    print(f"seed {args.seed}, {args.count} requests, {args.repeats} interleaved repeats; "
+          f"reproduce: {command}", flush=True)
+    requests = stimulus.sampler_requests(np.random.default_rng(args.seed), args.count)
+    requests["alpha"] = fixed_point.q31(10 ** np.random.default_rng(args.seed).uniform(
+        -2, 0, args.count))
+    rng = np.random.default_rng(args.seed + 1)
+    requests["wi"] = fixed_point.q31(fixed_point.direction(
+        np.radians(rng.uniform(0, 89, args.count)), rng.uniform(0, 2 * np.pi, args.count)))
+    u0_u32, u1_u32 = model.scrambled_sobol(requests["sample_index"], requests["pixel_id"])
+    u0, u1 = fixed_point.from_u32(u0_u32), fixed_point.from_u32(u1_u32)
+    alpha, wi = fixed_point.from_q31(requests["alpha"]), fixed_point.from_q31(requests["wi"])
+    references = {mapping: methods.GOLDEN_SAMPLERS[mapping](u0, u1, alpha, wi)
+                  for mapping in ("dupuy_benyoub2023", "heitz2018")}
+    every = methods.all_methods()
+
+    def software(name: str) -> Callable[[], np.ndarray]:
+        return lambda: every[name].sample(u0, u1, alpha, wi)[0]
+
+    def hardware(runner: Callable, config: model.SamplerConfig) -> Callable[[], np.ndarray]:
+        return lambda: fixed_point.from_q31(runner(requests["sample_index"],
+                                                   requests["pixel_id"], requests["alpha"],
+                                                   requests["wi"], config)[0])
+
+    # (name, mapping, run() -> m as float64, requests it takes)
+    rows: list[tuple[str, str, Callable[[], np.ndarray], int]] = [
+        (label, every[name].mapping, software(name), args.count) for label, name in (
+            ("C++ float32 caps", "dupuy_benyoub2023_f32"),
+            ("C++ float32 Heitz 2018", "heitz2018_f32"),
+            ("C++ float64 caps", "dupuy_benyoub2023_f64"),
+            ("C++ float64 Heitz 2018", "heitz2018_f64"),
+            ("numpy float64 caps (golden)", "dupuy_benyoub2023_golden"))]
+    for config_name, config in model.CONFIGS.items():
+        rows.append((f"bit-exact model {config_name}", "dupuy_benyoub2023",
+                     hardware(model.sample, config), args.count))
+        rows.append((f"Verilated batch runner {config_name}", "dupuy_benyoub2023",
+                     hardware(batch.run_batch, config), args.count))
+    mitsuba, variant = mitsuba_sampler()
+    share = args.count // MITSUBA_SHARE
+    if mitsuba is not None:
+        # Mitsuba warps u by Heitz & d'Eon's 2014 slope sampling, a mapping with no float64
+        # golden here: its accuracy is its claimed pdf against the VNDF at the m it returns
+        m_probe, pdf_probe = mitsuba(u0[:share], u1[:share], alpha[:share], wi[:share])
+        consistency = np.abs(pdf_probe / golden.vndf_pdf(m_probe, alpha[:share], wi[:share]) - 1)
+        print(f"Mitsuba 3 {variant}: claimed pdf against the VNDF at its own m, median relative "
+              f"error {np.median(consistency):.2e}, max {consistency.max():.2e}", flush=True)
+        rows.append((f"Mitsuba 3 {variant}", "heitz_deon2014",
+                     lambda: mitsuba(u0[:share], u1[:share], alpha[:share], wi[:share])[0],
+                     share))
+    else:
+        print(f"Mitsuba 3: {variant}; its row is missing", flush=True)
+    for _, _, run, _ in rows:  # the first call builds and loads what each needs
+        run()
+    seconds: dict[str, list[float]] = {label: [] for label, *_ in rows}
+    outputs: dict[str, np.ndarray] = {}
+    for repeat in range(args.repeats):
+        for label, _, run, _ in rows:
+            start = time.perf_counter()
+            outputs[label] = run()
+            seconds[label].append(time.perf_counter() - start)
+        print(f"  round {repeat + 1} of {args.repeats}", flush=True)
+    table: list[dict] = []
+    for label, mapping, _, count in rows:
+        rates = [count / s for s in seconds[label]]
+        measured = (accuracy(outputs[label], references[mapping][:count])
+                    if mapping in references else dict.fromkeys(
+                        ("angle_median", "angle_p999", "angle_max", "bias_reach"), float("nan")))
+        table.append({"method": label, "mapping": mapping,
+                      "samples_per_s": statistics.median(rates), "rate_min": min(rates),
+                      "rate_max": max(rates), "requests": count, **measured})
+    committed = synth.load_table()
+    for config_name in model.CONFIGS:
+        name = f"axis_vndf_sampler_{config_name}"
+        row = committed.get(name) or {}
+        fresh = row.get("key") == next(b for b in synth._blocks() if b.name == name).cache_key()
+        fmax = row.get("fmax_mhz") if fresh else None
+        model_row = next(r for r in table if r["method"] == f"bit-exact model {config_name}")
+        table.append({**model_row, "method": f"FPGA {config_name} (ECP5 speed 6)",
+                      "samples_per_s": float(fmax) * 1e6 if fmax else float("nan"),
+                      "rate_min": float("nan"), "rate_max": float("nan"),
+                      "fmax_mhz": fmax if fmax else "no committed figure for this RTL"})
+    baseline = next(r["samples_per_s"] for r in table if "golden" in r["method"])
+    print(f"\n{'method':38s} {'samples/s':>10s} {'spread':>21s} {'vs golden':>9s} "
+          f"{'angle p50':>9s} {'p99.9':>9s} {'max':>9s} {'bias':>9s}")
+    for r in table:
+        print(f"{r['method']:38s} {r['samples_per_s']:10.3e} [{r['rate_min']:9.3e}, "
+              f"{r['rate_max']:9.3e}] {r['samples_per_s'] / baseline:9.3f} "
+              f"{r['angle_median']:9.2e} {r['angle_p999']:9.2e} {r['angle_max']:9.2e} "
+              f"{r['bias_reach']:9.2e}")
+    path = results.write("samplers_bench", {"test": "nox -s bench", "seed": args.seed,
+                                            "reproduce": command, "rows": table,
+                                            "repeats": args.repeats})
+    print(f"recorded for the report: {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
