@@ -1,6 +1,7 @@
 // pipelined_multiply: out_product = in_a * in_b, exact, as A_WIDTH + B_WIDTH bits (two's
-// complement when either operand is signed), in three stages of ce: the operands, their
-// products, the sum. SPLIT chooses the multipliers the middle stage maps to.
+// complement when either operand is signed), in four stages of ce: the operands, their
+// products, the sums of each row of products, their sum. SPLIT chooses the multipliers the
+// second stage maps to.
 // - SPLIT = 0: one whole product, the form a DSP48E1 (25 x 18 signed) takes with its own input,
 //   multiplier and output registers (xc7 needs twice the DSPs for the split form).
 // - SPLIT = 1: each operand cut into 18-bit digits (the low ones unsigned, the top one carrying
@@ -12,8 +13,7 @@
 //   multiplier between them at 504 MHz); only for ECP5 synthesis, and for simulation against
 //   the sim/MULT18X18D.v model of the primitive.
 // The operand stage's only loads are the multipliers, so placement can put it beside the DSPs.
-// The third stage sums the shifted partial products. Latency MULTIPLY_LATENCY = 3 cycles of ce
-// in every form.
+// Latency MULTIPLY_LATENCY = 4 cycles of ce in every form.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -149,25 +149,44 @@ generate
     end
 endgenerate
 
-// stage 3: the partial products, sign-extended and shifted to their digits' weight, summed
-// modulo 2^PRODUCT_WIDTH (the exact product fits)
-function [PRODUCT_WIDTH-1:0] sum_partials(input [PARTIALS*PARTIAL_WIDTH-1:0] partials);
-    integer a, b;
+// stage 3: each row of partial products (one digit of in_a against every digit of in_b),
+// sign-extended and shifted to its digits' weight, summed: one add per row where in_b has two
+// digits; stage 4: the rows shifted to their weight and summed, modulo 2^PRODUCT_WIDTH (the exact
+// product fits). Two stages, not one: four partial products and their three adds in one stage,
+// fed by four DSPs apart, bound the top at 94 MHz (10.7 ns, 7.0 of them routing)
+function [PRODUCT_WIDTH-1:0] row_sum(input [PARTIALS*PARTIAL_WIDTH-1:0] partials,
+                                     input integer row);
+    integer b;
     reg signed [PARTIAL_WIDTH-1:0] partial;
     begin
-        sum_partials = {PRODUCT_WIDTH{1'b0}};
-        for (a = 0; a < A_DIGITS; a = a + 1)
-            for (b = 0; b < B_DIGITS; b = b + 1) begin
-                partial = partials[(a * B_DIGITS + b) * PARTIAL_WIDTH +: PARTIAL_WIDTH];
-                sum_partials = sum_partials
-                             + (PRODUCT_WIDTH'(partial) << (a * A_DIGIT_WIDTH + b * B_DIGIT_WIDTH));
-            end
+        row_sum = {PRODUCT_WIDTH{1'b0}};
+        for (b = 0; b < B_DIGITS; b = b + 1) begin
+            partial = partials[(row * B_DIGITS + b) * PARTIAL_WIDTH +: PARTIAL_WIDTH];
+            row_sum = row_sum + (PRODUCT_WIDTH'(partial) << (b * B_DIGIT_WIDTH));
+        end
     end
 endfunction
 
+reg [A_DIGITS*PRODUCT_WIDTH-1:0] rows_q3;
+
+function [PRODUCT_WIDTH-1:0] sum_rows(input [A_DIGITS*PRODUCT_WIDTH-1:0] rows);
+    integer a;
+    begin
+        sum_rows = {PRODUCT_WIDTH{1'b0}};
+        for (a = 0; a < A_DIGITS; a = a + 1)
+            sum_rows = sum_rows + (rows[a * PRODUCT_WIDTH +: PRODUCT_WIDTH]
+                                   << (a * A_DIGIT_WIDTH));
+    end
+endfunction
+
+integer row;
+
 always @(posedge clk) begin
-    if (ce)
-        out_product <= sum_partials(partials_q2);
+    if (ce) begin
+        for (row = 0; row < A_DIGITS; row = row + 1)
+            rows_q3[row * PRODUCT_WIDTH +: PRODUCT_WIDTH] <= row_sum(partials_q2, row);
+        out_product <= sum_rows(rows_q3);
+    end
 end
 
 wire unused = &{1'b0, LATENCY[0]};  // LATENCY documents the cycles for the bench
