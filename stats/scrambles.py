@@ -21,6 +21,7 @@ across randomisations.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -97,7 +98,7 @@ def _to_unit(x_u32) -> np.ndarray:
 
 # smooth integrands over [0, 1]^2 with their exact integrals
 INTEGRANDS: dict[str, tuple[Callable[[np.ndarray, np.ndarray], np.ndarray], float]] = {
-    "exp(x + y)": (lambda x, y: np.exp(x + y), (np.e - 1.0) ** 2),
+    "exp(x + y)": (lambda x, y: np.exp(x + y), (math.e - 1.0) ** 2),
     # sum over k of 1 / ((k + 1)^2 k!)
     "exp(x y)": (lambda x, y: np.exp(x * y), 1.3179021514544038),
 }
