@@ -69,8 +69,10 @@ CASES = [
     Case("RandomTest", "block", "random", "random", 2000),
     Case("CornersTest", "block", "random", "random", 0),
 ]
+# ResetStimulusTest runs on Verilator only: its traffic is 2 x LATENCY per reset situation, 435 s
+# on Icarus at LATENCY 270 (ResetDuringTrafficTest keeps a reset under traffic on Icarus)
 ICARUS_CASES = [c for c in CASES if c.level == "top" and (
-    c.test in ("SmokeTest", "ResetDuringTrafficTest", "ResetStimulusTest")
+    c.test in ("SmokeTest", "ResetDuringTrafficTest")
     or (c.test == "RandomTest" and c.source == "random"))]
 SOAK = Case("SoakTest", "top", "random", "random", 100_000)
 DEFAULT_RTL = "paper"  # the configuration of a run unless --configs says otherwise

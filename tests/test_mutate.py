@@ -41,7 +41,7 @@ def _fault_build_lines(path):
 def test_each_mutant_changes_one_site(tmp_path):
     for m in mutate.sample(toolchain.RTL_DIR, 40, seed=3):
         out = m.apply(toolchain.RTL_DIR, tmp_path / "rtl")
-        for path in toolchain.RTL_DIR.iterdir():
+        for path in (p for p in toolchain.RTL_DIR.iterdir() if p.is_file()):
             before = path.read_text().split("\n")
             after = (out / path.name).read_text().split("\n")
             changed = [i for i, (a, b) in enumerate(zip(before, after, strict=True)) if a != b]

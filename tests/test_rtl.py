@@ -21,8 +21,8 @@ KERNEL_AUX = {"AUX_WIDTH": 32}
 RTL_CONFIGS = {**CONFIGS, "narrow_widths": NARROW_WIDTHS_CONFIG}
 # Icarus, the second simulator, is there for four-state X and agreement with Verilator on the
 # same corners and seed: it runs this share of the random beats (the corners all), since it
-# simulates the top 6x slower than Verilator (230 s against 35 s at 10^4 beats)
-ICARUS_SHARE = 4
+# simulates the top 6x slower than Verilator (290 s at a quarter of 10^4 beats, LATENCY 270)
+ICARUS_SHARE = 8
 
 # (bench, toplevel, extra parameters, configurations that change it, simulators)
 BOTH = toolchain.SIMULATORS
@@ -38,13 +38,17 @@ BLOCKS = [
     ("axis_owen_scrambler", "axis_owen_scrambler", {}, ["paper"], BOTH),
     ("axis_sobol", "axis_sobol", {}, ["paper"], BOTH),
     ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision", "narrow_widths"], BOTH),
-    # the top as ECP5 synthesis builds it (its multiplies on the MULT18X18D model) on Verilator
-    # in the paper configuration, which Icarus and the environment's tests run in the
-    # inferred form
-    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision"], ("icarus",)),
-    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["high_precision"], ("verilator",)),
-    ("axis_vndf_sampler", "axis_vndf_sampler", {"MUL_SPLIT": 2}, ["paper"], ("verilator",)),
+    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision"], BOTH),
 ]
+# the top as ECP5 synthesis builds it, its multiplies on the MULT18X18D model: Verilator takes
+# 300 s to build its 120 instances of bit-wide ports, so it runs in nox -s rtl, not the gate
+# (which runs the model's own bench at three shapes)
+ECP5_TOP = ("axis_vndf_sampler", "axis_vndf_sampler", {"MUL_SPLIT": 2}, "paper", "verilator")
+
+
+def _case_id(bench, parameters, config_name, simulator) -> str:
+    extra = "-".join(f"{k}{v}" for k, v in parameters.items() if k != "AUX_WIDTH")
+    return "-".join(filter(None, [bench, extra, config_name, simulator]))
 
 
 def _cases():
@@ -53,10 +57,12 @@ def _cases():
             if simulator not in simulators:
                 continue
             for config_name in configs:
-                extra = "-".join(f"{k}{v}" for k, v in parameters.items() if k != "AUX_WIDTH")
-                case_id = "-".join(filter(None, [bench, extra, config_name, simulator]))
                 yield pytest.param(bench, toplevel, parameters, config_name, simulator,
-                                   id=case_id, marks=pytest.mark.rtl)
+                                   id=_case_id(bench, parameters, config_name, simulator),
+                                   marks=pytest.mark.rtl)
+    bench, _, parameters, config_name, simulator = ECP5_TOP
+    yield pytest.param(*ECP5_TOP, id=_case_id(bench, parameters, config_name, simulator),
+                       marks=[pytest.mark.rtl, pytest.mark.slow])
 
 
 def _run_bench(bench: str, spec: toolchain.BuildSpec, build_root: Path, sampler_seed: int,
