@@ -415,6 +415,37 @@ def bias_section(report: Report) -> None:
         report.provenance(data)
 
 
+def _method_heat_maps(cells: pd.DataFrame, names: list[str], measure: str,
+                      limits: tuple[float, float] | None = None):
+    """One panel per method: log10 of the measure over alpha (x) and view angle (y), white
+    where it is 0 or not measured; limits fix the colour scale."""
+    columns = 5
+    rows = -(-len(names) // columns)
+    alphas = sorted(cells["alpha"].unique())
+    views = sorted(cells["view_degrees"].unique())
+    fig, axes = plt.subplots(rows, columns, figsize=(3.2 * columns, 2.6 * rows), squeeze=False,
+                             sharex=True, sharey=True)
+    vmin, vmax = limits if limits else (None, None)
+    for ax, name in zip(axes.flat, names, strict=False):
+        own = cells[cells["method"] == name].pivot(index="view_degrees", columns="alpha",
+                                                   values=measure)
+        values = own.reindex(index=views, columns=alphas).to_numpy(dtype=float)
+        with np.errstate(divide="ignore"):
+            shown = np.log10(np.where(values > 0, values, np.nan))
+        image = ax.imshow(shown, aspect="auto", origin="lower", cmap="magma", vmin=vmin,
+                          vmax=vmax)
+        ax.set_title(name, fontsize=8)
+        ax.set_xticks(range(len(alphas)), [f"{a:.0e}" for a in alphas], fontsize=6,
+                      rotation=90)
+        ax.set_yticks(range(len(views)), [f"{v:g}" for v in views], fontsize=6)
+        fig.colorbar(image, ax=ax)
+    for ax in list(axes.flat)[len(names):]:
+        ax.set_visible(False)
+    fig.supxlabel("alpha")
+    fig.supylabel("view angle (degrees)")
+    return fig
+
+
 def stability_section(report: Report) -> None:
     """The maps of nox -s stability where that ran, else the gate's slice."""
     report.heading("Where methods fail: stability maps")
@@ -423,54 +454,13 @@ def stability_section(report: Report) -> None:
         return
     cells = pd.DataFrame(data["cells"])
     names = list(data["methods"])
-    columns = 5
-    rows = -(-len(names) // columns)
-    alphas = sorted(cells["alpha"].unique())
-    views = sorted(cells["view_degrees"].unique())
     for measure in stability.MEASURES:
-        fig, axes = plt.subplots(rows, columns, figsize=(3.2 * columns, 2.6 * rows),
-                                 squeeze=False, sharex=True, sharey=True)
-        for ax, name in zip(axes.flat, names, strict=False):
-            own = cells[cells["method"] == name].pivot(index="view_degrees", columns="alpha",
-                                                       values=measure)
-            values = own.reindex(index=views, columns=alphas).to_numpy(dtype=float)
-            with np.errstate(divide="ignore"):
-                shown = np.log10(np.where(values > 0, values, np.nan))
-            image = ax.imshow(shown, aspect="auto", origin="lower", cmap="magma")
-            ax.set_title(name, fontsize=8)
-            ax.set_xticks(range(len(alphas)), [f"{a:.0e}" for a in alphas], fontsize=6,
-                          rotation=90)
-            ax.set_yticks(range(len(views)), [f"{v:g}" for v in views], fontsize=6)
-            fig.colorbar(image, ax=ax)
-        for ax in list(axes.flat)[len(names):]:
-            ax.set_visible(False)
-        fig.supxlabel("alpha")
-        fig.supylabel("view angle (degrees)")
-        report.figure(f"stability_{measure}", fig,
+        report.figure(f"stability_{measure}", _method_heat_maps(cells, names, measure),
                       cells[["method", "alpha", "view_degrees", measure]],
                       f"log10 of {measure} ({stability.FAILURE_RULES[measure][1]}; white: 0 "
                       f"or not measured), {data['grid']} grid, seed {data['seed']}")
     chi2 = pd.DataFrame(data["chi2"])
-    chi2_alphas = sorted(chi2["alpha"].unique())
-    chi2_views = sorted(chi2["view_degrees"].unique())
-    fig, axes = plt.subplots(rows, columns, figsize=(3.2 * columns, 2.6 * rows), squeeze=False,
-                             sharex=True, sharey=True)
-    for ax, name in zip(axes.flat, names, strict=False):
-        own = chi2[chi2["method"] == name].pivot(index="view_degrees", columns="alpha",
-                                                 values="p_value")
-        values = own.reindex(index=chi2_views, columns=chi2_alphas).to_numpy(dtype=float)
-        with np.errstate(divide="ignore"):
-            image = ax.imshow(np.log10(values), aspect="auto", origin="lower", cmap="viridis",
-                              vmin=-6, vmax=0)
-        ax.set_title(name, fontsize=8)
-        ax.set_xticks(range(len(chi2_alphas)), [f"{a:g}" for a in chi2_alphas], fontsize=6)
-        ax.set_yticks(range(len(chi2_views)), [f"{v:g}" for v in chi2_views], fontsize=6)
-        fig.colorbar(image, ax=ax)
-    for ax in list(axes.flat)[len(names):]:
-        ax.set_visible(False)
-    fig.supxlabel("alpha")
-    fig.supylabel("view angle (degrees)")
-    report.figure("stability_chi2", fig, chi2,
+    report.figure("stability_chi2", _method_heat_maps(chi2, names, "p_value", (-6, 0)), chi2,
                   f"log10 of the chi-square p-value of {int(chi2['samples'].iloc[0])} samples "
                   "against each mapping's own density (clipped at -6)")
     failures = pd.DataFrame(data["failures"])
