@@ -24,21 +24,19 @@ RTL_CONFIGS = {**CONFIGS, "narrow_widths": NARROW_WIDTHS_CONFIG}
 # simulates the top 6x slower than Verilator (290 s at a quarter of 10^4 beats, LATENCY 270)
 ICARUS_SHARE = 8
 
-# (bench, toplevel, extra parameters, configurations that change it, simulators)
-BOTH = toolchain.SIMULATORS
+# (bench, toplevel, extra parameters, configurations that change it)
 BLOCKS = [
-    ("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", KERNEL_AUX, ["paper", "narrow_widths"],
-     BOTH),
-    ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 32}, ["paper"], BOTH),
-    ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 64}, ["paper"], BOTH),
-    ("sincos_lut", "sincos_lut", KERNEL_AUX, ["paper", "high_precision"], BOTH),
-    ("sobol", "sobol", KERNEL_AUX, ["paper"], BOTH),
-    ("nested_uniform_scramble", "nested_uniform_scramble", KERNEL_AUX, ["paper"], BOTH),
-    ("pixel_seed_hash", "pixel_seed_hash", KERNEL_AUX, ["paper"], BOTH),
-    ("axis_owen_scrambler", "axis_owen_scrambler", {}, ["paper"], BOTH),
-    ("axis_sobol", "axis_sobol", {}, ["paper"], BOTH),
-    ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision", "narrow_widths"], BOTH),
-    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision"], BOTH),
+    ("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", KERNEL_AUX, ["paper", "narrow_widths"]),
+    ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 32}, ["paper"]),
+    ("fixed_norm3", "fixed_norm3", {**KERNEL_AUX, "IN_WIDTH": 64}, ["paper"]),
+    ("sincos_lut", "sincos_lut", KERNEL_AUX, ["paper", "high_precision"]),
+    ("sobol", "sobol", KERNEL_AUX, ["paper"]),
+    ("nested_uniform_scramble", "nested_uniform_scramble", KERNEL_AUX, ["paper"]),
+    ("pixel_seed_hash", "pixel_seed_hash", KERNEL_AUX, ["paper"]),
+    ("axis_owen_scrambler", "axis_owen_scrambler", {}, ["paper"]),
+    ("axis_sobol", "axis_sobol", {}, ["paper"]),
+    ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision", "narrow_widths"]),
+    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision"]),
 ]
 # the top as ECP5 synthesis builds it, its multiplies on the MULT18X18D model: Verilator takes
 # 300 s to build its 120 instances of bit-wide ports, so it runs in nox -s rtl, not the gate
@@ -53,9 +51,7 @@ def _case_id(bench, parameters, config_name, simulator) -> str:
 
 def _cases():
     for simulator in toolchain.SIMULATORS:
-        for bench, toplevel, parameters, configs, simulators in BLOCKS:
-            if simulator not in simulators:
-                continue
+        for bench, toplevel, parameters, configs in BLOCKS:
             for config_name in configs:
                 yield pytest.param(bench, toplevel, parameters, config_name, simulator,
                                    id=_case_id(bench, parameters, config_name, simulator),
