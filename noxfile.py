@@ -189,6 +189,34 @@ def synth(session: nox.Session) -> None:
 
 
 @nox.session(python=PYTHON)
+def sweep(session: nox.Session) -> None:
+    """The configuration sweep (stats/sweep.py): cost and accuracy of every configuration, the
+    Pareto front. Long (about 10 minutes of synthesis and 2 of accuracy per configuration);
+    progress on stderr; resumable: only rows whose key changed are redone, each committed as
+    it ends (stats/sweep_table.json). -- --no-place: resources without nextpnr."""
+    _install(session, "synth")
+    session.run("python", "-m", "sampler_uvm.stats.sweep", *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def advise(session: nox.Session) -> None:
+    """The precision advisor: nox -s advise -- scenes/NAME.toml [--seed N]; without arguments,
+    every shipped scene. Each advice is recorded in stats/sweep_table.json for the report."""
+    _install(session)
+    runs = [session.posargs] if session.posargs else [
+        [str(path)] for path in sorted(Path("scenes").glob("*.toml"))]
+    for arguments in runs:
+        session.run("python", "-m", "sampler_uvm.stats.advise", *arguments)
+
+
+@nox.session(python=PYTHON)
+def record_scenes(session: nox.Session) -> None:
+    """Records the Cornell box's request histogram from Mitsuba 3 (scenes/cornell_box.toml)."""
+    _install(session, "software")
+    session.run("python", "-m", "sampler_uvm.stats.cornell_box", *session.posargs)
+
+
+@nox.session(python=PYTHON)
 def ci(session: nox.Session) -> None:
     """The gate: the lint and mypy steps, then the whole test suite except the slow sessions."""
     _install(session, "lint", "test")

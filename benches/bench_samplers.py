@@ -11,9 +11,9 @@ its claimed pdf is checked against the VNDF instead): the angle error's median, 
 percentile and maximum, and the mean signed error of each component with its 99% interval
 (its bias). Rates are the median over interleaved repeats (every method once per round), with
 their spread (min-max), and their ratio to the numpy float64 golden, the software a renderer
-author would write first. The FPGA rows are the committed synthesis figures (nox -s synth):
-Fmax times one sample per clock, with the bit-exact model's accuracy (the RTL equals it bit for
-bit).
+author would write first. The FPGA rows are the committed synthesis figures (nox -s synth for the
+tops, nox -s sweep for every configuration's ggx_vndf): Fmax times one sample per clock, with the
+bit-exact model's accuracy (the RTL equals it bit for bit).
 
 Mitsuba 3 (the `mitsuba` wheel, extra "software"): its llvm variants stop in this machine's
 libLLVM 15 ("Cannot select fmaximum") and libLLVM 14 is too old for Dr.Jit, so the fastest
@@ -33,7 +33,7 @@ from scipy.stats import norm
 from sampler_uvm.dut import batch, fixed_point, model, synth
 from sampler_uvm.reports import results
 from sampler_uvm.sequences import stimulus
-from sampler_uvm.stats import golden, methods
+from sampler_uvm.stats import golden, methods, sweep
 
 MITSUBA_SHARE = 16  # Mitsuba's scalar variant samples this share of the requests (one call each)
 Z99 = float(norm.ppf(0.995))
@@ -163,6 +163,19 @@ def main() -> int:
                       "samples_per_s": float(fmax) * 1e6 if fmax else float("nan"),
                       "rate_min": float("nan"), "rate_max": float("nan"),
                       "fmax_mhz": fmax if fmax else "no committed figure for this RTL"})
+    # every swept configuration placed by nox -s sweep: its ggx_vndf datapath's Fmax, with the
+    # bit-exact model's accuracy on these requests
+    configs = {c.name: c for c in sweep.CONFIGS}
+    for swept in sweep.rows():
+        if swept["fmax_mhz"] is None:
+            continue
+        m = fixed_point.from_q31(model.ggx_vndf(u0_u32, u1_u32, requests["alpha"], requests["wi"],
+                                                configs[swept["config"]]))
+        table.append({"method": f"FPGA {swept['config']} (ggx_vndf, ECP5 speed 6)",
+                      "mapping": "dupuy_benyoub2023", "samples_per_s": swept["fmax_mhz"] * 1e6,
+                      "rate_min": float("nan"), "rate_max": float("nan"), "requests": args.count,
+                      **accuracy(m, references["dupuy_benyoub2023"]),
+                      "fmax_mhz": swept["fmax_mhz"]})
     baseline = next(r["samples_per_s"] for r in table if "golden" in r["method"])
     print(f"\n{'method':38s} {'samples/s':>10s} {'spread':>21s} {'vs golden':>9s} "
           f"{'angle p50':>9s} {'p99.9':>9s} {'max':>9s} {'bias':>9s}")

@@ -55,6 +55,8 @@ class Block:
     toplevel: str
     parameters: dict
     config: SamplerConfig = PAPER_CONFIG
+    # nextpnr placement seeds, the Fmax their median (the configuration sweep places one)
+    seeds: tuple[int, ...] = SEEDS
 
     def has_multiplies(self) -> bool:
         return any(p.name == "pipelined_multiply.v"
@@ -83,7 +85,8 @@ class Block:
                                   **({"ecp5": self.family_parameters("ecp5")}
                                      if self.has_multiplies() else {}),
                                   "config": self.config.parameters, "flow": FLOW_VERSION,
-                                  "seeds": SEEDS, "speed": ECP5_SPEED}, sort_keys=True).encode())
+                                  "seeds": self.seeds, "speed": ECP5_SPEED},
+                                 sort_keys=True).encode())
         return digest.hexdigest()[:16]
 
 
@@ -280,7 +283,10 @@ def latency(block: Block, work: Path) -> int | None:
     return int(found.group(1))
 
 
-def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7200) -> dict:
+def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7200,
+               place: bool = True) -> dict:
+    """The block's row: its resources on both families, its LATENCY and, with place, its
+    nextpnr Fmax (the median over the block's seeds)."""
     work = out_root / block.name
     work.mkdir(parents=True, exist_ok=True)
     roms.write_roms(work, block.config.lut_bits, block.config.interp)
@@ -305,13 +311,15 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
         row[family] = summarise(_cell_counts((work / f"stat_{family}.txt").read_text()))
     row["ecp5_over"] = {k: v for k, v in row["ecp5"].items() if v > ECP5_CAPACITY.get(k, 1e18)}
     row["fmax_mhz"] = None
-    if not row["ecp5_over"]:
+    row["placed"] = place and not row["ecp5_over"]
+    if row["placed"]:
         with ThreadPoolExecutor(max_workers=jobs) as pool:
             runs = list(pool.map(lambda seed: _place_and_route(block, work, seed, timeout_s),
-                                 SEEDS))
+                                 block.seeds))
+        row["seeds"] = list(block.seeds)
         row["fmax_per_seed"] = [r["fmax_mhz"] for r in runs]
         known = [f for f in row["fmax_per_seed"] if f is not None]
-        row["fmax_mhz"] = statistics.median(known) if len(known) == len(SEEDS) else None
+        row["fmax_mhz"] = statistics.median(known) if len(known) == len(block.seeds) else None
         # the path of the median seed: what binds the clock the figure reports
         median_run = next((r for r in runs if r["fmax_mhz"] == row["fmax_mhz"]), None)
         if median_run is not None:
@@ -356,11 +364,13 @@ def _print_row(row: dict) -> None:
         over = ", ".join(f"{k} {v} > {ECP5_CAPACITY[k]} ({v / ECP5_CAPACITY[k]:.2f}x)"
                          for k, v in row["ecp5_over"].items())
         fmax = f"does not fit LFE5U-85F: {over}"
+    elif not row.get("placed", True):
+        fmax = "not placed (resources only)"
     elif row["fmax_mhz"] is None:
         fmax = f"nextpnr gave no Fmax: {row.get('nextpnr_error')}"
     else:
         fmax = (f"Fmax {row['fmax_mhz']:.1f} MHz (LFE5U-85F speed {ECP5_SPEED}, out of context;"
-                f" seeds {SEEDS}: {row['fmax_per_seed']})")
+                f" seeds {row.get('seeds', list(SEEDS))}: {row['fmax_per_seed']})")
         path = row.get("critical_path")
         if path:
             fmax += (f"\n{'':34s} critical path {path['ns']:.2f} ns ({path['logic_ns']:.2f} logic, "

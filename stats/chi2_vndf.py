@@ -66,9 +66,8 @@ def histogram(n: np.ndarray) -> np.ndarray:
     phi = np.arctan2(n[:, 1], n[:, 0])
     phi_index = np.clip(((phi + np.pi) / (2 * np.pi) * PHI_CELLS).astype(int), 0, PHI_CELLS - 1)
     cos_index = np.clip(((n[:, 2] + 1.0) / 2.0 * COS_CELLS).astype(int), 0, COS_CELLS - 1)
-    counts = np.zeros((COS_CELLS, PHI_CELLS), dtype=np.int64)
-    np.add.at(counts, (cos_index, phi_index), 1)
-    return counts
+    return np.bincount(cos_index * PHI_CELLS + phi_index, minlength=COS_CELLS * PHI_CELLS
+                       ).astype(np.int64).reshape(COS_CELLS, PHI_CELLS)
 
 
 def cell_points(nodes: np.ndarray) -> np.ndarray:

@@ -108,3 +108,44 @@ def test_failures_first_and_every_figure_with_its_numbers(recorded):
     assert "Recorded by tests/x.py::sampling (seed 1)" in page
     assert f"bias {model.PAPER_CONFIG.name}" in summary
     assert "Synthesis: cost and clock of each block" in page
+
+
+def _sweep_table() -> dict:
+    """A synthetic sweep table whose rows are current for this RTL and model: three configurations
+    with cost and accuracy, the others without."""
+    from sampler_uvm.stats import sweep
+    table: dict = {"cost": {}, "accuracy": {}}
+    for config, dsp, lut, bias_worst, n_star, spp in (
+            (sweep.CONFIGS[0], 58, 9000, 4e-5, 1 << 15, 256),
+            (model.PAPER_CONFIG, 76, 10000, 3e-6, 1 << 20, 1024),
+            (model.HIGH_PRECISION_CONFIG, 90, 11000, 1e-8, None, 1 << 16)):
+        table["cost"][config.name] = {
+            "key": sweep.cost_block(config).cache_key(), "latency": 200, "fmax_mhz": 120.0,
+            "xc7": {"DSP48E1": dsp, "LUT": lut, "FF": 1, "BRAM": 1},
+            "ecp5": {"MULT18X18D": dsp, "LUT4": lut, "DP16KD": 1}, "ecp5_over": {}}
+        table["accuracy"][config.name] = {
+            "key": sweep.accuracy_key(config, sweep.FULL), "angle_median_rad": 1e-5,
+            "angle_p999_rad": 1e-3, "angle_max_rad": 1e-2, "bias": [bias_worst / 2] * 3,
+            "bias_half_width": [bias_worst / 2] * 3, "bias_worst": bias_worst,
+            "largest_spp": spp, "n_star": n_star,
+            "golden_p_at_n_star": 0.5 if n_star else None, "n_star_believed": True}
+    return table
+
+
+def test_cost_accuracy_section_draws_the_front_and_the_budget_advice(tmp_path, monkeypatch):
+    from sampler_uvm.reports import build_report
+    from sampler_uvm.stats import sweep
+    path = tmp_path / "sweep_table.json"
+    path.write_text(json.dumps(_sweep_table()))
+    monkeypatch.setattr(sweep, "TABLE_FILE", path)
+    report = build_report.Report(tmp_path / "report")
+    build_report.cost_accuracy_section(report)
+    page = "".join(report.sections)
+    assert 'alt="cost_accuracy"' in page and 'alt="throughput_per_dsp"' in page
+    front = f"Pareto front: {sweep.CONFIGS[0].name}, {model.PAPER_CONFIG.name}, " \
+            f"{model.HIGH_PRECISION_CONFIG.name}"
+    assert front in page
+    assert f"1024 spp: {model.PAPER_CONFIG.name}" in page
+    assert f"65536 spp: {model.HIGH_PRECISION_CONFIG.name}" in page
+    assert "no current advice" in page  # none recorded in this table
+    assert any("configurations without a current cost" in w for w in report.summary.warnings)

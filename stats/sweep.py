@@ -1,0 +1,409 @@
+"""The configuration sweep: every hardware configuration's cost and accuracy in one row, the
+Pareto front over them, and which configuration to build for which sample budget.
+
+    python -m sampler_uvm.stats.sweep [--configs NAME ...] [--no-cost] [--no-accuracy] [--jobs N]
+    python -m sampler_uvm.stats.sweep --table          # the committed rows, no run
+
+Cost is ggx_vndf's, synthesised per configuration (dut/synth.py's flow, one nextpnr seed): it is
+the only block the parameters change, and it holds every multiplier of the top (the Sobol
+generator, the scrambler, the seed hash and the AXI-Stream shells are the same in every
+configuration; their figures are synth's own rows). Throughput is its Fmax x 1 sample per clock.
+
+Accuracy, from the bit-exact model (it equals the RTL bit for bit, dut/model.py):
+- the angle to the float64 caps method (median, p99.9, max) and the mean signed error of each
+  component with its 99% interval, over random requests (stats/bias.py's distribution);
+- the largest samples per pixel the pulled-back discrepancy test accepts (stats/config_sweep.py);
+- the chi-square detectability N*: the smallest N, doubling, at which the VNDF chi-square
+  rejects the configuration's samples at one fixed (alpha, view). The float64 golden runs on the
+  same uniforms and is tested at every N too, because the cell quadrature's own bias grows with
+  N: an N* is believed only where the golden is accepted at that N.
+
+Every row is cached in stats/sweep_table.json under a key: the cost's is synth's key (the RTL, the
+parameters, the flow), the accuracy's a hash of the model's and the measures' sources and sizes.
+A rerun measures only what changed, and a fresh clone's report shows the committed rows.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import fcntl
+import hashlib
+import json
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from sampler_uvm.dut import fixed_point, model, roms, synth
+from sampler_uvm.dut.model import HIGH_PRECISION_CONFIG, PAPER_CONFIG, SamplerConfig
+from sampler_uvm.stats import bias, chi2_vndf, config_sweep, golden, sample_discrepancy
+
+TABLE_FILE = Path(__file__).with_name("sweep_table.json")
+CHUNK = 1 << 20
+# LUT_BITS x INTERP x NR_ITERS at the default widths, then the widths: the narrower wide operand
+# and the wide cap lengths, on the configurations that would take them
+CONFIGS = [SamplerConfig(lut_bits, interp, nr_iters) for lut_bits in (8, 10, 12)
+           for interp in (0, 1) for nr_iters in (1, 2, 3)] + [
+    SamplerConfig(10, 0, 3, mul_wide=22),
+    SamplerConfig(8, 1, 2, mul_wide=22),
+    SamplerConfig(12, 1, 3, mul_wide=22),
+    SamplerConfig(10, 0, 3, cap_width=25),
+    SamplerConfig(12, 1, 2, cap_width=25),
+    HIGH_PRECISION_CONFIG,
+]
+
+
+@dataclass(frozen=True)
+class Sizes:
+    """How much each accuracy measure samples; part of the accuracy key."""
+
+    requests: int = 1 << 20  # angle error and bias
+    seed: int = 1
+    spp_sizes: tuple[int, ...] = tuple(1 << k for k in range(6, 17, 2))  # pulled-back test
+    spp_pixels: int = 32
+    detect_log2: tuple[int, ...] = tuple(range(10, 28))  # N* doubling: 2^10 .. 2^27 (1.3e8)
+
+
+FULL = Sizes()
+# The chi-square point of N*: glossy and oblique, where the view's stretch and the azimuth table
+# both shape the histogram, and where the golden stays accepted to 2^27 (measured).
+DETECT_ALPHA, DETECT_VIEW_DEG = 0.05, 60.0
+# Family-wise levels: the pulled-back test's over the sizes (as tests/test_config_sweep.py), the
+# chi-square's over the doublings, so a correct configuration gets an N* 1 time in 100.
+SPP_REJECT = 0.01
+DETECT_SIGNIFICANCE = 0.01
+# the sources every accuracy figure is computed by
+_ACCURACY_SOURCES = (model.__file__, roms.__file__, fixed_point.__file__, golden.__file__,
+                     chi2_vndf.__file__, bias.__file__, config_sweep.__file__,
+                     sample_discrepancy.__file__)
+
+
+def accuracy_key(config: SamplerConfig | None, sizes: Sizes) -> str:
+    """The key of a configuration's accuracy row (None: of the golden's chi-square p-values)."""
+    digest = hashlib.sha256()
+    for source in _ACCURACY_SOURCES:
+        path = Path(source)
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    digest.update(json.dumps({"config": config.parameters if config else "float64 golden",
+                              "sizes": sizes.__dict__,
+                              "detect": [DETECT_ALPHA, DETECT_VIEW_DEG, DETECT_SIGNIFICANCE],
+                              "spp_reject": SPP_REJECT}, sort_keys=True).encode())
+    return digest.hexdigest()[:16]
+
+
+def cost_block(config: SamplerConfig) -> synth.Block:
+    return synth.Block(f"ggx_vndf_{config.name}", "ggx_vndf", config.parameters, config,
+                       seeds=(1,))
+
+
+def _progress(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def angle_and_bias(config: SamplerConfig, requests: int, seed: int) -> dict:
+    """Angle error against the float64 caps method and the mean signed error per component with
+    its 99% interval, over `requests` random requests drawn from seed."""
+    rng = np.random.default_rng(seed)
+    angles, total, total_sq, done = [], np.zeros(3), np.zeros(3), 0
+    while done < requests:
+        req = bias.bias_requests(rng, min(CHUNK, requests - done))
+        m = fixed_point.from_q31(model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"],
+                                                config))
+        reference = golden.vndf_caps(fixed_point.from_u32(req["u0"]),
+                                     fixed_point.from_u32(req["u1"]),
+                                     fixed_point.from_q31(req["alpha"]),
+                                     fixed_point.from_q31(req["wi"]))
+        error = m - reference
+        total += error.sum(axis=0)
+        total_sq += (error * error).sum(axis=0)
+        angles.append(golden.angle_between(m, reference))
+        done += len(error)
+    angle = np.concatenate(angles)
+    mean = total / done
+    half_width = bias.Z_99 * np.sqrt(np.maximum(total_sq / done - mean**2, 0.0) / done)
+    return {"angle_median_rad": float(np.median(angle)),
+            "angle_p999_rad": float(np.quantile(angle, 0.999)),
+            "angle_max_rad": float(np.max(angle)),
+            "bias": [float(v) for v in mean], "bias_half_width": [float(v) for v in half_width],
+            "bias_worst": float(np.max(np.abs(mean) + half_width))}
+
+
+def largest_spp(config: SamplerConfig, sizes: Sizes) -> dict:
+    rng = np.random.default_rng(sizes.seed)
+    points = config_sweep.sweep(config, 0.5, 45.0, list(sizes.spp_sizes), sizes.spp_pixels, rng)
+    p_values = {point.n: point.result.p_value for point in points}
+    level = chi2_vndf.sidak(SPP_REJECT, len(sizes.spp_sizes))
+    return {"largest_spp": config_sweep.largest_accepted(p_values, level),
+            "spp_p_values": {str(n): p for n, p in p_values.items()}}
+
+
+def _uniforms(rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:
+    return (rng.integers(0, 1 << 32, n, dtype=np.uint64),
+            rng.integers(0, 1 << 32, n, dtype=np.uint64))
+
+
+def detectability(sample, log2_sizes: tuple[int, ...], seed: int, alpha: float = DETECT_ALPHA,
+                  view_deg: float = DETECT_VIEW_DEG, stop_at_rejection: bool = True,
+                  label: str = "") -> dict:
+    """The chi-square at N = 2^k for k in log2_sizes, on cumulative iid samples at one (alpha,
+    view): `sample(u0_u32, u1_u32, alpha_q31, wi_q31)` gives half-vectors as floats (n, 3).
+    Returns N* (the first N rejected at the family-wise level, None if none) and every tested N
+    with its p-value; with stop_at_rejection the doubling ends at N*."""
+    rng = np.random.default_rng(seed)
+    alpha_q31 = int(fixed_point.q31(alpha))
+    wi_q31 = fixed_point.view_q31(view_deg)
+    alpha_value, wi_value = float(fixed_point.from_q31(alpha_q31)), fixed_point.from_q31(wi_q31)
+    level = chi2_vndf.sidak(DETECT_SIGNIFICANCE, len(log2_sizes))
+    counts = np.zeros((chi2_vndf.COS_CELLS, chi2_vndf.PHI_CELLS), dtype=np.int64)
+    done, tested, n_star = 0, {}, None
+    started = time.monotonic()
+    for log2 in log2_sizes:
+        while done < 1 << log2:
+            n = min(CHUNK, (1 << log2) - done)
+            u0, u1 = _uniforms(rng, n)
+            m = sample(u0, u1, np.full(n, alpha_q31), np.tile(wi_q31, (n, 1)))
+            counts += chi2_vndf.histogram(chi2_vndf.to_hemisphere(m, alpha_value))
+            done += n
+        result = chi2_vndf.chi2_of_counts(counts, alpha_value, wi_value)
+        tested[str(done)] = result.p_value if not result.zero_cell_hits else 0.0
+        if label and done >= 1 << 22:
+            _progress(f"  {label}: N = 2^{log2}, p {tested[str(done)]:.2g} "
+                      f"({time.monotonic() - started:.0f} s)")
+        if result.rejects(level) and n_star is None:
+            n_star = done
+            if stop_at_rejection:
+                break
+    return {"n_star": n_star, "p_values": tested, "level": level}
+
+
+def model_sampler(config: SamplerConfig):
+    def sample(u0, u1, alpha_q31, wi_q31):
+        return fixed_point.from_q31(model.ggx_vndf(u0, u1, alpha_q31, wi_q31, config))
+    return sample
+
+
+def golden_sampler(u0, u1, alpha_q31, wi_q31):
+    """The float64 caps method on the same (quantised) inputs the hardware gets."""
+    return golden.vndf_caps(fixed_point.from_u32(u0), fixed_point.from_u32(u1),
+                            fixed_point.from_q31(alpha_q31), fixed_point.from_q31(wi_q31))
+
+
+def measure_accuracy(config: SamplerConfig, sizes: Sizes, golden_p_values: dict[str, float]
+                     ) -> dict:
+    """Every accuracy figure of one configuration; golden_p_values are the golden's chi-square
+    p-values at each N on the same uniforms (detectability(golden_sampler, ...))."""
+    started = time.monotonic()
+    row = {"key": accuracy_key(config, sizes), **angle_and_bias(config, sizes.requests,
+                                                                  sizes.seed)}
+    row.update(largest_spp(config, sizes))
+    detect = detectability(model_sampler(config), sizes.detect_log2, sizes.seed,
+                           label=config.name)
+    row["n_star"] = detect["n_star"]
+    row["detect_p_values"] = detect["p_values"]
+    row["golden_p_at_n_star"] = (golden_p_values.get(str(detect["n_star"]))
+                                 if detect["n_star"] else None)
+    # believed where the golden is accepted by the same test at the same N
+    row["n_star_believed"] = (detect["n_star"] is None
+                              or (row["golden_p_at_n_star"] or 0.0) >= detect["level"])
+    row["detect_point"] = {"alpha": DETECT_ALPHA, "view_deg": DETECT_VIEW_DEG,
+                           "max_n": 1 << max(sizes.detect_log2)}
+    row["seconds"] = round(time.monotonic() - started)
+    return row
+
+
+def load_table(path: Path | None = None) -> dict:
+    path = path or TABLE_FILE
+    return json.loads(path.read_text()) if path.exists() else {"cost": {}, "accuracy": {}}
+
+
+def store(where: tuple[str, ...], row: dict, path: Path | None = None) -> None:
+    """Write one row into the table file as it is now on disk (at table[where[0]][where[1]]...),
+    so that a cost run and an accuracy run at the same time keep each other's rows (an
+    exclusive lock on the file around the read and the write)."""
+    path = path or TABLE_FILE
+    with path.open("a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        table = load_table(path) if path.stat().st_size else {"cost": {}, "accuracy": {}}
+        parent = table
+        for key in where[:-1]:
+            parent = parent.setdefault(key, {})
+        parent[where[-1]] = row
+        path.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
+
+
+def rows(table: dict | None = None, sizes: Sizes = FULL,
+         configs: list[SamplerConfig] = CONFIGS) -> list[dict]:
+    """One flat row per configuration from the table: its parameters, its current cost and
+    accuracy (None where stale or never measured)."""
+    table = load_table() if table is None else table
+    out = []
+    for config in configs:
+        cost = table["cost"].get(config.name)
+        if cost is not None and cost.get("key") != cost_block(config).cache_key():
+            cost = None
+        accuracy = table["accuracy"].get(config.name)
+        if accuracy is not None and accuracy.get("key") != accuracy_key(config, sizes):
+            accuracy = None
+        out.append(flat_row(config, cost, accuracy))
+    return out
+
+
+def flat_row(config: SamplerConfig, cost: dict | None, accuracy: dict | None) -> dict:
+    row: dict = {"config": config.name, **config.parameters,
+                 "paper": config == PAPER_CONFIG, "high_precision": config == HIGH_PRECISION_CONFIG}
+    fmax = cost.get("fmax_mhz") if cost else None
+    dsp = cost["xc7"]["DSP48E1"] if cost else None
+    row.update({
+        "DSP48E1": dsp, "LUT": cost["xc7"]["LUT"] if cost else None,
+        "FF": cost["xc7"]["FF"] if cost else None, "BRAM": cost["xc7"]["BRAM"] if cost else None,
+        "MULT18X18D": cost["ecp5"]["MULT18X18D"] if cost else None,
+        "LUT4": cost["ecp5"]["LUT4"] if cost else None,
+        "DP16KD": cost["ecp5"]["DP16KD"] if cost else None,
+        "fmax_mhz": fmax, "latency": cost.get("latency") if cost else None,
+        "samples_per_s": fmax * 1e6 if fmax else None,
+        "samples_per_s_per_dsp": fmax * 1e6 / dsp if fmax and dsp else None,
+    })
+    keys = ("angle_median_rad", "angle_p999_rad", "angle_max_rad", "bias_worst", "largest_spp",
+            "n_star", "golden_p_at_n_star", "n_star_believed")
+    row.update({k: accuracy.get(k) if accuracy else None for k in keys})
+    if accuracy:
+        for name, mean, half in zip(bias.COMPONENTS, accuracy["bias"],
+                                    accuracy["bias_half_width"], strict=True):
+            row[f"bias_{name}"], row[f"bias_{name}_99"] = mean, half
+    return row
+
+
+def detect_rank(row: dict) -> float:
+    """N* as a number to compare: never rejected counts as past the largest N tested."""
+    if row["n_star"] is None:
+        return float("inf")
+    return float(row["n_star"])
+
+
+def pareto_front(table_rows: list[dict]) -> list[str]:
+    """The configurations no other beats: none with no more DSP48E1 and LUT, no larger bias and
+    no smaller N*, better in one of them. Rows without cost or accuracy are left out."""
+    known = [r for r in table_rows if r["DSP48E1"] is not None and r["bias_worst"] is not None]
+
+    def dominates(a: dict, b: dict) -> bool:
+        no_worse = (a["DSP48E1"] <= b["DSP48E1"] and a["LUT"] <= b["LUT"]
+                    and a["bias_worst"] <= b["bias_worst"] and detect_rank(a) >= detect_rank(b))
+        better = (a["DSP48E1"] < b["DSP48E1"] or a["LUT"] < b["LUT"]
+                  or a["bias_worst"] < b["bias_worst"] or detect_rank(a) > detect_rank(b))
+        return no_worse and better
+
+    return [r["config"] for r in known if not any(dominates(o, r) for o in known if o is not r)]
+
+
+def cheapest_for_budget(table_rows: list[dict], spp: int) -> dict | None:
+    """The cheapest configuration (DSP48E1, then LUT) whose pulled-back test accepts spp and
+    whose chi-square does not detect it at spp samples."""
+    fit = [r for r in table_rows if r["DSP48E1"] is not None and r["largest_spp"] is not None
+           and r["largest_spp"] >= spp and detect_rank(r) > spp]
+    return min(fit, key=lambda r: (r["DSP48E1"], r["LUT"]), default=None)
+
+
+def budget_advice(table_rows: list[dict]) -> list[tuple[int, str | None]]:
+    """(spp, cheapest configuration) for spp = 1, 4, 16, ..., 2^16."""
+    return [(spp, (best or {}).get("config")) for spp in (4**k for k in range(9))
+            for best in [cheapest_for_budget(table_rows, spp)]]
+
+
+def write_csv(table_rows: list[dict], path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fields = list(dict.fromkeys(k for r in table_rows for k in r))
+    with path.open("w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=fields)
+        writer.writeheader()
+        writer.writerows(table_rows)
+
+
+def _print_rows(table_rows: list[dict]) -> None:
+    front = set(pareto_front(table_rows))
+    print(f"\n{'configuration':34s} {'DSP':>4s} {'LUT':>6s} {'MULT':>4s} {'MHz':>6s} "
+          f"{'Msps/DSP':>8s} {'angle p99.9':>11s} {'|bias|+99%':>10s} {'spp':>6s} {'N*':>10s} "
+          f"{'golden p':>8s}  front")
+
+    def text(value, spec: str) -> str:
+        return "-" if value is None else format(value, spec)
+
+    for r in table_rows:
+        n_star = ("-" if r["bias_worst"] is None else "> 2^27" if r["n_star"] is None
+                  else f"{r['n_star']:.3g}")
+        per_dsp = r["samples_per_s_per_dsp"] / 1e6 if r["samples_per_s_per_dsp"] else None
+        print(f"{r['config']:34s} {text(r['DSP48E1'], 'd'):>4s} {text(r['LUT'], 'd'):>6s} "
+              f"{text(r['MULT18X18D'], 'd'):>4s} {text(r['fmax_mhz'], '.1f'):>6s} "
+              f"{text(per_dsp, '.2f'):>8s} {text(r['angle_p999_rad'], '.2e'):>11s} "
+              f"{text(r['bias_worst'], '.2e'):>10s} {text(r['largest_spp'], 'd'):>6s} "
+              f"{n_star:>10s} {text(r['golden_p_at_n_star'], '.2g'):>8s}  "
+              f"{'yes' if r['config'] in front else ''}")
+    print("\ncheapest configuration per sample budget (pulled-back test accepts it, chi-square "
+          "does not detect it):")
+    for spp, name in budget_advice(table_rows):
+        print(f"  {spp:6d} spp: {name or 'none measured'}")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--configs", nargs="*", help="configuration names (default: all)")
+    parser.add_argument("--no-cost", action="store_true", help="skip synthesis")
+    parser.add_argument("--no-place", action="store_true",
+                        help="synthesise without nextpnr (resources, no Fmax)")
+    parser.add_argument("--no-accuracy", action="store_true", help="skip the accuracy measures")
+    parser.add_argument("--table", action="store_true", help="print the committed rows only")
+    parser.add_argument("--out", type=Path, default=Path("build") / "sweep")
+    args = parser.parse_args()
+    names = {c.name: c for c in CONFIGS}
+    unknown = sorted(set(args.configs or []) - set(names))
+    if unknown:
+        parser.error(f"no configuration {', '.join(unknown)}; the sweep's: {', '.join(names)}")
+    configs = [names[n] for n in args.configs] if args.configs else CONFIGS
+    table = load_table()
+    failures = 0
+    if not args.table and not args.no_accuracy:
+        stale = [c for c in configs
+                 if table["accuracy"].get(c.name, {}).get("key") != accuracy_key(c, FULL)]
+        golden_key = accuracy_key(None, FULL)
+        if stale and table.get("golden_detect", {}).get("key") != golden_key:
+            _progress(f"golden chi-square at N = 2^{FULL.detect_log2[0]} .. "
+                      f"2^{FULL.detect_log2[-1]} (seed {FULL.seed}) ...")
+            golden_p = detectability(golden_sampler, FULL.detect_log2, FULL.seed,
+                                     stop_at_rejection=False, label="float64 golden")
+            table["golden_detect"] = {"key": golden_key, **golden_p}
+            store(("golden_detect",), table["golden_detect"])
+        for index, config in enumerate(stale, 1):
+            _progress(f"[accuracy {index}/{len(stale)}] {config.name} (seed {FULL.seed}) ...")
+            table["accuracy"][config.name] = measure_accuracy(config, FULL,
+                                                              table["golden_detect"]["p_values"])
+            store(("accuracy", config.name), table["accuracy"][config.name])
+    if not args.table and not args.no_cost:
+        def cost_current(config: SamplerConfig) -> bool:
+            row = table["cost"].get(config.name, {})
+            return (row.get("key") == cost_block(config).cache_key()
+                    and (args.no_place or row.get("placed", False) or bool(row["ecp5_over"])))
+
+        stale_cost = [c for c in configs if not cost_current(c)]
+        for index, config in enumerate(stale_cost, 1):
+            _progress(f"[cost {index}/{len(stale_cost)}] {config.name} (ggx_vndf, key "
+                      f"{cost_block(config).cache_key()}) ...")
+            try:
+                table["cost"][config.name] = synth.synthesise(
+                    cost_block(config), args.out / "synth", place=not args.no_place)
+            except RuntimeError as error:
+                failures += 1
+                _progress(f"  FAILED: {error}")
+                continue
+            store(("cost", config.name), table["cost"][config.name])
+            _progress(f"  {table['cost'][config.name]['seconds']} s")
+    table_rows = rows(load_table(), FULL, configs)
+    write_csv(table_rows, args.out / "sweep.csv")
+    _print_rows(table_rows)
+    print(f"\nrows in {TABLE_FILE}, CSV in {args.out / 'sweep.csv'}", flush=True)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
