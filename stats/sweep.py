@@ -75,6 +75,9 @@ DETECT_ALPHA, DETECT_VIEW_DEG = 0.05, 60.0
 # chi-square's over the doublings, so a correct configuration gets an N* 1 time in 100.
 SPP_REJECT = 0.01
 DETECT_SIGNIFICANCE = 0.01
+# Bump when this module's measures change (angle_and_bias, largest_spp, detectability,
+# measure_accuracy): every cached accuracy row is redone. The modules they call are hashed.
+ACCURACY_VERSION = 1
 # the sources every accuracy figure is computed by
 _ACCURACY_SOURCES = (model.__file__, roms.__file__, fixed_point.__file__, golden.__file__,
                      chi2_vndf.__file__, bias.__file__, config_sweep.__file__,
@@ -90,7 +93,8 @@ def accuracy_key(config: SamplerConfig | None, sizes: Sizes) -> str:
     digest.update(json.dumps({"config": config.parameters if config else "float64 golden",
                               "sizes": sizes.__dict__,
                               "detect": [DETECT_ALPHA, DETECT_VIEW_DEG, DETECT_SIGNIFICANCE],
-                              "spp_reject": SPP_REJECT}, sort_keys=True).encode())
+                              "spp_reject": SPP_REJECT, "version": ACCURACY_VERSION},
+                             sort_keys=True).encode())
     return digest.hexdigest()[:16]
 
 
@@ -203,9 +207,10 @@ def measure_accuracy(config: SamplerConfig, sizes: Sizes, golden_p_values: dict[
                            label=config.name)
     row["n_star"] = detect["n_star"]
     row["detect_p_values"] = detect["p_values"]
-    row["golden_p_at_n_star"] = (golden_p_values.get(str(detect["n_star"]))
-                                 if detect["n_star"] else None)
-    # believed where the golden is accepted by the same test at the same N
+    # the golden's p-value at N*, or at the largest N where the configuration was never
+    # rejected; N* is believed where the golden is accepted by the same test at the same N
+    largest = 1 << max(sizes.detect_log2)
+    row["golden_p_at_n_star"] = golden_p_values.get(str(detect["n_star"] or largest))
     row["n_star_believed"] = (detect["n_star"] is None
                               or (row["golden_p_at_n_star"] or 0.0) >= detect["level"])
     row["detect_point"] = {"alpha": DETECT_ALPHA, "view_deg": DETECT_VIEW_DEG,
