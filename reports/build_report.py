@@ -612,11 +612,11 @@ def cost_accuracy_section(report: Report) -> None:
             report.summary.warnings.append(
                 f"configuration sweep: {len(known) - len(believed)} N* not believed (the golden "
                 "rejected at the same N)")
-        advice = sweep.budget_advice(rows)
         report.text("Which configuration to build for which sample budget (the cheapest by "
                     "DSP48E1, then LUT, whose pulled-back test accepts that many samples per "
-                    "pixel and whose chi-square does not detect it at that N): "
-                    + "; ".join(f"{spp} spp: {name or 'none measured'}" for spp, name in advice)
+                    "pixel and whose chi-square does not detect it at that N; its bias is "
+                    "shown, not judged: a scene's advice below judges the image error, bias "
+                    "included): " + "; ".join(sweep.budget_advice(rows))
                     + f". Pareto front: {', '.join(front_names)}.")
     report.table(table)
     _advice_section(report)
@@ -642,7 +642,10 @@ def _advice_section(report: Report) -> None:
             verdict = f"advised {recorded['advised']}, the cheapest swept: every one passes"
         else:
             verdict = (f"advised {recorded['advised']}; the next cheaper, "
-                       f"{judged[-2]['config']}, fails")
+                       f"{judged[-2]['config']}, fails, and so does every cheaper one judged"
+                       + (f" (the next cheaper on the Pareto front: "
+                          f"{recorded['next_cheaper_on_front']})"
+                          if recorded.get("next_cheaper_on_front") else ""))
         report.text(f"Scene {scene.name} ({scene.spp} spp, budget {recorded['budget']:g} x the "
                     f"estimator's RMSE {recorded['estimator_rmse']:.3g}, {recorded['pixels']} "
                     f"pixels, seed {recorded['seed']}): {verdict}. Reproduce: "

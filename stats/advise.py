@@ -44,6 +44,7 @@ class Advice:
     scene: scenes.Scene
     judged: list[Judged]  # in cost order, up to and including the advised one
     not_costed: list[str]  # sweep configurations without a cost row (not candidates)
+    front: list[str]  # the sweep's Pareto front
     pixels: int  # the test's
     estimator_rmse: float
     seconds: float
@@ -56,6 +57,13 @@ class Advice:
     def next_cheaper(self) -> Judged | None:
         return self.judged[-2] if self.advised and len(self.judged) > 1 else None
 
+    @property
+    def next_cheaper_on_front(self) -> Judged | None:
+        """The most expensive Pareto-front member below the advised one (judged, so failed)."""
+        below = self.judged[:-1] if self.advised else []
+        return next((item for item in reversed(below) if item.row["config"] in self.front),
+                    None)
+
 
 def cost_order(table_rows: list[dict]) -> list[dict]:
     return sorted((r for r in table_rows if r["DSP48E1"] is not None),
@@ -64,7 +72,8 @@ def cost_order(table_rows: list[dict]) -> list[dict]:
 
 def advise(scene: scenes.Scene, table_rows: list[dict], configs: dict[str, SamplerConfig],
            seed: int, pixels: int | None = None, progress=None) -> Advice:
-    """Judge the costed configurations cheapest first until one passes the scene."""
+    """Judge the costed configurations cheapest first until one passes the scene: every one
+    cheaper than the advised is judged and fails, the front's members among them."""
     started = time.monotonic()
     prepared = scenes.prepare(scene, seed, pixels)
     judged: list[Judged] = []
@@ -76,7 +85,8 @@ def advise(scene: scenes.Scene, table_rows: list[dict], configs: dict[str, Sampl
         if judged[-1].passes:
             break
     return Advice(scene, judged, [r["config"] for r in table_rows if r["DSP48E1"] is None],
-                  len(prepared.pixel_id), prepared.estimator_rmse, time.monotonic() - started)
+                  sweep.pareto_front(table_rows), len(prepared.pixel_id),
+                  prepared.estimator_rmse, time.monotonic() - started)
 
 
 def _n_star(row: dict) -> str:
@@ -108,10 +118,13 @@ def report(advice: Advice, seed: int) -> str:
         return "\n".join(lines)
     lines.append(f"advised: {advised.row['config']} ({advised.row['DSP48E1']} DSP48E1, "
                  f"{advised.row['LUT']} LUT)")
-    cheaper = advice.next_cheaper
+    cheaper, on_front = advice.next_cheaper, advice.next_cheaper_on_front
     lines.append(f"  the next cheaper, {cheaper.row['config']}, fails the scene"
                  if cheaper else "  it is the cheapest configuration swept: every configuration "
                                  "passes this scene")
+    if on_front is not None:
+        lines.append(f"  the next cheaper on the Pareto front, {on_front.row['config']}, fails: "
+                     f"{on_front.verdict.describe()}")
     return "\n".join(lines)
 
 
@@ -140,6 +153,8 @@ def record(advice: Advice, seed: int) -> dict:
             "pixels": advice.pixels, "estimator_rmse": advice.estimator_rmse,
             "judged": [verdict(item) for item in advice.judged],
             "advised": advice.advised.row["config"] if advice.advised else None,
+            "next_cheaper_on_front": (advice.next_cheaper_on_front.row["config"]
+                                      if advice.next_cheaper_on_front else None),
             "reproduce": f"python -m sampler_uvm.stats.advise {advice.scene.path} --seed {seed}"
                          f" --precision {advice.scene.precision:g}"}
 

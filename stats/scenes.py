@@ -181,11 +181,13 @@ def _pixel_means(scene: Scene, alpha_q31, wi_q31, pixel_id, count: int, sample
 
 
 def golden_sample(u0, u1, alpha_q31, wi_q31) -> np.ndarray:
+    """The float64 caps method on the inputs the hardware gets (Q0.32 points, Q1.31 requests)."""
     return golden.vndf_caps(fixed_point.from_u32(u0), fixed_point.from_u32(u1),
                             fixed_point.from_q31(alpha_q31), fixed_point.from_q31(wi_q31))
 
 
 def config_sample(config: SamplerConfig):
+    """The bit-exact model of config with golden_sample's signature, its output as floats."""
     def sample(u0, u1, alpha_q31, wi_q31):
         return fixed_point.from_q31(model.ggx_vndf(u0, u1, alpha_q31, wi_q31, config))
     return sample

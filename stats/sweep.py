@@ -39,7 +39,7 @@ import numpy as np
 
 from sampler_uvm.dut import fixed_point, model, roms, synth
 from sampler_uvm.dut.model import HIGH_PRECISION_CONFIG, PAPER_CONFIG, SamplerConfig
-from sampler_uvm.stats import bias, chi2_vndf, config_sweep, golden, sample_discrepancy
+from sampler_uvm.stats import bias, chi2_vndf, config_sweep, golden, sample_discrepancy, scenes
 
 TABLE_FILE = Path(__file__).with_name("sweep_table.json")
 CHUNK = 1 << 20
@@ -183,18 +183,6 @@ def detectability(sample, log2_sizes: tuple[int, ...], seed: int, alpha: float =
     return {"n_star": n_star, "p_values": tested, "level": level}
 
 
-def model_sampler(config: SamplerConfig):
-    def sample(u0, u1, alpha_q31, wi_q31):
-        return fixed_point.from_q31(model.ggx_vndf(u0, u1, alpha_q31, wi_q31, config))
-    return sample
-
-
-def golden_sampler(u0, u1, alpha_q31, wi_q31):
-    """The float64 caps method on the same (quantised) inputs the hardware gets."""
-    return golden.vndf_caps(fixed_point.from_u32(u0), fixed_point.from_u32(u1),
-                            fixed_point.from_q31(alpha_q31), fixed_point.from_q31(wi_q31))
-
-
 def measure_accuracy(config: SamplerConfig, sizes: Sizes, golden_p_values: dict[str, float]
                      ) -> dict:
     """Every accuracy figure of one configuration; golden_p_values are the golden's chi-square
@@ -203,7 +191,7 @@ def measure_accuracy(config: SamplerConfig, sizes: Sizes, golden_p_values: dict[
     row = {"key": accuracy_key(config, sizes), **angle_and_bias(config, sizes.requests,
                                                                   sizes.seed)}
     row.update(largest_spp(config, sizes))
-    detect = detectability(model_sampler(config), sizes.detect_log2, sizes.seed,
+    detect = detectability(scenes.config_sample(config), sizes.detect_log2, sizes.seed,
                            label=config.name)
     row["n_star"] = detect["n_star"]
     row["detect_p_values"] = detect["p_values"]
@@ -311,10 +299,15 @@ def cheapest_for_budget(table_rows: list[dict], spp: int) -> dict | None:
     return min(fit, key=lambda r: (r["DSP48E1"], r["LUT"]), default=None)
 
 
-def budget_advice(table_rows: list[dict]) -> list[tuple[int, str | None]]:
-    """(spp, cheapest configuration) for spp = 1, 4, 16, ..., 2^16."""
-    return [(spp, (best or {}).get("config")) for spp in (4**k for k in range(9))
-            for best in [cheapest_for_budget(table_rows, spp)]]
+def budget_advice(table_rows: list[dict]) -> list[str]:
+    """For spp = 1, 4, 16, ..., 2^16: the cheapest configuration and its bias, which this rule
+    does not judge (a scene's advice does: stats/advise.py)."""
+    lines = []
+    for spp in (4**k for k in range(9)):
+        best = cheapest_for_budget(table_rows, spp)
+        lines.append(f"{spp} spp: {best['config']} (bias {best['bias_worst']:.1e})" if best
+                     else f"{spp} spp: none measured")
+    return lines
 
 
 def write_csv(table_rows: list[dict], path: Path) -> None:
@@ -347,8 +340,8 @@ def _print_rows(table_rows: list[dict]) -> None:
               f"{'yes' if r['config'] in front else ''}")
     print("\ncheapest configuration per sample budget (pulled-back test accepts it, chi-square "
           "does not detect it):")
-    for spp, name in budget_advice(table_rows):
-        print(f"  {spp:6d} spp: {name or 'none measured'}")
+    for line in budget_advice(table_rows):
+        print(f"  {line}")
 
 
 def main() -> int:
@@ -375,7 +368,7 @@ def main() -> int:
         if stale and table.get("golden_detect", {}).get("key") != golden_key:
             _progress(f"golden chi-square at N = 2^{FULL.detect_log2[0]} .. "
                       f"2^{FULL.detect_log2[-1]} (seed {FULL.seed}) ...")
-            golden_p = detectability(golden_sampler, FULL.detect_log2, FULL.seed,
+            golden_p = detectability(scenes.golden_sample, FULL.detect_log2, FULL.seed,
                                      stop_at_rejection=False, label="float64 golden")
             table["golden_detect"] = {"key": golden_key, **golden_p}
             store(("golden_detect",), table["golden_detect"])

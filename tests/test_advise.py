@@ -33,6 +33,7 @@ def test_advises_the_first_that_passes_and_shows_the_cheaper_failing(sampler_see
     assert [j.row["config"] for j in advice.judged] == [NARROW.name, PAPER_CONFIG.name], text
     assert advice.advised.row["config"] == PAPER_CONFIG.name, text
     assert not advice.next_cheaper.passes, text
+    assert advice.next_cheaper_on_front.row["config"] == NARROW.name, text
     assert "the next cheaper, lut8_interp0_nr1, fails" in text
     assert "not synthesised" in text and f"seed {sampler_seed}" in text
 

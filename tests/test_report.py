@@ -145,7 +145,7 @@ def test_cost_accuracy_section_draws_the_front_and_the_budget_advice(tmp_path, m
     front = f"Pareto front: {sweep.CONFIGS[0].name}, {model.PAPER_CONFIG.name}, " \
             f"{model.HIGH_PRECISION_CONFIG.name}"
     assert front in page
-    assert f"1024 spp: {model.PAPER_CONFIG.name}" in page
+    assert f"1024 spp: {model.PAPER_CONFIG.name} (bias 3.0e-06)" in page
     assert f"65536 spp: {model.HIGH_PRECISION_CONFIG.name}" in page
     assert "no current advice" in page  # none recorded in this table
     assert any("configurations without a current cost" in w for w in report.summary.warnings)

@@ -9,7 +9,7 @@ import pytest
 
 from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.dut.model import PAPER_CONFIG, SamplerConfig
-from sampler_uvm.stats import bias, golden, mistakes, sweep
+from sampler_uvm.stats import bias, golden, mistakes, scenes, sweep
 
 SMALL = sweep.Sizes(requests=1 << 16, spp_sizes=(1 << 6, 1 << 8), spp_pixels=16,
                     detect_log2=tuple(range(10, 17)))
@@ -23,7 +23,7 @@ def _signed_read(u0, u1, alpha_q31, wi_q31):
 
 def test_detectability_finds_the_signed_read_and_not_the_golden(sampler_seed, figures):
     wrong = sweep.detectability(_signed_read, SMALL.detect_log2, sampler_seed)
-    right = sweep.detectability(sweep.golden_sampler, SMALL.detect_log2, sampler_seed)
+    right = sweep.detectability(scenes.golden_sample, SMALL.detect_log2, sampler_seed)
     figures.append(f"sweep N*: the u1 signed read detected at N = {wrong['n_star']}, the golden "
                    f"{right['n_star'] or 'never'} to 2^{SMALL.detect_log2[-1]}")
     assert wrong["n_star"] == 1 << SMALL.detect_log2[0], (wrong, sampler_seed)
@@ -91,13 +91,13 @@ def test_the_sweep_has_its_configurations():
         assert {getattr(c, field) for c in sweep.CONFIGS} == values, field
 
 
-def test_golden_sampler_is_the_float64_caps_on_the_quantised_inputs():
+def test_golden_sample_is_the_float64_caps_on_the_quantised_inputs():
     rng = np.random.default_rng(3)
     u0, u1 = (rng.integers(0, 1 << 32, 8, dtype=np.uint64) for _ in range(2))
     alpha, wi = np.full(8, int(fixed_point.q31(0.3))), np.tile(fixed_point.view_q31(40.0), (8, 1))
     expected = golden.vndf_caps(u0 / 2.0**32, u1 / 2.0**32, fixed_point.from_q31(alpha),
                                 fixed_point.from_q31(wi))
-    assert np.array_equal(sweep.golden_sampler(u0, u1, alpha, wi), expected)
+    assert np.array_equal(scenes.golden_sample(u0, u1, alpha, wi), expected)
 
 
 def test_store_keeps_the_rows_another_run_wrote(tmp_path):
