@@ -209,8 +209,13 @@ def _summarise_ecp5(counts: dict[str, int]) -> dict[str, int]:
 
 
 def _fmax(log: str) -> float | None:
-    found = re.findall(r"Max frequency for clock\s+'[^']*':\s+([\d.]+) MHz", log)
-    return float(found[-1]) if found and "Routing design failed" not in log else None
+    """The routed design's Fmax: the figure nextpnr prints after routing (the one it prints
+    after placement is an estimate, and the only one when the router stops or crashes)."""
+    routed = log.rsplit("Info: Routing..", 1)
+    if len(routed) < 2 or "Routing design failed" in log:
+        return None
+    found = re.findall(r"Max frequency for clock\s+'[^']*':\s+([\d.]+) MHz", routed[1])
+    return float(found[-1]) if found else None
 
 
 def critical_path(log: str) -> dict | None:
