@@ -612,11 +612,18 @@ def cost_accuracy_section(report: Report) -> None:
             report.summary.warnings.append(
                 f"configuration sweep: {len(known) - len(believed)} N* not believed (the golden "
                 "rejected at the same N)")
-        report.text("Which configuration to build for which sample budget (the cheapest by "
+        advised = {name: item for name, item in _current_advice().items() if item}
+        if advised:
+            report.text("What to build, by the scenes' own tests (the image error against the "
+                        "golden's under the scene's budget, a fraction of the estimator's own "
+                        "error, bias included): "
+                        + "; ".join(f"{name} at {item['spp']} spp: {item['advised'] or 'none'}"
+                                    for name, item in advised.items()) + ".")
+        report.text("Without an integrand, by the distribution tests alone (the cheapest by "
                     "DSP48E1, then LUT, whose pulled-back test accepts that many samples per "
-                    "pixel and whose chi-square does not detect it at that N; its bias is "
-                    "shown, not judged: a scene's advice below judges the image error, bias "
-                    "included): " + "; ".join(sweep.budget_advice(rows))
+                    "pixel and whose chi-square does not detect it at that N; bias shown, not "
+                    "judged, and it is what the scenes past a few spp reject): "
+                    + "; ".join(sweep.budget_advice(rows))
                     + f". Pareto front: {', '.join(front_names)}.")
     report.table(table)
     _advice_section(report)
@@ -625,15 +632,23 @@ def cost_accuracy_section(report: Report) -> None:
                 "model. Reproduce: nox -s sweep (resumable: it redoes only stale rows).")
 
 
-def _advice_section(report: Report) -> None:
+def _current_advice() -> dict[str, dict | None]:
+    """Each shipped scene's recorded advice where it is current (None: stale or never run)."""
     table = sweep.load_table()
     keys = advise.current_keys()
+    current: dict[str, dict | None] = {}
     for path in scenes.shipped():
         scene = scenes.load(path)
         recorded = table.get("advice", {}).get(scene.name)
-        if recorded is None or recorded["key"] != advise.advice_key(scene, keys):
-            report.text(f"Scene {scene.name}: no current advice (nox -s advise -- {path.name}"
-                        ").")
+        current[scene.name] = (recorded if recorded is not None
+                               and recorded["key"] == advise.advice_key(scene, keys) else None)
+    return current
+
+
+def _advice_section(report: Report) -> None:
+    for name, recorded in _current_advice().items():
+        if recorded is None:
+            report.text(f"Scene {name}: no current advice (nox -s advise -- scenes/{name}.toml).")
             continue
         judged = recorded["judged"]
         if recorded["advised"] is None:
@@ -646,12 +661,12 @@ def _advice_section(report: Report) -> None:
                        + (f" (the next cheaper on the Pareto front: "
                           f"{recorded['next_cheaper_on_front']})"
                           if recorded.get("next_cheaper_on_front") else ""))
-        report.text(f"Scene {scene.name} ({scene.spp} spp, budget {recorded['budget']:g} x the "
+        report.text(f"Scene {name} ({recorded['spp']} spp, budget {recorded['budget']:g} x the "
                     f"estimator's RMSE {recorded['estimator_rmse']:.3g}, {recorded['pixels']} "
                     f"pixels, seed {recorded['seed']}): {verdict}. Reproduce: "
                     f"{recorded['reproduce']}")
         report.table(pd.DataFrame(judged))
-        report.summary.headlines.append((f"advice {scene.name}", recorded["advised"] or "none"))
+        report.summary.headlines.append((f"advice {name}", recorded["advised"] or "none"))
 
 
 def _critical_path_text(path: dict | None) -> str:
