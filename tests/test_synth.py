@@ -55,7 +55,8 @@ def test_fmax_is_the_routed_figure_only():
     """nextpnr prints an Fmax after placement too; a run whose router stopped (here a crash of
     the WebAssembly build) has only that estimate, and no figure is taken from it."""
     placed = "Info: Max frequency for clock 'clk': 62.29 MHz (FAIL at 200.00 MHz)\n"
-    routed = "Info: Routing..\nInfo: Max frequency for clock 'clk': 93.79 MHz (FAIL at 200.00 MHz)\n"
+    routed = ("Info: Routing..\n"
+              "Info: Max frequency for clock 'clk': 93.79 MHz (FAIL at 200.00 MHz)\n")
     assert synth._fmax(placed + "Info: Routing..\nTraceback (most recent call last):\n") is None
     assert synth._fmax(placed + routed) == 93.79
     assert synth._fmax(placed + routed + "ERROR: Routing design failed\n") is None
