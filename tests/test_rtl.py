@@ -49,13 +49,20 @@ def _case_id(bench, parameters, config_name, simulator) -> str:
     return "-".join(filter(None, [bench, extra, config_name, simulator]))
 
 
+# the gate's second simulator runs the top in the paper's configuration; the high-precision top
+# on Icarus (its datapath also runs there at block level, and the top on Verilator) is in
+# nox -s rtl: 330 s of the gate on this machine
+SLOW_CASES = {("axis_vndf_sampler", "high_precision", "icarus")}
+
+
 def _cases():
     for simulator in toolchain.SIMULATORS:
         for bench, toplevel, parameters, configs in BLOCKS:
             for config_name in configs:
+                slow = [pytest.mark.slow] if (bench, config_name, simulator) in SLOW_CASES else []
                 yield pytest.param(bench, toplevel, parameters, config_name, simulator,
                                    id=_case_id(bench, parameters, config_name, simulator),
-                                   marks=pytest.mark.rtl)
+                                   marks=[pytest.mark.rtl, *slow])
     bench, _, parameters, config_name, simulator = ECP5_TOP
     yield pytest.param(*ECP5_TOP, id=_case_id(bench, parameters, config_name, simulator),
                        marks=[pytest.mark.rtl, pytest.mark.slow])
