@@ -163,13 +163,12 @@ def current_keys() -> list[dict]:
     """The keys of the sweep's current rows in configuration order (None where a row is stale
     or missing), so that an RTL or model change makes the advice stale too."""
     table = sweep.load_table()
-
-    def current(section: str, config: SamplerConfig, key: str) -> str | None:
-        return key if table[section].get(config.name, {}).get("key") == key else None
-
-    return [{"config": c.name, "cost": current("cost", c, sweep.cost_block(c).cache_key()),
-             "accuracy": current("accuracy", c, sweep.accuracy_key(c, sweep.FULL))}
-            for c in sweep.CONFIGS]
+    keys = []
+    for config in sweep.CONFIGS:
+        cost, accuracy = sweep.current(table, config)
+        keys.append({"config": config.name, "cost": cost["key"] if cost else None,
+                     "accuracy": accuracy["key"] if accuracy else None})
+    return keys
 
 
 def main() -> int:

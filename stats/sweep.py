@@ -232,16 +232,19 @@ def rows(table: dict | None = None, sizes: Sizes = FULL,
     """One flat row per configuration from the table: its parameters, its current cost and
     accuracy (None where stale or never measured)."""
     table = load_table() if table is None else table
-    out = []
-    for config in configs:
-        cost = table["cost"].get(config.name)
-        if cost is not None and cost.get("key") != cost_block(config).cache_key():
-            cost = None
-        accuracy = table["accuracy"].get(config.name)
-        if accuracy is not None and accuracy.get("key") != accuracy_key(config, sizes):
-            accuracy = None
-        out.append(flat_row(config, cost, accuracy))
-    return out
+    return [flat_row(config, *current(table, config, sizes)) for config in configs]
+
+
+def current(table: dict, config: SamplerConfig, sizes: Sizes = FULL
+            ) -> tuple[dict | None, dict | None]:
+    """config's cost and accuracy rows where their keys match this RTL and model (None where
+    stale or missing)."""
+    cost = table["cost"].get(config.name)
+    accuracy = table["accuracy"].get(config.name)
+    return (cost if cost is not None and cost.get("key") == cost_block(config).cache_key()
+            else None,
+            accuracy if accuracy is not None and accuracy.get("key") == accuracy_key(config, sizes)
+            else None)
 
 
 def flat_row(config: SamplerConfig, cost: dict | None, accuracy: dict | None) -> dict:
