@@ -191,6 +191,15 @@ def build(spec: BuildSpec, build_root: Path):
     return runner, build_dir
 
 
+def run_folder(build_dir: Path, run_dir: Path) -> Path:
+    """A folder to run a build in, beside others using the same build: it holds the build's
+    ROM files, since $readmemh reads from the folder the simulation runs in."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    for rom in build_dir.glob("*.hex"):
+        (run_dir / rom.name).write_bytes(rom.read_bytes())
+    return run_dir
+
+
 def build_lock(build_dir: Path) -> FileLock:
     """Held while a build folder is written: test workers running at once (pytest-xdist) that
     need the same build make it once, the others wait for it and reuse it."""

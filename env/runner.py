@@ -41,10 +41,8 @@ def run_env_test(test: str, config: EnvConfig, build_root: Path, run_name: str |
                  defines: tuple[str, ...] = (), plusargs: list[str] | None = None) -> EnvResult:
     spec = build_spec(config, waves, defines)
     runner, build_dir = toolchain.build(spec, build_root / "builds")
-    run_dir = build_root / "runs" / (run_name or f"{test}-{config.simulator}-{config.seed}")
-    run_dir.mkdir(parents=True, exist_ok=True)
-    for rom in build_dir.glob("*.hex"):  # $readmemh reads from the run folder
-        (run_dir / rom.name).write_bytes(rom.read_bytes())
+    run_dir = toolchain.run_folder(
+        build_dir, build_root / "runs" / (run_name or f"{test}-{config.simulator}-{config.seed}"))
     log_file = run_dir / "sim.log"
     try:
         results = runner.test(test_module=test_module, test_filter=rf"\b{test}$",

@@ -32,6 +32,7 @@ import hashlib
 import json
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -354,6 +355,8 @@ def main() -> int:
     parser.add_argument("--no-place", action="store_true",
                         help="synthesise without nextpnr (resources, no Fmax)")
     parser.add_argument("--no-accuracy", action="store_true", help="skip the accuracy measures")
+    parser.add_argument("--jobs", type=int, default=2,
+                        help="configurations synthesised and placed at once")
     parser.add_argument("--table", action="store_true", help="print the committed rows only")
     parser.add_argument("--out", type=Path, default=Path("build") / "sweep")
     args = parser.parse_args()
@@ -387,18 +390,25 @@ def main() -> int:
                     and (args.no_place or row.get("placed", False) or bool(row["ecp5_over"])))
 
         stale_cost = [c for c in configs if not cost_current(c)]
-        for index, config in enumerate(stale_cost, 1):
+
+        def measure_cost(numbered: tuple[int, SamplerConfig]) -> bool:
+            index, config = numbered
             _progress(f"[cost {index}/{len(stale_cost)}] {config.name} (ggx_vndf, key "
                       f"{cost_block(config).cache_key()}) ...")
             try:
-                table["cost"][config.name] = synth.synthesise(
-                    cost_block(config), args.out / "synth", place=not args.no_place)
+                row = synth.synthesise(cost_block(config), args.out / "synth",
+                                       place=not args.no_place)
             except RuntimeError as error:
-                failures += 1
-                _progress(f"  FAILED: {error}")
-                continue
-            store(("cost", config.name), table["cost"][config.name])
-            _progress(f"  {table['cost'][config.name]['seconds']} s")
+                _progress(f"  {config.name} FAILED: {error}")
+                return False
+            store(("cost", config.name), row)
+            _progress(f"  {config.name}: {row['seconds']} s, Fmax {row['fmax_mhz']} MHz")
+            return True
+
+        # each configuration is one nextpnr seed, single-threaded: --jobs of them at once
+        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            failures += sum(not done for done in pool.map(measure_cost,
+                                                          enumerate(stale_cost, 1)))
     table_rows = rows(load_table(), FULL, configs)
     write_csv(table_rows, args.out / "sweep.csv")
     _print_rows(table_rows)

@@ -15,14 +15,21 @@ from cocotb_tools.check_results import get_results
 
 from sampler_uvm.dut import faults, toolchain
 from sampler_uvm.dut.model import CONFIGS, NARROW_WIDTHS_CONFIG, PAPER_CONFIG
+from sampler_uvm.env.runner import default_build_root
 
 BUILD_ROOT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "rtl"
+# the benches build where the environment does, so a top or a block both run is built once
+# (60 s of Verilator for the top); each bench runs in its own folder under BUILD_ROOT
+SHARED_BUILDS = default_build_root() / "builds"
 KERNEL_AUX = {"AUX_WIDTH": 32}
 RTL_CONFIGS = {**CONFIGS, "narrow_widths": NARROW_WIDTHS_CONFIG}
 # Icarus, the second simulator, is there for four-state X and agreement with Verilator on the
 # same corners and seed: it runs this share of the random beats (the corners all), since it
-# simulates the top 6x slower than Verilator (290 s at a quarter of 10^4 beats, LATENCY 270)
+# simulates the top 6x slower than Verilator (290 s at a quarter of 10^4 beats, LATENCY 270).
+# The top on Icarus takes a quarter of that share: its bench was 188 s of the gate at 1250 beats
+# (about 30 cycles a second), and the environment's Icarus runs send it 1000 more requests
 ICARUS_SHARE = 8
+ICARUS_TOP_SHARE = 4 * ICARUS_SHARE
 
 # (bench, toplevel, extra parameters, configurations that change it)
 BLOCKS = [
@@ -74,15 +81,16 @@ def _run_bench(bench: str, spec: toolchain.BuildSpec, build_root: Path, sampler_
                ) -> tuple[int, int, Path]:
     """Build spec and run its cocotb bench: (tests, failed, log file, named log_name or after
     the bench)."""
-    runner, build_dir = toolchain.build(spec, build_root)
-    log_file = build_dir / f"{log_name or bench}.log"
+    runner, build_dir = toolchain.build(spec, SHARED_BUILDS)
+    run_dir = toolchain.run_folder(build_dir, build_root / build_dir.name)
+    log_file = run_dir / f"{log_name or bench}.log"
     try:
         results = runner.test(
             test_module="sampler_uvm.tests.rtl_benches",
             test_filter=rf"\.{bench}$",
             hdl_toplevel=spec.toplevel,
             build_dir=build_dir,
-            test_dir=build_dir,
+            test_dir=run_dir,
             extra_env={
                 "SAMPLER_SEED": str(sampler_seed),
                 "SAMPLER_COUNT": str(sampler_count),
@@ -108,7 +116,9 @@ def test_block_matches_model(bench, toplevel, parameters, config_name, simulator
     spec = toolchain.BuildSpec(toplevel, simulator, config, parameters)
     repro = (f"python -m pytest tests/test_rtl.py -k '{request.node.callspec.id}' "
              f"--sampler-seed {sampler_seed} --sampler-count {sampler_count}")
-    beats = sampler_count // ICARUS_SHARE if simulator == "icarus" else sampler_count
+    share = ((ICARUS_TOP_SHARE if toplevel == "axis_vndf_sampler" else ICARUS_SHARE)
+             if simulator == "icarus" else 1)
+    beats = sampler_count // share
     print(f"seed {sampler_seed}, {beats} random beats; reproduce: {repro}")
     tests, failed, log_file = _run_bench(bench, spec, BUILD_ROOT, sampler_seed, beats, repro)
     if tests != 1 or failed:

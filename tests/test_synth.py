@@ -1,6 +1,8 @@
 """The synthesis table's reading of nextpnr: the critical path a row reports, from a log in
 nextpnr-ecp5's own format."""
 
+import subprocess
+
 from sampler_uvm.dut import synth
 
 LOG = """Info: Critical path report for clock 'clk' (posedge -> posedge):
@@ -60,3 +62,35 @@ def test_fmax_is_the_routed_figure_only():
     assert synth._fmax(placed + "Info: Routing..\nTraceback (most recent call last):\n") is None
     assert synth._fmax(placed + routed) == 93.79
     assert synth._fmax(placed + routed + "ERROR: Routing design failed\n") is None
+
+
+def test_yosys_results_are_reused_for_their_key_only(tmp_path, monkeypatch):
+    """A placing run after a resources-only run of the same block reads Yosys' results from the
+    work folder (its key stamped beside them) instead of synthesising again; a changed key, or
+    a result file gone, synthesises afresh."""
+    block = {b.name: b for b in synth._blocks()}["sobol"]
+    stat = ("=== sobol ===\n     120   LUT4\n      64   TRELLIS_FF\n      40   LUT6\n"
+            "      64   FDRE\n")
+    calls = []
+
+    def fake_yosys(command, work, log_file, timeout_s=None):
+        script = command[-1]
+        family = script.removesuffix(".ys")
+        calls.append(family)
+        (work / f"stat_{family}.txt").write_text(stat)
+        (work / f"{block.name}.json").write_text("{}")
+        return subprocess.CompletedProcess(command, 0, "", "")
+
+    monkeypatch.setattr(synth, "_run", fake_yosys)
+    monkeypatch.setattr(synth.toolchain, "icarus_available", lambda: False)
+    first = synth.synthesise(block, tmp_path, place=False)
+    assert calls == ["xc7", "ecp5"] and not first["yosys_reused"]
+    again = synth.synthesise(block, tmp_path, place=False)
+    assert calls == ["xc7", "ecp5"] and again["yosys_reused"]
+    assert {k: again[k] for k in ("xc7", "ecp5")} == {k: first[k] for k in ("xc7", "ecp5")}
+    (tmp_path / block.name / "stat_ecp5.txt").unlink()
+    assert not synth.synthesise(block, tmp_path, place=False)["yosys_reused"]
+    assert calls == ["xc7", "ecp5"] * 2
+    monkeypatch.setattr(type(block), "cache_key", lambda self: "another key")
+    assert not synth.synthesise(block, tmp_path, place=False)["yosys_reused"]
+    assert calls == ["xc7", "ecp5"] * 3
