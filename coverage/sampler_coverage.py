@@ -34,10 +34,11 @@ ALPHA_BINS = ["<0.001", "[0.001,0.01)", "[0.01,0.1)", "[0.1,0.3)", "[0.3,0.6)", 
 VIEW_EDGES = [30.0, 60.0, 80.0, 89.0]
 VIEW_BINS = ["normal", "(0,30)", "[30,60)", "[60,80)", "[80,89)", "[89,90]", "below horizon"]
 ERROR_BINS = ["alpha<=0", "|wi|<0.5", "stretched view zero"]
-# beat_into_skid: a request taken while the pipeline is stalled (the input skid buffer holds it);
-# input_held_skid_full: a request waiting on s_axis_tready because that buffer is full
-HANDSHAKE_BINS = ["back_to_back", "bubble", "stall_pipeline_full", "beat_into_skid",
-                  "input_held_skid_full", "reset_during_traffic"]
+# taken_while_output_waits: a request taken while a response waits on m_axis_tready (the
+# datapath runs on, its response joins the output FIFO's queue); input_held_no_credit: a request
+# waiting on s_axis_tready because every credit is spent (the FIFO's depth is outstanding)
+HANDSHAKE_BINS = ["back_to_back", "bubble", "stall_pipeline_full", "taken_while_output_waits",
+                  "input_held_no_credit", "reset_during_traffic"]
 # resets (after the first): how long rst was high, and what it met: a reset beginning within
 # LATENCY cycles of the previous one's end, the sink stalling through it, a tlast-delimited
 # packet half delivered (the last request before it without tlast), or none of these
@@ -160,12 +161,12 @@ class SamplerCoverage(uvm_component):
         cycle = sample.cycle
         if sample.s_valid == 1:
             if sample.s_ready != 1:
-                # the DUT's input skid buffer is full: count each such wait once
+                # every credit is spent: count each such wait once
                 if self.held_since != cycle - 1:
-                    self.handshakes.append("input_held_skid_full")
+                    self.handshakes.append("input_held_no_credit")
                 self.held_since = cycle
             elif sample.m_valid == 1 and sample.m_ready == 0:
-                self.handshakes.append("beat_into_skid")  # taken while the pipeline holds
+                self.handshakes.append("taken_while_output_waits")
         if sample.m_ready == 0:
             if self.last_stall != cycle - 1 and sample.in_flight >= self.latency:
                 self.handshakes.append("stall_pipeline_full")

@@ -1,7 +1,8 @@
-"""Cycle model of the AXI-Stream shell of the clock-enabled blocks (axis_vndf_sampler,
-axis_ggx_vndf, axis_owen_scrambler): an input skid buffer (rtl/axis_skid_buffer.v:
-s_axis_tready = !skid_valid) in front of a LATENCY-stage pipeline whose registers all move on
-ce = !m_axis_tvalid || m_axis_tready, its valid bits cleared by rst (rtl/axis_pipeline_shell.v).
+"""Cycle model of the AXI-Stream shell of the sampler's pipelines (axis_vndf_sampler,
+axis_ggx_vndf, axis_owen_scrambler; rtl/axis_pipeline_shell.v): a free-running datapath whose
+responses enter an output FIFO of DEPTH entries, read into an output register; s_axis_tready is
+a registered credit, high while fewer than DEPTH beats are outstanding (taken and not handed
+over); rst clears the valid bits, the FIFO's count, the output valid and the credits.
 
 From the tvalid the source drives and the tready the sink drives in each cycle it predicts the
 DUT's s_axis_tready and m_axis_tvalid of every cycle, so that a checker can name the cycle where
@@ -11,57 +12,72 @@ edge with rst high.
 
 from __future__ import annotations
 
+SHELL_LATENCY = 2  # rtl/sampler_latency.vh: the FIFO's write, then its read into the output
+
 
 class HandshakeModel:
-    def __init__(self, latency: int):
-        if latency < 1:
-            raise ValueError(f"the pipeline has at least one stage, LATENCY {latency}")
+    def __init__(self, latency: int, depth: int):
+        """latency: s_axis to m_axis (the block's LATENCY); depth: its FIFO_DEPTH."""
+        stages = latency - SHELL_LATENCY
+        if stages < 1:
+            raise ValueError(f"the datapath has at least one stage, LATENCY {latency} >= "
+                             f"{SHELL_LATENCY + 1}")
         self.latency = latency
+        self.depth = depth
+        if self.depth < latency + 1:
+            raise ValueError(f"FIFO depth {self.depth} below LATENCY + 1 = {latency + 1}: II = 1 "
+                             "needs every beat outstanding and one more")
+        self.stages = stages
         self.known = False
-        self.skid_valid = False
-        self.valid_bits = 0  # bit k: stage k + 1 holds a beat; bit LATENCY - 1 is m_axis_tvalid
-        self._mask = (1 << latency) - 1
+        self.valid_bits = 0  # bit k: datapath stage k + 1 holds a beat; the top bit enters the FIFO
+        self.stored = 0  # beats in the FIFO
+        self.out_valid = False  # the output register holds a beat: m_axis_tvalid
+        self.outstanding = 0  # taken, not yet handed over
+        self.credit = True  # s_axis_tready: the outstanding count of the last edge below depth
+        self._mask = (1 << stages) - 1
 
     @property
     def s_ready(self) -> bool:
-        return not self.skid_valid
+        return self.credit
 
     @property
     def m_valid(self) -> bool:
-        return bool(self.valid_bits >> (self.latency - 1) & 1)
+        return self.out_valid
 
     @property
     def occupancy(self) -> int:
-        """Beats inside: in the pipeline's stages and the skid buffer."""
-        return bin(self.valid_bits).count("1") + int(self.skid_valid)
+        """Beats inside: in the datapath, the FIFO and the output register."""
+        return self.outstanding
 
     def clock(self, rst: bool, s_valid: bool, m_ready: bool) -> None:
         """One rising edge, with the inputs of the cycle before it."""
         if rst:
             self.known = True
-            self.skid_valid = False
-            self.valid_bits = 0
+            self.valid_bits = self.stored = self.outstanding = 0
+            self.out_valid = False
+            self.credit = True
             return
-        ce = not self.m_valid or m_ready
-        pipeline_in = s_valid or self.skid_valid
-        if s_valid and self.s_ready and not ce:
-            self.skid_valid = True  # taken while the pipeline holds
-        elif ce:
-            self.skid_valid = False
-        if ce:
-            self.valid_bits = (self.valid_bits << 1 | int(pipeline_in)) & self._mask
+        taken = s_valid and self.credit
+        handed_over = self.out_valid and m_ready
+        enters_fifo = bool(self.valid_bits >> (self.stages - 1) & 1)
+        load = self.stored > 0 and (not self.out_valid or m_ready)
+        self.valid_bits = (self.valid_bits << 1 | int(taken)) & self._mask
+        self.stored += int(enters_fifo) - int(load)
+        self.out_valid = load or (self.out_valid and not m_ready)
+        self.outstanding += int(taken) - int(handed_over)
+        self.credit = self.outstanding < self.depth
 
 
 class HandshakeTracker:
     """The model clocked from a run's observed tvalid, tready and rst, cycle by cycle, compared
     with the DUT's s_axis_tready and m_axis_tvalid before each edge; it remembers what names an
-    error (the last stall, the cycle the skid buffer took its beat). Shared by the environment's
-    handshake checker and the block benches."""
+    error (the last stall, the cycle the credits ran out). Shared by the environment's handshake
+    checker and the block benches."""
 
-    def __init__(self, latency: int):
-        self.model = HandshakeModel(latency)
+    def __init__(self, latency: int, depth: int):
+        self.model = HandshakeModel(latency, depth)
         self.last_stall: int | None = None  # last cycle the output waited (tvalid, !tready)
-        self.skid_taken_at: int | None = None
+        self.credits_spent_at: int | None = None  # last cycle s_axis_tready went low
         self.checked = 0  # cycles compared (from the first reset edge on)
 
     def step(self, cycle: int, in_reset: bool, s_valid: int | None, m_ready: int | None,
@@ -75,10 +91,10 @@ class HandshakeTracker:
             error = self._compare(cycle, s_ready, m_valid)
         if not in_reset and m_valid == 1 and m_ready != 1:
             self.last_stall = cycle
-        was_skid = model.skid_valid
+        had_credit = model.credit
         model.clock(in_reset, s_valid == 1, m_ready == 1)
-        if model.skid_valid and not was_skid:
-            self.skid_taken_at = cycle
+        if had_credit and not model.credit:
+            self.credits_spent_at = cycle + 1
         return error
 
     def _stall_context(self, cycle: int) -> str:
@@ -95,10 +111,12 @@ class HandshakeTracker:
                 return f"{name} is X or Z, the model says {int(expected)}"
         if s_ready != int(model.s_ready):
             if model.s_ready:
-                return ("s_axis_tready low, the model says high: a bubble "
-                        + self._stall_context(cycle))
-            return (f"s_axis_tready high, the model says low: the skid buffer holds the beat it "
-                    f"took at cycle {self.skid_taken_at}, so a beat offered now could overwrite it")
+                return (f"s_axis_tready low, the model says high: a bubble "
+                        f"({model.occupancy} of {model.depth} credits in use, "
+                        + self._stall_context(cycle) + ")")
+            return (f"s_axis_tready high, the model says low: every credit is spent "
+                    f"({model.occupancy} beats outstanding in a FIFO of {model.depth}, since "
+                    f"cycle {self.credits_spent_at}), so a beat taken now could overflow it")
         if m_valid != int(model.m_valid):
             if model.m_valid:
                 return (f"m_axis_tvalid low, the model says high: a response is late or lost "

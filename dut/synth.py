@@ -151,7 +151,9 @@ def _blocks() -> list[Block]:
         Block("nested_uniform_scramble", "nested_uniform_scramble", {}),
         Block("pixel_seed_hash", "pixel_seed_hash", {}),
         Block("axis_sobol", "axis_sobol", {}),
-        Block("axis_skid_buffer", "axis_skid_buffer", {"WIDTH": 193}),
+        # the top's shell at the paper configuration's sizes: its credits and output FIFO
+        Block("axis_pipeline_shell", "axis_pipeline_shell",
+              {"WIDTH": 193, "OUT_WIDTH": 162, "LATENCY": 270, "DEPTH": 512}),  # paper datapath
         Block("axis_owen_scrambler", "axis_owen_scrambler", {}),
         Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper),
         Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper),
@@ -269,7 +271,7 @@ def _place_and_route(block: Block, work: Path, seed: int, timeout_s: float) -> d
 
 def latency(block: Block, work: Path) -> int | None:
     """The block's LATENCY localparam for its parameters, as Icarus elaborates it; None for a
-    block that declares none (the skid buffer's output follows its input's handshake)."""
+    block that declares none."""
     defparams = "".join(f"defparam dut.{k} = {v}; " for k, v in block.parameters.items())
     probe = work / "latency_probe.v"
     probe.write_text(f"module latency_probe; {block.toplevel} dut (); {defparams}initial "

@@ -144,16 +144,25 @@ class RandomTest(BaseTest):
 @pyuvm.test()
 class BackpressureTest(BaseTest):
     """Random traffic while the sink switches through every backpressure profile in turn:
-    random, periodic, long stalls and a stall exactly when the pipeline is full."""
+    random, periodic, long stalls and a stall exactly when the pipeline is full; then one stall
+    of twice the output FIFO's depth, so that every credit is spent and requests wait on
+    s_axis_tready (a DUT that takes them regardless overflows its FIFO), and the drain."""
 
     async def run_sequences(self):
         level = self.config.port_level
         share = max(self.config.count // 4, 1)
-        for index, kind in enumerate(("random", "periodic", "long_stalls", "stall_when_full")):
+        kinds = ("random", "periodic", "long_stalls", "stall_when_full")
+        for index, kind in enumerate(kinds):
             self.env.sink.use_profile(replace(self.config.sink, kind=kind))
             await library.RandomSequence(kind, share, level, first_tag=index * share).start(
                 self.env.sequencer)
             await self.env.drained()
+        depth = int(cocotb.top.FIFO_DEPTH.value)
+        self.env.sink.use_profile(replace(self.config.sink, kind="always"))
+        self.env.sink.hold(False, 2 * depth + int(cocotb.top.LATENCY.value))
+        await library.RandomSequence("credits_spent", 2 * depth + share, level,
+                                     first_tag=len(kinds) * share).start(self.env.sequencer)
+        await self.env.drained()
 
 
 @pyuvm.test()

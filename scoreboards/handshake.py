@@ -26,7 +26,8 @@ class HandshakeChecker(uvm_component):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.tracker = HandshakeTracker(int(cocotb.top.LATENCY.value))
+        self.tracker = HandshakeTracker(int(cocotb.top.LATENCY.value),
+                                        int(cocotb.top.FIFO_DEPTH.value))
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
         self.first_request = None
         self.last_response = None

@@ -221,9 +221,11 @@ class AccuracyChecker(uvm_component):
 
 
 class LatencyChecker(uvm_component):
-    """Constant LATENCY while the sink never stalled (tready low) during a beat's flight; never
-    less than LATENCY otherwise; II = 1 when the source never paused and the sink never
-    stalled."""
+    """Responses leave as a queue with one server does: never sooner than LATENCY after their
+    request nor in the cycle of the one before, and, while the sink never stalled (tready low)
+    during a beat's flight, exactly at max(request + LATENCY, previous response + 1) (a backlog
+    an earlier stall left in the output FIFO drains at one per cycle); II = 1 when the source
+    never paused and the sink never stalled."""
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
@@ -232,6 +234,7 @@ class LatencyChecker(uvm_component):
         self.latencies: list[int] = []
         self.first_request = None
         self.last_response = None
+        self.previous_response: int | None = None  # since the last reset
         self.last_stall = -1  # last cycle m_axis_tready was seen low
         self.count = 0
         self.request_export = AnalysisImp("request_export", self, self.write_request)
@@ -241,6 +244,7 @@ class LatencyChecker(uvm_component):
 
     def write_reset(self, event: ResetEvent) -> None:
         self.request_cycles.clear()
+        self.previous_response = None
 
     def write_handshake(self, sample: HandshakeSample) -> None:
         if sample.m_ready != 1:
@@ -252,17 +256,26 @@ class LatencyChecker(uvm_component):
             self.first_request = beat.cycle
 
     def write_response(self, beat: Beat) -> None:
+        if not self.request_cycles:
+            raise AssertionError(
+                f"latency: response {self.count} came at cycle {beat.cycle} with no request "
+                f"outstanding (a stale or invented response); reproduce: {self.config.repro}")
         accepted = self.request_cycles.popleft()
         latency = beat.cycle - accepted
         self.latencies.append(latency)
         self.count += 1
-        self.last_response = beat.cycle
+        before = self.previous_response
+        earliest = accepted + self.latency if before is None else max(accepted + self.latency,
+                                                                      before + 1)
+        self.previous_response = self.last_response = beat.cycle
         stalled = self.last_stall >= accepted
-        if latency < self.latency or (not stalled and latency != self.latency):
+        if beat.cycle < earliest or (not stalled and beat.cycle != earliest):
             raise AssertionError(
                 f"latency: response {self.count - 1} came {latency} cycles after its request "
-                f"(accepted at cycle {accepted}); LATENCY is {self.latency} and the sink "
-                f"{'stalled' if stalled else 'never stalled'} meanwhile; "
+                f"(accepted at cycle {accepted}, left at cycle {beat.cycle}); expected "
+                f"{'no sooner than' if stalled else 'exactly'} cycle {earliest} (LATENCY "
+                f"{self.latency}, the previous response at cycle {before}) "
+                f"as the sink {'stalled' if stalled else 'never stalled'} meanwhile; "
                 f"reproduce: {self.config.repro}")
 
     def check_phase(self):

@@ -235,7 +235,8 @@ async def check_handshake(dut, settings: Settings) -> None:
     if not settings.handshake_check:
         dut._log.warning("the handshake check is off (SAMPLER_HANDSHAKE_CHECK=0)")
         return
-    tracker = HandshakeTracker(int(dut.LATENCY.value.to_unsigned()))
+    tracker = HandshakeTracker(int(dut.LATENCY.value.to_unsigned()),
+                               int(dut.FIFO_DEPTH.value.to_unsigned()))
     cycle = 0
     while True:
         await FallingEdge(dut.clk)
@@ -266,9 +267,9 @@ ICARUS_RESET_SITUATIONS = (0, 4)
 async def check_reset_under_stall(dut, settings: Settings, beats: list[dict[str, int]],
                                   outputs: list[str]) -> list[dict[str, int]]:
     """Resets while the sink holds tready low, after part of a burst of beats was delivered
-    (pipeline and skid buffer hold beats): 1 to 4 cycles long with the source idle through the
-    reset (AXI4-Stream), then one with a beat held on s_axis through the reset (the block must
-    drop it), then two back to back. After each reset no response may leave until a fresh
+    (the datapath and the output FIFO hold beats): 1 to 4 cycles long with the source idle
+    through the reset (AXI4-Stream), then one with a beat held on s_axis through the reset (the
+    block must drop it), then two back to back. After each reset no response may leave until a fresh
     request (beats[k] after reset k), whose response must leave exactly LATENCY cycles after it
     was taken (on Icarus two of these situations, ICARUS_RESET_SITUATIONS). Returns those
     responses, values of the signals named in outputs."""
@@ -293,7 +294,7 @@ async def check_reset_under_stall(dut, settings: Settings, beats: list[dict[str,
         delivered, offered = int(rng.integers(0, latency + 1)), 0
         stalled_for = 0
         await FallingEdge(dut.clk)
-        while stalled_for < latency + 3:  # long enough to fill the pipeline and the skid
+        while stalled_for < latency + 3:  # the datapath full and beats in the FIFO
             beat = beats[offered % len(beats)]
             for name, value in beat.items():
                 getattr(dut, name).value = value
@@ -506,19 +507,28 @@ async def pixel_seed_hash(dut):
 
 
 async def check_ready_is_registered(dut, settings: Settings, beat: dict[str, int]) -> None:
-    """s_axis_tready may not follow m_axis_tready within a cycle (the input skid buffer makes it
-    a register): with a response waiting at the output, flip m_axis_tready between clock edges
-    and read s_axis_tready after each flip, first with the skid buffer empty, then holding a
-    beat offered during the stall."""
+    """s_axis_tready may not follow m_axis_tready within a cycle (the shell's credit is a
+    register): with a response waiting at the output, flip m_axis_tready between clock edges
+    and read s_axis_tready after each flip, first with one beat inside, then with two (one
+    waiting in the FIFO). Each beat is offered with the sink ready and held until taken."""
     await FallingEdge(dut.clk)
-    dut.m_axis_tready.value = 0
-    for offers in range(2):
-        for name, value in beat.items():
-            getattr(dut, name).value = value
-        dut.s_axis_tvalid.value = 1
-        await RisingEdge(dut.clk)
-        await FallingEdge(dut.clk)
+    for inside in (1, 2):
+        dut.m_axis_tready.value = 1
+        for _ in range(inside):
+            for name, value in beat.items():
+                getattr(dut, name).value = value
+            dut.s_axis_tvalid.value = 1
+            for _ in range(100):
+                await ReadOnly()
+                taken = dut.s_axis_tready.value == 1
+                await FallingEdge(dut.clk)
+                if taken:
+                    break
+            else:
+                raise AssertionError(f"a beat not taken within 100 cycles with the sink ready; "
+                                     f"reproduce: {settings.repro}")
         dut.s_axis_tvalid.value = 0
+        dut.m_axis_tready.value = 0
         for _ in range(1000):
             if dut.m_axis_tvalid.value == 1:
                 break
@@ -533,8 +543,8 @@ async def check_ready_is_registered(dut, settings: Settings, beat: dict[str, int
         if readings[0] != readings[1]:
             raise AssertionError(
                 f"s_axis_tready followed m_axis_tready within a cycle (read {readings} for "
-                f"m_axis_tready 1, 0 after {offers} beat(s) offered during the stall): a "
-                f"combinational path, expected a registered tready; reproduce: {settings.repro}")
+                f"m_axis_tready 1, 0 with {inside} beat(s) inside): a combinational path, "
+                f"expected a registered tready; reproduce: {settings.repro}")
     dut._log.info("s_axis_tready is registered: it does not follow m_axis_tready in a cycle")
 
 

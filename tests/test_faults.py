@@ -47,6 +47,8 @@ SMOKE_NO_HANDSHAKE = Run("SmokeTest", "none", "always", ("handshake",), count=25
 SMOKE_ICARUS = Run("SmokeTest", "none", "always", count=256, simulator="icarus")
 SMOKE_ICARUS_NO_HANDSHAKE = Run("SmokeTest", "none", "always", ("handshake",), count=256,
                                 simulator="icarus")
+# its last phase holds tready low past the output FIFO's depth while the source streams
+BACKPRESSURE_NO_HANDSHAKE = Run("BackpressureTest", "none", "random", ("handshake",), count=1000)
 RESETS = Run("ResetStimulusTest", "none", "random", count=1600)
 RESETS_NO_HANDSHAKE = Run("ResetStimulusTest", "none", "random", ("handshake",), count=1600)
 RESETS_VALID_IN_RESET = Run("ResetStimulusTest", "none", "random", source_valid_in_reset=True,
@@ -57,30 +59,35 @@ PROOFS = {
     "scoreboard_u_read_as_signed": (
         "u_read_as_signed", RANDOM, r"differs from the model[^\n]*\n[^\n]*u1=\d+ \(0\.[5-9]"),
     "scoreboard_shim": ("shim_one_cycle_late", RANDOM, r"sideband shim off by -1 cycles"),
-    "handshake_overwrite": ("skid_always_ready", RANDOM,
-                            r"s_axis_tready high, the model says low: the skid buffer holds"),
-    "scoreboard_lost_beat": ("skid_always_ready", NO_HANDSHAKE,
+    "handshake_overwrite": ("ready_without_credit", RANDOM,
+                            r"s_axis_tready high, the model says low: every credit is spent"),
+    # the FIFO overflows only when a stall outlasts its depth with the source streaming
+    "scoreboard_lost_beat": ("ready_without_credit", BACKPRESSURE_NO_HANDSHAKE,
                              r"\d+ beat\(s\) lost \(or reordered\) before response"),
     "handshake_tvalid_low": ("tvalid_flicker", NO_PROTOCOL,
                              r"m_axis_tvalid low, the model says high"),
     "protocol_tvalid_dropped": ("tvalid_flicker", NO_HANDSHAKE,
                                 r"tvalid dropped before its handshake"),
     "handshake_bubble_after_stall": (
-        "skid_extra_stall", RANDOM,
-        r"s_axis_tready low, the model says high: a bubble \d+ cycle\(s\) after the stall"),
-    "handshake_stale_valid_in_reset": ("valid_reset_gated_by_ce", RESETS,
+        "ready_extra_stall", RANDOM,
+        r"s_axis_tready low, the model says high: a bubble \(\d+ of \d+ credits in use, \d+ "
+        r"cycle\(s\) after the stall"),
+    "handshake_stale_valid_in_reset": ("fifo_kept_through_reset", RESETS,
                                        r"m_axis_tvalid high, the model says low"),
     # a stale response paired with the first request after the reset is too early for it
-    "latency_stale_response_after_reset": ("valid_reset_gated_by_ce", RESETS_NO_HANDSHAKE,
-                                           r"latency: response \d+ came \d+ cycles after its "
-                                           r"request"),
-    "handshake_beat_taken_in_reset": ("skid_reset_priority", RESETS_VALID_IN_RESET,
-                                      r"s_axis_tready low, the model says high"),
+    "latency_stale_response_after_reset": ("fifo_kept_through_reset", RESETS_NO_HANDSHAKE,
+                                           r"latency: response \d+ came (\d+ cycles after its "
+                                           r"request|at cycle \d+ with no request outstanding)"),
+    # tready high in a reset while every credit is spent, or, with credits left, the response
+    # of the beat taken: which comes first depends on the backpressure when the reset comes
+    "handshake_beat_taken_in_reset": ("beat_taken_in_reset", RESETS_VALID_IN_RESET,
+                                      r"(s_axis_tready high|m_axis_tvalid high), the model says "
+                                      r"low"),
     "handshake_late_response": ("latency_plus_one", RANDOM,
                                 r"m_axis_tvalid low, the model says high: a response is late"),
     "latency_plus_one": ("latency_plus_one", SMOKE_NO_HANDSHAKE,
-                         r"latency: response 0 came \d+ cycles after its request .*LATENCY is "
-                         r"\d+ and the sink never stalled"),
+                         r"latency: response 0 came \d+ cycles after its request .*expected "
+                         r"exactly cycle \d+ .*the sink never stalled"),
     "handshake_ii_bubble": ("ii_bubble", SMOKE, r"s_axis_tready low, the model says high"),
     "latency_ii": ("ii_bubble", SMOKE_NO_HANDSHAKE,
                    r"II: \d+ responses took \d+ cycles from the first request, expected"),
@@ -101,7 +108,8 @@ CONTROLS = {"random": RANDOM, "random_no_handshake": NO_HANDSHAKE,
             "random_no_protocol": NO_PROTOCOL, "smoke": SMOKE,
             "smoke_no_handshake": SMOKE_NO_HANDSHAKE, "resets": RESETS,
             "resets_no_handshake": RESETS_NO_HANDSHAKE,
-            "resets_valid_in_reset": RESETS_VALID_IN_RESET, "smoke_icarus": SMOKE_ICARUS,
+            "resets_valid_in_reset": RESETS_VALID_IN_RESET,
+            "backpressure_no_handshake": BACKPRESSURE_NO_HANDSHAKE, "smoke_icarus": SMOKE_ICARUS,
             "smoke_icarus_no_handshake": SMOKE_ICARUS_NO_HANDSHAKE}
 
 

@@ -1,11 +1,14 @@
 """The cycle model of the AXI-Stream shell (dut/handshake_model.py) on hand-made traces: one beat
-per cycle with the sink ready, a stall taking one beat into the skid buffer, reset."""
+per cycle with the sink ready, a stall the FIFO absorbs until the credits are spent, reset."""
 
 from __future__ import annotations
 
-from sampler_uvm.dut.handshake_model import HandshakeModel
+import pytest
 
-LATENCY = 4
+from sampler_uvm.dut.handshake_model import SHELL_LATENCY, HandshakeModel
+
+LATENCY = 6  # four datapath stages, then the FIFO's write and its read
+DEPTH = 8  # the shell's: a power of two >= LATENCY + 1
 
 
 def _run(model: HandshakeModel, trace: list[tuple[bool, bool, bool]]) -> list[tuple[int, int]]:
@@ -18,34 +21,43 @@ def _run(model: HandshakeModel, trace: list[tuple[bool, bool, bool]]) -> list[tu
 
 
 def test_unknown_until_the_first_reset_edge():
-    model = HandshakeModel(LATENCY)
+    model = HandshakeModel(LATENCY, DEPTH)
     assert not model.known
     model.clock(True, False, True)
     assert model.known and model.s_ready and not model.m_valid
 
 
+def test_a_fifo_too_shallow_for_one_beat_per_cycle_is_refused():
+    with pytest.raises(ValueError, match="below LATENCY"):
+        HandshakeModel(LATENCY, LATENCY)
+    with pytest.raises(ValueError, match="at least one stage"):
+        HandshakeModel(SHELL_LATENCY, DEPTH)
+
+
 def test_gap_free_stream_answers_after_latency_at_one_per_cycle():
-    model = HandshakeModel(LATENCY)
-    seen = _run(model, [(True, False, True)] + [(False, True, True)] * 10)
-    assert [v for _, v in seen] == [0] * (1 + LATENCY) + [1] * (10 - LATENCY)
-    assert all(r == 1 for r, _ in seen[1:])
-
-
-def test_stall_takes_one_beat_into_the_skid_then_holds_and_drains_without_a_bubble():
-    model = HandshakeModel(LATENCY)
-    fill = [(True, False, True)] + [(False, True, True)] * LATENCY  # the first response waits
-    stall = [(False, True, False)] * 3
-    seen = _run(model, fill + stall + [(False, True, True)] * 3)
-    ready = [r for r, _ in seen[len(fill):]]
-    # the first stalled cycle still takes a beat (into the skid), then tready is low until the
-    # cycle after the stall ends, then high again
-    assert ready == [1, 0, 0, 0, 1, 1]
+    model = HandshakeModel(LATENCY, DEPTH)
+    seen = _run(model, [(True, False, True)] + [(False, True, True)] * 20)
+    assert [v for _, v in seen] == [0] * (1 + LATENCY) + [1] * (20 - LATENCY)
+    assert all(r == 1 for r, _ in seen[1:])  # the credits never run out
     assert model.occupancy == LATENCY
 
 
-def test_reset_empties_skid_and_pipeline():
-    model = HandshakeModel(LATENCY)
-    _run(model, [(True, False, True)] + [(False, True, False)] * 8)
-    assert model.occupancy > 0 and not model.s_ready
+def test_stall_fills_the_fifo_until_the_credits_are_spent_then_drains_without_a_bubble():
+    model = HandshakeModel(LATENCY, DEPTH)
+    fill = [(True, False, True)] + [(False, True, True)] * LATENCY  # the first response waits
+    stall = [(False, True, False)] * 4
+    seen = _run(model, fill + stall + [(False, True, True)] * 4)
+    ready = [r for r, _ in seen[len(fill):]]
+    # LATENCY beats outstanding when the stall begins: DEPTH - LATENCY more are taken, then
+    # tready is low until the cycle after the first beat is handed over, then high again
+    assert ready == [1, 1, 0, 0, 0, 1, 1, 1]
+    assert [v for _, v in seen[len(fill):]] == [1] * 8  # the output never drops its beat
+    assert model.occupancy == DEPTH - 1
+
+
+def test_reset_empties_fifo_datapath_and_credits():
+    model = HandshakeModel(LATENCY, DEPTH)
+    _run(model, [(True, False, True)] + [(False, True, False)] * 20)
+    assert model.occupancy == DEPTH and not model.s_ready and model.m_valid
     model.clock(True, False, False)
     assert model.occupancy == 0 and model.s_ready and not model.m_valid

@@ -21,7 +21,7 @@ def test_candidates_cover_every_class_outside_comments():
         assert "FAULT" not in line, f"{m.diff()} is a fault site"
     fault_only = {(path.name, number) for path in toolchain.RTL_DIR.glob("*.v")
                   for number in _fault_build_lines(path)}
-    assert fault_only, "the top and the skid buffer keep their fault registers in `ifdef blocks"
+    assert fault_only, "the top and the shell keep their fault registers in `ifdef blocks"
     inside = [m.diff() for m in found if (m.file, m.line) in fault_only]
     assert not inside, f"mutants of logic only a fault build has: {inside}"
 
@@ -67,7 +67,7 @@ def test_catalogue_names_one_line_per_mutant_and_spans_the_classes():
         assert line[m.column:m.column + len(m.original)] == m.original, m.diff()
     assert set(mutate.CLASSES) <= {e.kind for e in entries}
     assert {"sideband delay", "handshake"} <= {e.kind for e in entries}
-    assert {"valid_reset_gated_by_ce", "skid_reset_priority", "skid_extra_stall"} <= {
+    assert {"fifo_reset_gated_by_ready", "beat_taken_in_reset", "ready_extra_stall"} <= {
         e.name for e in entries}
     assert any(e.gate for e in entries)
 

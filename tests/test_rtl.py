@@ -184,14 +184,14 @@ BENCH_PROOFS = {
     "handshake_combinational_ready": ("combinational_ready",
                                       r"s_axis_tready low, the model says high", True),
     "handshake_bubble_after_stall": (
-        "skid_extra_stall", r"s_axis_tready low, the model says high: a bubble \d+ cycle", True),
-    "reset_stale_valid": ("valid_reset_gated_by_ce",
+        "ready_extra_stall", r"s_axis_tready low, the model says high: a bubble", True),
+    "reset_stale_valid": ("fifo_kept_through_reset",
                           r"with no request since, expected low: a response of a request from "
                           r"before the reset", False),
-    "reset_beat_taken_in_reset": ("skid_reset_priority",
+    "reset_beat_taken_in_reset": ("beat_taken_in_reset",
                                   r"a beat held on s_axis in reset\): m_axis_tvalid high", False),
-    "handshake_beat_taken_in_reset": ("skid_reset_priority",
-                                      r"s_axis_tready low, the model says high", True),
+    "handshake_beat_taken_in_reset": ("beat_taken_in_reset",
+                                      r"s_axis_tready high, the model says low", True),
 }
 
 

@@ -8,14 +8,15 @@ from sampler_uvm.dut import synth, toolchain
 
 def test_design_sources_are_the_modules_inside_and_their_headers():
     names = {p.name for p in toolchain.design_sources("axis_owen_scrambler")}
-    assert {"axis_owen_scrambler.v", "axis_pipeline_shell.v", "axis_skid_buffer.v",
+    assert {"axis_owen_scrambler.v", "axis_pipeline_shell.v",
             "nested_uniform_scramble.v", "constant_multiply.v", "sampler_latency.vh",
             "sampler_faults.vh"} <= names, names
     assert "ggx_vndf.v" not in names and "sobol.v" not in names, names
     top = {p.name for p in toolchain.design_sources("axis_vndf_sampler")}
     every_module = {p.name for p in toolchain.rtl_sources()} - {"axis_ggx_vndf.v",
                                                                  "axis_owen_scrambler.v",
-                                                                 "axis_sobol.v"}
+                                                                 "axis_sobol.v",
+                                                                 "axis_skid_buffer.v"}
     assert every_module <= top, every_module - top
 
 

@@ -1,10 +1,10 @@
 // axis_ggx_vndf: AXI-Stream wrapper of the ggx_vndf core, for testing it with u given directly.
 // In: s_axis_tdata = {u1, u0} (unsigned Q0.32), s_axis_tuser = {aux, wi_z, wi_y, wi_x, alpha}
 // (Q1.31; aux passes through). Out: m_axis_tdata = {32'd0, m_z, m_y, m_x} (Q1.31 unit vector),
-// m_axis_tuser = {error, aux}; tlast passes through. One beat per clock; a global clock enable
-// (ce = !m_axis_tvalid || m_axis_tready) holds every stage while the output waits, so
-// nothing is lost or reordered under backpressure; an input skid buffer makes s_axis_tready a
-// register (axis_pipeline_shell). Latency ggx_vndf_latency(NR_ITERS, INTERP).
+// m_axis_tuser = {error, aux}; tlast passes through. One beat per clock; the core runs free
+// and its responses wait in the shell's output FIFO, whose credits set s_axis_tready (a
+// register), so nothing is lost or reordered under backpressure (axis_pipeline_shell).
+// Latency LATENCY = ggx_vndf_latency(NR_ITERS, INTERP) + SHELL_LATENCY cycles.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -38,34 +38,48 @@ module axis_ggx_vndf #(
 `include "sampler_latency.vh"
 `include "sampler_ports.vh"
 
-localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
+localparam integer CORE_LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
+// s_axis to m_axis: the benches and the environment read it
+/* verilator lint_off UNUSEDPARAM */
+localparam integer LATENCY = CORE_LATENCY + SHELL_LATENCY;
+/* verilator lint_on UNUSEDPARAM */
+localparam integer FIFO_DEPTH = shell_fifo_depth(CORE_LATENCY);
 
-// the request as the skid buffer holds it: {tlast, tuser, tdata}
+// the request as the shell hands it over: {tlast, tuser, tdata}
 localparam integer BEAT_TUSER_LSB = 64;
 localparam integer BEAT_TLAST_BIT = BEAT_TUSER_LSB + 128 + AUX_WIDTH;
 localparam integer BEAT_WIDTH = BEAT_TLAST_BIT + 1;
-wire ce;
+// the response: {tlast, tuser, tdata}
+localparam integer RESPONSE_WIDTH = 128 + AUX_WIDTH + 2;
 wire [BEAT_WIDTH-1:0] beat;
-wire [LATENCY-1:0] stage_valid;
+wire [CORE_LATENCY-1:0] stage_valid;
+wire [RESPONSE_WIDTH-1:0] response;
 
-axis_pipeline_shell #(.WIDTH(BEAT_WIDTH), .LATENCY(LATENCY)) shell (
+axis_pipeline_shell #(
+    .WIDTH(BEAT_WIDTH),
+    .OUT_WIDTH(RESPONSE_WIDTH),
+    .LATENCY(CORE_LATENCY),
+    .DEPTH(FIFO_DEPTH)
+) shell (
     .clk(clk),
     .rst(rst),
     .s_axis_tdata({s_axis_tlast, s_axis_tuser, s_axis_tdata}),
     .s_axis_tvalid(s_axis_tvalid),
     .s_axis_tready(s_axis_tready),
-    .out_valid(m_axis_tvalid),
-    .out_ready(m_axis_tready),
-    .ce(ce),
     .request(beat),
-    .stage_valid(stage_valid)
+    .stage_valid(stage_valid),
+    .response(response),
+    .response_valid(stage_valid[CORE_LATENCY-1]),
+    .m_axis_tdata({m_axis_tlast, m_axis_tuser, m_axis_tdata}),
+    .m_axis_tvalid(m_axis_tvalid),
+    .m_axis_tready(m_axis_tready)
 );
-assign m_axis_tvalid = stage_valid[LATENCY-1];
 wire [128+AUX_WIDTH-1:0] operands = beat[BEAT_TUSER_LSB +: 128 + AUX_WIDTH];
 
 wire signed [31:0] m_x, m_y, m_z;
 wire error;
 wire [AUX_WIDTH-1:0] aux;
+wire last;
 
 ggx_vndf #(
     .LUT_BITS(LUT_BITS),
@@ -78,7 +92,7 @@ ggx_vndf #(
     .AUX_WIDTH(AUX_WIDTH + 1)
 ) core (
     .clk(clk),
-    .ce(ce),
+    .ce(1'b1),
     .in_u0(beat[REQ_U0_LSB +: 32]),
     .in_u1(beat[REQ_U1_LSB +: 32]),
     .in_alpha(operands[REQ_ALPHA_LSB +: 32]),
@@ -90,15 +104,16 @@ ggx_vndf #(
     .out_m_y(m_y),
     .out_m_z(m_z),
     .out_error(error),
-    .out_aux({aux, m_axis_tlast})
+    .out_aux({aux, last})
 );
 
-assign m_axis_tdata[RESP_M_X_LSB +: 32] = m_x;
-assign m_axis_tdata[RESP_M_Y_LSB +: 32] = m_y;
-assign m_axis_tdata[RESP_M_Z_LSB +: 32] = m_z;
-assign m_axis_tdata[RESP_PAD_LSB +: 32] = 32'd0;
-assign m_axis_tuser[RESP_TAG_LSB +: AUX_WIDTH] = aux;
-assign m_axis_tuser[AUX_WIDTH] = error;
+assign response[RESP_M_X_LSB +: 32] = m_x;
+assign response[RESP_M_Y_LSB +: 32] = m_y;
+assign response[RESP_M_Z_LSB +: 32] = m_z;
+assign response[RESP_PAD_LSB +: 32] = 32'd0;
+assign response[128 + RESP_TAG_LSB +: AUX_WIDTH] = aux;
+assign response[128 + AUX_WIDTH] = error;
+assign response[RESPONSE_WIDTH-1] = last;
 
 endmodule
 

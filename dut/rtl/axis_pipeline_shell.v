@@ -1,73 +1,147 @@
-// axis_pipeline_shell: the handshake of a clock-enabled datapath LATENCY stages deep, shared by
-// every AXI-Stream wrapper (house style rule 4): an input skid buffer, so s_axis_tready is a
-// register; the global clock enable ce = !out_valid || out_ready, which holds every stage while
-// the output waits, so backpressure loses and reorders nothing; and the valid bits, the only
-// reset state of a block (datapath registers carry no reset, a valid bit says which hold a
-// beat). The wrapper puts its datapath between request and its output register and hands back
-// what that output presents: out_valid (stage_valid[LATENCY-1] unless a fault intervenes) and
-// out_ready (m_axis_tready). Data: WIDTH request bits, unchanged; stage k + 1 of the datapath
-// holds a beat when stage_valid[k] is set. Latency of stage_valid[LATENCY-1]: LATENCY cycles of ce.
+// axis_pipeline_shell: the handshake of a free-running datapath LATENCY stages deep, shared by
+// every AXI-Stream wrapper (house style rule 4, its second scheme). The datapath never stalls:
+// its registers, DSPs and RAMs load every cycle, so no enable fans out to all of them (a global
+// clock enable did, and bound the top's clock: 9.4 of its 10.8 ns were routing). Every
+// response it makes enters an output FIFO of DEPTH entries, and s_axis_tready is a credit: a
+// request is taken only while fewer than DEPTH are outstanding (taken, not yet handed over), so
+// the FIFO never overflows and backpressure loses and reorders nothing (verilog-axis'
+// axis_pipeline_fifo is the same idea). A beat is outstanding LATENCY + 2 cycles under a ready
+// sink, so DEPTH >= LATENCY + 3 (shell_fifo_depth) keeps II = 1. s_axis_tready is a register:
+// no combinational path runs from m_axis_tready back upstream. Reset state: the valid bits,
+// the credit count, the FIFO's addresses and count and the output valid; the FIFO's entries and
+// the datapath carry none (a valid bit or the count says which hold a beat).
+// The wrapper puts its datapath between request and response and hands back response_valid
+// (stage_valid[LATENCY-1] unless a fault intervenes); stage k + 1 of the datapath holds a beat
+// when stage_valid[k] is set. Latency from s_axis to m_axis: LATENCY + SHELL_LATENCY cycles
+// (the FIFO's write, then its read into the output register).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
 
 module axis_pipeline_shell #(
-    parameter integer WIDTH = 64,  // request bits (tdata with any tuser and tlast packed in)
-    parameter integer LATENCY = 1  // the datapath's stages
+    parameter integer WIDTH = 64,      // request bits (tdata with any tuser and tlast packed in)
+    parameter integer OUT_WIDTH = 64,  // response bits, likewise
+    parameter integer LATENCY = 1,     // the datapath's stages
+    parameter integer DEPTH = 4        // output FIFO entries: a power of two >= LATENCY + 3
 ) (
-    input  wire               clk,
-    input  wire               rst,
+    input  wire                 clk,
+    input  wire                 rst,
 
-    input  wire [WIDTH-1:0]   s_axis_tdata,
-    input  wire               s_axis_tvalid,
-    output wire               s_axis_tready,
+    input  wire [WIDTH-1:0]     s_axis_tdata,
+    input  wire                 s_axis_tvalid,
+    output wire                 s_axis_tready,
 
-    input  wire               out_valid,
-    input  wire               out_ready,
-    output wire               ce,
-    output wire [WIDTH-1:0]   request,
-    output wire [LATENCY-1:0] stage_valid
+    output wire [WIDTH-1:0]     request,
+    output wire [LATENCY-1:0]   stage_valid,
+    input  wire [OUT_WIDTH-1:0] response,
+    input  wire                 response_valid,
+
+    output wire [OUT_WIDTH-1:0] m_axis_tdata,
+    output wire                 m_axis_tvalid,
+    input  wire                 m_axis_tready
 );
 
 `include "sampler_faults.vh"
 
-assign ce = !out_valid || out_ready;
+localparam integer ADDRESS_BITS = $clog2(DEPTH);  // >= 2: DEPTH >= LATENCY + 3 >= 4
+localparam [ADDRESS_BITS:0] CAPACITY = {1'b1, {ADDRESS_BITS{1'b0}}};  // DEPTH
 
-wire request_valid;
-axis_skid_buffer #(.WIDTH(WIDTH)) input_skid (
-    .clk(clk),
-    .rst(rst),
-    .s_axis_tdata(s_axis_tdata),
-    .s_axis_tvalid(s_axis_tvalid),
-    .s_axis_tready(s_axis_tready),
-    .m_axis_tdata(request),
-    .m_axis_tvalid(request_valid),
-    .m_axis_tready(ce)
-);
+reg credit;  // fewer than DEPTH beats outstanding
+`ifdef SAMPLER_FAULTS
+// fault sites only (tests/test_faults.py): the credit was spent last cycle; a cycle counter
+reg credit_was_spent;
+reg [5:0] fault_cycle;
 
+always @(posedge clk) begin
+    credit_was_spent <= !credit;
+    fault_cycle <= rst ? 6'd0 : fault_cycle + 6'd1;
+end
+`else
+wire credit_was_spent = 1'b0;
+wire [5:0] fault_cycle = 6'd0;
+`endif
+
+assign s_axis_tready = (credit
+                        && !(`FAULT(`FAULT_READY_EXTRA_STALL) && credit_was_spent)
+                        && !(`FAULT(`FAULT_II_BUBBLE) && &fault_cycle)
+                        && !(`FAULT(`FAULT_COMBINATIONAL_READY) && !m_axis_tready))
+                       || `FAULT(`FAULT_READY_WITHOUT_CREDIT)
+                       || (`FAULT(`FAULT_BEAT_TAKEN_IN_RESET) && rst);
+assign request = s_axis_tdata;
+
+wire taken = s_axis_tvalid && s_axis_tready;
+wire handed_over = m_axis_tvalid && m_axis_tready;
+
+// ---- credits -------------------------------------------------------------------------------
+reg [ADDRESS_BITS:0] outstanding;
+wire [ADDRESS_BITS:0] outstanding_next = outstanding + {{ADDRESS_BITS{1'b0}}, taken}
+                                         - {{ADDRESS_BITS{1'b0}}, handed_over};
+
+always @(posedge clk) begin
+    if (rst) begin
+        outstanding <= {(ADDRESS_BITS + 1){1'b0}};
+        credit <= 1'b1;
+    end else begin
+        outstanding <= outstanding_next;
+        credit <= outstanding_next < CAPACITY;
+    end
+end
+
+// ---- the datapath's valid bits ---------------------------------------------------------------
 reg [LATENCY-1:0] valid_q;
-// the fault lets reset act only on an enabled cycle: a stalled pipeline keeps its valid bits
-wire clear = rst && !(`FAULT(`FAULT_VALID_RESET_GATED_BY_CE) && !ce);
+// a beat offered in reset is dropped: reset clears the stages and lets nothing in (the fault
+// takes it)
+wire enters = taken && (!rst || `FAULT(`FAULT_BEAT_TAKEN_IN_RESET));
 
 generate
     if (LATENCY == 1) begin : single
-        always @(posedge clk) begin
-            if (clear)
-                valid_q <= 1'b0;
-            else if (ce)
-                valid_q <= request_valid;
-        end
+        always @(posedge clk)
+            valid_q <= enters;
     end else begin : shift
-        always @(posedge clk) begin
-            if (clear)
-                valid_q <= {LATENCY{1'b0}};
-            else if (ce)
-                valid_q <= {valid_q[LATENCY-2:0], request_valid};
-        end
+        always @(posedge clk)
+            valid_q <= {valid_q[LATENCY-2:0] & {(LATENCY - 1){!rst}}, enters};
     end
 endgenerate
 
 assign stage_valid = valid_q;
+
+// ---- output FIFO -----------------------------------------------------------------------------
+reg [OUT_WIDTH-1:0] entries [0:DEPTH-1];
+reg [ADDRESS_BITS-1:0] write_address, read_address;
+reg [ADDRESS_BITS:0] stored;
+reg [OUT_WIDTH-1:0] out_q;
+reg out_valid;
+// the head moves into the output register when that is empty or handed over this cycle
+wire load = (stored != {(ADDRESS_BITS + 1){1'b0}}) && (!out_valid || m_axis_tready);
+// the fault keeps the FIFO's beats through a reset (the datapath's are cleared)
+wire clear_fifo = rst && !`FAULT(`FAULT_FIFO_KEPT_THROUGH_RESET);
+
+// the entries and the output register need no reset: the count and out_valid say which hold a
+// beat (a registered read on load: block RAM)
+always @(posedge clk) begin
+    if (response_valid)
+        entries[write_address] <= response;
+    if (load)
+        out_q <= entries[read_address];
+end
+
+always @(posedge clk) begin
+    if (clear_fifo) begin
+        write_address <= {ADDRESS_BITS{1'b0}};
+        read_address <= {ADDRESS_BITS{1'b0}};
+        stored <= {(ADDRESS_BITS + 1){1'b0}};
+        out_valid <= 1'b0;
+    end else begin
+        write_address <= write_address + {{(ADDRESS_BITS - 1){1'b0}}, response_valid};
+        read_address <= read_address + {{(ADDRESS_BITS - 1){1'b0}}, load};
+        stored <= stored + {{ADDRESS_BITS{1'b0}}, response_valid}
+                  - {{ADDRESS_BITS{1'b0}}, load};
+        out_valid <= load || (out_valid && !m_axis_tready);
+    end
+end
+
+assign m_axis_tvalid = out_valid;
+assign m_axis_tdata = out_q;
 
 endmodule
 

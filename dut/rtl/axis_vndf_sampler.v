@@ -9,12 +9,11 @@
 // tlast. Out: m_axis_tdata = {32'd0, m_z, m_y, m_x} (Q1.31, unit length), m_axis_tuser =
 // {error, pixel_id, sample_index}, tlast. Exactly one response per accepted request, in order.
 // Error (m = (0, 0, 1)): alpha <= 0, |wi| < 0.5 (zero included), or alpha too small for a
-// grazing wi to stretch into a direction; wi_z <= 0 is valid. A global clock enable
-// (ce = !m_axis_tvalid || m_axis_tready) drives every stage, so backpressure loses nothing; every
-// sideband rides the aux path of the block it waits beside; an input skid buffer makes
-// s_axis_tready a register (no combinational path from m_axis_tready; both in
-// axis_pipeline_shell). Latency LATENCY =
-// vndf_sampler_latency(NR_ITERS, INTERP) cycles, II = 1.
+// grazing wi to stretch into a direction; wi_z <= 0 is valid. The datapath runs free (no clock
+// enable) and every sideband rides the aux path of the block it waits beside; responses wait in
+// the shell's output FIFO, whose credits set s_axis_tready (a register: no combinational path
+// from m_axis_tready), so backpressure loses nothing (axis_pipeline_shell). Latency LATENCY =
+// vndf_sampler_latency(NR_ITERS, INTERP) + SHELL_LATENCY cycles, II = 1.
 // Synchronous active-high rst.
 `resetall
 `timescale 1ns / 1ps
@@ -49,37 +48,51 @@ module axis_vndf_sampler #(
 `include "sampler_ports.vh"
 `include "sampler_faults.vh"
 
-localparam integer LATENCY = vndf_sampler_latency(NR_ITERS, INTERP);
-// the request as the skid buffer holds it: {tlast, tuser, tdata}
+localparam integer CORE_LATENCY = vndf_sampler_latency(NR_ITERS, INTERP);
+// s_axis to m_axis: the benches and the environment read it
+/* verilator lint_off UNUSEDPARAM */
+localparam integer LATENCY = CORE_LATENCY + SHELL_LATENCY;
+/* verilator lint_on UNUSEDPARAM */
+localparam integer FIFO_DEPTH = shell_fifo_depth(CORE_LATENCY);
+// the request as the shell hands it over: {tlast, tuser, tdata}
 localparam integer REQUEST_TUSER_LSB = 64;
 localparam integer REQUEST_TLAST_BIT = REQUEST_TUSER_LSB + 128;
 localparam integer REQUEST_WIDTH = REQUEST_TLAST_BIT + 1;
+// the response: {tlast, error, pixel_id, sample_index, m_z, m_y, m_x}
+localparam integer RESPONSE_WIDTH = 162;
 
-// the shell's clock enable holds every stage while a response waits (out_valid and hung are
-// defined with the output below: without faults, out_valid is the pipeline's valid and hung is 0)
-wire out_valid;
+// what enters the output FIFO and what leaves it (defined with the output below: without faults
+// the core's response and valid, and the FIFO's head)
+wire [RESPONSE_WIDTH-1:0] fifo_in, fifo_out;
+wire fifo_in_valid, fifo_out_valid;
 wire hung;
-wire ce;
 wire [REQUEST_WIDTH-1:0] request;
-wire [LATENCY-1:0] stage_valid;
+wire [CORE_LATENCY-1:0] stage_valid;
 
-axis_pipeline_shell #(.WIDTH(REQUEST_WIDTH), .LATENCY(LATENCY)) shell (
+axis_pipeline_shell #(
+    .WIDTH(REQUEST_WIDTH),
+    .OUT_WIDTH(RESPONSE_WIDTH),
+    .LATENCY(CORE_LATENCY),
+    .DEPTH(FIFO_DEPTH)
+) shell (
     .clk(clk),
     .rst(rst),
     .s_axis_tdata({s_axis_tlast, s_axis_tuser, s_axis_tdata}),
     .s_axis_tvalid(s_axis_tvalid),
     .s_axis_tready(s_axis_tready),
-    .out_valid(out_valid),
-    .out_ready(m_axis_tready && !hung),
-    .ce(ce),
     .request(request),
-    .stage_valid(stage_valid)
+    .stage_valid(stage_valid),
+    .response(fifo_in),
+    .response_valid(fifo_in_valid),
+    .m_axis_tdata(fifo_out),
+    .m_axis_tvalid(fifo_out_valid),
+    .m_axis_tready(m_axis_tready && !hung)
 );
 
 // the beat in the stage of the scrambled point (the batch runner's u probe reads it), and at
 // the core's output
 wire point_valid /*verilator public_flat_rd*/ = stage_valid[SCRAMBLED_POINT_LATENCY-1];
-wire pipeline_valid = stage_valid[LATENCY-1];
+wire pipeline_valid = stage_valid[CORE_LATENCY-1];
 
 // ---- seeds -------------------------------------------------------------------------------
 wire [31:0] seed_shuffle_sd, seed_u0_sd, seed_u1_sd;
@@ -87,7 +100,7 @@ wire [REQUEST_WIDTH-1:0] request_sd;
 
 pixel_seed_hash #(.AUX_WIDTH(REQUEST_WIDTH)) seeds (
     .clk(clk),
-    .ce(ce),
+    .ce(1'b1),
     .in_pixel_id(request[REQ_PIXEL_ID_LSB +: 32]),
     .in_aux(request),
     .out_seed_shuffle(seed_shuffle_sd),
@@ -103,7 +116,7 @@ wire [REQUEST_WIDTH-1:0] request_sh;
 
 nested_uniform_scramble #(.AUX_WIDTH(REQUEST_WIDTH + 64)) shuffle (
     .clk(clk),
-    .ce(ce),
+    .ce(1'b1),
     .in_x(request_sd[REQ_SAMPLE_INDEX_LSB +: 32]),
     .in_seed(seed_shuffle_sd),
     .in_aux({seed_u1_sd, seed_u0_sd, request_sd}),
@@ -118,7 +131,7 @@ wire [REQUEST_WIDTH-1:0] request_sb;
 
 sobol #(.AUX_WIDTH(REQUEST_WIDTH + 64)) point (
     .clk(clk),
-    .ce(ce),
+    .ce(1'b1),
     .in_index(shuffled_index),
     .in_aux({seed_u1_sh, seed_u0_sh, request_sh}),
     .out_x0(sobol_x0),
@@ -133,7 +146,7 @@ wire unused_u1_aux;
 
 nested_uniform_scramble #(.AUX_WIDTH(REQUEST_WIDTH)) scramble_u0 (
     .clk(clk),
-    .ce(ce),
+    .ce(1'b1),
     .in_x(sobol_x0),
     .in_seed(seed_u0_sb),
     .in_aux(request_sb),
@@ -143,7 +156,7 @@ nested_uniform_scramble #(.AUX_WIDTH(REQUEST_WIDTH)) scramble_u0 (
 
 nested_uniform_scramble #(.AUX_WIDTH(1)) scramble_u1 (
     .clk(clk),
-    .ce(ce),
+    .ce(1'b1),
     .in_x(sobol_x1),
     .in_seed(seed_u1_sb),
     .in_aux(1'b0),
@@ -155,7 +168,7 @@ nested_uniform_scramble #(.AUX_WIDTH(1)) scramble_u1 (
 // the fault hands the core alpha and wi one stage after their sample
 `ifdef SAMPLER_FAULTS
 reg [127:0] late_sideband;
-always @(posedge clk) if (ce) late_sideband <= request_u[REQUEST_TUSER_LSB +: 128];
+always @(posedge clk) late_sideband <= request_u[REQUEST_TUSER_LSB +: 128];
 `else
 wire [127:0] late_sideband = 128'd0;
 `endif
@@ -176,7 +189,7 @@ ggx_vndf #(
     .AUX_WIDTH(65)
 ) core (
     .clk(clk),
-    .ce(ce),
+    .ce(1'b1),
     .in_u0(u0),
     .in_u1(u1),
     .in_alpha(sideband[REQ_ALPHA_LSB +: 32]),
@@ -193,20 +206,18 @@ ggx_vndf #(
 );
 
 // ---- output ------------------------------------------------------------------------------
-// {tlast, error, pixel_id, sample_index, m_z, m_y, m_x} as the pipeline delivers it
-wire [161:0] response = {ids_last[64], error, ids_last[63:0], m_z, m_y, m_x};
+wire [RESPONSE_WIDTH-1:0] response = {ids_last[64], error, ids_last[63:0], m_z, m_y, m_x};
 
 `ifdef SAMPLER_FAULTS
-// fault sites only (tests/test_faults.py): one more output stage (LATENCY_PLUS_ONE), a toggle
-// and the last cycle's wait (TVALID_FLICKER, PAYLOAD_CHANGES_WHILE_HELD), the responses handed
-// over (HANG), the first cycle after reset (INVENTED_RESPONSE)
-reg [161:0] late_response;
+// fault sites only (tests/test_faults.py): one more stage before the FIFO (LATENCY_PLUS_ONE), a
+// toggle and the last cycle's wait (TVALID_FLICKER, PAYLOAD_CHANGES_WHILE_HELD), the responses
+// handed over (HANG), the first cycle after reset (INVENTED_RESPONSE)
+reg [RESPONSE_WIDTH-1:0] late_response;
 reg late_valid, flicker, waited, after_reset;
 reg [6:0] answered;
 always @(posedge clk) begin
-    if (ce)
-        late_response <= response;
-    late_valid <= rst ? 1'b0 : ce ? pipeline_valid : late_valid;
+    late_response <= response;
+    late_valid <= rst ? 1'b0 : pipeline_valid;
     flicker <= rst ? 1'b0 : !flicker;
     waited <= m_axis_tvalid && !m_axis_tready;
     after_reset <= rst;
@@ -214,28 +225,28 @@ always @(posedge clk) begin
 end
 wire hang_reached = answered[6];  // 64 responses handed over
 `else
-wire [161:0] late_response = 162'd0;
+wire [RESPONSE_WIDTH-1:0] late_response = {RESPONSE_WIDTH{1'b0}};
 wire late_valid = 1'b0, flicker = 1'b0, waited = 1'b0, after_reset = 1'b0;
 wire hang_reached = 1'b0;
 `endif
 wire late = `FAULT(`FAULT_LATENCY_PLUS_ONE);
-assign out_valid = late ? late_valid : pipeline_valid;
+assign fifo_in = late ? late_response : response;
+assign fifo_in_valid = late ? late_valid : pipeline_valid;
 assign hung = `FAULT(`FAULT_HANG) && hang_reached;
-wire [161:0] out = late ? late_response : response;
 
 assign m_axis_tvalid = `FAULT(`FAULT_TVALID_X) ? 1'bx
-                       : (out_valid && !hung
+                       : (fifo_out_valid && !hung
                           && !(`FAULT(`FAULT_TVALID_FLICKER) && !m_axis_tready && !flicker))
                          || (`FAULT(`FAULT_INVENTED_RESPONSE) && after_reset && !rst);
 assign m_axis_tdata[RESP_M_X_LSB +: 32] =
-    out[31:0] ^ {31'd0, `FAULT(`FAULT_PAYLOAD_CHANGES_WHILE_HELD) && waited && flicker};
-assign m_axis_tdata[RESP_M_Y_LSB +: 32] = out[63:32];
-assign m_axis_tdata[RESP_M_Z_LSB +: 32] = out[95:64];
+    fifo_out[31:0] ^ {31'd0, `FAULT(`FAULT_PAYLOAD_CHANGES_WHILE_HELD) && waited && flicker};
+assign m_axis_tdata[RESP_M_Y_LSB +: 32] = fifo_out[63:32];
+assign m_axis_tdata[RESP_M_Z_LSB +: 32] = fifo_out[95:64];
 assign m_axis_tdata[RESP_PAD_LSB +: 32] = 32'd0;
-assign m_axis_tuser[RESP_SAMPLE_INDEX_LSB +: 32] = out[127:96];
-assign m_axis_tuser[RESP_PIXEL_ID_LSB +: 32] = out[159:128];
-assign m_axis_tuser[RESP_ERROR_LSB] = out[160] ^ `FAULT(`FAULT_ERROR_FLIPPED);
-assign m_axis_tlast = out[161] && !`FAULT(`FAULT_TLAST_DROPPED);
+assign m_axis_tuser[RESP_SAMPLE_INDEX_LSB +: 32] = fifo_out[127:96];
+assign m_axis_tuser[RESP_PIXEL_ID_LSB +: 32] = fifo_out[159:128];
+assign m_axis_tuser[RESP_ERROR_LSB] = fifo_out[160] ^ `FAULT(`FAULT_ERROR_FLIPPED);
+assign m_axis_tlast = fifo_out[161] && !`FAULT(`FAULT_TLAST_DROPPED);
 
 wire unused = &{1'b0, unused_u1_aux};
 
