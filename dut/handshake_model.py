@@ -12,7 +12,7 @@ edge with rst high.
 
 from __future__ import annotations
 
-SHELL_LATENCY = 2  # rtl/sampler_latency.vh: the FIFO's write, then its read into the output
+SHELL_LATENCY = 2  # rtl/sampler_shell.vh: the FIFO's write, then its read into the output
 
 
 class HandshakeModel:

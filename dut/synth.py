@@ -73,12 +73,16 @@ class Block:
         return {**self.parameters, name: FAMILY_SPLIT[family]}
 
     def cache_key(self) -> str:
-        """sha256 of everything the figures depend on: the RTL of the block's design (its
-        modules and headers, so an edit elsewhere keeps its row), the ROM generator, the
-        parameters, the flow."""
+        """sha256 of everything the figures depend on: the RTL of the block's design as
+        synthesis reads it (its modules preprocessed with their headers, so an edit elsewhere,
+        to a comment or to a fault site keeps its row), the ROM generator, the parameters, the
+        flow."""
         digest = hashlib.sha256()
-        for path in [*toolchain.design_sources(self.toplevel), Path(roms.__file__)]:
-            digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+        for path in toolchain.design_sources(self.toplevel):
+            if path.suffix == ".v":
+                digest.update(path.name.encode() + b"\0"
+                              + toolchain.synthesised_text(path).encode() + b"\0")
+        digest.update(Path(roms.__file__).read_bytes())
         digest.update(json.dumps({"toplevel": self.toplevel, "parameters": self.parameters,
                                   "xc7": self.family_parameters("xc7"),
                                   # only where it sets something, so the rows of the blocks

@@ -21,14 +21,22 @@ def test_design_sources_are_the_modules_inside_and_their_headers():
 
 
 def test_an_edit_outside_a_block_keeps_its_key_and_one_inside_changes_it(tmp_path, monkeypatch):
+    """The key is the design as synthesis reads it: an edit to another module, a comment or a
+    fault build's macro keeps it; a declaration in a header the block includes changes it."""
     rtl = tmp_path / "rtl"
     shutil.copytree(toolchain.RTL_DIR, rtl)
     monkeypatch.setattr(toolchain, "RTL_DIR", rtl)
-    block = next(b for b in synth._blocks() if b.name == "sobol")
+    block = next(b for b in synth._blocks() if b.name == "ggx_vndf_paper")
     before = block.cache_key()
-    with (rtl / "ggx_vndf.v").open("a") as f:
-        f.write("// an edit outside sobol's design\n")
+    with (rtl / "sobol.v").open("a") as f:
+        f.write("module an_edit_outside_ggx_vndf; endmodule\n")
     assert block.cache_key() == before
     with (rtl / "sampler_latency.vh").open("a") as f:
-        f.write("// an edit to a header sobol includes\n")
+        f.write("// a comment in a header ggx_vndf includes\n")
+    for name in ("sampler_faults.vh", "ggx_vndf.v"):  # a fault renamed where it is defined and used
+        path = rtl / name
+        path.write_text(path.read_text().replace("FAULT_U_READ_AS_SIGNED", "FAULT_RENAMED"))
+    assert block.cache_key() == before
+    with (rtl / "sampler_latency.vh").open("a") as f:
+        f.write("localparam integer AN_EDIT = 1;\n")
     assert block.cache_key() != before

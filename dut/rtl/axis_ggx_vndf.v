@@ -36,6 +36,7 @@ module axis_ggx_vndf #(
 );
 
 `include "sampler_latency.vh"
+`include "sampler_shell.vh"
 `include "sampler_ports.vh"
 
 localparam integer CORE_LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);

@@ -2,7 +2,8 @@
 // {seed, x}, both u32. Out: m_axis_tdata = rev(LK(rev(x), seed)), u32; tlast passes through.
 // One beat per clock; the scrambler runs free and its responses wait in the shell's output
 // FIFO, whose credits set s_axis_tready (a register; axis_pipeline_shell).
-// Latency LATENCY = LAINE_KARRAS_LATENCY + SHELL_LATENCY cycles (sampler_latency.vh).
+// Latency LATENCY = LAINE_KARRAS_LATENCY + SHELL_LATENCY cycles (sampler_latency.vh,
+// sampler_shell.vh).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -23,6 +24,7 @@ module axis_owen_scrambler (
 );
 
 `include "sampler_latency.vh"
+`include "sampler_shell.vh"
 
 localparam integer PIPELINE_LATENCY = LAINE_KARRAS_LATENCY;
 // s_axis to m_axis: the benches and the environment read it

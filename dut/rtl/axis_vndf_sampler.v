@@ -45,6 +45,7 @@ module axis_vndf_sampler #(
 );
 
 `include "sampler_latency.vh"
+`include "sampler_shell.vh"
 `include "sampler_ports.vh"
 `include "sampler_faults.vh"
 

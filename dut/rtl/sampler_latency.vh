@@ -1,5 +1,4 @@
-// Latencies of the sampler's blocks, in clock-enabled cycles from input to registered output
-// (the AXI-Stream wrappers run them free: every cycle).
+// Latencies of the sampler's blocks, in clock-enabled cycles from input to registered output.
 // Each block declares its LATENCY localparam by calling its function here and a parent adds
 // its parts' functions, so no cycle count is typed twice. Included inside module bodies.
 
@@ -23,18 +22,6 @@ endfunction
 function integer sincos_latency(input integer interp);
     // ROM read, its output register, plus when interpolating: low and delta, the product, the sum
     sincos_latency = (interp != 0) ? 4 + MULTIPLY_LATENCY : 2;
-endfunction
-
-// The AXI-Stream shell (axis_pipeline_shell): the output FIFO's write, then its read into the
-// output register, after the datapath; its FIFO holds every beat outstanding (LATENCY +
-// SHELL_LATENCY cycles each under a ready sink) and one more, so that s_axis_tready stays high
-// at II = 1, rounded up to a power of two (its addresses wrap).
-/* verilator lint_off UNUSEDPARAM */
-localparam integer SHELL_LATENCY = 2;
-/* verilator lint_on UNUSEDPARAM */
-
-function integer shell_fifo_depth(input integer pipeline_latency);
-    shell_fifo_depth = 1 << $clog2(pipeline_latency + SHELL_LATENCY + 1);
 endfunction
 
 // Fixed latencies; not every including module uses all of them.
