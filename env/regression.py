@@ -71,8 +71,9 @@ CASES = [
 ]
 # ResetStimulusTest runs on Verilator only: its traffic is 2 x LATENCY per reset situation, 435 s
 # on Icarus at LATENCY 270 (ResetDuringTrafficTest keeps a reset under traffic on Icarus).
-# Icarus simulates the top at about 30 cycles a second: its RandomTest is a third of Verilator's
-# (156 s of the gate at 3000), enough for the second simulator to meet the same traffic
+# Icarus simulates the top at 20-30 cycles a second: its RandomTest sends a third of Verilator's
+# requests (156 s of the gate at 3000), enough for the second simulator to meet the same traffic
+# (ResetDuringTrafficTest keeps its count: a reset has to meet traffic 2 x LATENCY in)
 ICARUS_RANDOM_SHARE = 3
 ICARUS_CASES = [replace(c, count=c.count // ICARUS_RANDOM_SHARE) if c.test == "RandomTest" else c
                 for c in CASES if c.level == "top" and (

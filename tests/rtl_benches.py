@@ -259,9 +259,9 @@ async def start_shell(dut, settings: Settings):
 
 
 # Each reset situation below costs about four LATENCY of cycles, and Icarus simulates the top at
-# about 35 cycles a second (94% of its top bench went here): it runs a one-cycle reset with the
-# source idle and the one with a beat held on s_axis through it; Verilator runs all six.
-ICARUS_RESET_SITUATIONS = (0, 4)
+# 20-35 cycles a second (most of its top bench went here): it runs the one with a beat held on
+# s_axis through a reset under a stalled sink; Verilator runs all six.
+ICARUS_RESET_SITUATIONS = (4,)
 
 
 async def check_reset_under_stall(dut, settings: Settings, beats: list[dict[str, int]],
@@ -271,7 +271,7 @@ async def check_reset_under_stall(dut, settings: Settings, beats: list[dict[str,
     through the reset (AXI4-Stream), then one with a beat held on s_axis through the reset (the
     block must drop it), then two back to back. After each reset no response may leave until a fresh
     request (beats[k] after reset k), whose response must leave exactly LATENCY cycles after it
-    was taken (on Icarus two of these situations, ICARUS_RESET_SITUATIONS). Returns those
+    was taken (on Icarus the one ICARUS_RESET_SITUATIONS names). Returns those
     responses, values of the signals named in outputs."""
     latency = int(dut.LATENCY.value.to_unsigned())
     rng = settings.rng
