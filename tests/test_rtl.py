@@ -184,7 +184,8 @@ BENCH_PROOFS = {
     "handshake_combinational_ready": ("combinational_ready",
                                       r"s_axis_tready low, the model says high", True),
     "handshake_bubble_after_stall": (
-        "ready_extra_stall", r"s_axis_tready low, the model says high: a bubble", True),
+        "ready_extra_stall", r"s_axis_tready low, the model says high: a bubble \(\d+ of \d+ "
+                             r"credits in use, \d+ cycle\(s\) after the stall", True),
     "reset_stale_valid": ("fifo_kept_through_reset",
                           r"with no request since, expected low: a response of a request from "
                           r"before the reset", False),
