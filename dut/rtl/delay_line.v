@@ -29,10 +29,13 @@ generate
     end else if (DEPTH >= RAM_MIN_DEPTH) begin : circular
         // written at write_address, read DEPTH - 2 entries behind it into read_q (the RAM's
         // synchronous read), which out_q registers again: the RAM's clock-to-out then has a
-        // stage to itself instead of starting the reader's
+        // stage to itself instead of starting the reader's. The two addresses never meet
+        // (1 <= DEPTH - 2 < ENTRIES), so no_rw_check tells Yosys not to build its collision
+        // bypass (a registered copy of in_data, an address compare and a mux between the RAM's
+        // output and out_q: with it, the RAM's clock-to-out through that mux bound the top)
         localparam integer ADDRESS_BITS = $clog2(DEPTH);
         localparam integer ENTRIES = 1 << ADDRESS_BITS;
-        reg [WIDTH-1:0] buffer [0:ENTRIES-1];
+        (* no_rw_check *) reg [WIDTH-1:0] buffer [0:ENTRIES-1];
         reg [ADDRESS_BITS-1:0] write_address, read_address;
         reg [WIDTH-1:0] read_q, out_q;
         initial begin  // the FPGA's power-up values

@@ -433,7 +433,7 @@ pipelined_multiply #(
 
 // the shift waits beside the product, the rim beside stages s1 to s6
 wire [6:0] s_shift_s4;
-wire rim_s6;
+wire rim_s7;
 
 delay_line #(.WIDTH(7), .DEPTH(MULTIPLY_LATENCY)) s_shift_delay (
     .clk(clk),
@@ -446,46 +446,51 @@ delay_line #(.WIDTH(1), .DEPTH(ggx_radius_cycles() - 1)) rim_delay (
     .clk(clk),
     .ce(ce),
     .in_data(rim_is),
-    .out_data(rim_s6)
+    .out_data(rim_s7)
 );
 
-// ---- stages s5 to s7: s rounded half up into Q1.31 (the bias, the shift), saturated at
-// 1 - 2^-31 (anything at or above 2^31) ----------------------------------------------------------
+// ---- stages s5 to s8: s rounded half up into Q1.31 (the bias, the shift by its multiple of 8,
+// by the rest: in one cycle the 7-bit shift bound the block), saturated at 1 - 2^-31 (anything at
+// or above 2^31) --------------------------------------------------------------------------------
 reg [63:0] s_biased_s5;
 reg [6:0] s_shift_s5;
-reg [63:0] s_rounded_s6;
-reg signed [31:0] s_s7;
+reg [63:0] s_coarse_s6;
+reg [2:0] s_shift_fine_s6;
+reg [63:0] s_rounded_s7;
+reg signed [31:0] s_s8;
 
 always @(posedge clk) begin
     if (ce) begin
         s_biased_s5 <= 64'(s_product_s4) + 64'(half_up_bias({25'd0, s_shift_s4}));
         s_shift_s5 <= s_shift_s4;
-        s_rounded_s6 <= 64'($signed(s_biased_s5) >>> s_shift_s5);
-        s_s7 <= rim_s6 ? 32'sd0 : (|s_rounded_s6[63:31]) ? ONE : s_rounded_s6[31:0];
+        s_coarse_s6 <= 64'($signed(s_biased_s5) >>> {s_shift_s5[6:3], 3'd0});
+        s_shift_fine_s6 <= s_shift_s5[2:0];
+        s_rounded_s7 <= 64'($signed(s_coarse_s6) >>> s_shift_fine_s6);
+        s_s8 <= rim_s7 ? 32'sd0 : (|s_rounded_s7[63:31]) ? ONE : s_rounded_s7[31:0];
     end
 end
 
-// the view, h_z, alpha, u0 and the flags wait from WS_CYCLE (h_z from c3) to s (stage s7)
+// the view, h_z, alpha, u0 and the flags wait from WS_CYCLE (h_z from c3) to s (stage s8)
 localparam integer CAP_CARRY = AUX_WIDTH + 1 + 32 + ALPHA_WIDTH + 32 + 32;
-wire [63:0] h_z_s7;
-wire signed [31:0] ws_x_s7, ws_y_s7;
-wire [ALPHA_WIDTH-1:0] alpha_s7;
-wire [31:0] u0_s7;
-wire error_s7;
-wire [AUX_WIDTH-1:0] aux_s7;
+wire [63:0] h_z_s8;
+wire signed [31:0] ws_x_s8, ws_y_s8;
+wire [ALPHA_WIDTH-1:0] alpha_s8;
+wire [31:0] u0_s8;
+wire error_s8;
+wire [AUX_WIDTH-1:0] aux_s8;
 
 delay_line #(.WIDTH(CAP_CARRY), .DEPTH(S_CYCLE - WS_CYCLE)) cap_delay (
     .clk(clk),
     .ce(ce),
     .in_data({aux_ws, error_ws, u0_ws, alpha_ws, ws_y, ws_x}),
-    .out_data({aux_s7, error_s7, u0_s7, alpha_s7, ws_y_s7, ws_x_s7})
+    .out_data({aux_s8, error_s8, u0_s8, alpha_s8, ws_y_s8, ws_x_s8})
 );
 
 delay_line #(.WIDTH(64), .DEPTH(S_CYCLE - (WS_CYCLE + HEIGHT_CYCLE))) h_z_delay (
     .clk(clk),
     .ce(ce),
     .in_data(h_z_c3),
-    .out_data(h_z_s7)
+    .out_data(h_z_s8)
 );
 
 // ---- cos and sin of 2 pi u0, at AZIMUTH_CYCLE -------------------------------------------------
@@ -505,8 +510,8 @@ sincos_lut #(
 ) azimuth (
     .clk(clk),
     .ce(ce),
-    .in_u(u0_s7),
-    .in_aux({aux_s7, error_s7, alpha_s7, ws_y_s7, ws_x_s7, h_z_s7, s_s7}),
+    .in_u(u0_s8),
+    .in_aux({aux_s8, error_s8, alpha_s8, ws_y_s8, ws_x_s8, h_z_s8, s_s8}),
     .out_cos(cos_phi),
     .out_sin(sin_phi),
     .out_aux({aux_az, error_az, alpha_az, ws_y_az, ws_x_az, h_z_az, s_az})
@@ -584,9 +589,10 @@ pipelined_multiply #(
     .clk(clk), .ce(ce), .in_a(alpha_mant_h7), .in_b(h_y_wide_h7), .out_product(alpha_h_y_h10)
 );
 
-// ---- stages h11 and h12: unstretched, g = (alpha h_x, alpha h_y, h_z) at 2^-61: the products
+// ---- stages h11 to h13: unstretched, g = (alpha h_x, alpha h_y, h_z) at 2^-61: the products
 // (below 2^(W+N-2)) shifted up by 64 - W - N - shift, rounded half up where the shift is
-// negative (the bias, then the shift) --------------------------------------------------------
+// negative (the bias, then the shift: by its multiple of 8, then by the rest, since a 64-bit
+// shift by all 6 bits in one cycle bound the block, its amount fanning out to 64 mux trees) ----
 localparam integer UNSTRETCH_UP = 64 - MUL_WIDE - MUL_NARROW + 1;  // one more, for the rounding
 localparam integer PRODUCTS_H_CYCLE = WIDE_H_CYCLE + MULTIPLY_LATENCY;  // h10
 // the shift, one more, added where it enters its delay line, as the stretch's
@@ -596,7 +602,10 @@ wire [63:0] h_z_h10;
 reg signed [63:0] g_x_biased_h11, g_y_biased_h11;
 reg [5:0] unstretch_down_h11;
 reg [63:0] h_z_h11;
-reg signed [63:0] g_x_h12, g_y_h12, g_z_h12;
+reg signed [63:0] g_x_coarse_h12, g_y_coarse_h12;
+reg [2:0] unstretch_fine_h12;
+reg signed [63:0] g_z_h12;
+reg signed [63:0] g_x_h13, g_y_h13, g_z_h13;
 
 always @(posedge clk) begin
     if (ce) begin
@@ -606,16 +615,20 @@ always @(posedge clk) begin
                          + half_up_bias({26'd0, unstretch_down_h10});
         unstretch_down_h11 <= unstretch_down_h10;
         h_z_h11 <= h_z_h10;
-        g_x_h12 <= g_x_biased_h11 >>> unstretch_down_h11;
-        g_y_h12 <= g_y_biased_h11 >>> unstretch_down_h11;
+        g_x_coarse_h12 <= g_x_biased_h11 >>> {unstretch_down_h11[5:3], 3'd0};
+        g_y_coarse_h12 <= g_y_biased_h11 >>> {unstretch_down_h11[5:3], 3'd0};
+        unstretch_fine_h12 <= unstretch_down_h11[2:0];
         g_z_h12 <= {2'b00, h_z_h11[63:2]};
+        g_x_h13 <= g_x_coarse_h12 >>> unstretch_fine_h12;
+        g_y_h13 <= g_y_coarse_h12 >>> unstretch_fine_h12;
+        g_z_h13 <= g_z_h12;
     end
 end
 
 // what waits from AZIMUTH_CYCLE: the view for h (stage h5), alpha's mantissa for the products
-// (h7), its shift and h_z for g (h10), the flags beside g (h12)
-wire error_h12;
-wire [AUX_WIDTH-1:0] aux_h12;
+// (h7), its shift and h_z for g (h10), the flags beside g (h13)
+wire error_h13;
+wire [AUX_WIDTH-1:0] aux_h13;
 
 delay_line #(.WIDTH(64), .DEPTH(TRIG_CYCLE + 1)) trig_delay (
     .clk(clk),
@@ -642,7 +655,7 @@ delay_line #(.WIDTH(AUX_WIDTH + 1), .DEPTH(ggx_half_vector_cycles())) flags_dela
     .clk(clk),
     .ce(ce),
     .in_data({aux_az, error_az}),
-    .out_data({aux_h12, error_h12})
+    .out_data({aux_h13, error_h13})
 );
 
 // ---- m = normalize(g) ----------------------------------------------------------------------
@@ -660,10 +673,10 @@ fixed_norm3 #(
 ) half_vector (
     .clk(clk),
     .ce(ce),
-    .in_x(g_x_h12),
-    .in_y(g_y_h12),
-    .in_z(g_z_h12),
-    .in_aux({aux_h12, error_h12}),
+    .in_x(g_x_h13),
+    .in_y(g_y_h13),
+    .in_z(g_z_h13),
+    .in_aux({aux_h13, error_h13}),
     .out_x(m_x),
     .out_y(m_y),
     .out_z(m_z),

@@ -51,14 +51,15 @@ function integer ggx_cap_cycles();
 endfunction
 
 function integer ggx_radius_cycles();
-    // s^2 and the mantissa rounded, their product, the rounding's bias, its shift, saturation
-    ggx_radius_cycles = 4 + MULTIPLY_LATENCY;
+    // s^2 and the mantissa rounded, their product, the rounding's bias, its shift by multiples
+    // of 8, by the rest, saturation
+    ggx_radius_cycles = 5 + MULTIPLY_LATENCY;
 endfunction
 
 function integer ggx_half_vector_cycles();
     // s, cos and sin rounded, s cos and s sin, their rounding, h, h rounded, alpha h, the
-    // unstretch's bias, its shift
-    ggx_half_vector_cycles = 6 + 2 * MULTIPLY_LATENCY;
+    // unstretch's bias, its shift by multiples of 8, by the rest
+    ggx_half_vector_cycles = 7 + 2 * MULTIPLY_LATENCY;
 endfunction
 
 function integer ggx_vndf_latency(input integer nr_iters, input integer interp);
