@@ -48,20 +48,23 @@ wire [3:0] exponent = leading_zero_pairs[3:0];
 
 reg [31:0] x_positive_q1, x_norm_q2;
 reg [3:0] exponent_q1;
+reg [AUX_WIDTH-1:0] aux_q1;
 
 always @(posedge clk) begin
     if (ce) begin
         x_positive_q1 <= x_valid ? in_x : 32'd1;
         exponent_q1 <= exponent;
+        aux_q1 <= in_aux;
         x_norm_q2 <= x_positive_q1 << {exponent_q1, 1'b0};
     end
 end
 
-// the exponent and aux wait beside the whole computation
-delay_line #(.WIDTH(4 + AUX_WIDTH), .DEPTH(LATENCY)) exponent_delay (
+// the exponent and aux wait beside the rest of the computation, from their registers: the
+// search straight into the delay line's RAM, placed away from it, bound ggx_vndf at 113 MHz
+delay_line #(.WIDTH(4 + AUX_WIDTH), .DEPTH(LATENCY - 1)) exponent_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({exponent, in_aux}),
+    .in_data({exponent_q1, aux_q1}),
     .out_data({out_exp, out_aux})
 );
 
