@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import heapq
+import os
 import statistics
 import tempfile
 import time
@@ -35,14 +36,18 @@ def _build_of_each_run(plan, out: Path) -> list[tuple[tuple[str, str], toolchain
 
 
 def compile_seconds(specs: dict) -> dict[tuple[str, str], float]:
-    """Each build made cold, in a folder of its own."""
+    """Each build made cold, in a folder of its own, without the compiler cache."""
     seconds = {}
-    with tempfile.TemporaryDirectory(dir=Path.cwd()) as cold:
-        for key, spec in specs.items():
-            started = time.monotonic()
-            toolchain.build(spec, Path(cold))
-            seconds[key] = time.monotonic() - started
-            print(f"  cold build {key[0]} on {key[1]}: {seconds[key]:.1f} s", flush=True)
+    os.environ["SAMPLER_CCACHE"] = "0"
+    try:
+        with tempfile.TemporaryDirectory(dir=Path.cwd()) as cold:
+            for key, spec in specs.items():
+                started = time.monotonic()
+                toolchain.build(spec, Path(cold))
+                seconds[key] = time.monotonic() - started
+                print(f"  cold build {key[0]} on {key[1]}: {seconds[key]:.1f} s", flush=True)
+    finally:
+        del os.environ["SAMPLER_CCACHE"]
     return seconds
 
 

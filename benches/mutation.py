@@ -301,6 +301,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--catalogue", action="store_true",
                         help="run the curated catalogue instead of a sample, every killer listed")
     args = parser.parse_args(argv)
+    # one compiler cache for every mutant's builds (each builds in a folder of its own)
+    toolchain.use_compiler_cache()
     if args.catalogue:
         return run_catalogue(args)
     modules = toolchain.module_hierarchy(toolchain.RTL_DIR)
