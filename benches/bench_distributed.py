@@ -38,6 +38,7 @@ def _build_of_each_run(plan, out: Path) -> list[tuple[tuple[str, str], toolchain
 def compile_seconds(specs: dict) -> dict[tuple[str, str], float]:
     """Each build made cold, in a folder of its own, without the compiler cache."""
     seconds = {}
+    before = os.environ.get("SAMPLER_CCACHE")
     os.environ["SAMPLER_CCACHE"] = "0"
     try:
         with tempfile.TemporaryDirectory(dir=Path.cwd()) as cold:
@@ -46,8 +47,11 @@ def compile_seconds(specs: dict) -> dict[tuple[str, str], float]:
                 toolchain.build(spec, Path(cold))
                 seconds[key] = time.monotonic() - started
                 print(f"  cold build {key[0]} on {key[1]}: {seconds[key]:.1f} s", flush=True)
-    finally:
-        del os.environ["SAMPLER_CCACHE"]
+    finally:  # the caller's own setting back
+        if before is None:
+            del os.environ["SAMPLER_CCACHE"]
+        else:
+            os.environ["SAMPLER_CCACHE"] = before
     return seconds
 
 
