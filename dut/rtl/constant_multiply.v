@@ -1,11 +1,11 @@
 // constant_multiply: out_product = in_x * CONSTANT mod 2^32 in fabric adders, no DSP. The
 // constant is written in canonical signed digits (no two adjacent digits nonzero, so at most 16
 // in 32 bits; 9 to 14 for the hash constants), each digit adds or subtracts in_x shifted to its
-// place. Stage 1 sums the digits in groups of four, stage 2 sums the four groups, each as a
-// balanced tree: two 32-bit adders deep per stage. Bit-exact: the hashes stay what the model
-// says, and the DSPs are left to the data multiplies (the hashes' 18 constant multiplies would
-// take 54 DSP48E1 even as 16 x 16 partial products). In and out: u32. Latency CONSTANT_MULTIPLY_LATENCY = 2
-// cycles of ce; in_aux rides alongside.
+// place. Stage 1 sums the digits in pairs (one 32-bit adder), stage 2 the pairs in two halves of
+// four (a balanced tree, two adders deep), stage 3 the halves. Bit-exact: the hashes stay what
+// the model says, and the DSPs are left to the data multiplies (the hashes' 18 constant
+// multiplies would take 54 DSP48E1 even as 16 x 16 partial products). In and out: u32.
+// Latency CONSTANT_MULTIPLY_LATENCY = 3 cycles of ce; in_aux rides alongside.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -25,7 +25,7 @@ module constant_multiply #(
 `include "sampler_latency.vh"
 
 localparam integer LATENCY = CONSTANT_MULTIPLY_LATENCY;
-localparam integer GROUPS = 4;  // 16 digits at most
+localparam integer PAIRS = 8;  // 16 digits at most
 
 // {minus, plus}: bit k of plus (minus) set where the digit of 2^k is +1 (-1). A digit at 2^32
 // vanishes mod 2^32.
@@ -113,47 +113,63 @@ function [31:0] digit_term(input [31:0] x, input integer n);
     end
 endfunction
 
-// group g, digits 4 g .. 4 g + 3: its sign and its magnitude
-function [1:0] group_sign(input integer g);
-    group_sign = node_sign(node_sign(digit_sign(4 * g), digit_sign(4 * g + 1)),
-                           node_sign(digit_sign(4 * g + 2), digit_sign(4 * g + 3)));
+// pair p, digits 2 p and 2 p + 1: its sign and its magnitude
+function [1:0] pair_sign(input integer p);
+    pair_sign = node_sign(digit_sign(2 * p), digit_sign(2 * p + 1));
 endfunction
 
-function [31:0] group_value(input [31:0] x, input integer g);
-    group_value = node_value(
-        node_value(digit_term(x, 4 * g), digit_sign(4 * g),
-                   digit_term(x, 4 * g + 1), digit_sign(4 * g + 1)),
-        node_sign(digit_sign(4 * g), digit_sign(4 * g + 1)),
-        node_value(digit_term(x, 4 * g + 2), digit_sign(4 * g + 2),
-                   digit_term(x, 4 * g + 3), digit_sign(4 * g + 3)),
-        node_sign(digit_sign(4 * g + 2), digit_sign(4 * g + 3)));
+function [31:0] pair_value(input [31:0] x, input integer p);
+    pair_value = node_value(digit_term(x, 2 * p), digit_sign(2 * p),
+                            digit_term(x, 2 * p + 1), digit_sign(2 * p + 1));
 endfunction
 
-// stage 1: each group's magnitude
-reg [31:0] group_q1 [0:GROUPS-1];
+// half h, pairs 4 h .. 4 h + 3: its sign
+function [1:0] half_sign(input integer h);
+    half_sign = node_sign(node_sign(pair_sign(4 * h), pair_sign(4 * h + 1)),
+                          node_sign(pair_sign(4 * h + 2), pair_sign(4 * h + 3)));
+endfunction
 
-genvar g;
+// stage 1: each pair's magnitude, one adder behind in_x: in_x fans out to every digit, so its
+// route is long, and two adders behind it (groups of four) bound the seed hash at 117 MHz
+reg [31:0] pair_q1 [0:PAIRS-1];
+
+genvar p;
 generate
-    for (g = 0; g < GROUPS; g = g + 1) begin : groups
+    for (p = 0; p < PAIRS; p = p + 1) begin : pairs
         always @(posedge clk) begin
             if (ce)
-                group_q1[g] <= group_value(in_x, g);
+                pair_q1[p] <= pair_value(in_x, p);
         end
     end
 endgenerate
 
-// stage 2: the groups' tree; a root of negative sign (a constant of negative digits only) is
+// stage 2: each half's magnitude, a tree of its four pairs
+reg [31:0] half_q2 [0:1];
+
+genvar h;
+generate
+    for (h = 0; h < 2; h = h + 1) begin : halves
+        always @(posedge clk) begin
+            if (ce)
+                half_q2[h] <= node_value(
+                    node_value(pair_q1[4 * h], pair_sign(4 * h),
+                               pair_q1[4 * h + 1], pair_sign(4 * h + 1)),
+                    node_sign(pair_sign(4 * h), pair_sign(4 * h + 1)),
+                    node_value(pair_q1[4 * h + 2], pair_sign(4 * h + 2),
+                               pair_q1[4 * h + 3], pair_sign(4 * h + 3)),
+                    node_sign(pair_sign(4 * h + 2), pair_sign(4 * h + 3)));
+        end
+    end
+endgenerate
+
+// stage 3: the halves' sum; a root of negative sign (a constant of negative digits only) is
 // negated, one adder more
-localparam [1:0] LOW_SIGN = node_sign(group_sign(0), group_sign(1));
-localparam [1:0] HIGH_SIGN = node_sign(group_sign(2), group_sign(3));
-wire [31:0] product_magnitude = node_value(
-    node_value(group_q1[0], group_sign(0), group_q1[1], group_sign(1)), LOW_SIGN,
-    node_value(group_q1[2], group_sign(2), group_q1[3], group_sign(3)), HIGH_SIGN);
+wire [31:0] product_magnitude = node_value(half_q2[0], half_sign(0), half_q2[1], half_sign(1));
 
 always @(posedge clk) begin
     if (ce)
-        out_product <= (node_sign(LOW_SIGN, HIGH_SIGN) == NEGATIVE) ? -product_magnitude
-                                                                   : product_magnitude;
+        out_product <= (node_sign(half_sign(0), half_sign(1)) == NEGATIVE) ? -product_magnitude
+                                                                          : product_magnitude;
 end
 
 // aux waits beside the whole block

@@ -9,7 +9,7 @@
 // about 2^-(L-1)), a common factor that leaves the direction alone. Outputs are rounded half
 // up and saturated to +-(1 - 2^-31). The most negative input is read as its negation plus
 // one; v = 0 gives (0, 0, 1).
-// Latency norm3_latency(NR_ITERS) = 10 + 2 MULTIPLY_LATENCY + inv_sqrt_latency(NR_ITERS) cycles
+// Latency norm3_latency(NR_ITERS) = 11 + 2 MULTIPLY_LATENCY + inv_sqrt_latency(NR_ITERS) cycles
 // of ce.
 `resetall
 `timescale 1ns / 1ps
@@ -44,10 +44,12 @@ localparam integer LATENCY = norm3_latency(NR_ITERS);
 localparam signed [IN_WIDTH-1:0] IN_LIMIT = {1'b0, {(IN_WIDTH - 1){1'b1}}};
 localparam signed [31:0] ONE = `Q31_ONE;
 
-// stage 1: saturate the most negative value, the magnitudes' OR; stages 2 and 3: the common
-// shift bringing the largest magnitude's leading bit to position 30 (left for short vectors,
-// right, truncating, for wide inputs), per byte of the OR and then from its highest byte holding
-// a one (a 64-bit leading-one search in one stage bound the block at 91 MHz)
+// stage 1: the inputs registered (their source may sit anywhere: the magnitudes' carry chains
+// at the end of that route bound the top at 117 MHz); stage 2: saturate the most negative value,
+// the magnitudes' OR; stages 3 and 4: the common shift bringing the largest magnitude's leading
+// bit to position 30 (left for short vectors, right, truncating, for wide inputs), per byte of
+// the OR and then from its highest byte holding a one (a 64-bit leading-one search in one stage
+// bound the block at 91 MHz)
 localparam integer BYTES = (IN_WIDTH + 7) / 8;
 
 function signed [IN_WIDTH-1:0] saturate(input signed [IN_WIDTH-1:0] value);
@@ -86,34 +88,34 @@ function [7:0] select_shift(input [BYTES*8-1:0] byte_shifts, input [BYTES-1:0] b
     end
 endfunction
 
-wire signed [IN_WIDTH-1:0] x_sat = saturate(in_x);
-wire signed [IN_WIDTH-1:0] y_sat = saturate(in_y);
-wire signed [IN_WIDTH-1:0] z_sat = saturate(in_z);
-
-reg signed [IN_WIDTH-1:0] x_q1, y_q1, z_q1, x_q2, y_q2, z_q2, x_q3, y_q3, z_q3;
-reg [IN_WIDTH-1:0] magnitude_bits_q1;
-wire [BYTES*8-1:0] magnitude_bytes = (BYTES * 8)'(magnitude_bits_q1);
-reg [BYTES*8-1:0] byte_shifts_q2;
-reg [BYTES-1:0] byte_ones_q2;
-reg shift_left_q3;
-reg [6:0] shift_amount_q3;
-reg zero_q3;
+reg signed [IN_WIDTH-1:0] x_q1, y_q1, z_q1, x_q2, y_q2, z_q2;
+reg signed [IN_WIDTH-1:0] x_q3, y_q3, z_q3, x_q4, y_q4, z_q4;
+reg [IN_WIDTH-1:0] magnitude_bits_q2;
+wire [BYTES*8-1:0] magnitude_bytes = (BYTES * 8)'(magnitude_bits_q2);
+reg [BYTES*8-1:0] byte_shifts_q3;
+reg [BYTES-1:0] byte_ones_q3;
+reg shift_left_q4;
+reg [6:0] shift_amount_q4;
+reg zero_q4;
 
 always @(posedge clk) begin
     if (ce) begin
-        x_q1 <= x_sat;
-        y_q1 <= y_sat;
-        z_q1 <= z_sat;
-        magnitude_bits_q1 <= saturated_magnitude(in_x) | saturated_magnitude(in_y)
-                             | saturated_magnitude(in_z);
-        x_q2 <= x_q1;
-        y_q2 <= y_q1;
-        z_q2 <= z_q1;
+        x_q1 <= in_x;
+        y_q1 <= in_y;
+        z_q1 <= in_z;
+        x_q2 <= saturate(x_q1);
+        y_q2 <= saturate(y_q1);
+        z_q2 <= saturate(z_q1);
+        magnitude_bits_q2 <= saturated_magnitude(x_q1) | saturated_magnitude(y_q1)
+                             | saturated_magnitude(z_q1);
         x_q3 <= x_q2;
         y_q3 <= y_q2;
         z_q3 <= z_q2;
-        {shift_left_q3, shift_amount_q3} <= select_shift(byte_shifts_q2, byte_ones_q2);
-        zero_q3 <= (byte_ones_q2 == {BYTES{1'b0}});
+        x_q4 <= x_q3;
+        y_q4 <= y_q3;
+        z_q4 <= z_q3;
+        {shift_left_q4, shift_amount_q4} <= select_shift(byte_shifts_q3, byte_ones_q3);
+        zero_q4 <= (byte_ones_q3 == {BYTES{1'b0}});
     end
 end
 
@@ -122,14 +124,14 @@ generate
     for (g = 0; g < BYTES; g = g + 1) begin : magnitude_byte
         always @(posedge clk) begin
             if (ce) begin
-                byte_shifts_q2[8 * g +: 8] <= byte_align_shift(magnitude_bytes[8 * g +: 8], 8 * g);
-                byte_ones_q2[g] <= |magnitude_bytes[8 * g +: 8];
+                byte_shifts_q3[8 * g +: 8] <= byte_align_shift(magnitude_bytes[8 * g +: 8], 8 * g);
+                byte_ones_q3[g] <= |magnitude_bytes[8 * g +: 8];
             end
         end
     end
 endgenerate
 
-// stages 4 and 5: the shift, by whole bytes and then by the rest: one 64-bit barrel shifter in
+// stages 5 and 6: the shift, by whole bytes and then by the rest: one 64-bit barrel shifter in
 // a stage, after the subtract that gave its amount, bound the block at 76 MHz. Two floor shifts
 // are one.
 function signed [63:0] coarse_align(input signed [IN_WIDTH-1:0] value, input left,
@@ -141,76 +143,77 @@ function signed [63:0] fine_align(input signed [63:0] wide, input left, input [2
     fine_align = left ? wide <<< bits : wide >>> bits;
 endfunction
 
-reg signed [63:0] x_wide_shift_q4, y_wide_shift_q4, z_wide_shift_q4;
-reg shift_left_q4;
-reg [2:0] fine_amount_q4;
-reg zero_q4;
-reg signed [31:0] x_q5, y_q5, z_q5;
+reg signed [63:0] x_wide_shift_q5, y_wide_shift_q5, z_wide_shift_q5;
+reg shift_left_q5;
+reg [2:0] fine_amount_q5;
+reg zero_q5;
+reg signed [31:0] x_q6, y_q6, z_q6;
 
 always @(posedge clk) begin
     if (ce) begin
-        x_wide_shift_q4 <= coarse_align(x_q3, shift_left_q3, shift_amount_q3[6:3]);
-        y_wide_shift_q4 <= coarse_align(y_q3, shift_left_q3, shift_amount_q3[6:3]);
-        z_wide_shift_q4 <= coarse_align(z_q3, shift_left_q3, shift_amount_q3[6:3]);
-        shift_left_q4 <= shift_left_q3;
-        fine_amount_q4 <= shift_amount_q3[2:0];
-        zero_q4 <= zero_q3;
-        x_q5 <= 32'(fine_align(x_wide_shift_q4, shift_left_q4, fine_amount_q4));
-        y_q5 <= 32'(fine_align(y_wide_shift_q4, shift_left_q4, fine_amount_q4));
-        z_q5 <= 32'(fine_align(z_wide_shift_q4, shift_left_q4, fine_amount_q4));
+        x_wide_shift_q5 <= coarse_align(x_q4, shift_left_q4, shift_amount_q4[6:3]);
+        y_wide_shift_q5 <= coarse_align(y_q4, shift_left_q4, shift_amount_q4[6:3]);
+        z_wide_shift_q5 <= coarse_align(z_q4, shift_left_q4, shift_amount_q4[6:3]);
+        shift_left_q5 <= shift_left_q4;
+        fine_amount_q5 <= shift_amount_q4[2:0];
+        zero_q5 <= zero_q4;
+        x_q6 <= 32'(fine_align(x_wide_shift_q5, shift_left_q5, fine_amount_q5));
+        y_q6 <= 32'(fine_align(y_wide_shift_q5, shift_left_q5, fine_amount_q5));
+        z_q6 <= 32'(fine_align(z_wide_shift_q5, shift_left_q5, fine_amount_q5));
     end
 end
 
-// stage 6: each component rounded half up to a wide (MUL_WIDE) and a length (LENGTH_WIDTH)
+// stage 7: each component rounded half up to a wide (MUL_WIDE) and a length (LENGTH_WIDTH)
 // signed operand; only 2^31 - 1 rounds up past the range and saturates. Rounding, not
 // truncation: a truncated operand biases every product, and bias survives Monte Carlo.
 localparam integer SQUARE_WIDTH = MUL_WIDE + LENGTH_WIDTH - 1;  // |x_wide x_length| <= 2^(W+L-2)
 localparam integer SUM_WIDTH = MUL_WIDE + LENGTH_WIDTH;         // three squares < 2^(W+L)
 
-reg signed [MUL_WIDE-1:0] x_wide_q6, y_wide_q6, z_wide_q6;
-reg signed [LENGTH_WIDTH-1:0] x_length_q6, y_length_q6, z_length_q6;
+reg signed [MUL_WIDE-1:0] x_wide_q7, y_wide_q7, z_wide_q7;
+reg signed [LENGTH_WIDTH-1:0] x_length_q7, y_length_q7, z_length_q7;
 
 always @(posedge clk) begin
     if (ce) begin
-        x_wide_q6 <= MUL_WIDE'(round_to_operand(64'(x_q5), 32 - MUL_WIDE, MUL_WIDE));
-        y_wide_q6 <= MUL_WIDE'(round_to_operand(64'(y_q5), 32 - MUL_WIDE, MUL_WIDE));
-        z_wide_q6 <= MUL_WIDE'(round_to_operand(64'(z_q5), 32 - MUL_WIDE, MUL_WIDE));
-        x_length_q6 <= LENGTH_WIDTH'(round_to_operand(64'(x_q5), 32 - LENGTH_WIDTH,
+        x_wide_q7 <= MUL_WIDE'(round_to_operand(64'(x_q6), 32 - MUL_WIDE, MUL_WIDE));
+        y_wide_q7 <= MUL_WIDE'(round_to_operand(64'(y_q6), 32 - MUL_WIDE, MUL_WIDE));
+        z_wide_q7 <= MUL_WIDE'(round_to_operand(64'(z_q6), 32 - MUL_WIDE, MUL_WIDE));
+        x_length_q7 <= LENGTH_WIDTH'(round_to_operand(64'(x_q6), 32 - LENGTH_WIDTH,
                                                       LENGTH_WIDTH));
-        y_length_q6 <= LENGTH_WIDTH'(round_to_operand(64'(y_q5), 32 - LENGTH_WIDTH,
+        y_length_q7 <= LENGTH_WIDTH'(round_to_operand(64'(y_q6), 32 - LENGTH_WIDTH,
                                                       LENGTH_WIDTH));
-        z_length_q6 <= LENGTH_WIDTH'(round_to_operand(64'(z_q5), 32 - LENGTH_WIDTH,
+        z_length_q7 <= LENGTH_WIDTH'(round_to_operand(64'(z_q6), 32 - LENGTH_WIDTH,
                                                       LENGTH_WIDTH));
     end
 end
 
-// stages 7 to 9: the squares, one DSP each: x_wide x x_length = x^2 to the narrow operand's
+// stages 8 to 10: the squares, one DSP each: x_wide x x_length = x^2 to the narrow operand's
 // rounding, never negative (both roundings keep the sign or give 0)
-wire [SUM_WIDTH-1:0] x_sq_q9, y_sq_q9, z_sq_q9;
+wire [SUM_WIDTH-1:0] x_sq_q10, y_sq_q10, z_sq_q10;
 
 pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) x_square (
-    .clk(clk), .ce(ce), .in_a(x_wide_q6), .in_b(x_length_q6), .out_product(x_sq_q9)
+    .clk(clk), .ce(ce), .in_a(x_wide_q7), .in_b(x_length_q7), .out_product(x_sq_q10)
 );
 pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) y_square (
-    .clk(clk), .ce(ce), .in_a(y_wide_q6), .in_b(y_length_q6), .out_product(y_sq_q9)
+    .clk(clk), .ce(ce), .in_a(y_wide_q7), .in_b(y_length_q7), .out_product(y_sq_q10)
 );
 pipelined_multiply #(.A_WIDTH(MUL_WIDE), .B_WIDTH(LENGTH_WIDTH), .SPLIT(MUL_SPLIT)) z_square (
-    .clk(clk), .ce(ce), .in_a(z_wide_q6), .in_b(z_length_q6), .out_product(z_sq_q9)
+    .clk(clk), .ce(ce), .in_a(z_wide_q7), .in_b(z_length_q7), .out_product(z_sq_q10)
 );
 
-// stage 10: their sum, at least 2^(W+L-4) since the largest |x| >= 2^30
-reg [SUM_WIDTH-1:0] sum_sq_q10;
+// stage 11: their sum, at least 2^(W+L-4) since the largest |x| >= 2^30
+reg [SUM_WIDTH-1:0] sum_sq_q11;
 
 always @(posedge clk) begin
     if (ce)
-        sum_sq_q10 <= SUM_WIDTH'(x_sq_q9[SQUARE_WIDTH-1:0]) + SUM_WIDTH'(y_sq_q9[SQUARE_WIDTH-1:0])
-                     + SUM_WIDTH'(z_sq_q9[SQUARE_WIDTH-1:0]);
+        sum_sq_q11 <= SUM_WIDTH'(x_sq_q10[SQUARE_WIDTH-1:0])
+                      + SUM_WIDTH'(y_sq_q10[SQUARE_WIDTH-1:0])
+                      + SUM_WIDTH'(z_sq_q10[SQUARE_WIDTH-1:0]);
 end
 
 // 1/sqrt of the sum's top 31 bits (Q1.31, in [2^27, 3 2^29]), ready at INV_SQRT_CYCLE, then
 // stages past it, _pN at cycle INV_SQRT_CYCLE + N: the mantissa rounded to a narrow operand,
 // the products, their rounding, the saturation.
-localparam integer INV_SQRT_CYCLE = 7 + MULTIPLY_LATENCY + inv_sqrt_latency(NR_ITERS);
+localparam integer INV_SQRT_CYCLE = 8 + MULTIPLY_LATENCY + inv_sqrt_latency(NR_ITERS);
 wire [31:0] inv_mant;
 wire [3:0] inv_exp;
 wire inv_sqrt_aux_unused;
@@ -224,7 +227,7 @@ fixed_inv_sqrt_newton #(
 ) inv_sqrt (
     .clk(clk),
     .ce(ce),
-    .in_x({1'b0, sum_sq_q10[SUM_WIDTH-1 -: 31]}),
+    .in_x({1'b0, sum_sq_q11[SUM_WIDTH-1 -: 31]}),
     .in_aux(1'b0),
     .out_mant(inv_mant),
     .out_exp(inv_exp),
@@ -238,17 +241,17 @@ localparam integer COMPONENTS_WIDTH = 3 * MUL_WIDE;
 wire [COMPONENTS_WIDTH-1:0] components_p1;
 wire zero_p5;
 
-delay_line #(.WIDTH(COMPONENTS_WIDTH), .DEPTH(INV_SQRT_CYCLE + 1 - 6)) components_delay (
+delay_line #(.WIDTH(COMPONENTS_WIDTH), .DEPTH(INV_SQRT_CYCLE + 1 - 7)) components_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({x_wide_q6, y_wide_q6, z_wide_q6}),
+    .in_data({x_wide_q7, y_wide_q7, z_wide_q7}),
     .out_data(components_p1)
 );
 
-delay_line #(.WIDTH(1), .DEPTH(INV_SQRT_CYCLE + 2 + MULTIPLY_LATENCY - 4)) zero_delay (
+delay_line #(.WIDTH(1), .DEPTH(INV_SQRT_CYCLE + 2 + MULTIPLY_LATENCY - 5)) zero_delay (
     .clk(clk),
     .ce(ce),
-    .in_data(zero_q4),
+    .in_data(zero_q5),
     .out_data(zero_p5)
 );
 
@@ -347,9 +350,9 @@ always @(posedge clk) begin
     end
 end
 
-wire unused = &{1'b0, sum_sq_q10[SUM_WIDTH-32:0], inv_sqrt_aux_unused, exp_p4[3:1],
-                x_sq_q9[SUM_WIDTH-1:SQUARE_WIDTH], y_sq_q9[SUM_WIDTH-1:SQUARE_WIDTH],
-                z_sq_q9[SUM_WIDTH-1:SQUARE_WIDTH]};
+wire unused = &{1'b0, sum_sq_q11[SUM_WIDTH-32:0], inv_sqrt_aux_unused, exp_p4[3:1],
+                x_sq_q10[SUM_WIDTH-1:SQUARE_WIDTH], y_sq_q10[SUM_WIDTH-1:SQUARE_WIDTH],
+                z_sq_q10[SUM_WIDTH-1:SQUARE_WIDTH]};
 
 endmodule
 

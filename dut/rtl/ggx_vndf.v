@@ -311,53 +311,91 @@ always @(posedge clk) begin
     end
 end
 
-// ---- stage c5: the small factor's even normalising shift; stage c6: the shift ----------------
-// (64 - bit length, rounded down to even: a constant per leading-one position, so the priority
-// encoder gives the shift itself, with no subtract after it; 64 for a zero factor)
-function [6:0] even_normalising_shift(input [63:0] factor);
-    integer i;
+// ---- stages c5 and c6: the small factor's even normalising shift, per byte and then from its
+// highest byte holding a one (64 - bit length, rounded down to even: a constant per leading-one
+// position, so the search gives the shift itself, with no subtract after it; 64 for a zero
+// factor, the rim). A 64-bit search in one stage bound the top at 117 MHz ---------------------
+localparam integer FACTOR_BYTES = 8;
+
+function [6:0] byte_even_shift(input [7:0] bits, input integer base);
+    integer j;
     begin
-        even_normalising_shift = 7'd64;
-        for (i = 0; i < 64; i = i + 1)
-            if (factor[i])
-                even_normalising_shift = 7'((63 - i) & ~1);
+        byte_even_shift = 7'd0;
+        for (j = 0; j < 8; j = j + 1)
+            if (bits[j])
+                byte_even_shift = 7'((63 - base - j) & ~1);
     end
 endfunction
 
-reg [63:0] small_factor_c5;
-reg [31:0] large_mant_c5, large_mant_c6;
-reg [6:0] shift_even_c5;
-reg rim_c5;
-wire [63:0] small_shifted = small_factor_c5 << shift_even_c5;
-reg [31:0] small_mant_c6;
+function [6:0] highest_byte_shift(input [FACTOR_BYTES*7-1:0] byte_shifts,
+                                  input [FACTOR_BYTES-1:0] byte_ones);
+    integer g;
+    begin
+        highest_byte_shift = 7'd64;
+        for (g = 0; g < FACTOR_BYTES; g = g + 1)
+            if (byte_ones[g])
+                highest_byte_shift = byte_shifts[7 * g +: 7];
+    end
+endfunction
+
+reg [63:0] small_factor_c5, small_factor_c6;
+reg [31:0] large_mant_c5, large_mant_c6, large_mant_c7;
+reg [FACTOR_BYTES*7-1:0] byte_shifts_c5;
+reg [FACTOR_BYTES-1:0] byte_ones_c5;
+reg [6:0] shift_even_c6;
+reg rim_c6;
+
+genvar factor_byte;
+generate
+    for (factor_byte = 0; factor_byte < FACTOR_BYTES; factor_byte = factor_byte + 1)
+    begin : small_factor_byte
+        always @(posedge clk) begin
+            if (ce) begin
+                byte_shifts_c5[7 * factor_byte +: 7] <=
+                    byte_even_shift(small_factor_c4[8 * factor_byte +: 8], 8 * factor_byte);
+                byte_ones_c5[factor_byte] <= |small_factor_c4[8 * factor_byte +: 8];
+            end
+        end
+    end
+endgenerate
 
 always @(posedge clk) begin
     if (ce) begin
         small_factor_c5 <= small_factor_c4;
+        small_factor_c6 <= small_factor_c5;
         large_mant_c5 <= large_mant_c4;
-        shift_even_c5 <= even_normalising_shift(small_factor_c4);
-        rim_c5 <= (small_factor_c4 == 64'd0);
-        small_mant_c6 <= small_shifted[63:32];
         large_mant_c6 <= large_mant_c5;
+        large_mant_c7 <= large_mant_c6;
+        shift_even_c6 <= highest_byte_shift(byte_shifts_c5, byte_ones_c5);
+        rim_c6 <= (byte_ones_c5 == {FACTOR_BYTES{1'b0}});
     end
 end
 
-// ---- stage c7: the factors rounded to a wide and a CAP_WIDTH unsigned operand ------------------
+// ---- stage c7: the shift ---------------------------------------------------------------------
+wire [63:0] small_shifted = small_factor_c6 << shift_even_c6;
+reg [31:0] small_mant_c7;
+
+always @(posedge clk) begin
+    if (ce)
+        small_mant_c7 <= small_shifted[63:32];
+end
+
+// ---- stage c8: the factors rounded to a wide and a CAP_WIDTH unsigned operand ------------------
 // (both mantissas have their leading one at bit 31 or 30, so each keeps its relative precision;
 // where h = c + ws cancels s must match |ws_xy| closely)
-reg [MUL_WIDE-2:0] small_wide_c7;
-reg [CAP_WIDTH-2:0] large_cap_c7;
+reg [MUL_WIDE-2:0] small_wide_c8;
+reg [CAP_WIDTH-2:0] large_cap_c8;
 
 always @(posedge clk) begin
     if (ce) begin
-        small_wide_c7 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_c6), 33 - MUL_WIDE,
+        small_wide_c8 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_c7), 33 - MUL_WIDE,
                                                           MUL_WIDE));
-        large_cap_c7 <= (CAP_WIDTH - 1)'(round_to_operand(64'(large_mant_c6), 33 - CAP_WIDTH,
+        large_cap_c8 <= (CAP_WIDTH - 1)'(round_to_operand(64'(large_mant_c7), 33 - CAP_WIDTH,
                                                           CAP_WIDTH));
     end
 end
 
-// ---- stages c8 to c10: the product, its top 31 bits a Q1.31 value for the inverse square root
+// ---- stages c9 to c11: the product, its top 31 bits a Q1.31 value for the inverse square root
 localparam integer FACTORS_WIDTH = MUL_WIDE + CAP_WIDTH - 2;  // small x large < 2^(W+C-2)
 wire [FACTORS_WIDTH-1:0] s_sq_product;
 
@@ -365,19 +403,19 @@ pipelined_multiply #(
     .A_WIDTH(MUL_WIDE - 1), .B_WIDTH(CAP_WIDTH - 1), .A_SIGNED(0), .B_SIGNED(0),
     .SPLIT(MUL_SPLIT)
 ) cap_factors (
-    .clk(clk), .ce(ce), .in_a(small_wide_c7), .in_b(large_cap_c7), .out_product(s_sq_product)
+    .clk(clk), .ce(ce), .in_a(small_wide_c8), .in_b(large_cap_c8), .out_product(s_sq_product)
 );
-wire [31:0] s_sq_c10 = {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
+wire [31:0] s_sq_c11 = {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
 
-// the factor's normalisation and the rim wait beside stages c6 to c10
-wire [6:0] shift_even_c10;
-wire rim_c10;
+// the factor's normalisation and the rim wait beside stages c7 to c11
+wire [6:0] shift_even_c11;
+wire rim_c11;
 
-delay_line #(.WIDTH(7 + 1), .DEPTH(ggx_cap_cycles() - (MULTIPLY_LATENCY + 2))) factor_delay (
+delay_line #(.WIDTH(7 + 1), .DEPTH(ggx_cap_cycles() - (MULTIPLY_LATENCY + 3))) factor_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({shift_even_c5, rim_c5}),
-    .out_data({shift_even_c10, rim_c10})
+    .in_data({shift_even_c6, rim_c6}),
+    .out_data({shift_even_c11, rim_c11})
 );
 
 // ---- 1/sqrt(s^2 mantissa), at INV_SQRT_CYCLE ------------------------------------------------
@@ -396,8 +434,8 @@ fixed_inv_sqrt_newton #(
 ) sine_height (
     .clk(clk),
     .ce(ce),
-    .in_x(s_sq_c10),
-    .in_aux({rim_c10, shift_even_c10, s_sq_c10}),
+    .in_x(s_sq_c11),
+    .in_aux({rim_c11, shift_even_c11, s_sq_c11}),
     .out_mant(inv_mant),
     .out_exp(inv_exp),
     .out_aux({rim_is, shift_even_is, s_sq_is})

@@ -13,10 +13,10 @@ function integer inv_sqrt_latency(input integer nr_iters);
 endfunction
 
 function integer norm3_latency(input integer nr_iters);
-    // saturate + magnitudes, the shift per byte, from the highest byte, shift by bytes, by
-    // bits, round operands, squares, sum, inverse sqrt, round the mantissa, scale, round,
-    // saturate
-    norm3_latency = 7 + MULTIPLY_LATENCY + inv_sqrt_latency(nr_iters) + 3 + MULTIPLY_LATENCY;
+    // the inputs, saturate + magnitudes, the shift per byte, from the highest byte, shift by
+    // bytes, by bits, round operands, squares, sum, inverse sqrt, round the mantissa, scale,
+    // round, saturate
+    norm3_latency = 8 + MULTIPLY_LATENCY + inv_sqrt_latency(nr_iters) + 3 + MULTIPLY_LATENCY;
 endfunction
 
 function integer sincos_latency(input integer interp);
@@ -26,7 +26,7 @@ endfunction
 
 // Fixed latencies; not every including module uses all of them.
 /* verilator lint_off UNUSEDPARAM */
-localparam integer CONSTANT_MULTIPLY_LATENCY = 2;  // digit groups, then their sum
+localparam integer CONSTANT_MULTIPLY_LATENCY = 3;  // digit pairs, halves, their sum
 // rev(x) + seed, then four constants
 localparam integer LAINE_KARRAS_LATENCY = 1 + 4 * CONSTANT_MULTIPLY_LATENCY;
 // pixel_id + offset and its xor-shift, then fmix32's two constants
@@ -45,9 +45,9 @@ function integer ggx_view_cycles();
 endfunction
 
 function integer ggx_cap_cycles();
-    // 1 - z and h_z, the smaller factor, its normalising shift, the shift, the factors rounded,
-    // s^2
-    ggx_cap_cycles = 4 + 2 * MULTIPLY_LATENCY;
+    // 1 - z and h_z, the smaller factor, its normalising shift per byte, from the highest byte,
+    // the shift, the factors rounded, s^2
+    ggx_cap_cycles = 5 + 2 * MULTIPLY_LATENCY;
 endfunction
 
 function integer ggx_radius_cycles();
