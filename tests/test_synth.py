@@ -1,6 +1,7 @@
 """The synthesis table's reading of nextpnr: the critical path a row reports, from a log in
 nextpnr-ecp5's own format."""
 
+import dataclasses
 import subprocess
 
 from sampler_uvm.dut import synth
@@ -66,8 +67,8 @@ def test_fmax_is_the_routed_figure_only():
 
 def test_yosys_results_are_reused_for_their_key_only(tmp_path, monkeypatch):
     """A placing run after a resources-only run of the same block reads Yosys' results from the
-    work folder (its key stamped beside them) instead of synthesising again; a changed key, or
-    a result file gone, synthesises afresh."""
+    work folder (its synthesis key stamped beside them) instead of synthesising again, whatever
+    seeds it places; a changed synthesis key, or a result file gone, synthesises afresh."""
     block = {b.name: b for b in synth._blocks()}["sobol"]
     stat = ("=== sobol ===\n     120   LUT4\n      64   TRELLIS_FF\n      40   LUT6\n"
             "      64   FDRE\n")
@@ -91,6 +92,10 @@ def test_yosys_results_are_reused_for_their_key_only(tmp_path, monkeypatch):
     (tmp_path / block.name / "stat_ecp5.txt").unlink()
     assert not synth.synthesise(block, tmp_path, place=False)["yosys_reused"]
     assert calls == ["xc7", "ecp5"] * 2
-    monkeypatch.setattr(type(block), "cache_key", lambda self: "another key")
+    one_seed = dataclasses.replace(block, seeds=(1,))  # placement settings: Yosys' results kept
+    assert one_seed.cache_key() != block.cache_key()
+    assert synth.synthesise(one_seed, tmp_path, place=False)["yosys_reused"]
+    assert calls == ["xc7", "ecp5"] * 2
+    monkeypatch.setattr(type(block), "synthesis_key", lambda self: "another key")
     assert not synth.synthesise(block, tmp_path, place=False)["yosys_reused"]
     assert calls == ["xc7", "ecp5"] * 3
