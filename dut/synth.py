@@ -505,7 +505,7 @@ def main() -> int:
                 print(f"{top:20s} speed {speed}: Fmax median {median} MHz over seeds "
                       f"{SEEDS}: {values}", flush=True)
         return 0
-    table = load_table()
+    table = load_table(TABLE_FILE)
     names = [b.name for b in _blocks()]
     unknown = sorted(set(args.only or []) - set(names))
     if unknown:
@@ -519,14 +519,16 @@ def main() -> int:
             continue
         print(f"[{index}/{len(blocks)}] {block.name} (key {key}) ...", flush=True)
         try:
-            table[block.name] = synthesise(block, args.out, args.jobs, args.timeout)
+            row = synthesise(block, args.out, args.jobs, args.timeout)
         except RuntimeError as error:
             failures += 1
             print(f"  FAILED: {error}", flush=True)
             continue
+        # read again: another run (another --only) may have written its rows meanwhile
+        table = {**load_table(TABLE_FILE), block.name: row}
         TABLE_FILE.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
         print(f"{'':34s} ({table[block.name]['seconds']} s)", flush=True)
-    rows = current_rows()
+    rows = current_rows(TABLE_FILE)
     print("\nper block (committed figures of this RTL; '-' stale or never run):")
     for name, row in rows.items():
         if row is None:

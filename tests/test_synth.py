@@ -2,7 +2,9 @@
 nextpnr-ecp5's own format."""
 
 import dataclasses
+import json
 import subprocess
+import sys
 
 from sampler_uvm.dut import synth
 
@@ -99,3 +101,25 @@ def test_yosys_results_are_reused_for_their_key_only(tmp_path, monkeypatch):
     monkeypatch.setattr(type(block), "synthesis_key", lambda self: "another key")
     assert not synth.synthesise(block, tmp_path, place=False)["yosys_reused"]
     assert calls == ["xc7", "ecp5"] * 3
+
+
+def test_a_run_keeps_the_rows_another_run_wrote_meanwhile(tmp_path, monkeypatch):
+    """Two runs of `synth --only` at once (the paper and the high-precision top, an hour each)
+    share the table: each writes its row into the table as it is when its row is done, not as
+    it was when it started."""
+    table_file = tmp_path / "synthesis.json"
+    table_file.write_text("{}")
+    monkeypatch.setattr(synth, "TABLE_FILE", table_file)
+    other = {"block": "axis_vndf_sampler_high_precision", "key": "written meanwhile"}
+
+    def synthesise_while_another_run_writes(block, out_root, jobs, timeout_s):
+        table_file.write_text(json.dumps({other["block"]: other}))
+        return {"block": block.name, "key": block.cache_key(), "seconds": 1, "latency": None,
+                "xc7": {"LUT": 40}, "ecp5": {"LUT4": 120}, "ecp5_over": {}, "placed": False}
+
+    monkeypatch.setattr(synth, "synthesise", synthesise_while_another_run_writes)
+    monkeypatch.setattr(sys, "argv", ["synth", "--only", "sobol", "--out", str(tmp_path)])
+    assert synth.main() == 0
+    table = json.loads(table_file.read_text())
+    assert table[other["block"]] == other
+    assert table["sobol"]["key"] == {b.name: b for b in synth._blocks()}["sobol"].cache_key()
