@@ -46,10 +46,11 @@ localparam signed [31:0] ONE = `Q31_ONE;
 
 // stage 1: the inputs registered (their source may sit anywhere: the magnitudes' carry chains
 // at the end of that route bound the top at 117 MHz); stage 2: saturate the most negative value,
-// the magnitudes' OR; stages 3 and 4: the common shift bringing the largest magnitude's leading
-// bit to position 30 (left for short vectors, right, truncating, for wide inputs), per byte of
-// the OR and then from its highest byte holding a one (a 64-bit leading-one search in one stage
-// bound the block at 91 MHz)
+// each component's magnitude; stages 3 and 4: the common shift bringing the largest magnitude's
+// leading bit to position 30 (left for short vectors, right, truncating, for wide inputs), per
+// byte of the magnitudes' OR and then from its highest byte holding a one (a 64-bit leading-one
+// search in one stage bound the block at 91 MHz; the OR in stage 2, after the negations' carry
+// chains, bound the top at 104.8)
 localparam integer BYTES = (IN_WIDTH + 7) / 8;
 
 function signed [IN_WIDTH-1:0] saturate(input signed [IN_WIDTH-1:0] value);
@@ -90,8 +91,9 @@ endfunction
 
 reg signed [IN_WIDTH-1:0] x_q1, y_q1, z_q1, x_q2, y_q2, z_q2;
 reg signed [IN_WIDTH-1:0] x_q3, y_q3, z_q3, x_q4, y_q4, z_q4;
-reg [IN_WIDTH-1:0] magnitude_bits_q2;
-wire [BYTES*8-1:0] magnitude_bytes = (BYTES * 8)'(magnitude_bits_q2);
+reg [IN_WIDTH-1:0] x_magnitude_q2, y_magnitude_q2, z_magnitude_q2;
+wire [BYTES*8-1:0] magnitude_bytes = (BYTES * 8)'(x_magnitude_q2 | y_magnitude_q2
+                                                  | z_magnitude_q2);
 reg [BYTES*8-1:0] byte_shifts_q3;
 reg [BYTES-1:0] byte_ones_q3;
 reg shift_left_q4;
@@ -106,8 +108,9 @@ always @(posedge clk) begin
         x_q2 <= saturate(x_q1);
         y_q2 <= saturate(y_q1);
         z_q2 <= saturate(z_q1);
-        magnitude_bits_q2 <= saturated_magnitude(x_q1) | saturated_magnitude(y_q1)
-                             | saturated_magnitude(z_q1);
+        x_magnitude_q2 <= saturated_magnitude(x_q1);
+        y_magnitude_q2 <= saturated_magnitude(y_q1);
+        z_magnitude_q2 <= saturated_magnitude(z_q1);
         x_q3 <= x_q2;
         y_q3 <= y_q2;
         z_q3 <= z_q2;
