@@ -519,13 +519,13 @@ def main() -> int:
             continue
         print(f"[{index}/{len(blocks)}] {block.name} (key {key}) ...", flush=True)
         try:
-            row = synthesise(block, args.out, args.jobs, args.timeout)
+            synthesised = synthesise(block, args.out, args.jobs, args.timeout)
         except RuntimeError as error:
             failures += 1
             print(f"  FAILED: {error}", flush=True)
             continue
         # read again: another run (another --only) may have written its rows meanwhile
-        table = {**load_table(TABLE_FILE), block.name: row}
+        table = {**load_table(TABLE_FILE), block.name: synthesised}
         TABLE_FILE.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
         print(f"{'':34s} ({table[block.name]['seconds']} s)", flush=True)
     rows = current_rows(TABLE_FILE)
