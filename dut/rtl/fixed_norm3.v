@@ -42,6 +42,7 @@ module fixed_norm3 #(
 
 localparam integer LATENCY = norm3_latency(NR_ITERS);
 localparam signed [IN_WIDTH-1:0] IN_LIMIT = {1'b0, {(IN_WIDTH - 1){1'b1}}};
+localparam signed [IN_WIDTH-1:0] MOST_NEGATIVE = {1'b1, {(IN_WIDTH - 1){1'b0}}};
 localparam signed [31:0] ONE = `Q31_ONE;
 
 // stage 1: the inputs registered (their source may sit anywhere: the magnitudes' carry chains
@@ -53,13 +54,16 @@ localparam signed [31:0] ONE = `Q31_ONE;
 // chains, bound the top at 104.8)
 localparam integer BYTES = (IN_WIDTH + 7) / 8;
 
+// the most negative value is the only one below -IN_LIMIT: an equality test, a tree of LUTs,
+// where the compare was a 64-bit carry chain (with the register's reset it bound the top at
+// 104.0 MHz)
 function signed [IN_WIDTH-1:0] saturate(input signed [IN_WIDTH-1:0] value);
-    saturate = (value < -IN_LIMIT) ? -IN_LIMIT : value;
+    saturate = (value == MOST_NEGATIVE) ? -IN_LIMIT : value;
 endfunction
 
 // |saturate(value)|, the negation beside the test for the most negative value, not after it
 function [IN_WIDTH-1:0] saturated_magnitude(input signed [IN_WIDTH-1:0] value);
-    if (value == {1'b1, {(IN_WIDTH - 1){1'b0}}})
+    if (value == MOST_NEGATIVE)
         saturated_magnitude = IN_LIMIT;
     else
         saturated_magnitude = value[IN_WIDTH-1] ? -value : value;
