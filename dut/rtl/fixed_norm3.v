@@ -69,29 +69,17 @@ function [IN_WIDTH-1:0] saturated_magnitude(input signed [IN_WIDTH-1:0] value);
         saturated_magnitude = value[IN_WIDTH-1] ? -value : value;
 endfunction
 
-// {left, amount} for a leading one at bit i = base + j of a byte: left by 30 - i, or right by
-// i - 30; a constant per position, so the search yields the shift itself, with no subtract
-function [7:0] byte_align_shift(input [7:0] bits, input integer base);
-    integer j;
+// {left, amount} for a leading one at bit i: left by 30 - i, or right by i - 30
+function [511:0] align_shifts(input integer leading_bit);
+    integer i;
     begin
-        byte_align_shift = 8'd0;
-        for (j = 0; j < 8; j = j + 1)
-            if (bits[j])
-                byte_align_shift = (base + j <= 30) ? {1'b1, 7'(30 - base - j)}
-                                                    : {1'b0, 7'(base + j - 30)};
+        for (i = 0; i < 64; i = i + 1)
+            align_shifts[8 * i +: 8] = (i <= leading_bit) ? {1'b1, 7'(leading_bit - i)}
+                                                          : {1'b0, 7'(i - leading_bit)};
     end
 endfunction
 
-// the highest byte holding a one gives the shift; zero: any shift of zeros is zero
-function [7:0] select_shift(input [BYTES*8-1:0] byte_shifts, input [BYTES-1:0] byte_ones);
-    integer g;
-    begin
-        select_shift = {1'b1, 7'd31};
-        for (g = 0; g < BYTES; g = g + 1)
-            if (byte_ones[g])
-                select_shift = byte_shifts[8 * g +: 8];
-    end
-endfunction
+localparam [511:0] ALIGN_SHIFTS = align_shifts(30);
 
 reg signed [IN_WIDTH-1:0] x_q1, y_q1, z_q1, x_q2, y_q2, z_q2;
 reg signed [IN_WIDTH-1:0] x_q3, y_q3, z_q3, x_q4, y_q4, z_q4;
@@ -121,7 +109,9 @@ always @(posedge clk) begin
         x_q4 <= x_q3;
         y_q4 <= y_q3;
         z_q4 <= z_q3;
-        {shift_left_q4, shift_amount_q4} <= select_shift(byte_shifts_q3, byte_ones_q3);
+        // zero: any shift of zeros is zero
+        {shift_left_q4, shift_amount_q4} <= highest_byte_entry(64'(byte_shifts_q3),
+                                                                8'(byte_ones_q3), {1'b1, 7'd31});
         zero_q4 <= (byte_ones_q3 == {BYTES{1'b0}});
     end
 end
@@ -131,25 +121,15 @@ generate
     for (g = 0; g < BYTES; g = g + 1) begin : magnitude_byte
         always @(posedge clk) begin
             if (ce) begin
-                byte_shifts_q3[8 * g +: 8] <= byte_align_shift(magnitude_bytes[8 * g +: 8], 8 * g);
+                byte_shifts_q3[8 * g +: 8] <=
+                    byte_leading_entry(magnitude_bytes[8 * g +: 8], 8 * g, ALIGN_SHIFTS);
                 byte_ones_q3[g] <= |magnitude_bytes[8 * g +: 8];
             end
         end
     end
 endgenerate
 
-// stages 5 and 6: the shift, by whole bytes and then by the rest: one 64-bit barrel shifter in
-// a stage, after the subtract that gave its amount, bound the block at 76 MHz. Two floor shifts
-// are one.
-function signed [63:0] coarse_align(input signed [IN_WIDTH-1:0] value, input left,
-                                    input [3:0] bytes);
-    coarse_align = left ? 64'(value) <<< {bytes, 3'd0} : 64'(value) >>> {bytes, 3'd0};
-endfunction
-
-function signed [63:0] fine_align(input signed [63:0] wide, input left, input [2:0] bits);
-    fine_align = left ? wide <<< bits : wide >>> bits;
-endfunction
-
+// stages 5 and 6: the shift, by whole bytes and then by the rest (fixed_point.vh)
 reg signed [63:0] x_wide_shift_q5, y_wide_shift_q5, z_wide_shift_q5;
 reg shift_left_q5;
 reg [2:0] fine_amount_q5;
@@ -158,15 +138,15 @@ reg signed [31:0] x_q6, y_q6, z_q6;
 
 always @(posedge clk) begin
     if (ce) begin
-        x_wide_shift_q5 <= coarse_align(x_q4, shift_left_q4, shift_amount_q4[6:3]);
-        y_wide_shift_q5 <= coarse_align(y_q4, shift_left_q4, shift_amount_q4[6:3]);
-        z_wide_shift_q5 <= coarse_align(z_q4, shift_left_q4, shift_amount_q4[6:3]);
+        x_wide_shift_q5 <= shift_by_bytes(64'(x_q4), shift_left_q4, shift_amount_q4[6:3]);
+        y_wide_shift_q5 <= shift_by_bytes(64'(y_q4), shift_left_q4, shift_amount_q4[6:3]);
+        z_wide_shift_q5 <= shift_by_bytes(64'(z_q4), shift_left_q4, shift_amount_q4[6:3]);
         shift_left_q5 <= shift_left_q4;
         fine_amount_q5 <= shift_amount_q4[2:0];
         zero_q5 <= zero_q4;
-        x_q6 <= 32'(fine_align(x_wide_shift_q5, shift_left_q5, fine_amount_q5));
-        y_q6 <= 32'(fine_align(y_wide_shift_q5, shift_left_q5, fine_amount_q5));
-        z_q6 <= 32'(fine_align(z_wide_shift_q5, shift_left_q5, fine_amount_q5));
+        x_q6 <= 32'(shift_by_rest(x_wide_shift_q5, shift_left_q5, fine_amount_q5));
+        y_q6 <= 32'(shift_by_rest(y_wide_shift_q5, shift_left_q5, fine_amount_q5));
+        z_q6 <= 32'(shift_by_rest(z_wide_shift_q5, shift_left_q5, fine_amount_q5));
     end
 end
 

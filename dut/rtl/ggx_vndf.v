@@ -73,7 +73,7 @@ localparam integer VIEW_CYCLES = ggx_view_cycles();  // the stretched view enter
 // ten bits fewer. The leading-bit search runs on in_alpha beside the test alpha > 0, and the
 // shift waits for the next stage: the three chained bound the block)
 localparam integer ALPHA_WIDTH = 5 + MUL_NARROW - 1;  // {shift, mant}
-wire alpha_valid = (in_alpha > 32'sd0);
+wire alpha_valid = !in_alpha[31] && (in_alpha != 32'd0);
 wire [4:0] alpha_shift = alpha_valid ? 5'(7'd31 - bit_length64({32'd0, in_alpha})) : 5'd30;
 
 reg [31:0] alpha_positive_q1;
@@ -115,17 +115,19 @@ always @(posedge clk) begin
                                                             MUL_NARROW));
 end
 
-// ---- stage 4: |wi|^2, each square < 2^62 so the sum fits 64 bits; stage 5: alpha <= 0 or
-// |wi|^2 < 1/4 (below 2^60 at Q2.62) ---------------------------------------------------------
+// ---- stages 4 and 5: |wi|^2 (each square < 2^62 so the sum fits 64 bits), its two adds in two
+// stages; stage 5: alpha <= 0 or |wi|^2 < 1/4 (below 2^60 at Q2.62: its top four bits zero) --
 localparam integer SQUARES_CYCLE = MULTIPLY_LATENCY;
-reg [63:0] wi_sq_sum_q4;
+reg [63:0] wi_xy_sq_q4, wi_z_sq_q4;
+wire [3:0] wi_sq_top = 4'((wi_xy_sq_q4 + wi_z_sq_q4) >> 60);
 reg invalid_q5;
 wire alpha_invalid_q4;
 
 always @(posedge clk) begin
     if (ce) begin
-        wi_sq_sum_q4 <= wi_x_sq_q3 + wi_y_sq_q3 + wi_z_sq_q3;
-        invalid_q5 <= alpha_invalid_q4 || (wi_sq_sum_q4 < 64'h1000_0000_0000_0000);
+        wi_xy_sq_q4 <= wi_x_sq_q3 + wi_y_sq_q3;
+        wi_z_sq_q4 <= wi_z_sq_q3;
+        invalid_q5 <= alpha_invalid_q4 || (wi_sq_top == 4'd0);
     end
 end
 
@@ -315,32 +317,21 @@ end
 // highest byte holding a one (64 - bit length, rounded down to even: a constant per leading-one
 // position, so the search gives the shift itself, with no subtract after it; 64 for a zero
 // factor, the rim). A 64-bit search in one stage bound the top at 117 MHz ---------------------
+// the even shift for a leading one at bit i: width - bit length (i + 1), rounded down to even
+function [511:0] even_shifts(input integer width);
+    integer i;
+    begin
+        for (i = 0; i < 64; i = i + 1)
+            even_shifts[8 * i +: 8] = 8'((width - 1 - i) & ~1);
+    end
+endfunction
+
+localparam [511:0] EVEN_SHIFTS = even_shifts(64);
 localparam integer FACTOR_BYTES = 8;
-
-function [6:0] byte_even_shift(input [7:0] bits, input integer base);
-    integer j;
-    begin
-        byte_even_shift = 7'd0;
-        for (j = 0; j < 8; j = j + 1)
-            if (bits[j])
-                byte_even_shift = 7'((63 - base - j) & ~1);
-    end
-endfunction
-
-function [6:0] highest_byte_shift(input [FACTOR_BYTES*7-1:0] byte_shifts,
-                                  input [FACTOR_BYTES-1:0] byte_ones);
-    integer g;
-    begin
-        highest_byte_shift = 7'd64;
-        for (g = 0; g < FACTOR_BYTES; g = g + 1)
-            if (byte_ones[g])
-                highest_byte_shift = byte_shifts[7 * g +: 7];
-    end
-endfunction
 
 reg [63:0] small_factor_c5, small_factor_c6;
 reg [31:0] large_mant_c5, large_mant_c6, large_mant_c7;
-reg [FACTOR_BYTES*7-1:0] byte_shifts_c5;
+reg [FACTOR_BYTES*8-1:0] byte_shifts_c5;
 reg [FACTOR_BYTES-1:0] byte_ones_c5;
 reg [6:0] shift_even_c6;
 reg rim_c6;
@@ -351,8 +342,8 @@ generate
     begin : small_factor_byte
         always @(posedge clk) begin
             if (ce) begin
-                byte_shifts_c5[7 * factor_byte +: 7] <=
-                    byte_even_shift(small_factor_c4[8 * factor_byte +: 8], 8 * factor_byte);
+                byte_shifts_c5[8 * factor_byte +: 8] <= byte_leading_entry(
+                    small_factor_c4[8 * factor_byte +: 8], 8 * factor_byte, EVEN_SHIFTS);
                 byte_ones_c5[factor_byte] <= |small_factor_c4[8 * factor_byte +: 8];
             end
         end
@@ -366,7 +357,7 @@ always @(posedge clk) begin
         large_mant_c5 <= large_mant_c4;
         large_mant_c6 <= large_mant_c5;
         large_mant_c7 <= large_mant_c6;
-        shift_even_c6 <= highest_byte_shift(byte_shifts_c5, byte_ones_c5);
+        shift_even_c6 <= 7'(highest_byte_entry(byte_shifts_c5, byte_ones_c5, 8'd64));
         rim_c6 <= (byte_ones_c5 == {FACTOR_BYTES{1'b0}});
     end
 end
@@ -501,9 +492,9 @@ always @(posedge clk) begin
     if (ce) begin
         s_biased_s5 <= 64'(s_product_s4) + 64'(half_up_bias({25'd0, s_shift_s4}));
         s_shift_s5 <= s_shift_s4;
-        s_coarse_s6 <= 64'($signed(s_biased_s5) >>> {s_shift_s5[6:3], 3'd0});
+        s_coarse_s6 <= shift_by_bytes(s_biased_s5, 1'b0, s_shift_s5[6:3]);
         s_shift_fine_s6 <= s_shift_s5[2:0];
-        s_rounded_s7 <= 64'($signed(s_coarse_s6) >>> s_shift_fine_s6);
+        s_rounded_s7 <= shift_by_rest(s_coarse_s6, 1'b0, s_shift_fine_s6);
         s_s8 <= rim_s7 ? 32'sd0 : (|s_rounded_s7[63:31]) ? ONE : s_rounded_s7[31:0];
     end
 end
@@ -653,12 +644,12 @@ always @(posedge clk) begin
                          + half_up_bias({26'd0, unstretch_down_h10});
         unstretch_down_h11 <= unstretch_down_h10;
         h_z_h11 <= h_z_h10;
-        g_x_coarse_h12 <= g_x_biased_h11 >>> {unstretch_down_h11[5:3], 3'd0};
-        g_y_coarse_h12 <= g_y_biased_h11 >>> {unstretch_down_h11[5:3], 3'd0};
+        g_x_coarse_h12 <= shift_by_bytes(g_x_biased_h11, 1'b0, {1'b0, unstretch_down_h11[5:3]});
+        g_y_coarse_h12 <= shift_by_bytes(g_y_biased_h11, 1'b0, {1'b0, unstretch_down_h11[5:3]});
         unstretch_fine_h12 <= unstretch_down_h11[2:0];
         g_z_h12 <= {2'b00, h_z_h11[63:2]};
-        g_x_h13 <= g_x_coarse_h12 >>> unstretch_fine_h12;
-        g_y_h13 <= g_y_coarse_h12 >>> unstretch_fine_h12;
+        g_x_h13 <= shift_by_rest(g_x_coarse_h12, 1'b0, unstretch_fine_h12);
+        g_y_h13 <= shift_by_rest(g_y_coarse_h12, 1'b0, unstretch_fine_h12);
         g_z_h13 <= g_z_h12;
     end
 end
