@@ -268,8 +268,19 @@ def _nextpnr(netlist: str, seed: int, speed: int = ECP5_SPEED) -> list[str]:
 
 
 def _place_and_route(block: Block, work: Path, seed: int, timeout_s: float) -> dict:
+    """One seed's Fmax. A routed seed's log is kept with a stamp of what it placed (the
+    synthesis key and the nextpnr command), so a run stopped after some seeds of a top (20 to
+    60 minutes each) resumes with the others."""
     command = _nextpnr(f"{block.name}.json", seed)
     log_file = work / f"nextpnr.seed{seed}.log"
+    stamp = work / f"nextpnr.seed{seed}.key"
+    placed_key = f"{block.synthesis_key()} {' '.join(command)}"
+    if stamp.exists() and stamp.read_text() == placed_key and log_file.exists():
+        log = log_file.read_text()
+        fmax = _fmax(log)
+        if fmax is not None:
+            return {"fmax_mhz": fmax, "critical_path": critical_path(log), "reused": True}
+    stamp.unlink(missing_ok=True)
     try:
         result = _run(command, work, log_file, timeout_s)
     except subprocess.TimeoutExpired:
@@ -277,6 +288,7 @@ def _place_and_route(block: Block, work: Path, seed: int, timeout_s: float) -> d
     log = result.stdout + result.stderr
     fmax = _fmax(log)
     if fmax is not None:
+        stamp.write_text(placed_key)
         return {"fmax_mhz": fmax, "critical_path": critical_path(log)}
     error = ("no register-to-register path inside the block" if "no interior timing paths" in log
              else " / ".join(log.strip().splitlines()[-3:]))
@@ -351,10 +363,14 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
                                  block.seeds))
         row["seeds"] = list(block.seeds)
         row["fmax_per_seed"] = [r["fmax_mhz"] for r in runs]
+        row["seeds_reused"] = [seed for seed, r in zip(block.seeds, runs, strict=True)
+                                if r.get("reused")]
         known = [f for f in row["fmax_per_seed"] if f is not None]
         row["fmax_mhz"] = statistics.median(known) if len(known) == len(block.seeds) else None
-        # the path of the median seed: what binds the clock the figure reports
-        median_run = next((r for r in runs if r["fmax_mhz"] == row["fmax_mhz"]), None)
+        # the path of the median seed: what binds the clock the figure reports (none when a
+        # seed gave no figure, whose run has no path, or the median falls between two seeds)
+        median_run = next((r for r in runs if row["fmax_mhz"] is not None
+                           and r["fmax_mhz"] == row["fmax_mhz"]), None)
         if median_run is not None:
             row["critical_path"] = median_run["critical_path"]
         errors = [r["error"] for r in runs if "error" in r]
