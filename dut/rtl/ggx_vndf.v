@@ -147,47 +147,61 @@ pipelined_multiply #(
     .clk(clk), .ce(ce), .in_a(alpha_mant_q3), .in_b(wi_y_wide_q3), .out_product(alpha_wi_y_q6)
 );
 
-// ---- stages 7 and 8: the stretched view v in Q1.31, rounded half up: the bias, then the shift --
+// ---- stages 7 to 9: the stretched view v in Q1.31, rounded half up: the bias, then the shift
+// by its multiple of 8, by the rest (fixed_point.vh; in one stage the 7-bit shift bound the
+// paper top at 118.5 MHz) -----------------------------------------------------------------------
 localparam integer STRETCH_CYCLE = 3 + MULTIPLY_LATENCY;  // the products
 wire [6:0] stretch_shift_q6;  // from stretch_delay
 reg signed [63:0] v_x_biased_q7, v_y_biased_q7;
 reg [6:0] stretch_shift_q7;
-reg signed [31:0] v_x_q8, v_y_q8;
+reg signed [63:0] v_x_coarse_q8, v_y_coarse_q8;
+reg [2:0] stretch_fine_q8;
+reg signed [31:0] v_x_q9, v_y_q9;
 
 always @(posedge clk) begin
     if (ce) begin
         v_x_biased_q7 <= 64'(alpha_wi_x_q6) + half_up_bias({25'd0, stretch_shift_q6});
         v_y_biased_q7 <= 64'(alpha_wi_y_q6) + half_up_bias({25'd0, stretch_shift_q6});
         stretch_shift_q7 <= stretch_shift_q6;
-        v_x_q8 <= 32'(v_x_biased_q7 >>> stretch_shift_q7);
-        v_y_q8 <= 32'(v_y_biased_q7 >>> stretch_shift_q7);
+        v_x_coarse_q8 <= shift_by_bytes(v_x_biased_q7, 1'b0, stretch_shift_q7[6:3]);
+        v_y_coarse_q8 <= shift_by_bytes(v_y_biased_q7, 1'b0, stretch_shift_q7[6:3]);
+        stretch_fine_q8 <= stretch_shift_q7[2:0];
+        v_x_q9 <= 32'(shift_by_rest(v_x_coarse_q8, 1'b0, stretch_fine_q8));
+        v_y_q9 <= 32'(shift_by_rest(v_y_coarse_q8, 1'b0, stretch_fine_q8));
     end
 end
 
-// ---- stage 9: a bad request continues as the normal view so the datapath stays defined -------
-wire signed [31:0] wi_z_q8;
-wire invalid_q8;
-wire request_error = invalid_q8 || (v_x_q8 == 32'sd0 && v_y_q8 == 32'sd0 && wi_z_q8 == 32'sd0);
+// ---- stages 10 and 11: a bad request continues as the normal view so the datapath stays
+// defined: the test (stage 10), then the select (stage 11), since the test's LUT tree chained
+// into the selects' 97 register resets bound the paper top at 118.3 MHz -----------------------
+wire signed [31:0] wi_z_q9;
+wire invalid_q9;
 
-reg signed [31:0] v_x_q9, v_y_q9, v_z_q9;
-reg error_q9;
+reg signed [31:0] v_x_q10, v_y_q10, wi_z_q10;
+reg error_q10;
+reg signed [31:0] v_x_q11, v_y_q11, v_z_q11;
+reg error_q11;
 
 always @(posedge clk) begin
     if (ce) begin
-        v_x_q9 <= request_error ? 32'sd0 : v_x_q8;
-        v_y_q9 <= request_error ? 32'sd0 : v_y_q8;
-        v_z_q9 <= request_error ? ONE : wi_z_q8;
-        error_q9 <= request_error;
+        v_x_q10 <= v_x_q9;
+        v_y_q10 <= v_y_q9;
+        wi_z_q10 <= wi_z_q9;
+        error_q10 <= invalid_q9 || (v_x_q9 == 32'sd0 && v_y_q9 == 32'sd0 && wi_z_q9 == 32'sd0);
+        v_x_q11 <= error_q10 ? 32'sd0 : v_x_q10;
+        v_y_q11 <= error_q10 ? 32'sd0 : v_y_q10;
+        v_z_q11 <= error_q10 ? ONE : wi_z_q10;
+        error_q11 <= error_q10;
     end
 end
 
-// what waits beside stages 1-9: the rounded view for alpha's mantissa; alpha's flag for the
+// what waits beside stages 1-11: the rounded view for alpha's mantissa; alpha's flag for the
 // sum of squares, the predicate for the stretched view; alpha's shift for its mantissa, for the
 // stretch and for the norm3's aux; wi_z for the stretched view; u0, u1 and aux for the cap
-wire [ALPHA_WIDTH-1:0] alpha_q9;
+wire [ALPHA_WIDTH-1:0] alpha_q11;
 wire [4:0] alpha_shift_q3;
-wire [31:0] u0_q9, u1_q9;
-wire [AUX_WIDTH-1:0] aux_q9;
+wire [31:0] u0_q11, u1_q11;
+wire [AUX_WIDTH-1:0] aux_q11;
 
 delay_line #(.WIDTH(2 * MUL_WIDE), .DEPTH(2)) view_operand_delay (
     .clk(clk),
@@ -203,11 +217,11 @@ delay_line #(.WIDTH(1), .DEPTH(SQUARES_CYCLE + 1 - 1)) alpha_flag_delay (
     .out_data(alpha_invalid_q4)
 );
 
-delay_line #(.WIDTH(1), .DEPTH(VIEW_CYCLES - 1 - (SQUARES_CYCLE + 2))) predicate_delay (
+delay_line #(.WIDTH(1), .DEPTH(VIEW_CYCLES - 2 - (SQUARES_CYCLE + 2))) predicate_delay (
     .clk(clk),
     .ce(ce),
     .in_data(invalid_q5),
-    .out_data(invalid_q8)
+    .out_data(invalid_q9)
 );
 
 delay_line #(.WIDTH(5), .DEPTH(2)) shift_delay (
@@ -228,25 +242,25 @@ delay_line #(.WIDTH(7), .DEPTH(STRETCH_CYCLE - 3)) stretch_delay (
     .out_data(stretch_shift_q6)
 );
 
-delay_line #(.WIDTH(32), .DEPTH(VIEW_CYCLES - 1)) wi_z_delay (
+delay_line #(.WIDTH(32), .DEPTH(VIEW_CYCLES - 2)) wi_z_delay (
     .clk(clk),
     .ce(ce),
     .in_data(in_wi_z),
-    .out_data(wi_z_q8)
+    .out_data(wi_z_q9)
 );
 
 delay_line #(.WIDTH(ALPHA_WIDTH), .DEPTH(VIEW_CYCLES - 3)) alpha_delay (
     .clk(clk),
     .ce(ce),
     .in_data({alpha_shift_q3, alpha_mant_q3}),
-    .out_data(alpha_q9)
+    .out_data(alpha_q11)
 );
 
 delay_line #(.WIDTH(AUX_WIDTH + 64), .DEPTH(VIEW_CYCLES)) request_delay (
     .clk(clk),
     .ce(ce),
     .in_data({in_aux, in_u1, in_u0}),
-    .out_data({aux_q9, u1_q9, u0_q9})
+    .out_data({aux_q11, u1_q11, u0_q11})
 );
 
 // ---- ws = normalize(v), at WS_CYCLE --------------------------------------------------------
@@ -267,10 +281,10 @@ fixed_norm3 #(
 ) stretched_view (
     .clk(clk),
     .ce(ce),
-    .in_x(v_x_q9),
-    .in_y(v_y_q9),
-    .in_z(v_z_q9),
-    .in_aux({aux_q9, error_q9, alpha_q9, u1_q9, u0_q9}),
+    .in_x(v_x_q11),
+    .in_y(v_y_q11),
+    .in_z(v_z_q11),
+    .in_aux({aux_q11, error_q11, alpha_q11, u1_q11, u0_q11}),
     .out_x(ws_x),
     .out_y(ws_y),
     .out_z(ws_z),

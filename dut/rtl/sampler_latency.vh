@@ -40,8 +40,8 @@ localparam integer SCRAMBLED_POINT_LATENCY = PIXEL_SEED_LATENCY + LAINE_KARRAS_L
 // ggx_vndf's sections between the blocks it waits on (ggx_vndf.v names their stages)
 function integer ggx_view_cycles();
     // alpha's shift and wi rounded, alpha shifted, alpha rounded, alpha wi, the rounding's
-    // bias, its shift, the error select
-    ggx_view_cycles = 6 + MULTIPLY_LATENCY;
+    // bias, its shift by multiples of 8, by the rest, the error test, the error select
+    ggx_view_cycles = 8 + MULTIPLY_LATENCY;
 endfunction
 
 function integer ggx_cap_cycles();
