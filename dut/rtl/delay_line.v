@@ -2,7 +2,7 @@
 // (vector components, exponents, flags, aux) that rides beside a datapath's arithmetic stages
 // (ZipCPU cordic.v's aux shift register). Its depth comes from the latency header, so the data
 // arrives aligned by construction. A short line is a shift register; from RAM_MIN_DEPTH on it
-// is a circular buffer in RAM (block or distributed, as synthesis maps it) read through three
+// is a circular buffer in RAM (block or distributed, as synthesis maps it) read through four
 // registers: the sampler's sideband would otherwise be most of its flip-flops (55k of the
 // top's on ECP5), each a load on the clock enable's net. No reset: a delay line holds data,
 // the valid bits say which of it is a beat; the buffer's addresses start at their initial
@@ -14,7 +14,7 @@
 module delay_line #(
     parameter integer WIDTH = 1,  // bits delayed
     parameter integer DEPTH = 1,  // cycles of ce, >= 0
-    parameter integer RAM_MIN_DEPTH = 8  // from this depth on, a circular buffer in RAM (>= 4)
+    parameter integer RAM_MIN_DEPTH = 8  // from this depth on, a circular buffer in RAM (>= 5)
 ) (
     input  wire             clk,
     input  wire             ce,
@@ -27,30 +27,32 @@ generate
         assign out_data = in_data;
         wire unused = &{1'b0, clk, ce};
     end else if (DEPTH >= RAM_MIN_DEPTH) begin : circular
-        // written at write_address, read DEPTH - 3 entries behind it into read_q (the RAM's
-        // synchronous read), which landing_q and out_q register again: the RAM's clock-to-out
-        // (5.8 ns for a DP16KD in nextpnr's timing) then has a stage to itself and a register
-        // that loads nothing but out_q, so placement can keep it beside the RAM (with out_q
-        // alone, placed towards its readers, the route from the RAM bound the top at 110.8
-        // MHz). The two addresses never meet (1 <= DEPTH - 3 < ENTRIES), so no_rw_check tells
-        // Yosys not to build its collision bypass (a registered copy of in_data, an address
-        // compare and a mux between the RAM's output and out_q: with it, the RAM's
-        // clock-to-out through that mux bound the top)
+        // written at write_address, read DEPTH - 4 entries behind it into read_q (the RAM's
+        // synchronous read), which landing_q, relay_q and out_q register again: the RAM's
+        // clock-to-out (5.6-5.8 ns for a DP16KD in nextpnr's timing) then has a stage to itself,
+        // and the way to the readers is three routes, so placement keeps landing_q near the RAM
+        // (with out_q alone the route from the RAM bound the top at 110.8 MHz; with landing_q
+        // and out_q, landing_q sat halfway, 27 tiles from the RAM, 5.61 + 2.50 ns, binding seeds
+        // 1 and 3 at 123.4 and 122.0 MHz). The two addresses never meet (1 <= DEPTH - 4 <
+        // ENTRIES), so no_rw_check tells Yosys not to build its collision bypass (a registered
+        // copy of in_data, an address compare and a mux between the RAM's output and out_q:
+        // with it, the RAM's clock-to-out through that mux bound the top)
         localparam integer ADDRESS_BITS = $clog2(DEPTH);
         localparam integer ENTRIES = 1 << ADDRESS_BITS;
         (* no_rw_check *) reg [WIDTH-1:0] buffer [0:ENTRIES-1];
         reg [ADDRESS_BITS-1:0] write_address, read_address;
-        reg [WIDTH-1:0] read_q, landing_q, out_q;
+        reg [WIDTH-1:0] read_q, landing_q, relay_q, out_q;
         initial begin  // the FPGA's power-up values
             write_address = {ADDRESS_BITS{1'b0}};
-            read_address = ADDRESS_BITS'(ENTRIES - (DEPTH - 3));
+            read_address = ADDRESS_BITS'(ENTRIES - (DEPTH - 4));
         end
         always @(posedge clk) begin
             if (ce) begin
                 buffer[write_address] <= in_data;
                 read_q <= buffer[read_address];
                 landing_q <= read_q;
-                out_q <= landing_q;
+                relay_q <= landing_q;
+                out_q <= relay_q;
                 write_address <= write_address + 1'b1;
                 read_address <= read_address + 1'b1;
             end
