@@ -197,11 +197,30 @@ end
 
 // what waits beside stages 1-11: the rounded view for alpha's mantissa; alpha's flag for the
 // sum of squares, the predicate for the stretched view; alpha's shift for its mantissa, for the
-// stretch and for the norm3's aux; wi_z for the stretched view; u0, u1 and aux for the cap
+// stretch and for the norm3's aux; wi_z for the stretched view; u0, u1, 1 - u1 and aux for the
+// cap
 wire [ALPHA_WIDTH-1:0] alpha_q11;
 wire [4:0] alpha_shift_q3;
 wire [31:0] u0_q11, u1_q11;
+wire [32:0] one_minus_u1_q11;
 wire [AUX_WIDTH-1:0] aux_q11;
+
+// stage 1: the request registered where it enters its delay line, with 1 - u1 (in (0, 2^32] at
+// 2^-32) for the cap height: subtracted between norm3's output and the cap multiply's DSP input
+// registers, that carry chain and its route bound the paper top at 117.3 MHz (2.54 + 5.95 ns)
+reg [31:0] u0_q1, u1_q1;
+reg [32:0] one_minus_u1_q1;
+reg [AUX_WIDTH-1:0] aux_q1;
+
+always @(posedge clk) begin
+    if (ce) begin
+        u0_q1 <= in_u0;
+        u1_q1 <= in_u1;
+        // the fault is the paper's u > 0.51 failure: u1 (Q0.32) sign-extended as if Q1.31
+        one_minus_u1_q1 <= 33'h1_0000_0000 - {`FAULT(`FAULT_U_READ_AS_SIGNED) && in_u1[31], in_u1};
+        aux_q1 <= in_aux;
+    end
+end
 
 delay_line #(.WIDTH(2 * MUL_WIDE), .DEPTH(2)) view_operand_delay (
     .clk(clk),
@@ -256,16 +275,17 @@ delay_line #(.WIDTH(ALPHA_WIDTH), .DEPTH(VIEW_CYCLES - 3)) alpha_delay (
     .out_data(alpha_q11)
 );
 
-delay_line #(.WIDTH(AUX_WIDTH + 64), .DEPTH(VIEW_CYCLES)) request_delay (
+delay_line #(.WIDTH(AUX_WIDTH + 97), .DEPTH(VIEW_CYCLES - 1)) request_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({in_aux, in_u1, in_u0}),
-    .out_data({aux_q11, u1_q11, u0_q11})
+    .in_data({aux_q1, one_minus_u1_q1, u1_q1, u0_q1}),
+    .out_data({aux_q11, one_minus_u1_q11, u1_q11, u0_q11})
 );
 
 // ---- ws = normalize(v), at WS_CYCLE --------------------------------------------------------
 wire signed [31:0] ws_x, ws_y, ws_z;
 wire [31:0] u0_ws, u1_ws;
+wire [32:0] one_minus_u1_ws;
 wire [ALPHA_WIDTH-1:0] alpha_ws;
 wire error_ws;
 wire [AUX_WIDTH-1:0] aux_ws;
@@ -277,24 +297,24 @@ fixed_norm3 #(
     .MUL_NARROW(MUL_NARROW),
     .LENGTH_WIDTH(CAP_WIDTH),  // h = c + ws cancels as u1 -> 1, where |ws| = 1 must hold
     .MUL_SPLIT(MUL_SPLIT),
-    .AUX_WIDTH(AUX_WIDTH + 1 + ALPHA_WIDTH + 64)
+    .AUX_WIDTH(AUX_WIDTH + 1 + ALPHA_WIDTH + 97)
 ) stretched_view (
     .clk(clk),
     .ce(ce),
     .in_x(v_x_q11),
     .in_y(v_y_q11),
     .in_z(v_z_q11),
-    .in_aux({aux_q11, error_q11, alpha_q11, u1_q11, u0_q11}),
+    .in_aux({aux_q11, error_q11, alpha_q11, one_minus_u1_q11, u1_q11, u0_q11}),
     .out_x(ws_x),
     .out_y(ws_y),
     .out_z(ws_z),
-    .out_aux({aux_ws, error_ws, alpha_ws, u1_ws, u0_ws})
+    .out_aux({aux_ws, error_ws, alpha_ws, one_minus_u1_ws, u1_ws, u0_ws})
 );
 
 // ---- stages c1 to c3: the cap height, as 1 - z and h_z at 2^-63 ----------------------------
-wire [31:0] one_plus_ws_z = 32'h8000_0000 + ws_z;  // in [1, 2^32): 1 + ws_z at 2^-31
-// the fault is the paper's u > 0.51 failure: u1 (Q0.32) sign-extended as if it were Q1.31
-wire [32:0] one_minus_u1 = 33'h1_0000_0000 - {`FAULT(`FAULT_U_READ_AS_SIGNED) && u1_ws[31], u1_ws};
+// 1 + ws_z at 2^-31, in [1, 2^32): 2^31 + ws_z modulo 2^32 is ws_z with its top bit inverted,
+// written so, as no carry chain may sit before the multiplies' DSP input registers
+wire [31:0] one_plus_ws_z = {~ws_z[31], ws_z[30:0]};
 wire [63:0] one_minus_z_c3;
 wire [64:0] h_z_product_c3;
 
@@ -306,7 +326,7 @@ pipelined_multiply #(
 pipelined_multiply #(
     .A_WIDTH(33), .B_WIDTH(32), .A_SIGNED(0), .B_SIGNED(0), .SPLIT(MUL_SPLIT)
 ) cap_h_z (
-    .clk(clk), .ce(ce), .in_a(one_minus_u1), .in_b(one_plus_ws_z), .out_product(h_z_product_c3)
+    .clk(clk), .ce(ce), .in_a(one_minus_u1_ws), .in_b(one_plus_ws_z), .out_product(h_z_product_c3)
 );
 wire [63:0] h_z_c3 = h_z_product_c3[63:0];
 
