@@ -205,9 +205,10 @@ wire [31:0] u0_q11, u1_q11;
 wire [32:0] one_minus_u1_q11;
 wire [AUX_WIDTH-1:0] aux_q11;
 
-// stage 1: the request registered where it enters its delay line, with 1 - u1 (in (0, 2^32] at
-// 2^-32) for the cap height: subtracted between norm3's output and the cap multiply's DSP input
-// registers, that carry chain and its route bound the paper top at 117.3 MHz (2.54 + 5.95 ns)
+// stage 1: 1 - u1 for the cap height (in (0, 2^32] at 2^-32), subtracted here and carried beside
+// u1: after norm3, the subtract and its route into the cap multiply's DSP input registers bound
+// the paper top at 117.3 MHz (2.54 + 5.95 ns). The request is registered with it, so the carry
+// chain ends in a register and not at the delay line's RAM write port
 reg [31:0] u0_q1, u1_q1;
 reg [32:0] one_minus_u1_q1;
 reg [AUX_WIDTH-1:0] aux_q1;
