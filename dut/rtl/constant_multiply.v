@@ -82,7 +82,8 @@ function [31:0] node_value(input [31:0] a, input [1:0] a_sign, input [31:0] b,
         node_value = b - a;
 endfunction
 
-// digit n, counted from the least significant nonzero one: its sign, and x shifted to its place
+// digit n, counted from the least significant nonzero one: its sign and its place (the power of
+// two it weighs)
 function [1:0] digit_sign(input integer n);
     integer k, digit;
     begin
@@ -98,29 +99,24 @@ function [1:0] digit_sign(input integer n);
     end
 endfunction
 
-function [31:0] digit_term(input [31:0] x, input integer n);
+function integer digit_place(input integer n);
     integer k, digit;
     begin
-        digit_term = 32'd0;
+        digit_place = 0;
         digit = 0;
         for (k = 0; k < 32; k = k + 1) begin
             if (PLUS[k] || MINUS[k]) begin
                 if (digit == n)
-                    digit_term = x << k;
+                    digit_place = k;
                 digit = digit + 1;
             end
         end
     end
 endfunction
 
-// pair p, digits 2 p and 2 p + 1: its sign and its magnitude
+// pair p, digits 2 p and 2 p + 1: its sign
 function [1:0] pair_sign(input integer p);
     pair_sign = node_sign(digit_sign(2 * p), digit_sign(2 * p + 1));
-endfunction
-
-function [31:0] pair_value(input [31:0] x, input integer p);
-    pair_value = node_value(digit_term(x, 2 * p), digit_sign(2 * p),
-                            digit_term(x, 2 * p + 1), digit_sign(2 * p + 1));
 endfunction
 
 // half h, pairs 4 h .. 4 h + 3: its sign
@@ -131,14 +127,21 @@ endfunction
 
 // stage 1: each pair's magnitude, one adder behind in_x: in_x fans out to every digit, so its
 // route is long, and two adders behind it (groups of four) bound the seed hash at 117 MHz
+// The digits' signs and places are localparams, so their loops run once, at elaboration: called
+// in an always block, Icarus ran them at every clock, and the top simulated 19x slower there.
 reg [31:0] pair_q1 [0:PAIRS-1];
 
 genvar p;
 generate
     for (p = 0; p < PAIRS; p = p + 1) begin : pairs
+        localparam [1:0] LOW_SIGN = digit_sign(2 * p), HIGH_SIGN = digit_sign(2 * p + 1);
+        localparam integer LOW_PLACE = digit_place(2 * p), HIGH_PLACE = digit_place(2 * p + 1);
+        // past the last digit, a term of zero (a constant of fewer than 16 digits)
+        wire [31:0] low_term = (LOW_SIGN == EMPTY) ? 32'd0 : in_x << LOW_PLACE;
+        wire [31:0] high_term = (HIGH_SIGN == EMPTY) ? 32'd0 : in_x << HIGH_PLACE;
         always @(posedge clk) begin
             if (ce)
-                pair_q1[p] <= pair_value(in_x, p);
+                pair_q1[p] <= node_value(low_term, LOW_SIGN, high_term, HIGH_SIGN);
         end
     end
 endgenerate
@@ -149,27 +152,29 @@ reg [31:0] half_q2 [0:1];
 genvar h;
 generate
     for (h = 0; h < 2; h = h + 1) begin : halves
+        localparam [1:0] SIGN_0 = pair_sign(4 * h), SIGN_1 = pair_sign(4 * h + 1),
+                         SIGN_2 = pair_sign(4 * h + 2), SIGN_3 = pair_sign(4 * h + 3);
         always @(posedge clk) begin
             if (ce)
                 half_q2[h] <= node_value(
-                    node_value(pair_q1[4 * h], pair_sign(4 * h),
-                               pair_q1[4 * h + 1], pair_sign(4 * h + 1)),
-                    node_sign(pair_sign(4 * h), pair_sign(4 * h + 1)),
-                    node_value(pair_q1[4 * h + 2], pair_sign(4 * h + 2),
-                               pair_q1[4 * h + 3], pair_sign(4 * h + 3)),
-                    node_sign(pair_sign(4 * h + 2), pair_sign(4 * h + 3)));
+                    node_value(pair_q1[4 * h], SIGN_0, pair_q1[4 * h + 1], SIGN_1),
+                    node_sign(SIGN_0, SIGN_1),
+                    node_value(pair_q1[4 * h + 2], SIGN_2, pair_q1[4 * h + 3], SIGN_3),
+                    node_sign(SIGN_2, SIGN_3));
         end
     end
 endgenerate
 
 // stage 3: the halves' sum; a root of negative sign (a constant of negative digits only) is
 // negated, one adder more
-wire [31:0] product_magnitude = node_value(half_q2[0], half_sign(0), half_q2[1], half_sign(1));
+localparam [1:0] LOW_HALF_SIGN = half_sign(0), HIGH_HALF_SIGN = half_sign(1);
+wire [31:0] product_magnitude = node_value(half_q2[0], LOW_HALF_SIGN, half_q2[1],
+                                           HIGH_HALF_SIGN);
 
 always @(posedge clk) begin
     if (ce)
-        out_product <= (node_sign(half_sign(0), half_sign(1)) == NEGATIVE) ? -product_magnitude
-                                                                          : product_magnitude;
+        out_product <= (node_sign(LOW_HALF_SIGN, HIGH_HALF_SIGN) == NEGATIVE) ? -product_magnitude
+                                                                              : product_magnitude;
 end
 
 // aux waits beside the whole block
