@@ -27,7 +27,7 @@ import os
 import shutil
 import sys
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 from sampler_uvm.coverage.database import merge
@@ -69,16 +69,13 @@ CASES = [
     Case("RandomTest", "block", "random", "random", 2000),
     Case("CornersTest", "block", "random", "random", 0),
 ]
-# ResetStimulusTest runs on Verilator only: its traffic is 2 x LATENCY per reset situation, 435 s
-# on Icarus at LATENCY 270 (ResetDuringTrafficTest keeps a reset under traffic on Icarus).
-# Icarus simulates the top at 20-30 cycles a second: its RandomTest sends a third of Verilator's
-# requests (156 s of the gate at 3000), enough for the second simulator to meet the same traffic
-# (ResetDuringTrafficTest keeps its count: a reset has to meet traffic 2 x LATENCY in)
-ICARUS_RANDOM_SHARE = 3
-ICARUS_CASES = [replace(c, count=c.count // ICARUS_RANDOM_SHARE) if c.test == "RandomTest" else c
-                for c in CASES if c.level == "top" and (
-                    c.test in ("SmokeTest", "ResetDuringTrafficTest")
-                    or (c.test == "RandomTest" and c.source == "random"))]
+# Icarus, the second simulator (four-state X after every reset, agreement with Verilator),
+# simulates the top at about 190 cycles a second: it runs the smoke test, the random traffic and
+# a reset meeting traffic. ResetStimulusTest's reset situations (50 s there) run on Verilator;
+# on Icarus the top's bench runs all six under a stalled sink.
+ICARUS_CASES = [c for c in CASES if c.level == "top" and (
+    c.test in ("SmokeTest", "ResetDuringTrafficTest")
+    or (c.test == "RandomTest" and c.source == "random"))]
 SOAK = Case("SoakTest", "top", "random", "random", 100_000)
 DEFAULT_RTL = "paper"  # the configuration of a run unless --configs says otherwise
 ATTEMPT = ".attempt-"  # a run folder's suffix while a worker (its pid follows) runs it

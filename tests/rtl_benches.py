@@ -258,12 +258,6 @@ async def start_shell(dut, settings: Settings):
     return task
 
 
-# Each reset situation below costs about four LATENCY of cycles, and Icarus simulates the top at
-# 20-35 cycles a second (most of its top bench went here): it runs the one with a beat held on
-# s_axis through a reset under a stalled sink; Verilator runs all six.
-ICARUS_RESET_SITUATIONS = (4,)
-
-
 async def check_reset_under_stall(dut, settings: Settings, beats: list[dict[str, int]],
                                   outputs: list[str]) -> list[dict[str, int]]:
     """Resets while the sink holds tready low, after part of a burst of beats was delivered
@@ -271,14 +265,10 @@ async def check_reset_under_stall(dut, settings: Settings, beats: list[dict[str,
     through the reset (AXI4-Stream), then one with a beat held on s_axis through the reset (the
     block must drop it), then two back to back. After each reset no response may leave until a fresh
     request (beats[k] after reset k), whose response must leave exactly LATENCY cycles after it
-    was taken (on Icarus the one ICARUS_RESET_SITUATIONS names). Returns those
-    responses, values of the signals named in outputs."""
+    was taken. Returns those responses, values of the signals named in outputs."""
     latency = int(dut.LATENCY.value.to_unsigned())
     rng = settings.rng
     resets = [(length, False, 0) for length in (1, 2, 3, 4)] + [(1, True, 0), (1, False, 1)]
-    situations = len(resets)
-    if "icarus" in cocotb.SIM_NAME.lower():
-        resets = [resets[k] for k in ICARUS_RESET_SITUATIONS]
     responses = []
     cycle = 0
 
@@ -352,9 +342,8 @@ async def check_reset_under_stall(dut, settings: Settings, beats: list[dict[str,
                 f"cycles, LATENCY says {latency}; reproduce: {settings.repro}")
         responses.append({name: _read(getattr(dut, name)) for name in outputs})
         await clock("taking the first response after a reset")
-    dut._log.info("%d of %d resets under a stalled sink (Icarus runs %d, Verilator all): "
-                  "nothing from before them left, the next request answered after LATENCY %d",
-                  len(resets), situations, len(ICARUS_RESET_SITUATIONS), latency)
+    dut._log.info("%d resets under a stalled sink: nothing from before them left, the next "
+                  "request answered after LATENCY %d", len(resets), latency)
     return responses
 
 

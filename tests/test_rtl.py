@@ -25,11 +25,8 @@ KERNEL_AUX = {"AUX_WIDTH": 32}
 RTL_CONFIGS = {**CONFIGS, "narrow_widths": NARROW_WIDTHS_CONFIG}
 # Icarus, the second simulator, is there for four-state X and agreement with Verilator on the
 # same corners and seed: it runs this share of the random beats (the corners all), since it
-# simulates the top 6x slower than Verilator (290 s at a quarter of 10^4 beats, LATENCY 270).
-# The top on Icarus takes a quarter of that share: its bench was 188 s of the gate at 1250 beats
-# (about 30 cycles a second), and the environment's Icarus runs send it 1000 more requests
+# simulates the top at about 190 cycles a second, 15x slower than Verilator
 ICARUS_SHARE = 8
-ICARUS_TOP_SHARE = 4 * ICARUS_SHARE
 
 # (bench, toplevel, extra parameters, configurations that change it)
 BLOCKS = [
@@ -58,7 +55,7 @@ def _case_id(bench, parameters, config_name, simulator) -> str:
 
 # the gate's second simulator runs the top in the paper's configuration; the high-precision top
 # on Icarus (its datapath also runs there at block level, and the top on Verilator) is in
-# nox -s rtl: 330 s of the gate on this machine
+# nox -s rtl: 100 s of the gate on this machine
 SLOW_CASES = {("axis_vndf_sampler", "high_precision", "icarus")}
 
 
@@ -116,8 +113,7 @@ def test_block_matches_model(bench, toplevel, parameters, config_name, simulator
     spec = toolchain.BuildSpec(toplevel, simulator, config, parameters)
     repro = (f"python -m pytest tests/test_rtl.py -k '{request.node.callspec.id}' "
              f"--sampler-seed {sampler_seed} --sampler-count {sampler_count}")
-    share = ((ICARUS_TOP_SHARE if toplevel == "axis_vndf_sampler" else ICARUS_SHARE)
-             if simulator == "icarus" else 1)
+    share = ICARUS_SHARE if simulator == "icarus" else 1
     beats = sampler_count // share
     print(f"seed {sampler_seed}, {beats} random beats; reproduce: {repro}")
     tests, failed, log_file = _run_bench(bench, spec, BUILD_ROOT, sampler_seed, beats, repro)
