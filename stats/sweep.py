@@ -402,7 +402,9 @@ def main() -> int:
                 _progress(f"  {config.name} FAILED: {error}")
                 return False
             store(("cost", config.name), row)
-            _progress(f"  {config.name}: {row['seconds']} s, Fmax {row['fmax_mhz']} MHz")
+            fmax = (f"Fmax {row['fmax_mhz']} MHz" if row["placed"] else
+                    f"{row['xc7']['DSP48E1']} DSP48E1, {row['xc7']['LUT']} LUT (not placed)")
+            _progress(f"  {config.name}: {row['seconds']} s, {fmax}")
             return True
 
         # each configuration is one nextpnr seed, single-threaded: --jobs of them at once
