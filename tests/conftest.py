@@ -25,7 +25,7 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Icarus runs first (the slowest simulator, up to 6x Verilator): started early, they end
+    """Icarus runs first (the slowest simulator, 15x Verilator on the top): started early, they end
     before the short tests do, so the pytest-xdist workers finish together."""
     items.sort(key=lambda item: "icarus" not in item.nodeid)
 
