@@ -26,7 +26,8 @@ REPORTED_TESTS = (
     "tests/test_scrambles.py::test_scrambles_keep_the_net_and_converge_like_owen",
 )
 # pytest-xdist: a worker per core; the tests that share a module's or session's computed result
-# carry an xdist_group mark, so one worker runs them and computes it once
+# carry an xdist_group mark, so one worker runs them and computes it once (tests/test_parallel.py
+# fails if the groups do not reach the scheduler, as under pytest 9.2: pytest-xdist#1386)
 PARALLEL = ("-n", "auto", "--dist", "loadgroup")
 # the sub-packages of sampler_uvm, each a top-level folder (setuptools package-dir)
 PACKAGES = ("dut", "stats", "sequences", "coverage", "scoreboards", "env", "reports", "benches")
