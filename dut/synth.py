@@ -435,21 +435,25 @@ def _print_row(row: dict) -> None:
           flush=True)
 
 
-def _print_targets(rows: dict[str, dict | None]) -> tuple[int, int]:
-    """The targets table; returns how many are missed and how many are not measured (the top's
-    row stale or never run: its RTL changed since it was placed)."""
+def _print_targets(rows: dict[str, dict | None]) -> None:
+    """The targets table, then how many are missed and which tops are not measured (their row
+    stale or never run: the RTL changed since they were placed), with the command placing them."""
+    stale_tops = [top for top in TOP_TARGETS if rows.get(top) is None]
     missed = unmeasured = 0
     print(f"\n{'top':34s} {'target':48s} {'figure':>10s} {'limit':>10s} {'budget':>8s}  met")
     for item in target_rows(rows):
         value = "-" if item["value"] is None else f"{item['value']:g}"
         budget = "-" if item["budget"] is None else f"{item['budget']:g}"
-        stale = rows.get(item["top"]) is None
+        stale = item["top"] in stale_tops
         unmeasured += stale
         missed += not item["met"] and not stale
         verdict = "stale" if stale else "yes" if item["met"] else "NO"
         print(f"{item['top']:34s} {item['target']:48s} {value:>10s} {item['limit']:>10s} "
               f"{budget:>8s}  {verdict}")
-    return missed, unmeasured
+    print(f"\n{missed} target(s) missed", flush=True)
+    if unmeasured:
+        print(f"{unmeasured} target(s) not measured at this RTL (no current row; place them: "
+              f"nox -s synth -- --only {' '.join(stale_tops)})", flush=True)
 
 
 # The multiplier probes: an 18 x 18 signed multiply between fabric registers, once as Yosys infers
@@ -555,12 +559,7 @@ def main() -> int:
             print(f"{name:34s} -")
         else:
             _print_row(row)
-    missed, unmeasured = _print_targets(rows)
-    stale_tops = [top for top in TOP_TARGETS if rows.get(top) is None]
-    print(f"\n{missed} target(s) missed", flush=True)
-    if unmeasured:
-        print(f"{unmeasured} target(s) not measured at this RTL (no current row; place them: "
-              f"nox -s synth -- --only {' '.join(stale_tops)})", flush=True)
+    _print_targets(rows)
     print(f"figures in {TABLE_FILE}", flush=True)
     return 1 if failures else 0
 
