@@ -331,24 +331,30 @@ pipelined_multiply #(
 );
 wire [63:0] h_z_c3 = h_z_product_c3[63:0];
 
-// ---- stage c4: the smaller of 1 - z and 1 + z = 2 - (1 - z); 1 - z is the smaller exactly
-// when it is at most 1 (2^63), a bit test, not a 65-bit compare --------------------------------
+// ---- stages c4 and c5: the smaller of 1 - z and 1 + z = 2 - (1 - z): the subtract, then the
+// select (the 65-bit subtract into the select's 96 muxes in one stage bound the paper top's
+// seed 1 at 119.8-123.3 MHz, most of it routing); 1 - z is the smaller exactly when it is at
+// most 1 (2^63), a bit test, not a 65-bit compare ------------------------------------------------
 localparam integer HEIGHT_CYCLE = MULTIPLY_LATENCY;  // c3
 wire [64:0] one_plus_z = 65'h1_0000_0000_0000_0000 - {1'b0, one_minus_z_c3};
-wire small_is_one_minus_z = !one_minus_z_c3[63] || (one_minus_z_c3[62:0] == 63'd0);
 
-reg [63:0] small_factor_c4;
-reg [31:0] large_mant_c4;
+reg [63:0] one_minus_z_c4, one_plus_z_c4;
+reg small_is_one_minus_z_c4;
+reg [63:0] small_factor_c5;
+reg [31:0] large_mant_c5;
 
 always @(posedge clk) begin
     if (ce) begin
-        small_factor_c4 <= small_is_one_minus_z ? one_minus_z_c3 : one_plus_z[63:0];
+        one_minus_z_c4 <= one_minus_z_c3;
         // the large factor < 2^64 unless the small one is 0 (the rim, s = 0)
-        large_mant_c4 <= small_is_one_minus_z ? one_plus_z[63:32] : one_minus_z_c3[63:32];
+        one_plus_z_c4 <= one_plus_z[63:0];
+        small_is_one_minus_z_c4 <= !one_minus_z_c3[63] || (one_minus_z_c3[62:0] == 63'd0);
+        small_factor_c5 <= small_is_one_minus_z_c4 ? one_minus_z_c4 : one_plus_z_c4;
+        large_mant_c5 <= small_is_one_minus_z_c4 ? one_plus_z_c4[63:32] : one_minus_z_c4[63:32];
     end
 end
 
-// ---- stages c5 and c6: the small factor's even normalising shift, per byte and then from its
+// ---- stages c6 and c7: the small factor's even normalising shift, per byte and then from its
 // highest byte holding a one (64 - bit length, rounded down to even: a constant per leading-one
 // position, so the search gives the shift itself, with no subtract after it; 64 for a zero
 // factor, the rim). A 64-bit search in one stage bound the top at 117 MHz ---------------------
@@ -364,12 +370,12 @@ endfunction
 localparam [511:0] EVEN_SHIFTS = even_shifts(64);
 localparam integer FACTOR_BYTES = 8;
 
-reg [63:0] small_factor_c5, small_factor_c6;
-reg [31:0] large_mant_c5, large_mant_c6, large_mant_c7;
-reg [FACTOR_BYTES*8-1:0] byte_shifts_c5;
-reg [FACTOR_BYTES-1:0] byte_ones_c5;
-reg [6:0] shift_even_c6;
-reg rim_c6;
+reg [63:0] small_factor_c6, small_factor_c7;
+reg [31:0] large_mant_c6, large_mant_c7, large_mant_c8;
+reg [FACTOR_BYTES*8-1:0] byte_shifts_c6;
+reg [FACTOR_BYTES-1:0] byte_ones_c6;
+reg [6:0] shift_even_c7;
+reg rim_c7;
 
 genvar factor_byte;
 generate
@@ -377,9 +383,9 @@ generate
     begin : small_factor_byte
         always @(posedge clk) begin
             if (ce) begin
-                byte_shifts_c5[8 * factor_byte +: 8] <= byte_leading_entry(
-                    small_factor_c4[8 * factor_byte +: 8], 8 * factor_byte, EVEN_SHIFTS);
-                byte_ones_c5[factor_byte] <= |small_factor_c4[8 * factor_byte +: 8];
+                byte_shifts_c6[8 * factor_byte +: 8] <= byte_leading_entry(
+                    small_factor_c5[8 * factor_byte +: 8], 8 * factor_byte, EVEN_SHIFTS);
+                byte_ones_c6[factor_byte] <= |small_factor_c5[8 * factor_byte +: 8];
             end
         end
     end
@@ -387,41 +393,41 @@ endgenerate
 
 always @(posedge clk) begin
     if (ce) begin
-        small_factor_c5 <= small_factor_c4;
         small_factor_c6 <= small_factor_c5;
-        large_mant_c5 <= large_mant_c4;
+        small_factor_c7 <= small_factor_c6;
         large_mant_c6 <= large_mant_c5;
         large_mant_c7 <= large_mant_c6;
-        shift_even_c6 <= 7'(highest_byte_entry(byte_shifts_c5, byte_ones_c5, 8'd64));
-        rim_c6 <= (byte_ones_c5 == {FACTOR_BYTES{1'b0}});
+        large_mant_c8 <= large_mant_c7;
+        shift_even_c7 <= 7'(highest_byte_entry(byte_shifts_c6, byte_ones_c6, 8'd64));
+        rim_c7 <= (byte_ones_c6 == {FACTOR_BYTES{1'b0}});
     end
 end
 
-// ---- stage c7: the shift ---------------------------------------------------------------------
-wire [63:0] small_shifted = small_factor_c6 << shift_even_c6;
-reg [31:0] small_mant_c7;
+// ---- stage c8: the shift ---------------------------------------------------------------------
+wire [63:0] small_shifted = small_factor_c7 << shift_even_c7;
+reg [31:0] small_mant_c8;
 
 always @(posedge clk) begin
     if (ce)
-        small_mant_c7 <= small_shifted[63:32];
+        small_mant_c8 <= small_shifted[63:32];
 end
 
-// ---- stage c8: the factors rounded to a wide and a CAP_WIDTH unsigned operand ------------------
+// ---- stage c9: the factors rounded to a wide and a CAP_WIDTH unsigned operand ------------------
 // (both mantissas have their leading one at bit 31 or 30, so each keeps its relative precision;
 // where h = c + ws cancels s must match |ws_xy| closely)
-reg [MUL_WIDE-2:0] small_wide_c8;
-reg [CAP_WIDTH-2:0] large_cap_c8;
+reg [MUL_WIDE-2:0] small_wide_c9;
+reg [CAP_WIDTH-2:0] large_cap_c9;
 
 always @(posedge clk) begin
     if (ce) begin
-        small_wide_c8 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_c7), 33 - MUL_WIDE,
+        small_wide_c9 <= (MUL_WIDE - 1)'(round_to_operand(64'(small_mant_c8), 33 - MUL_WIDE,
                                                           MUL_WIDE));
-        large_cap_c8 <= (CAP_WIDTH - 1)'(round_to_operand(64'(large_mant_c7), 33 - CAP_WIDTH,
+        large_cap_c9 <= (CAP_WIDTH - 1)'(round_to_operand(64'(large_mant_c8), 33 - CAP_WIDTH,
                                                           CAP_WIDTH));
     end
 end
 
-// ---- stages c9 to c11: the product, its top 31 bits a Q1.31 value for the inverse square root
+// ---- stages c10 to c12: the product, its top 31 bits a Q1.31 value for the inverse square root
 localparam integer FACTORS_WIDTH = MUL_WIDE + CAP_WIDTH - 2;  // small x large < 2^(W+C-2)
 wire [FACTORS_WIDTH-1:0] s_sq_product;
 
@@ -429,19 +435,19 @@ pipelined_multiply #(
     .A_WIDTH(MUL_WIDE - 1), .B_WIDTH(CAP_WIDTH - 1), .A_SIGNED(0), .B_SIGNED(0),
     .SPLIT(MUL_SPLIT)
 ) cap_factors (
-    .clk(clk), .ce(ce), .in_a(small_wide_c8), .in_b(large_cap_c8), .out_product(s_sq_product)
+    .clk(clk), .ce(ce), .in_a(small_wide_c9), .in_b(large_cap_c9), .out_product(s_sq_product)
 );
-wire [31:0] s_sq_c11 = {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
+wire [31:0] s_sq_c12 = {1'b0, s_sq_product[FACTORS_WIDTH-1 -: 31]};
 
-// the factor's normalisation and the rim wait beside stages c7 to c11
-wire [6:0] shift_even_c11;
-wire rim_c11;
+// the factor's normalisation and the rim wait beside stages c8 to c12
+wire [6:0] shift_even_c12;
+wire rim_c12;
 
-delay_line #(.WIDTH(7 + 1), .DEPTH(ggx_cap_cycles() - (MULTIPLY_LATENCY + 3))) factor_delay (
+delay_line #(.WIDTH(7 + 1), .DEPTH(ggx_cap_cycles() - (MULTIPLY_LATENCY + 4))) factor_delay (
     .clk(clk),
     .ce(ce),
-    .in_data({shift_even_c6, rim_c6}),
-    .out_data({shift_even_c11, rim_c11})
+    .in_data({shift_even_c7, rim_c7}),
+    .out_data({shift_even_c12, rim_c12})
 );
 
 // ---- 1/sqrt(s^2 mantissa), at INV_SQRT_CYCLE ------------------------------------------------
@@ -460,8 +466,8 @@ fixed_inv_sqrt_newton #(
 ) sine_height (
     .clk(clk),
     .ce(ce),
-    .in_x(s_sq_c11),
-    .in_aux({rim_c11, shift_even_c11, s_sq_c11}),
+    .in_x(s_sq_c12),
+    .in_aux({rim_c12, shift_even_c12, s_sq_c12}),
     .out_mant(inv_mant),
     .out_exp(inv_exp),
     .out_aux({rim_is, shift_even_is, s_sq_is})

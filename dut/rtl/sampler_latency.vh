@@ -45,9 +45,9 @@ function integer ggx_view_cycles();
 endfunction
 
 function integer ggx_cap_cycles();
-    // 1 - z and h_z, the smaller factor, its normalising shift per byte, from the highest byte,
-    // the shift, the factors rounded, s^2
-    ggx_cap_cycles = 5 + 2 * MULTIPLY_LATENCY;
+    // 1 - z and h_z, 1 + z, the smaller factor, its normalising shift per byte, from the
+    // highest byte, the shift, the factors rounded, s^2
+    ggx_cap_cycles = 6 + 2 * MULTIPLY_LATENCY;
 endfunction
 
 function integer ggx_radius_cycles();
