@@ -1,7 +1,7 @@
 // pipelined_multiply: out_product = in_a * in_b, exact, as A_WIDTH + B_WIDTH bits (two's
-// complement when either operand is signed), in four stages of ce: the operands, their
-// products, the sums of each row of products, their sum. SPLIT chooses the multipliers the
-// second stage maps to.
+// complement when either operand is signed), in five stages of ce: the operands, their
+// products, the products again in fabric registers, the sums of each row of products, their
+// sum. SPLIT chooses the multipliers the second stage maps to.
 // - SPLIT = 0: one whole product, the form a DSP48E1 (25 x 18 signed) takes with its own input,
 //   multiplier and output registers (xc7 needs twice the DSPs for the split form).
 // - SPLIT = 1: each operand cut into 18-bit digits (the low ones unsigned, the top one carrying
@@ -13,7 +13,9 @@
 //   multiplier between them at 504 MHz); only for ECP5 synthesis, and for simulation against
 //   the sim/MULT18X18D.v model of the primitive.
 // The operand stage's only loads are the multipliers, so placement can put it beside the DSPs.
-// Latency MULTIPLY_LATENCY = 4 cycles of ce in every form.
+// The third stage lets placement keep a register beside each multiplier: a MULT18X18D's output
+// routed straight to its row's adder bound the paper top at 120.7 MHz (1.7 logic + 6.6 routing).
+// Latency MULTIPLY_LATENCY = 5 cycles of ce in every form.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -149,9 +151,17 @@ generate
     end
 endgenerate
 
-// stage 3: each row of partial products (one digit of in_a against every digit of in_b),
+// stage 3: the partial products in fabric registers
+reg [PARTIALS*PARTIAL_WIDTH-1:0] partials_q3;
+
+always @(posedge clk) begin
+    if (ce)
+        partials_q3 <= partials_q2;
+end
+
+// stage 4: each row of partial products (one digit of in_a against every digit of in_b),
 // sign-extended and shifted to its digits' weight, summed: one add per row where in_b has two
-// digits; stage 4: the rows shifted to their weight and summed, modulo 2^PRODUCT_WIDTH (the exact
+// digits; stage 5: the rows shifted to their weight and summed, modulo 2^PRODUCT_WIDTH (the exact
 // product fits). Two stages, not one: four partial products and their three adds in one stage,
 // fed by four DSPs apart, bound the top at 94 MHz (10.7 ns, 7.0 of them routing)
 function [PRODUCT_WIDTH-1:0] row_sum(input [PARTIALS*PARTIAL_WIDTH-1:0] partials,
@@ -167,7 +177,7 @@ function [PRODUCT_WIDTH-1:0] row_sum(input [PARTIALS*PARTIAL_WIDTH-1:0] partials
     end
 endfunction
 
-reg [A_DIGITS*PRODUCT_WIDTH-1:0] rows_q3;
+reg [A_DIGITS*PRODUCT_WIDTH-1:0] rows_q4;
 
 function [PRODUCT_WIDTH-1:0] sum_rows(input [A_DIGITS*PRODUCT_WIDTH-1:0] rows);
     integer a;
@@ -184,8 +194,8 @@ integer row;
 always @(posedge clk) begin
     if (ce) begin
         for (row = 0; row < A_DIGITS; row = row + 1)
-            rows_q3[row * PRODUCT_WIDTH +: PRODUCT_WIDTH] <= row_sum(partials_q2, row);
-        out_product <= sum_rows(rows_q3);
+            rows_q4[row * PRODUCT_WIDTH +: PRODUCT_WIDTH] <= row_sum(partials_q3, row);
+        out_product <= sum_rows(rows_q4);
     end
 end
 

@@ -3,7 +3,8 @@
 // its parts' functions, so no cycle count is typed twice. Included inside module bodies.
 
 /* verilator lint_off UNUSEDPARAM */
-localparam integer MULTIPLY_LATENCY = 4;  // pipelined_multiply: operands, products, row sums, sum
+localparam integer MULTIPLY_LATENCY = 5;  // pipelined_multiply: operands, products, their
+                                         // fabric registers, row sums, sum
 /* verilator lint_on UNUSEDPARAM */
 
 function integer inv_sqrt_latency(input integer nr_iters);
