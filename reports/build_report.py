@@ -605,8 +605,12 @@ def cost_accuracy_section(report: Report) -> None:
                           placed[["config", "DSP48E1", "fmax_mhz", "samples_per_s_per_dsp",
                                   "bias_worst"]],
                           "throughput per DSP against bias, the configurations placed by "
-                          "nextpnr (ggx_vndf's datapath Fmax; the top's is bound by its "
-                          "global clock enable today, issue 9)")
+                          "nextpnr (ggx_vndf alone, seed 1; the tops' Fmax is in the "
+                          "synthesis table)")
+        else:
+            report.summary.warnings.append(
+                "configuration sweep: no configuration placed at this RTL, so no samples/s "
+                "per DSP chart (python -m sampler_uvm.stats.sweep, without --no-place)")
         believed = known[known.n_star_believed.astype(bool) | known.n_star.isna()]
         if len(believed) < len(known):
             report.summary.warnings.append(

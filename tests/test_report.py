@@ -149,3 +149,18 @@ def test_cost_accuracy_section_draws_the_front_and_the_budget_advice(tmp_path, m
     assert f"65536 spp: {model.HIGH_PRECISION_CONFIG.name}" in page
     assert "no current advice" in page  # none recorded in this table
     assert any("configurations without a current cost" in w for w in report.summary.warnings)
+
+
+def test_cost_accuracy_section_says_when_no_configuration_is_placed(tmp_path, monkeypatch):
+    from sampler_uvm.reports import build_report
+    from sampler_uvm.stats import sweep
+    table = _sweep_table()
+    for row in table["cost"].values():
+        row["fmax_mhz"] = None
+    path = tmp_path / "sweep_table.json"
+    path.write_text(json.dumps(table))
+    monkeypatch.setattr(sweep, "TABLE_FILE", path)
+    report = build_report.Report(tmp_path / "report")
+    build_report.cost_accuracy_section(report)
+    assert 'alt="throughput_per_dsp"' not in "".join(report.sections)
+    assert any("no configuration placed" in w for w in report.summary.warnings)
