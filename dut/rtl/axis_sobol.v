@@ -6,7 +6,11 @@
 // point comes from random access (Eq. 2) of gray(start). A command with count = 0 emits
 // nothing. Index 2^32 - 1 is followed by index 0 (ctz(0) is taken as 31). The next command
 // leaves the input skid buffer (s_axis_tready is a register) in the cycle the last point
-// leaves, so back-to-back streams have no bubble.
+// leaves, so back-to-back streams have no bubble. The next point's direction is selected by
+// the lowest clear bit of the current index (ctz(n + 1) is the count of n's trailing ones), so
+// no increment sits before the selection, and tlast is a register: neither a carry chain nor a
+// 32-bit compare lies on the path into the point registers (an increment, a priority encoder
+// and a 32-way table mux in one cycle closed at 85 MHz).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -27,33 +31,38 @@ module axis_sobol (
 
 `include "sobol_directions.vh"
 
-function [4:0] trailing_zeros(input [31:0] value);
-    integer i;
+// the direction numbers of one dimension selected by a one-hot k (its bit k set): an OR of
+// constants, two LUT levels per bit
+function [31:0] selected_direction(input integer dim, input [31:0] one_hot_k);
+    integer k;
     begin
-        trailing_zeros = 5'd31;
-        for (i = 31; i >= 0; i = i - 1)
-            if (value[i])
-                trailing_zeros = i[4:0];
+        selected_direction = 32'd0;
+        for (k = 0; k < 32; k = k + 1)
+            if (one_hot_k[k])
+                selected_direction = selected_direction | sobol_direction(dim, k);
     end
 endfunction
 
-function [31:0] direction_table(input integer dim, input [4:0] k);
-    integer i;
+// ctz(index + 1) as a one-hot: index's lowest clear bit, or bit 31 where index + 1 wraps to 0
+function [31:0] next_direction_one_hot(input [31:0] index);
+    integer k;
     begin
-        direction_table = 32'd0;
-        for (i = 0; i < 32; i = i + 1)
-            if (k == i[4:0])
-                direction_table = sobol_direction(dim, i);
+        next_direction_one_hot = 32'd0;
+        for (k = 0; k < 32; k = k + 1)
+            if (!index[k] && (index & ((32'd1 << k) - 32'd1)) == ((32'd1 << k) - 32'd1))
+                next_direction_one_hot[k] = 1'b1;
+        if (&index)
+            next_direction_one_hot[31] = 1'b1;
     end
 endfunction
 
 reg [31:0] x0_q, x1_q;     // point of index_q
 reg [31:0] index_q;
 reg [31:0] remaining_q;    // points still to send, including the current one
+reg last_point_q;          // remaining_q == 1
 
-wire last_point = (remaining_q == 32'd1);
 wire point_taken = m_axis_tvalid && m_axis_tready;
-wire command_ready = !m_axis_tvalid || (point_taken && last_point);
+wire command_ready = !m_axis_tvalid || (point_taken && last_point_q);
 
 wire [63:0] command;
 wire command_valid;
@@ -73,8 +82,7 @@ wire [31:0] command_start = command[31:0];
 wire [31:0] command_count = command[63:32];
 wire [31:0] command_gray = command_start ^ (command_start >> 1);
 
-wire [31:0] next_index = index_q + 32'd1;
-wire [4:0] next_direction = trailing_zeros(next_index);
+wire [31:0] next_direction = next_direction_one_hot(index_q);
 
 always @(posedge clk) begin
     if (command_taken) begin
@@ -82,22 +90,24 @@ always @(posedge clk) begin
         x1_q <= sobol_point(1, command_gray);
         index_q <= command_start;
         remaining_q <= command_count;
+        last_point_q <= (command_count == 32'd1);
     end else if (point_taken) begin
-        x0_q <= x0_q ^ direction_table(0, next_direction);
-        x1_q <= x1_q ^ direction_table(1, next_direction);
-        index_q <= next_index;
+        x0_q <= x0_q ^ selected_direction(0, next_direction);
+        x1_q <= x1_q ^ selected_direction(1, next_direction);
+        index_q <= index_q + 32'd1;
         remaining_q <= remaining_q - 32'd1;
+        last_point_q <= (remaining_q == 32'd2);
     end
     if (rst)
         m_axis_tvalid <= 1'b0;
     else if (command_taken)
         m_axis_tvalid <= (command_count != 32'd0);
-    else if (point_taken && last_point)
+    else if (point_taken && last_point_q)
         m_axis_tvalid <= 1'b0;
 end
 
 assign m_axis_tdata = {x1_q, x0_q};
-assign m_axis_tlast = last_point;
+assign m_axis_tlast = last_point_q;
 
 endmodule
 
