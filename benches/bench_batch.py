@@ -1,16 +1,16 @@
 """Throughput of the batch runner (Verilated RTL) beside the bit-exact model on the same
-requests, in one run.
+requests, in one run: interleaved repeats, median rate and spread.
 
-    python -m sampler_uvm.benches.bench_batch [--count N] [--seed S]
+    python -m sampler_uvm.benches.bench_batch [--count N] [--repeats R] [--seed S]
 """
 
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
 
+from sampler_uvm.benches import timing
 from sampler_uvm.dut import batch, model
 from sampler_uvm.sequences import stimulus
 
@@ -21,23 +21,29 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--count", type=int, default=10**6)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--repeats", type=int, default=timing.MIN_REPEATS)
     args = parser.parse_args()
+    timing.check_repeats(args.repeats)
     req = stimulus.sampler_requests(np.random.default_rng(args.seed), args.count)
     arguments = (req["sample_index"], req["pixel_id"], req["alpha"], req["wi"])
-    sample_index, pixel_id, alpha, wi = (a[:1000] for a in arguments)
-    batch.run_batch(sample_index, pixel_id, alpha, wi)  # build and load outside the timing
-    print(f"seed {args.seed}, {args.count} requests, paper configuration")
-    rows = []
-    for name, function in (("batch runner (RTL)", batch.run_batch), ("model sample()",
-                                                                     model.sample)):
-        start = time.perf_counter()
-        result = function(*arguments)
-        rows.append((name, args.count / (time.perf_counter() - start), result))
-    same = all(np.array_equal(a, b) for a, b in zip(rows[0][2], rows[1][2], strict=True))
-    print(f"{'':24s} {'samples/s':>12s} {'vs model':>9s} {'vs target':>10s}")
-    for name, rate, _ in rows:
-        print(f"{name:24s} {rate:12.3e} {rate / rows[1][1]:9.2f} {rate / TARGET_RATE:10.2f}")
+    print(f"seed {args.seed}, {args.count} requests, paper configuration, {args.repeats} "
+          f"interleaved repeats; reproduce: python -m sampler_uvm.benches.bench_batch --count "
+          f"{args.count} --repeats {args.repeats} --seed {args.seed}", flush=True)
+    # the first, untimed call of each builds and loads the Verilated library
+    timings, outputs = timing.interleaved(
+        {"batch runner (RTL)": (lambda: batch.run_batch(*arguments), args.count),
+         "model sample()": (lambda: model.sample(*arguments), args.count)}, args.repeats)
+    same = all(np.array_equal(a, b) for a, b in zip(*outputs.values(), strict=True))
+    model_rate = timings["model sample()"].rate
+    print(f"{'':24s} {'samples/s':>12s} {'spread (min, max)':>23s} {'vs model':>9s} "
+          f"{'vs target':>10s}")
+    for name, measured in timings.items():
+        print(f"{name:24s} {measured.rate:12.3e} {measured.spread():>23s} "
+              f"{measured.rate / model_rate:9.2f} {measured.rate / TARGET_RATE:10.2f}")
     print(f"RTL responses equal to the model's: {same}; target: batch >= {TARGET_RATE:.0e}/s")
+    if not same:
+        raise SystemExit("the batch runner's responses differ from the model's on the same "
+                         "requests: a throughput without bit-exactness means nothing")
 
 
 if __name__ == "__main__":

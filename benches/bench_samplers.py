@@ -23,13 +23,12 @@ variant that runs here is scalar_rgb, one Python call per sample.
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 from collections.abc import Callable
 
 import numpy as np
 from scipy.stats import norm
 
+from sampler_uvm.benches import timing
 from sampler_uvm.dut import batch, fixed_point, model, synth
 from sampler_uvm.reports import results
 from sampler_uvm.sequences import stimulus
@@ -78,7 +77,7 @@ def accuracy(m: np.ndarray, reference: np.ndarray) -> dict[str, float]:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--count", type=int, default=1 << 18)
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--repeats", type=int, default=timing.MIN_REPEATS)
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
     command = (f"python -m sampler_uvm.benches.bench_samplers --count {args.count} --repeats "
@@ -133,25 +132,17 @@ def main() -> int:
                      share))
     else:
         print(f"Mitsuba 3: {variant}; its row is missing", flush=True)
-    for _, _, run, _ in rows:  # the first call builds and loads what each needs
-        run()
-    seconds: dict[str, list[float]] = {label: [] for label, *_ in rows}
-    outputs: dict[str, np.ndarray] = {}
-    for repeat in range(args.repeats):
-        for label, _, run, _ in rows:
-            start = time.perf_counter()
-            outputs[label] = run()
-            seconds[label].append(time.perf_counter() - start)
-        print(f"  round {repeat + 1} of {args.repeats}", flush=True)
+    # the first, untimed call of each builds and loads what it needs
+    timings, outputs = timing.interleaved({label: (run, count) for label, _, run, count in rows},
+                                          args.repeats)
     table: list[dict] = []
     for label, mapping, _, count in rows:
-        rates = [count / s for s in seconds[label]]
         measured = (accuracy(outputs[label], references[mapping][:count])
                     if mapping in references else dict.fromkeys(
                         ("angle_median", "angle_p999", "angle_max", "bias_reach"), float("nan")))
         table.append({"method": label, "mapping": mapping,
-                      "samples_per_s": statistics.median(rates), "rate_min": min(rates),
-                      "rate_max": max(rates), "requests": count, **measured})
+                      "samples_per_s": timings[label].rate, "rate_min": timings[label].rate_min,
+                      "rate_max": timings[label].rate_max, "requests": count, **measured})
     committed = synth.load_table()
     for config_name in model.CONFIGS:
         name = f"axis_vndf_sampler_{config_name}"

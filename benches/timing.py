@@ -1,0 +1,70 @@
+"""Interleaved repeats for the benchmarks that time functions in this process.
+
+Every contender runs once per round, so load that drifts over a run (a shared machine, a
+thermal limit) lands on all of them alike, and each reports the median of its times with
+their spread: one short run says little (three of the environment bench gave 0.44, 0.54 and
+0.77 of the bare loop on one machine).
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+MIN_REPEATS = 5
+
+
+@dataclass(frozen=True)
+class Timing:
+    """One contender's seconds per round and the work each round did."""
+
+    seconds: tuple[float, ...]
+    count: int
+
+    @property
+    def rate(self) -> float:
+        """The median rate (count per second)."""
+        return self.count / statistics.median(self.seconds)
+
+    @property
+    def rate_min(self) -> float:
+        return self.count / max(self.seconds)
+
+    @property
+    def rate_max(self) -> float:
+        return self.count / min(self.seconds)
+
+    @property
+    def median_seconds(self) -> float:
+        return statistics.median(self.seconds)
+
+    def spread(self) -> str:
+        """min-max of the rates, for a table column."""
+        return f"[{self.rate_min:9.3e}, {self.rate_max:9.3e}]"
+
+
+def check_repeats(repeats: int) -> None:
+    if repeats < MIN_REPEATS:
+        raise SystemExit(f"--repeats {repeats}: a benchmark repeats at least {MIN_REPEATS} "
+                         f"interleaved rounds (median and spread), asked {repeats}")
+
+
+def interleaved(contenders: dict[str, tuple[Callable[[], Any], int]], repeats: int
+                ) -> tuple[dict[str, Timing], dict[str, Any]]:
+    """Times each contender (name -> (run, its count)) once per round for `repeats` rounds,
+    after one untimed call each (builds, loads, caches); returns each one's Timing and the
+    value its last call returned. Prints a line per round, so a long run shows progress."""
+    check_repeats(repeats)
+    outputs = {name: run() for name, (run, _) in contenders.items()}
+    seconds: dict[str, list[float]] = {name: [] for name in contenders}
+    for repeat in range(repeats):
+        for name, (run, _) in contenders.items():
+            start = time.perf_counter()
+            outputs[name] = run()
+            seconds[name].append(time.perf_counter() - start)
+        print(f"  round {repeat + 1} of {repeats}", flush=True)
+    return ({name: Timing(tuple(seconds[name]), count)
+             for name, (_, count) in contenders.items()}, outputs)
