@@ -34,12 +34,7 @@ def main() -> None:
         {"batch runner (RTL)": (lambda: batch.run_batch(*arguments), args.count),
          "model sample()": (lambda: model.sample(*arguments), args.count)}, args.repeats)
     same = all(np.array_equal(a, b) for a, b in zip(*outputs.values(), strict=True))
-    model_rate = timings["model sample()"].rate
-    print(f"{'':24s} {'samples/s':>12s} {'spread (min, max)':>23s} {'vs model':>9s} "
-          f"{'vs target':>10s}")
-    for name, measured in timings.items():
-        print(f"{name:24s} {measured.rate:12.3e} {measured.spread():>23s} "
-              f"{measured.rate / model_rate:9.2f} {measured.rate / TARGET_RATE:10.2f}")
+    timing.print_rates(timings, "model sample()", TARGET_RATE)
     print(f"RTL responses equal to the model's: {same}; target: batch >= {TARGET_RATE:.0e}/s")
     if not same:
         raise SystemExit("the batch runner's responses differ from the model's on the same "

@@ -48,12 +48,7 @@ def main() -> None:
         lambda: golden.vndf_caps(u0_f, u1_f, alpha_f, wi_f), args.count)
     with np.errstate(all="ignore"):
         timings, _ = timing.interleaved(contenders, args.repeats)
-    golden_rate = timings["float64 golden vndf_caps"].rate
-    print(f"{'':32s} {'samples/s':>12s} {'spread (min, max)':>23s} {'vs golden':>10s} "
-          f"{'vs target':>10s}")
-    for name, measured in timings.items():
-        print(f"{name:32s} {measured.rate:12.3e} {measured.spread():>23s} "
-              f"{measured.rate / golden_rate:10.2f} {measured.rate / TARGET_RATE:10.2f}")
+    timing.print_rates(timings, "float64 golden vndf_caps", TARGET_RATE)
     print(f"target: model >= {TARGET_RATE:.0e} samples/s")
 
 

@@ -68,3 +68,15 @@ def interleaved(contenders: dict[str, tuple[Callable[[], Any], int]], repeats: i
         print(f"  round {repeat + 1} of {repeats}", flush=True)
     return ({name: Timing(tuple(seconds[name]), count)
              for name, (_, count) in contenders.items()}, outputs)
+
+
+def print_rates(timings: dict[str, Timing], baseline: str, target_rate: float) -> None:
+    """A table of each contender's median rate, spread, ratio to `baseline` (one of them) and
+    to the target rate."""
+    width = max(len(name) for name in timings) + 2
+    baseline_rate = timings[baseline].rate
+    print(f"{'':{width}s} {'samples/s':>12s} {'spread (min, max)':>23s} {'vs ' + baseline:>12s} "
+          f"{'vs target':>10s}")
+    for name, measured in timings.items():
+        print(f"{name:{width}s} {measured.rate:12.3e} {measured.spread():>23s} "
+              f"{measured.rate / baseline_rate:12.2f} {measured.rate / target_rate:10.2f}")
