@@ -31,19 +31,8 @@ module axis_sobol (
 
 `include "sobol_directions.vh"
 
-// the direction numbers of one dimension selected by a one-hot k (its bit k set): an OR of
-// constants, two LUT levels per bit
-function [31:0] selected_direction(input integer dim, input [31:0] one_hot_k);
-    integer k;
-    begin
-        selected_direction = 32'd0;
-        for (k = 0; k < 32; k = k + 1)
-            if (one_hot_k[k])
-                selected_direction = selected_direction | sobol_direction(dim, k);
-    end
-endfunction
-
-// ctz(index + 1) as a one-hot: index's lowest clear bit, or bit 31 where index + 1 wraps to 0
+// ctz(index + 1) as a one-hot: index's lowest clear bit, or bit 31 where index + 1 wraps to 0;
+// Eq. 2 of a one-hot index is the one direction number it selects
 function [31:0] next_direction_one_hot(input [31:0] index);
     integer k;
     begin
@@ -92,8 +81,8 @@ always @(posedge clk) begin
         remaining_q <= command_count;
         last_point_q <= (command_count == 32'd1);
     end else if (point_taken) begin
-        x0_q <= x0_q ^ selected_direction(0, next_direction);
-        x1_q <= x1_q ^ selected_direction(1, next_direction);
+        x0_q <= x0_q ^ sobol_point(0, next_direction);
+        x1_q <= x1_q ^ sobol_point(1, next_direction);
         index_q <= index_q + 32'd1;
         remaining_q <= remaining_q - 32'd1;
         last_point_q <= (remaining_q == 32'd2);
