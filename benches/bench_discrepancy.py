@@ -34,17 +34,15 @@ def main() -> None:
           f"{args.star_log2n} --repeats {args.repeats} --seed {args.seed}", flush=True)
     rng = np.random.default_rng(args.seed)
     points = rng.random((1 << args.log2n, 2))
+    ours, theirs = "ours, O(N log N)", "scipy, O(N^2)"
     times, values = timing.interleaved(
-        {"ours": (lambda: discrepancy.l2_star(points), 1),
-         "scipy": (lambda: qmc.discrepancy(points, method="L2-star"), 1)}, args.repeats)
-    ours, theirs = values["ours"], values["scipy"]
+        {ours: (lambda: discrepancy.l2_star(points), 1),
+         theirs: (lambda: qmc.discrepancy(points, method="L2-star"), 1)}, args.repeats)
     print(f"N = 2^{args.log2n} uniform random points")
-    print(f"{'':26s} {'median s':>10s} {'min':>8s} {'max':>8s} {'L2-star':>22s}")
-    for label, name in (("ours, O(N log N)", "ours"), ("scipy, O(N^2)", "scipy")):
-        print(f"{label:26s} {times[name].median_seconds:10.4f} {min(times[name].seconds):8.4f} "
-              f"{max(times[name].seconds):8.4f} {values[name]:22.17f}")
-    print(f"speedup {times['scipy'].median_seconds / times['ours'].median_seconds:.1f}x "
-          f"(target >= {TARGET_SPEEDUP:.0f}x); relative difference {ours / theirs - 1:+.1e}")
+    timing.print_seconds(times, values, "L2-star")
+    print(f"speedup {times[theirs].median_seconds / times[ours].median_seconds:.1f}x "
+          f"(target >= {TARGET_SPEEDUP:.0f}x); relative difference "
+          f"{values[ours] / values[theirs] - 1:+.1e}")
 
     grid_points = rng.random((1 << GRID_LOG2N, 2))
     star_points = rng.random((1 << args.star_log2n, 2))
@@ -57,15 +55,13 @@ def main() -> None:
         args.repeats)
     sweep, grid, large = times
     print("\nexact L-infinity star discrepancy, uniform random points")
-    print(f"{'':34s} {'median s':>10s} {'min':>8s} {'max':>8s} {'D*':>22s}")
-    for name, measured in times.items():
-        print(f"{name:34s} {measured.median_seconds:10.4f} {min(measured.seconds):8.4f} "
-              f"{max(measured.seconds):8.4f} {values[name]:22.17f}")
+    timing.print_seconds(times, values, "D*")
     print(f"speedup {times[grid].median_seconds / times[sweep].median_seconds:.1f}x, values "
           f"{'equal' if values[sweep] == values[grid] else 'DIFFER'}")
     print(f"budget {STAR_BUDGET_SECONDS:.0f} s at N = 2^{args.star_log2n}: "
           f"{times[large].median_seconds / STAR_BUDGET_SECONDS:.2f} of it used (median), "
           f"{max(times[large].seconds) / STAR_BUDGET_SECONDS:.2f} (slowest)")
+
 
 if __name__ == "__main__":
     main()

@@ -80,3 +80,13 @@ def print_rates(timings: dict[str, Timing], baseline: str, target_rate: float) -
     for name, measured in timings.items():
         print(f"{name:{width}s} {measured.rate:12.3e} {measured.spread():>23s} "
               f"{measured.rate / baseline_rate:12.2f} {measured.rate / target_rate:10.2f}")
+
+
+def print_seconds(timings: dict[str, Timing], values: dict[str, Any], value_label: str) -> None:
+    """A table of each contender's median, fastest and slowest seconds beside the value it
+    computed."""
+    width = max(len(name) for name in timings) + 2
+    print(f"{'':{width}s} {'median s':>10s} {'min':>8s} {'max':>8s} {value_label:>22s}")
+    for name, measured in timings.items():
+        print(f"{name:{width}s} {measured.median_seconds:10.4f} {min(measured.seconds):8.4f} "
+              f"{max(measured.seconds):8.4f} {values[name]:22.17f}")

@@ -132,14 +132,21 @@ def _sweep_table() -> dict:
     return table
 
 
-def test_cost_accuracy_section_draws_the_front_and_the_budget_advice(tmp_path, monkeypatch):
+def _cost_accuracy_report(table: dict, tmp_path, monkeypatch):
+    """The report's cost-accuracy section drawn from `table` as the committed sweep table."""
     from sampler_uvm.reports import build_report
     from sampler_uvm.stats import sweep
     path = tmp_path / "sweep_table.json"
-    path.write_text(json.dumps(_sweep_table()))
+    path.write_text(json.dumps(table))
     monkeypatch.setattr(sweep, "TABLE_FILE", path)
     report = build_report.Report(tmp_path / "report")
     build_report.cost_accuracy_section(report)
+    return report
+
+
+def test_cost_accuracy_section_draws_the_front_and_the_budget_advice(tmp_path, monkeypatch):
+    from sampler_uvm.stats import sweep
+    report = _cost_accuracy_report(_sweep_table(), tmp_path, monkeypatch)
     page = "".join(report.sections)
     assert 'alt="cost_accuracy"' in page and 'alt="throughput_per_dsp"' in page
     front = f"Pareto front: {sweep.CONFIGS[0].name}, {model.PAPER_CONFIG.name}, " \
@@ -152,15 +159,9 @@ def test_cost_accuracy_section_draws_the_front_and_the_budget_advice(tmp_path, m
 
 
 def test_cost_accuracy_section_says_when_no_configuration_is_placed(tmp_path, monkeypatch):
-    from sampler_uvm.reports import build_report
-    from sampler_uvm.stats import sweep
     table = _sweep_table()
     for row in table["cost"].values():
         row["fmax_mhz"] = None
-    path = tmp_path / "sweep_table.json"
-    path.write_text(json.dumps(table))
-    monkeypatch.setattr(sweep, "TABLE_FILE", path)
-    report = build_report.Report(tmp_path / "report")
-    build_report.cost_accuracy_section(report)
+    report = _cost_accuracy_report(table, tmp_path, monkeypatch)
     assert 'alt="throughput_per_dsp"' not in "".join(report.sections)
     assert any("no configuration placed" in w for w in report.summary.warnings)
