@@ -6,6 +6,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from sampler_uvm.dut import synth
 
 LOG = """Info: Critical path report for clock 'clk' (posedge -> posedge):
@@ -82,7 +84,7 @@ def test_yosys_results_are_reused_for_their_key_only(tmp_path, monkeypatch):
         calls.append(family)
         (work / f"stat_{family}.txt").write_text(stat)
         (work / f"{block.name}.json").write_text("{}")
-        return subprocess.CompletedProcess(command, 0, "", "")
+        return 0, ""
 
     monkeypatch.setattr(synth, "_run", fake_yosys)
     monkeypatch.setattr(synth.toolchain, "icarus_available", lambda: False)
@@ -101,6 +103,20 @@ def test_yosys_results_are_reused_for_their_key_only(tmp_path, monkeypatch):
     monkeypatch.setattr(type(block), "synthesis_key", lambda self: "another key")
     assert not synth.synthesise(block, tmp_path, place=False)["yosys_reused"]
     assert calls == ["xc7", "ecp5"] * 3
+
+
+def test_a_tool_writes_its_log_as_it_runs(tmp_path):
+    """A top's seed routes for an hour or more: its log fills while it runs, and a run the
+    timeout stops leaves what it wrote, so one can see where the router was."""
+    log = tmp_path / "nextpnr.seed2.log"
+    routing = [sys.executable, "-c",
+               "import time; print('Info: Routing..', flush=True); time.sleep(30)"]
+    with pytest.raises(subprocess.TimeoutExpired):
+        synth._run(routing, tmp_path, log, timeout_s=2)
+    assert log.read_text() == "Info: Routing..\n"
+    failing = [sys.executable, "-c", "import sys; print('out'); sys.exit('err')"]
+    returncode, output = synth._run(failing, tmp_path, log)
+    assert returncode == 1 and output == log.read_text() and {"out", "err"} <= set(output.split())
 
 
 def test_a_stopped_run_resumes_with_the_seeds_it_did_not_route(tmp_path, monkeypatch):
@@ -124,7 +140,7 @@ def test_a_stopped_run_resumes_with_the_seeds_it_did_not_route(tmp_path, monkeyp
                    and len(placed) <= 3 else
                    f"Info: Routing..\nInfo: Max frequency for clock 'clk': {100 + seed}.5 MHz\n")
         log_file.write_text(log)
-        return subprocess.CompletedProcess(command, 0, log, "")
+        return 0, log
 
     monkeypatch.setattr(synth, "_run", fake_tools)
     monkeypatch.setattr(synth.toolchain, "icarus_available", lambda: False)
