@@ -607,6 +607,12 @@ def cost_accuracy_section(report: Report) -> None:
                           "throughput per DSP against bias, the configurations placed by "
                           "nextpnr (ggx_vndf alone, seed 1; the tops' Fmax is in the "
                           "synthesis table)")
+            if len(placed) < len(known):
+                unplaced = sorted(set(known.config) - set(placed.config))
+                report.summary.warnings.append(
+                    f"configuration sweep: {len(placed)} of {len(known)} configurations placed, "
+                    f"so the samples/s per DSP chart lacks {', '.join(unplaced)} "
+                    "(python -m sampler_uvm.stats.sweep, without --no-place)")
         else:
             report.summary.warnings.append(
                 "configuration sweep: no configuration placed at this RTL, so no samples/s "

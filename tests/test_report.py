@@ -165,3 +165,15 @@ def test_cost_accuracy_section_says_when_no_configuration_is_placed(tmp_path, mo
     report = _cost_accuracy_report(table, tmp_path, monkeypatch)
     assert 'alt="throughput_per_dsp"' not in "".join(report.sections)
     assert any("no configuration placed" in w for w in report.summary.warnings)
+
+
+def test_cost_accuracy_section_names_the_configurations_not_yet_placed(tmp_path, monkeypatch):
+    table = _sweep_table()
+    table["cost"][model.PAPER_CONFIG.name]["fmax_mhz"] = None
+    report = _cost_accuracy_report(table, tmp_path, monkeypatch)
+    assert 'alt="throughput_per_dsp"' in "".join(report.sections)
+    assert any(f"2 of 3 configurations placed, so the samples/s per DSP chart lacks "
+               f"{model.PAPER_CONFIG.name} " in w for w in report.summary.warnings)
+    table["cost"][model.PAPER_CONFIG.name]["fmax_mhz"] = 120.0
+    report = _cost_accuracy_report(table, tmp_path, monkeypatch)
+    assert not any("configurations placed" in w for w in report.summary.warnings)
