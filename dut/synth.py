@@ -25,7 +25,7 @@ import statistics
 import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -38,6 +38,7 @@ ECP5_CAPACITY = {"LUT4": 83640, "TRELLIS_FF": 83640, "MULT18X18D": 156, "DP16KD"
 XC7Z020_CAPACITY = {"LUT": 53200, "FF": 106400, "DSP48E1": 220, "BRAM": 280}  # BRAM in RAMB18
 NEXTPNR_TARGET_MHZ = 200  # what the placer aims at; the reported figure is what it reached
 SEEDS = (1, 2, 3)
+PROGRESS_S = 300  # how often a placing run says where each of its running seeds is
 # Bump when the scripts, the summaries or the nextpnr options change: every cached row is redone.
 FLOW_VERSION = 2
 # A design with pipelined multiplies keeps each product whole on xc7, where one DSP48E1 takes
@@ -271,6 +272,27 @@ def _nextpnr(netlist: str, seed: int, speed: int = ECP5_SPEED) -> list[str]:
             "--out-of-context", "--freq", str(NEXTPNR_TARGET_MHZ), "--seed", str(seed)]
 
 
+def placement_progress(log: str) -> str:
+    """Where a nextpnr-ecp5 run is, from its log so far: the placer's phase and iteration, or
+    the router's arcs left (a seed that routes for hours shows here whether it converges)."""
+    if "Info: Routing complete." in log:
+        return "routed, timing"
+    if "Info: Routing.." in log:
+        total = re.findall(r"^Info: Routing (\d+) arcs\.", log, re.M)
+        left = re.findall(r"^Info:\s+\d+ \|.*\|\s+(\d+)\|", log, re.M)
+        if left:
+            return f"routing, {int(left[-1]):,} of {int(total[-1]):,} arcs left" if total else \
+                f"routing, {int(left[-1]):,} arcs left"
+        return "routing"
+    refining = re.findall(r"^Info:\s+at iteration #(\d+): temp", log, re.M)
+    if refining:
+        return f"refining the placement, iteration {refining[-1]}"
+    spreading = re.findall(r"^Info:\s+at iteration #(\d+), type", log, re.M)
+    if spreading:
+        return f"placing (HeAP), iteration {spreading[-1]}"
+    return "reading the netlist"
+
+
 def _place_and_route(block: Block, work: Path, seed: int, timeout_s: float) -> dict:
     """One seed's Fmax. A routed seed's log is kept with a stamp of what it placed (the
     synthesis key and the nextpnr command), so a run stopped after some seeds of a top (20 to
@@ -363,9 +385,7 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
     row["fmax_mhz"] = None
     row["placed"] = place and not row["ecp5_over"]
     if row["placed"]:
-        with ThreadPoolExecutor(max_workers=jobs) as pool:
-            runs = list(pool.map(lambda seed: _place_and_route(block, work, seed, timeout_s),
-                                 block.seeds))
+        runs = _place_seeds(block, work, jobs, timeout_s)
         row["seeds"] = list(block.seeds)
         row["fmax_per_seed"] = [r["fmax_mhz"] for r in runs]
         row["seeds_reused"] = [seed for seed, r in zip(block.seeds, runs, strict=True)
@@ -383,6 +403,31 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
             row["nextpnr_error"] = errors[0]
     row["seconds"] = round(time.monotonic() - started)
     return row
+
+
+def _place_seeds(block: Block, work: Path, jobs: int, timeout_s: float) -> list[dict]:
+    """Every seed of the block placed and routed, jobs at once, in seed order; every
+    PROGRESS_S seconds a line per running seed says where it is and for how long it has run."""
+    begun: dict[int, float] = {}
+
+    def place(seed: int) -> dict:
+        begun[seed] = time.monotonic()
+        return _place_and_route(block, work, seed, timeout_s)
+
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        futures = {seed: pool.submit(place, seed) for seed in block.seeds}
+        pending = set(futures.values())
+        while pending:
+            done, pending = wait(pending, timeout=PROGRESS_S, return_when=FIRST_COMPLETED)
+            if done:  # a seed ended: the others report a period from now
+                continue
+            for seed, future in futures.items():
+                log = work / f"nextpnr.seed{seed}.log"
+                if future in pending and seed in begun and log.exists():
+                    minutes = (time.monotonic() - begun[seed]) / 60
+                    print(f"  {block.name} seed {seed}: {placement_progress(log.read_text())}, "
+                          f"{minutes:.0f} min", flush=True)
+        return [futures[seed].result() for seed in block.seeds]
 
 
 def load_table(path: Path = TABLE_FILE) -> dict[str, dict]:

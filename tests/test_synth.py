@@ -5,6 +5,7 @@ import dataclasses
 import json
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -176,3 +177,50 @@ def test_a_run_keeps_the_rows_another_run_wrote_meanwhile(tmp_path, monkeypatch)
     table = json.loads(table_file.read_text())
     assert table[other["block"]] == other
     assert table["sobol"]["key"] == {b.name: b for b in synth._blocks()}["sobol"].cache_key()
+
+
+PLACING = """Info: Running main analytical placer, max placement attempts per cell = 1.
+Info:     at initial placer iter 3, wirelen = 14528
+Info:     at iteration #1, type ALL: wirelen solved = 14628, spread = 2058463, legal = 2105992
+Info:     at iteration #2, type ALL: wirelen solved = 80209, spread = 532636, legal = 642596
+"""
+REFINING = PLACING + """Info: Running simulated annealing placer for refinement.
+Info:   at iteration #1: temp = 0.000000, timing cost = 1457, wirelen = 438311
+Info:   at iteration #5: temp = 0.000000, timing cost = 264, wirelen = 364637
+"""
+ROUTING = REFINING + """Info: Routing..
+Info: Setting up routing queue.
+Info: Routing 129871 arcs.
+Info:            |   (re-)routed arcs  |   delta    | remaining|       time spent     |
+Info:    IterCnt |  w/ripup   wo/ripup |  w/r  wo/r |      arcs| batch(sec) total(sec)|
+Info:       1000 |      308        691 |  308   691 |    129282|      13.74      13.74|
+Info:       2000 |      453       1546 |  145   855 |    128464|       3.93      17.67|
+"""
+
+
+def test_placement_progress_names_the_phase_and_how_far_it_is():
+    assert synth.placement_progress("Info: Reading netlist\n") == "reading the netlist"
+    assert synth.placement_progress(PLACING) == "placing (HeAP), iteration 2"
+    assert synth.placement_progress(REFINING) == "refining the placement, iteration 5"
+    assert synth.placement_progress(ROUTING) == "routing, 128,464 of 129,871 arcs left"
+    assert synth.placement_progress(ROUTING + "Info: Routing complete.\n") == "routed, timing"
+
+
+def test_a_long_placement_says_where_each_running_seed_is(tmp_path, monkeypatch, capsys):
+    """Every PROGRESS_S a line per seed still running: its phase from its log and its minutes;
+    a seed done or not yet begun prints nothing."""
+    block = dataclasses.replace({b.name: b for b in synth._blocks()}["sobol"], seeds=(1, 2))
+
+    def slow_seed(block, work, seed, timeout_s):
+        (work / f"nextpnr.seed{seed}.log").write_text(ROUTING if seed == 2 else PLACING)
+        if seed == 2:
+            time.sleep(1.0)
+        return {"fmax_mhz": 100.0 + seed}
+
+    monkeypatch.setattr(synth, "_place_and_route", slow_seed)
+    monkeypatch.setattr(synth, "PROGRESS_S", 0.3)
+    runs = synth._place_seeds(block, tmp_path, jobs=2, timeout_s=10)
+    assert [r["fmax_mhz"] for r in runs] == [101.0, 102.0]
+    lines = capsys.readouterr().out.splitlines()
+    assert lines and all(line == "  sobol seed 2: routing, 128,464 of 129,871 arcs left, 0 min"
+                         for line in lines), lines
