@@ -293,25 +293,41 @@ def placement_progress(log: str) -> str:
     return "reading the netlist"
 
 
+def _unrouted(seed: int, within_s: float, where: str, log_file: Path) -> dict:
+    return {"fmax_mhz": None, "unrouted_within_s": within_s,
+            "error": f"seed {seed} not routed within {within_s:.0f} s ({where}; its log: "
+                     f"{log_file}; a longer --timeout tries it again)"}
+
+
 def _place_and_route(block: Block, work: Path, seed: int, timeout_s: float) -> dict:
     """One seed's Fmax. A routed seed's log is kept with a stamp of what it placed (the
     synthesis key and the nextpnr command), so a run stopped after some seeds of a top (20 to
-    60 minutes each) resumes with the others."""
+    60 minutes each) resumes with the others. A seed the timeout stops is stamped unrouted
+    with that timeout: nextpnr is deterministic, so a rerun with no longer a timeout would only
+    spend the same hours again (the high-precision top's seed 2: its router left 100-200 arcs
+    unrouted, rising, after 45 minutes of routing, and 130 CPU-min in another run)."""
     command = _nextpnr(f"{block.name}.json", seed)
     log_file = work / f"nextpnr.seed{seed}.log"
     stamp = work / f"nextpnr.seed{seed}.key"
+    unrouted_stamp = work / f"nextpnr.seed{seed}.unrouted"
     placed_key = f"{block.synthesis_key()} {' '.join(command)}"
     if stamp.exists() and stamp.read_text() == placed_key and log_file.exists():
         log = log_file.read_text()
         fmax = _fmax(log)
         if fmax is not None:
             return {"fmax_mhz": fmax, "critical_path": critical_path(log), "reused": True}
+    if unrouted_stamp.exists() and log_file.exists():
+        stamped_key, _, within = unrouted_stamp.read_text().rpartition("\n")
+        if stamped_key == placed_key and float(within) >= timeout_s:
+            return {**_unrouted(seed, float(within), placement_progress(log_file.read_text()),
+                                log_file), "reused": True}
     stamp.unlink(missing_ok=True)
+    unrouted_stamp.unlink(missing_ok=True)
     try:
         _, log = _run(command, work, log_file, timeout_s)
     except subprocess.TimeoutExpired:
-        return {"fmax_mhz": None, "error": f"no result within {timeout_s:.0f} s (its log so far: "
-                                           f"{log_file})"}
+        unrouted_stamp.write_text(f"{placed_key}\n{timeout_s:.0f}")
+        return _unrouted(seed, timeout_s, placement_progress(log_file.read_text()), log_file)
     fmax = _fmax(log)
     if fmax is not None:
         stamp.write_text(placed_key)
@@ -391,7 +407,19 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
         row["seeds_reused"] = [seed for seed, r in zip(block.seeds, runs, strict=True)
                                 if r.get("reused")]
         known = [f for f in row["fmax_per_seed"] if f is not None]
-        row["fmax_mhz"] = statistics.median(known) if len(known) == len(block.seeds) else None
+        unrouted = [seed for seed, r in zip(block.seeds, runs, strict=True)
+                    if "unrouted_within_s" in r]
+        if unrouted:
+            # an unrouted seed ranks below every figure, so the median is the lower middle of
+            # all seeds (of three, the slower routed one when one did not route; none when two
+            # did not)
+            row["seeds_unrouted"] = unrouted
+            row["unrouted_within_s"] = min(r["unrouted_within_s"] for r in runs
+                                           if "unrouted_within_s" in r)
+        if len(known) + len(unrouted) == len(block.seeds):
+            middle = statistics.median_low(sorted(known + [0.0] * len(unrouted))) \
+                if unrouted else statistics.median(known)
+            row["fmax_mhz"] = middle or None
         # the path of the median seed: what binds the clock the figure reports (none when a
         # seed gave no figure, whose run has no path, or the median falls between two seeds)
         median_run = next((r for r in runs if row["fmax_mhz"] is not None
@@ -443,17 +471,28 @@ def current_rows(path: Path = TABLE_FILE) -> dict[str, dict | None]:
 
 
 def target_rows(rows: dict[str, dict | None]) -> list[dict]:
-    """Each top's targets: figure, limit, device budget, met."""
+    """Each top's targets: figure, limit, device budget, met, and for the Fmax each seed's
+    figure (an unrouted seed named as such)."""
     out = []
     for top, targets in TOP_TARGETS.items():
         row = rows.get(top)
         for target in targets:
+            seeds = (_seed_figures(row) if row and target.family == "fmax_mhz" and "seeds" in row
+                     else "")
             out.append({"top": top, "target": target.label,
                         "value": target.value(row) if row else None,
                         "limit": f"{'>=' if target.at_least else '<='} {target.limit:g}",
                         "budget": target.budget,
-                        "met": row is not None and target.met(row)})
+                        "met": row is not None and target.met(row), "seeds": seeds})
     return out
+
+
+def _seed_figures(row: dict) -> str:
+    """Each seed's Fmax, or that it was not routed within the timeout."""
+    unrouted = set(row.get("seeds_unrouted", []))
+    return ", ".join(f"unrouted within {row['unrouted_within_s']:.0f} s" if seed in unrouted
+                     else "-" if fmax is None else f"{fmax:g}"
+                     for seed, fmax in zip(row["seeds"], row["fmax_per_seed"], strict=True))
 
 
 def _print_row(row: dict) -> None:
@@ -469,7 +508,7 @@ def _print_row(row: dict) -> None:
         fmax = f"nextpnr gave no Fmax: {row.get('nextpnr_error')}"
     else:
         fmax = (f"Fmax {row['fmax_mhz']:.1f} MHz (LFE5U-85F speed {ECP5_SPEED}, out of context;"
-                f" seeds {row.get('seeds', list(SEEDS))}: {row['fmax_per_seed']})")
+                f" seeds {row.get('seeds', list(SEEDS))}: {_seed_figures(row)})")
         path = row.get("critical_path")
         if path:
             fmax += (f"\n{'':34s} critical path {path['ns']:.2f} ns ({path['logic_ns']:.2f} logic, "
@@ -498,8 +537,9 @@ def _print_targets(rows: dict[str, dict | None]) -> None:
         unmeasured += stale
         missed += not item["met"] and not stale
         verdict = "stale" if stale else "yes" if item["met"] else "NO"
+        seeds = f"  (seeds: {item['seeds']})" if item["seeds"] else ""
         print(f"{item['top']:34s} {item['target']:48s} {value:>10s} {item['limit']:>10s} "
-              f"{budget:>8s}  {verdict}")
+              f"{budget:>8s}  {verdict}{seeds}")
     print(f"\n{missed} target(s) missed", flush=True)
     if unmeasured:
         print(f"{unmeasured} target(s) not measured at this RTL (no current row; place them: "
