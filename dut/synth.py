@@ -305,7 +305,7 @@ def _place_and_route(block: Block, work: Path, seed: int, timeout_s: float) -> d
     60 minutes each) resumes with the others. A seed the timeout stops is stamped unrouted
     with that timeout: nextpnr is deterministic, so a rerun with no longer a timeout would only
     spend the same hours again (the high-precision top's seed 2: its router left 100-200 arcs
-    unrouted, rising, after 45 minutes of routing, and 130 CPU-min in another run)."""
+    unrouted, rising, after 45 minutes of routing; another run was unfinished after 130 CPU-min)."""
     command = _nextpnr(f"{block.name}.json", seed)
     log_file = work / f"nextpnr.seed{seed}.log"
     stamp = work / f"nextpnr.seed{seed}.key"
