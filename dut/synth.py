@@ -196,8 +196,8 @@ def _yosys_script(block: Block, family: str, synth_command: str, stat_file: str)
 def _run(command: list[str], cwd: Path, log: Path,
          timeout_s: float | None = None) -> tuple[int, str]:
     """The command's exit code and its output. The output goes to the log as the tool writes it,
-    so `tail -f` on a seed that routes for an hour shows where it is (the router's overused-wire
-    count each iteration), and a seed stopped by the timeout leaves its log behind."""
+    so `tail -f` on a seed that routes for an hour shows where it is (the router's arcs left
+    every 1,000 iterations), and a seed stopped by the timeout leaves its log behind."""
     with log.open("w") as log_stream:
         returncode = subprocess.run(command, cwd=cwd, stdout=log_stream,
                                     stderr=subprocess.STDOUT, timeout=timeout_s).returncode
@@ -280,9 +280,8 @@ def placement_progress(log: str) -> str:
     if "Info: Routing.." in log:
         total = re.findall(r"^Info: Routing (\d+) arcs\.", log, re.M)
         left = re.findall(r"^Info:\s+\d+ \|.*\|\s+(\d+)\|", log, re.M)
-        if left:
-            return f"routing, {int(left[-1]):,} of {int(total[-1]):,} arcs left" if total else \
-                f"routing, {int(left[-1]):,} arcs left"
+        if total and left:  # the router prints its total before its first line of progress
+            return f"routing, {int(left[-1]):,} of {int(total[-1]):,} arcs left"
         return "routing"
     refining = re.findall(r"^Info:\s+at iteration #(\d+): temp", log, re.M)
     if refining:
@@ -291,6 +290,9 @@ def placement_progress(log: str) -> str:
     if spreading:
         return f"placing (HeAP), iteration {spreading[-1]}"
     return "reading the netlist"
+
+
+UNROUTED = "unrouted within s: "  # a seed stamp's second line: the timeout that stopped it
 
 
 def _unrouted(seed: int, within_s: float, where: str, log_file: Path) -> dict:
@@ -303,30 +305,28 @@ def _place_and_route(block: Block, work: Path, seed: int, timeout_s: float) -> d
     """One seed's Fmax. A routed seed's log is kept with a stamp of what it placed (the
     synthesis key and the nextpnr command), so a run stopped after some seeds of a top (20 to
     60 minutes each) resumes with the others. A seed the timeout stops is stamped unrouted
-    with that timeout: nextpnr is deterministic, so a rerun with no longer a timeout would only
-    spend the same hours again (the high-precision top's seed 2: its router left 100-200 arcs
-    unrouted, rising, after 45 minutes of routing; another run was unfinished after 130 CPU-min)."""
+    with that timeout (the same stamp, one line more): nextpnr is deterministic, so a rerun
+    with no longer a timeout would only spend the same hours again (the high-precision top's
+    seed 2: its router left 100-200 arcs unrouted, rising, after 45 minutes of routing;
+    another run was unfinished after 130 CPU-min)."""
     command = _nextpnr(f"{block.name}.json", seed)
     log_file = work / f"nextpnr.seed{seed}.log"
     stamp = work / f"nextpnr.seed{seed}.key"
-    unrouted_stamp = work / f"nextpnr.seed{seed}.unrouted"
     placed_key = f"{block.synthesis_key()} {' '.join(command)}"
-    if stamp.exists() and stamp.read_text() == placed_key and log_file.exists():
+    if stamp.exists() and log_file.exists():
+        stamped_key, _, unrouted_within = stamp.read_text().partition(f"\n{UNROUTED}")
         log = log_file.read_text()
         fmax = _fmax(log)
-        if fmax is not None:
+        if stamped_key == placed_key and not unrouted_within and fmax is not None:
             return {"fmax_mhz": fmax, "critical_path": critical_path(log), "reused": True}
-    if unrouted_stamp.exists() and log_file.exists():
-        stamped_key, _, within = unrouted_stamp.read_text().rpartition("\n")
-        if stamped_key == placed_key and float(within) >= timeout_s:
-            return {**_unrouted(seed, float(within), placement_progress(log_file.read_text()),
+        if stamped_key == placed_key and unrouted_within and float(unrouted_within) >= timeout_s:
+            return {**_unrouted(seed, float(unrouted_within), placement_progress(log),
                                 log_file), "reused": True}
     stamp.unlink(missing_ok=True)
-    unrouted_stamp.unlink(missing_ok=True)
     try:
         _, log = _run(command, work, log_file, timeout_s)
     except subprocess.TimeoutExpired:
-        unrouted_stamp.write_text(f"{placed_key}\n{timeout_s:.0f}")
+        stamp.write_text(f"{placed_key}\n{UNROUTED}{timeout_s:.0f}")
         return _unrouted(seed, timeout_s, placement_progress(log_file.read_text()), log_file)
     fmax = _fmax(log)
     if fmax is not None:
@@ -416,12 +416,11 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
             row["seeds_unrouted"] = unrouted
             row["unrouted_within_s"] = min(r["unrouted_within_s"] for r in runs
                                            if "unrouted_within_s" in r)
+        # (median_low is the median for the odd seed counts placed: the tops' 3, the sweep's 1)
         if len(known) + len(unrouted) == len(block.seeds):
-            middle = statistics.median_low(sorted(known + [0.0] * len(unrouted))) \
-                if unrouted else statistics.median(known)
-            row["fmax_mhz"] = middle or None
-        # the path of the median seed: what binds the clock the figure reports (none when a
-        # seed gave no figure, whose run has no path, or the median falls between two seeds)
+            row["fmax_mhz"] = statistics.median_low(known + [0.0] * len(unrouted)) or None
+        # the path of the median seed: what binds the clock the figure reports (none when no
+        # routed seed is the median)
         median_run = next((r for r in runs if row["fmax_mhz"] is not None
                            and r["fmax_mhz"] == row["fmax_mhz"]), None)
         if median_run is not None:
