@@ -11,8 +11,12 @@ import argparse
 import os
 from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:  # dut.profile reads ports, which read the model, which reads these tables
+    from sampler_uvm.dut.profile import RomTable
 
 # fixed_inv_sqrt_newton's seed ROM is indexed by the 6 bits below the sign of the normalised
 # input x in [0.25, 1): 48 used entries, worst seed error 1.5e-2 (interval [1/4, 17/64)).
@@ -73,6 +77,22 @@ def write_roms(out_dir: Path, lut_bits: int, interp: int) -> list[Path]:
     seed_path = out_dir / INV_SQRT_SEED_FILE
     _write_if_changed(seed_path, _hex_words(INV_SQRT_SEED_TABLE, 32))
     return [sincos_path, seed_path]
+
+
+def table_image(table: RomTable) -> str:
+    """The $readmemh text of a ROM a profile describes by its contents (dut.profile.RomTable)."""
+    x = np.maximum((np.arange(table.entries) + table.offset) / table.entries, table.floor)
+    value = {"inv_sqrt": 1.0 / np.sqrt(x)}[table.function] * table.scale
+    code = np.trunc(np.minimum(value, table.saturate) * 2.0 ** table.format.frac)
+    return _hex_words(code.astype(np.int64), table.format.bits)
+
+
+def image_differences(first: str, second: str) -> list[int]:
+    """Entries (line numbers from 0) where two $readmemh images hold different words."""
+    a = [int(w, 16) for w in first.split()]
+    b = [int(w, 16) for w in second.split()]
+    return [i for i in range(max(len(a), len(b)))
+            if i >= len(a) or i >= len(b) or a[i] != b[i]]
 
 
 def _write_if_changed(path: Path, text: str) -> None:

@@ -1,0 +1,190 @@
+"""The cocotb bench of a DUT profile: any design described by a profile file (dut/profile.py)
+driven and recorded cycle by cycle, judged afterwards in Python (scoreboards/profile_checks.py).
+
+The profile's pins are bound once into a ProfileBus (as cocotbext-axi's from_prefix binds a
+bus) and the loop reads only its handles. Each cycle, at the falling edge, the bench presents
+the next request (after a random valid gap), drives its side inputs (with the beat and held to
+the next, or held for the run) and the sink's tready (always, or random backpressure); in the
+ReadOnly phase of the same step it reads what the rising edge will take: the request taken if
+tvalid and tready, the response taken if tvalid and tready, and every probe whose valid is high.
+It records a held-beat rule broken (a response that changed or went away while the sink
+stalled) with its cycle. The run is described by a JSON file named in SAMPLER_PROFILE_RUN and
+its record written beside it (capture.json): cycles of every request and response, response
+words as hex, probe values per valid cycle.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import cocotb
+import numpy as np
+from cocotb.clock import Clock
+from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
+
+from sampler_uvm.dut.profile import DutProfile, StreamPort, load
+
+RUN_VARIABLE = "SAMPLER_PROFILE_RUN"
+CLOCK_PERIOD_NS = 10
+RESET_CYCLES = 4
+
+
+def _handle(dut, path: str):
+    handle = dut
+    for part in path.split("."):
+        handle = getattr(handle, part)
+    return handle
+
+
+def _read(handle) -> int | None:
+    value = handle.value
+    return int(value) if value.is_resolvable else None
+
+
+class StreamBus:
+    """The handles of one stream port: tvalid, tready, and one per logical bus of its fields."""
+
+    def __init__(self, dut, port: StreamPort) -> None:
+        signals = port.signals
+        self.kind = port.kind  # an input of kind none has pins the design never reads
+        self.valid = _handle(dut, signals["tvalid"]) if "tvalid" in signals else None
+        self.ready = _handle(dut, signals["tready"]) if port.has_ready else None
+        self.buses = {bus: _handle(dut, signals.get(bus, bus)) for bus in port.port.widths}
+        # an input's tlast, tstrb and tkeep at their idle values: no packets, every byte valid
+        self.constants = [(_handle(dut, signals[name]), value) for name, value in (
+            ("tlast", 0), ("tstrb", -1), ("tkeep", -1)) if name in signals]
+
+
+class ProfileBus:
+    """Every pin a profile names, bound once."""
+
+    def __init__(self, dut, profile: DutProfile) -> None:
+        self.clocks = [_handle(dut, pin) for pin in profile.clock.pins]
+        self.resets = [_handle(dut, pin) for pin in profile.reset.pins]
+        self.reset_active = 0 if profile.reset.active_low else 1
+        self.input = StreamBus(dut, profile.input)
+        self.output = StreamBus(dut, profile.output)
+        self.side = {side.name: [_handle(dut, pin) for pin in side.pins]
+                     for side in profile.side_inputs}
+        self.probes = [(_handle(dut, probe.valid), [_handle(dut, s) for s in probe.signals])
+                       for probe in profile.probes]
+
+
+def _mask(handle) -> int:
+    return (1 << len(handle)) - 1
+
+
+class Settings:
+    def __init__(self, run: dict) -> None:
+        self.seed = int(run["seed"])
+        self.gap = float(run.get("gap", 0.0))
+        self.spacing = int(run.get("spacing", 0))  # idle cycles after each request taken
+        self.stall = float(run.get("stall", 0.0))
+        self.responses = int(run.get("responses", 0))  # a free-running source: beats to take
+        self.max_cycles = int(run.get("max_cycles", 200_000))
+        self.drain = int(run.get("drain", 400))
+        self.probes = bool(run.get("probes", False))
+        self.rng = np.random.default_rng(self.seed)
+
+
+@cocotb.test()
+async def profile_run(dut):
+    """Drive the stimulus of the run file through the profile's ports and record the run."""
+    run_file = Path(os.environ[RUN_VARIABLE])
+    run = json.loads(run_file.read_text())
+    profile = load(run["profile"])
+    settings = Settings(run)
+    stimulus = np.load(run["stimulus"])
+    bus = ProfileBus(dut, profile)
+    fields = {name: stimulus[name] for name in profile.input.port.names if name in stimulus}
+    side = {name: stimulus[name] for name in bus.side}
+    requests = len(next(iter(fields.values()))) if fields else 0
+    request_words = profile.input.port.pack(fields) if fields else {}
+
+    for clock in bus.clocks:
+        cocotb.start_soon(Clock(clock, CLOCK_PERIOD_NS, unit="ns").start())
+    if bus.input.valid is not None:
+        bus.input.valid.value = 0
+        for handle, value in bus.input.constants:
+            handle.value = value & _mask(handle)
+    if bus.output.ready is not None:
+        bus.output.ready.value = 0
+    _drive_side(bus, side, 0)
+    for reset in bus.resets:
+        reset.value = bus.reset_active
+    for _ in range(RESET_CYCLES):
+        await RisingEdge(bus.clocks[0])
+    await FallingEdge(bus.clocks[0])
+    for reset in bus.resets:
+        reset.value = 1 - bus.reset_active
+
+    record = {"request_cycles": [], "response_cycles": [], "responses": {b: [] for b in
+              bus.output.buses}, "held_beat_broken": [], "unknown_responses": 0,
+              "probes": [[] for _ in bus.probes], "probe_cycles": [[] for _ in bus.probes]}
+    presented = None  # the request on the bus, not yet taken
+    fed = 0
+    hold_off = 0
+    idle = 0
+    stalled_beat = None  # (valid, words) of a response the sink did not take
+    cycle = 0
+    while cycle < settings.max_cycles:
+        if bus.input.kind != "none":
+            hold_off -= int(hold_off > 0)
+            if (presented is None and fed < requests and not hold_off
+                    and settings.rng.random() >= settings.gap):
+                presented = fed
+                fed += 1
+                for name, handle in bus.input.buses.items():
+                    handle.value = request_words[name][presented]
+                _drive_side(bus, side, presented)
+            bus.input.valid.value = int(presented is not None)
+        ready = settings.rng.random() >= settings.stall
+        if bus.output.ready is not None:
+            bus.output.ready.value = int(ready)
+        await ReadOnly()
+        taken = presented is not None and (bus.input.ready is None
+                                           or _read(bus.input.ready) == 1)
+        if taken:
+            record["request_cycles"].append(cycle)
+            presented = None
+            hold_off = settings.spacing + 1
+        out_valid = _read(bus.output.valid)
+        words = None
+        if out_valid == 1 or stalled_beat is not None:
+            words = {name: _read(h) for name, h in bus.output.buses.items()}
+        if stalled_beat is not None and (out_valid != 1 or words != stalled_beat):
+            record["held_beat_broken"].append(cycle)
+        accepted = out_valid == 1 and (bus.output.ready is None or ready)
+        if accepted:
+            record["response_cycles"].append(cycle)
+            for name, value in words.items():
+                record["responses"][name].append(None if value is None else hex(value))
+            record["unknown_responses"] += int(any(v is None for v in words.values()))
+            idle = 0
+        else:
+            idle += 1
+        stalled_beat = words if out_valid == 1 and not accepted else None
+        if settings.probes:
+            for k, (valid, handles) in enumerate(bus.probes):
+                if _read(valid) == 1:
+                    record["probe_cycles"][k].append(cycle)
+                    record["probes"][k].append([_read(h) for h in handles])
+        await FallingEdge(bus.clocks[0])
+        cycle += 1
+        if requests and fed == requests and presented is None and idle > settings.drain:
+            break
+        if not requests and len(record["response_cycles"]) >= settings.responses:
+            break
+    record["cycles"] = cycle
+    record["requests_presented"] = fed
+    Path(run["capture"]).write_text(json.dumps(record))
+
+
+def _drive_side(bus: ProfileBus, side: dict[str, np.ndarray], index: int) -> None:
+    """Side inputs of request index (a run's constant side input is the same for every index)."""
+    for name, handles in bus.side.items():
+        values = np.atleast_1d(side[name][min(index, len(side[name]) - 1)])
+        for handle, value in zip(handles, values, strict=True):
+            handle.value = int(value) & _mask(handle)

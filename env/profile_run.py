@@ -1,0 +1,294 @@
+"""Runs of a profiled design: build it, draw a stimulus, simulate it on the profile bench, and
+hand the record to the checks.
+
+    python -m sampler_uvm.env.profile_run profiles/paper/axis_sobol.toml --seed 1
+
+A design is judged in runs of its own kind (RUN_KINDS): isolated requests for latency and
+arithmetic (nothing else in flight, so no alignment error can reach them), back-to-back requests
+with one side input varying for alignment, random valid gaps, random backpressure, and a long
+run at one view and roughness for the VNDF chi-square. Each run folder holds run.json,
+stimulus.npz and capture.json, and the command that repeats it.
+"""
+
+from __future__ import annotations
+
+import json
+import shlex
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from cocotb_tools.check_results import get_results
+
+from sampler_uvm.dut import toolchain
+from sampler_uvm.dut.profile import DutProfile
+from sampler_uvm.env.profile_bench import RUN_VARIABLE
+from sampler_uvm.stats import references
+
+TEST_MODULE = "sampler_uvm.env.profile_bench"
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One simulation of a profile: its stimulus and how the bench paces it."""
+
+    kind: str
+    requests: int  # requests driven, or responses taken from a free-running source
+    seed: int
+    gap: float = 0.0  # chance of no request in a cycle
+    spacing: int = 0  # > 0: exactly this many idle cycles after each request (isolated)
+    stall: float = 0.0  # chance the sink refuses a cycle
+    vary: tuple[str, ...] | None = None  # side inputs changing per request; None: every one
+    probes: bool = False
+
+    @property
+    def name(self) -> str:
+        varying = "" if self.vary is None else "-vary-" + ("+".join(self.vary) or "none")
+        return f"{self.kind}{varying}-seed{self.seed}"
+
+
+@dataclass
+class Capture:
+    """A finished run: its stimulus (roles, raw), the bench's record and the response fields."""
+
+    spec: RunSpec
+    run_dir: Path
+    roles: dict[str, np.ndarray]
+    record: dict
+    responses: dict[str, np.ndarray]  # output field -> raw codes, in response order
+    command: str
+
+
+def stimulus(profile: DutProfile, spec: RunSpec) -> dict[str, np.ndarray]:
+    """The roles of every request of a run: drawn by the reference, then the side inputs not
+    varied held at request 0's value, and isolated requests spread by idle cycles."""
+    reference = references.REFERENCES[profile.check.reference]
+    rng = np.random.default_rng([spec.seed, len(spec.kind)])
+    roles = references.draw(reference, profile.check.parameters, profile.normal_axis, rng,
+                            spec.requests)
+    for side in profile.side_inputs:
+        held = side.sampled == "constant" or (spec.vary is not None and side.name not in spec.vary)
+        if side.name in roles and held:
+            roles[side.name] = np.repeat(roles[side.name][:1], len(roles[side.name]), axis=0)
+    return roles
+
+
+def _columns(profile: DutProfile, roles: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Field and side-input columns from roles (a vector role spreads over role_x/y/z fields)."""
+    columns: dict[str, np.ndarray] = {}
+    names = set(profile.input.port.names) | {s.name for s in profile.side_inputs}
+    for role, values in roles.items():
+        if role in names:
+            columns[role] = values
+        elif values.ndim == 2:
+            columns.update({f"{role}_{axis}": values[:, k] for k, axis in enumerate("xyz")
+                            if f"{role}_{axis}" in names})
+    for side in profile.side_inputs:
+        if side.name not in columns:
+            columns[side.name] = np.zeros((1, len(side.pins)) if len(side.pins) > 1 else 1,
+                                          dtype=np.int64)
+    return columns
+
+
+def repro_command(profile: DutProfile, spec: RunSpec, simulator: str) -> str:
+    return shlex.join([sys.executable.rsplit("/", 1)[-1], "-m", "sampler_uvm.env.profile_run",
+                       str(profile.path), "--simulator", simulator, "--seed", str(spec.seed),
+                       "--only", spec.kind])
+
+
+def simulate(profile: DutProfile, spec: RunSpec, simulator: str, build_root: Path,
+             waves: bool = False) -> Capture:
+    """Build (once per build key) and run one RunSpec; the record comes back as a Capture."""
+    runner, build_dir = toolchain.build_profile(profile, simulator, build_root / "builds",
+                                                waves)
+    run_dir = toolchain.run_folder(build_dir, build_root / "runs" / profile.name / simulator
+                                   / spec.name)
+    roles = stimulus(profile, spec)
+    columns = _columns(profile, roles)
+    np.savez(run_dir / "stimulus.npz", **columns)
+    run = {"profile": str(profile.path), "stimulus": str(run_dir / "stimulus.npz"),
+           "capture": str(run_dir / "capture.json"), "seed": spec.seed, "gap": spec.gap,
+           "spacing": spec.spacing, "stall": spec.stall, "probes": spec.probes,
+           "responses": spec.requests if profile.input.kind == "none" else 0,
+           "max_cycles": 40 * spec.requests * max(1, spec.spacing) + 20_000}
+    (run_dir / "run.json").write_text(json.dumps(run, indent=1))
+    command = repro_command(profile, spec, simulator)
+    (run_dir / "command.txt").write_text(command + "\n")
+    results = runner.test(test_module=TEST_MODULE, test_filter=r"\bprofile_run$",
+                          hdl_toplevel=profile.sources.top, build_dir=build_dir,
+                          test_dir=run_dir, extra_env={RUN_VARIABLE: str(run_dir / "run.json")},
+                          waves=waves, log_file=run_dir / "sim.log")
+    tests, failed = get_results(results)
+    if tests != 1 or failed:
+        raise RuntimeError(f"{profile.name}: the bench itself failed in {run_dir} (sim.log)\n"
+                           f"reproduce: {command}")
+    record = json.loads((run_dir / "capture.json").read_text())
+    words = {bus: [int(v, 16) if v is not None else 0 for v in values]
+             for bus, values in record["responses"].items()}
+    responses = profile.output.port.unpack(words) if record["response_cycles"] else {
+        name: np.zeros(0, np.int64) for name in profile.output.port.names}
+    return Capture(spec, run_dir, roles, record, responses, command)
+
+
+RUN_KINDS = ("latency", "isolated", "stream", "alignment", "gaps", "backpressure",
+             "distribution")
+LATENCY_PROBE_SPACING = 1000  # idle cycles around each latency request: longer than any LATENCY
+DISTRIBUTION_SAMPLES = 1 << 14
+DEFAULT_OUT = Path("build/profiles")
+
+
+@dataclass
+class Verdict:
+    """What the runs of one profile on one simulator found."""
+
+    profile: DutProfile
+    simulator: str
+    seed: int
+    findings: list
+    figures: dict
+    runs: list[dict]
+
+    def to_json(self) -> dict:
+        return {"profile": self.profile.name, "file": str(self.profile.path),
+                "simulator": self.simulator, "seed": self.seed,
+                "verdict": "PASS" if not self.findings else "FAIL",
+                "patches": [{"file": p.path.name, "reason": p.reason}
+                            for p in self.profile.sources.patches],
+                "figures": self.figures, "runs": self.runs,
+                "findings": [f.to_json() for f in self.findings]}
+
+
+def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scale: float = 1.0,
+          only: tuple[str, ...] = RUN_KINDS, progress=print) -> Verdict:
+    """Every run kind of `only` on one simulator, each checked (scoreboards/profile_checks)."""
+    from sampler_uvm.scoreboards import profile_checks as checks
+
+    def size(n: int) -> int:
+        return max(16, int(n * scale))
+
+    findings: list = []
+    figures: dict = {}
+    runs: list[dict] = []
+    reference = references.REFERENCES[profile.check.reference]
+
+    def run(spec: RunSpec) -> Capture:
+        progress(f"{profile.name} [{simulator}] {spec.name}: {spec.requests} requests")
+        capture = simulate(profile, spec, simulator, build_root)
+        runs.append({"run": spec.name, "cycles": capture.record["cycles"],
+                     "requests": len(capture.record["request_cycles"]),
+                     "responses": len(capture.record["response_cycles"]),
+                     "folder": str(capture.run_dir), "command": capture.command})
+        return capture
+
+    findings += checks.check_roms(profile, repro_command(profile, RunSpec("isolated", 0, seed),
+                                                         simulator))
+    free_running = profile.input.kind == "none"
+    latency = profile.latency
+    if not free_running and ("latency" in only or latency is None):
+        capture = run(RunSpec("latency", 8, seed, spacing=LATENCY_PROBE_SPACING))
+        found, latency = checks.check_latency(profile, capture, capture.command)
+        findings += found
+    spacing = (latency or 0) + 4
+    isolated_pass = 1.0
+    if "isolated" in only:
+        capture = run(RunSpec("isolated", size(4096 if free_running else 1000), seed,
+                              spacing=0 if free_running else spacing, probes=True))
+        if free_running:
+            found, latency = checks.check_latency(profile, capture, capture.command)
+            findings += found
+        found = checks.check_arithmetic(profile, capture, capture.command)
+        findings += found
+        arithmetic = [f for f in found if f.defect_class == "arithmetic"]
+        total = len(capture.record["response_cycles"])
+        failing = int(arithmetic[0].measured["failing"].split("/")[0]) if arithmetic else 0
+        isolated_pass = 1.0 - failing / max(total, 1)
+        figures["isolated within bound"] = isolated_pass
+    figures["latency"] = latency
+    if "stream" in only and not free_running and profile.side_inputs:
+        # back to back at one view and roughness, as the design's own integration tests run
+        capture = run(RunSpec("stream", size(2000), seed, vary=(), probes=True))
+        findings += [f for f in checks.check_arithmetic(profile, capture, capture.command)
+                     if f.defect_class == "arithmetic"]
+    if "alignment" in only:
+        for side in profile.side_inputs:
+            if side.sampled == "with_beat" and side.name in reference.roles:
+                capture = run(RunSpec("alignment", size(600), seed, vary=(side.name,)))
+                findings += checks.check_alignment(profile, capture, side.name,
+                                                   min(latency or 0, 64), capture.command)
+    for kind, gap, stall in (("gaps", 0.5, 0.0), ("backpressure", 0.0, 0.5)):
+        if kind in only and (kind == "gaps" and not free_running
+                             or kind == "backpressure" and profile.output.has_ready):
+            capture = run(RunSpec(kind, size(1000), seed, gap=gap, stall=stall, vary=()))
+            findings += checks.check_sequence(profile, capture, isolated_pass, capture.command)
+    if "distribution" in only and reference.vector_output:
+        capture = run(RunSpec("distribution", size(DISTRIBUTION_SAMPLES), seed, vary=()))
+        found, figures["chi-square"] = checks.check_distribution(profile, capture,
+                                                                 capture.command)
+        findings += found
+    return Verdict(profile, simulator, seed, findings, figures, runs)
+
+
+def write_verdicts(verdicts: list[Verdict], out: Path) -> Path:
+    """findings.json (every profile and simulator) under out; returns its path."""
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "findings.json"
+    path.write_text(json.dumps([v.to_json() for v in verdicts], indent=1) + "\n")
+    return path
+
+
+def _arguments(argv: list[str] | None):
+    import argparse
+
+    from sampler_uvm.dut.profile import ProfileError, load
+
+    parser = argparse.ArgumentParser(prog="python -m sampler_uvm.env.profile_run",
+                                     description=__doc__.split("\n\n")[0])
+    parser.add_argument("profiles", nargs="+", help="profile files (profiles/<origin>/*.toml)")
+    parser.add_argument("--simulator", choices=(*toolchain.SIMULATORS, "all"),
+                        default="verilator")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--scale", type=float, default=1.0, help="request counts times this")
+    parser.add_argument("--only", nargs="+", choices=RUN_KINDS, default=list(RUN_KINDS))
+    parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
+    args = parser.parse_args(argv)
+    if args.seed < 0:
+        parser.error(f"--seed must be >= 0, got {args.seed}")
+    if not 0 < args.scale <= 100:
+        parser.error(f"--scale must be in (0, 100], got {args.scale}")
+    try:
+        loaded = [load(path) for path in args.profiles]
+    except ProfileError as error:
+        parser.error(str(error))
+    for profile in loaded:
+        if profile.check.reference not in references.REFERENCES:
+            parser.error(f"{profile.path}: check.reference: unknown reference "
+                         f"{profile.check.reference!r}; known: {tuple(references.REFERENCES)}")
+    if args.simulator in ("icarus", "all") and not toolchain.icarus_available():
+        parser.error(toolchain.ICARUS_INSTALL_HINT)
+    return args, loaded
+
+
+def main(argv: list[str] | None = None) -> int:
+    args, loaded = _arguments(argv)
+    verdicts = []
+    for profile in loaded:
+        simulators = (profile.sources.simulators if args.simulator == "all"
+                      else (args.simulator,))
+        for simulator in simulators:
+            verdict = judge(profile, simulator, args.seed, args.out, args.scale,
+                            tuple(args.only), progress=lambda line: print(line, flush=True))
+            verdicts.append(verdict)
+            print(f"{profile.name} [{simulator}]: "
+                  f"{'PASS' if not verdict.findings else 'FAIL'}, "
+                  f"{len(verdict.findings)} finding(s)")
+            for finding in verdict.findings:
+                print(f"  {finding.defect_class}: {finding.summary}\n"
+                      f"    reproduce: {finding.command}")
+    path = write_verdicts(verdicts, args.out)
+    print(f"findings: {path}")
+    return 0 if all(not v.findings for v in verdicts) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
