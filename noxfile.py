@@ -218,6 +218,20 @@ def record_scenes(session: nox.Session) -> None:
 
 
 @nox.session(python=PYTHON)
+def paper_rtl(session: nox.Session) -> None:
+    """The paper's RTL (../shared/third_party, read by profiles/paper/) beside this project's
+    blocks (profiles/ours/) on both simulators: build/paper_rtl/findings.json and its report
+    build/paper_rtl/index.html. The paper's verdict is the report's; the session fails only
+    when a run cannot be made."""
+    _install(session, "test")
+    profiles = sorted(str(p) for origin in ("paper", "ours")
+                      for p in Path("profiles", origin).glob("*.toml"))
+    session.run("python", "-m", "sampler_uvm.env.profile_run", *profiles, "--simulator", "all",
+                "--shrink", "--out", "build/paper_rtl", *session.posargs, success_codes=[0, 1])
+    session.run("python", "-m", "sampler_uvm.reports.profile_report", "build/paper_rtl")
+
+
+@nox.session(python=PYTHON)
 def ci(session: nox.Session) -> None:
     """The gate: the lint and mypy steps, then the whole test suite except the slow sessions."""
     _install(session, "lint", "test")

@@ -71,12 +71,17 @@ FORMATS = {f.name: f for f in (
 )}
 
 
+FLOWS = ("simulation", "synthesis")
+
+
 @dataclass(frozen=True)
 class Patch:
-    """A unified diff applied to the copied sources before a build, and why."""
+    """A unified diff applied to the copied sources before a build of the flows it names, and
+    why."""
 
     path: Path
     reason: str
+    flows: tuple[str, ...] = FLOWS
 
 
 @dataclass(frozen=True)
@@ -188,6 +193,16 @@ class Check:
     reference: str
     parameters: dict[str, Any]
     bound: Bound
+    local_bound: Bound | None = None  # the last stage alone, judged on what it was given
+
+
+@dataclass(frozen=True)
+class Synthesis:
+    """Parameters the synthesis of one FPGA family sets beyond the profile's (the family's
+    form of the multiplies, as nox -s synth sets them)."""
+
+    xc7: dict[str, int] = field(default_factory=dict)
+    ecp5: dict[str, int] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -206,6 +221,7 @@ class DutProfile:
     latency: int | None  # None: measured by the framework
     check: Check
     probes: tuple[Probe, ...] = field(default=())
+    synthesis: Synthesis = field(default_factory=Synthesis)
 
     @property
     def side_pins(self) -> tuple[str, ...]:
@@ -292,8 +308,11 @@ def _sources(table: _Table) -> Sources:
     patches = []
     for k, entry in enumerate(table.get("patches", list, [])):
         patch = _Table(entry, table.path, f"{table.where}patches[{k}].")
+        flows = patch.strings("flows", FLOWS)
+        if not set(flows) <= set(FLOWS):
+            raise patch.fail("flows", f"expected some of {FLOWS}, got {flows}")
         patches.append(Patch(_file(patch, "file", table.path.parent, patch.get("file", str)),
-                             patch.get("reason", str)))
+                             patch.get("reason", str), flows))
     roms = []
     for k, entry in enumerate(table.get("roms", list, [])):
         rom = _Table(entry, table.path, f"{table.where}roms[{k}].")
@@ -369,6 +388,8 @@ def load(path: Path | str) -> DutProfile:
     except tomllib.TOMLDecodeError as error:
         raise ProfileError(f"{path}: not TOML: {error}") from None
     top = _Table(data, path)
+    name, description = top.get("name", str), top.get("description", str)
+    sources = _sources(top.table("sources"))
     clock = top.table("clock")
     reset = top.table("reset")
     side_inputs = []
@@ -384,13 +405,20 @@ def load(path: Path | str) -> DutProfile:
                             probe.get("valid", str), probe.get("stage", str),
                             probe.format("format"), float(probe.get("scale", (int, float), 1.0)),
                             _bound(probe.table("bound"))))
+    if "probes_of" in data:
+        # the probes of a block this design instantiates, under its instance name
+        inner = top.table("probes_of")
+        block = load(_file(inner, "profile", path.parent, inner.get("profile", str)))
+        prefix = inner.get("instance", str) + "."
+        probes += [Probe(probe.name, tuple(prefix + s for s in probe.signals),
+                         prefix + probe.valid, probe.stage, probe.format, probe.scale,
+                         probe.bound) for probe in block.probes]
     check = top.table("check")
     latency = top.get("latency", (int, str))
     if latency != "measured" and not (isinstance(latency, int) and latency >= 0):
         raise top.fail("latency", f"expected a cycle count or \"measured\", got {latency!r}")
     return DutProfile(
-        name=top.get("name", str), path=path, description=top.get("description", str),
-        sources=_sources(top.table("sources")),
+        name=name, path=path, description=description, sources=sources,
         parameters={str(k): int(v) for k, v in top.get("parameters", dict, {}).items()},
         clock=Pins(clock.strings("pins")),
         reset=Pins(reset.strings("pins"), reset.get("active_low", bool),
@@ -400,8 +428,12 @@ def load(path: Path | str) -> DutProfile:
         normal_axis=top.choice("normal_axis", AXES, "z"),
         latency=None if latency == "measured" else int(latency),
         check=Check(check.get("reference", str),
-                    dict(check.get("parameters", dict, {})), _bound(check.table("bound"))),
-        probes=tuple(probes))
+                    dict(check.get("parameters", dict, {})), _bound(check.table("bound")),
+                    _bound(check.table("local_bound")) if "local_bound" in check.data else None),
+        probes=tuple(probes),
+        synthesis=Synthesis(**{family: {str(k): int(v) for k, v in values.items()}
+                               for family, values in top.table("synthesis", False).data.items()
+                               if family in ("xc7", "ecp5")}))
 
 
 def profiles(origin: str) -> list[Path]:

@@ -247,9 +247,9 @@ def profile_build_key(profile: DutProfile, simulator: str, waves: bool) -> str:
     return hashlib.sha1(text.encode()).hexdigest()[:10]
 
 
-def patched_sources(profile: DutProfile, folder: Path) -> list[Path]:
-    """The profile's sources copied under folder (their paths below the root kept) with its
-    patches applied; a patch that does not apply is an error naming it."""
+def patched_sources(profile: DutProfile, folder: Path, flow: str = "simulation") -> list[Path]:
+    """The profile's sources copied under folder (their paths below the root kept) with the
+    patches of the flow applied; a patch that does not apply is an error naming it."""
     sources = profile.sources
     if folder.exists():
         shutil.rmtree(folder)
@@ -260,6 +260,8 @@ def patched_sources(profile: DutProfile, folder: Path) -> list[Path]:
         target.write_bytes(path.read_bytes())
         copied.append(target)
     for patch in sources.patches:
+        if flow not in patch.flows:
+            continue
         command = ["patch", "-p1", "--batch", "--forward", "-d", str(folder), "-i",
                    str(patch.path)]
         run = subprocess.run(command, capture_output=True, text=True)
@@ -273,6 +275,19 @@ def patched_sources(profile: DutProfile, folder: Path) -> list[Path]:
         target.write_bytes(path.read_bytes())
         wrappers.append(target)
     return [*(folder / path.relative_to(sources.root) for path in sources.files), *wrappers]
+
+
+def write_profile_roms(profile: DutProfile, folder: Path) -> None:
+    """The profile's ROM images into folder, where $readmemh looks for them: its files, the
+    tables it describes, or this project's generator for its parameters."""
+    for rom in profile.sources.roms:
+        if rom.source is None and rom.table is None:
+            roms.write_roms(folder, profile.parameters.get("LUT_BITS", 10),
+                            profile.parameters.get("INTERP", 0))
+        elif rom.use == "table" and rom.table is not None:
+            (folder / rom.name).write_text(roms.table_image(rom.table))
+        elif rom.source is not None:
+            (folder / rom.name).write_bytes(rom.source.read_bytes())
 
 
 def build_profile(profile: DutProfile, simulator: str, build_root: Path, waves: bool = False):
@@ -299,14 +314,7 @@ def build_profile(profile: DutProfile, simulator: str, build_root: Path, waves: 
     runner = get_runner(simulator)
     with build_lock(build_dir):
         files = patched_sources(profile, build_dir / "src")
-        for rom in sources.roms:
-            if rom.source is None and rom.table is None:
-                roms.write_roms(build_dir, profile.parameters.get("LUT_BITS", 10),
-                                profile.parameters.get("INTERP", 0))
-            elif rom.use == "table" and rom.table is not None:
-                (build_dir / rom.name).write_text(roms.table_image(rom.table))
-            elif rom.source is not None:
-                (build_dir / rom.name).write_bytes(rom.source.read_bytes())
+        write_profile_roms(profile, build_dir)
         runner.build(
             sources=files,
             includes=[build_dir / "src" / d.relative_to(sources.root)

@@ -98,15 +98,18 @@ def repro_command(profile: DutProfile, spec: RunSpec, simulator: str) -> str:
 
 
 def simulate(profile: DutProfile, spec: RunSpec, simulator: str, build_root: Path,
-             waves: bool = False) -> Capture:
-    """Build (once per build key) and run one RunSpec; the record comes back as a Capture."""
+             waves: bool = False, plusargs: tuple[str, ...] = (),
+             roles: dict[str, np.ndarray] | None = None) -> Capture:
+    """Build (once per build key) and run one RunSpec (its stimulus drawn, or the roles given);
+    the record comes back as a Capture."""
+    build_root = build_root.resolve()  # the simulator runs in the run folder
     runner, build_dir = toolchain.build_profile(profile, simulator, build_root / "builds",
                                                 waves)
     run_dir = toolchain.run_folder(build_dir, build_root / "runs" / profile.name / simulator
                                    / spec.name)
-    roles = stimulus(profile, spec)
+    roles = stimulus(profile, spec) if roles is None else roles
     columns = _columns(profile, roles)
-    np.savez(run_dir / "stimulus.npz", **columns)
+    np.savez(run_dir / "stimulus.npz", **columns)  # type: ignore[arg-type]
     run = {"profile": str(profile.path), "stimulus": str(run_dir / "stimulus.npz"),
            "capture": str(run_dir / "capture.json"), "seed": spec.seed, "gap": spec.gap,
            "spacing": spec.spacing, "stall": spec.stall, "probes": spec.probes,
@@ -118,7 +121,7 @@ def simulate(profile: DutProfile, spec: RunSpec, simulator: str, build_root: Pat
     results = runner.test(test_module=TEST_MODULE, test_filter=r"\bprofile_run$",
                           hdl_toplevel=profile.sources.top, build_dir=build_dir,
                           test_dir=run_dir, extra_env={RUN_VARIABLE: str(run_dir / "run.json")},
-                          waves=waves, log_file=run_dir / "sim.log")
+                          waves=waves, log_file=run_dir / "sim.log", plusargs=list(plusargs))
     tests, failed = get_results(results)
     if tests != 1 or failed:
         raise RuntimeError(f"{profile.name}: the bench itself failed in {run_dir} (sim.log)\n"
@@ -153,14 +156,15 @@ class Verdict:
         return {"profile": self.profile.name, "file": str(self.profile.path),
                 "simulator": self.simulator, "seed": self.seed,
                 "verdict": "PASS" if not self.findings else "FAIL",
-                "patches": [{"file": p.path.name, "reason": p.reason}
+                "patches": [{"file": p.path.name, "reason": p.reason, "flows": list(p.flows)}
                             for p in self.profile.sources.patches],
                 "figures": self.figures, "runs": self.runs,
                 "findings": [f.to_json() for f in self.findings]}
 
 
 def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scale: float = 1.0,
-          only: tuple[str, ...] = RUN_KINDS, progress=print) -> Verdict:
+          only: tuple[str, ...] = RUN_KINDS, progress=print,
+          plusargs: tuple[str, ...] = (), shrinking: bool = False) -> Verdict:
     """Every run kind of `only` on one simulator, each checked (scoreboards/profile_checks)."""
     from sampler_uvm.scoreboards import profile_checks as checks
 
@@ -174,7 +178,7 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
 
     def run(spec: RunSpec) -> Capture:
         progress(f"{profile.name} [{simulator}] {spec.name}: {spec.requests} requests")
-        capture = simulate(profile, spec, simulator, build_root)
+        capture = simulate(profile, spec, simulator, build_root, plusargs=plusargs)
         runs.append({"run": spec.name, "cycles": capture.record["cycles"],
                      "requests": len(capture.record["request_cycles"]),
                      "responses": len(capture.record["response_cycles"]),
@@ -197,19 +201,21 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
         if free_running:
             found, latency = checks.check_latency(profile, capture, capture.command)
             findings += found
-        found = checks.check_arithmetic(profile, capture, capture.command)
+        found = checks.check_arithmetic(profile, capture, capture.command, latency)
         findings += found
         arithmetic = [f for f in found if f.defect_class == "arithmetic"]
+        if shrinking and arithmetic and not free_running and not plusargs:
+            arithmetic[0].minimal_request = shrink(profile, arithmetic[0], simulator,
+                                                   build_root, seed, latency or 0, progress)
         total = len(capture.record["response_cycles"])
         failing = int(arithmetic[0].measured["failing"].split("/")[0]) if arithmetic else 0
         isolated_pass = 1.0 - failing / max(total, 1)
         figures["isolated within bound"] = isolated_pass
     figures["latency"] = latency
     if "stream" in only and not free_running and profile.side_inputs:
-        # back to back at one view and roughness, as the design's own integration tests run
-        capture = run(RunSpec("stream", size(2000), seed, vary=(), probes=True))
-        findings += [f for f in checks.check_arithmetic(profile, capture, capture.command)
-                     if f.defect_class == "arithmetic"]
+        # back to back: a stage whose delay line is off by a cycle takes another request's value
+        capture = run(RunSpec("stream", size(2000), seed, probes=True))
+        findings += checks.check_arithmetic(profile, capture, capture.command, latency)
     if "alignment" in only:
         for side in profile.side_inputs:
             if side.sampled == "with_beat" and side.name in reference.roles:
@@ -226,7 +232,87 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
         found, figures["chi-square"] = checks.check_distribution(profile, capture,
                                                                  capture.command)
         findings += found
-    return Verdict(profile, simulator, seed, findings, figures, runs)
+    return Verdict(profile, simulator, seed, distinct(findings), figures, runs)
+
+
+def distinct(findings: list) -> list:
+    """One finding per defect: a stage's defect seen in two runs is kept from the first."""
+    seen, out = set(), []
+    for finding in findings:
+        measured = finding.measured
+        key = (finding.defect_class, finding.stage, measured.get("offset"),
+               measured.get("follows normal axis")) if finding.stage else id(finding)
+        if key not in seen:
+            seen.add(key)
+            out.append(finding)
+    return out
+
+
+SHRINK_BUDGET_S = 90.0  # simulations per finding stop here; the simplest failure so far is kept
+
+
+def shrink(profile: DutProfile, finding, simulator: str, build_root: Path, seed: int,
+           latency: int, progress=print) -> dict | None:
+    """A minimal request that still fails the check, found by hypothesis shrinking each scalar
+    role of the first failing request toward the lowest value the run drew (vector roles stay
+    as they were: a unit view has no simpler value); every candidate is one simulation of one
+    isolated request. Within SHRINK_BUDGET_S, the simplest failure seen."""
+    import time
+
+    from hypothesis import HealthCheck, Phase, find, settings
+    from hypothesis import strategies as st
+    from hypothesis.errors import NoSuchExample
+
+    from sampler_uvm.scoreboards import profile_checks as checks
+
+    first = finding.first_request
+    drawn = stimulus(profile, RunSpec("isolated", 1000, seed))
+    scalars = {role: (int(np.min(drawn[role])), int(first[role])) for role in drawn
+               if role in first and np.ndim(drawn[role]) == 1}
+    fixed = {role: np.array([first[role]]) for role in drawn
+             if role in first and role not in scalars}
+    if not scalars:
+        return None
+    started = time.monotonic()
+    simplest: list[dict] = []
+    runs = [0]
+
+    class Spent(Exception):
+        pass
+
+    def fails(candidate: dict) -> bool:
+        if time.monotonic() - started > SHRINK_BUDGET_S:
+            raise Spent
+        roles = {**fixed, **{role: np.array([value]) for role, value in candidate.items()}}
+        spec = RunSpec("shrink", 1, seed, spacing=latency + 4)
+        capture = simulate(profile, spec, simulator, build_root, roles=roles)
+        runs[0] += 1
+        if not capture.record["response_cycles"]:
+            failed = True
+        else:
+            expected = checks.expected_of(profile, roles, 1)
+            error, limit = checks.errors(profile, expected, capture.responses, 1)
+            failed = bool(error[0] > limit[0])
+        if failed and (not simplest or sorted(candidate.values()) < sorted(
+                simplest[-1].values())):
+            simplest.append(dict(candidate))
+        return failed
+
+    strategy = st.fixed_dictionaries({role: st.integers(low, max(low, high))
+                                      for role, (low, high) in scalars.items()})
+    config = settings(max_examples=25, database=None, deadline=None,
+                      phases=(Phase.explicit, Phase.generate, Phase.shrink),
+                      suppress_health_check=list(HealthCheck))
+    try:
+        find(strategy, fails, settings=config)
+    except (Spent, NoSuchExample):
+        pass
+    progress(f"{profile.name}: shrinking took {runs[0]} simulations, "
+             f"{time.monotonic() - started:.0f} s")
+    if not simplest:
+        return None
+    return {**{role: np.asarray(v).tolist()[0] for role, v in fixed.items()}, **simplest[-1],
+            "simulations": runs[0]}
 
 
 def write_verdicts(verdicts: list[Verdict], out: Path) -> Path:
@@ -251,6 +337,8 @@ def _arguments(argv: list[str] | None):
     parser.add_argument("--scale", type=float, default=1.0, help="request counts times this")
     parser.add_argument("--only", nargs="+", choices=RUN_KINDS, default=list(RUN_KINDS))
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
+    parser.add_argument("--shrink", action="store_true",
+                        help="shrink each arithmetic failure to a minimal request (hypothesis)")
     args = parser.parse_args(argv)
     if args.seed < 0:
         parser.error(f"--seed must be >= 0, got {args.seed}")
@@ -277,7 +365,8 @@ def main(argv: list[str] | None = None) -> int:
                       else (args.simulator,))
         for simulator in simulators:
             verdict = judge(profile, simulator, args.seed, args.out, args.scale,
-                            tuple(args.only), progress=lambda line: print(line, flush=True))
+                            tuple(args.only), progress=lambda line: print(line, flush=True),
+                            shrinking=args.shrink)
             verdicts.append(verdict)
             print(f"{profile.name} [{simulator}]: "
                   f"{'PASS' if not verdict.findings else 'FAIL'}, "
@@ -285,6 +374,8 @@ def main(argv: list[str] | None = None) -> int:
             for finding in verdict.findings:
                 print(f"  {finding.defect_class}: {finding.summary}\n"
                       f"    reproduce: {finding.command}")
+                if finding.minimal_request:
+                    print(f"    minimal request: {finding.minimal_request}")
     path = write_verdicts(verdicts, args.out)
     print(f"findings: {path}")
     return 0 if all(not v.findings for v in verdicts) else 1

@@ -101,21 +101,6 @@ def errors(profile: DutProfile, expected: Expected, responses: dict[str, np.ndar
     return error.max(axis=1), np.full(n, bound.value)
 
 
-def _stage_errors(probe: Probe, values: list[list[int | None]], stage: np.ndarray,
-                  shift: int = 0) -> np.ndarray:
-    """Absolute error of each probe sample k against the stage value of request k - shift."""
-    raw = np.array([[np.nan if v is None else v for v in row] for row in values],
-                   dtype=np.float64)
-    if probe.format.signed:
-        raw = np.where(raw >= 2.0 ** (probe.format.bits - 1), raw - 2.0 ** probe.format.bits,
-                       raw)
-    real = raw / 2.0 ** probe.format.frac / probe.scale
-    n = min(len(real), len(stage))
-    index = np.clip(np.arange(n) - shift, 0, len(stage) - 1)
-    error = np.abs(real[:n] - stage[index]).max(axis=1)
-    return np.where(np.isnan(error), np.inf, error)
-
-
 def u_bins(u: dict[str, np.ndarray], failing: np.ndarray) -> dict[str, str]:
     """Failures per u bin of each u role: 'failed/requests' per bin."""
     out = {}
@@ -130,44 +115,106 @@ def u_bins(u: dict[str, np.ndarray], failing: np.ndarray) -> dict[str, str]:
 def u_of(profile: DutProfile, roles: dict[str, np.ndarray], expected: Expected
          ) -> dict[str, np.ndarray]:
     """u0 and u1 of each request in [0, 1): given as roles, or derived by the reference."""
-    u = {role: profile.input.formats[role].to_real(roles[role]) for role in ("u0", "u1")
-         if role in roles}
+    u: dict[str, np.ndarray] = {role: profile.input.formats[role].to_real(roles[role])
+                                for role in ("u0", "u1") if role in roles}
     return u or expected.derived
 
 
-def localise(profile: DutProfile, capture, expected: Expected, failing: np.ndarray,
-             u: dict[str, np.ndarray]) -> tuple[Probe | None, dict[str, Any]]:
-    """What each probe showed (its failures, per u bin, and the request offset its values
-    follow best: a stage that holds another request's value is misaligned), and the first
-    probe in pipeline order that is misaligned or beyond its bound on most failing requests."""
-    shown: dict[str, Any] = {}
-    first = None
-    for k, probe in enumerate(profile.probes):
-        stage = expected.stages[probe.stage]
-        samples = capture.record["probes"][k]
-        if not samples:
-            shown[probe.name] = "never valid"
-            first = first or probe
+def _probe_values(probe: Probe, values: list[list[int | None]]) -> np.ndarray:
+    """A probe's samples as reals at the stage's own scale (NaN where a bit was unknown)."""
+    raw = np.array([[np.nan if v is None else v for v in row] for row in values],
+                   dtype=np.float64).reshape(len(values), len(probe.signals))
+    if probe.format.signed:
+        raw = np.where(raw >= 2.0 ** (probe.format.bits - 1), raw - 2.0 ** probe.format.bits,
+                       raw)
+    return raw / 2.0 ** probe.format.frac / probe.scale
+
+
+def _beyond(observed: np.ndarray, wanted: np.ndarray, bound: Bound) -> np.ndarray:
+    error = np.abs(observed - wanted)
+    if bound.kind == "relative":
+        error = error / np.abs(wanted)
+    error = np.where(np.isnan(error), np.inf, error).max(axis=1)
+    return error > bound.value
+
+
+def _shifted(roles: dict[str, np.ndarray], names: tuple[str, ...], shift: int
+             ) -> dict[str, np.ndarray]:
+    """roles with the named ones taken from request k - shift for request k."""
+    out = dict(roles)
+    for name in names:
+        index = np.clip(np.arange(len(roles[name])) - shift, 0, len(roles[name]) - 1)
+        out[name] = roles[name][index]
+    return out
+
+
+def bisect(profile: DutProfile, capture, expected: Expected, n: int,
+           u: dict[str, np.ndarray], expected_latency: int | None) -> list[dict[str, Any]]:
+    """Each stage judged on what it was given: its function of the requests' roles and of the
+    values its upstream probes hold, against what its own probe holds. A stage within its
+    bound there is right; one that matches only with its roles taken from another request is
+    misaligned; one that matches nowhere is wrong (and is tried with each axis as the normal).
+    The design's output is the last stage, judged against its local bound."""
+    reference = references.REFERENCES[profile.check.reference]
+    stages = {stage.name: stage for stage in reference.stages}
+    case = case_of(profile, capture.roles, np.arange(n))
+    roles = {name: case.real(name)[:n] for name in case.roles}
+    roles.update({name: values[:n] for name, values in expected.derived.items()})
+    seen: dict[str, np.ndarray] = {}
+    judged = []
+    formats = profile.output.formats
+    output = np.stack([formats[f].to_real(capture.responses[f][:n])
+                       for f in profile.output.port.names], axis=-1)
+    observed_stages: list[tuple[Probe | None, str, Bound, str, np.ndarray]] = [
+        (probe, probe.stage, probe.bound, ", ".join(probe.signals),
+         _probe_values(probe, capture.record["probes"][k])[:n])
+        for k, probe in enumerate(profile.probes) if capture.record["probes"][k]]
+    if profile.check.local_bound is not None:
+        observed_stages.append((None, "output", profile.check.local_bound,
+                                ", ".join(profile.output.port.names), output))
+    for probe, name, bound, signals, observed in observed_stages:
+        stage = stages.get(name)
+        if stage is None or any(up not in seen for up in stage.upstream) or len(observed) < n:
+            seen[name] = observed
             continue
-        offsets = {shift: float((_stage_errors(probe, samples, stage, shift)
-                                 <= probe.bound.value).mean()) for shift in (-1, 0, 1, 2)}
-        best = max(offsets, key=lambda s: offsets[s])
-        error = _stage_errors(probe, samples, stage)
-        beyond = error > probe.bound.value
-        n = min(len(beyond), len(failing))
-        on_failing = beyond[:n][failing[:n]]
-        shown[probe.name] = {"signals": list(probe.signals),
-                             "beyond bound": f"{int(beyond.sum())}/{len(beyond)}",
-                             "max error": float(np.max(error[np.isfinite(error)], initial=0.0)),
-                             "within bound by request offset": offsets,
-                             "follows request offset": best,
-                             "beyond bound per u bin": u_bins(u, beyond)}
-        if first is None and (best != 0 or (len(on_failing) and on_failing.mean() > 0.5)):
-            first = probe
-    return first, shown
+        upstream = {up: seen[up] for up in stage.upstream}
+        # a side input read late takes a later request's value, as far as the pipeline is deep
+        shifts = tuple(range(-(expected_latency or 0) - 2, 3)) if stage.roles else (0,)
+        within = {(axis, shift): float(1.0 - _beyond(observed, stage.local(
+            _shifted(roles, stage.roles, shift), upstream, axis), bound).mean())
+            for axis in "xyz" for shift in shifts}
+        declared = (profile.normal_axis, 0)
+        best = max(within, key=lambda key: (round(within[key], 3), key[0] == declared[0],
+                                             key[1] == 0))
+        axis, shift = best if within[best] > within[declared] + ALIGNMENT_FOLLOWS else declared
+        beyond = _beyond(observed, stage.local(_shifted(roles, stage.roles, shift), upstream,
+                                               axis), bound)
+        verdict: dict[str, Any] = {
+            "stage": name, "signals": signals, "probe": probe.name if probe else "output",
+            "beyond its bound": f"{int(beyond.sum())}/{n}",
+            "within bound by request offset": {str(d): within[(profile.normal_axis, d)]
+                                               for d in shifts},
+            "beyond bound per u bin": u_bins(u, beyond)}
+        if shift != 0:
+            verdict.update(offset=shift, roles=list(stage.roles))
+        if axis != profile.normal_axis:
+            verdict["follows normal axis"] = axis
+        if beyond.mean() <= 0.001 and (axis, shift) == declared:
+            verdict["verdict"] = "right"
+        elif beyond.mean() <= 0.05:
+            verdict["verdict"] = "misaligned" if shift else "another axis"
+        else:
+            verdict["verdict"] = "wrong"
+            condition = _condition(beyond, upstream, u)
+            if condition:
+                verdict["fails when"] = condition
+        judged.append(verdict)
+        seen[name] = observed
+    return judged
 
 
-def check_arithmetic(profile: DutProfile, capture, command: str) -> list[Finding]:
+def check_arithmetic(profile: DutProfile, capture, command: str,
+                     latency: int | None = None) -> list[Finding]:
     n_in = len(capture.record["request_cycles"]) if profile.input.kind != "none" else None
     n = len(capture.record["response_cycles"])
     findings = []
@@ -195,23 +242,92 @@ def check_arithmetic(profile: DutProfile, capture, command: str) -> list[Finding
             name: {"expected": hex(int(expected.outputs[name][first]) & 0xFFFFFFFFFFFFFFFF),
                    "seen": hex(int(capture.responses[name][first]) & 0xFFFFFFFFFFFFFFFF)}
             for name in expected.outputs}
-    probe, shown = (localise(profile, capture, expected, failing, u) if profile.probes
-                    else (None, {}))
-    if shown:
-        measured["probes"] = shown
     what = {"bit_exact": "differ from the model",
             "angle": "are beyond the angle bound", "absolute": "are beyond the absolute bound",
             "relative": "are beyond the relative bound"}[bound.kind]
     summary = f"{int(failing.sum())} of {n} responses {what} (max {error.max():.3g})"
-    if probe is not None:
-        summary += f"; first wrong stage: {probe.name}"
+    judged = bisect(profile, capture, expected, n, u, latency) if profile.probes else []
+    if judged:
+        measured["stages"] = judged
+    wrong = [v for v in judged if v["verdict"] != "right"]
+    if wrong:
+        summary += f"; first wrong stage: {wrong[0]['stage']} ({wrong[0]['verdict']})"
     findings.append(Finding(profile.name, "arithmetic", summary, measured, command,
                             first_request=_request(capture.roles, first),
-                            stage=probe.stage if probe else None,
-                            signal=", ".join(probe.signals) if probe else None))
+                            stage=wrong[0]["stage"] if wrong else None,
+                            signal=wrong[0]["signals"] if wrong else None))
+    findings += [stage_finding(profile, verdict, command) for verdict in wrong]
     if profile.check.reference == "sobol_gray" and n >= 1024:
         findings += check_net(profile, capture, command)
     return findings
+
+
+def _condition(beyond: np.ndarray, upstream: dict[str, np.ndarray],
+               u: dict[str, np.ndarray]) -> str | None:
+    """The simplest split of the requests that separates a stage's failures: the sign of one
+    component of an upstream value, or a u role against 0.5; None when no split is stark."""
+    splits = {}
+    for stage, values in upstream.items():
+        for k in range(values.shape[1]):
+            component = f"{stage}[{k}]" if values.shape[1] != 3 else f"{stage}.{'xyz'[k]}"
+            splits[f"{component} > 0"] = values[:, k] > 0
+        if values.shape[1] == 3:
+            length = np.linalg.norm(values, axis=1)
+            for q in np.quantile(length[np.isfinite(length)], (0.25, 0.5, 0.75)):
+                splits[f"|{stage}| < {q:.3g}"] = length < q
+    splits.update({f"{role} >= 0.5": np.asarray(values[:len(beyond)]) >= 0.5
+                   for role, values in u.items()})
+    best, gap = None, 0.5
+    for text, inside in splits.items():
+        if inside.all() or not inside.any():
+            continue
+        rate_in, rate_out = beyond[inside].mean(), beyond[~inside].mean()
+        if abs(rate_in - rate_out) > gap:
+            gap = abs(rate_in - rate_out)
+            best = (f"{text} ({rate_in:.0%} beyond its bound there, {rate_out:.0%} elsewhere)"
+                    if rate_in > rate_out else
+                    f"not {text} ({rate_out:.0%} beyond its bound there, {rate_in:.0%} "
+                    f"elsewhere)")
+    return best
+
+
+def stage_finding(profile: DutProfile, verdict: dict[str, Any], command: str) -> Finding:
+    """A stage that bisection found misaligned, on another axis or wrong, as a defect."""
+    stage, signals = verdict["stage"], verdict["signals"]
+    parts = []
+    if "offset" in verdict:
+        offset = verdict["offset"]
+        roles = ", ".join(verdict["roles"])
+        parts.append(f"it takes request k {'-' if offset > 0 else '+'} {abs(offset)}'s "
+                     f"{roles} for request k: " + (
+                         f"the {roles} reach it {offset} cycle(s) after its valid (a delay "
+                         f"line {offset} too long)" if offset > 0 else
+                         f"it reads {roles} {-offset} cycle(s) after the request's beat, when "
+                         f"the input has moved on (no delay line, or one {-offset} too short)"))
+    if "follows normal axis" in verdict:
+        parts.append(f"it computes with {verdict['follows normal axis']} as the normal (the "
+                     f"profile's normal is {profile.normal_axis})")
+    if verdict["verdict"] == "wrong":
+        parts.append(f"beyond its bound on {verdict['beyond its bound']} requests given its "
+                     f"own inputs" + (f", when {verdict['fails when']}"
+                                      if "fails when" in verdict else ""))
+    kind = "alignment" if "offset" in verdict else "arithmetic"
+    return Finding(profile.name, kind, f"stage {stage} ({signals}): " + "; ".join(parts)
+                   + _u_boundary(verdict["beyond bound per u bin"]), verdict, command,
+                   stage=stage, signal=signals)
+
+
+def _u_boundary(per_bin: dict[str, str]) -> str:
+    """', all of them with u0 >= 0.5' and the like, when failures split at a u boundary."""
+    for role in ("u0", "u1"):
+        rates = []
+        for low, high in U_BINS:
+            failed, total = per_bin.get(f"{role} in [{low}, {high})", "0/0").split("/")
+            rates.append(int(failed) / int(total) if int(total) else 0.0)
+        if rates[2] - rates[0] > 0.5:
+            return (f"; failures split at {role} = 0.5: {rates[0]:.0%} below, "
+                    f"{rates[1]:.0%} in [0.5, 0.51), {rates[2]:.0%} above 0.51")
+    return ""
 
 
 def check_net(profile: DutProfile, capture, command: str) -> list[Finding]:
@@ -270,10 +386,9 @@ def check_latency(profile: DutProfile, capture, command: str) -> tuple[list[Find
     measured = int(values[np.argmax(counts)])
     findings = []
     if len(values) > 1:
-        findings.append(Finding(profile.name, "alignment",
-                                f"latency varies: {dict(zip(values.tolist(), counts.tolist()))}",
-                                {"latencies": dict(zip(values.tolist(), counts.tolist()))},
-                                command))
+        spread = dict(zip(values.tolist(), counts.tolist(), strict=True))
+        findings.append(Finding(profile.name, "alignment", f"latency varies: {spread}",
+                                {"latencies": spread}, command))
     if profile.latency is not None and measured != profile.latency:
         findings.append(Finding(profile.name, "alignment",
                                 f"latency {measured} cycles, the profile declares "

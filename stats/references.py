@@ -63,12 +63,26 @@ class Expected:
 
 
 @dataclass(frozen=True)
+class Stage:
+    """A pipeline stage as a function of the requests' roles and of the values the design's
+    own upstream stages hold (their probes): evaluated on what the stage was given, it tells a
+    stage that computes wrongly from one fed wrongly (bisection). Vectors in the design's axes;
+    normal_axis is the axis the function takes as the normal."""
+
+    name: str
+    roles: tuple[str, ...]
+    upstream: tuple[str, ...]
+    local: Callable[[dict[str, np.ndarray], dict[str, np.ndarray], str], np.ndarray]
+
+
+@dataclass(frozen=True)
 class Reference:
     name: str
     roles: tuple[str, ...]
     draw: Callable[[dict[str, Any], np.random.Generator, int], dict[str, np.ndarray]]
     expect: Callable[[Case], Expected]
     vector_output: bool = False  # the three output fields are one direction (angle bounds)
+    stages: tuple[Stage, ...] = ()  # the pipeline in order; "output" is the last
 
 
 def _u32(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -161,7 +175,9 @@ def caps_stages(u0: np.ndarray, u1: np.ndarray, alpha: np.ndarray, view: np.ndar
     stages = {"stretched_view": to_design(ws, normal_axis),
               "azimuth": np.stack([np.cos(phi), np.sin(phi)], axis=-1),
               "cap_height": z[:, None], "sin2_theta": (1.0 - z * z)[:, None],
-              "half_vector": to_design(h, normal_axis)}
+              "half_vector": to_design(h, normal_axis),
+              "unstretched_half_vector": to_design(h * np.stack(
+                  [alpha, alpha, np.ones_like(alpha)], axis=-1), normal_axis)}
     return to_design(m, normal_axis), np.linalg.norm(h, axis=1), stages
 
 
@@ -203,6 +219,46 @@ def _expect_pipeline(case: Case) -> Expected:
     return expected
 
 
+def _unit(v: np.ndarray) -> np.ndarray:
+    length = np.linalg.norm(v, axis=1, keepdims=True)
+    return v / np.where(length > 0, length, 1.0)
+
+
+def _stretch_design(v: np.ndarray, alpha: np.ndarray, normal_axis: str) -> np.ndarray:
+    """Scale the two tangent components by alpha (the normal's left alone), in design axes."""
+    scale = np.repeat(np.asarray(alpha, dtype=np.float64)[:, None], 3, axis=1)
+    scale[:, "xyz".index(normal_axis)] = 1.0
+    return v * scale
+
+
+def _cap_height(roles, seen, normal_axis):
+    ws_normal = seen["stretched_view"][:, "xyz".index(normal_axis)]
+    return ((1.0 - roles["u1"]) * (1.0 + ws_normal) - ws_normal)[:, None]
+
+
+def _half_vector(roles, seen, normal_axis):
+    s = np.sqrt(np.clip(seen["sin2_theta"][:, 0], 0.0, None))
+    cos_phi, sin_phi = seen["azimuth"][:, 0], seen["azimuth"][:, 1]
+    cap = np.stack([s * cos_phi, s * sin_phi, seen["cap_height"][:, 0]], axis=-1)
+    return to_design(cap, normal_axis) + seen["stretched_view"]
+
+
+CAPS_STAGES = (
+    Stage("stretched_view", ("view", "alpha"), (), lambda roles, seen, axis: _unit(
+        _stretch_design(roles["view"], roles["alpha"], axis))),
+    Stage("azimuth", ("u0",), (), lambda roles, seen, axis: np.stack(
+        [np.cos(2 * np.pi * roles["u0"]), np.sin(2 * np.pi * roles["u0"])], axis=-1)),
+    Stage("cap_height", ("u1",), ("stretched_view",), _cap_height),
+    Stage("sin2_theta", (), ("cap_height",), lambda roles, seen, axis: 1.0
+          - seen["cap_height"] ** 2),
+    Stage("half_vector", (), ("azimuth", "sin2_theta", "cap_height", "stretched_view"),
+          _half_vector),
+    Stage("unstretched_half_vector", ("alpha",), ("half_vector",),
+          lambda roles, seen, axis: _stretch_design(seen["half_vector"], roles["alpha"], axis)),
+    Stage("output", (), ("unstretched_half_vector",),
+          lambda roles, seen, axis: _unit(seen["unstretched_half_vector"])),
+)
+
 REFERENCES = {r.name: r for r in (
     Reference("sobol_gray", (), lambda p, rng, n: {}, _expect_sobol),
     Reference("owen_product_seeds", ("u0", "u1", "pixel_id", "sample_id"),
@@ -214,10 +270,11 @@ REFERENCES = {r.name: r for r in (
     Reference("inv_sqrt", ("x",), _draw_inv_sqrt, _expect_inv_sqrt),
     Reference("normalize", ("v",), _draw_normalize, _expect_normalize),
     Reference("vndf_caps", ("u0", "u1", "view", "alpha"), _draw_vndf, _expect_caps,
+              vector_output=True, stages=CAPS_STAGES),
+    Reference("ggx_vndf_model", ("u0", "u1", "view", "alpha"), _draw_vndf, _expect_model,
               vector_output=True),
-    Reference("ggx_vndf_model", ("u0", "u1", "view", "alpha"), _draw_vndf, _expect_model),
     Reference("paper_pipeline", ("view", "alpha", "pixel_id", "sample_id"), _draw_pipeline,
-              _expect_pipeline, vector_output=True),
+              _expect_pipeline, vector_output=True, stages=CAPS_STAGES),
 )}
 
 

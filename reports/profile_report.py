@@ -1,0 +1,113 @@
+"""The report of profiled designs: <out>/index.html from the findings.json that
+env/profile_run.py wrote, one self-contained page with the verdict first.
+
+    python -m sampler_uvm.reports.profile_report build/paper_rtl
+
+For each profile and simulator: its verdict, its findings per class, each finding with what was
+measured, the stage and signal it localises to, the first failing request and the command that
+reproduces it; the build patches applied to the design and the runs. Then the designs side by
+side: every profile whose outputs answer to the same kind of reference in one table (latency,
+share of isolated requests within the bound, chi-square, findings per class, and the synthesis
+row where the profile names one). It computes nothing: it renders what the runs recorded.
+"""
+
+from __future__ import annotations
+
+import argparse
+import html
+import json
+from pathlib import Path
+from typing import Any
+
+from sampler_uvm.scoreboards.profile_checks import CLASSES
+
+
+def _cell(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    if isinstance(value, dict | list):
+        return html.escape(json.dumps(value))
+    return html.escape("" if value is None else str(value))
+
+
+def _table(headers: list[str], rows: list[list[Any]]) -> str:
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in headers)
+    body = "".join("<tr>" + "".join(f"<td>{_cell(v)}</td>" for v in row) + "</tr>"
+                   for row in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def _counts(verdict: dict) -> dict[str, int]:
+    counts = dict.fromkeys(CLASSES, 0)
+    for finding in verdict["findings"]:
+        counts[finding["defect_class"]] += 1
+    return counts
+
+
+def side_by_side(verdicts: list[dict]) -> list[list[Any]]:
+    """One row per profile and simulator: the figures the reports of both designs share."""
+    rows = []
+    for v in verdicts:
+        figures = v["figures"]
+        chi2 = figures.get("chi-square") or {}
+        counts = _counts(v)
+        rows.append([v["profile"], v["simulator"], v["verdict"], figures.get("latency"),
+                     figures.get("isolated within bound"), chi2.get("p_value"),
+                     *(counts[c] for c in CLASSES)])
+    return rows
+
+
+def render(verdicts: list[dict]) -> str:
+    failing = [v for v in verdicts if v["verdict"] != "PASS"]
+    overall = "FAIL" if failing else "PASS"
+    parts = [f"<h1>Profiled designs: {overall}</h1>",
+             "<p>" + ", ".join(f"{html.escape(v['profile'])} [{v['simulator']}] "
+                               f"<b>{v['verdict']}</b> ({len(v['findings'])} findings)"
+                               for v in verdicts) + "</p>",
+             "<h2>Side by side</h2>",
+             _table(["profile", "simulator", "verdict", "latency", "isolated within bound",
+                     "chi-square p", *CLASSES], side_by_side(verdicts))]
+    for v in verdicts:
+        parts.append(f"<h2>{html.escape(v['profile'])} [{v['simulator']}]: {v['verdict']}</h2>"
+                     f"<p>profile {html.escape(v['file'])}, seed {v['seed']}</p>")
+        if v["patches"]:
+            parts.append("<h3>Build patches applied</h3>" + _table(
+                ["patch", "reason"], [[p["file"], p["reason"]] for p in v["patches"]]))
+        if v["findings"]:
+            parts.append("<h3>Findings</h3>" + _table(
+                ["class", "finding", "stage", "signal", "first request", "minimal request",
+                 "reproduce"],
+                [[f["defect_class"], f["summary"], f["stage"], f["signal"], f["first_request"],
+                  f["minimal_request"], f["command"]] for f in v["findings"]]))
+        parts.append("<h3>Runs</h3>" + _table(
+            ["run", "requests", "responses", "cycles", "folder", "command"],
+            [[r["run"], r["requests"], r["responses"], r["cycles"], r["folder"], r["command"]]
+             for r in v["runs"]]))
+    style = ("body{font-family:sans-serif;max-width:1400px;margin:auto}table{border-collapse:"
+             "collapse;margin:8px 0}td,th{border:1px solid #ccc;padding:3px 6px;font-size:13px;"
+             "vertical-align:top}th{background:#eee}")
+    return (f"<!doctype html><html><head><meta charset='utf-8'><title>Profiled designs: "
+            f"{overall}</title><style>{style}</style></head><body>{''.join(parts)}</body></html>")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m sampler_uvm.reports.profile_report",
+                                     description=__doc__.split("\n\n")[0])
+    parser.add_argument("out", type=Path, help="the folder holding findings.json")
+    args = parser.parse_args(argv)
+    findings = args.out / "findings.json"
+    if not findings.is_file():
+        parser.error(f"{findings} does not exist: run python -m sampler_uvm.env.profile_run "
+                     f"PROFILE... --out {args.out} first")
+    try:
+        verdicts = json.loads(findings.read_text())
+    except json.JSONDecodeError as error:
+        parser.error(f"{findings}: not JSON: {error}")
+    page = args.out / "index.html"
+    page.write_text(render(verdicts))
+    print(f"report: {page}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

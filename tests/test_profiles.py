@@ -1,0 +1,215 @@
+"""DUT profiles: the loader's checks, the references' conventions, this project's blocks through
+the profile bench (no findings, and the findings a planted fault must give), and the paper's
+RTL (../shared/third_party) with the specific defects the framework reports on it, so a change
+in that RTL that fixes or adds one shows up here."""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sampler_uvm.dut import faults, profile, roms
+from sampler_uvm.env import profile_run
+from sampler_uvm.stats import references
+
+BUILD_ROOT = Path("build") / "profiles-tests"
+PAPER = pytest.mark.skipif(
+    not (profile.third_party_root() / "fpga-ggx-sampler").is_dir(),
+    reason=f"no {profile.third_party_root()}/fpga-ggx-sampler beside the clone: the paper's "
+           f"RTL is not on this machine")
+OURS = {path.stem: path for path in profile.profiles("ours")}
+PAPER_FILES = {path.stem: path for path in profile.profiles("paper")}
+SHIM = Path(__file__).with_name("data") / "profiles" / "held_beat_shim.toml"
+
+
+def _findings(verdict, defect_class: str) -> list:
+    return [f for f in verdict.findings if f.defect_class == defect_class]
+
+
+def test_our_profiles_load():
+    for path in OURS.values():
+        loaded = profile.load(path)
+        assert loaded.sources.files and not loaded.sources.third_party, path
+        assert loaded.check.reference in references.REFERENCES, path
+
+
+@PAPER
+def test_paper_profiles_load_with_their_patch_and_roms():
+    loaded = {name: profile.load(path) for name, path in PAPER_FILES.items()}
+    assert set(loaded) == {"axis_sobol", "axis_owen_scrambler", "axis_ggx_vndf",
+                           "fixed_inv_sqrt_newton", "fixed_norm3", "ggx_trig_lut",
+                           "paper_pipeline"}
+    vndf = loaded["axis_ggx_vndf"]
+    assert [p.path.name for p in vndf.sources.patches] == [
+        "axis_ggx_vndf-stray-identifier.patch"]
+    assert {r.name: r.use for r in vndf.sources.roms} == {"ggx_trig_rom.mem": "file",
+                                                          "inv_sqrt_rom.mem": "table"}
+    # the chained core reads the VNDF core's probes under its instance name
+    assert [p.valid for p in loaded["paper_pipeline"].probes][0] == "vndf.u_norm_wi.out_valid"
+
+
+@pytest.mark.parametrize("text, problem", [
+    ("name = 1", "name: expected str"),
+    ('name = "x"\ndescription = "d"\n[sources]\nrepository = "dut/rtl"\nfiles = ["nowhere.v"]',
+     "sources.files:"),
+    ('name = "x"\ndescription = "d"', "sources: missing"),
+    ("name = [", "not TOML"),
+])
+def test_a_bad_profile_names_the_file_and_key(tmp_path: Path, text: str, problem: str):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(profile.ProfileError, match=re.escape(problem)) as raised:
+        profile.load(path)
+    assert str(path) in str(raised.value)
+
+
+def test_an_unknown_number_format_is_named(tmp_path: Path):
+    text = OURS["axis_owen_scrambler"].read_text().replace('format = "u32" }', 'format = "q9"}', 1)
+    path = tmp_path / "unknown_format.toml"
+    path.write_text(text.replace('repository = "dut/rtl"', f'repository = '
+                                 f'"{profile.REPOSITORY / "dut" / "rtl"}"'))
+    with pytest.raises(profile.ProfileError, match=r"input\.fields\[0\]\.format: unknown number "
+                                                   r"format 'q9'"):
+        profile.load(path)
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["--seed", "-1", str(OURS["axis_owen_scrambler"])], "--seed must be >= 0, got -1"),
+    (["no/such/profile.toml"], "no such profile file"),
+    (["--scale", "0", str(OURS["axis_owen_scrambler"])], "--scale must be in (0, 100]"),
+])
+def test_bad_arguments_exit_2_naming_the_problem(arguments, message, capsys):
+    with pytest.raises(SystemExit) as raised:
+        profile_run.main(arguments)
+    assert raised.value.code == 2
+    assert message in capsys.readouterr().err.splitlines()[-1]
+
+
+@pytest.mark.parametrize("normal_axis", ["x", "y", "z"])
+def test_axis_conventions_turn_the_normal_to_z_and_back(normal_axis: str):
+    design = np.eye(3)[["xyz".index(normal_axis)]]
+    assert np.array_equal(references.to_golden(design, normal_axis), [[0.0, 0.0, 1.0]])
+    vectors = np.random.default_rng(1).normal(size=(5, 3))
+    back = references.to_design(references.to_golden(vectors, normal_axis), normal_axis)
+    assert np.array_equal(back, vectors)
+    # a cyclic turn keeps the frame right-handed
+    x, y = references.to_golden(np.eye(3)[:2], normal_axis)
+    assert np.allclose(np.cross(x, y), references.to_golden(np.eye(3)[2:], normal_axis)[0])
+
+
+def test_a_described_rom_is_the_formula_truncated():
+    table = profile.RomTable("inv_sqrt", 256, 0.5, 0.25, 1e-6, 0.9999999, profile.FORMATS["q1.31"])
+    words = [int(w, 16) for w in roms.table_image(table).split()]
+    assert len(words) == 256
+    assert words[255] == int(0.25 / np.sqrt(255.5 / 256) * 2**31)
+    assert words[0] == int(0.9999999 * 2**31)  # saturated: 0.25 / sqrt(1/512) > 1
+    changed = roms.table_image(table).split()
+    changed[200] = "00000000"
+    assert roms.image_differences(roms.table_image(table), "\n".join(changed)) == [200]
+
+
+@pytest.mark.rtl
+def test_our_scrambler_has_no_findings_through_its_profile():
+    verdict = profile_run.judge(profile.load(OURS["axis_owen_scrambler"]), "verilator", 1,
+                                BUILD_ROOT, scale=0.25)
+    assert not verdict.findings, [f.summary for f in verdict.findings]
+    assert verdict.figures["latency"] == 15  # its LATENCY localparam (dut/synthesis.json)
+    assert verdict.figures["isolated within bound"] == 1.0
+
+
+@pytest.mark.rtl
+def test_a_planted_shell_fault_is_found_through_the_profile():
+    """The sequence check fires: this project's scrambler built with its fault sites and the
+    shell's ready_without_credit chosen, which overwrites beats waiting in its output FIFO."""
+    scrambler = profile.load(OURS["axis_owen_scrambler"])
+    faulty = dataclasses.replace(scrambler, sources=dataclasses.replace(
+        scrambler.sources, defines={faults.DEFINE: 1}))
+    verdict = profile_run.judge(faulty, "verilator", 1, BUILD_ROOT, scale=0.25,
+                                only=("latency", "isolated", "backpressure"),
+                                plusargs=tuple(faults.plusargs("ready_without_credit")))
+    lost = _findings(verdict, "backpressure")
+    assert lost and "beats lost" in lost[0].summary, [f.summary for f in verdict.findings]
+    assert not _findings(verdict, "arithmetic")  # one at a time, the scrambler is right
+
+
+@pytest.mark.rtl
+def test_a_response_changed_while_stalled_is_found_through_the_profile():
+    """The held-beat check fires: a test-only shim flips a stalled response's lowest bit."""
+    shim = profile.load(SHIM)
+    verdict = profile_run.judge(shim, "verilator", 1, BUILD_ROOT, scale=0.25,
+                                only=("latency", "isolated", "backpressure"))
+    held = _findings(verdict, "protocol")
+    assert held and held[0].signal == "m_axis_tvalid", [f.summary for f in verdict.findings]
+    assert held[0].measured["count"] > 50
+
+
+@PAPER
+@pytest.mark.rtl
+def test_paper_sobol_dimension_one_table_is_wrong():
+    verdict = profile_run.judge(profile.load(PAPER_FILES["axis_sobol"]), "verilator", 1,
+                                BUILD_ROOT, scale=0.25)
+    arithmetic = _findings(verdict, "arithmetic")[0]
+    # points 1, 2, 3 agree with Joe-Kuo in Gray order; point 4 needs v_2 = 0xA0000000
+    assert arithmetic.first_request == {"request": 3}
+    assert arithmetic.measured["first failing"]["x1"] == {"expected": "0x60000000",
+                                                          "seen": "0x0"}
+    assert arithmetic.measured["first failing"]["x0"]["expected"] == "0x60000000"
+    net = _findings(verdict, "distribution")[0]
+    assert net.measured["first"] == {"m": 3, "a": 0, "block": 0}
+    assert not _findings(verdict, "backpressure")  # it holds a point while the sink stalls
+
+
+@PAPER
+@pytest.mark.rtl
+def test_paper_scrambler_is_exact_but_drops_beats_under_backpressure():
+    verdict = profile_run.judge(profile.load(PAPER_FILES["axis_owen_scrambler"]), "verilator",
+                                1, BUILD_ROOT, scale=0.25)
+    assert not _findings(verdict, "arithmetic")  # Laine-Karras with its product seeds, exactly
+    assert verdict.figures["latency"] == 10
+    assert _findings(verdict, "protocol")[0].signal == "m00_axis_tvalid"
+    lost = _findings(verdict, "backpressure")[0]
+    assert lost.measured["responses"] < lost.measured["requests"] == 250
+
+
+@PAPER
+@pytest.mark.rtl
+def test_paper_inverse_square_root_misses_its_stated_error_and_ships_a_stale_rom():
+    verdict = profile_run.judge(profile.load(PAPER_FILES["fixed_inv_sqrt_newton"]),
+                                "verilator", 1, BUILD_ROOT, scale=0.5)
+    rom = _findings(verdict, "build")[0]
+    assert rom.measured["entries differing"] == 256 and rom.signal == "inv_sqrt_rom.mem"
+    arithmetic = _findings(verdict, "arithmetic")[0]
+    assert arithmetic.measured["bound"]["value"] == 1.5e-5
+    assert 1.5e-5 < arithmetic.measured["max error"] < 1e-3
+
+
+@PAPER
+@pytest.mark.rtl
+def test_paper_vndf_core_localised_stage_by_stage():
+    verdict = profile_run.judge(profile.load(PAPER_FILES["axis_ggx_vndf"]), "verilator", 1,
+                                BUILD_ROOT, scale=0.25, only=("latency", "isolated", "stream"))
+    stages = {(f.stage, f.measured.get("offset"), f.measured.get("follows normal axis")): f
+              for f in verdict.findings if f.stage}
+    assert ("azimuth", 1, None) in stages  # u0 reaches the sin/cos table a cycle late
+    cap = stages[("cap_height", 1, "z")]  # u1 too; and the cap is built about z, not y
+    assert cap.measured["fails when"].startswith("stretched_view.z > 0 (100%")
+    alpha = [f for (stage, offset, _), f in stages.items()
+             if stage == "unstretched_half_vector" and offset is not None and offset < -10]
+    assert alpha and alpha[0].signal == "hell_x, hell_y, hell_z"  # alpha read live, no delay
+
+
+@PAPER
+@pytest.mark.rtl
+def test_paper_integrated_core_fails_above_u0_one_half_in_its_last_stage():
+    verdict = profile_run.judge(profile.load(PAPER_FILES["paper_pipeline"]), "verilator", 1,
+                                BUILD_ROOT, scale=0.5, only=("isolated",))
+    output = [f for f in verdict.findings if f.stage == "output"][0]
+    assert "failures split at u0 = 0.5" in output.summary
+    low, high = (output.measured["beyond bound per u bin"][f"u0 in {b}"]
+                 for b in ("[0.0, 0.5)", "[0.51, 1.0)"))
+    rate = [int(a) / int(b) for a, b in (low.split("/"), high.split("/"))]
+    assert rate[1] > 0.95 and rate[0] < 0.7
