@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import json
 import shlex
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -91,10 +90,17 @@ def _columns(profile: DutProfile, roles: dict[str, np.ndarray]) -> dict[str, np.
     return columns
 
 
+def shown_path(path: Path) -> str:
+    """A path as a command line names it: relative to the working folder when inside it."""
+    try:
+        return str(path.relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
+
+
 def repro_command(profile: DutProfile, spec: RunSpec, simulator: str) -> str:
-    return shlex.join([sys.executable.rsplit("/", 1)[-1], "-m", "sampler_uvm.env.profile_run",
-                       str(profile.path), "--simulator", simulator, "--seed", str(spec.seed),
-                       "--only", spec.kind])
+    return shlex.join(["python", "-m", "sampler_uvm.env.profile_run", shown_path(profile.path),
+                       "--simulator", simulator, "--seed", str(spec.seed), "--only", spec.kind])
 
 
 def simulate(profile: DutProfile, spec: RunSpec, simulator: str, build_root: Path,
@@ -153,7 +159,7 @@ class Verdict:
     runs: list[dict]
 
     def to_json(self) -> dict:
-        return {"profile": self.profile.name, "file": str(self.profile.path),
+        return {"profile": self.profile.name, "file": shown_path(self.profile.path),
                 "simulator": self.simulator, "seed": self.seed,
                 "verdict": "PASS" if not self.findings else "FAIL",
                 "patches": [{"file": p.path.name, "reason": p.reason, "flows": list(p.flows)}

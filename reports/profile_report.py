@@ -19,7 +19,12 @@ import json
 from pathlib import Path
 from typing import Any
 
+from sampler_uvm.dut import toolchain
+from sampler_uvm.dut.profile import load
+from sampler_uvm.dut.synth import PROFILE_TABLE_FILE
 from sampler_uvm.scoreboards.profile_checks import CLASSES
+
+COST_COLUMNS = ("xc7 DSP48E1", "xc7 LUT", "ECP5 MULT18X18D", "ECP5 Fmax MHz (seed 1)")
 
 
 def _cell(value: Any) -> str:
@@ -44,8 +49,21 @@ def _counts(verdict: dict) -> dict[str, int]:
     return counts
 
 
-def side_by_side(verdicts: list[dict]) -> list[list[Any]]:
-    """One row per profile and simulator: the figures the reports of both designs share."""
+def _cost(row: dict | None, profile_file: str) -> list[Any]:
+    """A profile's synthesis figures; none when its row is missing or was made from other
+    sources, patches or parameters than the profile's now."""
+    if row is None:
+        return [f"not synthesised (nox -s synth -- --profiles {profile_file})"] + [""] * 3
+    current = toolchain.profile_build_key(load(profile_file), "synthesis", False)
+    if row["key"] != current:
+        return [f"stale (nox -s synth -- --profiles {profile_file})"] + [""] * 3
+    return [row["xc7"]["DSP48E1"], row["xc7"]["LUT"], row["ecp5"]["MULT18X18D"],
+            row["fmax_mhz"] if row["fmax_mhz"] is not None else "not placed"]
+
+
+def side_by_side(verdicts: list[dict], synthesis: dict[str, dict]) -> list[list[Any]]:
+    """One row per profile and simulator: the figures the reports of both designs share, and
+    the synthesis row of profiles/synthesis.json where the profile has one."""
     rows = []
     for v in verdicts:
         figures = v["figures"]
@@ -53,11 +71,11 @@ def side_by_side(verdicts: list[dict]) -> list[list[Any]]:
         counts = _counts(v)
         rows.append([v["profile"], v["simulator"], v["verdict"], figures.get("latency"),
                      figures.get("isolated within bound"), chi2.get("p_value"),
-                     *(counts[c] for c in CLASSES)])
+                     *(counts[c] for c in CLASSES), *_cost(synthesis.get(v["profile"]), v["file"])])
     return rows
 
 
-def render(verdicts: list[dict]) -> str:
+def render(verdicts: list[dict], synthesis: dict[str, dict]) -> str:
     failing = [v for v in verdicts if v["verdict"] != "PASS"]
     overall = "FAIL" if failing else "PASS"
     parts = [f"<h1>Profiled designs: {overall}</h1>",
@@ -66,7 +84,8 @@ def render(verdicts: list[dict]) -> str:
                                for v in verdicts) + "</p>",
              "<h2>Side by side</h2>",
              _table(["profile", "simulator", "verdict", "latency", "isolated within bound",
-                     "chi-square p", *CLASSES], side_by_side(verdicts))]
+                     "chi-square p", *CLASSES, *COST_COLUMNS],
+                    side_by_side(verdicts, synthesis))]
     for v in verdicts:
         parts.append(f"<h2>{html.escape(v['profile'])} [{v['simulator']}]: {v['verdict']}</h2>"
                      f"<p>profile {html.escape(v['file'])}, seed {v['seed']}</p>")
@@ -104,7 +123,9 @@ def main(argv: list[str] | None = None) -> int:
     except json.JSONDecodeError as error:
         parser.error(f"{findings}: not JSON: {error}")
     page = args.out / "index.html"
-    page.write_text(render(verdicts))
+    synthesis = (json.loads(PROFILE_TABLE_FILE.read_text()) if PROFILE_TABLE_FILE.is_file()
+                 else {})
+    page.write_text(render(verdicts, synthesis))
     print(f"report: {page}")
     return 0
 
