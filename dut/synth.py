@@ -667,6 +667,8 @@ def main() -> int:
                         help="only the 18 x 18 multiplier probes, speed 6 and 8")
     parser.add_argument("--profiles", nargs="+", type=Path, metavar="TOML",
                         help="profiled designs instead of the blocks (profiles/synthesis.json)")
+    parser.add_argument("--no-place", action="store_true",
+                        help="with --profiles: resources only, no nextpnr")
     args = parser.parse_args()
     if args.profiles:
         try:
@@ -675,7 +677,8 @@ def main() -> int:
             parser.error(str(error))
         for design in designs:
             print(f"{design.name} ...", flush=True)
-            placed = synthesise_profile(design, args.out, timeout_s=args.timeout)
+            placed = synthesise_profile(design, args.out, place=not args.no_place,
+                                        timeout_s=args.timeout)
             profile_rows = load_table(PROFILE_TABLE_FILE) if PROFILE_TABLE_FILE.exists() else {}
             profile_rows[design.name] = placed
             PROFILE_TABLE_FILE.write_text(json.dumps(profile_rows, indent=1, sort_keys=True)

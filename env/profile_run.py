@@ -38,13 +38,13 @@ class RunSpec:
     gap: float = 0.0  # chance of no request in a cycle
     spacing: int = 0  # > 0: exactly this many idle cycles after each request (isolated)
     stall: float = 0.0  # chance the sink refuses a cycle
-    vary: tuple[str, ...] | None = None  # side inputs changing per request; None: every one
+    hold: tuple[str, ...] = ()  # roles held at request 0's value (fields or side inputs)
     probes: bool = False
 
     @property
     def name(self) -> str:
-        varying = "" if self.vary is None else "-vary-" + ("+".join(self.vary) or "none")
-        return f"{self.kind}{varying}-seed{self.seed}"
+        held = "-hold-" + "+".join(self.hold) if self.hold else ""
+        return f"{self.kind}{held}-seed{self.seed}"
 
 
 @dataclass
@@ -60,16 +60,16 @@ class Capture:
 
 
 def stimulus(profile: DutProfile, spec: RunSpec) -> dict[str, np.ndarray]:
-    """The roles of every request of a run: drawn by the reference, then the side inputs not
-    varied held at request 0's value, and isolated requests spread by idle cycles."""
+    """The roles of every request of a run: drawn by the reference, then the roles the run
+    holds, and the side inputs sampled once per run, at request 0's value."""
     reference = references.REFERENCES[profile.check.reference]
     rng = np.random.default_rng([spec.seed, len(spec.kind)])
     roles = references.draw(reference, profile.check.parameters, profile.normal_axis, rng,
                             spec.requests)
-    for side in profile.side_inputs:
-        held = side.sampled == "constant" or (spec.vary is not None and side.name not in spec.vary)
-        if side.name in roles and held:
-            roles[side.name] = np.repeat(roles[side.name][:1], len(roles[side.name]), axis=0)
+    constant = {side.name for side in profile.side_inputs if side.sampled == "constant"}
+    for role in set(spec.hold) | constant:
+        if role in roles:
+            roles[role] = np.repeat(roles[role][:1], len(roles[role]), axis=0)
     return roles
 
 
@@ -217,6 +217,7 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
         failing = int(arithmetic[0].measured["failing"].split("/")[0]) if arithmetic else 0
         isolated_pass = 1.0 - failing / max(total, 1)
         figures["isolated within bound"] = isolated_pass
+        figures.update(checks.error_figures(profile, capture))
     figures["latency"] = latency
     if "stream" in only and not free_running and profile.side_inputs:
         # back to back: a stage whose delay line is off by a cycle takes another request's value
@@ -225,16 +226,20 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
     if "alignment" in only:
         for side in profile.side_inputs:
             if side.sampled == "with_beat" and side.name in reference.roles:
-                capture = run(RunSpec("alignment", size(600), seed, vary=(side.name,)))
+                others = tuple(s.name for s in profile.side_inputs if s is not side)
+                capture = run(RunSpec("alignment", size(600), seed, hold=others))
                 findings += checks.check_alignment(profile, capture, side.name,
                                                    min(latency or 0, 64), capture.command)
     for kind, gap, stall in (("gaps", 0.5, 0.0), ("backpressure", 0.0, 0.5)):
         if kind in only and (kind == "gaps" and not free_running
                              or kind == "backpressure" and profile.output.has_ready):
-            capture = run(RunSpec(kind, size(1000), seed, gap=gap, stall=stall, vary=()))
+            capture = run(RunSpec(kind, size(1000), seed, gap=gap, stall=stall,
+                                  hold=tuple(s.name for s in profile.side_inputs)))
             findings += checks.check_sequence(profile, capture, isolated_pass, capture.command)
     if "distribution" in only and reference.vector_output:
-        capture = run(RunSpec("distribution", size(DISTRIBUTION_SAMPLES), seed, vary=()))
+        # one view and roughness, however the design takes them
+        capture = run(RunSpec("distribution", size(DISTRIBUTION_SAMPLES), seed,
+                              hold=("view", "alpha")))
         found, figures["chi-square"] = checks.check_distribution(profile, capture,
                                                                  capture.command)
         findings += found

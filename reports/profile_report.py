@@ -70,7 +70,8 @@ def side_by_side(verdicts: list[dict], synthesis: dict[str, dict]) -> list[list[
         chi2 = figures.get("chi-square") or {}
         counts = _counts(v)
         rows.append([v["profile"], v["simulator"], v["verdict"], figures.get("latency"),
-                     figures.get("isolated within bound"), chi2.get("p_value"),
+                     figures.get("isolated within bound"), figures.get("error median"),
+                     figures.get("error p99"), chi2.get("p_value"),
                      *(counts[c] for c in CLASSES), *_cost(synthesis.get(v["profile"]), v["file"])])
     return rows
 
@@ -84,7 +85,7 @@ def render(verdicts: list[dict], synthesis: dict[str, dict]) -> str:
                                for v in verdicts) + "</p>",
              "<h2>Side by side</h2>",
              _table(["profile", "simulator", "verdict", "latency", "isolated within bound",
-                     "chi-square p", *CLASSES, *COST_COLUMNS],
+                     "error median", "error p99", "chi-square p", *CLASSES, *COST_COLUMNS],
                     side_by_side(verdicts, synthesis))]
     for v in verdicts:
         parts.append(f"<h2>{html.escape(v['profile'])} [{v['simulator']}]: {v['verdict']}</h2>"

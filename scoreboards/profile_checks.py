@@ -330,6 +330,18 @@ def _u_boundary(per_bin: dict[str, str]) -> str:
     return ""
 
 
+def error_figures(profile: DutProfile, capture) -> dict[str, float]:
+    """The run's error in the bound's units (radians for an angle bound): median, p99, max."""
+    n = len(capture.record["response_cycles"])
+    if profile.input.kind != "none":
+        n = min(n, len(capture.record["request_cycles"]))
+    if n == 0 or profile.check.bound.kind == "bit_exact":
+        return {}
+    error, _ = errors(profile, expected_of(profile, capture.roles, n), capture.responses, n)
+    return {"error median": float(np.median(error)),
+            "error p99": float(np.quantile(error, 0.99)), "error max": float(error.max())}
+
+
 def check_net(profile: DutProfile, capture, command: str) -> list[Finding]:
     """The first 2^m points of a Sobol stream after its point 0 are not an aligned block, so the
     exact (0,m,2)-net test runs on the model's point 0 and the design's next 2^m - 1."""
