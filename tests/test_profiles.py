@@ -6,6 +6,7 @@ in that RTL that fixes or adds one shows up here."""
 from __future__ import annotations
 
 import dataclasses
+import os
 import re
 from pathlib import Path
 
@@ -16,7 +17,7 @@ from sampler_uvm.dut import faults, profile, roms
 from sampler_uvm.env import profile_run
 from sampler_uvm.stats import references
 
-BUILD_ROOT = Path("build") / "profiles-tests"
+BUILD_ROOT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "profiles"
 PAPER = pytest.mark.skipif(
     not (profile.third_party_root() / "fpga-ggx-sampler").is_dir(),
     reason=f"no {profile.third_party_root()}/fpga-ggx-sampler beside the clone: the paper's "
@@ -44,8 +45,10 @@ def test_paper_profiles_load_with_their_patch_and_roms():
                            "fixed_inv_sqrt_newton", "fixed_norm3", "ggx_trig_lut",
                            "paper_pipeline"}
     vndf = loaded["axis_ggx_vndf"]
-    assert [p.path.name for p in vndf.sources.patches] == [
+    assert [p.path.name for p in vndf.sources.patches if "simulation" in p.flows] == [
         "axis_ggx_vndf-stray-identifier.patch"]
+    assert [p.path.name for p in vndf.sources.patches if p.flows == ("synthesis",)] == [
+        "ggx_trig_lut-plusargs-message.patch", "fixed_inv_sqrt_newton-plusargs-message.patch"]
     assert {r.name: r.use for r in vndf.sources.roms} == {"ggx_trig_rom.mem": "file",
                                                           "inv_sqrt_rom.mem": "table"}
     # the chained core reads the VNDF core's probes under its instance name
@@ -112,10 +115,17 @@ def test_a_described_rom_is_the_formula_truncated():
     assert roms.image_differences(roms.table_image(table), "\n".join(changed)) == [200]
 
 
+def _with_fault_sites(design: profile.DutProfile) -> profile.DutProfile:
+    """The design built with its fault sites (dut/faults.py), none chosen unless a plusarg
+    says: the same RTL, one build for the clean run and the planted fault."""
+    return dataclasses.replace(design, sources=dataclasses.replace(
+        design.sources, defines={faults.DEFINE: 1}))
+
+
 @pytest.mark.rtl
 def test_our_scrambler_has_no_findings_through_its_profile():
-    verdict = profile_run.judge(profile.load(OURS["axis_owen_scrambler"]), "verilator", 1,
-                                BUILD_ROOT, scale=0.25)
+    verdict = profile_run.judge(_with_fault_sites(profile.load(OURS["axis_owen_scrambler"])),
+                                "verilator", 1, BUILD_ROOT, scale=0.25)
     assert not verdict.findings, [f.summary for f in verdict.findings]
     assert verdict.figures["latency"] == 15  # its LATENCY localparam (dut/synthesis.json)
     assert verdict.figures["isolated within bound"] == 1.0
@@ -125,9 +135,7 @@ def test_our_scrambler_has_no_findings_through_its_profile():
 def test_a_planted_shell_fault_is_found_through_the_profile():
     """The sequence check fires: this project's scrambler built with its fault sites and the
     shell's ready_without_credit chosen, which overwrites beats waiting in its output FIFO."""
-    scrambler = profile.load(OURS["axis_owen_scrambler"])
-    faulty = dataclasses.replace(scrambler, sources=dataclasses.replace(
-        scrambler.sources, defines={faults.DEFINE: 1}))
+    faulty = _with_fault_sites(profile.load(OURS["axis_owen_scrambler"]))
     verdict = profile_run.judge(faulty, "verilator", 1, BUILD_ROOT, scale=0.25,
                                 only=("latency", "isolated", "backpressure"),
                                 plusargs=tuple(faults.plusargs("ready_without_credit")))
