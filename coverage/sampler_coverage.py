@@ -8,7 +8,6 @@ from __future__ import annotations
 from collections import Counter
 from pathlib import Path
 
-import cocotb
 import numpy as np
 from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
 from pyuvm import ConfigDB, uvm_component, uvm_subscriber
@@ -135,7 +134,7 @@ class SamplerCoverage(uvm_component):
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
         self.requests = BeatLog(self.config.port_level.request)
-        self.latency = int(cocotb.top.LATENCY.value)
+        self.latency = ConfigDB().get(self, "", "bus").localparams["latency"]  # from its profile
         self.sampled = 0
         self.previous_cycle = None
         self.held_since = -2  # last cycle a request waited on s_axis_tready

@@ -202,6 +202,7 @@ class PortLevel:
     response: Port
     u_given: bool  # u0, u1 come in the request (block) or from the Sobol stage (top)
     ids: tuple[str, ...] = field(default=())  # request fields the response echoes
+    profile: str = ""  # the profile file of its DUT, under profiles/ (its pins, localparams)
 
     def u(self, columns: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         """(u0, u1) as u32 of these requests: given, or the model's scrambled Sobol point."""
@@ -235,7 +236,7 @@ TOP = PortLevel(
     response=Port((*HALF_VECTOR, Field("sample_index", "tuser", 0, 32),
                    Field("pixel_id", "tuser", 32, 32), Field("error", "tuser", ERROR_LSB, 1),
                    LAST), {"tdata": 128, "tuser": 65, "tlast": 1}),
-    u_given=False, ids=("sample_index", "pixel_id"))
+    u_given=False, ids=("sample_index", "pixel_id"), profile="ours/axis_vndf_sampler.toml")
 
 GGX_BLOCK = PortLevel(
     "block", "axis_ggx_vndf",
@@ -244,7 +245,7 @@ GGX_BLOCK = PortLevel(
     response=Port((*HALF_VECTOR, Field("tag", "tuser", 0, 64),
                    Field("error", "tuser", ERROR_LSB, 1), LAST),
                   {"tdata": 128, "tuser": 65, "tlast": 1}),
-    u_given=True, ids=("tag",))
+    u_given=True, ids=("tag",), profile="ours/axis_ggx_vndf.toml")
 
 LEVELS = {level.name: level for level in (TOP, GGX_BLOCK)}
 

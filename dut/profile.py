@@ -222,6 +222,8 @@ class DutProfile:
     check: Check
     probes: tuple[Probe, ...] = field(default=())
     synthesis: Synthesis = field(default_factory=Synthesis)
+    # localparams the environment reads by role: latency, fifo_depth (the shell's cycle model)
+    localparams: dict[str, str] = field(default_factory=dict)
 
     @property
     def side_pins(self) -> tuple[str, ...]:
@@ -431,6 +433,7 @@ def load(path: Path | str) -> DutProfile:
                     dict(check.get("parameters", dict, {})), _bound(check.table("bound")),
                     _bound(check.table("local_bound")) if "local_bound" in check.data else None),
         probes=tuple(probes),
+        localparams={str(k): str(v) for k, v in top.table("localparams", False).data.items()},
         synthesis=Synthesis(**{family: {str(k): int(v) for k, v in values.items()}
                                for family, values in top.table("synthesis", False).data.items()
                                if family in ("xc7", "ecp5")}))

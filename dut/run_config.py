@@ -7,6 +7,7 @@ for every component. It sits at the bottom layer because every component reads i
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import zlib
@@ -16,6 +17,7 @@ import numpy as np
 
 from sampler_uvm.dut.model import SamplerConfig
 from sampler_uvm.dut.ports import LEVELS, PortLevel
+from sampler_uvm.dut.profile import PROFILE_DIR, DutProfile, load
 
 ENV_VARIABLE = "SAMPLER_ENV_CONFIG"
 SOURCE_PROFILES = ("none", "random", "bursts", "long_idles")
@@ -23,6 +25,11 @@ SINK_PROFILES = ("always", "random", "periodic", "long_stalls", "stall_when_full
 # checkers a run may leave unconnected, so that a fault proof reaches the one it is about when
 # another would fire first on the same fault
 CHECKERS = ("protocol", "handshake", "scoreboard", "accuracy", "latency")
+
+
+@functools.cache
+def _profile(name: str) -> DutProfile:
+    return load(PROFILE_DIR / name)
 
 
 @dataclass(frozen=True)
@@ -66,6 +73,11 @@ class EnvConfig:
     @property
     def port_level(self) -> PortLevel:
         return LEVELS[self.level]
+
+    @property
+    def profile(self) -> DutProfile:
+        """The profile of the level's DUT (profiles/ours/): its pins and localparams."""
+        return _profile(self.port_level.profile)
 
     def rng(self, stream: str) -> np.random.Generator:
         """The run's random stream of one user (a sequence, the source's gaps, the sink's

@@ -29,6 +29,7 @@ from pyuvm import (
 
 from sampler_uvm.dut.ports import Beat, HandshakeSample, Port, ResetEvent
 from sampler_uvm.dut.run_config import EnvConfig, Profile
+from sampler_uvm.env.bus import ProfileBus, StreamBus
 
 CLOCK_PERIOD_NS = 10
 RESET_CYCLES = 3
@@ -47,11 +48,16 @@ def _value(handle) -> int | None:
     return int(value) if value.is_resolvable else None
 
 
+def dut_bus(component) -> ProfileBus:
+    """The DUT's pins, bound once by the environment (SamplerEnv) and shared through ConfigDB."""
+    return ConfigDB().get(component, "", "bus")
+
+
 class CycleScheduler(uvm_component):
     """Owns the clock, the reset and the one per-cycle loop (see the module docstring)."""
 
     def build_phase(self):
-        self.dut = cocotb.top
+        self.bus = dut_bus(self)
         self.drive_ap = uvm_analysis_port("drive_ap", self)
         self.sample_ap = uvm_analysis_port("sample_ap", self)
         self.in_reset = True
@@ -62,13 +68,14 @@ class CycleScheduler(uvm_component):
         self._reset_left = cycles
 
     async def run_phase(self):
-        cocotb.start_soon(Clock(self.dut.clk, CLOCK_PERIOD_NS, unit="ns").start())
-        dut = self.dut
+        bus = self.bus
+        for clock in bus.clocks:
+            cocotb.start_soon(Clock(clock, CLOCK_PERIOD_NS, unit="ns").start())
         cycle = 0
         while True:
-            await FallingEdge(dut.clk)
+            await FallingEdge(bus.clock)
             self.in_reset = self._reset_left > 0
-            dut.rst.value = int(self.in_reset)
+            bus.drive_reset(self.in_reset)
             self._reset_left -= int(self.in_reset)
             tick = Tick(cycle, self.in_reset)
             self.drive_ap.write(tick)
@@ -85,12 +92,11 @@ class HandshakeMonitor(uvm_monitor):
     first cycle of reset)."""
 
     def build_phase(self):
-        dut = cocotb.top
+        bus = dut_bus(self)
         self.ap = uvm_analysis_port("ap", self)
         self.reset_ap = uvm_analysis_port("reset_ap", self)
         self.tick_export = AnalysisImp("tick_export", self, self.write_tick)
-        self.handles = (dut.s_axis_tvalid, dut.s_axis_tready, dut.m_axis_tvalid,
-                        dut.m_axis_tready)
+        self.handles = (bus.input.valid, bus.input.ready, bus.output.valid, bus.output.ready)
         self.in_flight = 0
         self.was_in_reset = True  # the run starts in reset, which is no event
         self.reset = None  # (start cycle, beats dropped, sink stalled so far) of this reset
@@ -160,9 +166,9 @@ def pauses(profile: Profile, rng, clock: Callable[[], int],
 
 
 class AxisSourceDriver(uvm_driver):
-    """Drives s_axis_* with the sequencer's items one at a time, pausing as the source profile
-    says; holds each beat (tvalid high, payload still) until its handshake and only then calls
-    item_done. It pulls items with try_next_item at the falling edge (no coroutine of its own:
+    """Drives the DUT's input with the sequencer's items one at a time, pausing as the source
+    profile says; holds each beat (tvalid high, payload still) until its handshake and only then
+    calls item_done. It pulls items with try_next_item at the falling edge (no coroutine of its own:
     the sequence's next item is queued in the same time step as the handshake that finished the
     last one). tvalid stays low while rst is high (AXI4-Stream); a beat offered when a reset
     rises is dropped with the requests in flight (item_done all the same). A run with
@@ -171,7 +177,9 @@ class AxisSourceDriver(uvm_driver):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.dut = cocotb.top
+        port = dut_bus(self).input
+        self.valid = port.valid
+        self.payload = tuple(port.bus(name) for name in ("tdata", "tuser", "tlast"))
         self.cycle = 0
         self.gaps = pauses(self.config.source, self.config.rng("source gaps"),
                            lambda: self.cycle)
@@ -191,7 +199,6 @@ class AxisSourceDriver(uvm_driver):
         self.seq_item_port.item_done()
 
     def drive(self, tick: Tick) -> None:
-        dut = self.dut
         self.cycle = tick.cycle
         if tick.in_reset and not self.config.source_valid_in_reset:
             if self.offering:
@@ -200,14 +207,12 @@ class AxisSourceDriver(uvm_driver):
             if self.item is None:
                 self.item = self.seq_item_port.try_next_item()[1]
             if self.item is not None and not next(self.gaps):
-                data, user, last = self.item.words
-                dut.s_axis_tdata.value = data
-                dut.s_axis_tuser.value = user
-                dut.s_axis_tlast.value = last
+                for handle, word in zip(self.payload, self.item.words, strict=True):
+                    handle.value = word
                 self.offering = True
         valid = int(self.offering)
         if valid != self.valid_written:  # writes cost as much as reads: only changes
-            dut.s_axis_tvalid.value = valid
+            self.valid.value = valid
             self.valid_written = valid
 
     def write_handshake(self, sample: HandshakeSample) -> None:
@@ -216,15 +221,16 @@ class AxisSourceDriver(uvm_driver):
 
 
 class AxisSinkDriver(uvm_driver):
-    """Drives m_axis_tready from the sink profile. stall_when_full stalls while the pipeline
+    """Drives the output's tready from the sink profile. stall_when_full stalls while the pipeline
     holds LATENCY beats: the sink learns the occupancy from the handshake samples, as a
     reactive agent does."""
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
         self.rng = self.config.rng("sink stalls")
-        self.dut = cocotb.top
-        self.latency = int(self.dut.LATENCY.value)
+        bus = dut_bus(self)
+        self.ready = bus.output.ready
+        self.latency = bus.localparams["latency"]
         self.drive_export = AnalysisImp("drive_export", self, self.drive)
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
         self.cycle = 0
@@ -263,25 +269,25 @@ class AxisSinkDriver(uvm_driver):
             self.last_stall = tick.cycle
         ready = int(not stall)
         if ready != self.ready_written:  # writes cost as much as reads: only changes
-            self.dut.m_axis_tready.value = ready
+            self.ready.value = ready
             self.ready_written = ready
 
 
 class AxisMonitor(uvm_monitor):
-    """Publishes every accepted beat of one port (prefix s_axis or m_axis), decoded by its port
-    description, with its cycle."""
+    """Publishes every accepted beat of one port (the DUT's input or output), decoded by its
+    port description, with its cycle."""
 
-    def __init__(self, name, parent, prefix: str, port: Port):
+    def __init__(self, name, parent, side: str, port: Port):
         super().__init__(name, parent)
-        self.prefix = prefix
+        self.side = side  # "input" or "output"
         self.port = port
 
     def build_phase(self):
         self.ap = uvm_analysis_port("ap", self)
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
-        dut = cocotb.top
-        self.handles = {bus: getattr(dut, f"{self.prefix}_{bus}") for bus in self.port.widths}
-        self.taken = "request_taken" if self.prefix == "s_axis" else "response_taken"
+        stream: StreamBus = getattr(dut_bus(self), self.side)
+        self.handles = {bus: stream.bus(bus) for bus in self.port.widths}
+        self.taken = "request_taken" if self.side == "input" else "response_taken"
         self.count = 0
 
     def write_handshake(self, sample: HandshakeSample) -> None:
@@ -298,9 +304,9 @@ class AxisProtocolChecker(uvm_component):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        dut = cocotb.top
-        self.handshake = (dut.m_axis_tvalid, dut.m_axis_tready)
-        self.payload = (dut.m_axis_tdata, dut.m_axis_tuser, dut.m_axis_tlast)
+        output = dut_bus(self).output
+        self.handshake = (output.valid, output.ready)
+        self.payload = tuple(output.bus(name) for name in ("tdata", "tuser", "tlast"))
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
         self.reset_export = AnalysisImp("reset_export", self, self.write_reset)
         self.held = None  # (data, user, last, cycle) of a beat waiting for tready
@@ -309,7 +315,8 @@ class AxisProtocolChecker(uvm_component):
         self.dropped_by_reset = 0
 
     def fail(self, cycle: int, what: str) -> None:
-        raise AssertionError(f"AXI-Stream protocol violation on m_axis at cycle {cycle}: {what}"
+        raise AssertionError(f"AXI-Stream protocol violation on the output at cycle {cycle}: "
+                             f"{what}"
                              f"; reproduce: {self.config.repro}")
 
     def write_reset(self, event: ResetEvent) -> None:

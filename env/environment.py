@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import random
 from dataclasses import replace
-from typing import Any
 
 import cocotb
 import pyuvm
@@ -29,6 +28,7 @@ from sampler_uvm.env.axis import (
     CycleScheduler,
     HandshakeMonitor,
 )
+from sampler_uvm.env.bus import ProfileBus
 from sampler_uvm.env.coverage_closure import CoverageDrivenSequence
 from sampler_uvm.scoreboards.handshake import HandshakeChecker, HangChecker
 from sampler_uvm.scoreboards.scoreboard import AccuracyChecker, InOrderScoreboard, LatencyChecker
@@ -38,15 +38,17 @@ from sampler_uvm.sequences import library
 class SamplerEnv(uvm_env):
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.dut: Any = cocotb.top
+        # the DUT's pins and localparams, bound once from its profile for every component
+        self.bus = ProfileBus(cocotb.top, self.config.profile)
+        ConfigDB().set(None, "*", "bus", self.bus)
         level = self.config.port_level
         self.scheduler = CycleScheduler("scheduler", self)
         self.handshake_monitor = HandshakeMonitor("handshake_monitor", self)
         self.sequencer = uvm_sequencer("sequencer", self)
         self.source = AxisSourceDriver("source", self)
-        self.request_monitor = AxisMonitor("request_monitor", self, "s_axis", level.request)
+        self.request_monitor = AxisMonitor("request_monitor", self, "input", level.request)
         self.sink = AxisSinkDriver("sink", self)
-        self.response_monitor = AxisMonitor("response_monitor", self, "m_axis", level.response)
+        self.response_monitor = AxisMonitor("response_monitor", self, "output", level.response)
         self.protocol = AxisProtocolChecker("protocol", self)
         self.handshake = HandshakeChecker("handshake", self)
         self.hang = HangChecker("hang", self)
@@ -87,7 +89,7 @@ class SamplerEnv(uvm_env):
         """Wait until the source has nothing left and every accepted request is answered (or
         dropped by a reset); the hang checker fails the run if that never comes."""
         while not (self.source.idle and self.handshake_monitor.in_flight == 0):
-            await ClockCycles(self.dut.clk, 16)
+            await ClockCycles(self.bus.clock, 16)
 
 
 class BaseTest(uvm_test):
@@ -157,9 +159,9 @@ class BackpressureTest(BaseTest):
             await library.RandomSequence(kind, share, level, first_tag=index * share).start(
                 self.env.sequencer)
             await self.env.drained()
-        depth = int(cocotb.top.FIFO_DEPTH.value)
+        depth = self.env.bus.localparams["fifo_depth"]
         self.env.sink.use_profile(replace(self.config.sink, kind="always"))
-        self.env.sink.hold(False, 2 * depth + int(cocotb.top.LATENCY.value))
+        self.env.sink.hold(False, 2 * depth + self.env.bus.localparams["latency"])
         await library.RandomSequence("credits_spent", 2 * depth + share, level,
                                      first_tag=len(kinds) * share).start(self.env.sequencer)
         await self.env.drained()
@@ -203,7 +205,8 @@ class ResetDuringTrafficTest(BaseTest):
         level, half = self.config.port_level, max(self.config.count // 2, 1)
         sequence = library.RandomSequence("before_reset", half, level)
         before = cocotb.start_soon(sequence.start(self.env.sequencer))
-        await ClockCycles(cocotb.top.clk, 2 * int(cocotb.top.LATENCY.value) + 20)
+        bus = self.env.bus
+        await ClockCycles(bus.clock, 2 * bus.localparams["latency"] + 20)
         self.env.scheduler.request_reset()
         await before
         await self.env.drained()
@@ -222,8 +225,8 @@ class ResetStimulusTest(BaseTest):
     response of a request from before the reset appears."""
 
     async def run_sequences(self):
-        env, level, clk = self.env, self.config.port_level, cocotb.top.clk
-        latency = int(cocotb.top.LATENCY.value)
+        env, level, clk = self.env, self.config.port_level, self.env.bus.clock
+        latency = self.env.bus.localparams["latency"]
         rng = self.config.rng("reset moments")
         share = max(self.config.count // (4 * len(RESET_SITUATIONS)), 2 * latency)
         sent = 0

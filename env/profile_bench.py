@@ -24,52 +24,17 @@ import numpy as np
 from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
 
-from sampler_uvm.dut.profile import DutProfile, StreamPort, load
+from sampler_uvm.dut.profile import load
+from sampler_uvm.env.bus import ProfileBus
 
 RUN_VARIABLE = "SAMPLER_PROFILE_RUN"
 CLOCK_PERIOD_NS = 10
 RESET_CYCLES = 4
 
 
-def _handle(dut, path: str):
-    handle = dut
-    for part in path.split("."):
-        handle = getattr(handle, part)
-    return handle
-
-
 def _read(handle) -> int | None:
     value = handle.value
     return int(value) if value.is_resolvable else None
-
-
-class StreamBus:
-    """The handles of one stream port: tvalid, tready, and one per logical bus of its fields."""
-
-    def __init__(self, dut, port: StreamPort) -> None:
-        signals = port.signals
-        self.kind = port.kind  # an input of kind none has pins the design never reads
-        self.valid = _handle(dut, signals["tvalid"]) if "tvalid" in signals else None
-        self.ready = _handle(dut, signals["tready"]) if port.has_ready else None
-        self.buses = {bus: _handle(dut, signals.get(bus, bus)) for bus in port.port.widths}
-        # an input's tlast, tstrb and tkeep at their idle values: no packets, every byte valid
-        self.constants = [(_handle(dut, signals[name]), value) for name, value in (
-            ("tlast", 0), ("tstrb", -1), ("tkeep", -1)) if name in signals]
-
-
-class ProfileBus:
-    """Every pin a profile names, bound once."""
-
-    def __init__(self, dut, profile: DutProfile) -> None:
-        self.clocks = [_handle(dut, pin) for pin in profile.clock.pins]
-        self.resets = [_handle(dut, pin) for pin in profile.reset.pins]
-        self.reset_active = 0 if profile.reset.active_low else 1
-        self.input = StreamBus(dut, profile.input)
-        self.output = StreamBus(dut, profile.output)
-        self.side = {side.name: [_handle(dut, pin) for pin in side.pins]
-                     for side in profile.side_inputs}
-        self.probes = [(_handle(dut, probe.valid), [_handle(dut, s) for s in probe.signals])
-                       for probe in profile.probes]
 
 
 def _mask(handle) -> int:
@@ -112,13 +77,11 @@ async def profile_run(dut):
     if bus.output.ready is not None:
         bus.output.ready.value = 0
     _drive_side(bus, side, 0)
-    for reset in bus.resets:
-        reset.value = bus.reset_active
+    bus.drive_reset(True)
     for _ in range(RESET_CYCLES):
-        await RisingEdge(bus.clocks[0])
-    await FallingEdge(bus.clocks[0])
-    for reset in bus.resets:
-        reset.value = 1 - bus.reset_active
+        await RisingEdge(bus.clock)
+    await FallingEdge(bus.clock)
+    bus.drive_reset(False)
 
     record = {"request_cycles": [], "response_cycles": [], "responses": {b: [] for b in
               bus.output.buses}, "held_beat_broken": [], "unknown_responses": 0,
@@ -171,7 +134,7 @@ async def profile_run(dut):
                 if _read(valid) == 1:
                     record["probe_cycles"][k].append(cycle)
                     record["probes"][k].append([_read(h) for h in handles])
-        await FallingEdge(bus.clocks[0])
+        await FallingEdge(bus.clock)
         cycle += 1
         if requests and fed == requests and presented is None and idle > settings.drain:
             break

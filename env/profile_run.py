@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import shlex
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -371,13 +372,19 @@ def _arguments(argv: list[str] | None):
 def main(argv: list[str] | None = None) -> int:
     args, loaded = _arguments(argv)
     verdicts = []
+    errors = []
     for profile in loaded:
         simulators = (profile.sources.simulators if args.simulator == "all"
                       else (args.simulator,))
         for simulator in simulators:
-            verdict = judge(profile, simulator, args.seed, args.out, args.scale,
-                            tuple(args.only), progress=lambda line: print(line, flush=True),
-                            shrinking=args.shrink)
+            try:
+                verdict = judge(profile, simulator, args.seed, args.out, args.scale,
+                                tuple(args.only), progress=lambda line: print(line, flush=True),
+                                shrinking=args.shrink)
+            except RuntimeError as error:  # a build or a bench that cannot run: the others go on
+                errors.append(f"{profile.name} [{simulator}]: {error}")
+                print(f"{profile.name} [{simulator}]: ERROR {error}", flush=True)
+                continue
             verdicts.append(verdict)
             print(f"{profile.name} [{simulator}]: "
                   f"{'PASS' if not verdict.findings else 'FAIL'}, "
@@ -389,6 +396,10 @@ def main(argv: list[str] | None = None) -> int:
                     print(f"    minimal request: {finding.minimal_request}")
     path = write_verdicts(verdicts, args.out)
     print(f"findings: {path}")
+    for error in errors:
+        print(f"could not run: {error}", file=sys.stderr)
+    if errors:
+        return 3  # beside 1 (findings): a run that was not made is no verdict
     return 0 if all(not v.findings for v in verdicts) else 1
 
 

@@ -8,7 +8,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import cocotb
 from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 
 from sampler_uvm.dut.handshake_model import HandshakeTracker
@@ -26,8 +25,8 @@ class HandshakeChecker(uvm_component):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.tracker = HandshakeTracker(int(cocotb.top.LATENCY.value),
-                                        int(cocotb.top.FIFO_DEPTH.value))
+        localparams = ConfigDB().get(self, "", "bus").localparams  # the DUT's, from its profile
+        self.tracker = HandshakeTracker(localparams["latency"], localparams["fifo_depth"])
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
         self.first_request = None
         self.last_response = None

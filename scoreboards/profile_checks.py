@@ -63,7 +63,8 @@ def case_of(profile: DutProfile, roles: dict[str, np.ndarray], index: np.ndarray
             formats[role] = profile.input.formats[f"{role}_x"]
     full = {role: (np.repeat(values, len(index), axis=0) if len(values) == 1 and len(index) > 1
                    else values) for role, values in roles.items()}
-    return Case(full, formats, profile.check.parameters, profile.normal_axis, index)
+    return Case(full, formats, profile.check.parameters, profile.normal_axis, index,
+                profile.parameters)
 
 
 def expected_of(profile: DutProfile, roles: dict[str, np.ndarray], n: int) -> Expected:

@@ -12,7 +12,6 @@ from __future__ import annotations
 from collections import deque
 from pathlib import Path
 
-import cocotb
 import numpy as np
 from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 
@@ -229,7 +228,7 @@ class LatencyChecker(uvm_component):
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
-        self.latency = int(cocotb.top.LATENCY.value)
+        self.latency = ConfigDB().get(self, "", "bus").localparams["latency"]  # from its profile
         self.request_cycles: deque = deque()
         self.latencies: list[int] = []
         self.first_request = None

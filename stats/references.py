@@ -46,6 +46,12 @@ class Case:
     parameters: dict[str, Any]
     normal_axis: str
     index: np.ndarray  # each response's request number (a free-running source: its beat number)
+    design_parameters: dict[str, int] = field(default_factory=dict)  # the profile's [parameters]
+
+    def config(self) -> model.SamplerConfig:
+        """The model's configuration of the design's parameters (LUT_BITS -> lut_bits, ...)."""
+        return model.SamplerConfig(**{k.lower(): v for k, v in self.design_parameters.items()
+                                      if k.lower() in model.SamplerConfig.__dataclass_fields__})
 
     def real(self, role: str) -> np.ndarray:
         return self.formats[role].to_real(self.roles[role])
@@ -194,11 +200,22 @@ def _expect_caps(case: Case) -> Expected:
 
 
 def _expect_model(case: Case) -> Expected:
-    config = model.SamplerConfig(**{k.lower(): v for k, v in case.parameters.items()
-                                    if k.isupper()})
     m = np.asarray(model.ggx_vndf(case.raw("u0"), case.raw("u1"), case.raw("alpha"),
-                                  to_golden(case.raw("view"), case.normal_axis), config))
+                                  to_golden(case.raw("view"), case.normal_axis), case.config()))
     m = to_design(m, case.normal_axis)
+    return Expected({f"m_{axis}": m[:, k].astype(np.int64) for k, axis in enumerate("xyz")})
+
+
+def _draw_sampler(parameters: dict[str, Any], rng: np.random.Generator, n: int):
+    roles = _draw_vndf(parameters, rng, n)
+    del roles["u0"], roles["u1"]
+    return {**roles, "sample_index": _u32(rng, n), "pixel_id": _u32(rng, n)}
+
+
+def _expect_sampler(case: Case) -> Expected:
+    m, _ = model.sample(case.raw("sample_index"), case.raw("pixel_id"), case.raw("alpha"),
+                        to_golden(case.raw("view"), case.normal_axis), case.config())
+    m = to_design(np.asarray(m), case.normal_axis)
     return Expected({f"m_{axis}": m[:, k].astype(np.int64) for k, axis in enumerate("xyz")})
 
 
@@ -273,6 +290,8 @@ REFERENCES = {r.name: r for r in (
               vector_output=True, stages=CAPS_STAGES),
     Reference("ggx_vndf_model", ("u0", "u1", "view", "alpha"), _draw_vndf, _expect_model,
               vector_output=True),
+    Reference("sampler_model", ("sample_index", "pixel_id", "view", "alpha"), _draw_sampler,
+              _expect_sampler, vector_output=True),
     Reference("paper_pipeline", ("view", "alpha", "pixel_id", "sample_id"), _draw_pipeline,
               _expect_pipeline, vector_output=True, stages=CAPS_STAGES),
 )}

@@ -1,0 +1,60 @@
+"""A DUT's pins bound once from its profile (dut/profile.py), as cocotbext-axi's from_prefix
+binds a bus: the profile bench and the UVM-lite environment read and drive only these handles,
+so neither names a pin, a polarity or a parameter of one particular design."""
+
+from __future__ import annotations
+
+from sampler_uvm.dut.profile import DutProfile, StreamPort
+
+
+def handle(dut, path: str):
+    """A signal by its hierarchical path from the top ("u_norm.out_x")."""
+    found = dut
+    for part in path.split("."):
+        found = getattr(found, part)
+    return found
+
+
+class StreamBus:
+    """The handles of one stream port: tvalid, tready, and one per logical bus (tdata, tuser,
+    tlast, or a kernel's data pins)."""
+
+    def __init__(self, dut, port: StreamPort) -> None:
+        signals = port.signals
+        self.kind = port.kind  # an input of kind none has pins the design never reads
+        self.valid = handle(dut, signals["tvalid"]) if "tvalid" in signals else None
+        self.ready = handle(dut, signals["tready"]) if port.has_ready else None
+        self.buses = {bus: handle(dut, signals.get(bus, bus)) for bus in port.port.widths}
+        # an input's tlast, tstrb and tkeep at their idle values: no packets, every byte valid
+        self.constants = [(handle(dut, signals[name]), value) for name, value in (
+            ("tlast", 0), ("tstrb", -1), ("tkeep", -1)) if name in signals]
+        self.signals = {name: handle(dut, pin) for name, pin in signals.items()}
+
+    def bus(self, name: str):
+        """The handle of a logical bus or signal (tdata, tuser, tlast, ...)."""
+        return self.buses[name] if name in self.buses else self.signals[name]
+
+
+class ProfileBus:
+    """Every pin a profile names, bound once, and the design's declared localparams."""
+
+    def __init__(self, dut, profile: DutProfile) -> None:
+        self.clocks = [handle(dut, pin) for pin in profile.clock.pins]
+        self.resets = [handle(dut, pin) for pin in profile.reset.pins]
+        self.reset_active = 0 if profile.reset.active_low else 1
+        self.input = StreamBus(dut, profile.input)
+        self.output = StreamBus(dut, profile.output)
+        self.side = {side.name: [handle(dut, pin) for pin in side.pins]
+                     for side in profile.side_inputs}
+        self.probes = [(handle(dut, probe.valid), [handle(dut, s) for s in probe.signals])
+                       for probe in profile.probes]
+        self.localparams = {role: int(handle(dut, name).value)
+                            for role, name in profile.localparams.items()}
+
+    @property
+    def clock(self):
+        return self.clocks[0]
+
+    def drive_reset(self, active: bool) -> None:
+        for reset in self.resets:
+            reset.value = self.reset_active if active else 1 - self.reset_active
