@@ -381,9 +381,9 @@ def main(argv: list[str] | None = None) -> int:
                 verdict = judge(profile, simulator, args.seed, args.out, args.scale,
                                 tuple(args.only), progress=lambda line: print(line, flush=True),
                                 shrinking=args.shrink)
-            except RuntimeError as error:  # a build or a bench that cannot run: the others go on
-                errors.append(f"{profile.name} [{simulator}]: {error}")
-                print(f"{profile.name} [{simulator}]: ERROR {error}", flush=True)
+            except RuntimeError as failure:  # a build or bench that cannot run: the others go on
+                errors.append(f"{profile.name} [{simulator}]: {failure}")
+                print(f"{profile.name} [{simulator}]: ERROR {failure}", flush=True)
                 continue
             verdicts.append(verdict)
             print(f"{profile.name} [{simulator}]: "
@@ -396,8 +396,8 @@ def main(argv: list[str] | None = None) -> int:
                     print(f"    minimal request: {finding.minimal_request}")
     path = write_verdicts(verdicts, args.out)
     print(f"findings: {path}")
-    for error in errors:
-        print(f"could not run: {error}", file=sys.stderr)
+    for line in errors:
+        print(f"could not run: {line}", file=sys.stderr)
     if errors:
         return 3  # beside 1 (findings): a run that was not made is no verdict
     return 0 if all(not v.findings for v in verdicts) else 1
