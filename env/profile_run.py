@@ -260,6 +260,33 @@ def distinct(findings: list) -> list:
     return out
 
 
+def one_request(profile: DutProfile, roles: dict[str, np.ndarray], simulator: str,
+                build_root: Path, seed: int, latency: int) -> tuple[bool, dict]:
+    """(fails, what came) of one isolated request: its response against the check's bound."""
+    from sampler_uvm.scoreboards import profile_checks as checks
+
+    capture = simulate(profile, RunSpec("request", 1, seed, spacing=latency + 4), simulator,
+                       build_root, roles=roles)
+    if not capture.record["response_cycles"]:
+        return True, {"response": None}
+    expected = checks.expected_of(profile, roles, 1)
+    error, limit = checks.errors(profile, expected, capture.responses, 1)
+    seen = {name: int(capture.responses[name][0]) if profile.check.bound.kind == "bit_exact"
+            else float(profile.output.formats[name].to_real(capture.responses[name][0]))
+            for name in profile.output.port.names}
+    wanted = {name: np.asarray(values[0]).tolist() for name, values in expected.outputs.items()}
+    return bool(error[0] > limit[0]), {"expected": wanted, "seen": seen,
+                                       "error": float(error[0]), "limit": float(limit[0])}
+
+
+def request_command(profile: DutProfile, simulator: str, seed: int, request: dict) -> str:
+    """The command that runs one request alone and prints its check."""
+    values = [f"{role}={','.join(map(str, np.atleast_1d(value)))}"
+              for role, value in request.items()]
+    return shlex.join(["python", "-m", "sampler_uvm.env.profile_run", shown_path(profile.path),
+                       "--simulator", simulator, "--seed", str(seed), "--request", *values])
+
+
 SHRINK_BUDGET_S = 90.0  # simulations per finding stop here; the simplest failure so far is kept
 
 
@@ -274,8 +301,6 @@ def shrink(profile: DutProfile, finding, simulator: str, build_root: Path, seed:
     from hypothesis import HealthCheck, Phase, find, settings
     from hypothesis import strategies as st
     from hypothesis.errors import NoSuchExample
-
-    from sampler_uvm.scoreboards import profile_checks as checks
 
     first = finding.first_request
     drawn = stimulus(profile, RunSpec("isolated", 1000, seed))
@@ -296,15 +321,8 @@ def shrink(profile: DutProfile, finding, simulator: str, build_root: Path, seed:
         if time.monotonic() - started > SHRINK_BUDGET_S:
             raise Spent
         roles = {**fixed, **{role: np.array([value]) for role, value in candidate.items()}}
-        spec = RunSpec("shrink", 1, seed, spacing=latency + 4)
-        capture = simulate(profile, spec, simulator, build_root, roles=roles)
+        failed, _ = one_request(profile, roles, simulator, build_root, seed, latency)
         runs[0] += 1
-        if not capture.record["response_cycles"]:
-            failed = True
-        else:
-            expected = checks.expected_of(profile, roles, 1)
-            error, limit = checks.errors(profile, expected, capture.responses, 1)
-            failed = bool(error[0] > limit[0])
         if failed and (not simplest or sorted(candidate.values()) < sorted(
                 simplest[-1].values())):
             simplest.append(dict(candidate))
@@ -323,8 +341,9 @@ def shrink(profile: DutProfile, finding, simulator: str, build_root: Path, seed:
              f"{time.monotonic() - started:.0f} s")
     if not simplest:
         return None
-    return {**{role: np.asarray(v).tolist()[0] for role, v in fixed.items()}, **simplest[-1],
-            "simulations": runs[0]}
+    request = {**{role: np.asarray(v).tolist()[0] for role, v in fixed.items()}, **simplest[-1]}
+    return {**request, "simulations": runs[0],
+            "command": request_command(profile, simulator, seed, request)}
 
 
 def write_verdicts(verdicts: list[Verdict], out: Path) -> Path:
@@ -349,6 +368,9 @@ def _arguments(argv: list[str] | None):
     parser.add_argument("--scale", type=float, default=1.0, help="request counts times this")
     parser.add_argument("--only", nargs="+", choices=RUN_KINDS, default=list(RUN_KINDS))
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
+    parser.add_argument("--request", nargs="+", metavar="ROLE=VALUE",
+                        help="run one isolated request (a vector role as x,y,z) and print its "
+                             "check; roles not given take the run's first drawn request's")
     parser.add_argument("--shrink", action="store_true",
                         help="shrink each arithmetic failure to a minimal request (hypothesis)")
     args = parser.parse_args(argv)
@@ -366,11 +388,46 @@ def _arguments(argv: list[str] | None):
                          f"{profile.check.reference!r}; known: {tuple(references.REFERENCES)}")
     if args.simulator in ("icarus", "all") and not toolchain.icarus_available():
         parser.error(toolchain.ICARUS_INSTALL_HINT)
+    args.roles = {}
+    for item in args.request or []:
+        role, _, value = item.partition("=")
+        try:
+            args.roles[role] = np.array([[int(v, 0) for v in value.split(",")]]
+                                        if "," in value else [int(value, 0)])
+        except ValueError:
+            parser.error(f"--request {item}: expected ROLE=INTEGER or ROLE=X,Y,Z")
+    if args.roles and (len(loaded) != 1 or args.simulator == "all"):
+        parser.error("--request runs one profile on one simulator")
     return args, loaded
+
+
+def _run_request(args, profile: DutProfile) -> int:
+    roles = {role: values[:1] for role, values in
+             stimulus(profile, RunSpec("isolated", 1, args.seed)).items()}
+    unknown = sorted(set(args.roles) - set(roles))
+    if unknown:
+        print(f"--request: {profile.name} has no role {', '.join(unknown)}; its roles: "
+              f"{', '.join(roles)}", file=sys.stderr)
+        return 2
+    roles.update(args.roles)
+    latency = profile.latency
+    if latency is None:
+        from sampler_uvm.scoreboards import profile_checks as checks
+
+        capture = simulate(profile, RunSpec("latency", 8, args.seed,
+                                            spacing=LATENCY_PROBE_SPACING), args.simulator,
+                           args.out)
+        latency = checks.check_latency(profile, capture, capture.command)[1] or 0
+    failed, outcome = one_request(profile, roles, args.simulator, args.out, args.seed, latency)
+    print(json.dumps({"request": {r: v.tolist()[0] for r, v in roles.items()}, **outcome,
+                      "verdict": "FAIL" if failed else "PASS"}, indent=1))
+    return 1 if failed else 0
 
 
 def main(argv: list[str] | None = None) -> int:
     args, loaded = _arguments(argv)
+    if args.roles:
+        return _run_request(args, loaded[0])
     verdicts = []
     errors = []
     for profile in loaded:
