@@ -221,3 +221,17 @@ def test_paper_integrated_core_fails_above_u0_one_half_in_its_last_stage():
                  for b in ("[0.0, 0.5)", "[0.51, 1.0)"))
     rate = [int(a) / int(b) for a, b in (low.split("/"), high.split("/"))]
     assert rate[1] > 0.95 and rate[0] < 0.7
+
+
+@PAPER
+@pytest.mark.rtl
+def test_one_request_repeats_alone(capsys):
+    """--request runs one isolated request: the smallest x the shrinker finds fails the stated
+    1.5e-5, x = 0.5 meets it, an unknown role is exit 2."""
+    design = str(PAPER_FILES["fixed_inv_sqrt_newton"])
+    out = ["--out", str(BUILD_ROOT)]
+    assert profile_run.main([design, "--request", "x=141173464", *out]) == 1
+    assert '"verdict": "FAIL"' in capsys.readouterr().out
+    assert profile_run.main([design, "--request", f"x={1 << 30}", *out]) == 0
+    assert profile_run.main([design, "--request", "y=3", *out]) == 2
+    assert "has no role y" in capsys.readouterr().err
