@@ -41,6 +41,7 @@ class RunSpec:
     stall: float = 0.0  # chance the sink refuses a cycle
     hold: tuple[str, ...] = ()  # roles held at request 0's value (fields or side inputs)
     probes: bool = False
+    corners: bool = True  # the reference's corner requests first (False: a statistical run)
 
     @property
     def name(self) -> str:
@@ -65,8 +66,8 @@ def stimulus(profile: DutProfile, spec: RunSpec) -> dict[str, np.ndarray]:
     holds, and the side inputs sampled once per run, at request 0's value."""
     reference = references.REFERENCES[profile.check.reference]
     rng = np.random.default_rng([spec.seed, len(spec.kind)])
-    roles = references.draw(reference, profile.check.parameters, profile.normal_axis, rng,
-                            spec.requests)
+    roles = references.draw(reference, {**profile.check.parameters, "corners": spec.corners},
+                            profile.normal_axis, rng, spec.requests)
     constant = {side.name for side in profile.side_inputs if side.sampled == "constant"}
     for role in set(spec.hold) | constant:
         if role in roles:
@@ -219,6 +220,7 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
         isolated_pass = 1.0 - failing / max(total, 1)
         figures["isolated within bound"] = isolated_pass
         figures.update(checks.error_figures(profile, capture))
+        figures["u boundary coverage"] = u_boundary_coverage(profile, capture)
     figures["latency"] = latency
     if "stream" in only and not free_running and profile.side_inputs:
         # back to back: a stage whose delay line is off by a cycle takes another request's value
@@ -240,11 +242,40 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
     if "distribution" in only and reference.vector_output:
         # one view and roughness, however the design takes them
         capture = run(RunSpec("distribution", size(DISTRIBUTION_SAMPLES), seed,
-                              hold=("view", "alpha")))
+                              hold=("view", "alpha"), corners=False))
         found, figures["chi-square"] = checks.check_distribution(profile, capture,
                                                                  capture.command)
         findings += found
     return Verdict(profile, simulator, seed, distinct(findings), figures, runs)
+
+
+def u_boundary_coverage(profile: DutProfile, capture: Capture) -> dict[str, dict[str, str]]:
+    """Each u role's hits of the environment's u boundary bins (coverage/sampler_coverage.py:
+    below 2^-20, either side of 1/2, [0.5, 0.51), [0.51, 0.52), the last 2^-20) in a run, with
+    how many of them failed the check: 'hits (failed)'; a bin never hit reads '0'."""
+    from sampler_uvm.coverage.sampler_coverage import U_BOUNDARY, u_labels
+    from sampler_uvm.scoreboards import profile_checks as checks
+
+    n = len(capture.record["response_cycles"])
+    if profile.input.kind != "none":
+        n = min(n, len(capture.record["request_cycles"]))
+    if n == 0:
+        return {}
+    expected = checks.expected_of(profile, capture.roles, n)
+    error, limit = checks.errors(profile, expected, capture.responses, n)
+    failed = error > limit
+    u = {role: np.asarray(capture.roles[role][:n], dtype=np.int64) for role in ("u0", "u1")
+         if role in capture.roles}
+    u = u or {role: (values[:n] * 2.0**32).astype(np.int64)
+              for role, values in expected.derived.items()}
+    coverage = {}
+    for role, values in u.items():
+        _, labels = u_labels(values)
+        hits = {label: [i for i, seen in enumerate(labels) if seen == label]
+                for label, _, _ in U_BOUNDARY}
+        coverage[role] = {label: f"{len(rows)} ({int(failed[rows].sum())} failed)" if rows
+                          else "0" for label, rows in hits.items()}
+    return coverage
 
 
 def distinct(findings: list) -> list:

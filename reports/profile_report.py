@@ -99,6 +99,12 @@ def render(verdicts: list[dict], synthesis: dict[str, dict]) -> str:
                  "reproduce"],
                 [[f["defect_class"], f["summary"], f["stage"], f["signal"], f["first_request"],
                   f["minimal_request"], f["command"]] for f in v["findings"]]))
+        coverage = v["figures"].get("u boundary coverage") or {}
+        if coverage:
+            labels = list(next(iter(coverage.values())))
+            parts.append("<h3>u boundary bins of the isolated run: hits (failed)</h3>" + _table(
+                ["u", *labels], [[role, *(bins[label] for label in labels)]
+                                 for role, bins in coverage.items()]))
         parts.append("<h3>Runs</h3>" + _table(
             ["run", "requests", "responses", "cycles", "folder", "command"],
             [[r["run"], r["requests"], r["responses"], r["cycles"], r["folder"], r["command"]]

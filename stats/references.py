@@ -91,8 +91,24 @@ class Reference:
     stages: tuple[Stage, ...] = ()  # the pipeline in order; "output" is the last
 
 
+# u values at the edges a fixed-point cap mapping meets: 0, either side of 1/2 and of 0.51 (the
+# paper's integrated core fails above it), the last codes below 1
+U_CORNERS = (0, 1, (1 << 31) - (1 << 22), (1 << 31) - 1, 1 << 31, int(0.505 * 2**32),
+             int(0.51 * 2**32), int(0.515 * 2**32), (1 << 32) - (1 << 12), (1 << 32) - 1)
+
+
 def _u32(rng: np.random.Generator, n: int) -> np.ndarray:
     return rng.integers(0, 1 << 32, size=n, dtype=np.int64)
+
+
+def _u_with_corners(rng: np.random.Generator, n: int, slow: bool) -> np.ndarray:
+    """Uniform u32 but for the first len(U_CORNERS)^2 requests, where u0 (slow False) and u1
+    (slow True) walk the cross of the corners: u1 stays on each corner while u0 visits all."""
+    u = _u32(rng, n)
+    corners = np.asarray(U_CORNERS, dtype=np.int64)
+    k = min(n, len(corners) ** 2)
+    u[:k] = (np.repeat(corners, len(corners)) if slow else np.resize(corners, k))[:k]
+    return u
 
 
 def _views(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -110,8 +126,11 @@ def _alpha(parameters: dict[str, Any], rng: np.random.Generator, n: int) -> np.n
 
 def _draw_vndf(parameters: dict[str, Any], rng: np.random.Generator, n: int):
     """u0, u1 raw Q0.32; view Q1.31 in the golden's axes (draw turns it); alpha Q1.31."""
-    return {"u0": _u32(rng, n), "u1": _u32(rng, n), "view": Q31.from_real(_views(rng, n)),
-            "alpha": _alpha(parameters, rng, n)}
+    if not parameters.get("corners", True):  # a statistical run: every u uniform
+        return {"u0": _u32(rng, n), "u1": _u32(rng, n), "view": Q31.from_real(_views(rng, n)),
+                "alpha": _alpha(parameters, rng, n)}
+    return {"u0": _u_with_corners(rng, n, False), "u1": _u_with_corners(rng, n, True),
+            "view": Q31.from_real(_views(rng, n)), "alpha": _alpha(parameters, rng, n)}
 
 
 def _product_seeds(case: Case, pixel: np.ndarray, sample: np.ndarray) -> list[np.ndarray]:
