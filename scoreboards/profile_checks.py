@@ -208,7 +208,8 @@ def bisect(profile: DutProfile, capture, expected: Expected, n: int,
             verdict["verdict"] = "wrong"
             condition = _condition(beyond, upstream, u)
             if condition:
-                verdict["fails when"] = condition
+                verdict["fails when"], verdict["beyond there"], verdict["beyond elsewhere"] = (
+                    condition)
         judged.append(verdict)
         seen[name] = observed
     return judged
@@ -264,9 +265,10 @@ def check_arithmetic(profile: DutProfile, capture, command: str,
 
 
 def _condition(beyond: np.ndarray, upstream: dict[str, np.ndarray],
-               u: dict[str, np.ndarray]) -> str | None:
+               u: dict[str, np.ndarray]) -> tuple[str, float, float] | None:
     """The simplest split of the requests that separates a stage's failures: the sign of one
-    component of an upstream value, or a u role against 0.5; None when no split is stark."""
+    component of an upstream value, a length quartile or a u role against 0.5, with the share
+    beyond the bound inside the split and outside; None when no split is stark."""
     splits = {}
     for stage, values in upstream.items():
         for k in range(values.shape[1]):
@@ -282,13 +284,11 @@ def _condition(beyond: np.ndarray, upstream: dict[str, np.ndarray],
     for text, inside in splits.items():
         if inside.all() or not inside.any():
             continue
-        rate_in, rate_out = beyond[inside].mean(), beyond[~inside].mean()
+        rate_in, rate_out = float(beyond[inside].mean()), float(beyond[~inside].mean())
         if abs(rate_in - rate_out) > gap:
             gap = abs(rate_in - rate_out)
-            best = (f"{text} ({rate_in:.0%} beyond its bound there, {rate_out:.0%} elsewhere)"
-                    if rate_in > rate_out else
-                    f"not {text} ({rate_out:.0%} beyond its bound there, {rate_in:.0%} "
-                    f"elsewhere)")
+            best = (text, rate_in, rate_out) if rate_in > rate_out else (f"not {text}",
+                                                                         rate_out, rate_in)
     return best
 
 
@@ -310,7 +310,9 @@ def stage_finding(profile: DutProfile, verdict: dict[str, Any], command: str) ->
                      f"profile's normal is {profile.normal_axis})")
     if verdict["verdict"] == "wrong":
         parts.append(f"beyond its bound on {verdict['beyond its bound']} requests given its "
-                     f"own inputs" + (f", when {verdict['fails when']}"
+                     f"own inputs" + (f", when {verdict['fails when']} "
+                                      f"({verdict['beyond there']:.0%} beyond its bound there, "
+                                      f"{verdict['beyond elsewhere']:.0%} elsewhere)"
                                       if "fails when" in verdict else ""))
     kind = "alignment" if "offset" in verdict else "arithmetic"
     return Finding(profile.name, kind, f"stage {stage} ({signals}): " + "; ".join(parts)

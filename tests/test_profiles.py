@@ -204,7 +204,9 @@ def test_paper_vndf_core_localised_stage_by_stage():
               for f in verdict.findings if f.stage}
     assert ("azimuth", 1, None) in stages  # u0 reaches the sin/cos table a cycle late
     cap = stages[("cap_height", 1, "z")]  # u1 too; and the cap is built about z, not y
-    assert cap.measured["fails when"].startswith("stretched_view.z > 0 (100%")
+    # 1 + ws_z overflows Q1.31 for a positive z: most of those requests fail, none of the rest
+    assert cap.measured["fails when"] == "stretched_view.z > 0"
+    assert cap.measured["beyond there"] > 0.85 and cap.measured["beyond elsewhere"] < 0.02
     alpha = [f for (stage, offset, _), f in stages.items()
              if stage == "unstretched_half_vector" and offset is not None and offset < -10]
     assert alpha and alpha[0].signal == "hell_x, hell_y, hell_z"  # alpha read live, no delay
