@@ -51,6 +51,9 @@ class Settings:
         self.max_cycles = int(run.get("max_cycles", 200_000))
         self.drain = int(run.get("drain", 400))
         self.probes = bool(run.get("probes", False))
+        # a reset in the middle of traffic: from this cycle (-1: none), this many cycles
+        self.reset_at = int(run.get("reset_at", -1))
+        self.reset_cycles = int(run.get("reset_cycles", RESET_CYCLES))
         self.rng = np.random.default_rng(self.seed)
 
 
@@ -83,9 +86,13 @@ async def profile_run(dut):
     await FallingEdge(bus.clock)
     bus.drive_reset(False)
 
-    record = {"request_cycles": [], "response_cycles": [], "responses": {b: [] for b in
-              bus.output.buses}, "held_beat_broken": [], "unknown_responses": 0,
+    record = {"request_cycles": [], "request_indices": [], "response_cycles": [],
+              "responses": {b: [] for b in bus.output.buses}, "held_beat_broken": [],
+              "unknown_responses": 0, "dropped_by_reset": [],
               "probes": [[] for _ in bus.probes], "probe_cycles": [[] for _ in bus.probes]}
+    reset_end = settings.reset_at + settings.reset_cycles
+    if settings.reset_at >= 0:
+        record["reset_window"] = [settings.reset_at, reset_end]
     presented = None  # the request on the bus, not yet taken
     fed = 0
     hold_off = 0
@@ -93,7 +100,18 @@ async def profile_run(dut):
     stalled_beat = None  # (valid, words) of a response the sink did not take
     cycle = 0
     while cycle < settings.max_cycles:
-        if bus.input.kind != "none":
+        in_reset = 0 <= settings.reset_at <= cycle < reset_end
+        if cycle == settings.reset_at:  # nothing transfers in reset: the request offered goes
+            bus.drive_reset(True)
+            if presented is not None:
+                record["dropped_by_reset"].append(presented)
+                presented = None
+            stalled_beat = None
+        elif cycle == reset_end and settings.reset_at >= 0:
+            bus.drive_reset(False)
+        if bus.input.kind != "none" and in_reset:
+            bus.input.valid.value = 0
+        elif bus.input.kind != "none":
             hold_off -= int(hold_off > 0)
             if (presented is None and fed < requests and not hold_off
                     and settings.rng.random() >= settings.gap):
@@ -107,10 +125,15 @@ async def profile_run(dut):
         if bus.output.ready is not None:
             bus.output.ready.value = int(ready)
         await ReadOnly()
+        if in_reset:
+            await FallingEdge(bus.clock)
+            cycle += 1
+            continue
         taken = presented is not None and (bus.input.ready is None
                                            or _read(bus.input.ready) == 1)
         if taken:
             record["request_cycles"].append(cycle)
+            record["request_indices"].append(presented)
             presented = None
             hold_off = settings.spacing + 1
         out_valid = _read(bus.output.valid)

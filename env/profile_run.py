@@ -42,6 +42,7 @@ class RunSpec:
     hold: tuple[str, ...] = ()  # roles held at request 0's value (fields or side inputs)
     probes: bool = False
     corners: bool = True  # the reference's corner requests first (False: a statistical run)
+    reset_at: int = -1  # a reset in the middle of traffic from this cycle (-1: none)
 
     @property
     def name(self) -> str:
@@ -121,6 +122,7 @@ def simulate(profile: DutProfile, spec: RunSpec, simulator: str, build_root: Pat
     run = {"profile": str(profile.path), "stimulus": str(run_dir / "stimulus.npz"),
            "capture": str(run_dir / "capture.json"), "seed": spec.seed, "gap": spec.gap,
            "spacing": spec.spacing, "stall": spec.stall, "probes": spec.probes,
+           "reset_at": spec.reset_at,
            "responses": spec.requests if profile.input.kind == "none" else 0,
            "max_cycles": 40 * spec.requests * max(1, spec.spacing) + 20_000}
     (run_dir / "run.json").write_text(json.dumps(run, indent=1))
@@ -142,7 +144,7 @@ def simulate(profile: DutProfile, spec: RunSpec, simulator: str, build_root: Pat
     return Capture(spec, run_dir, roles, record, responses, command)
 
 
-RUN_KINDS = ("latency", "isolated", "stream", "alignment", "gaps", "backpressure",
+RUN_KINDS = ("latency", "isolated", "stream", "alignment", "gaps", "backpressure", "reset",
              "distribution")
 LATENCY_PROBE_SPACING = 1000  # idle cycles around each latency request: longer than any LATENCY
 DISTRIBUTION_SAMPLES = 1 << 14
@@ -239,6 +241,16 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
             capture = run(RunSpec(kind, size(1000), seed, gap=gap, stall=stall,
                                   hold=tuple(s.name for s in profile.side_inputs)))
             findings += checks.check_sequence(profile, capture, isolated_pass, capture.command)
+    if "reset" in only:
+        # back-to-back requests, reset while the pipeline is full and (where the design holds
+        # its beats: a design that drops them has its finding already) the sink stalls
+        holds = profile.output.has_ready and not any(
+            f.defect_class in ("backpressure", "protocol") for f in findings)
+        requests = size(600)
+        capture = run(RunSpec("reset", requests, seed, stall=0.25 if holds else 0.0,
+                              hold=tuple(s.name for s in profile.side_inputs),
+                              reset_at=requests // 2))  # half the requests taken, more to come
+        findings += checks.check_reset(profile, capture, isolated_pass, capture.command)
     if "distribution" in only and reference.vector_output:
         # one view and roughness, however the design takes them
         capture = run(RunSpec("distribution", size(DISTRIBUTION_SAMPLES), seed,
@@ -264,11 +276,11 @@ def u_boundary_coverage(profile: DutProfile, capture: Capture) -> dict[str, dict
     expected = checks.expected_of(profile, capture.roles, n)
     error, limit = checks.errors(profile, expected, capture.responses, n)
     failed = error > limit
-    u = {role: np.asarray(capture.roles[role][:n], dtype=np.int64) for role in ("u0", "u1")
-         if role in capture.roles}
+    u: dict[str, np.ndarray] = {role: np.asarray(capture.roles[role][:n], dtype=np.int64)
+                                for role in ("u0", "u1") if role in capture.roles}
     u = u or {role: (values[:n] * 2.0**32).astype(np.int64)
               for role, values in expected.derived.items()}
-    coverage = {}
+    coverage: dict[str, dict[str, str]] = {}
     for role, values in u.items():
         _, labels = u_labels(values)
         hits = {label: [i for i, seen in enumerate(labels) if seen == label]

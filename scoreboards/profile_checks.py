@@ -476,6 +476,47 @@ def check_sequence(profile: DutProfile, capture, reference_pass: float,
     return findings
 
 
+def check_reset(profile: DutProfile, capture, reference_pass: float,
+                command: str) -> list[Finding]:
+    """A reset while requests are in flight: after it, the responses answer exactly the requests
+    taken after it (none stale from before, none invented), in order and within the bound; a
+    free-running source starts its sequence again."""
+    record = capture.record
+    start, end = record["reset_window"]
+    after = [i for i, cycle in zip(record["request_indices"], record["request_cycles"],
+                                   strict=True) if cycle >= end]
+    responses = [k for k, cycle in enumerate(record["response_cycles"]) if cycle >= end]
+    free_running = profile.input.kind == "none"
+    findings = []
+    how = f"reset at cycle {start} for {end - start} cycles"
+    if not free_running and len(responses) != len(after):
+        kind = "stale" if len(responses) > len(after) else "lost"
+        findings.append(Finding(profile.name, "reset",
+                                f"{len(responses)} responses after the reset to {len(after)} "
+                                f"requests taken after it ({how}): beats {kind}",
+                                {"requests after": len(after), "responses after": len(responses),
+                                 "reset window": [start, end]}, command,
+                                signal=", ".join(profile.reset.pins)))
+    n = len(responses) if free_running else min(len(responses), len(after))
+    if n == 0:
+        return findings
+    roles = {role: values[after[:n]] if not free_running and len(values) > 1 else values
+             for role, values in capture.roles.items()}
+    observed = {name: values[responses[:n]] for name, values in capture.responses.items()}
+    error, limit = errors(profile, expected_of(profile, roles, n), observed, n)
+    passing = float((error <= limit).mean())
+    if passing < reference_pass - 0.05:
+        what = ("do not start the sequence again" if free_running else
+                "do not answer the requests taken after it")
+        findings.append(Finding(profile.name, "reset",
+                                f"the responses after the reset {what} ({how}): "
+                                f"{passing:.0%} within bound (isolated: {reference_pass:.0%})",
+                                {"within bound": passing, "isolated within bound":
+                                 reference_pass, "reset window": [start, end]}, command,
+                                signal=", ".join(profile.reset.pins)))
+    return findings
+
+
 def check_distribution(profile: DutProfile, capture, command: str) -> tuple[list[Finding],
                                                                               dict[str, Any]]:
     """VNDF chi-square (Mitsuba 3's test, stats/chi2_vndf.py) of a run at one view and alpha."""

@@ -145,6 +145,19 @@ def test_a_planted_shell_fault_is_found_through_the_profile():
 
 
 @pytest.mark.rtl
+def test_a_fifo_kept_through_reset_is_found_through_the_profile():
+    """The reset check fires: the shell's fifo_kept_through_reset lets a response from before
+    the reset leave after it."""
+    faulty = _with_fault_sites(profile.load(OURS["axis_owen_scrambler"]))
+    verdict = profile_run.judge(faulty, "verilator", 1, BUILD_ROOT, scale=0.25,
+                                only=("latency", "isolated", "reset"),
+                                plusargs=tuple(faults.plusargs("fifo_kept_through_reset")))
+    stale = _findings(verdict, "reset")
+    assert stale and "beats stale" in stale[0].summary, [f.summary for f in verdict.findings]
+    assert stale[0].measured["responses after"] > stale[0].measured["requests after"]
+
+
+@pytest.mark.rtl
 def test_a_response_changed_while_stalled_is_found_through_the_profile():
     """The held-beat check fires: a test-only shim flips a stalled response's lowest bit."""
     shim = profile.load(SHIM)
