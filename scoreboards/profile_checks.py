@@ -545,7 +545,3 @@ def check_distribution(profile: DutProfile, capture, command: str) -> tuple[list
                     f"VNDF chi-square rejects at alpha {alpha:.3f}: p = {result.p_value:.3g}, "
                     f"{result.zero_cell_hits} samples where the VNDF has no density, "
                     f"{int((~usable).sum())} zero vectors of {n}", summary, command)], summary
-
-
-def bound_text(bound: Bound) -> str:
-    return "bit-exact" if bound.kind == "bit_exact" else f"{bound.kind} {bound.value:g}"
