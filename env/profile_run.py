@@ -217,9 +217,9 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
         if shrinking and arithmetic and not free_running and not plusargs:
             arithmetic[0].minimal_request = shrink(profile, arithmetic[0], simulator,
                                                    build_root, seed, latency or 0, progress)
-        total = len(capture.record["response_cycles"])
-        failing = int(arithmetic[0].measured["failing"].split("/")[0]) if arithmetic else 0
-        isolated_pass = 1.0 - failing / max(total, 1)
+        if arithmetic:
+            measured = arithmetic[0].measured
+            isolated_pass = 1.0 - measured["failing count"] / measured["responses"]
         figures["isolated within bound"] = isolated_pass
         figures.update(checks.error_figures(profile, capture))
         figures["u boundary coverage"] = u_boundary_coverage(profile, capture)

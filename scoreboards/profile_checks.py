@@ -234,7 +234,8 @@ def check_arithmetic(profile: DutProfile, capture, command: str,
         return findings
     first = int(np.argmax(failing))
     bound = profile.check.bound
-    measured = {"failing": f"{int(failing.sum())}/{n}", "bound": asdict(bound),
+    measured = {"failing": f"{int(failing.sum())}/{n}", "failing count": int(failing.sum()),
+                "responses": n, "bound": asdict(bound),
                 "max error": float(error.max()), "first failing error": float(error[first]),
                 "first failing limit": float(limit[first])}
     u = u_of(profile, capture.roles, expected)
