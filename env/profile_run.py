@@ -4,10 +4,12 @@ hand the record to the checks.
     python -m sampler_uvm.env.profile_run profiles/paper/axis_sobol.toml --seed 1
 
 A design is judged in runs of its own kind (RUN_KINDS): isolated requests for latency and
-arithmetic (nothing else in flight, so no alignment error can reach them), back-to-back requests
-with one side input varying for alignment, random valid gaps, random backpressure, and a long
-run at one view and roughness for the VNDF chi-square. Each run folder holds run.json,
-stimulus.npz and capture.json, and the command that repeats it.
+arithmetic (nothing else in flight, so no alignment error can reach them), a back-to-back
+stream for stage bisection, back-to-back requests with one side input varying for alignment,
+random valid gaps, random backpressure, a reset with requests in flight, and a long run at one
+view and roughness for the VNDF chi-square. Each run folder holds run.json, stimulus.npz and
+capture.json, and the command that repeats it; --request runs one request alone, --shrink
+looks for a minimal failing one.
 """
 
 from __future__ import annotations

@@ -2,16 +2,20 @@
 distinct defect, with its class, what was measured against what bound, the first failing
 request, the stage and signal it localises to, and the command that reproduces it.
 
-- arithmetic: isolated requests against the reference (bit-exact, or the float64 golden within
-  the profile's bound), failures counted per u bin (the paper's u > 0.51); the probes then name
-  the first pipeline stage beyond its own bound on the failing requests, and whether a stage
-  holds another request's value (a stage off by one request).
+- build: a ROM shipped as a file that differs from the contents the profile describes.
+- arithmetic: requests against the reference (bit-exact, or the float64 golden within the
+  profile's bound), failures counted per u bin (the paper's u > 0.51); then bisection: each
+  probed stage judged on what its own upstream stages hold (right, misaligned by k requests,
+  computing about another axis, or wrong, with the split of the requests that separates its
+  failures).
 - latency: every response's cycles after its request, against the profile's declared figure.
 - alignment: back-to-back requests with one side input varying; the offset (in requests) at
   which the responses follow it best.
 - gaps and backpressure: the responses in order, none lost or invented, each held while the
   sink stalls (AXI4-Stream's rule).
-- distribution: the VNDF chi-square of a long run at one view and roughness.
+- reset: after a reset with requests in flight, exactly the later requests answered.
+- distribution: the (0,m,2)-net test of a Sobol stream; the VNDF chi-square of a long run at one
+  view and roughness.
 """
 
 from __future__ import annotations
