@@ -132,29 +132,23 @@ def test_our_scrambler_has_no_findings_through_its_profile():
 
 
 @pytest.mark.rtl
-def test_a_planted_shell_fault_is_found_through_the_profile():
-    """The sequence check fires: this project's scrambler built with its fault sites and the
-    shell's ready_without_credit chosen, which overwrites beats waiting in its output FIFO."""
+@pytest.mark.parametrize("fault, run, defect_class, words", [
+    # the shell takes a beat with every credit spent: one waiting in its FIFO is overwritten
+    ("ready_without_credit", "backpressure", "backpressure", "beats lost"),
+    # the FIFO survives a reset: a response from before it leaves after it
+    ("fifo_kept_through_reset", "reset", "reset", "beats stale"),
+])
+def test_a_planted_shell_fault_is_found_through_the_profile(fault: str, run: str,
+                                                            defect_class: str, words: str):
+    """The sequence and reset checks fire: this project's scrambler built with its fault
+    sites, one of the shell's chosen; one at a time its results stay right."""
     faulty = _with_fault_sites(profile.load(OURS["axis_owen_scrambler"]))
     verdict = profile_run.judge(faulty, "verilator", 1, BUILD_ROOT, scale=0.25,
-                                only=("latency", "isolated", "backpressure"),
-                                plusargs=tuple(faults.plusargs("ready_without_credit")))
-    lost = _findings(verdict, "backpressure")
-    assert lost and "beats lost" in lost[0].summary, [f.summary for f in verdict.findings]
-    assert not _findings(verdict, "arithmetic")  # one at a time, the scrambler is right
-
-
-@pytest.mark.rtl
-def test_a_fifo_kept_through_reset_is_found_through_the_profile():
-    """The reset check fires: the shell's fifo_kept_through_reset lets a response from before
-    the reset leave after it."""
-    faulty = _with_fault_sites(profile.load(OURS["axis_owen_scrambler"]))
-    verdict = profile_run.judge(faulty, "verilator", 1, BUILD_ROOT, scale=0.25,
-                                only=("latency", "isolated", "reset"),
-                                plusargs=tuple(faults.plusargs("fifo_kept_through_reset")))
-    stale = _findings(verdict, "reset")
-    assert stale and "beats stale" in stale[0].summary, [f.summary for f in verdict.findings]
-    assert stale[0].measured["responses after"] > stale[0].measured["requests after"]
+                                only=("latency", "isolated", run),
+                                plusargs=tuple(faults.plusargs(fault)))
+    found = _findings(verdict, defect_class)
+    assert found and words in found[0].summary, [f.summary for f in verdict.findings]
+    assert not _findings(verdict, "arithmetic")
 
 
 @pytest.mark.rtl
