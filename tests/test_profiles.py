@@ -13,8 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import faults, profile, roms
+from sampler_uvm.dut import faults, profile, roms, toolchain
 from sampler_uvm.env import profile_run
+from sampler_uvm.reports import profile_report
 from sampler_uvm.stats import references
 
 BUILD_ROOT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "profiles"
@@ -244,3 +245,22 @@ def test_one_request_repeats_alone(capsys):
     assert profile_run.main([design, "--request", f"x={1 << 30}", *out]) == 0
     assert profile_run.main([design, "--request", "y=3", *out]) == 2
     assert "has no role y" in capsys.readouterr().err
+
+
+def test_the_report_renders_verdicts_first_and_marks_stale_synthesis(tmp_path: Path):
+    """The report renders what findings.json holds: the verdict first, one side-by-side row per
+    profile, a synthesis row only while it is the profile's current build."""
+    design = profile.load(OURS["axis_owen_scrambler"])
+    finding = {"defect_class": "reset", "summary": "beats stale", "measured": {}, "command": "c",
+               "first_request": None, "minimal_request": None, "stage": None, "signal": None}
+    verdict = {"profile": design.name, "file": str(design.path), "simulator": "verilator",
+               "seed": 1, "verdict": "FAIL", "patches": [], "runs": [],
+               "figures": {"latency": 15, "isolated within bound": 1.0},
+               "findings": [finding]}
+    row = {"key": "0000000000", "xc7": {"DSP48E1": 0, "LUT": 809}, "ecp5": {"MULT18X18D": 0},
+           "fmax_mhz": 173.2}
+    page = profile_report.render([verdict], {design.name: row})
+    assert page.index("Profiled designs: FAIL") < page.index("Side by side")
+    assert "beats stale" in page and "stale (nox -s synth -- --profiles" in page
+    current = {**row, "key": toolchain.profile_build_key(design, "synthesis", False)}
+    assert "<td>809</td>" in profile_report.render([verdict], {design.name: current})
