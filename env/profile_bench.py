@@ -136,6 +136,7 @@ async def profile_run(dut):
             record["request_indices"].append(presented)
             presented = None
             hold_off = settings.spacing + 1
+            idle = 0  # the drain counts from the last request as well as the last response
         out_valid = _read(bus.output.valid)
         words = None
         if out_valid == 1 or stalled_beat is not None:

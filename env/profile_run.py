@@ -14,6 +14,7 @@ looks for a minimal failing one.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import shlex
 import sys
@@ -45,6 +46,7 @@ class RunSpec:
     probes: bool = False
     corners: bool = True  # the reference's corner requests first (False: a statistical run)
     reset_at: int = -1  # a reset in the middle of traffic from this cycle (-1: none)
+    drain: int = 400  # the run ends after this many cycles with nothing taken or answered
 
     @property
     def name(self) -> str:
@@ -124,7 +126,7 @@ def simulate(profile: DutProfile, spec: RunSpec, simulator: str, build_root: Pat
     run = {"profile": str(profile.path), "stimulus": str(run_dir / "stimulus.npz"),
            "capture": str(run_dir / "capture.json"), "seed": spec.seed, "gap": spec.gap,
            "spacing": spec.spacing, "stall": spec.stall, "probes": spec.probes,
-           "reset_at": spec.reset_at,
+           "reset_at": spec.reset_at, "drain": spec.drain,
            "responses": spec.requests if profile.input.kind == "none" else 0,
            "max_cycles": 40 * spec.requests * max(1, spec.spacing) + 20_000}
     (run_dir / "run.json").write_text(json.dumps(run, indent=1))
@@ -189,6 +191,8 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
     reference = references.REFERENCES[profile.check.reference]
 
     def run(spec: RunSpec) -> Capture:
+        # a run drains for twice the latency: a response may wait that long behind stalls
+        spec = dataclasses.replace(spec, drain=max(spec.drain, 2 * (latency or 0) + 100))
         progress(f"{profile.name} [{simulator}] {spec.name}: {spec.requests} requests")
         capture = simulate(profile, spec, simulator, build_root, plusargs=plusargs)
         runs.append({"run": spec.name, "cycles": capture.record["cycles"],
