@@ -199,6 +199,7 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
                      "requests": len(capture.record["request_cycles"]),
                      "responses": len(capture.record["response_cycles"]),
                      "folder": str(capture.run_dir), "command": capture.command})
+        findings.extend(checks.check_unknown(profile, capture, capture.command))
         return capture
 
     findings += checks.check_roms(profile, repro_command(profile, RunSpec("isolated", 0, seed),

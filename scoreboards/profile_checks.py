@@ -481,6 +481,17 @@ def check_sequence(profile: DutProfile, capture, reference_pass: float,
     return findings
 
 
+def check_unknown(profile: DutProfile, capture, command: str) -> list[Finding]:
+    """A response taken with X or Z bits on its buses (four-state simulators show them)."""
+    unknown = capture.record["unknown_responses"]
+    if not unknown:
+        return []
+    return [Finding(profile.name, "protocol",
+                    f"{unknown} of {len(capture.record['response_cycles'])} responses taken "
+                    f"with X or Z bits ({capture.spec.kind} run)", {"count": unknown}, command,
+                    signal=profile.output.signals.get("tdata"))]
+
+
 def check_reset(profile: DutProfile, capture, reference_pass: float,
                 command: str) -> list[Finding]:
     """A reset while requests are in flight: after it, the responses answer exactly the requests

@@ -26,6 +26,7 @@ PAPER = pytest.mark.skipif(
 OURS = {path.stem: path for path in profile.profiles("ours")}
 PAPER_FILES = {path.stem: path for path in profile.profiles("paper")}
 SHIM = Path(__file__).with_name("data") / "profiles" / "held_beat_shim.toml"
+UNKNOWN_SHIM = SHIM.with_name("unknown_shim.toml")
 
 
 def _findings(verdict, defect_class: str) -> list:
@@ -161,6 +162,17 @@ def test_a_response_changed_while_stalled_is_found_through_the_profile():
     held = _findings(verdict, "protocol")
     assert held and held[0].signal == "m_axis_tvalid", [f.summary for f in verdict.findings]
     assert held[0].measured["count"] > 50
+
+
+@pytest.mark.rtl
+@pytest.mark.skipif(not toolchain.icarus_available(), reason=toolchain.ICARUS_INSTALL_HINT)
+def test_a_response_taken_with_unknown_bits_is_found_on_icarus():
+    """The unknown-bits check fires: the shim's stalled response turns X, and Icarus, a
+    four-state simulator, shows it when the sink takes it."""
+    verdict = profile_run.judge(profile.load(UNKNOWN_SHIM), "icarus", 1, BUILD_ROOT,
+                                scale=0.25, only=("latency", "isolated", "backpressure"))
+    unknown = [f for f in _findings(verdict, "protocol") if "X or Z bits" in f.summary]
+    assert unknown and unknown[0].measured["count"] > 10, [f.summary for f in verdict.findings]
 
 
 @PAPER
