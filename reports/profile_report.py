@@ -58,7 +58,9 @@ def _cost(row: dict | None, profile_file: str) -> list[Any]:
     if row["key"] != current:
         return [f"stale (nox -s synth -- --profiles {profile_file})"] + [""] * 3
     return [row["xc7"]["DSP48E1"], row["xc7"]["LUT"], row["ecp5"]["MULT18X18D"],
-            row["fmax_mhz"] if row["fmax_mhz"] is not None else "not placed"]
+            row["fmax_mhz"] if row["fmax_mhz"] is not None
+            else f"unrouted within {row['unrouted_within_s']:.0f} s" if "unrouted_within_s" in row
+            else "not placed"]
 
 
 def side_by_side(verdicts: list[dict], synthesis: dict[str, dict]) -> list[list[Any]]:
