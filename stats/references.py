@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from sampler_uvm.dut import model
+from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.dut.profile import FORMATS, NumberFormat
 from sampler_uvm.stats import golden
 
@@ -114,9 +114,7 @@ def _u_with_corners(rng: np.random.Generator, n: int, slow: bool) -> np.ndarray:
 def _views(rng: np.random.Generator, n: int) -> np.ndarray:
     """Unit views in the golden's axes, uniform in solid angle up to VIEW_THETA_MAX_DEGREES."""
     cos_theta = rng.uniform(np.cos(np.radians(VIEW_THETA_MAX_DEGREES)), 1.0, n)
-    phi = rng.uniform(0.0, 2 * np.pi, n)
-    sin_theta = np.sqrt(1.0 - cos_theta**2)
-    return np.stack([sin_theta * np.cos(phi), sin_theta * np.sin(phi), cos_theta], axis=-1)
+    return fixed_point.direction(np.arccos(cos_theta), rng.uniform(0.0, 2 * np.pi, n))
 
 
 def _alpha(parameters: dict[str, Any], rng: np.random.Generator, n: int) -> np.ndarray:
@@ -189,20 +187,18 @@ def caps_stages(u0: np.ndarray, u1: np.ndarray, alpha: np.ndarray, view: np.ndar
                 normal_axis: str) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
     """Spherical caps (stats.golden.vndf_caps) stage by stage in float64: (m, |h|, stages),
     vectors in the design's axes."""
-    wi = to_golden(view, normal_axis)
-    ws = wi * np.stack([alpha, alpha, np.ones_like(alpha)], axis=-1)
-    ws /= np.linalg.norm(ws, axis=1, keepdims=True)
+    ws = golden._normalize(golden._stretch(to_golden(view, normal_axis), alpha))
     phi = 2 * np.pi * u0
     z = (1.0 - u1) * (1.0 + ws[:, 2]) - ws[:, 2]
     s = np.sqrt(np.clip(1.0 - z * z, 0.0, 1.0))
     h = np.stack([s * np.cos(phi), s * np.sin(phi), z], axis=-1) + ws
-    m = golden.vndf_caps(u0, u1, alpha, wi)
+    unstretched = golden._stretch(h, alpha)
     stages = {"stretched_view": to_design(ws, normal_axis),
               "azimuth": np.stack([np.cos(phi), np.sin(phi)], axis=-1),
               "cap_height": z[:, None], "sin2_theta": (1.0 - z * z)[:, None],
               "half_vector": to_design(h, normal_axis),
-              "unstretched_half_vector": to_design(h * np.stack(
-                  [alpha, alpha, np.ones_like(alpha)], axis=-1), normal_axis)}
+              "unstretched_half_vector": to_design(unstretched, normal_axis)}
+    m = golden._normalize(unstretched)  # golden.vndf_caps' last step
     return to_design(m, normal_axis), np.linalg.norm(h, axis=1), stages
 
 
