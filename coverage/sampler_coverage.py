@@ -5,28 +5,19 @@ cover points below (the u > 0.51 boundary included).
 
 from __future__ import annotations
 
-from collections import Counter
 from pathlib import Path
 
 import numpy as np
 from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
 from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 
+from sampler_uvm.coverage.bins import U_BOUNDARY, U_UNIFORM, add_hits, u_labels
 from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.dut.ports import Beat, BeatLog, HandshakeSample, ResetEvent
 from sampler_uvm.dut.run_config import EnvConfig
 
 AnalysisImp = uvm_subscriber.uvm_AnalysisImp  # an analysis export that calls one method
 
-U_UNIFORM = [f"[{k}/16,{k + 1}/16)" for k in range(16)]
-# (label, low, high) on u in [0, 1), as u32 bounds
-U_BOUNDARY = [
-    ("[0,2^-20)", 0, 1 << 12),
-    ("[0.5-2^-10,0.5)", (1 << 31) - (1 << 22), 1 << 31),
-    ("[0.5,0.51)", 1 << 31, int(0.51 * 2**32)),
-    ("[0.51,0.52)", int(0.51 * 2**32), int(0.52 * 2**32)),
-    ("[1-2^-20,1)", (1 << 32) - (1 << 12), 1 << 32),
-]
 ALPHA_EDGES = [0.001, 0.01, 0.1, 0.3, 0.6, 0.99]
 ALPHA_BINS = ["<0.001", "[0.001,0.01)", "[0.01,0.1)", "[0.1,0.3)", "[0.3,0.6)", "[0.6,0.99]",
               ">0.99"]
@@ -43,16 +34,6 @@ HANDSHAKE_BINS = ["back_to_back", "bubble", "stall_pipeline_full", "taken_while_
 # packet half delivered (the last request before it without tlast), or none of these
 RESET_CYCLES_BINS = ["1", "2", "3", "4"]  # longer resets count in the situation only
 RESET_SITUATIONS = ["back_to_back", "sink_stalled", "mid_packet", "between_packets"]
-
-
-def u_labels(u: np.ndarray) -> tuple[list[str], list[str | None]]:
-    u = np.asarray(u, dtype=np.uint64)
-    uniform = [U_UNIFORM[k] for k in (u >> np.uint64(28)).tolist()]
-    boundary: list[str | None] = [None] * len(u)
-    for label, low, high in U_BOUNDARY:
-        for i in np.nonzero((u >= low) & (u < high))[0].tolist():
-            boundary[i] = label
-    return uniform, boundary
 
 
 def alpha_labels(alpha_q31: np.ndarray) -> list[str]:
@@ -112,17 +93,6 @@ POINT_BINS = {**REQUEST_BINS, "sampler.handshake": HANDSHAKE_BINS,
               "sampler.reset.cycles": RESET_CYCLES_BINS,
               "sampler.reset.situation": RESET_SITUATIONS}
 ALL_CROSSES = {**CROSSED, "sampler.cross.reset": tuple(RESET_POINTS)}
-
-
-def add_hits(item, labels) -> None:
-    """Add one hit per label (None: no bin) to a cocotb-coverage item, then update its coverage
-    and its parents' once, as the library's own sampling would over the same labels. It works on
-    the item's bin map (_hits) and coverage update, as the library's merge_coverage does."""
-    before = item.coverage
-    counts = Counter(labels)
-    for bin_ in item._hits:
-        item._hits[bin_] += counts.get(bin_, 0)
-    item._parent._update_coverage(item.coverage - before)
 
 
 class SamplerCoverage(uvm_component):

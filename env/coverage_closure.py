@@ -8,6 +8,7 @@ import ast
 import numpy as np
 from cocotb_coverage.coverage import coverage_db
 
+from sampler_uvm.coverage import bins
 from sampler_uvm.coverage import sampler_coverage as cov
 from sampler_uvm.coverage.goals import unmet_goals
 from sampler_uvm.dut import fixed_point, model
@@ -58,10 +59,10 @@ class CoverageDrivenSequence(RequestSequence):
         elif point.startswith("sampler.u"):
             axis = point.split(".")[1]
             if point.endswith("uniform"):
-                k = cov.U_UNIFORM.index(label)
+                k = bins.U_UNIFORM.index(label)
                 low, high = k << 28, (k + 1) << 28
             else:
-                low, high = next((lo, hi) for name, lo, hi in cov.U_BOUNDARY if name == label)
+                low, high = next((lo, hi) for name, lo, hi in bins.U_BOUNDARY if name == label)
             u = rng.integers(low, high, 1, dtype=np.uint64)
             if self.level.u_given:
                 arrays[axis][row] = u[0]

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 from cocotb_tools.check_results import get_results
 
-from sampler_uvm.dut import toolchain
+from sampler_uvm.dut import fixed_point, toolchain
 from sampler_uvm.dut.profile import DutProfile
 from sampler_uvm.env.profile_bench import RUN_VARIABLE
 from sampler_uvm.stats import references
@@ -47,6 +47,7 @@ class RunSpec:
     corners: bool = True  # the reference's corner requests first (False: a statistical run)
     reset_at: int = -1  # a reset in the middle of traffic from this cycle (-1: none)
     drain: int = 400  # the run ends after this many cycles with nothing taken or answered
+    pixels: int = 0  # > 0: that many pixels' scrambled Sobol samples, pixel after pixel
 
     @property
     def name(self) -> str:
@@ -73,6 +74,9 @@ def stimulus(profile: DutProfile, spec: RunSpec) -> dict[str, np.ndarray]:
     rng = np.random.default_rng([spec.seed, len(spec.kind)])
     roles = references.draw(reference, {**profile.check.parameters, "corners": spec.corners},
                             profile.normal_axis, rng, spec.requests)
+    if spec.pixels:
+        roles = references.per_pixel(roles, rng.integers(0, 1 << 32, spec.pixels),
+                                     spec.requests // spec.pixels)
     constant = {side.name for side in profile.side_inputs if side.sampled == "constant"}
     for role in set(spec.hold) | constant:
         if role in roles:
@@ -149,9 +153,12 @@ def simulate(profile: DutProfile, spec: RunSpec, simulator: str, build_root: Pat
 
 
 RUN_KINDS = ("latency", "isolated", "stream", "alignment", "gaps", "backpressure", "reset",
-             "distribution")
+             "distribution", "discrepancy")
 LATENCY_PROBE_SPACING = 1000  # idle cycles around each latency request: longer than any LATENCY
 DISTRIBUTION_SAMPLES = 1 << 14
+# the pulled-back discrepancy run: pixels of 256 samples (T^2 spreads by a few percent over
+# pixels there, so a few dozen see a shift of a few percent)
+DISCREPANCY_PIXELS, DISCREPANCY_SAMPLES = 32, 256
 DEFAULT_OUT = Path("build/profiles")
 
 
@@ -229,7 +236,8 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
             isolated_pass = 1.0 - measured["failing count"] / measured["responses"]
         figures["isolated within bound"] = isolated_pass
         figures.update(checks.error_figures(profile, capture))
-        figures["u boundary coverage"] = u_boundary_coverage(profile, capture)
+        figures.update(checks.golden_figures(profile, capture))
+        figures["u boundary coverage"] = u_boundary_coverage(profile, simulator, capture)
     figures["latency"] = latency
     if "stream" in only and not free_running and profile.side_inputs:
         # back to back: a stage whose delay line is off by a cycle takes another request's value
@@ -265,14 +273,25 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
         found, figures["chi-square"] = checks.check_distribution(profile, capture,
                                                                  capture.command)
         findings += found
+    if "discrepancy" in only and reference.vector_output:
+        pixels = max(4, int(DISCREPANCY_PIXELS * scale))
+        # a free-running source's blocks start at the next multiple of the pixel's samples
+        extra = DISCREPANCY_SAMPLES if free_running else 0
+        capture = run(RunSpec("discrepancy", pixels * DISCREPANCY_SAMPLES + extra, seed,
+                              hold=("view", "alpha"), corners=False, pixels=pixels))
+        found, figures["pulled-back discrepancy"] = checks.check_discrepancy(
+            profile, capture, capture.command, DISCREPANCY_SAMPLES,
+            np.random.default_rng([seed, 2]))
+        findings += found
     return Verdict(profile, simulator, seed, distinct(findings), figures, runs)
 
 
-def u_boundary_coverage(profile: DutProfile, capture: Capture) -> dict[str, dict[str, str]]:
-    """Each u role's hits of the environment's u boundary bins (coverage/sampler_coverage.py:
-    below 2^-20, either side of 1/2, [0.5, 0.51), [0.51, 0.52), the last 2^-20) in a run, with
-    how many of them failed the check: 'hits (failed)'; a bin never hit reads '0'."""
-    from sampler_uvm.coverage.sampler_coverage import U_BOUNDARY, u_labels
+def u_boundary_coverage(profile: DutProfile, simulator: str, capture: Capture
+                        ) -> dict[str, dict[str, str]]:
+    """Each u role's hits of the environment's u bins in a run, counted into the coverage
+    database (coverage/profile_coverage.py) with the hits whose response failed its check; the
+    boundary bins as 'hits (failed)', '0' for a bin never hit."""
+    from sampler_uvm.coverage import profile_coverage
     from sampler_uvm.scoreboards import profile_checks as checks
 
     n = len(capture.record["response_cycles"])
@@ -282,19 +301,12 @@ def u_boundary_coverage(profile: DutProfile, capture: Capture) -> dict[str, dict
         return {}
     expected = checks.expected_of(profile, capture.roles, n)
     error, limit = checks.errors(profile, expected, capture.responses, n)
-    failed = error > limit
     u: dict[str, np.ndarray] = {role: np.asarray(capture.roles[role][:n], dtype=np.int64)
                                 for role in ("u0", "u1") if role in capture.roles}
     u = u or {role: (values[:n] * 2.0**32).astype(np.int64)
               for role, values in expected.derived.items()}
-    coverage: dict[str, dict[str, str]] = {}
-    for role, values in u.items():
-        _, labels = u_labels(values)
-        hits = {label: [i for i, seen in enumerate(labels) if seen == label]
-                for label, _, _ in U_BOUNDARY}
-        coverage[role] = {label: f"{len(rows)} ({int(failed[rows].sum())} failed)" if rows
-                          else "0" for label, rows in hits.items()}
-    return coverage
+    return {role: profile_coverage.record(profile.name, simulator, role, values, error > limit)
+            for role, values in u.items()}
 
 
 def distinct(findings: list) -> list:
@@ -340,12 +352,26 @@ def request_command(profile: DutProfile, simulator: str, seed: int, request: dic
 SHRINK_BUDGET_S = 90.0  # simulations per finding stop here; the simplest failure so far is kept
 
 
+def _polar(view: np.ndarray, normal_axis: str) -> tuple[int, int]:
+    """A view's polar angle and azimuth about the normal (golden axes), in millidegrees."""
+    x, y, z = references.to_golden(np.asarray(view, dtype=np.float64)[None], normal_axis)[0]
+    return (int(round(np.degrees(np.arctan2(np.hypot(x, y), z)) * 1000)),
+            int(round(np.degrees(np.arctan2(y, x) % (2 * np.pi)) * 1000)))
+
+
+def _view_at(theta_mdeg: int, phi_mdeg: int, length: float, normal_axis: str) -> np.ndarray:
+    """The Q1.31 view (design axes) of that length at polar angle and azimuth (millidegrees)."""
+    v = fixed_point.direction(np.radians(theta_mdeg / 1000), np.radians(phi_mdeg / 1000), length)
+    return references.to_design(references.Q31.from_real(v[None]), normal_axis)
+
+
 def shrink(profile: DutProfile, finding, simulator: str, build_root: Path, seed: int,
            latency: int, progress=print) -> dict | None:
-    """A minimal request that still fails the check, found by hypothesis shrinking each scalar
-    role of the first failing request toward the lowest value the run drew (vector roles stay
-    as they were: a unit view has no simpler value); every candidate is one simulation of one
-    isolated request. Within SHRINK_BUDGET_S, the simplest failure seen."""
+    """A minimal request that still fails the check, found by hypothesis shrinking the first
+    failing request: each scalar role toward the lowest value the run drew, each vector role
+    (a view) toward the normal, its polar angle then its azimuth toward 0 at its own length.
+    Every candidate is one simulation of one isolated request. Within SHRINK_BUDGET_S, the
+    simplest failure seen."""
     import time
 
     from hypothesis import HealthCheck, Phase, find, settings
@@ -354,11 +380,14 @@ def shrink(profile: DutProfile, finding, simulator: str, build_root: Path, seed:
 
     first = finding.first_request
     drawn = stimulus(profile, RunSpec("isolated", 1000, seed))
-    scalars = {role: (int(np.min(drawn[role])), int(first[role])) for role in drawn
-               if role in first and np.ndim(drawn[role]) == 1}
-    fixed = {role: np.array([first[role]]) for role in drawn
-             if role in first and role not in scalars}
-    if not scalars:
+    bounds = {role: (int(np.min(drawn[role])), int(first[role])) for role in drawn
+              if role in first and np.ndim(drawn[role]) == 1}
+    vectors = {role: np.asarray(first[role], dtype=np.float64) for role in drawn
+               if role in first and np.ndim(drawn[role]) == 2}
+    for role, vector in vectors.items():
+        theta, phi = _polar(vector, profile.normal_axis)
+        bounds[f"{role} theta mdeg"], bounds[f"{role} phi mdeg"] = (0, theta), (0, phi)
+    if not bounds:
         return None
     started = time.monotonic()
     simplest: list[dict] = []
@@ -367,19 +396,31 @@ def shrink(profile: DutProfile, finding, simulator: str, build_root: Path, seed:
     class Spent(Exception):
         pass
 
+    def roles_of(candidate: dict) -> dict[str, np.ndarray]:
+        roles = {role: np.array([value]) for role, value in candidate.items()
+                 if role in drawn}
+        for role, vector in vectors.items():
+            length = float(np.linalg.norm(vector)) / 2**31
+            roles[role] = _view_at(candidate[f"{role} theta mdeg"],
+                                   candidate[f"{role} phi mdeg"], length, profile.normal_axis)
+        return roles
+
+    def size(candidate: dict) -> float:
+        """How far a candidate is from the simplest request: each role's share of its range."""
+        return sum((candidate[k] - low) / max(1, high - low) for k, (low, high) in bounds.items())
+
     def fails(candidate: dict) -> bool:
         if time.monotonic() - started > SHRINK_BUDGET_S:
             raise Spent
-        roles = {**fixed, **{role: np.array([value]) for role, value in candidate.items()}}
-        failed, _ = one_request(profile, roles, simulator, build_root, seed, latency)
+        failed, _ = one_request(profile, roles_of(candidate), simulator, build_root, seed,
+                                latency)
         runs[0] += 1
-        if failed and (not simplest or sorted(candidate.values()) < sorted(
-                simplest[-1].values())):
+        if failed and (not simplest or size(candidate) < size(simplest[-1])):
             simplest.append(dict(candidate))
         return failed
 
     strategy = st.fixed_dictionaries({role: st.integers(low, max(low, high))
-                                      for role, (low, high) in scalars.items()})
+                                      for role, (low, high) in bounds.items()})
     config = settings(max_examples=25, database=None, deadline=None,
                       phases=(Phase.explicit, Phase.generate, Phase.shrink),
                       suppress_health_check=list(HealthCheck))
@@ -391,8 +432,12 @@ def shrink(profile: DutProfile, finding, simulator: str, build_root: Path, seed:
              f"{time.monotonic() - started:.0f} s")
     if not simplest:
         return None
-    request = {**{role: np.asarray(v).tolist()[0] for role, v in fixed.items()}, **simplest[-1]}
-    return {**request, "simulations": runs[0],
+    request = {role: np.asarray(value).reshape(-1).tolist() if np.ndim(value) and
+               np.size(value) > 1 else int(np.asarray(value).reshape(-1)[0])
+               for role, value in roles_of(simplest[-1]).items()}
+    angles = {key: value / 1000 for key, value in simplest[-1].items() if key not in drawn}
+    return {**request, **{key.replace("mdeg", "degrees"): value for key, value in angles.items()},
+            "simulations": runs[0],
             "command": request_command(profile, simulator, seed, request)}
 
 
@@ -503,6 +548,11 @@ def main(argv: list[str] | None = None) -> int:
                     print(f"    minimal request: {finding.minimal_request}")
     path = write_verdicts(verdicts, args.out)
     print(f"findings: {path}")
+    if any("u boundary coverage" in v.figures for v in verdicts):
+        from sampler_uvm.coverage import profile_coverage
+
+        yaml_file, xml_file = profile_coverage.export(args.out)
+        print(f"coverage database: {yaml_file} and {xml_file}")
     for line in errors:
         print(f"could not run: {line}", file=sys.stderr)
     if errors:

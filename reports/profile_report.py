@@ -7,8 +7,10 @@ For each profile and simulator: its verdict, its findings per class, each findin
 measured, the stage and signal it localises to, the first failing request and the command that
 reproduces it; the build patches applied to the design and the runs. Then the designs side by
 side: every profile whose outputs answer to the same kind of reference in one table (latency,
-share of isolated requests within the bound, chi-square, findings per class, and the synthesis
-row where the profile names one). It computes nothing: it renders what the runs recorded.
+share of isolated requests within the bound, angle error and bias against the float64 golden,
+the chi-square's p and detectability N*, the pulled-back discrepancy, findings per class, and
+the synthesis row where the profile names one). It computes nothing: it renders what the runs
+recorded.
 """
 
 from __future__ import annotations
@@ -63,6 +65,12 @@ def _cost(row: dict | None, profile_file: str) -> list[Any]:
             else "not placed"]
 
 
+def _bias(figures: dict) -> str | None:
+    if "bias" not in figures:
+        return None
+    return f"{figures['bias']:+.2e} ± {figures['bias 99% half-width']:.1e}"
+
+
 def side_by_side(verdicts: list[dict], synthesis: dict[str, dict]) -> list[list[Any]]:
     """One row per profile and simulator: the figures the reports of both designs share, and
     the synthesis row of profiles/synthesis.json where the profile has one."""
@@ -70,10 +78,14 @@ def side_by_side(verdicts: list[dict], synthesis: dict[str, dict]) -> list[list[
     for v in verdicts:
         figures = v["figures"]
         chi2 = figures.get("chi-square") or {}
+        pulled_back = figures.get("pulled-back discrepancy") or {}
         counts = _counts(v)
+        n_star = chi2.get("n_star", "")
         rows.append([v["profile"], v["simulator"], v["verdict"], figures.get("latency"),
-                     figures.get("isolated within bound"), figures.get("error median"),
-                     figures.get("error p99"), chi2.get("p_value"),
+                     figures.get("isolated within bound"), figures.get("angle vs golden median"),
+                     figures.get("angle vs golden max"), _bias(figures), chi2.get("p_value"),
+                     f"> {chi2['samples']}" if chi2 and n_star is None else n_star,
+                     pulled_back.get("excess over ideal"), pulled_back.get("p_value"),
                      *(counts[c] for c in CLASSES), *_cost(synthesis.get(v["profile"]), v["file"])])
     return rows
 
@@ -87,7 +99,10 @@ def render(verdicts: list[dict], synthesis: dict[str, dict]) -> str:
                                for v in verdicts) + "</p>",
              "<h2>Side by side</h2>",
              _table(["profile", "simulator", "verdict", "latency", "isolated within bound",
-                     "error median", "error p99", "chi-square p", *CLASSES, *COST_COLUMNS],
+                     "angle vs golden median (rad)", "angle vs golden max (rad)",
+                     "bias (largest component, 99%)", "chi-square p", "chi-square N*",
+                     "pulled-back T^2 excess over ideal", "pulled-back p (vs reference)",
+                     *CLASSES, *COST_COLUMNS],
                     side_by_side(verdicts, synthesis))]
     for v in verdicts:
         parts.append(f"<h2>{html.escape(v['profile'])} [{v['simulator']}]: {v['verdict']}</h2>"
@@ -104,7 +119,10 @@ def render(verdicts: list[dict], synthesis: dict[str, dict]) -> str:
         coverage = v["figures"].get("u boundary coverage") or {}
         if coverage:
             labels = list(next(iter(coverage.values())))
-            parts.append("<h3>u boundary bins of the isolated run: hits (failed)</h3>" + _table(
+            parts.append("<h3>u boundary bins of the isolated run: hits (failed)</h3>"
+                         f"<p>cocotb-coverage database: coverage.xml and coverage.yml beside "
+                         f"this page, under profiles.{html.escape(v['profile'])}."
+                         f"{v['simulator']}</p>" + _table(
                 ["u", *labels], [[role, *(bins[label] for label in labels)]
                                  for role, bins in coverage.items()]))
         parts.append("<h3>Runs</h3>" + _table(

@@ -15,7 +15,8 @@ request, the stage and signal it localises to, and the command that reproduces i
   sink stalls (AXI4-Stream's rule).
 - reset: after a reset with requests in flight, exactly the later requests answered.
 - distribution: the (0,m,2)-net test of a Sobol stream; the VNDF chi-square of a long run at one
-  view and roughness.
+  view and roughness; the pulled-back discrepancy of pixels' scrambled Sobol samples against
+  the same points through the reference.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ import numpy as np
 
 from sampler_uvm.dut import roms
 from sampler_uvm.dut.profile import Bound, DutProfile, Probe
-from sampler_uvm.stats import chi2_vndf, nets, references
+from sampler_uvm.stats import chi2_vndf, nets, references, sample_discrepancy
 from sampler_uvm.stats.references import Case, Expected
 
 CLASSES = ("build", "arithmetic", "distribution", "alignment", "backpressure", "protocol",
@@ -350,6 +351,34 @@ def error_figures(profile: DutProfile, capture) -> dict[str, float]:
             "error p99": float(np.quantile(error, 0.99)), "error max": float(error.max())}
 
 
+Z_99 = 2.5758293035489  # two-sided 99% normal quantile
+
+
+def golden_figures(profile: DutProfile, capture) -> dict[str, float]:
+    """A VNDF design's responses against the float64 golden, whatever its check answers to:
+    the angle error (median, max, radians) and the bias, the largest mean signed error of a
+    component of the unit output with its 99% half-width (stats/bias.py's measure)."""
+    n = len(capture.record["response_cycles"])
+    if profile.input.kind != "none":
+        n = min(n, len(capture.record["request_cycles"]))
+    if n < 2 or not references.REFERENCES[profile.check.reference].vector_output:
+        return {}
+    case = case_of(profile, capture.roles, np.arange(n))
+    expected = references.REFERENCES[profile.check.reference].expect(case)
+    golden = references.golden_directions(case, expected)
+    m = np.stack([profile.output.formats[f].to_real(capture.responses[f][:n])
+                  for f in profile.output.port.names], axis=-1)
+    angle = _angle(m, golden)
+    lengths = np.linalg.norm(m, axis=1)
+    unit = m[lengths > 0] / lengths[lengths > 0, None] - golden[lengths > 0]
+    mean = unit.mean(axis=0)
+    half_width = Z_99 * unit.std(axis=0, ddof=1) / np.sqrt(len(unit))
+    worst = int(np.argmax(np.abs(mean)))
+    return {"angle vs golden median": float(np.median(angle)),
+            "angle vs golden max": float(angle.max()), "bias": float(mean[worst]),
+            "bias 99% half-width": float(half_width[worst])}
+
+
 def check_net(profile: DutProfile, capture, command: str) -> list[Finding]:
     """The first 2^m points of a Sobol stream after its point 0 are not an aligned block, so the
     exact (0,m,2)-net test runs on the model's point 0 and the design's next 2^m - 1."""
@@ -533,31 +562,104 @@ def check_reset(profile: DutProfile, capture, reference_pass: float,
     return findings
 
 
+def _held_view_and_alpha(profile: DutProfile, roles: dict[str, np.ndarray]
+                         ) -> tuple[np.ndarray, float]:
+    """The unit view (golden axes) and the roughness of a run that holds them."""
+    formats = {**profile.input.formats, **{s.name: s.format for s in profile.side_inputs}}
+    alpha = float(formats.get("alpha", references.Q31).to_real(roles["alpha"][0]))
+    view = references.to_golden(references.Q31.to_real(np.asarray(roles["view"][0])),
+                                profile.normal_axis)
+    return view / np.linalg.norm(view), alpha
+
+
+def _directions(profile: DutProfile, outputs: dict[str, np.ndarray], n: int, raw: bool
+                ) -> np.ndarray:
+    """(n, 3) output vectors in the golden's axes, from raw codes or real values."""
+    formats = profile.output.formats
+    names = profile.output.port.names
+    m = np.stack([formats[f].to_real(outputs[f][:n]) if raw
+                  else np.asarray(outputs[f][:n], dtype=np.float64) for f in names], axis=-1)
+    return references.to_golden(m, profile.normal_axis)
+
+
 def check_distribution(profile: DutProfile, capture, command: str) -> tuple[list[Finding],
                                                                               dict[str, Any]]:
     """VNDF chi-square (Mitsuba 3's test, stats/chi2_vndf.py) of a run at one view and alpha."""
     n = len(capture.record["response_cycles"])
-    formats = profile.output.formats
-    m = np.stack([formats[f].to_real(capture.responses[f][:n])
-                  for f in profile.output.port.names], axis=-1)
-    roles = capture.roles
-    alpha = float(profile.input.formats.get("alpha", references.Q31).to_real(
-        roles["alpha"][0]) if "alpha" in profile.input.formats else
-        next(s.format for s in profile.side_inputs if s.name == "alpha").to_real(
-            roles["alpha"][0]))
-    view = references.to_golden(references.Q31.to_real(np.asarray(roles["view"][0])),
-                                profile.normal_axis)
-    m = references.to_golden(m, profile.normal_axis)
+    view, alpha = _held_view_and_alpha(profile, capture.roles)
+    m = _directions(profile, capture.responses, n, raw=True)
     lengths = np.linalg.norm(m, axis=1)
     usable = lengths > 0
     m = m[usable] / lengths[usable, None]
-    result = chi2_vndf.chi2_test(m, alpha, view / np.linalg.norm(view))
+    result = chi2_vndf.chi2_test(m, alpha, view)
+    # detectability N*: the fewest samples, doubling from 2^10, at which the test rejects
+    n_star = next((size for size in (1 << k for k in range(10, 31)) if size <= len(m)
+                   and chi2_vndf.chi2_test(m[:size], alpha, view).rejects(SIGNIFICANCE)), None)
     summary = {"samples": int(n), "zero-length": int((~usable).sum()), "alpha": alpha,
                "view": view.tolist(), "p_value": float(result.p_value),
-               "zero_cell_hits": int(result.zero_cell_hits)}
+               "zero_cell_hits": int(result.zero_cell_hits), "n_star": n_star}
     if not result.rejects(SIGNIFICANCE) and usable.all():
         return [], summary
     return [Finding(profile.name, "distribution",
                     f"VNDF chi-square rejects at alpha {alpha:.3f}: p = {result.p_value:.3g}, "
                     f"{result.zero_cell_hits} samples where the VNDF has no density, "
                     f"{int((~usable).sum())} zero vectors of {n}", summary, command)], summary
+
+
+def _pulled_back(m: np.ndarray, alpha: float, view: np.ndarray) -> tuple[np.ndarray, int]:
+    """Output vectors pulled back to the unit square; a zero vector (no sample) at the origin,
+    where it raises the discrepancy as a missing point would. Also how many there were."""
+    lengths = np.linalg.norm(m, axis=1)
+    usable = lengths > 0
+    unit = np.where(usable[:, None], m / np.where(usable, lengths, 1.0)[:, None], [0, 0, 1])
+    points = sample_discrepancy.pull_back(unit, alpha, np.tile(view, (len(m), 1)))
+    points[~usable] = 0.0
+    return points, int((~usable).sum())
+
+
+def check_discrepancy(profile: DutProfile, capture, command: str, samples: int,
+                      rng: np.random.Generator) -> tuple[list[Finding], dict[str, Any]]:
+    """The pulled-back discrepancy test (stats/sample_discrepancy.py) of a run of pixels'
+    scrambled Sobol samples at one view and roughness: each pixel's T^2 of the design's outputs
+    pulled back, paired with the T^2 of the same requests' reference outputs (the model, or the
+    float64 golden) pulled back; a one-sided paired t-test says whether the design's points sit
+    further from a net than the reference's. The excess over independent ideal scrambles
+    (scipy's) is measured beside it. A free-running source's first outputs up to a multiple of
+    `samples` are dropped, so its blocks are aligned in the index."""
+    from scipy import stats
+
+    n = len(capture.record["response_cycles"])
+    first = (-int(profile.check.parameters.get("first_index", 0)) % samples
+             if profile.input.kind == "none" else 0)
+    pixels = (n - first) // samples
+    if pixels < 2:
+        return [Finding(profile.name, "distribution", f"the discrepancy run answered {n} of "
+                        f"{first + 2 * samples} samples: too few for two pixels",
+                        {"responses": n}, command)], {}
+    view, alpha = _held_view_and_alpha(profile, capture.roles)
+    expected = expected_of(profile, capture.roles, n)
+    rows = slice(first, first + pixels * samples)
+    design, missing = _pulled_back(_directions(profile, capture.responses, n, raw=True)[rows],
+                                   alpha, view)
+    wanted, _ = _pulled_back(_directions(profile, expected.outputs, n,
+                                         raw=profile.check.bound.kind == "bit_exact")[rows],
+                             alpha, view)
+    design_t2 = sample_discrepancy.t_squared(design, samples)
+    wanted_t2 = sample_discrepancy.t_squared(wanted, samples)
+    ideal = sample_discrepancy.discrepancy_test(
+        design_t2, sample_discrepancy.reference_t_squared(samples, pixels, rng))
+    p_value = 1.0 if np.array_equal(design_t2, wanted_t2) else float(
+        stats.ttest_rel(design_t2, wanted_t2, alternative="greater").pvalue)
+    summary = {"pixels": pixels, "samples per pixel": samples, "zero-length": missing,
+               "T^2 mean": float(design_t2.mean()), "reference T^2 mean": float(wanted_t2.mean()),
+               "excess over reference": float(design_t2.mean() / wanted_t2.mean() - 1.0),
+               "p_value": p_value, "excess over ideal": ideal.excess,
+               "p_value ideal": ideal.p_value}
+    if p_value >= SIGNIFICANCE:
+        return [], summary
+    return [Finding(profile.name, "distribution",
+                    f"pulled-back discrepancy: the outputs' mean T^2 is "
+                    f"{design_t2.mean() / wanted_t2.mean():.4g} times the reference's on the same "
+                    f"requests (p = {p_value:.3g}, {pixels} pixels of {samples} samples, "
+                    f"{missing} zero vectors), {ideal.excess + 1:.4g} times ideal scrambles",
+                    summary, command)], summary

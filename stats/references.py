@@ -231,7 +231,10 @@ def _expect_sampler(case: Case) -> Expected:
     m, _ = model.sample(case.raw("sample_index"), case.raw("pixel_id"), case.raw("alpha"),
                         to_golden(case.raw("view"), case.normal_axis), case.config())
     m = to_design(np.asarray(m), case.normal_axis)
-    return Expected({f"m_{axis}": m[:, k].astype(np.int64) for k, axis in enumerate("xyz")})
+    u0, u1 = model.scrambled_sobol(case.raw("sample_index").astype(np.uint64),
+                                   case.raw("pixel_id").astype(np.uint64))
+    return Expected({f"m_{axis}": m[:, k].astype(np.int64) for k, axis in enumerate("xyz")},
+                    derived={"u0": u0 / 2.0**32, "u1": u1 / 2.0**32})
 
 
 def _draw_pipeline(parameters: dict[str, Any], rng: np.random.Generator, n: int):
@@ -310,6 +313,33 @@ REFERENCES = {r.name: r for r in (
     Reference("paper_pipeline", ("view", "alpha", "pixel_id", "sample_id"), _draw_pipeline,
               _expect_pipeline, vector_output=True, stages=CAPS_STAGES),
 )}
+
+
+def golden_directions(case: Case, expected: Expected) -> np.ndarray:
+    """(n, 3) the float64 golden's half-vectors (design axes) of a VNDF reference's requests,
+    whatever its check is (the model's bit-exact codes or the golden itself): from the u the
+    requests give, or the u the reference derived for them."""
+    u = {role: case.real(role) for role in ("u0", "u1") if role in case.roles} or expected.derived
+    m, _, _ = caps_stages(u["u0"], u["u1"], case.real("alpha"), case.real("view"),
+                          case.normal_axis)
+    return m
+
+
+def per_pixel(roles: dict[str, np.ndarray], pixels: np.ndarray,
+              samples: int) -> dict[str, np.ndarray]:
+    """The roles of the first `samples` samples of each pixel, pixel after pixel (the pulled-back
+    discrepancy run): where u is given, the model's scrambled Sobol points of those pixels;
+    where the ids are, the sample index and pixel id. A design that makes its points from ids it
+    holds for a run keeps its roles: its run is one pixel's points in index order."""
+    sample = np.tile(np.arange(samples, dtype=np.uint64), len(pixels))
+    pixel = np.repeat(np.asarray(pixels, dtype=np.uint64), samples)
+    out = dict(roles)
+    if "u0" in roles and "u1" in roles:
+        u0, u1 = model.scrambled_sobol(sample, pixel)
+        out["u0"], out["u1"] = u0.astype(np.int64), u1.astype(np.int64)
+    if "sample_index" in roles and "pixel_id" in roles:
+        out["sample_index"], out["pixel_id"] = sample.astype(np.int64), pixel.astype(np.int64)
+    return out
 
 
 def draw(reference: Reference, parameters: dict[str, Any], normal_axis: str,

@@ -1,4 +1,4 @@
-"""Batch coverage counting (coverage/sampler_coverage.py add_hits) against cocotb-coverage's own
+"""Batch coverage counting (coverage/bins.py add_hits) against cocotb-coverage's own
 one-call-per-sample sampling of the same labels."""
 
 from __future__ import annotations
@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
 
-from sampler_uvm.coverage.sampler_coverage import add_hits
+from sampler_uvm.coverage.bins import add_hits
 
 BINS_A = ["a0", "a1", "a2"]
 BINS_B = ["b0", "b1"]

@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
 
+from sampler_uvm.coverage.bins import add_hits
 from sampler_uvm.coverage.database import merge
-from sampler_uvm.coverage.sampler_coverage import add_hits
 from sampler_uvm.dut import batch, fixed_point
 from sampler_uvm.env import distributed, regression
 from sampler_uvm.stats import chi2_vndf, shards

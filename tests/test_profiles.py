@@ -235,8 +235,14 @@ def test_paper_vndf_core_localised_stage_by_stage():
 @PAPER
 @pytest.mark.rtl
 def test_paper_integrated_core_fails_above_u0_one_half_in_its_last_stage():
+    """Its last stage fails for u0 above one half; its outputs pulled back to the square are
+    no net."""
     verdict = profile_run.judge(profile.load(PAPER_FILES["paper_pipeline"]), "verilator", 1,
-                                BUILD_ROOT, scale=0.5, only=("isolated",))
+                                BUILD_ROOT, scale=0.5, only=("isolated", "discrepancy"))
+    # its pixel's samples pulled back are no net: zero vectors and points off the square
+    pulled_back = [f for f in _findings(verdict, "distribution") if "pulled-back" in f.summary]
+    assert pulled_back and pulled_back[0].measured["excess over reference"] > 100
+    assert pulled_back[0].measured["zero-length"] > 0
     output = [f for f in verdict.findings if f.stage == "output"][0]
     assert "failures split at u0 = 0.5" in output.summary
     low, high = (output.measured["beyond bound per u bin"][f"u0 in {b}"]
@@ -276,3 +282,88 @@ def test_the_report_renders_verdicts_first_and_marks_stale_synthesis(tmp_path: P
     assert "beats stale" in page and "stale (nox -s synth -- --profiles" in page
     current = {**row, "key": toolchain.profile_build_key(design, "synthesis", False)}
     assert "<td>809</td>" in profile_report.render([verdict], {design.name: current})
+
+
+def _model_capture(design: profile.DutProfile, spec: profile_run.RunSpec, roles=None):
+    """A capture whose responses are the reference's own answers to the run's stimulus (or to
+    other roles): what a design bit-exact to it would give, without a simulator."""
+    from types import SimpleNamespace
+
+    from sampler_uvm.scoreboards import profile_checks
+
+    stimulus = profile_run.stimulus(design, spec)
+    n = spec.requests
+    answers = profile_checks.expected_of(design, stimulus if roles is None else roles, n)
+    return SimpleNamespace(record={"response_cycles": list(range(n)),
+                                   "request_cycles": list(range(n))},
+                           roles=stimulus, responses=answers.outputs)
+
+
+def test_the_pulled_back_discrepancy_check_fires_on_a_quantised_azimuth():
+    """The reference's own answers to pixels' Sobol samples pass (T^2 equal, p = 1); answers
+    computed from u0 snapped to the centres of 64 bins (a coarse sin/cos table) are found."""
+    from sampler_uvm.scoreboards import profile_checks
+
+    design = profile.load(OURS["axis_ggx_vndf"])
+    spec = profile_run.RunSpec("discrepancy", 16 * 256, 3, hold=("view", "alpha"),
+                               corners=False, pixels=16)
+    clean = _model_capture(design, spec)
+    rng = np.random.default_rng(1)
+    found, summary = profile_checks.check_discrepancy(design, clean, "cmd", 256, rng)
+    assert not found and summary["p_value"] == 1.0 and summary["pixels"] == 16
+    assert abs(summary["excess over ideal"]) < 0.1, summary
+    snapped = dict(clean.roles, u0=(clean.roles["u0"] >> 26 << 26) + (1 << 25))
+    found, summary = profile_checks.check_discrepancy(
+        design, _model_capture(design, spec, snapped), "cmd", 256, rng)
+    assert found and found[0].defect_class == "distribution", summary
+    assert summary["excess over reference"] > 0.1 and summary["p_value"] < 0.01
+
+
+def test_golden_figures_measure_angle_and_bias_whatever_the_check():
+    """A bit-exact profile's responses are compared with the float64 golden too: the model's
+    answers sit within the Q1.31 datapath's error of it, a vector turned by 0.01 rad does not."""
+    from sampler_uvm.scoreboards import profile_checks
+
+    design = profile.load(OURS["axis_ggx_vndf"])
+    spec = profile_run.RunSpec("isolated", 2000, 5, corners=False)
+    capture = _model_capture(design, spec)
+    figures = profile_checks.golden_figures(design, capture)
+    assert figures["angle vs golden max"] < 1e-2 and abs(figures["bias"]) < 1e-3, figures
+    m = np.stack([capture.responses[f"m_{a}"] for a in "xyz"], axis=-1).astype(np.float64)
+    turned = m @ np.array([[1, 0, 0], [0, np.cos(0.02), -np.sin(0.02)],
+                           [0, np.sin(0.02), np.cos(0.02)]])
+    capture.responses = {f"m_{a}": np.rint(turned[:, k]).astype(np.int64)
+                         for k, a in enumerate("xyz")}
+    assert profile_checks.golden_figures(design, capture)["angle vs golden median"] > 1e-2
+
+
+def test_profile_coverage_counts_hits_and_failures_into_cocotb_coverage(tmp_path: Path):
+    import xml.etree.ElementTree as ET
+
+    from sampler_uvm.coverage import profile_coverage
+
+    u = np.array([0, 1 << 31, (1 << 31) + 5, int(0.515 * 2**32), (1 << 32) - 1], np.int64)
+    failed = np.array([False, False, True, True, False])
+    bins = profile_coverage.record("test.shim", "verilator", "u0", u, failed)
+    assert bins["[0.5,0.51)"] == "2 (1 failed)" and bins["[0.51,0.52)"] == "1 (1 failed)"
+    assert bins["[0.5-2^-10,0.5)"] == "0"
+    assert profile_coverage.boundary_percentage("test.shim", "verilator", "u0") == 80.0
+    _, xml_file = profile_coverage.export(tmp_path)
+    names = {e.get("abs_name") for e in ET.parse(xml_file).iter()}
+    assert "top.profiles.test.shim.verilator.u0.boundary_failed" in names
+
+
+@PAPER
+@pytest.mark.rtl
+def test_a_vector_role_shrinks_toward_the_normal_and_its_command_fails():
+    """fixed_norm3's first failing vector shrinks to one along z at the same length, which the
+    design still normalises beyond its stated error; the command printed with it repeats the
+    failure alone."""
+    design = profile.load(PAPER_FILES["fixed_norm3"])
+    verdict = profile_run.judge(design, "verilator", 1, BUILD_ROOT, scale=0.25,
+                                only=("latency", "isolated"), shrinking=True)
+    minimal = _findings(verdict, "arithmetic")[0].minimal_request
+    assert minimal["v theta degrees"] == 0 and minimal["v"][:2] == [0, 0], minimal
+    request = minimal["command"].split("--request ")[1].split()
+    assert profile_run.main([str(PAPER_FILES["fixed_norm3"]), "--request", *request,
+                             "--out", str(BUILD_ROOT)]) == 1
