@@ -9,8 +9,9 @@ ports (AXI-Stream, a bare valid, or none for a free-running source) with every f
 number format, the side inputs that are not stream fields and when the DUT samples them, which
 axis of its vectors is the normal, its latency (declared, or measured when absent), ROM images,
 internal probes (a pipeline stage's signals and the golden stage they answer to) and the check
-its outputs answer to (a reference by name, its parameters and its error bound with the reason
-for it). Every problem in a file is reported as a ProfileError naming the file and the key.
+its outputs answer to (a reference by name, its parameters, its error bound with the reason for
+it, and the design's names of the reference's roles where they differ). Every problem in a
+file is reported as a ProfileError naming the file and the key.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from sampler_uvm.dut.ports import Field, Port
+from sampler_uvm.dut.layout import Field, Port
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 PROFILE_DIR = REPOSITORY / "profiles"
@@ -194,6 +195,7 @@ class Check:
     parameters: dict[str, Any]
     bound: Bound
     local_bound: Bound | None = None  # the last stage alone, judged on what it was given
+    roles: dict[str, str] = field(default_factory=dict)  # a reference role -> the design's name
 
 
 @dataclass(frozen=True)
@@ -228,6 +230,27 @@ class DutProfile:
     @property
     def side_pins(self) -> tuple[str, ...]:
         return tuple(pin for side in self.side_inputs for pin in side.pins)
+
+    def name_of(self, role: str) -> str:
+        """The design's name of a reference role: its field, the stem of its fields
+        name_x/_y/_z, or its side input ([check] roles, where the names differ)."""
+        return self.check.roles.get(role, role)
+
+    def role_of(self, name: str) -> str:
+        """The reference role the design's field or side input of that name plays."""
+        return next((role for role, mapped in self.check.roles.items() if mapped == name), name)
+
+    @property
+    def side_roles(self) -> tuple[str, ...]:
+        """The reference roles the side inputs play."""
+        return tuple(self.role_of(side.name) for side in self.side_inputs)
+
+    def format_of(self, role: str) -> NumberFormat | None:
+        """The number format the design takes a reference role in (None: not an input)."""
+        name = self.name_of(role)
+        sides = {side.name: side.format for side in self.side_inputs}
+        formats = self.input.formats
+        return formats.get(name) or sides.get(name) or formats.get(f"{name}_x")
 
 
 def third_party_root() -> Path:
@@ -380,6 +403,19 @@ def _bound(table: _Table) -> Bound:
     return Bound(kind, value, table.get("why", str))
 
 
+def _check(table: _Table, input_port: StreamPort, side_inputs: list[SideInput]) -> Check:
+    roles = {str(k): str(v) for k, v in table.get("roles", dict, {}).items()}
+    names = set(input_port.port.names) | {side.name for side in side_inputs}
+    for role, name in roles.items():
+        if name not in names and f"{name}_x" not in names:
+            raise table.fail(f"roles.{role}", f"{name!r} is no input field, fields {name}_x/y/z "
+                             f"or side input of the design")
+    return Check(table.get("reference", str), dict(table.get("parameters", dict, {})),
+                 _bound(table.table("bound")),
+                 _bound(table.table("local_bound")) if "local_bound" in table.data else None,
+                 roles)
+
+
 def load(path: Path | str) -> DutProfile:
     """The profile in a TOML file; ProfileError names the first problem found."""
     path = Path(path).resolve()
@@ -416,6 +452,7 @@ def load(path: Path | str) -> DutProfile:
                          prefix + probe.valid, probe.stage, probe.format, probe.scale,
                          probe.bound) for probe in block.probes]
     check = top.table("check")
+    input_port = _stream(top.table("input"))
     latency = top.get("latency", (int, str))
     if latency != "measured" and not (isinstance(latency, int) and latency >= 0):
         raise top.fail("latency", f"expected a cycle count or \"measured\", got {latency!r}")
@@ -425,13 +462,11 @@ def load(path: Path | str) -> DutProfile:
         clock=Pins(clock.strings("pins")),
         reset=Pins(reset.strings("pins"), reset.get("active_low", bool),
                    reset.get("synchronous", bool)),
-        input=_stream(top.table("input")), output=_stream(top.table("output")),
+        input=input_port, output=_stream(top.table("output")),
         side_inputs=tuple(side_inputs),
         normal_axis=top.choice("normal_axis", AXES, "z"),
         latency=None if latency == "measured" else int(latency),
-        check=Check(check.get("reference", str),
-                    dict(check.get("parameters", dict, {})), _bound(check.table("bound")),
-                    _bound(check.table("local_bound")) if "local_bound" in check.data else None),
+        check=_check(check, input_port, side_inputs),
         probes=tuple(probes),
         localparams={str(k): str(v) for k, v in top.table("localparams", False).data.items()},
         synthesis=Synthesis(**{family: {str(k): int(v) for k, v in values.items()}

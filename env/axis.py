@@ -27,7 +27,8 @@ from pyuvm import (
     uvm_subscriber,
 )
 
-from sampler_uvm.dut.ports import Beat, HandshakeSample, Port, ResetEvent
+from sampler_uvm.dut.layout import Port
+from sampler_uvm.dut.ports import Beat, HandshakeSample, ResetEvent
 from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env.bus import ProfileBus, StreamBus
 

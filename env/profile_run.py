@@ -77,7 +77,8 @@ def stimulus(profile: DutProfile, spec: RunSpec) -> dict[str, np.ndarray]:
     if spec.pixels:
         roles = references.per_pixel(roles, rng.integers(0, 1 << 32, spec.pixels),
                                      spec.requests // spec.pixels)
-    constant = {side.name for side in profile.side_inputs if side.sampled == "constant"}
+    constant = {profile.role_of(side.name) for side in profile.side_inputs
+                if side.sampled == "constant"}
     for role in set(spec.hold) | constant:
         if role in roles:
             roles[role] = np.repeat(roles[role][:1], len(roles[role]), axis=0)
@@ -85,15 +86,17 @@ def stimulus(profile: DutProfile, spec: RunSpec) -> dict[str, np.ndarray]:
 
 
 def _columns(profile: DutProfile, roles: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Field and side-input columns from roles (a vector role spreads over role_x/y/z fields)."""
+    """Field and side-input columns from roles, under the design's names (a vector role spreads
+    over its name_x/_y/_z fields)."""
     columns: dict[str, np.ndarray] = {}
     names = set(profile.input.port.names) | {s.name for s in profile.side_inputs}
     for role, values in roles.items():
-        if role in names:
-            columns[role] = values
+        name = profile.name_of(role)
+        if name in names:
+            columns[name] = values
         elif values.ndim == 2:
-            columns.update({f"{role}_{axis}": values[:, k] for k, axis in enumerate("xyz")
-                            if f"{role}_{axis}" in names})
+            columns.update({f"{name}_{axis}": values[:, k] for k, axis in enumerate("xyz")
+                            if f"{name}_{axis}" in names})
     for side in profile.side_inputs:
         if side.name not in columns:
             columns[side.name] = np.zeros((1, len(side.pins)) if len(side.pins) > 1 else 1,
@@ -245,16 +248,18 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
         findings += checks.check_arithmetic(profile, capture, capture.command, latency)
     if "alignment" in only:
         for side in profile.side_inputs:
-            if side.sampled == "with_beat" and side.name in reference.roles:
-                others = tuple(s.name for s in profile.side_inputs if s is not side)
+            role = profile.role_of(side.name)
+            if side.sampled == "with_beat" and role in reference.roles:
+                others = tuple(profile.role_of(s.name) for s in profile.side_inputs
+                               if s is not side)
                 capture = run(RunSpec("alignment", size(600), seed, hold=others))
-                findings += checks.check_alignment(profile, capture, side.name,
+                findings += checks.check_alignment(profile, capture, role,
                                                    min(latency or 0, 64), capture.command)
     for kind, gap, stall in (("gaps", 0.5, 0.0), ("backpressure", 0.0, 0.5)):
         if kind in only and (kind == "gaps" and not free_running
                              or kind == "backpressure" and profile.output.has_ready):
             capture = run(RunSpec(kind, size(1000), seed, gap=gap, stall=stall,
-                                  hold=tuple(s.name for s in profile.side_inputs)))
+                                  hold=profile.side_roles))
             findings += checks.check_sequence(profile, capture, isolated_pass, capture.command)
     if "reset" in only:
         # back-to-back requests, reset while the pipeline is full and (where the design holds
@@ -263,7 +268,7 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
             f.defect_class in ("backpressure", "protocol") for f in findings)
         requests = size(600)
         capture = run(RunSpec("reset", requests, seed, stall=0.25 if holds else 0.0,
-                              hold=tuple(s.name for s in profile.side_inputs),
+                              hold=profile.side_roles,
                               reset_at=requests // 2))  # half the requests taken, more to come
         findings += checks.check_reset(profile, capture, isolated_pass, capture.command)
     if "distribution" in only and reference.vector_output:
@@ -335,7 +340,7 @@ def one_request(profile: DutProfile, roles: dict[str, np.ndarray], simulator: st
     error, limit = checks.errors(profile, expected, capture.responses, 1)
     seen = {name: int(capture.responses[name][0]) if profile.check.bound.kind == "bit_exact"
             else float(profile.output.formats[name].to_real(capture.responses[name][0]))
-            for name in profile.output.port.names}
+            for name in expected.outputs}
     wanted = {name: np.asarray(values[0]).tolist() for name, values in expected.outputs.items()}
     return bool(error[0] > limit[0]), {"expected": wanted, "seen": seen,
                                        "error": float(error[0]), "limit": float(limit[0])}

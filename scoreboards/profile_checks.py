@@ -61,11 +61,7 @@ def _request(roles: dict[str, np.ndarray], i: int) -> dict[str, Any]:
 
 
 def case_of(profile: DutProfile, roles: dict[str, np.ndarray], index: np.ndarray) -> Case:
-    formats = {f: profile.input.formats[f] for f in profile.input.formats}
-    formats.update({side.name: side.format for side in profile.side_inputs})
-    for role, values in roles.items():
-        if role not in formats and np.ndim(values) == 2:
-            formats[role] = profile.input.formats[f"{role}_x"]
+    formats = {role: fmt for role in roles if (fmt := profile.format_of(role)) is not None}
     full = {role: (np.repeat(values, len(index), axis=0) if len(values) == 1 and len(index) > 1
                    else values) for role, values in roles.items()}
     return Case(full, formats, profile.check.parameters, profile.normal_axis, index,
@@ -88,7 +84,7 @@ def errors(profile: DutProfile, expected: Expected, responses: dict[str, np.ndar
            n: int) -> tuple[np.ndarray, np.ndarray]:
     """(error, limit) of the first n responses in the bound's units; fails where error > limit."""
     bound = profile.check.bound
-    names = profile.output.port.names
+    names = [f for f in profile.output.port.names if f in expected.outputs]
     formats = profile.output.formats
     if bound.kind == "bit_exact":
         differ = np.zeros(n, dtype=bool)
@@ -121,7 +117,7 @@ def u_bins(u: dict[str, np.ndarray], failing: np.ndarray) -> dict[str, str]:
 def u_of(profile: DutProfile, roles: dict[str, np.ndarray], expected: Expected
          ) -> dict[str, np.ndarray]:
     """u0 and u1 of each request in [0, 1): given as roles, or derived by the reference."""
-    u: dict[str, np.ndarray] = {role: profile.input.formats[role].to_real(roles[role])
+    u: dict[str, np.ndarray] = {role: profile.format_of(role).to_real(roles[role])  # type: ignore[union-attr]
                                 for role in ("u0", "u1") if role in roles}
     return u or expected.derived
 
@@ -170,14 +166,14 @@ def bisect(profile: DutProfile, capture, expected: Expected, n: int,
     judged = []
     formats = profile.output.formats
     output = np.stack([formats[f].to_real(capture.responses[f][:n])
-                       for f in profile.output.port.names], axis=-1)
+                       for f in references.VNDF_OUTPUTS], axis=-1)
     observed_stages: list[tuple[Probe | None, str, Bound, str, np.ndarray]] = [
         (probe, probe.stage, probe.bound, ", ".join(probe.signals),
          _probe_values(probe, capture.record["probes"][k])[:n])
         for k, probe in enumerate(profile.probes) if capture.record["probes"][k]]
     if profile.check.local_bound is not None:
         observed_stages.append((None, "output", profile.check.local_bound,
-                                ", ".join(profile.output.port.names), output))
+                                ", ".join(references.VNDF_OUTPUTS), output))
     for probe, name, bound, signals, observed in observed_stages:
         stage = stages.get(name)
         if stage is None or any(up not in seen for up in stage.upstream) or len(observed) < n:
@@ -367,7 +363,7 @@ def golden_figures(profile: DutProfile, capture) -> dict[str, float]:
     expected = references.REFERENCES[profile.check.reference].expect(case)
     golden = references.golden_directions(case, expected)
     m = np.stack([profile.output.formats[f].to_real(capture.responses[f][:n])
-                  for f in profile.output.port.names], axis=-1)
+                  for f in references.VNDF_OUTPUTS], axis=-1)
     angle = _angle(m, golden)
     lengths = np.linalg.norm(m, axis=1)
     unit = m[lengths > 0] / lengths[lengths > 0, None] - golden[lengths > 0]
@@ -464,7 +460,8 @@ def check_alignment(profile: DutProfile, capture, side: str, latency: int,
     best = max(passing, key=lambda s: passing[s])
     if best == 0 or passing[best] < passing[0] + ALIGNMENT_FOLLOWS:
         return []
-    signal = ", ".join(next(s.pins for s in profile.side_inputs if s.name == side))
+    signal = ", ".join(next(s.pins for s in profile.side_inputs
+                            if s.name == profile.name_of(side)))
     return [Finding(profile.name, "alignment",
                     f"side input {side} is used {best} request(s) after its beat: back to "
                     f"back, {passing[best]:.0%} of responses match request k + {best}'s {side}, "
@@ -565,8 +562,7 @@ def check_reset(profile: DutProfile, capture, reference_pass: float,
 def _held_view_and_alpha(profile: DutProfile, roles: dict[str, np.ndarray]
                          ) -> tuple[np.ndarray, float]:
     """The unit view (golden axes) and the roughness of a run that holds them."""
-    formats = {**profile.input.formats, **{s.name: s.format for s in profile.side_inputs}}
-    alpha = float(formats.get("alpha", references.Q31).to_real(roles["alpha"][0]))
+    alpha = float((profile.format_of("alpha") or references.Q31).to_real(roles["alpha"][0]))
     view = references.to_golden(references.Q31.to_real(np.asarray(roles["view"][0])),
                                 profile.normal_axis)
     return view / np.linalg.norm(view), alpha
@@ -576,9 +572,9 @@ def _directions(profile: DutProfile, outputs: dict[str, np.ndarray], n: int, raw
                 ) -> np.ndarray:
     """(n, 3) output vectors in the golden's axes, from raw codes or real values."""
     formats = profile.output.formats
-    names = profile.output.port.names
     m = np.stack([formats[f].to_real(outputs[f][:n]) if raw
-                  else np.asarray(outputs[f][:n], dtype=np.float64) for f in names], axis=-1)
+                  else np.asarray(outputs[f][:n], dtype=np.float64)
+                  for f in references.VNDF_OUTPUTS], axis=-1)
     return references.to_golden(m, profile.normal_axis)
 
 

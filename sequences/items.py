@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 from pyuvm import uvm_sequence_item
 
-from sampler_uvm.dut.ports import PortLevel, expanded
+from sampler_uvm.dut.layout import expanded
+from sampler_uvm.dut.ports import PortLevel
 
 
 class RequestItem(uvm_sequence_item):

@@ -25,6 +25,7 @@ from sampler_uvm.stats import golden
 Q31 = FORMATS["q1.31"]
 VIEW_THETA_MAX_DEGREES = 85.0  # views drawn from the normal to here, uniform in solid angle
 VECTOR_ROLES = ("view", "v")
+VNDF_OUTPUTS = ("m_x", "m_y", "m_z")  # the output fields a VNDF reference answers
 # golden (x, y, z) = design (a[0], a[1], a[2]) for each normal axis
 _TO_GOLDEN = {"z": (0, 1, 2), "y": (2, 0, 1), "x": (1, 2, 0)}
 

@@ -23,7 +23,8 @@ from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge, Timer
 
 from sampler_uvm.dut import model, ports
 from sampler_uvm.dut.handshake_model import HandshakeTracker
-from sampler_uvm.dut.ports import GGX_BLOCK, TOP, Port
+from sampler_uvm.dut.layout import Port
+from sampler_uvm.dut.ports import GGX_BLOCK, TOP
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.stats import accuracy
 
@@ -543,16 +544,17 @@ async def axis_owen_scrambler(dut):
     x = stimulus.with_corners(stimulus.U_CORNERS, stimulus.random_u32(settings.rng, settings.count))
     seed = stimulus.random_u32(settings.rng, len(x))
     last = settings.rng.random(len(x)) < 0.1
-    beats = port_beats(ports.OWEN_SCRAMBLER_REQUEST, {"x": x, "seed": seed, "last": last})
-    signals = port_signals(ports.OWEN_SCRAMBLER_RESPONSE)
+    request, response = ports.profile_ports(ports.OWEN_SCRAMBLER_PROFILE)
+    beats = port_beats(request, {"x": x, "seed": seed, "last": last})
+    signals = port_signals(response)
     handshake = await start_shell(dut, settings)
     out, _, _ = await run_axis(dut, settings, beats, signals, 0.7, 0.7)
     out += await check_reset_under_stall(dut, settings, beats, signals)
     req = _again({"x": x, "seed": seed, "last": last}, len(out))
     expected = {"x": model.nested_uniform_scramble(req["x"], req["seed"]).astype(np.int64),
                 "last": req["last"].astype(np.int64)}
-    compare_port(settings, "axis_owen_scrambler", ports.OWEN_SCRAMBLER_RESPONSE, expected,
-                 port_values(ports.OWEN_SCRAMBLER_RESPONSE, out), req)
+    compare_port(settings, "axis_owen_scrambler", response, expected,
+                 port_values(response, out), req)
     handshake.cancel()
     await check_ready_is_registered(dut, settings, beats[0])
 

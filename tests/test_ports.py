@@ -1,5 +1,6 @@
-"""The port description (dut/ports.py): packing and unpacking invert each other on every path
-(one beat, numpy columns, 32-bit words), and the RTL's offsets header says the same layout."""
+"""The port descriptions (dut/layout.py, read from profiles/ours/ by dut/ports.py): packing and
+unpacking invert each other on every path (one beat, numpy columns, 32-bit words), and the
+RTL's offsets header says the same layout."""
 
 from __future__ import annotations
 
@@ -9,11 +10,12 @@ import numpy as np
 import pytest
 
 from sampler_uvm.dut import ports, toolchain
+from sampler_uvm.dut.layout import Port
 
 HEADER = toolchain.RTL_DIR / "sampler_ports.vh"
 
 
-def _random_columns(port: ports.Port, rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
+def _random_columns(port: Port, rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
     columns = {}
     for f in port.fields:
         width = min(f.width, 63)  # int64 columns: a 64-bit tag is drawn below 2^63
@@ -25,9 +27,9 @@ def _random_columns(port: ports.Port, rng: np.random.Generator, n: int) -> dict[
 
 ALL_PORTS = {f"{level.name}.{side}": getattr(level, side) for level in ports.LEVELS.values()
              for side in ("request", "response")}
-ALL_PORTS |= {"owen_scrambler.request": ports.OWEN_SCRAMBLER_REQUEST,
-              "owen_scrambler.response": ports.OWEN_SCRAMBLER_RESPONSE,
-              "sobol.request": ports.SOBOL_REQUEST, "sobol.response": ports.SOBOL_RESPONSE}
+ALL_PORTS |= dict(zip(("owen_scrambler.request", "owen_scrambler.response"),
+                      ports.profile_ports(ports.OWEN_SCRAMBLER_PROFILE), strict=True))
+ALL_PORTS |= {"sobol.request": ports.SOBOL_REQUEST, "sobol.response": ports.SOBOL_RESPONSE}
 
 
 @pytest.mark.parametrize("name", list(ALL_PORTS))
@@ -80,8 +82,8 @@ def test_rtl_header_has_the_same_offsets():
                 if f.bus != "tlast":
                     expected.setdefault(f"{prefix}_{f.name.upper()}", set()).add(f.lsb)
     assert set(offsets) == set(expected), (
-        f"{HEADER.name} names {sorted(set(offsets) ^ set(expected))} that dut/ports.py does not "
+        f"{HEADER.name} names {sorted(set(offsets) ^ set(expected))} that the profiles do not "
         "(or the reverse)")
     for name, lsbs in expected.items():
-        assert lsbs == {offsets[name]}, (f"{name}: dut/ports.py says {sorted(lsbs)}, "
+        assert lsbs == {offsets[name]}, (f"{name}: the profiles say {sorted(lsbs)}, "
                                          f"{HEADER.name} says {offsets[name]}")

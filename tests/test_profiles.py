@@ -367,3 +367,22 @@ def test_a_vector_role_shrinks_toward_the_normal_and_its_command_fails():
     request = minimal["command"].split("--request ")[1].split()
     assert profile_run.main([str(PAPER_FILES["fixed_norm3"]), "--request", *request,
                              "--out", str(BUILD_ROOT)]) == 1
+
+
+def test_a_role_maps_to_the_design_s_own_field_names(tmp_path: Path):
+    """Ours call the view wi: its fields wi_x/y/z carry the reference's view role, and a role
+    mapped to a name the design lacks is named with its key."""
+    design = profile.load(OURS["axis_ggx_vndf"])
+    assert design.name_of("view") == "wi" and design.role_of("wi") == "view"
+    assert design.format_of("view").name == "q1.31" and design.format_of("u0").name == "uq0.32"
+    roles = profile_run.stimulus(design, profile_run.RunSpec("isolated", 4, 1))
+    columns = profile_run._columns(design, roles)
+    assert {"wi_x", "wi_y", "wi_z", "u0", "u1", "alpha"} <= set(columns)
+    assert np.array_equal(columns["wi_y"], roles["view"][:, 1])
+    text = OURS["axis_ggx_vndf"].read_text().replace('roles = { view = "wi" }',
+                                                      'roles = { view = "omega" }')
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace('repository = "dut/rtl"',
+                                f'repository = "{profile.REPOSITORY / "dut/rtl"}"'))
+    with pytest.raises(profile.ProfileError, match=r"check\.roles\.view: 'omega' is no input"):
+        profile.load(bad)
