@@ -19,6 +19,7 @@ import json
 import shlex
 import sys
 from dataclasses import dataclass
+from enum import StrEnum
 from pathlib import Path
 
 import numpy as np
@@ -32,11 +33,29 @@ from sampler_uvm.stats import references
 TEST_MODULE = "sampler_uvm.env.profile_bench"
 
 
+class RunKind(StrEnum):
+    """The kinds of run a design is judged in, in the order judge() makes them."""
+
+    LATENCY = "latency"
+    ISOLATED = "isolated"
+    STREAM = "stream"
+    ALIGNMENT = "alignment"
+    GAPS = "gaps"
+    BACKPRESSURE = "backpressure"
+    RESET = "reset"
+    DISTRIBUTION = "distribution"
+    DISCREPANCY = "discrepancy"
+    REQUEST = "request"  # one isolated request (--request, shrinking): not one of judge()'s
+
+
+RUN_KINDS = tuple(kind for kind in RunKind if kind is not RunKind.REQUEST)
+
+
 @dataclass(frozen=True)
 class RunSpec:
     """One simulation of a profile: its stimulus and how the bench paces it."""
 
-    kind: str
+    kind: RunKind
     requests: int  # requests driven, or responses taken from a free-running source
     seed: int
     gap: float = 0.0  # chance of no request in a cycle
@@ -155,8 +174,6 @@ def simulate(profile: DutProfile, spec: RunSpec, simulator: str, build_root: Pat
     return Capture(spec, run_dir, roles, record, responses, command)
 
 
-RUN_KINDS = ("latency", "isolated", "stream", "alignment", "gaps", "backpressure", "reset",
-             "distribution", "discrepancy")
 LATENCY_PROBE_SPACING = 1000  # idle cycles around each latency request: longer than any LATENCY
 DISTRIBUTION_SAMPLES = 1 << 14
 # the pulled-back discrepancy run: pixels of 256 samples (T^2 spreads by a few percent over
@@ -187,7 +204,7 @@ class Verdict:
 
 
 def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scale: float = 1.0,
-          only: tuple[str, ...] = RUN_KINDS, progress=print,
+          only: tuple[RunKind, ...] = RUN_KINDS, progress=print,
           plusargs: tuple[str, ...] = (), shrinking: bool = False) -> Verdict:
     """Every run kind of `only` on one simulator, each checked (scoreboards/profile_checks)."""
     from sampler_uvm.scoreboards import profile_checks as checks
@@ -212,25 +229,25 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
         findings.extend(checks.check_unknown(profile, capture, capture.command))
         return capture
 
-    findings += checks.check_roms(profile, repro_command(profile, RunSpec("isolated", 0, seed),
-                                                         simulator))
+    findings += checks.check_roms(profile, repro_command(
+        profile, RunSpec(RunKind.ISOLATED, 0, seed), simulator))
     free_running = profile.input.kind == "none"
     latency = profile.latency
-    if not free_running and ("latency" in only or latency is None):
-        capture = run(RunSpec("latency", 8, seed, spacing=LATENCY_PROBE_SPACING))
+    if not free_running and (RunKind.LATENCY in only or latency is None):
+        capture = run(RunSpec(RunKind.LATENCY, 8, seed, spacing=LATENCY_PROBE_SPACING))
         found, latency = checks.check_latency(profile, capture, capture.command)
         findings += found
     spacing = (latency or 0) + 4
     isolated_pass = 1.0
-    if "isolated" in only:
-        capture = run(RunSpec("isolated", size(4096 if free_running else 1000), seed,
+    if RunKind.ISOLATED in only:
+        capture = run(RunSpec(RunKind.ISOLATED, size(4096 if free_running else 1000), seed,
                               spacing=0 if free_running else spacing, probes=True))
         if free_running:
             found, latency = checks.check_latency(profile, capture, capture.command)
             findings += found
         found = checks.check_arithmetic(profile, capture, capture.command, latency)
         findings += found
-        arithmetic = [f for f in found if f.defect_class == "arithmetic"]
+        arithmetic = [f for f in found if f.defect_class is checks.DefectClass.ARITHMETIC]
         if shrinking and arithmetic and not free_running and not plusargs:
             arithmetic[0].minimal_request = shrink(profile, arithmetic[0], simulator,
                                                    build_root, seed, latency or 0, progress)
@@ -242,47 +259,48 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
         figures.update(checks.golden_figures(profile, capture))
         figures["u boundary coverage"] = u_boundary_coverage(profile, simulator, capture)
     figures["latency"] = latency
-    if "stream" in only and not free_running and profile.side_inputs:
+    if RunKind.STREAM in only and not free_running and profile.side_inputs:
         # back to back: a stage whose delay line is off by a cycle takes another request's value
-        capture = run(RunSpec("stream", size(2000), seed, probes=True))
+        capture = run(RunSpec(RunKind.STREAM, size(2000), seed, probes=True))
         findings += checks.check_arithmetic(profile, capture, capture.command, latency)
-    if "alignment" in only:
+    if RunKind.ALIGNMENT in only:
         for side in profile.side_inputs:
             role = profile.role_of(side.name)
             if side.sampled == "with_beat" and role in reference.roles:
                 others = tuple(profile.role_of(s.name) for s in profile.side_inputs
                                if s is not side)
-                capture = run(RunSpec("alignment", size(600), seed, hold=others))
+                capture = run(RunSpec(RunKind.ALIGNMENT, size(600), seed, hold=others))
                 findings += checks.check_alignment(profile, capture, role,
                                                    min(latency or 0, 64), capture.command)
-    for kind, gap, stall in (("gaps", 0.5, 0.0), ("backpressure", 0.0, 0.5)):
-        if kind in only and (kind == "gaps" and not free_running
-                             or kind == "backpressure" and profile.output.has_ready):
+    for kind, gap, stall in ((RunKind.GAPS, 0.5, 0.0), (RunKind.BACKPRESSURE, 0.0, 0.5)):
+        if kind in only and (kind is RunKind.GAPS and not free_running
+                             or kind is RunKind.BACKPRESSURE and profile.output.has_ready):
             capture = run(RunSpec(kind, size(1000), seed, gap=gap, stall=stall,
                                   hold=profile.side_roles))
             findings += checks.check_sequence(profile, capture, isolated_pass, capture.command)
-    if "reset" in only:
+    if RunKind.RESET in only:
         # back-to-back requests, reset while the pipeline is full and (where the design holds
         # its beats: a design that drops them has its finding already) the sink stalls
         holds = profile.output.has_ready and not any(
-            f.defect_class in ("backpressure", "protocol") for f in findings)
+            f.defect_class in (checks.DefectClass.BACKPRESSURE, checks.DefectClass.PROTOCOL)
+            for f in findings)
         requests = size(600)
-        capture = run(RunSpec("reset", requests, seed, stall=0.25 if holds else 0.0,
+        capture = run(RunSpec(RunKind.RESET, requests, seed, stall=0.25 if holds else 0.0,
                               hold=profile.side_roles,
                               reset_at=requests // 2))  # half the requests taken, more to come
         findings += checks.check_reset(profile, capture, isolated_pass, capture.command)
-    if "distribution" in only and reference.vector_output:
+    if RunKind.DISTRIBUTION in only and reference.vector_output:
         # one view and roughness, however the design takes them
-        capture = run(RunSpec("distribution", size(DISTRIBUTION_SAMPLES), seed,
+        capture = run(RunSpec(RunKind.DISTRIBUTION, size(DISTRIBUTION_SAMPLES), seed,
                               hold=("view", "alpha"), corners=False))
         found, figures["chi-square"] = checks.check_distribution(profile, capture,
                                                                  capture.command)
         findings += found
-    if "discrepancy" in only and reference.vector_output:
+    if RunKind.DISCREPANCY in only and reference.vector_output:
         pixels = max(4, int(DISCREPANCY_PIXELS * scale))
         # a free-running source's blocks start at the next multiple of the pixel's samples
         extra = DISCREPANCY_SAMPLES if free_running else 0
-        capture = run(RunSpec("discrepancy", pixels * DISCREPANCY_SAMPLES + extra, seed,
+        capture = run(RunSpec(RunKind.DISCREPANCY, pixels * DISCREPANCY_SAMPLES + extra, seed,
                               hold=("view", "alpha"), corners=False, pixels=pixels))
         found, figures["pulled-back discrepancy"] = checks.check_discrepancy(
             profile, capture, capture.command, DISCREPANCY_SAMPLES,
@@ -332,8 +350,8 @@ def one_request(profile: DutProfile, roles: dict[str, np.ndarray], simulator: st
     """(fails, what came) of one isolated request: its response against the check's bound."""
     from sampler_uvm.scoreboards import profile_checks as checks
 
-    capture = simulate(profile, RunSpec("request", 1, seed, spacing=latency + 4), simulator,
-                       build_root, roles=roles)
+    capture = simulate(profile, RunSpec(RunKind.REQUEST, 1, seed, spacing=latency + 4),
+                       simulator, build_root, roles=roles)
     if not capture.record["response_cycles"]:
         return True, {"response": None}
     expected = checks.expected_of(profile, roles, 1)
@@ -384,7 +402,7 @@ def shrink(profile: DutProfile, finding, simulator: str, build_root: Path, seed:
     from hypothesis.errors import NoSuchExample
 
     first = finding.first_request
-    drawn = stimulus(profile, RunSpec("isolated", 1000, seed))
+    drawn = stimulus(profile, RunSpec(RunKind.ISOLATED, 1000, seed))
     bounds = {role: (int(np.min(drawn[role])), int(first[role])) for role in drawn
               if role in first and np.ndim(drawn[role]) == 1}
     vectors = {role: np.asarray(first[role], dtype=np.float64) for role in drawn
@@ -466,7 +484,8 @@ def _arguments(argv: list[str] | None):
                         default="verilator")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--scale", type=float, default=1.0, help="request counts times this")
-    parser.add_argument("--only", nargs="+", choices=RUN_KINDS, default=list(RUN_KINDS))
+    parser.add_argument("--only", nargs="+", type=RunKind, choices=RUN_KINDS,
+                        default=list(RUN_KINDS))
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     parser.add_argument("--request", nargs="+", metavar="ROLE=VALUE",
                         help="run one isolated request (a vector role as x,y,z) and print its "
@@ -503,7 +522,7 @@ def _arguments(argv: list[str] | None):
 
 def _run_request(args, profile: DutProfile) -> int:
     roles = {role: values[:1] for role, values in
-             stimulus(profile, RunSpec("isolated", 1, args.seed)).items()}
+             stimulus(profile, RunSpec(RunKind.ISOLATED, 1, args.seed)).items()}
     unknown = sorted(set(args.roles) - set(roles))
     if unknown:
         print(f"--request: {profile.name} has no role {', '.join(unknown)}; its roles: "
@@ -514,7 +533,7 @@ def _run_request(args, profile: DutProfile) -> int:
     if latency is None:
         from sampler_uvm.scoreboards import profile_checks as checks
 
-        capture = simulate(profile, RunSpec("latency", 8, args.seed,
+        capture = simulate(profile, RunSpec(RunKind.LATENCY, 8, args.seed,
                                             spacing=LATENCY_PROBE_SPACING), args.simulator,
                            args.out)
         latency = checks.check_latency(profile, capture, capture.command)[1] or 0

@@ -24,7 +24,7 @@ from typing import Any
 from sampler_uvm.dut import toolchain
 from sampler_uvm.dut.profile import load
 from sampler_uvm.dut.synth import PROFILE_TABLE_FILE
-from sampler_uvm.scoreboards.profile_checks import CLASSES
+from sampler_uvm.scoreboards.profile_checks import DefectClass
 
 COST_COLUMNS = ("xc7 DSP48E1", "xc7 LUT", "ECP5 MULT18X18D", "ECP5 Fmax MHz (seed 1)")
 
@@ -44,10 +44,10 @@ def _table(headers: list[str], rows: list[list[Any]]) -> str:
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
-def _counts(verdict: dict) -> dict[str, int]:
-    counts = dict.fromkeys(CLASSES, 0)
+def _counts(verdict: dict) -> dict[DefectClass, int]:
+    counts = dict.fromkeys(DefectClass, 0)
     for finding in verdict["findings"]:
-        counts[finding["defect_class"]] += 1
+        counts[DefectClass(finding["defect_class"])] += 1
     return counts
 
 
@@ -86,7 +86,7 @@ def side_by_side(verdicts: list[dict], synthesis: dict[str, dict]) -> list[list[
                      figures.get("angle vs golden max"), _bias(figures), chi2.get("p_value"),
                      f"> {chi2['samples']}" if chi2 and n_star is None else n_star,
                      pulled_back.get("excess over ideal"), pulled_back.get("p_value"),
-                     *(counts[c] for c in CLASSES), *_cost(synthesis.get(v["profile"]), v["file"])])
+                     *counts.values(), *_cost(synthesis.get(v["profile"]), v["file"])])
     return rows
 
 
@@ -102,7 +102,7 @@ def render(verdicts: list[dict], synthesis: dict[str, dict]) -> str:
                      "angle vs golden median (rad)", "angle vs golden max (rad)",
                      "bias (largest component, 99%)", "chi-square p", "chi-square N*",
                      "pulled-back T^2 excess over ideal", "pulled-back p (vs reference)",
-                     *CLASSES, *COST_COLUMNS],
+                     *(c.value for c in DefectClass), *COST_COLUMNS],
                     side_by_side(verdicts, synthesis))]
     for v in verdicts:
         parts.append(f"<h2>{html.escape(v['profile'])} [{v['simulator']}]: {v['verdict']}</h2>"

@@ -22,6 +22,7 @@ request, the stage and signal it localises to, and the command that reproduces i
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
@@ -31,8 +32,27 @@ from sampler_uvm.dut.profile import Bound, DutProfile, Probe
 from sampler_uvm.stats import chi2_vndf, nets, references, sample_discrepancy
 from sampler_uvm.stats.references import Case, Expected
 
-CLASSES = ("build", "arithmetic", "distribution", "alignment", "backpressure", "protocol",
-           "reset")
+
+class DefectClass(StrEnum):
+    """What kind of defect a finding is (findings.json writes the value)."""
+
+    BUILD = "build"
+    ARITHMETIC = "arithmetic"
+    DISTRIBUTION = "distribution"
+    ALIGNMENT = "alignment"
+    BACKPRESSURE = "backpressure"
+    PROTOCOL = "protocol"
+    RESET = "reset"
+
+
+class StageVerdict(StrEnum):
+    """What bisection says of one probed stage, judged on what its upstream stages hold."""
+
+    RIGHT = "right"
+    MISALIGNED = "misaligned"  # right for another request's inputs
+    ANOTHER_AXIS = "another axis"  # right about another normal axis
+    WRONG = "wrong"
+
 U_BINS = ((0.0, 0.5), (0.5, 0.51), (0.51, 1.0))  # the paper's integrated core fails for u > 0.51
 SIGNIFICANCE = 0.01
 ALIGNMENT_FOLLOWS = 0.05  # an offset must pass this fraction more requests than offset 0
@@ -41,7 +61,7 @@ ALIGNMENT_FOLLOWS = 0.05  # an offset must pass this fraction more requests than
 @dataclass
 class Finding:
     block: str
-    defect_class: str  # CLASSES
+    defect_class: DefectClass
     summary: str
     measured: dict[str, Any]
     command: str
@@ -202,11 +222,11 @@ def bisect(profile: DutProfile, capture, expected: Expected, n: int,
         if axis != profile.normal_axis:
             verdict["follows normal axis"] = axis
         if beyond.mean() <= 0.001 and (axis, shift) == declared:
-            verdict["verdict"] = "right"
+            verdict["verdict"] = StageVerdict.RIGHT
         elif beyond.mean() <= 0.05:
-            verdict["verdict"] = "misaligned" if shift else "another axis"
+            verdict["verdict"] = StageVerdict.MISALIGNED if shift else StageVerdict.ANOTHER_AXIS
         else:
-            verdict["verdict"] = "wrong"
+            verdict["verdict"] = StageVerdict.WRONG
             condition = _condition(beyond, upstream, u)
             if condition:
                 verdict["fails when"], verdict["beyond there"], verdict["beyond elsewhere"] = (
@@ -222,7 +242,7 @@ def check_arithmetic(profile: DutProfile, capture, command: str,
     n = len(capture.record["response_cycles"])
     findings = []
     if n_in is not None and n != n_in:
-        findings.append(Finding(profile.name, "backpressure",
+        findings.append(Finding(profile.name, DefectClass.BACKPRESSURE,
                                 f"{n_in} isolated requests gave {n} responses",
                                 {"requests": n_in, "responses": n}, command))
         n = min(n, n_in)
@@ -253,10 +273,10 @@ def check_arithmetic(profile: DutProfile, capture, command: str,
     judged = bisect(profile, capture, expected, n, u, latency) if profile.probes else []
     if judged:
         measured["stages"] = judged
-    wrong = [v for v in judged if v["verdict"] != "right"]
+    wrong = [v for v in judged if v["verdict"] != StageVerdict.RIGHT]
     if wrong:
         summary += f"; first wrong stage: {wrong[0]['stage']} ({wrong[0]['verdict']})"
-    findings.append(Finding(profile.name, "arithmetic", summary, measured, command,
+    findings.append(Finding(profile.name, DefectClass.ARITHMETIC, summary, measured, command,
                             first_request=_request(capture.roles, first),
                             stage=wrong[0]["stage"] if wrong else None,
                             signal=wrong[0]["signals"] if wrong else None))
@@ -310,13 +330,13 @@ def stage_finding(profile: DutProfile, verdict: dict[str, Any], command: str) ->
     if "follows normal axis" in verdict:
         parts.append(f"it computes with {verdict['follows normal axis']} as the normal (the "
                      f"profile's normal is {profile.normal_axis})")
-    if verdict["verdict"] == "wrong":
+    if verdict["verdict"] == StageVerdict.WRONG:
         parts.append(f"beyond its bound on {verdict['beyond its bound']} requests given its "
                      f"own inputs" + (f", when {verdict['fails when']} "
                                       f"({verdict['beyond there']:.0%} beyond its bound there, "
                                       f"{verdict['beyond elsewhere']:.0%} elsewhere)"
                                       if "fails when" in verdict else ""))
-    kind = "alignment" if "offset" in verdict else "arithmetic"
+    kind = DefectClass.ALIGNMENT if "offset" in verdict else DefectClass.ARITHMETIC
     return Finding(profile.name, kind, f"stage {stage} ({signals}): " + "; ".join(parts)
                    + _u_boundary(verdict["beyond bound per u bin"]), verdict, command,
                    stage=stage, signal=signals)
@@ -386,7 +406,7 @@ def check_net(profile: DutProfile, capture, command: str) -> list[Finding]:
     if not violations:
         return []
     m, a, block = violations[0]
-    return [Finding(profile.name, "distribution",
+    return [Finding(profile.name, DefectClass.DISTRIBUTION,
                     f"not a (0,m,2)-net: {len(violations)} (m, split) pairs fail up to m = "
                     f"{m_max}, the first m = {m} with {a} bits of x0 and {m - a} of x1",
                     {"violations": len(violations), "first": {"m": m, "a": a, "block": block}},
@@ -407,7 +427,7 @@ def check_roms(profile: DutProfile, command: str) -> list[Finding]:
         first = differ[0]
         words = shipped.split()
         findings.append(Finding(
-            profile.name, "build",
+            profile.name, DefectClass.BUILD,
             f"{rom.name}: {len(differ)} of {rom.table.entries} entries of the shipped image "
             f"differ from the image the design's tests write ({rom.table.scale:g} * "
             f"{rom.table.function}); the build uses the {rom.use}",
@@ -432,10 +452,10 @@ def check_latency(profile: DutProfile, capture, command: str) -> tuple[list[Find
     findings = []
     if len(values) > 1:
         spread = dict(zip(values.tolist(), counts.tolist(), strict=True))
-        findings.append(Finding(profile.name, "alignment", f"latency varies: {spread}",
+        findings.append(Finding(profile.name, DefectClass.ALIGNMENT, f"latency varies: {spread}",
                                 {"latencies": spread}, command))
     if profile.latency is not None and measured != profile.latency:
-        findings.append(Finding(profile.name, "alignment",
+        findings.append(Finding(profile.name, DefectClass.ALIGNMENT,
                                 f"latency {measured} cycles, the profile declares "
                                 f"{profile.latency}", {"measured": measured,
                                                        "declared": profile.latency}, command))
@@ -462,7 +482,7 @@ def check_alignment(profile: DutProfile, capture, side: str, latency: int,
         return []
     signal = ", ".join(next(s.pins for s in profile.side_inputs
                             if s.name == profile.name_of(side)))
-    return [Finding(profile.name, "alignment",
+    return [Finding(profile.name, DefectClass.ALIGNMENT,
                     f"side input {side} is used {best} request(s) after its beat: back to "
                     f"back, {passing[best]:.0%} of responses match request k + {best}'s {side}, "
                     f"{passing[0]:.0%} request k's",
@@ -482,7 +502,7 @@ def check_sequence(profile: DutProfile, capture, reference_pass: float,
     how = f"valid gaps {spec.gap:.0%}, sink stalls {spec.stall:.0%}"
     if record["held_beat_broken"]:
         broken = record["held_beat_broken"]
-        findings.append(Finding(profile.name, "protocol",
+        findings.append(Finding(profile.name, DefectClass.PROTOCOL,
                                 f"a response changed or vanished while the sink stalled "
                                 f"({len(broken)} times; {how}): AXI4-Stream holds tvalid and "
                                 f"tdata until tready", {"cycles": broken[:10],
@@ -496,7 +516,7 @@ def check_sequence(profile: DutProfile, capture, reference_pass: float,
         passing = float((error <= limit).mean())
     if n_out != n_in or passing < reference_pass - 0.05:
         kind = "lost" if n_out < n_in else "invented" if n_out > n_in else "wrong"
-        findings.append(Finding(profile.name, "backpressure",
+        findings.append(Finding(profile.name, DefectClass.BACKPRESSURE,
                                 f"{n_in} requests, {n_out} responses ({how}): beats {kind}; "
                                 f"{passing:.0%} of the responses in order match their "
                                 f"request (isolated: {reference_pass:.0%})",
@@ -512,7 +532,7 @@ def check_unknown(profile: DutProfile, capture, command: str) -> list[Finding]:
     unknown = capture.record["unknown_responses"]
     if not unknown:
         return []
-    return [Finding(profile.name, "protocol",
+    return [Finding(profile.name, DefectClass.PROTOCOL,
                     f"{unknown} of {len(capture.record['response_cycles'])} responses taken "
                     f"with X or Z bits ({capture.spec.kind} run)", {"count": unknown}, command,
                     signal=profile.output.signals.get("tdata"))]
@@ -533,7 +553,7 @@ def check_reset(profile: DutProfile, capture, reference_pass: float,
     how = f"reset at cycle {start} for {end - start} cycles"
     if not free_running and len(responses) != len(after):
         kind = "stale" if len(responses) > len(after) else "lost"
-        findings.append(Finding(profile.name, "reset",
+        findings.append(Finding(profile.name, DefectClass.RESET,
                                 f"{len(responses)} responses after the reset to {len(after)} "
                                 f"requests taken after it ({how}): beats {kind}",
                                 {"requests after": len(after), "responses after": len(responses),
@@ -550,7 +570,7 @@ def check_reset(profile: DutProfile, capture, reference_pass: float,
     if passing < reference_pass - 0.05:
         what = ("do not start the sequence again" if free_running else
                 "do not answer the requests taken after it")
-        findings.append(Finding(profile.name, "reset",
+        findings.append(Finding(profile.name, DefectClass.RESET,
                                 f"the responses after the reset {what} ({how}): "
                                 f"{passing:.0%} within bound (isolated: {reference_pass:.0%})",
                                 {"within bound": passing, "isolated within bound":
@@ -596,7 +616,7 @@ def check_distribution(profile: DutProfile, capture, command: str) -> tuple[list
                "zero_cell_hits": int(result.zero_cell_hits), "n_star": n_star}
     if not result.rejects(SIGNIFICANCE) and usable.all():
         return [], summary
-    return [Finding(profile.name, "distribution",
+    return [Finding(profile.name, DefectClass.DISTRIBUTION,
                     f"VNDF chi-square rejects at alpha {alpha:.3f}: p = {result.p_value:.3g}, "
                     f"{result.zero_cell_hits} samples where the VNDF has no density, "
                     f"{int((~usable).sum())} zero vectors of {n}", summary, command)], summary
@@ -629,9 +649,9 @@ def check_discrepancy(profile: DutProfile, capture, command: str, samples: int,
              if profile.input.kind == "none" else 0)
     pixels = (n - first) // samples
     if pixels < 2:
-        return [Finding(profile.name, "distribution", f"the discrepancy run answered {n} of "
-                        f"{first + 2 * samples} samples: too few for two pixels",
-                        {"responses": n}, command)], {}
+        return [Finding(profile.name, DefectClass.DISTRIBUTION,
+                        f"the discrepancy run answered {n} of {first + 2 * samples} samples: "
+                        f"too few for two pixels", {"responses": n}, command)], {}
     view, alpha = _held_view_and_alpha(profile, capture.roles)
     expected = expected_of(profile, capture.roles, n)
     rows = slice(first, first + pixels * samples)
@@ -653,7 +673,7 @@ def check_discrepancy(profile: DutProfile, capture, command: str, samples: int,
                "p_value ideal": ideal.p_value}
     if p_value >= SIGNIFICANCE:
         return [], summary
-    return [Finding(profile.name, "distribution",
+    return [Finding(profile.name, DefectClass.DISTRIBUTION,
                     f"pulled-back discrepancy: the outputs' mean T^2 is "
                     f"{design_t2.mean() / wanted_t2.mean():.4g} times the reference's on the same "
                     f"requests (p = {p_value:.3g}, {pixels} pixels of {samples} samples, "
