@@ -63,8 +63,8 @@ class Proof:
     rtl: tuple[str, ...]  # files under dut/rtl
     properties: str  # what it proves, for the table
     parameters: dict[str, int] = field(default_factory=dict)
-    # probe wire of the formal top -> the design's signal it reads, by its name after flattening
-    # (Yosys' reader has no hierarchical names, so the job connects them)
+    # probe wire (or a slice of one) of the formal top -> the design's signal it reads, by its
+    # name after flattening (Yosys' reader has no hierarchical names, so the job connects them)
     probes: dict[str, str] = field(default_factory=dict)
     # probe wire -> (memory, words, bits per word): the memory's words side by side, word k at
     # [k * bits +: bits] (memory_map makes each word a wire of its own first)
@@ -87,6 +87,18 @@ PROOFS = {p.name: p for p in (
             memory_probes={"probe_entries": ("dut.entries", depth, depth.bit_length() + 1)},
             depth=depth + latency + 4, cover_depth=2 * depth + latency + 6)
       for latency, depth in ((1, 4), (5, 8))),
+    Proof("delay_line_shift", "delay_line_formal", "delay_line", ("delay_line.v",),
+          "DEPTH cycles of ce exactly, shift-register form", {"DEPTH": 5, "RAM_MIN_DEPTH": 8},
+          memory_probes={"probe_stages": ("dut.genblk1.shift.stage", 5, 5)},
+          depth=8, cover_depth=12),
+    Proof("delay_line_ram", "delay_line_formal", "delay_line", ("delay_line.v",),
+          "DEPTH cycles of ce exactly, circular buffer in RAM", {"DEPTH": 9, "RAM_MIN_DEPTH": 8},
+          probes={"probe_write_address": "dut.genblk1.circular.write_address",
+                  "probe_read_address": "dut.genblk1.circular.read_address",
+                  **{f"probe_reads[{6 * k + 5}:{6 * k}]": f"dut.genblk1.circular.{name}"
+                     for k, name in enumerate(("read_q", "landing_q", "relay_q", "out_q"))}},
+          memory_probes={"probe_buffer": ("dut.genblk1.circular.buffer", 16, 6)},
+          depth=12, cover_depth=16),
 )}
 
 
@@ -136,8 +148,11 @@ def sby_text(proof: Proof, mode: Mode, rtl_dir: Path) -> str:
     depth = proof.depth if mode is Mode.PROVE else proof.cover_depth
     return "\n".join([
         "[options]", f"mode {mode}", f"depth {depth}", "", "[engines]", ENGINE, "",
-        "[script]", *reads, *parameters, f"prep -flatten -top {proof.top}", "memory_map",
-        f"cd {proof.top}", *probes, "cd ..", "", "[files]",
+        # the design's registers are kept until the probes are connected: a mutant that
+        # leaves a probed register unread must not lose it
+        "[script]", *reads, *parameters, f"hierarchy -check -top {proof.top}", "proc",
+        "flatten", "setattr -set keep 1 w:dut.*", "memory -nomap", "memory_map",
+        f"cd {proof.top}", *probes, "cd ..", f"prep -top {proof.top}", "", "[files]",
         *(str(path) for path in (*sources, *headers, *formal)), ""])
 
 
