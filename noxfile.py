@@ -218,6 +218,15 @@ def record_scenes(session: nox.Session) -> None:
 
 
 @nox.session(python=PYTHON)
+def formal(session: nox.Session) -> None:
+    """Every proof with its covers (a table: proof, block, mode, engine, result, depth,
+    seconds), then every curated mutant against its proof (each must fail from reset)."""
+    _install(session, "formal")
+    session.run("python", "-m", "sampler_uvm.dut.formal", *session.posargs)
+    session.run("python", "-m", "sampler_uvm.dut.formal", "--mutants")
+
+
+@nox.session(python=PYTHON)
 def paper_rtl(session: nox.Session) -> None:
     """The paper's RTL (../shared/third_party, read by profiles/paper/) beside this project's
     blocks (profiles/ours/) on both simulators: build/paper_rtl/findings.json and its report
@@ -234,7 +243,7 @@ def paper_rtl(session: nox.Session) -> None:
 @nox.session(python=PYTHON)
 def ci(session: nox.Session) -> None:
     """The gate: the lint and mypy steps, then the whole test suite except the slow sessions."""
-    _install(session, "lint", "test")
+    _install(session, "lint", "test", "formal")
     _lint_steps(session)
     _mypy_steps(session)
     session.run("pytest", *PARALLEL, "-m", "not slow", *session.posargs)

@@ -35,7 +35,7 @@ import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
 from sampler_uvm.coverage.goals import unmet_goals  # noqa: E402
-from sampler_uvm.dut import model, synth  # noqa: E402
+from sampler_uvm.dut import formal, model, synth  # noqa: E402
 from sampler_uvm.reports import coverage_html, results  # noqa: E402
 from sampler_uvm.scoreboards.scoreboard import LATENCY_FILE  # noqa: E402
 from sampler_uvm.stats import advise, scenes, scrambles, stability, sweep  # noqa: E402
@@ -749,6 +749,29 @@ def mutant_catalogue_section(report: Report) -> None:
     report.table(pd.DataFrame(data["rows"]))
 
 
+def formal_section(report: Report) -> None:
+    """The proofs (tests/test_formal.py, dut/formal.py): each block's proof and covers, then the
+    curated mutants each proof must fail on from reset."""
+    report.heading("Proofs")
+    rows = [data for name in formal.PROOFS for mode in formal.Mode
+            if (data := results.read(f"formal_{name}_{mode}")) is not None]
+    if not rows:
+        report.text("No proof recorded (nox -s formal, or tests/test_formal.py).")
+        return
+    columns = ["proof", "block", "properties", "mode", "engine", "result", "depth", "seconds"]
+    report.table(pd.DataFrame(rows)[columns])
+    proven = sum(row["result"] == "PASS" for row in rows)
+    report.summary.headlines.append(("proofs and covers", f"{proven} of {len(rows)} pass"))
+    mutants = [data for m in formal.load_mutants()
+               if (data := results.read(f"formal_mutant_{m.name}")) is not None]
+    if mutants:
+        caught = sum(row["result"] == "FAIL" and row["trace"] is not None for row in mutants)
+        report.text(f"{caught} of {len(mutants)} curated mutants (dut/proofs/mutants.toml) fail "
+                    f"their proof from reset, each with its counterexample trace.")
+        report.table(pd.DataFrame(mutants)[["mutant", "kind", "proof", "edit", "result",
+                                             "detail"]])
+
+
 def convergence_section(report: Report) -> None:
     report.heading("Convergence")
     recorded = {name: report.result(f"convergence_{name}", "convergence")
@@ -800,7 +823,7 @@ def main() -> int:
     for section in (sampling_section, chi2_section, pulled_back_section, config_sweep_section,
                     convergence_section, bias_section, stability_section, scrambles_section,
                     samplers_section, cost_accuracy_section, synthesis_section,
-                    mutation_section, mutant_catalogue_section):
+                    mutation_section, mutant_catalogue_section, formal_section):
         section(report)
     path = report.write("sampler-uvm report: " + args.run)
     print(f"report: {path}; verdict {report.summary.verdict}")

@@ -1,0 +1,60 @@
+"""The proofs (dut/formal.py): every handshake block's proof passes by k-induction with its
+covers reached, and every curated mutant fails its proof from reset, with a trace. On one
+worker: the first call of the WebAssembly Yosys compiles it, once."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from sampler_uvm.dut import formal, toolchain
+
+pytestmark = [
+    pytest.mark.xdist_group("formal"),
+    pytest.mark.skipif(bool(formal.missing_tools()),
+                       reason=f"{', '.join(formal.missing_tools())} missing: "
+                              f"{formal.INSTALL_HINT}"),
+]
+OUT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "formal-tests"
+
+
+@pytest.mark.parametrize("name", list(formal.PROOFS))
+@pytest.mark.parametrize("mode", list(formal.Mode))
+def test_the_proof_passes(name: str, mode: formal.Mode, record):
+    result = formal.run(formal.PROOFS[name], mode, OUT)
+    record(f"formal_{name}_{mode}", **result.row())
+    assert result.status is formal.Status.PASS, (
+        f"{name} {mode}: {result.status} {result.detail}; folder {result.folder}; "
+        f"reproduce: {result.command}")
+
+
+@pytest.mark.parametrize("mutant", formal.load_mutants(), ids=lambda m: m.name)
+def test_the_mutant_fails_its_proof_from_reset(mutant: formal.FormalMutant, record):
+    result = formal.run_mutant(mutant, OUT)
+    record(f"formal_mutant_{mutant.name}", mutant=mutant.name, kind=mutant.kind,
+           edit=mutant.mutant.diff(), why=mutant.why, **result.row())
+    assert result.status is formal.Status.FAIL and result.trace is not None, (
+        f"{mutant.name} ({mutant.mutant.diff()}): proof {mutant.proof} gave {result.status} "
+        f"{result.detail}, expected a counterexample from reset; "
+        f"reproduce: python -m sampler_uvm.dut.formal --mutants {mutant.name}")
+    assert result.trace.is_file()
+
+
+def test_every_proof_has_a_mutant_and_every_mutant_an_edit():
+    mutants = formal.load_mutants()
+    assert {m.proof for m in mutants} == set(formal.PROOFS)
+    for m in mutants:
+        line = (toolchain.RTL_DIR / m.mutant.file).read_text().split("\n")[m.mutant.line - 1]
+        assert m.mutant.original in line and m.mutant.original != m.mutant.replacement
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["--only", "nope"], "no proof nope"),
+    (["--mutants", "nope"], "no mutant nope"),
+])
+def test_bad_arguments_exit_2(arguments, message, capsys):
+    with pytest.raises(SystemExit) as stop:
+        formal.main([*arguments, "--out", str(OUT)])
+    assert stop.value.code == 2 and message in capsys.readouterr().err
