@@ -84,7 +84,7 @@ def side_by_side(verdicts: list[dict], synthesis: dict[str, dict]) -> list[list[
         rows.append([v["profile"], v["simulator"], v["verdict"], figures.get("latency"),
                      figures.get("isolated within bound"), figures.get("angle vs golden median"),
                      figures.get("angle vs golden max"), _bias(figures), chi2.get("p_value"),
-                     f"> {chi2['samples']}" if chi2 and n_star is None else n_star,
+                     f"> {chi2['usable']}" if chi2 and n_star is None else n_star,
                      pulled_back.get("excess over ideal"), pulled_back.get("p_value"),
                      *counts.values(), *_cost(synthesis.get(v["profile"]), v["file"])])
     return rows

@@ -608,12 +608,13 @@ def check_distribution(profile: DutProfile, capture, command: str) -> tuple[list
     usable = lengths > 0
     m = m[usable] / lengths[usable, None]
     result = chi2_vndf.chi2_test(m, alpha, view)
-    # detectability N*: the fewest samples, doubling from 2^10, at which the test rejects
-    n_star = next((size for size in (1 << k for k in range(10, 31)) if size <= len(m)
+    # detectability N*: the fewest usable samples, doubling from 2^6, at which the test rejects
+    n_star = next((size for size in (1 << k for k in range(6, 31)) if size <= len(m)
                    and chi2_vndf.chi2_test(m[:size], alpha, view).rejects(SIGNIFICANCE)), None)
     summary = {"samples": int(n), "zero-length": int((~usable).sum()), "alpha": alpha,
                "view": view.tolist(), "p_value": float(result.p_value),
-               "zero_cell_hits": int(result.zero_cell_hits), "n_star": n_star}
+               "zero_cell_hits": int(result.zero_cell_hits), "n_star": n_star,
+               "usable": int(len(m))}
     if not result.rejects(SIGNIFICANCE) and usable.all():
         return [], summary
     return [Finding(profile.name, DefectClass.DISTRIBUTION,
