@@ -6,10 +6,8 @@
 // response lost, repeated, reordered or left over from before a reset shows as a wrong number.
 // Proven by k-induction with the invariants of its state (read through probe wires, connected
 // by dut/formal.py after flattening):
-//   credits: outstanding = taken - handed over, never above DEPTH, and s_axis_tready exactly
-//     when a credit is free (so no bubble and no beat taken without one);
-//   the FIFO: outstanding = the datapath's valid bits + the FIFO's count + the output register;
-//     the count never above DEPTH and the write address the read address plus the count;
+//   credits and the FIFO's count (shell_handshake.sv): no bubble, no beat without a credit, no
+//     overflow;
 //   order: the output register, every FIFO entry from the read address on and every valid
 //     datapath stage from the oldest hold the consecutive numbers after those handed over;
 //   both ports keep the AXI-Stream source rules (the input's assumed, the output's asserted).
@@ -59,18 +57,21 @@ endgenerate
 assign response = pipe[(LATENCY-1)*W +: W];
 assign response_valid = stage_valid[LATENCY-1];
 
-axis_source_rules #(.WIDTH(W), .ASSUME(1)) input_rules (
-    .clk(clk), .rst(rst), .tvalid(s_axis_tvalid), .tready(s_axis_tready),
-    .payload(s_axis_tdata));
-axis_source_rules #(.WIDTH(W), .ASSUME(0)) output_rules (
-    .clk(clk), .rst(rst), .tvalid(m_axis_tvalid), .tready(m_axis_tready),
-    .payload(m_axis_tdata));
-
 (* keep *) wire [ADDRESS_BITS:0]   probe_outstanding;
 (* keep *) wire [ADDRESS_BITS:0]   probe_stored;
 (* keep *) wire [ADDRESS_BITS-1:0] probe_write_address;
 (* keep *) wire [ADDRESS_BITS-1:0] probe_read_address;
 (* keep *) wire [DEPTH*W-1:0]      probe_entries;  // entry k at [k*W +: W]
+
+// the credits, the FIFO's count and both ports' source rules; the beats counted since reset
+wire [W-1:0] taken_count, emitted_count;
+shell_handshake #(.DEPTH(DEPTH), .LATENCY(LATENCY), .IN_WIDTH(W), .OUT_WIDTH(W)) handshake (
+    .clk(clk), .rst(rst),
+    .s_tvalid(s_axis_tvalid), .s_tready(s_axis_tready), .s_payload(s_axis_tdata),
+    .m_tvalid(m_axis_tvalid), .m_tready(m_axis_tready), .m_payload(m_axis_tdata),
+    .stage_valid(stage_valid), .outstanding(probe_outstanding), .stored(probe_stored),
+    .write_address(probe_write_address), .read_address(probe_read_address),
+    .taken_count(taken_count), .emitted_count(emitted_count));
 
 reg past_valid = 1'b0;
 reg past_rst, past_waiting_out, past_emitted, past_waiting_in;
@@ -85,38 +86,14 @@ initial assume(rst);
 
 wire taken = s_axis_tvalid && s_axis_tready && !rst;
 wire emitted = m_axis_tvalid && m_axis_tready && !rst;
-reg [W-1:0] taken_count, emitted_count;
-always @(posedge clk)
-    if (rst) begin
-        taken_count <= {W{1'b0}};
-        emitted_count <= {W{1'b0}};
-    end else begin
-        taken_count <= taken_count + W'(taken);
-        emitted_count <= emitted_count + W'(emitted);
-    end
-
-// the read address plus the count, modulo DEPTH
-wire [ADDRESS_BITS-1:0] write_address_expected = probe_read_address
-                                                 + probe_stored[ADDRESS_BITS-1:0];
 
 integer k;
 reg [W-1:0] next_number;
-reg [ADDRESS_BITS:0] in_datapath;
 always @(*) begin
     if (s_axis_tvalid && !rst)
         assume(s_axis_tdata == taken_count);
-    in_datapath = {(ADDRESS_BITS + 1){1'b0}};
-    for (k = 0; k < LATENCY; k = k + 1)
-        in_datapath = in_datapath + (ADDRESS_BITS + 1)'(stage_valid[k]);
     next_number = emitted_count + W'(m_axis_tvalid);
     if (past_valid && !rst) begin
-        assert(W'(probe_outstanding) == taken_count - emitted_count);
-        assert(probe_outstanding <= (ADDRESS_BITS + 1)'(DEPTH));
-        assert(s_axis_tready == (probe_outstanding < (ADDRESS_BITS + 1)'(DEPTH)));
-        assert(probe_outstanding == in_datapath + probe_stored
-                                    + (ADDRESS_BITS + 1)'(m_axis_tvalid));
-        assert(probe_stored <= (ADDRESS_BITS + 1)'(DEPTH));
-        assert(probe_write_address == write_address_expected);
         if (m_axis_tvalid)
             assert(m_axis_tdata == emitted_count);
         for (k = 0; k < DEPTH; k = k + 1)
