@@ -45,6 +45,7 @@ class RunKind(StrEnum):
     RESET = "reset"
     DISTRIBUTION = "distribution"
     DISCREPANCY = "discrepancy"
+    FORMAL = "formal"  # the AXI-Stream source rules checked from reset by SymbiYosys
     REQUEST = "request"  # one isolated request (--request, shrinking): not one of judge()'s
 
 
@@ -306,7 +307,37 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
             profile, capture, capture.command, DISCREPANCY_SAMPLES,
             np.random.default_rng([seed, 2]))
         findings += found
+    if RunKind.FORMAL in only and simulator == profile.sources.simulators[0]:
+        # no simulator in it: once per profile, with its first simulator's verdict
+        found, figures["formal"] = formal_protocol(profile, build_root, progress)
+        findings += found
     return Verdict(profile, simulator, seed, distinct(findings), figures, runs)
+
+
+def formal_protocol(profile: DutProfile, build_root: Path, progress=print) -> tuple[list, str]:
+    """The profile's AXI-Stream source rules checked by SymbiYosys from reset (dut/formal.py):
+    a failure is a protocol finding with its counterexample trace; a design the formal front end
+    cannot read, or tools not installed, is said in the figure, not taken for a verdict."""
+    from sampler_uvm.dut import formal
+    from sampler_uvm.scoreboards import profile_checks as checks
+
+    command = shlex.join(["python", "-m", "sampler_uvm.env.profile_run", shown_path(profile.path),
+                          "--only", RunKind.FORMAL])
+    missing = formal.missing_tools()
+    if missing:
+        return [], f"not run: {', '.join(missing)} missing ({formal.INSTALL_HINT})"
+    progress(f"{profile.name} formal: the AXI-Stream source rules, {formal.PROFILE_DEPTH} "
+             f"cycles from reset")
+    result = formal.profile_protocol(profile, build_root / "formal")
+    figure = f"{result.status} in {result.seconds:.0f} s (bounded, {result.depth} cycles)"
+    if result.status is not formal.Status.FAIL or result.trace is None:
+        return [], figure + (f": {result.detail}" if result.detail else "")
+    rule = formal.failed_rule(result)
+    return [checks.Finding(profile.name, checks.DefectClass.PROTOCOL,
+                           f"formally, within {result.depth} cycles of reset: {rule}; "
+                           f"counterexample {shown_path(result.trace)}",
+                           {"rule": rule, "trace": str(result.trace), "depth": result.depth},
+                           command, signal=profile.output.signals["tvalid"])], figure
 
 
 def u_boundary_coverage(profile: DutProfile, simulator: str, capture: Capture

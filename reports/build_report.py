@@ -753,7 +753,7 @@ def formal_section(report: Report) -> None:
     """The proofs (tests/test_formal.py, dut/formal.py): each block's proof and covers, then the
     curated mutants each proof must fail on from reset."""
     report.heading("Proofs")
-    rows = [data for name in formal.PROOFS for mode in formal.Mode
+    rows = [data for name in formal.PROOFS for mode in formal.PROOF_MODES
             if (data := results.read(f"formal_{name}_{mode}")) is not None]
     if not rows:
         report.text("No proof recorded (nox -s formal, or tests/test_formal.py).")

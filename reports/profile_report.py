@@ -86,6 +86,7 @@ def side_by_side(verdicts: list[dict], synthesis: dict[str, dict]) -> list[list[
                      figures.get("angle vs golden max"), _bias(figures), chi2.get("p_value"),
                      f"> {chi2['usable']}" if chi2 and n_star is None else n_star,
                      pulled_back.get("excess over ideal"), pulled_back.get("p_value"),
+                     figures.get("formal"),
                      *counts.values(), *_cost(synthesis.get(v["profile"]), v["file"])])
     return rows
 
@@ -102,6 +103,7 @@ def render(verdicts: list[dict], synthesis: dict[str, dict]) -> str:
                      "angle vs golden median (rad)", "angle vs golden max (rad)",
                      "bias (largest component, 99%)", "chi-square p", "chi-square N*",
                      "pulled-back T^2 excess over ideal", "pulled-back p (vs reference)",
+                     "AXI-Stream rules, formally",
                      *(c.value for c in DefectClass), *COST_COLUMNS],
                     side_by_side(verdicts, synthesis))]
     for v in verdicts:

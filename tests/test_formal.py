@@ -21,7 +21,7 @@ OUT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "formal-tests"
 
 
 @pytest.mark.parametrize("name", list(formal.PROOFS))
-@pytest.mark.parametrize("mode", list(formal.Mode))
+@pytest.mark.parametrize("mode", list(formal.PROOF_MODES))
 def test_the_proof_passes(name: str, mode: formal.Mode, record):
     result = formal.run(formal.PROOFS[name], mode, OUT)
     record(f"formal_{name}_{mode}", **result.row())

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import faults, profile, roms, toolchain
+from sampler_uvm.dut import faults, formal, profile, roms, toolchain
 from sampler_uvm.env import profile_run
 from sampler_uvm.reports import profile_report
 from sampler_uvm.stats import references
@@ -127,10 +127,16 @@ def _with_fault_sites(design: profile.DutProfile) -> profile.DutProfile:
 @pytest.mark.rtl
 def test_our_scrambler_has_no_findings_through_its_profile():
     verdict = profile_run.judge(_with_fault_sites(profile.load(OURS["axis_owen_scrambler"])),
-                                "verilator", 1, BUILD_ROOT, scale=0.25)
+                                "verilator", 1, BUILD_ROOT, scale=0.25,
+                                only=tuple(k for k in profile_run.RUN_KINDS
+                                           if k is not profile_run.RunKind.FORMAL))
     assert not verdict.findings, [f.summary for f in verdict.findings]
     assert verdict.figures["latency"] == 15  # its LATENCY localparam (dut/synthesis.json)
     assert verdict.figures["isolated within bound"] == 1.0
+    if not formal.missing_tools():  # the AXI-Stream source rules hold 40 cycles from reset
+        found, figure = profile_run.formal_protocol(profile.load(OURS["axis_owen_scrambler"]),
+                                                    BUILD_ROOT)
+        assert not found and figure.startswith("PASS"), figure
 
 
 @pytest.mark.rtl
@@ -199,6 +205,10 @@ def test_paper_scrambler_is_exact_but_drops_beats_under_backpressure():
     assert not _findings(verdict, "arithmetic")  # Laine-Karras with its product seeds, exactly
     assert verdict.figures["latency"] == 10
     assert _findings(verdict, "protocol")[0].signal == "m00_axis_tvalid"
+    if not formal.missing_tools():  # and formally: a stalled beat changes (the hold rule)
+        proven = [f for f in _findings(verdict, "protocol") if "formally" in f.summary]
+        assert proven and "payload == past_payload" in proven[0].measured["rule"]
+        assert Path(proven[0].measured["trace"]).is_file()
     lost = _findings(verdict, "backpressure")[0]
     assert lost.measured["responses"] < lost.measured["requests"] == 250
 
