@@ -151,14 +151,15 @@ def missing_tools() -> list[str]:
     return [tool for tool in TOOLS if shutil.which(tool, path=path) is None]
 
 
-def sby_text(proof: Proof, mode: Mode, rtl_dir: Path) -> str:
+def sby_text(proof: Proof, mode: Mode, rtl_dir: Path, defines: tuple[str, ...] = ()) -> str:
     """The SymbiYosys job of one proof in one mode, reading the RTL from rtl_dir. sby copies
     every file into the job's folder ([files]): the WebAssembly Yosys sees only that folder."""
     headers = sorted(rtl_dir.glob("*.vh"))
     formal = [FORMAL_DIR / name for name in (*PROPERTY_MODULES, f"{proof.top}.sv",
                                              *(("datapath_stubs.sv",) if proof.stubs else ()))]
     sources = [rtl_dir / name for name in proof.rtl]
-    reads = [f"read -formal -I. {path.name}" for path in (*sources, *formal)]
+    flags = "".join(f"-D{name} " for name in defines)
+    reads = [f"read -formal {flags}-I. {path.name}" for path in (*sources, *formal)]
     parameters = [f"chparam -set {name} {value} {proof.top}"
                   for name, value in proof.parameters.items()]
     probes = [f"connect -set {wire} {signal}" for wire, signal in proof.probes.items()]
@@ -168,7 +169,8 @@ def sby_text(proof: Proof, mode: Mode, rtl_dir: Path) -> str:
             # bit select: renamed first
             probes += [f"rename \\{memory}[{k}] {wire}_word_{k}",
                        f"connect -set {wire}[{(k + 1) * bits - 1}:{k * bits}] {wire}_word_{k}"]
-    depth = proof.depth if mode is Mode.PROVE else proof.cover_depth
+    depth = {Mode.PROVE: proof.depth, Mode.COVER: proof.cover_depth,
+             Mode.BMC: REPLAY_DEPTH}[mode]
     return "\n".join([
         "[options]", f"mode {mode}", f"depth {depth}", "", "[engines]", ENGINE, "",
         # the design's registers are kept until the probes are connected: a mutant that
@@ -230,6 +232,8 @@ def run_job(text: str, name: str, mode: Mode, folder: Path, timeout_s: float = 6
 
 
 PROFILE_DEPTH = 40  # cycles a profiled design's protocol is checked for from reset
+REPLAY_DEPTH = 40  # cycles a mutant's observable counterexample is looked for in
+OBSERVABLE = "OBSERVABLE_ONLY"  # the define that leaves a proof's assertions at the ports
 
 
 def _stream_pins(port, payload: str, prefix: str) -> tuple[list[str], int]:
@@ -332,13 +336,55 @@ def profile_protocol(design, out: Path, depth: int = PROFILE_DEPTH,
 
 @dataclass(frozen=True)
 class FormalMutant:
-    """A curated source edit and the proof that must fail on it."""
+    """A curated source edit and the proof that must fail on it; with `replay`, the profile
+    (under profiles/) whose design the proof's counterexample is replayed on in simulation."""
 
     name: str
     kind: str  # the class of bug it stands for
     proof: str
     mutant: mutate.Mutant
     why: str
+    replay: str | None = None
+
+
+def schedule_of(trace: Path, rst: str = "rst", valid: str = "s_axis_tvalid",
+                ready: str = "m_axis_tready") -> tuple[tuple[bool, bool, bool], ...]:
+    """(rst, tvalid, tready) of each step of a counterexample (smtbmc's VCD: the formal top's
+    inputs, one smt_step a cycle)."""
+    from vcd.reader import TokenKind, tokenize
+
+    names = {rst: 0, valid: 1, ready: 2}
+    codes: dict[str, int] = {}
+    depth, step_code = 0, None
+    values = [False, False, False]
+    steps: dict[int, tuple[bool, bool, bool]] = {}
+    step = -1
+    with trace.open("rb") as stream:
+        for token in tokenize(stream):
+            if token.kind is TokenKind.SCOPE:
+                depth += 1
+            elif token.kind is TokenKind.UPSCOPE:
+                depth -= 1
+            elif token.kind is TokenKind.VAR:
+                var = token.var
+                if var.reference == "smt_step":
+                    step_code = var.id_code
+                elif depth == 1 and var.reference in names:
+                    codes[var.id_code] = names[var.reference]
+            elif token.kind is TokenKind.CHANGE_SCALAR:
+                scalar = token.scalar_change
+                if scalar.id_code in codes:
+                    values[codes[scalar.id_code]] = scalar.value == "1"
+            elif token.kind is TokenKind.CHANGE_VECTOR:
+                vector = token.vector_change
+                if vector.id_code == step_code:
+                    step = int(vector.value)
+                elif vector.id_code in codes:
+                    values[codes[vector.id_code]] = vector.value == 1
+            elif token.kind is TokenKind.CHANGE_TIME and step >= 0:
+                steps[step] = (values[0], values[1], values[2])
+    steps[step] = (values[0], values[1], values[2])
+    return tuple(steps[k] for k in sorted(steps))
 
 
 def load_mutants(path: Path = MUTANTS_FILE, rtl_dir: Path | None = None) -> list[FormalMutant]:
@@ -352,7 +398,7 @@ def load_mutants(path: Path = MUTANTS_FILE, rtl_dir: Path | None = None) -> list
                                 entry["replacement"], entry["class"],
                                 line_with=entry.get("line_with"), above=entry.get("above"))
         out.append(FormalMutant(entry["name"], entry["class"], entry["proof"], located,
-                                entry["why"]))
+                                entry["why"], entry.get("replay")))
     return out
 
 
@@ -360,6 +406,17 @@ def run_mutant(mutant: FormalMutant, out: Path) -> Result:
     """The mutant's proof on a copy of the RTL with its one edit: it must FAIL."""
     rtl_copy = mutant.mutant.apply(toolchain.RTL_DIR, out / "mutants" / mutant.name / "rtl")
     return run(PROOFS[mutant.proof], Mode.PROVE, out / "mutants" / mutant.name, rtl_copy)
+
+
+def observable_counterexample(mutant: FormalMutant, out: Path) -> tuple[Result, Path]:
+    """A counterexample that fails at the ports (the proof's assertions on the design's own
+    state left out, a first reset with the sink ready), to replay in simulation: the bounded
+    check's result and the mutated RTL it ran on."""
+    rtl_copy = mutant.mutant.apply(toolchain.RTL_DIR, out / "mutants" / mutant.name / "rtl")
+    proof = PROOFS[mutant.proof]
+    result = run_job(sby_text(proof, Mode.BMC, rtl_copy, (OBSERVABLE,)), proof.name,
+                     Mode.BMC, out / "mutants" / mutant.name / "observable")
+    return result, rtl_copy
 
 
 TABLE_COLUMNS = ("proof", "block", "mode", "engine", "result", "depth", "seconds", "detail")

@@ -16,6 +16,7 @@ file is reported as a ProfileError naming the file and the key.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import tomllib
 from dataclasses import dataclass, field
@@ -472,6 +473,18 @@ def load(path: Path | str) -> DutProfile:
         synthesis=Synthesis(**{family: {str(k): int(v) for k, v in values.items()}
                                for family, values in top.table("synthesis", False).data.items()
                                if family in ("xc7", "ecp5")}))
+
+
+def with_root(design: DutProfile, root: Path) -> DutProfile:
+    """The same design read from a copy of its source folder (a mutant's RTL): its files and
+    include folders at the same places under root."""
+    sources = design.sources
+    moved = dataclasses.replace(
+        sources, root=root,
+        files=tuple(root / path.relative_to(sources.root) for path in sources.files),
+        include_dirs=tuple(root / path.relative_to(sources.root)
+                           for path in sources.include_dirs))
+    return dataclasses.replace(design, sources=moved)
 
 
 def profiles(origin: str) -> list[Path]:

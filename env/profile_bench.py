@@ -53,6 +53,10 @@ class Settings:
         self.probes = bool(run.get("probes", False))
         # a reset in the middle of traffic: from this cycle (-1: none), this many cycles
         self.reset_at = int(run.get("reset_at", -1))
+        # a directed run (a proof's counterexample): [rst, tvalid, tready] of each cycle from
+        # the first; after it no new request, the sink ready, the run drains
+        self.schedule = [tuple(map(bool, row)) for row in run.get("schedule", [])]
+        self.handshake = bool(run.get("handshake", False))  # record every cycle's handshake
         self.reset_cycles = int(run.get("reset_cycles", RESET_CYCLES))
         self.rng = np.random.default_rng(self.seed)
 
@@ -99,9 +103,20 @@ async def profile_run(dut):
     idle = 0
     stalled_beat = None  # (valid, words) of a response the sink did not take
     cycle = 0
+    record["handshake"] = []  # [rst, s_valid, s_ready, m_valid, m_ready] per cycle (None: X/Z)
+    directed = settings.schedule
     while cycle < settings.max_cycles:
         in_reset = 0 <= settings.reset_at <= cycle < reset_end
-        if cycle == settings.reset_at:  # nothing transfers in reset: the request offered goes
+        if directed:
+            if cycle == len(directed):
+                requests = fed  # the counterexample's requests only; the sink stays ready
+            in_reset = cycle < len(directed) and directed[cycle][0]
+            bus.drive_reset(in_reset)
+            if in_reset or (cycle < len(directed) and not directed[cycle][1]):
+                presented = None  # the source withdraws its beat only as the trace does
+            if in_reset:
+                stalled_beat = None
+        elif cycle == settings.reset_at:  # nothing transfers in reset: the request offered goes
             bus.drive_reset(True)
             if presented is not None:
                 record["dropped_by_reset"].append(presented)
@@ -109,22 +124,29 @@ async def profile_run(dut):
             stalled_beat = None
         elif cycle == reset_end and settings.reset_at >= 0:
             bus.drive_reset(False)
-        if bus.input.kind != "none" and in_reset:
+        offer = (directed[cycle][1] if cycle < len(directed) else presented is not None) \
+            if directed else settings.rng.random() >= settings.gap
+        if bus.input.kind != "none" and in_reset and not directed:
             bus.input.valid.value = 0
         elif bus.input.kind != "none":
             hold_off -= int(hold_off > 0)
-            if (presented is None and fed < requests and not hold_off
-                    and settings.rng.random() >= settings.gap):
+            if presented is None and fed < requests and not hold_off and offer:
                 presented = fed
                 fed += 1
                 for name, handle in bus.input.buses.items():
                     handle.value = request_words[name][presented]
                 _drive_side(bus, side, presented)
             bus.input.valid.value = int(presented is not None)
-        ready = settings.rng.random() >= settings.stall
+        ready = (directed[cycle][2] if cycle < len(directed) else True) if directed \
+            else settings.rng.random() >= settings.stall
         if bus.output.ready is not None:
             bus.output.ready.value = int(ready)
         await ReadOnly()
+        if settings.handshake:
+            record["handshake"].append([
+                int(in_reset), _read(bus.input.valid) if bus.input.valid is not None else 1,
+                _read(bus.input.ready) if bus.input.ready is not None else 1,
+                _read(bus.output.valid), int(ready)])
         if in_reset:
             await FallingEdge(bus.clock)
             cycle += 1
@@ -166,6 +188,7 @@ async def profile_run(dut):
             break
     record["cycles"] = cycle
     record["requests_presented"] = fed
+    record["localparams"] = bus.localparams
     Path(run["capture"]).write_text(json.dumps(record))
 
 

@@ -47,9 +47,10 @@ class RunKind(StrEnum):
     DISCREPANCY = "discrepancy"
     FORMAL = "formal"  # the AXI-Stream source rules checked from reset by SymbiYosys
     REQUEST = "request"  # one isolated request (--request, shrinking): not one of judge()'s
+    REPLAY = "replay"  # a proof's counterexample, cycle by cycle: not one of judge()'s either
 
 
-RUN_KINDS = tuple(kind for kind in RunKind if kind is not RunKind.REQUEST)
+RUN_KINDS = tuple(kind for kind in RunKind if kind not in (RunKind.REQUEST, RunKind.REPLAY))
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,9 @@ class RunSpec:
     reset_at: int = -1  # a reset in the middle of traffic from this cycle (-1: none)
     drain: int = 400  # the run ends after this many cycles with nothing taken or answered
     pixels: int = 0  # > 0: that many pixels' scrambled Sobol samples, pixel after pixel
+    # a directed run: (rst, tvalid, tready) of each cycle (a proof's counterexample)
+    schedule: tuple[tuple[bool, bool, bool], ...] = ()
+    handshake: bool = False  # record every cycle's handshake (the cycle model's check)
 
     @property
     def name(self) -> str:
@@ -154,6 +158,7 @@ def simulate(profile: DutProfile, spec: RunSpec, simulator: str, build_root: Pat
            "capture": str(run_dir / "capture.json"), "seed": spec.seed, "gap": spec.gap,
            "spacing": spec.spacing, "stall": spec.stall, "probes": spec.probes,
            "reset_at": spec.reset_at, "drain": spec.drain,
+           "schedule": [list(row) for row in spec.schedule], "handshake": spec.handshake,
            "responses": spec.requests if profile.input.kind == "none" else 0,
            "max_cycles": 40 * spec.requests * max(1, spec.spacing) + 20_000}
     (run_dir / "run.json").write_text(json.dumps(run, indent=1))
@@ -312,6 +317,52 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
         found, figures["formal"] = formal_protocol(profile, build_root, progress)
         findings += found
     return Verdict(profile, simulator, seed, distinct(findings), figures, runs)
+
+
+def replay(profile: DutProfile, schedule: tuple[tuple[bool, bool, bool], ...], simulator: str,
+           build_root: Path, command: str, seed: int = 1) -> tuple[list, Capture]:
+    """A proof's counterexample (its inputs' rst, tvalid, tready per cycle) replayed on the
+    design through the profile bench, and judged by the environment's checks that need no
+    reference for the payload: the shell's cycle model, every response held while the sink
+    stalls, no X or Z taken."""
+    from sampler_uvm.scoreboards import profile_checks as checks
+
+    offered = sum(valid for _, valid, _ in schedule)
+    spec = RunSpec(RunKind.REPLAY, max(1, offered), seed, schedule=schedule, handshake=True)
+    capture = simulate(profile, spec, simulator, build_root)
+    findings = [*checks.check_handshake_model(profile, capture, command),
+                *checks.check_unknown(profile, capture, command)]
+    if capture.record["held_beat_broken"]:
+        findings.append(
+            checks.Finding(profile.name, checks.DefectClass.PROTOCOL,
+                           f"a response changed or vanished while the sink stalled "
+                           f"({len(capture.record['held_beat_broken'])} times)",
+                           {"cycles": capture.record["held_beat_broken"][:10]},
+                           command, signal=profile.output.signals["tvalid"]))
+    return findings, capture
+
+
+def replay_mutant(mutant, out: Path, simulator: str = "verilator") -> tuple[list, list, int]:
+    """A curated mutant's proof counterexample (dut/formal.py) replayed on its `replay`
+    profile's design built with the mutant, and on the design as it is: (the findings on the
+    mutant, the findings on the design, the cycles replayed). The environment agrees with the
+    proof when the first has a finding and the second none."""
+    from sampler_uvm.dut import formal
+    from sampler_uvm.dut.profile import PROFILE_DIR, load, with_root
+
+    result, rtl = formal.observable_counterexample(mutant, out)
+    if result.trace is None:
+        raise RuntimeError(f"{mutant.name}: no counterexample at the ports within "
+                           f"{formal.REPLAY_DEPTH} cycles ({result.status} {result.detail}); "
+                           f"its proof: python -m sampler_uvm.dut.formal --mutants {mutant.name}")
+    schedule = formal.schedule_of(result.trace)
+    design = load(PROFILE_DIR / mutant.replay)
+    command = (f"python -m pytest tests/test_formal.py -k "
+               f"'replayed and {mutant.name}'")
+    mutated = with_root(design, rtl)
+    found, _ = replay(mutated, schedule, simulator, out / "replay" / mutant.name, command)
+    clean, _ = replay(design, schedule, simulator, out / "replay" / "design", command)
+    return found, clean, len(schedule)
 
 
 def formal_protocol(profile: DutProfile, build_root: Path, progress=print) -> tuple[list, str]:

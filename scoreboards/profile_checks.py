@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from sampler_uvm.dut import roms
+from sampler_uvm.dut.handshake_model import HandshakeTracker
 from sampler_uvm.dut.profile import Bound, DutProfile, Probe
 from sampler_uvm.stats import chi2_vndf, nets, references, sample_discrepancy
 from sampler_uvm.stats.references import Case, Expected
@@ -525,6 +526,26 @@ def check_sequence(profile: DutProfile, capture, reference_pass: float,
                                  "isolated within bound": reference_pass}, command,
                                 signal=profile.output.signals.get("tready")))
     return findings
+
+
+def check_handshake_model(profile: DutProfile, capture, command: str) -> list[Finding]:
+    """Every recorded cycle's s_axis_tready and m_axis_tvalid against the environment's cycle
+    model of the pipeline shell (dut/handshake_model.py), for a design that declares the shell's
+    localparams (latency, fifo_depth): the first cycle they differ is the finding."""
+    params = capture.record.get("localparams") or {}
+    if "latency" not in params or "fifo_depth" not in params:
+        return []
+    tracker = HandshakeTracker(params["latency"], params["fifo_depth"])
+    for cycle, (rst, s_valid, s_ready, m_valid, m_ready) in enumerate(
+            capture.record["handshake"]):
+        error = tracker.step(cycle, bool(rst), s_valid, m_ready, s_ready, m_valid)
+        if error:
+            return [Finding(profile.name, DefectClass.BACKPRESSURE,
+                            f"handshake against the shell's cycle model: {error}",
+                            {"cycle": cycle, "cycles checked": tracker.checked}, command,
+                            signal=", ".join((profile.input.signals.get("tready", ""),
+                                              profile.output.signals["tvalid"])))]
+    return []
 
 
 def check_unknown(profile: DutProfile, capture, command: str) -> list[Finding]:

@@ -42,6 +42,24 @@ def test_the_mutant_fails_its_proof_from_reset(mutant: formal.FormalMutant, reco
     assert result.trace.is_file()
 
 
+@pytest.mark.rtl
+@pytest.mark.parametrize("mutant", [m for m in formal.load_mutants() if m.replay],
+                         ids=lambda m: m.name)
+def test_the_counterexample_replayed_fails_the_environment_too(mutant: formal.FormalMutant,
+                                                               record):
+    """The proof's counterexample, its inputs cycle for cycle, through the profile bench: the
+    environment's checks (the shell's cycle model, held beats, unknown bits) fail on the design
+    built with the mutant and pass on the design as it is."""
+    from sampler_uvm.env import profile_run
+
+    found, clean, cycles = profile_run.replay_mutant(mutant, OUT)
+    record(f"formal_replay_{mutant.name}", mutant=mutant.name, cycles=cycles,
+           mutant_findings=[f.summary for f in found], design_findings=len(clean))
+    assert found, (f"{mutant.name}: its counterexample ({cycles} cycles) replayed on "
+                   f"{mutant.replay} with the mutant: the environment saw nothing")
+    assert not clean, [f.summary for f in clean]
+
+
 def test_every_proof_has_a_mutant_and_every_mutant_an_edit():
     mutants = formal.load_mutants()
     assert {m.proof for m in mutants} == set(formal.PROOFS)

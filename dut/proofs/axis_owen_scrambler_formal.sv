@@ -45,6 +45,11 @@ handshake (
     .taken_count(taken_count), .emitted_count(emitted_count));
 
 initial assume(rst);
+`ifdef OBSERVABLE_ONLY
+// a counterexample to replay starts from a reset the sink is ready in, which clears whatever
+// the registers powered up with: simulation cannot give them the solver's initial values
+initial assume(m_axis_tready);
+`endif
 always @(*)
     cover(!rst && probe_outstanding == (ADDRESS_BITS + 1)'(DEPTH));  // every credit spent
 

@@ -62,12 +62,18 @@ always @(*) begin
     for (k = 0; k < LATENCY; k = k + 1)
         in_datapath = in_datapath + (ADDRESS_BITS + 1)'(stage_valid[k]);
     if (past_valid && !rst) begin
+        // what the ports show: never more than DEPTH beats inside, and s_tready exactly when
+        // fewer are
+        assert(taken_count - emitted_count <= COUNT_BITS'(DEPTH));
+        assert(s_tready == (taken_count - emitted_count < COUNT_BITS'(DEPTH)));
+`ifndef OBSERVABLE_ONLY
+        // what the shell holds, for the induction to close (a counterexample to replay in
+        // simulation leaves them out: it must fail at the ports)
         assert(COUNT_BITS'(outstanding) == taken_count - emitted_count);
-        assert(outstanding <= (ADDRESS_BITS + 1)'(DEPTH));
-        assert(s_tready == (outstanding < (ADDRESS_BITS + 1)'(DEPTH)));
         assert(outstanding == in_datapath + stored + (ADDRESS_BITS + 1)'(m_tvalid));
         assert(stored <= (ADDRESS_BITS + 1)'(DEPTH));
         assert(write_address == write_address_expected);
+`endif
     end
 end
 
