@@ -76,3 +76,18 @@ def test_bad_arguments_exit_2(arguments, message, capsys):
     with pytest.raises(SystemExit) as stop:
         formal.main([*arguments, "--out", str(OUT)])
     assert stop.value.code == 2 and message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("top", formal.REGISTERED_READY_TOPS)
+def test_no_combinational_path_from_the_sink_s_ready_to_the_source_s(top: str):
+    path = formal.combinational_ready(top, OUT)
+    assert path is None, f"{top}: {path}; reproduce: python -m sampler_uvm.dut.formal"
+
+
+def test_a_ready_that_follows_the_sink_is_found_structurally():
+    """The skid buffer's mutant whose s_axis_tready follows m_axis_tready: axis_sobol, which
+    holds it, then has the path."""
+    mutant = next(m for m in formal.load_mutants() if m.name == "skid_ready_follows_the_sink")
+    rtl = mutant.mutant.apply(toolchain.RTL_DIR, OUT / "ready-mutant" / "rtl")
+    path = formal.combinational_ready("axis_sobol", OUT / "ready-mutant", rtl)
+    assert path is not None and "axis_sobol/s_axis_tready" in path, path
