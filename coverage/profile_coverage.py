@@ -40,11 +40,6 @@ def record(profile: str, simulator: str, role: str, u32: np.ndarray,
             for label in BOUNDARY_LABELS}
 
 
-def boundary_percentage(profile: str, simulator: str, role: str) -> float:
-    """How much of a role's boundary point the runs so far have covered, in percent."""
-    return float(coverage_db[f"{ROOT}.{profile}.{simulator}.{role}.boundary"].cover_percentage)
-
-
 def export(folder: Path) -> tuple[Path, Path]:
     """The database of every profile recorded in this process, as YAML and XML."""
     folder.mkdir(parents=True, exist_ok=True)

@@ -331,14 +331,9 @@ def replay(profile: DutProfile, schedule: tuple[tuple[bool, bool, bool], ...], s
     spec = RunSpec(RunKind.REPLAY, max(1, offered), seed, schedule=schedule, handshake=True)
     capture = simulate(profile, spec, simulator, build_root)
     findings = [*checks.check_handshake_model(profile, capture, command),
-                *checks.check_unknown(profile, capture, command)]
-    if capture.record["held_beat_broken"]:
-        findings.append(
-            checks.Finding(profile.name, checks.DefectClass.PROTOCOL,
-                           f"a response changed or vanished while the sink stalled "
-                           f"({len(capture.record['held_beat_broken'])} times)",
-                           {"cycles": capture.record["held_beat_broken"][:10]},
-                           command, signal=profile.output.signals["tvalid"]))
+                *checks.check_unknown(profile, capture, command),
+                *checks.check_held(profile, capture, command,
+                                   f"a proof's counterexample of {len(schedule)} cycles")]
     return findings, capture
 
 

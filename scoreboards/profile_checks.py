@@ -491,6 +491,18 @@ def check_alignment(profile: DutProfile, capture, side: str, latency: int,
                      "best offset": best}, command, signal=signal)]
 
 
+def check_held(profile: DutProfile, capture, command: str, how: str) -> list[Finding]:
+    """Every response held while the sink stalled (the bench records each one that was not)."""
+    broken = capture.record["held_beat_broken"]
+    if not broken:
+        return []
+    return [Finding(profile.name, DefectClass.PROTOCOL,
+                    f"a response changed or vanished while the sink stalled ({len(broken)} "
+                    f"times; {how}): AXI4-Stream holds tvalid and tdata until tready",
+                    {"cycles": broken[:10], "count": len(broken)}, command,
+                    signal=profile.output.signals.get("tvalid"))]
+
+
 def check_sequence(profile: DutProfile, capture, reference_pass: float,
                    command: str) -> list[Finding]:
     """Responses in order under valid gaps or backpressure: none lost, none invented, the same
@@ -498,17 +510,9 @@ def check_sequence(profile: DutProfile, capture, reference_pass: float,
     record = capture.record
     n_out = len(record["response_cycles"])
     n_in = len(record["request_cycles"]) if profile.input.kind != "none" else n_out
-    findings = []
     spec = capture.spec
     how = f"valid gaps {spec.gap:.0%}, sink stalls {spec.stall:.0%}"
-    if record["held_beat_broken"]:
-        broken = record["held_beat_broken"]
-        findings.append(Finding(profile.name, DefectClass.PROTOCOL,
-                                f"a response changed or vanished while the sink stalled "
-                                f"({len(broken)} times; {how}): AXI4-Stream holds tvalid and "
-                                f"tdata until tready", {"cycles": broken[:10],
-                                                        "count": len(broken)}, command,
-                                signal=profile.output.signals.get("tvalid")))
+    findings = check_held(profile, capture, command, how)
     n = min(n_in, n_out)
     passing = 1.0
     if n:

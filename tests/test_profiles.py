@@ -350,6 +350,8 @@ def test_golden_figures_measure_angle_and_bias_whatever_the_check():
 def test_profile_coverage_counts_hits_and_failures_into_cocotb_coverage(tmp_path: Path):
     import xml.etree.ElementTree as ET
 
+    from cocotb_coverage.coverage import coverage_db
+
     from sampler_uvm.coverage import profile_coverage
 
     u = np.array([0, 1 << 31, (1 << 31) + 5, int(0.515 * 2**32), (1 << 32) - 1], np.int64)
@@ -357,7 +359,8 @@ def test_profile_coverage_counts_hits_and_failures_into_cocotb_coverage(tmp_path
     bins = profile_coverage.record("test.shim", "verilator", "u0", u, failed)
     assert bins["[0.5,0.51)"] == "2 (1 failed)" and bins["[0.51,0.52)"] == "1 (1 failed)"
     assert bins["[0.5-2^-10,0.5)"] == "0"
-    assert profile_coverage.boundary_percentage("test.shim", "verilator", "u0") == 80.0
+    point = coverage_db["profiles.test.shim.verilator.u0.boundary"]
+    assert point.cover_percentage == 80.0  # four of its five bins hit
     _, xml_file = profile_coverage.export(tmp_path)
     names = {e.get("abs_name") for e in ET.parse(xml_file).iter()}
     assert "top.profiles.test.shim.verilator.u0.boundary_failed" in names
