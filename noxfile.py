@@ -175,11 +175,13 @@ def stability(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def mutants(session: nox.Session) -> None:
-    """200 generated RTL mutants against the block benches (killed / survived / stillborn);
-    `-- --catalogue`: the curated mutants, every test that kills each."""
-    _install(session, "test")
-    session.run("pytest", "tests/test_mutate.py", "-m", "slow")  # the equivalence judge's proof
-    session.run("python", "-m", "sampler_uvm.benches.mutation", *session.posargs)
+    """200 generated RTL mutants against the block benches (killed / survived / stillborn),
+    each survivor then judged by a formal equivalence check (equivalent only when proven, to
+    induction or to a bound); `-- --catalogue`: the curated mutants, every test that kills each."""
+    _install(session, "test", "formal")
+    session.run("pytest", "tests/test_formal.py", "-k", "equivalence")  # the judge's proof
+    judged = [] if {"--catalogue", "--judge"} & set(session.posargs) else ["--equivalence"]
+    session.run("python", "-m", "sampler_uvm.benches.mutation", *judged, *session.posargs)
 
 
 @nox.session(python=PYTHON)

@@ -8,9 +8,10 @@ survived (every bench passed), stillborn (Verilator -Wall or the build rejects i
 would stop it before any test) and timeout (counted as killed: the gate would hang on it, and the
 benches' hang checks fire long before the timeout). The kill rate is killed / (killed + survived);
 a survivor is either a gap in the tests or an equivalent mutant, which this session cannot tell
-apart by itself: with --equivalence each survivor inside the top is run through the batch
-runner against the original (benches/equivalence.py: 10^6 requests, both configurations, with
-backpressure); the same responses and cycles make it equivalent, and the kill rate leaves it out.
+apart by itself: with --equivalence each survivor goes to a formal equivalence check against the
+original (dut/equivalence.py: a miter at every instance's parameters, temporal induction), and
+only a proven or a bounded equivalence makes it equivalent, said which with its depth; the kill
+rate leaves those out.
 
 The curated catalogue (mutant_catalogue.toml, --catalogue) runs each of its mutants against every
 block bench containing its module and the top-level environment's runs (the control runs of
@@ -40,8 +41,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from sampler_uvm.benches import equivalence
-from sampler_uvm.dut import mutate, toolchain
+from sampler_uvm.dut import equivalence, mutate, toolchain
 from sampler_uvm.reports import results
 
 REPO = Path(__file__).resolve().parents[1]
@@ -256,25 +256,24 @@ def run_catalogue(args: argparse.Namespace) -> int:
     return 0 if complete else 1
 
 
-def judge_survivors(outcomes: list[Outcome], work: Path, modules: dict[str, set[str]],
-                    jobs: int, progress: Callable[[], object]) -> None:
-    """Survivors inside the top become equivalent when the batch runner sees no difference;
-    the others keep survived with what the comparison saw (a gap in the tests). jobs survivors
-    are judged at once; progress is called after each judgement (the record is rewritten)."""
-    inside = modules[equivalence.TOP]
-    survivors = [o for o in outcomes if o.verdict == "survived"
-                 and Path(o.mutant.file).stem in inside]
-    equivalence.prepare(work)
+def judge_survivors(outcomes: list[Outcome], work: Path, jobs: int,
+                    progress: Callable[[], object]) -> None:
+    """Survivors become equivalent when the formal check proves them so, to induction or to its
+    depth; the others keep survived with the check's answer (a difference at the module's ports,
+    or none in time). jobs survivors are judged at once; progress is called after each judgement
+    (the record is rewritten)."""
+    survivors = [o for o in outcomes if o.verdict == "survived"]
+    instances = equivalence.instance_parameters(work)
     with ThreadPoolExecutor(jobs) as pool:
-        futures = {pool.submit(equivalence.check, o.mutant, work / f"e{number:03d}"): o
+        futures = {pool.submit(equivalence.check, o.mutant, work / f"e{number:03d}", instances): o
                    for number, o in enumerate(survivors, start=1)}
         for done, future in enumerate(as_completed(futures), start=1):
             outcome = futures[future]
-            same, seen = future.result()
-            outcome.verdict = "equivalent" if same else "survived"
-            outcome.detail = seen
+            verdict = future.result()
+            outcome.verdict = "equivalent" if verdict.equivalent else "survived"
+            outcome.detail = verdict.text()
             print(f"[equivalence {done}/{len(survivors)}] {outcome.mutant.diff()}: "
-                  f"{outcome.verdict} ({seen})", flush=True)
+                  f"{verdict.text()}", flush=True)
             progress()
 
 
@@ -295,26 +294,34 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--timeout", type=float, default=900, help="seconds per mutant")
     parser.add_argument("--out", type=Path, default=Path("build") / "mutants")
     parser.add_argument("--equivalence", action="store_true",
-                        help="judge each survivor inside the top by the batch runner")
+                        help="judge each survivor by a formal equivalence check")
     parser.add_argument("--judge", type=Path, metavar="RESULTS_JSON",
-                        help="judge the survivors of a saved session by the batch runner")
+                        help="judge the survivors of a saved session by the formal check")
     parser.add_argument("--catalogue", action="store_true",
                         help="run the curated catalogue instead of a sample, every killer listed")
     args = parser.parse_args(argv)
+    if min(args.count, args.jobs, args.beats) < 1 or args.seed < 0 or args.timeout <= 0:
+        parser.exit(2, "mutation: --count, --jobs and --beats must be >= 1, --seed >= 0 and "
+                       "--timeout > 0\n")
+    if args.judge and not args.judge.is_file():
+        parser.exit(2, f"mutation: no saved session {args.judge}\n")
     # one compiler cache for every mutant's builds (each builds in a folder of its own)
     toolchain.use_compiler_cache()
     if args.catalogue:
         return run_catalogue(args)
-    modules = toolchain.module_hierarchy(toolchain.RTL_DIR)
     if args.judge:
-        saved = json.loads(args.judge.read_text())
-        saved_outcomes = [Outcome(mutate.Mutant(**o["mutant"]), o["verdict"], o["killed_by"],
-                                  o["seconds"], o["detail"]) for o in saved["outcomes"]]
+        try:
+            saved = json.loads(args.judge.read_text())
+            saved_outcomes = [Outcome(mutate.Mutant(**o["mutant"]), o["verdict"], o["killed_by"],
+                                      o["seconds"], o["detail"]) for o in saved["outcomes"]]
+        except (ValueError, KeyError, TypeError) as error:
+            parser.exit(2, f"mutation: {args.judge} is not a saved session ({error})\n")
         args.seed, args.count, args.equivalence = saved["seed"], saved["sampled"], True
         args.candidates = saved["candidates"]
-        judge_survivors(saved_outcomes, args.out.resolve() / "equivalence", modules, args.jobs,
+        judge_survivors(saved_outcomes, args.out.resolve() / "equivalence", args.jobs,
                         lambda: record_session(saved_outcomes, args, saved["sampled"], False))
         return record_session(saved_outcomes, args, saved["sampled"], final=True)
+    modules = toolchain.module_hierarchy(toolchain.RTL_DIR)
     mutants = mutate.sample(toolchain.RTL_DIR, args.count, args.seed)
     args.candidates = len(mutate.candidates(toolchain.RTL_DIR))
     print(f"{len(mutants)} of {args.candidates} candidate mutants, "
@@ -337,7 +344,7 @@ def main(argv: list[str] | None = None) -> int:
             # written as it goes, so a run stopped early still leaves what it judged
             record_session(outcomes, args, len(mutants), final=False)
     if args.equivalence:
-        judge_survivors(outcomes, args.out.resolve() / "equivalence", modules, args.jobs,
+        judge_survivors(outcomes, args.out.resolve() / "equivalence", args.jobs,
                         lambda: record_session(outcomes, args, len(mutants), False))
     return record_session(outcomes, args, len(mutants), final=True)
 
@@ -360,7 +367,7 @@ def record_session(outcomes: list[Outcome], args: argparse.Namespace, sampled: i
         print(f"killed {counts['killed']}, timeout {counts['timeout']}, survived "
               f"{counts['survived']}, equivalent {counts['equivalent']}, stillborn "
               f"{counts['stillborn']} of {len(outcomes)} run ({sampled} sampled): kill rate "
-              f"{rate:.1%} of the {judged} that build and are not shown equivalent "
+              f"{rate:.1%} of the {judged} that build and are not proven equivalent "
               f"(target >= 95%)")
     args.out.mkdir(parents=True, exist_ok=True)
     record = {"seed": args.seed, "sampled": sampled, "run": len(outcomes), "counts": counts,

@@ -729,7 +729,8 @@ def mutation_section(report: Report) -> None:
                 f"{data['seed']}): killed {counts['killed']}, timeout {counts['timeout']}, "
                 f"survived {counts['survived']}, equivalent {counts.get('equivalent', 0)}, "
                 f"stillborn {counts['stillborn']}; kill rate {data['kill_rate']:.1%} of those "
-                f"that build and are not shown equivalent. Reproduce: {data['reproduce']}")
+                f"that build and are not proven equivalent (by induction or to a bound: the "
+                f"detail says which). Reproduce: {data['reproduce']}")
     report.table(pd.DataFrame(data["rows"]))
     report.summary.headlines.append(("mutants killed", f"{data['kill_rate']:.1%}"))
 

@@ -587,8 +587,11 @@ async def axis_sobol(dut):
 
 
 async def _sobol_reset_mid_stream(dut, settings: Settings) -> None:
-    """A reset (two cycles, source idle, sink ready) while a stream is half sent ends it: no
-    point leaves until the next command, whose points start afresh."""
+    """A reset of one cycle (the shortest; source idle, sink ready) while a stream is half sent
+    and the next command waits in the input skid buffer ends both: no point leaves until a
+    command after the reset, whose points start afresh. (A longer reset would hide a skid buffer
+    that ignores it: by its second cycle the datapath is ready and takes the waiting command
+    into its own reset.)"""
 
     async def command(start_index: int, count: int) -> None:
         beat = port_beats(ports.SOBOL_REQUEST, {"start": np.array([start_index], np.uint64),
@@ -606,17 +609,22 @@ async def _sobol_reset_mid_stream(dut, settings: Settings) -> None:
     await FallingEdge(dut.clk)
     dut.m_axis_tready.value = 1
     await command(0, 100)
+    await command(200, 4)  # taken into the skid buffer: the stream holds the datapath
     for _ in range(10):
         await FallingEdge(dut.clk)
+    if dut.s_axis_tready.value != 0:
+        raise AssertionError(f"s_axis_tready high with a command waiting behind a 100-point "
+                             f"stream, expected low (the skid buffer full); reproduce: "
+                             f"{settings.repro}")
     dut.rst.value = 1
-    for _ in range(2):
-        await FallingEdge(dut.clk)
+    await FallingEdge(dut.clk)
     dut.rst.value = 0
     for cycle in range(32):
         if dut.m_axis_tvalid.value != 0:
             raise AssertionError(f"m_axis_tvalid high {cycle} cycle(s) after a reset in the middle "
-                                 f"of a 100-point stream, expected low until the next command: "
-                                 f"the stream outlived the reset; reproduce: {settings.repro}")
+                                 f"of a 100-point stream with a command waiting, expected low "
+                                 f"until the next command: a stream outlived the reset; "
+                                 f"reproduce: {settings.repro}")
         await FallingEdge(dut.clk)
     await command(5, 3)
     points = []

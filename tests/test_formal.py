@@ -1,6 +1,7 @@
 """The proofs (dut/formal.py): every handshake block's proof passes by k-induction with its
-covers reached, and every curated mutant fails its proof from reset, with a trace. On one
-worker: the first call of the WebAssembly Yosys compiles it, once."""
+covers reached, and every curated mutant fails its proof from reset, with a trace; the mutation
+session's equivalence judge (dut/equivalence.py) proves an equivalent mutant and refutes real
+ones. On one worker: the first call of the WebAssembly Yosys compiles it, once."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from sampler_uvm.dut import formal, toolchain
+from sampler_uvm.dut import equivalence, formal, mutate, toolchain
 
 pytestmark = [
     pytest.mark.xdist_group("formal"),
@@ -91,3 +92,40 @@ def test_a_ready_that_follows_the_sink_is_found_structurally():
     rtl = mutant.mutant.apply(toolchain.RTL_DIR, OUT / "ready-mutant" / "rtl")
     path = formal.combinational_ready("axis_sobol", OUT / "ready-mutant", rtl)
     assert path is not None and "axis_sobol/s_axis_tready" in path, path
+
+
+# (file, line_with, original, replacement, proven equivalent): sobol's first dimension sets
+# disjoint bits in its four lanes, so OR joins them as XOR does; in the second they overlap. The
+# digit sign is real only at the constants the datapath instantiates (at the module's default
+# constant, 1, no digit is negative and the edit is invisible); the skid buffer's reset is what
+# clears a beat taken during a stall.
+JUDGED = {
+    "sobol_first_dimension_or": ("sobol.v", "out_x0 <= x0_lane_q1[0] ^", "^", "|", True),
+    "sobol_second_dimension_or": ("sobol.v", "out_x1 <= x1_lane_q1[0] ^", "^", "|", False),
+    "digit_sign": ("constant_multiply.v", "node_value = a - b;", "a - b", "a + b", False),
+    "skid_reset_removed": ("axis_skid_buffer.v", "    if (rst)", "if (rst)", "if (1'b0)",
+                           False),
+}
+
+
+@pytest.fixture(scope="module")
+def instances():
+    """The instances' parameters of the top in the paper configuration (one elaboration)."""
+    return equivalence.instance_parameters(OUT / "equivalence", tops=("axis_vndf_sampler",
+                                                                      "axis_sobol"),
+                                           configs=equivalence.CONFIGS[:1])
+
+
+@pytest.mark.parametrize("name", list(JUDGED))
+def test_the_equivalence_judge_proves_only_what_holds(name: str, instances, record):
+    file, line_with, original, replacement, equivalent = JUDGED[name]
+    mutant = mutate.locate(toolchain.RTL_DIR, file, original, replacement, "judged",
+                           line_with=line_with)
+    verdict = equivalence.check(mutant, OUT / "equivalence" / name, instances)
+    record(f"equivalence_{name}", mutant=mutant.diff(), verdict=str(verdict.kind),
+           depth=verdict.depth, seconds=round(verdict.seconds, 1))
+    expected = equivalence.Kind.PROVEN if equivalent else equivalence.Kind.DIFFERS
+    assert verdict.kind is expected, (
+        f"{name} ({mutant.diff()}): expected {expected}, got {verdict.text()}; reproduce: "
+        f"python -m sampler_uvm.dut.equivalence {file} {mutant.line} {mutant.column} "
+        f"'{original}' '{replacement}'")

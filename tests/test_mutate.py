@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from sampler_uvm.benches import equivalence, mutation
+from sampler_uvm.benches import mutation
 from sampler_uvm.dut import mutate, toolchain
 
 
@@ -96,19 +96,3 @@ def test_catalogue_gate_slice_is_killed(entry, tmp_path):
     assert outcome.verdict == "killed", (f"{entry.name} ({entry.diff()}: {entry.why}) "
                                          f"{outcome.verdict}: {outcome.detail}; reproduce: "
                                          f"python -m sampler_uvm.benches.mutation --catalogue")
-
-
-@pytest.mark.slow
-def test_equivalence_tells_an_equivalent_mutant_from_a_real_one(tmp_path):
-    """The batch-runner comparison judges sobol's first-dimension XOR made OR equivalent (its
-    lanes set disjoint bits) and a hash constant's digit sign not (nox -s mutants runs it)."""
-    entries = {e.name: e for e in mutation.catalogue()}
-    first = mutate.locate(toolchain.RTL_DIR, "sobol.v", "^", "|", "logic",
-                          line_with="out_x0 <= x0_lane_q1[0] ^")
-    digit = entries["digit_sign"].mutant
-    assert digit is not None
-    paper = (equivalence.PAPER_CONFIG.name,)
-    same, seen = equivalence.check(first, tmp_path / "first", count=20_000, configs=paper)
-    assert same, seen
-    same, seen = equivalence.check(digit, tmp_path / "digit", count=20_000, configs=paper)
-    assert not same and "responses differ" in seen, seen
