@@ -409,12 +409,27 @@ def run_mutant(mutant: FormalMutant, out: Path) -> Result:
     return run(PROOFS[mutant.proof], Mode.PROVE, out / "mutants" / mutant.name, rtl_copy)
 
 
-def observable_counterexample(mutant: FormalMutant, out: Path) -> tuple[Result, Path]:
-    """A counterexample that fails at the ports (the proof's assertions on the design's own
-    state left out, a first reset with the sink ready), to replay in simulation: the bounded
-    check's result and the mutated RTL it ran on."""
+def replay_proof(mutant: FormalMutant, toplevel: str) -> Proof:
+    """The proof whose block is the replay design's top: the mutant's own when it is (a
+    counterexample of a block proven at other parameters, a shell of another latency, would
+    not drive the replayed design into the same state)."""
+    own = PROOFS[mutant.proof]
+    if own.block == toplevel:
+        return own
+    for proof in PROOFS.values():
+        if proof.block == toplevel:
+            return proof
+    raise ValueError(f"{mutant.name}: no proof of {toplevel}, the top of its replay "
+                     f"{mutant.replay}")
+
+
+def observable_counterexample(mutant: FormalMutant, out: Path,
+                              proof: Proof | None = None) -> tuple[Result, Path]:
+    """A counterexample that fails at the ports (proof's assertions, default the mutant's own,
+    on the design's own state left out, a first reset with the sink ready), to replay in
+    simulation: the bounded check's result and the mutated RTL it ran on."""
     rtl_copy = mutant.mutant.apply(toolchain.RTL_DIR, out / "mutants" / mutant.name / "rtl")
-    proof = PROOFS[mutant.proof]
+    proof = proof or PROOFS[mutant.proof]
     result = run_job(sby_text(proof, Mode.BMC, rtl_copy, (OBSERVABLE,)), proof.name,
                      Mode.BMC, out / "mutants" / mutant.name / "observable")
     return result, rtl_copy

@@ -345,13 +345,15 @@ def replay_mutant(mutant, out: Path, simulator: str = "verilator") -> tuple[list
     from sampler_uvm.dut import formal
     from sampler_uvm.dut.profile import PROFILE_DIR, load, with_root
 
-    result, rtl = formal.observable_counterexample(mutant, out)
+    design = load(PROFILE_DIR / mutant.replay)
+    proof = formal.replay_proof(mutant, design.sources.top)
+    result, rtl = formal.observable_counterexample(mutant, out, proof)
     if result.trace is None:
         raise RuntimeError(f"{mutant.name}: no counterexample at the ports within "
-                           f"{formal.REPLAY_DEPTH} cycles ({result.status} {result.detail}); "
-                           f"its proof: python -m sampler_uvm.dut.formal --mutants {mutant.name}")
+                           f"{formal.REPLAY_DEPTH} cycles of {proof.name} ({result.status} "
+                           f"{result.detail}); its proof: python -m sampler_uvm.dut.formal "
+                           f"--mutants {mutant.name}")
     schedule = formal.schedule_of(result.trace)
-    design = load(PROFILE_DIR / mutant.replay)
     command = (f"python -m pytest tests/test_formal.py -k "
                f"'replayed and {mutant.name}'")
     mutated = with_root(design, rtl)
