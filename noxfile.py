@@ -30,7 +30,8 @@ REPORTED_TESTS = (
 # fails if the groups do not reach the scheduler, as under pytest 9.2: pytest-xdist#1386)
 PARALLEL = ("-n", "auto", "--dist", "loadgroup")
 # the sub-packages of sampler_uvm, each a top-level folder (setuptools package-dir)
-PACKAGES = ("dut", "stats", "sequences", "coverage", "scoreboards", "env", "reports", "benches")
+PACKAGES = ("dut", "flow", "stats", "sequences", "coverage", "scoreboards", "env", "reports",
+            "benches")
 
 
 def _install(session: nox.Session, *extras: str) -> None:
@@ -42,7 +43,7 @@ def _lint_steps(session: nox.Session) -> None:
     """ruff, the layers contract (.importlinter), Verilator -Wall on every RTL module."""
     session.run("ruff", "check", ".")
     session.run("lint-imports")
-    session.run("python", "-m", "sampler_uvm.dut.lint")
+    session.run("python", "-m", "sampler_uvm.flow.lint")
 
 
 def _mypy_steps(session: nox.Session) -> None:
@@ -188,7 +189,7 @@ def mutants(session: nox.Session) -> None:
 def synth(session: nox.Session) -> None:
     """Yosys synth_xilinx and synth_ecp5 per block and for the top, nextpnr-ecp5 Fmax."""
     _install(session, "synth")
-    session.run("python", "-m", "sampler_uvm.dut.synth", *session.posargs)
+    session.run("python", "-m", "sampler_uvm.flow.synth", *session.posargs)
 
 
 @nox.session(python=PYTHON)
@@ -224,8 +225,8 @@ def formal(session: nox.Session) -> None:
     """Every proof with its covers (a table: proof, block, mode, engine, result, depth,
     seconds), then every curated mutant against its proof (each must fail from reset)."""
     _install(session, "formal")
-    session.run("python", "-m", "sampler_uvm.dut.formal", *session.posargs)
-    session.run("python", "-m", "sampler_uvm.dut.formal", "--mutants")
+    session.run("python", "-m", "sampler_uvm.flow.formal", *session.posargs)
+    session.run("python", "-m", "sampler_uvm.flow.formal", "--mutants")
 
 
 @nox.session(python=PYTHON)

@@ -11,7 +11,8 @@ import argparse
 import numpy as np
 
 from sampler_uvm.benches import timing
-from sampler_uvm.dut import batch, model
+from sampler_uvm.dut import model
+from sampler_uvm.flow import batch
 from sampler_uvm.sequences import stimulus
 
 TARGET_RATE = 2e6  # samples per second the batch runner must reach

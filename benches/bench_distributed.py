@@ -23,9 +23,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from sampler_uvm.dut import toolchain
 from sampler_uvm.env import distributed, regression
 from sampler_uvm.env.runner import build_spec, default_build_root
+from sampler_uvm.flow import toolchain
 
 
 def _build_of_each_run(plan, out: Path) -> list[tuple[tuple[str, str], toolchain.BuildSpec]]:

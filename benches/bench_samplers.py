@@ -29,7 +29,8 @@ import numpy as np
 from scipy.stats import norm
 
 from sampler_uvm.benches import timing
-from sampler_uvm.dut import batch, fixed_point, model, synth
+from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.flow import batch, synth
 from sampler_uvm.reports import results
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.stats import golden, methods, sweep

@@ -1,4 +1,4 @@
-"""The mutation session (nox -s mutants): sampled single-point mutants of the RTL (dut/mutate.py),
+"""The mutation session (nox -s mutants): sampled single-point mutants of the RTL (flow/mutate.py),
 each run against the RTL benches of every block that contains the mutated module, on Verilator,
 smallest block first, stopping at the first failure (-x), several mutants at once, each with a
 timeout.
@@ -9,7 +9,7 @@ would stop it before any test) and timeout (counted as killed: the gate would ha
 benches' hang checks fire long before the timeout). The kill rate is killed / (killed + survived);
 a survivor is either a gap in the tests or an equivalent mutant, which this session cannot tell
 apart by itself: with --equivalence each survivor goes to a formal equivalence check against the
-original (dut/equivalence.py: a miter at every instance's parameters, temporal induction), and
+original (flow/equivalence.py: a miter at every instance's parameters, temporal induction), and
 only a proven or a bounded equivalence makes it equivalent, said which with its depth; the kill
 rate leaves those out.
 
@@ -41,7 +41,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from sampler_uvm.dut import equivalence, mutate, toolchain
+from sampler_uvm.flow import equivalence, mutate, toolchain
 from sampler_uvm.reports import results
 
 REPO = Path(__file__).resolve().parents[1]

@@ -27,8 +27,9 @@ from typing import Any
 import numpy as np
 from distributed import Client, LocalCluster, as_completed
 
-from sampler_uvm.dut import batch, fixed_point
+from sampler_uvm.dut import fixed_point
 from sampler_uvm.dut.model import CONFIGS
+from sampler_uvm.flow import batch
 from sampler_uvm.stats import chi2_vndf, shards
 
 SCHEDULER_VARIABLE = "SAMPLER_DASK_SCHEDULER"

@@ -25,9 +25,10 @@ from pathlib import Path
 import numpy as np
 from cocotb_tools.check_results import get_results
 
-from sampler_uvm.dut import fixed_point, toolchain
+from sampler_uvm.dut import fixed_point
 from sampler_uvm.dut.profile import DutProfile
 from sampler_uvm.env.profile_bench import RUN_VARIABLE
+from sampler_uvm.flow import toolchain
 from sampler_uvm.stats import references
 
 TEST_MODULE = "sampler_uvm.env.profile_bench"
@@ -338,12 +339,12 @@ def replay(profile: DutProfile, schedule: tuple[tuple[bool, bool, bool], ...], s
 
 
 def replay_mutant(mutant, out: Path, simulator: str = "verilator") -> tuple[list, list, int]:
-    """A curated mutant's proof counterexample (dut/formal.py) replayed on its `replay`
+    """A curated mutant's proof counterexample (flow/formal.py) replayed on its `replay`
     profile's design built with the mutant, and on the design as it is: (the findings on the
     mutant, the findings on the design, the cycles replayed). The environment agrees with the
     proof when the first has a finding and the second none."""
-    from sampler_uvm.dut import formal
     from sampler_uvm.dut.profile import PROFILE_DIR, load, with_root
+    from sampler_uvm.flow import formal
 
     design = load(PROFILE_DIR / mutant.replay)
     proof = formal.replay_proof(mutant, design.sources.top)
@@ -351,7 +352,7 @@ def replay_mutant(mutant, out: Path, simulator: str = "verilator") -> tuple[list
     if result.trace is None:
         raise RuntimeError(f"{mutant.name}: no counterexample at the ports within "
                            f"{formal.REPLAY_DEPTH} cycles of {proof.name} ({result.status} "
-                           f"{result.detail}); its proof: python -m sampler_uvm.dut.formal "
+                           f"{result.detail}); its proof: python -m sampler_uvm.flow.formal "
                            f"--mutants {mutant.name}")
     schedule = formal.schedule_of(result.trace)
     command = (f"python -m pytest tests/test_formal.py -k "
@@ -363,10 +364,10 @@ def replay_mutant(mutant, out: Path, simulator: str = "verilator") -> tuple[list
 
 
 def formal_protocol(profile: DutProfile, build_root: Path, progress=print) -> tuple[list, str]:
-    """The profile's AXI-Stream source rules checked by SymbiYosys from reset (dut/formal.py):
+    """The profile's AXI-Stream source rules checked by SymbiYosys from reset (flow/formal.py):
     a failure is a protocol finding with its counterexample trace; a design the formal front end
     cannot read, or tools not installed, is said in the figure, not taken for a verdict."""
-    from sampler_uvm.dut import formal
+    from sampler_uvm.flow import formal
     from sampler_uvm.scoreboards import profile_checks as checks
 
     command = shlex.join(["python", "-m", "sampler_uvm.env.profile_run", shown_path(profile.path),

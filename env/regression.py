@@ -32,11 +32,11 @@ from pathlib import Path
 
 from sampler_uvm.coverage.database import merge
 from sampler_uvm.coverage.goals import unmet_goals
-from sampler_uvm.dut import toolchain
 from sampler_uvm.dut.model import CONFIGS
 from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env import distributed
 from sampler_uvm.env.runner import EnvResult, default_build_root, run_env_test
+from sampler_uvm.flow import toolchain
 from sampler_uvm.scoreboards.handshake import THROUGHPUT_FILE
 
 

@@ -35,7 +35,8 @@ import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
 from sampler_uvm.coverage.goals import unmet_goals  # noqa: E402
-from sampler_uvm.dut import formal, model, synth  # noqa: E402
+from sampler_uvm.dut import model  # noqa: E402
+from sampler_uvm.flow import formal, synth  # noqa: E402
 from sampler_uvm.reports import coverage_html, results  # noqa: E402
 from sampler_uvm.scoreboards.scoreboard import LATENCY_FILE  # noqa: E402
 from sampler_uvm.stats import advise, scenes, scrambles, stability, sweep  # noqa: E402
@@ -689,7 +690,7 @@ def _critical_path_text(path: dict | None) -> str:
 
 
 def synthesis_section(report: Report) -> None:
-    """The committed synthesis figures of this RTL (dut/synthesis.json, nox -s synth): each
+    """The committed synthesis figures of this RTL (flow/synthesis.json, nox -s synth): each
     block's row, '-' where the RTL changed since it was synthesised, and the tops' targets."""
     report.heading("Synthesis: cost and clock of each block, and the tops' targets")
     rows = synth.current_rows()
@@ -751,7 +752,7 @@ def mutant_catalogue_section(report: Report) -> None:
 
 
 def formal_section(report: Report) -> None:
-    """The proofs (tests/test_formal.py, dut/formal.py): each block's proof and covers, then the
+    """The proofs (tests/test_formal.py, flow/formal.py): each block's proof and covers, then the
     curated mutants each proof must fail on from reset."""
     report.heading("Proofs")
     rows = [data for name in formal.PROOFS for mode in formal.PROOF_MODES
@@ -767,7 +768,7 @@ def formal_section(report: Report) -> None:
                if (data := results.read(f"formal_mutant_{m.name}")) is not None]
     if mutants:
         caught = sum(row["result"] == "FAIL" and row["trace"] is not None for row in mutants)
-        report.text(f"{caught} of {len(mutants)} curated mutants (dut/proofs/mutants.toml) fail "
+        report.text(f"{caught} of {len(mutants)} curated mutants (flow/proofs/mutants.toml) fail "
                     f"their proof from reset, each with its counterexample trace.")
         report.table(pd.DataFrame(mutants)[["mutant", "kind", "proof", "edit", "result",
                                              "detail"]])

@@ -21,9 +21,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-from sampler_uvm.dut import toolchain
 from sampler_uvm.dut.profile import load
-from sampler_uvm.dut.synth import PROFILE_TABLE_FILE
+from sampler_uvm.flow import toolchain
+from sampler_uvm.flow.synth import PROFILE_TABLE_FILE
 from sampler_uvm.scoreboards.profile_checks import DefectClass
 
 COST_COLUMNS = ("xc7 DSP48E1", "xc7 LUT", "ECP5 MULT18X18D", "ECP5 Fmax MHz (seed 1)")

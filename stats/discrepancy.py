@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sampler_uvm.dut import toolchain
+from sampler_uvm.flow import toolchain
 
 KERNELS = Path(__file__).resolve().parent / "discrepancy_kernels.cpp"
 

@@ -29,7 +29,8 @@ from pathlib import Path
 import mpmath
 import numpy as np
 
-from sampler_uvm.dut import fixed_point, model, toolchain
+from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.flow import toolchain
 from sampler_uvm.stats import golden
 
 KERNELS = Path(__file__).with_name("vndf_methods.cpp")

@@ -24,8 +24,9 @@ import numpy as np
 from scipy import stats
 from scipy.stats import qmc
 
-from sampler_uvm.dut import batch, fixed_point
+from sampler_uvm.dut import fixed_point
 from sampler_uvm.dut.model import SamplerConfig
+from sampler_uvm.flow import batch
 from sampler_uvm.stats import discrepancy
 
 

@@ -11,8 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
-from sampler_uvm.dut import batch, fixed_point
+from sampler_uvm.dut import fixed_point
 from sampler_uvm.dut.model import CONFIGS, SamplerConfig
+from sampler_uvm.flow import batch
 from sampler_uvm.stats import chi2_vndf, config_sweep, discrepancy
 
 _GOLDEN_GAMMA = np.uint64(0x9E3779B97F4A7C15)

@@ -4,7 +4,7 @@ Pareto front over them, and which configuration to build for which sample budget
     python -m sampler_uvm.stats.sweep [--configs NAME ...] [--no-cost] [--no-accuracy] [--jobs N]
     python -m sampler_uvm.stats.sweep --table          # the committed rows, no run
 
-Cost is ggx_vndf's, synthesised per configuration (dut/synth.py's flow, one nextpnr seed): it is
+Cost is ggx_vndf's, synthesised per configuration (flow/synth.py's flow, one nextpnr seed): it is
 the only block the parameters change, and it holds every multiplier of the top (the Sobol
 generator, the scrambler, the seed hash and the AXI-Stream shells are the same in every
 configuration; their figures are synth's own rows). Throughput is its Fmax x 1 sample per clock.
@@ -38,8 +38,9 @@ from pathlib import Path
 
 import numpy as np
 
-from sampler_uvm.dut import fixed_point, model, roms, synth
+from sampler_uvm.dut import fixed_point, model, roms
 from sampler_uvm.dut.model import HIGH_PRECISION_CONFIG, PAPER_CONFIG, SamplerConfig
+from sampler_uvm.flow import synth
 from sampler_uvm.stats import bias, chi2_vndf, config_sweep, golden, sample_discrepancy, scenes
 
 TABLE_FILE = Path(__file__).with_name("sweep_table.json")

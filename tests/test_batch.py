@@ -7,7 +7,8 @@ import os
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import batch, model
+from sampler_uvm.dut import model
+from sampler_uvm.flow import batch
 from sampler_uvm.sequences import stimulus
 
 

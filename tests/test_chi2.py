@@ -8,7 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import batch, fixed_point, model
+from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.flow import batch
 from sampler_uvm.stats import chi2_vndf, golden, mistakes
 
 SIGNIFICANCE = 0.01

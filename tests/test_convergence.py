@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from sampler_uvm.dut import batch, fixed_point, model
+from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.flow import batch
 from sampler_uvm.stats import convergence, mistakes
 
 # the curves are computed once per module: one pytest-xdist worker runs its tests

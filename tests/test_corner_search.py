@@ -17,7 +17,8 @@ import pytest
 from hypothesis import given, seed, settings, target
 from hypothesis import strategies as st
 
-from sampler_uvm.dut import batch, fixed_point, model
+from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.flow import batch
 from sampler_uvm.sequences import corpus, library
 from sampler_uvm.stats import accuracy
 

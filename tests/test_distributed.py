@@ -19,8 +19,9 @@ from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
 
 from sampler_uvm.coverage.bins import add_hits
 from sampler_uvm.coverage.database import merge
-from sampler_uvm.dut import batch, fixed_point
+from sampler_uvm.dut import fixed_point
 from sampler_uvm.env import distributed, regression
+from sampler_uvm.flow import batch
 from sampler_uvm.stats import chi2_vndf, shards
 
 pytestmark = pytest.mark.xdist_group("dask")  # one cluster per module, on one worker

@@ -8,9 +8,9 @@ import pytest
 
 from sampler_uvm.coverage.database import merge
 from sampler_uvm.coverage.goals import unmet_goals
-from sampler_uvm.dut import toolchain
 from sampler_uvm.env.regression import CASES, ICARUS_CASES, case_config, run_case
 from sampler_uvm.env.runner import default_build_root
+from sampler_uvm.flow import toolchain
 from sampler_uvm.reports import coverage_html
 
 OUT = default_build_root()

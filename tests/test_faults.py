@@ -11,9 +11,10 @@ from dataclasses import dataclass
 
 import pytest
 
-from sampler_uvm.dut import faults, toolchain
+from sampler_uvm.dut import faults
 from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env.runner import default_build_root, run_env_test
+from sampler_uvm.flow import toolchain
 
 FAULT_ROOT = default_build_root() / "faults"
 HEADER = toolchain.RTL_DIR / "sampler_faults.vh"

@@ -1,6 +1,6 @@
-"""The proofs (dut/formal.py): every handshake block's proof passes by k-induction with its
+"""The proofs (flow/formal.py): every handshake block's proof passes by k-induction with its
 covers reached, and every curated mutant fails its proof from reset, with a trace; the mutation
-session's equivalence judge (dut/equivalence.py) proves an equivalent mutant and refutes real
+session's equivalence judge (flow/equivalence.py) proves an equivalent mutant and refutes real
 ones. On one worker: the first call of the WebAssembly Yosys compiles it, once."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from sampler_uvm.dut import equivalence, formal, mutate, toolchain
+from sampler_uvm.flow import equivalence, formal, mutate, toolchain
 
 pytestmark = [
     pytest.mark.xdist_group("formal"),
@@ -39,7 +39,7 @@ def test_the_mutant_fails_its_proof_from_reset(mutant: formal.FormalMutant, reco
     assert result.status is formal.Status.FAIL and result.trace is not None, (
         f"{mutant.name} ({mutant.mutant.diff()}): proof {mutant.proof} gave {result.status} "
         f"{result.detail}, expected a counterexample from reset; "
-        f"reproduce: python -m sampler_uvm.dut.formal --mutants {mutant.name}")
+        f"reproduce: python -m sampler_uvm.flow.formal --mutants {mutant.name}")
     assert result.trace.is_file()
 
 
@@ -82,7 +82,7 @@ def test_bad_arguments_exit_2(arguments, message, capsys):
 @pytest.mark.parametrize("top", formal.REGISTERED_READY_TOPS)
 def test_no_combinational_path_from_the_sink_s_ready_to_the_source_s(top: str):
     path = formal.combinational_ready(top, OUT)
-    assert path is None, f"{top}: {path}; reproduce: python -m sampler_uvm.dut.formal"
+    assert path is None, f"{top}: {path}; reproduce: python -m sampler_uvm.flow.formal"
 
 
 def test_a_ready_that_follows_the_sink_is_found_structurally():
@@ -127,5 +127,5 @@ def test_the_equivalence_judge_proves_only_what_holds(name: str, instances, reco
     expected = equivalence.Kind.PROVEN if equivalent else equivalence.Kind.DIFFERS
     assert verdict.kind is expected, (
         f"{name} ({mutant.diff()}): expected {expected}, got {verdict.text()}; reproduce: "
-        f"python -m sampler_uvm.dut.equivalence {file} {mutant.line} {mutant.column} "
+        f"python -m sampler_uvm.flow.equivalence {file} {mutant.line} {mutant.column} "
         f"'{original}' '{replacement}'")

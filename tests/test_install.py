@@ -64,7 +64,7 @@ def test_the_regression_runs_from_the_installed_tree_outside_the_checkout(instal
     env = {**os.environ, "PYTHONPATH": str(installed),
            "SAMPLER_BUILD_ROOT": str(elsewhere / "build")}
     where = subprocess.run(
-        [sys.executable, "-c", "import sampler_uvm.dut.toolchain as t; print(t.RTL_DIR)"],
+        [sys.executable, "-c", "import sampler_uvm.flow.toolchain as t; print(t.RTL_DIR)"],
         cwd=elsewhere, env=env, capture_output=True, text=True)
     assert Path(where.stdout.strip()).is_relative_to(installed), (
         f"sampler_uvm imported from {where.stdout.strip() or where.stderr[-500:]}, expected the "

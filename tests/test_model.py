@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from scipy.stats import qmc
 
-from sampler_uvm.dut import fixed_point, model, toolchain
+from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.flow import toolchain
 from sampler_uvm.stats import golden
 from sampler_uvm.tests import golden_vectors
 

@@ -1,4 +1,4 @@
-"""The mutant generator (dut/mutate.py) and the mutation session's runner (benches/mutation.py):
+"""The mutant generator (flow/mutate.py) and the mutation session's runner (benches/mutation.py):
 enough sites of every class, none in a comment, one change per mutant; the curated catalogue
 found by text, spanning the classes, and its gate slice killed."""
 
@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 from sampler_uvm.benches import mutation
-from sampler_uvm.dut import mutate, toolchain
+from sampler_uvm.flow import mutate, toolchain
 
 
 def test_candidates_cover_every_class_outside_comments():

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import batch, model
+from sampler_uvm.dut import model
+from sampler_uvm.flow import batch
 from sampler_uvm.stats.nets import net_violations
 
 M_MAX = 20

@@ -9,8 +9,9 @@ import re
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import ports, toolchain
+from sampler_uvm.dut import ports
 from sampler_uvm.dut.layout import Port
+from sampler_uvm.flow import toolchain
 
 HEADER = toolchain.RTL_DIR / "sampler_ports.vh"
 

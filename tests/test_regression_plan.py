@@ -9,8 +9,8 @@ import sys
 
 import pytest
 
-from sampler_uvm.dut import toolchain
 from sampler_uvm.env import regression
+from sampler_uvm.flow import toolchain
 
 
 def test_unknown_case_names_the_closest_and_exits_2():

@@ -13,9 +13,10 @@ from pathlib import Path
 import pytest
 from cocotb_tools.check_results import get_results
 
-from sampler_uvm.dut import faults, toolchain
+from sampler_uvm.dut import faults
 from sampler_uvm.dut.model import CONFIGS, NARROW_WIDTHS_CONFIG, PAPER_CONFIG
 from sampler_uvm.env.runner import default_build_root
+from sampler_uvm.flow import toolchain
 
 BUILD_ROOT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "rtl"
 # the benches build where the environment does, so a top or a block both run is built once

@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from sampler_uvm.dut import synth
+from sampler_uvm.flow import synth
 
 LOG = """Info: Critical path report for clock 'clk' (posedge -> posedge):
 Info:       type curr  total name

@@ -4,7 +4,7 @@ and headers, so an edit elsewhere in the RTL keeps its committed row."""
 import os
 import shutil
 
-from sampler_uvm.dut import synth, toolchain
+from sampler_uvm.flow import synth, toolchain
 
 
 def test_design_sources_are_the_modules_inside_and_their_headers():

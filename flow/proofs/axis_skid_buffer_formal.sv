@@ -7,7 +7,7 @@
 // reset cycle as well. Counting outside reset only: a beat passing through in the first reset
 // cycle belongs to no sequence.
 // The design's state is read through probe wires the job connects after flattening (Yosys'
-// reader has no hierarchical names: dut/formal.py, Proof.probes).
+// reader has no hierarchical names: flow/formal.py, Proof.probes).
 `default_nettype none
 
 module axis_skid_buffer_formal #(

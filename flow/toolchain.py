@@ -22,15 +22,18 @@ from pathlib import Path
 
 from filelock import FileLock
 
+from sampler_uvm import dut
 from sampler_uvm.dut import roms
 from sampler_uvm.dut.model import PAPER_CONFIG, SamplerConfig
 from sampler_uvm.dut.profile import DutProfile
 
-# SAMPLER_RTL_DIR points every build at another copy of the RTL (the mutation session's mutants)
-RTL_DIR = Path(os.environ.get("SAMPLER_RTL_DIR") or Path(__file__).resolve().parent / "rtl")
+# the design lives in dut/, the flow that builds and runs it here; SAMPLER_RTL_DIR points every
+# build at another copy of the RTL (the mutation session's mutants)
+DESIGN_RTL_DIR = Path(dut.__file__).resolve().parent / "rtl"
+RTL_DIR = Path(os.environ.get("SAMPLER_RTL_DIR") or DESIGN_RTL_DIR)
 # models of vendor primitives the RTL instantiates for one family only (ECP5's MULT18X18D),
 # compiled into every simulation and never read by synthesis, which has the real cells
-SIMULATION_MODEL_DIR = Path(__file__).resolve().parent / "rtl" / "sim"
+SIMULATION_MODEL_DIR = DESIGN_RTL_DIR / "sim"
 SIMULATORS = ("verilator", "icarus")
 ICARUS_INSTALL_HINT = "Icarus Verilog is not installed: apt-get install iverilog (version 11)"
 

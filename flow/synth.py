@@ -2,11 +2,11 @@
 block and for the top, with a check that no latch is inferred, then nextpnr-ecp5 (LFE5U-85F,
 speed 6) Fmax as the median over placement seeds 1, 2 and 3.
 
-    python -m sampler_uvm.dut.synth [--only NAME ...] [--force] [--jobs N] [--out build/synth]
-    python -m sampler_uvm.dut.synth --table            # the committed figures, no tool run
-    python -m sampler_uvm.dut.synth --mult-ceiling     # the ECP5 18x18 multiplier's ceiling
+    python -m sampler_uvm.flow.synth [--only NAME ...] [--force] [--jobs N] [--out build/synth]
+    python -m sampler_uvm.flow.synth --table            # the committed figures, no tool run
+    python -m sampler_uvm.flow.synth --mult-ceiling     # the ECP5 18x18 multiplier's ceiling
 
-Every row is kept in dut/synthesis.json under a key hashing the RTL of its design (its modules
+Every row is kept in flow/synthesis.json under a key hashing the RTL of its design (its modules
 and headers), the ROM generator, the block's parameters and this flow, so a rerun synthesises
 only what changed and a fresh clone's report shows the figures of the RTL it holds (a row whose
 key no longer matches is stale).
@@ -29,9 +29,10 @@ from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 
-from sampler_uvm.dut import roms, toolchain
+from sampler_uvm.dut import roms
 from sampler_uvm.dut.model import HIGH_PRECISION_CONFIG, PAPER_CONFIG, SamplerConfig
 from sampler_uvm.dut.profile import DutProfile, ProfileError, load
+from sampler_uvm.flow import toolchain
 
 ECP5_DEVICE = ("--85k", "--package", "CABGA381")  # LFE5U-85F
 ECP5_SPEED = 6

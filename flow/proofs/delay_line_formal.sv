@@ -5,7 +5,7 @@
 // the line starts as the FPGA powers it up (its registers anything, the buffer's addresses
 // their initial values), and the output is checked once DEPTH cycles of ce have filled it.
 // Proven by k-induction with the invariants of its state, per form, read through probe wires
-// (dut/formal.py connects them after flattening).
+// (flow/formal.py connects them after flattening).
 `default_nettype none
 
 module delay_line_formal #(

@@ -20,7 +20,7 @@ A mutant is equivalent when every instance is proven or bounded; the verdict say
 depth. Mutants are checked at module level, so `differs` is conservative: no mutant is called
 equivalent on a hand-written argument.
 
-    python -m sampler_uvm.dut.equivalence FILE LINE COLUMN ORIGINAL REPLACEMENT
+    python -m sampler_uvm.flow.equivalence FILE LINE COLUMN ORIGINAL REPLACEMENT
 """
 
 from __future__ import annotations
@@ -35,9 +35,10 @@ from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
 
-from sampler_uvm.dut import mutate, roms, toolchain
-from sampler_uvm.dut.formal import missing_tools, tool_env
+from sampler_uvm.dut import roms
 from sampler_uvm.dut.model import HIGH_PRECISION_CONFIG, PAPER_CONFIG, SamplerConfig
+from sampler_uvm.flow import mutate, toolchain
+from sampler_uvm.flow.formal import missing_tools, tool_env
 
 DEPTH = 24  # cycles the base case is searched and the induction extended to
 CONFIGS = (PAPER_CONFIG, HIGH_PRECISION_CONFIG)

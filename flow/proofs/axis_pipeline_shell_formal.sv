@@ -5,7 +5,7 @@
 // payloads without reading them, so the numbers stand for any data (data independence), and a
 // response lost, repeated, reordered or left over from before a reset shows as a wrong number.
 // Proven by k-induction with the invariants of its state (read through probe wires, connected
-// by dut/formal.py after flattening):
+// by flow/formal.py after flattening):
 //   credits and the FIFO's count (shell_handshake.sv): no bubble, no beat without a credit, no
 //     overflow;
 //   order: the output register, every FIFO entry from the read address on and every valid

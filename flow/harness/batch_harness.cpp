@@ -1,6 +1,6 @@
 // Batch runner for axis_vndf_sampler: streams an array of requests through the Verilated top at
 // one per clock (with optional random backpressure on m_axis_tready) and writes the responses.
-// Built as a shared library by dut/batch.py and called through ctypes. It knows no field layout:
+// Built as a shared library by flow/batch.py and called through ctypes. It knows no field layout:
 // each request is the 32-bit words of s_axis_tdata then s_axis_tuser, each response those of
 // m_axis_tdata then m_axis_tuser, packed and unpacked by dut/ports.py (TOP):
 //   requests:  n x kRequestWords uint32

@@ -8,7 +8,7 @@
 //     reset on, and the first cycle after it). Only asserted: the environment may offer beats
 //     in reset, which a design must then drop, so assuming it would make the proof weaker.
 // Yosys reads it with read -formal; it has no bind, so a formal top instantiates it beside the
-// design (dut/proofs/*_formal.sv).
+// design (flow/proofs/*_formal.sv).
 `default_nettype none
 
 module axis_source_rules #(

@@ -1,5 +1,5 @@
 // Batch runner for axis_sobol: one command beat {count, start} and the points it streams at one
-// per clock, written as n x 2 uint32 {x0, x1}. Built as a shared library by dut/batch.py and
+// per clock, written as n x 2 uint32 {x0, x1}. Built as a shared library by flow/batch.py and
 // called through ctypes. Returns the clock cycles used, -1 if the points stopped coming (a
 // hang), -3 if tlast was not on exactly the last point.
 #include <cstdint>
