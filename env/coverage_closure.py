@@ -12,9 +12,10 @@ from sampler_uvm.coverage import bins
 from sampler_uvm.coverage import sampler_coverage as cov
 from sampler_uvm.coverage.goals import unmet_goals
 from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.dut.inverses import sample_indices_for
 from sampler_uvm.dut.ports import PortLevel
 from sampler_uvm.sequences import stimulus
-from sampler_uvm.sequences.library import RequestSequence, sample_indices_for
+from sampler_uvm.sequences.library import RequestSequence
 
 # bins hit by the tests' traffic and resets, not by requests
 UNSTEERABLE = ("sampler.handshake", "sampler.reset.", "sampler.cross.reset")

@@ -10,6 +10,7 @@ import numpy as np
 from pyuvm import ConfigDB, uvm_sequence
 
 from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.dut.inverses import sample_indices_for
 from sampler_uvm.dut.ports import PortLevel
 from sampler_uvm.sequences import corpus, stimulus
 from sampler_uvm.sequences.items import items_from_arrays
@@ -200,34 +201,6 @@ def _corpus_column(rows: list[dict], name: str, dtype) -> np.ndarray:
     return values.reshape(-1, 3) if name == "wi_q31" else values.reshape(-1)
 
 
-def sample_indices_for(u0=None, pixel_id=None, u1=None) -> np.ndarray:
-    """sample_index giving the requested u0 (or u1) for each pixel: the inverse of each
-    bijection of model.scrambled_sobol in turn."""
-    seed_shuffle, seed_u0, seed_u1 = model.pixel_seeds(pixel_id)
-    if u1 is None:
-        shuffled = model.rev32(inverse_nested_uniform_scramble(u0, seed_u0))  # x0 = rev(i')
-    else:
-        x1 = inverse_nested_uniform_scramble(u1, seed_u1)
-        # x1 = pascal_mod2(rev(i')), and the Pascal matrix mod 2 is its own inverse
-        shuffled = model.rev32(model.pascal_mod2(x1))
-    return inverse_nested_uniform_scramble(shuffled, seed_shuffle).astype(_U32)
-
-
 def _uniform_u32(rng, n, low: float, high: float) -> np.ndarray:
     return rng.integers(int(low * 2**32), max(int(high * 2**32), int(low * 2**32) + 1), n,
                         dtype=np.uint64)
-
-
-def inverse_laine_karras(y, seed) -> np.ndarray:
-    """Inverse of model.laine_karras. Each x ^= x * c (c even) fixes bit k from bits below k,
-    so 32 rounds of x = y ^ (x * c) settle every bit from the bottom up."""
-    x = np.asarray(y, dtype=np.uint64).astype(np.uint32)
-    for constant in reversed(model.LAINE_KARRAS_CONSTANTS):
-        target = x.copy()
-        for _ in range(32):
-            x = target ^ (x * np.uint32(constant))
-    return x - np.asarray(seed, dtype=np.uint64).astype(np.uint32)
-
-
-def inverse_nested_uniform_scramble(u, seed) -> np.ndarray:
-    return model.rev32(inverse_laine_karras(model.rev32(u), seed))

@@ -185,3 +185,20 @@ def test_bit_length_exact_near_powers_of_two():
     values = np.concatenate([powers, powers - np.uint64(1), np.array([0], dtype=np.uint64)])
     expected = [int(v).bit_length() for v in values]
     assert model.bit_length(values).tolist() == expected
+
+
+def test_the_inverses_give_the_sample_index_of_a_wanted_point():
+    """dut.inverses steers stimulus: the index it returns for a wanted u0 (or u1) at a pixel is
+    the one whose scrambled point is that u, bit for bit."""
+    from sampler_uvm.dut.inverses import sample_indices_for
+
+    rng = np.random.default_rng(5)
+    pixel = rng.integers(0, 1 << 32, 2000, dtype=np.uint64)
+    wanted = rng.integers(0, 1 << 32, 2000, dtype=np.uint64)
+    for axis in (0, 1):
+        index = sample_indices_for(pixel_id=pixel, **{f"u{axis}": wanted})
+        got = np.asarray(model.scrambled_sobol(index, pixel)[axis], dtype=np.uint64)
+        wrong = np.flatnonzero(got != wanted)
+        assert not len(wrong), (f"u{axis}: {len(wrong)} of 2000 indices give another point, "
+                                f"first pixel {pixel[wrong[0]]}: wanted {wanted[wrong[0]]}, "
+                                f"got {got[wrong[0]]}")
