@@ -197,7 +197,7 @@ def sweep(session: nox.Session) -> None:
     """The configuration sweep (stats/sweep.py): cost and accuracy of every configuration, the
     Pareto front. Long (about 10 minutes of synthesis and 2 of accuracy per configuration);
     progress on stderr; resumable: only rows whose key changed are redone, each committed as
-    it ends (stats/sweep_table.json). -- --no-place: resources without nextpnr."""
+    it ends (measurements/sweep_table.json). -- --no-place: resources without nextpnr."""
     _install(session, "synth")
     session.run("python", "-m", "sampler_uvm.stats.sweep", *session.posargs)
 
@@ -205,7 +205,7 @@ def sweep(session: nox.Session) -> None:
 @nox.session(python=PYTHON)
 def advise(session: nox.Session) -> None:
     """The precision advisor: nox -s advise -- scenes/NAME.toml [--seed N]; without arguments,
-    every shipped scene. Each advice is recorded in stats/sweep_table.json for the report."""
+    every shipped scene. Each advice is recorded in measurements/sweep_table.json for the report."""
     _install(session)
     runs = [session.posargs] if session.posargs else [
         [str(path)] for path in sorted(Path("scenes").glob("*.toml"))]

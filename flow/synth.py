@@ -6,10 +6,10 @@ speed 6) Fmax as the median over placement seeds 1, 2 and 3.
     python -m sampler_uvm.flow.synth --table            # the committed figures, no tool run
     python -m sampler_uvm.flow.synth --mult-ceiling     # the ECP5 18x18 multiplier's ceiling
 
-Every row is kept in flow/synthesis.json under a key hashing the RTL of its design (its modules
-and headers), the ROM generator, the block's parameters and this flow, so a rerun synthesises
-only what changed and a fresh clone's report shows the figures of the RTL it holds (a row whose
-key no longer matches is stale).
+Every row is kept in measurements/synthesis.json under a key hashing the RTL of its design (its
+modules and headers), the ROM generator, the block's parameters and this flow, so a rerun
+synthesises only what changed and a fresh clone's report shows the figures of the RTL it holds (a
+row whose key no longer matches is stale).
 Blocks are placed out of context (nextpnr --out-of-context: no IO buffers), so a top with more
 ports than the package has pins still gets a figure. A block that does not fit the device is
 reported with what it needs against what the device has, and the run goes on.
@@ -49,7 +49,7 @@ FLOW_VERSION = 2
 # combinational between fabric registers). The parameter is the multiply's SPLIT, handed down
 # as MUL_SPLIT by every block above it; simulation runs all three forms.
 FAMILY_SPLIT = {"xc7": 0, "ecp5": 2}
-TABLE_FILE = Path(__file__).with_name("synthesis.json")
+TABLE_FILE = toolchain.MEASUREMENTS_DIR / "synthesis.json"
 YOSYS_STAMP = "yosys.key"  # in a work folder: the synthesis key its Yosys results are for
 
 
@@ -195,7 +195,7 @@ def _yosys_script(block: Block, family: str, synth_command: str, stat_file: str)
     ])
 
 
-PROFILE_TABLE_FILE = Path(__file__).resolve().parent.parent / "profiles" / "synthesis.json"
+PROFILE_TABLE_FILE = toolchain.MEASUREMENTS_DIR / "synthesis_profiles.json"
 PROFILE_SEED = 1  # a profiled design is placed on one seed, as the sweep places its rows
 
 
@@ -667,7 +667,8 @@ def main() -> int:
     parser.add_argument("--mult-ceiling", action="store_true",
                         help="only the 18 x 18 multiplier probes, speed 6 and 8")
     parser.add_argument("--profiles", nargs="+", type=Path, metavar="TOML",
-                        help="profiled designs instead of the blocks (profiles/synthesis.json)")
+                        help="profiled designs instead of the blocks "
+                             "(measurements/synthesis_profiles.json)")
     parser.add_argument("--no-place", action="store_true",
                         help="with --profiles: resources only, no nextpnr")
     args = parser.parse_args()

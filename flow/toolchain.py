@@ -34,6 +34,9 @@ RTL_DIR = Path(os.environ.get("SAMPLER_RTL_DIR") or DESIGN_RTL_DIR)
 # models of vendor primitives the RTL instantiates for one family only (ECP5's MULT18X18D),
 # compiled into every simulation and never read by synthesis, which has the real cells
 SIMULATION_MODEL_DIR = DESIGN_RTL_DIR / "sim"
+# the recorded measurements (synthesis rows, sweep rows, scene advice), one data folder beside
+# the packages
+MEASUREMENTS_DIR = Path(__file__).resolve().parents[1] / "measurements"
 SIMULATORS = ("verilator", "icarus")
 ICARUS_INSTALL_HINT = "Icarus Verilog is not installed: apt-get install iverilog (version 11)"
 

@@ -690,7 +690,7 @@ def _critical_path_text(path: dict | None) -> str:
 
 
 def synthesis_section(report: Report) -> None:
-    """The committed synthesis figures of this RTL (flow/synthesis.json, nox -s synth): each
+    """The committed synthesis figures of this RTL (measurements/synthesis.json, nox -s synth): each
     block's row, '-' where the RTL changed since it was synthesised, and the tops' targets."""
     report.heading("Synthesis: cost and clock of each block, and the tops' targets")
     rows = synth.current_rows()

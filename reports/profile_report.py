@@ -73,7 +73,7 @@ def _bias(figures: dict) -> str | None:
 
 def side_by_side(verdicts: list[dict], synthesis: dict[str, dict]) -> list[list[Any]]:
     """One row per profile and simulator: the figures the reports of both designs share, and
-    the synthesis row of profiles/synthesis.json where the profile has one."""
+    the synthesis row of measurements/synthesis_profiles.json where the profile has one."""
     rows = []
     for v in verdicts:
         figures = v["figures"]

@@ -18,9 +18,9 @@ Accuracy, from the bit-exact model (it equals the RTL bit for bit, dut/model.py)
   same uniforms and is tested at every N too, because the cell quadrature's own bias grows with
   N: an N* is believed only where the golden is accepted at that N.
 
-Every row is cached in stats/sweep_table.json under a key: the cost's is synth's key (the RTL, the
-parameters, the flow), the accuracy's a hash of the model's and the measures' sources and sizes.
-A rerun measures only what changed, and a fresh clone's report shows the committed rows.
+Every row is cached in measurements/sweep_table.json under a key: the cost's is synth's key (the
+RTL, the parameters, the flow), the accuracy's a hash of the model's and the measures' sources and
+sizes. A rerun measures only what changed, and a fresh clone's report shows the committed rows.
 """
 
 from __future__ import annotations
@@ -40,10 +40,10 @@ import numpy as np
 
 from sampler_uvm.dut import fixed_point, model, roms
 from sampler_uvm.dut.model import HIGH_PRECISION_CONFIG, PAPER_CONFIG, SamplerConfig
-from sampler_uvm.flow import synth
+from sampler_uvm.flow import synth, toolchain
 from sampler_uvm.stats import bias, chi2_vndf, config_sweep, golden, sample_discrepancy, scenes
 
-TABLE_FILE = Path(__file__).with_name("sweep_table.json")
+TABLE_FILE = toolchain.MEASUREMENTS_DIR / "sweep_table.json"
 CHUNK = 1 << 20
 # LUT_BITS x INTERP x NR_ITERS at the default widths, then the widths: the narrower wide operand
 # and the wide cap lengths, on the configurations that would take them

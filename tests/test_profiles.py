@@ -132,7 +132,7 @@ def test_our_scrambler_has_no_findings_through_its_profile():
                                 only=tuple(k for k in profile_run.RUN_KINDS
                                            if k is not profile_run.RunKind.FORMAL))
     assert not verdict.findings, [f.summary for f in verdict.findings]
-    assert verdict.figures["latency"] == 15  # its LATENCY localparam (flow/synthesis.json)
+    assert verdict.figures["latency"] == 15  # its LATENCY localparam (measurements/synthesis.json)
     assert verdict.figures["isolated within bound"] == 1.0
     if not formal.missing_tools():  # the AXI-Stream source rules hold 40 cycles from reset
         found, figure = profile_run.formal_protocol(profile.load(OURS["axis_owen_scrambler"]),
