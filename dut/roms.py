@@ -8,6 +8,7 @@ The bit-exact model reads the same tables from here, so RTL and model cannot dis
 from __future__ import annotations
 
 import argparse
+import hashlib
 import os
 from functools import cache
 from pathlib import Path
@@ -61,9 +62,10 @@ def _hex_words(values: np.ndarray, width_bits: int) -> str:
     return "".join(f"{int(v) & mask:0{digits}x}\n" for v in values)
 
 
-def write_roms(out_dir: Path, lut_bits: int, interp: int) -> list[Path]:
-    """Write the inverse-sqrt seed ROM and the sin/cos ROM for one configuration."""
-    out_dir.mkdir(parents=True, exist_ok=True)
+@cache
+def images(lut_bits: int, interp: int) -> dict[str, str]:
+    """The $readmemh text of each ROM of one configuration, by file name: what a build reads,
+    and so what a recorded figure of that build depends on (not this module's text)."""
     table = sin_table(lut_bits, interp)
     if interp:
         # {S[k+1], S[k]} in one 64-bit word: one read gives both interpolation endpoints.
@@ -72,11 +74,26 @@ def write_roms(out_dir: Path, lut_bits: int, interp: int) -> list[Path]:
         words, width = (high << 32) | low, 64
     else:
         words, width = table, 32
-    sincos_path = out_dir / sincos_file_name(lut_bits, interp)
-    _write_if_changed(sincos_path, _hex_words(words, width))
-    seed_path = out_dir / INV_SQRT_SEED_FILE
-    _write_if_changed(seed_path, _hex_words(INV_SQRT_SEED_TABLE, 32))
-    return [sincos_path, seed_path]
+    return {sincos_file_name(lut_bits, interp): _hex_words(words, width),
+            INV_SQRT_SEED_FILE: _hex_words(INV_SQRT_SEED_TABLE, 32)}
+
+
+def images_digest(lut_bits: int, interp: int) -> bytes:
+    """One digest of a configuration's ROM images, for the keys of recorded figures."""
+    digest = hashlib.sha256()
+    for name, text in sorted(images(lut_bits, interp).items()):
+        digest.update(name.encode() + b"\0" + text.encode() + b"\0")
+    return digest.digest()
+
+
+def write_roms(out_dir: Path, lut_bits: int, interp: int) -> list[Path]:
+    """Write the inverse-sqrt seed ROM and the sin/cos ROM for one configuration."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, text in images(lut_bits, interp).items():
+        _write_if_changed(out_dir / name, text)
+        paths.append(out_dir / name)
+    return paths
 
 
 def table_image(table: RomTable) -> str:

@@ -83,7 +83,7 @@ class Block:
     def synthesis_key(self) -> str:
         """sha256 of everything Yosys' results depend on: the RTL of the block's design as
         synthesis reads it (its modules preprocessed with their headers, so an edit elsewhere,
-        to a comment or to a fault site keeps its row), the ROM generator, the parameters, the
+        to a comment or to a fault site keeps its row), the ROM images, the parameters, the
         flow; not the seeds or speed grade, so a run placing three seeds reuses the Yosys
         results of one placing a single seed."""
         return self._key(placed=False)
@@ -94,7 +94,7 @@ class Block:
             if path.suffix == ".v":
                 digest.update(path.name.encode() + b"\0"
                               + toolchain.synthesised_text(path).encode() + b"\0")
-        digest.update(Path(roms.__file__).read_bytes())
+        digest.update(roms.images_digest(self.config.lut_bits, self.config.interp))
         digest.update(json.dumps({"toplevel": self.toplevel, "parameters": self.parameters,
                                   "xc7": self.family_parameters("xc7"),
                                   # only where it sets something, so the rows of the blocks

@@ -81,7 +81,7 @@ DETECT_SIGNIFICANCE = 0.01
 # measure_accuracy): every cached accuracy row is redone. The modules they call are hashed.
 ACCURACY_VERSION = 1
 # the sources every accuracy figure is computed by
-_ACCURACY_SOURCES = (model.__file__, roms.__file__, fixed_point.__file__, golden.__file__,
+_ACCURACY_SOURCES = (model.__file__, fixed_point.__file__, golden.__file__,
                      chi2_vndf.__file__, bias.__file__, config_sweep.__file__,
                      sample_discrepancy.__file__)
 
@@ -92,6 +92,8 @@ def accuracy_key(config: SamplerConfig | None, sizes: Sizes) -> str:
     for source in _ACCURACY_SOURCES:
         path = Path(source)
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    if config is not None:  # the ROM images it reads, not the generator's text
+        digest.update(roms.images_digest(config.lut_bits, config.interp))
     digest.update(json.dumps({"config": config.parameters if config else "float64 golden",
                               "sizes": sizes.__dict__,
                               "detect": [DETECT_ALPHA, DETECT_VIEW_DEG, DETECT_SIGNIFICANCE],
