@@ -42,14 +42,23 @@ def installed(tmp_path_factory) -> Path:
     return site
 
 
+def _source_files(folder: Path) -> list[Path]:
+    """The files of a package folder that are the project's: what git tracks there (a run's
+    lock files and caches are not), or, outside a git checkout, every file but those."""
+    listed = subprocess.run(["git", "ls-files", "-z", "--", "."], cwd=folder,
+                            capture_output=True, text=True)
+    if listed.returncode == 0 and listed.stdout:
+        return [folder / name for name in listed.stdout.split("\0") if name]
+    return [path for path in folder.rglob("*") if path.is_file()
+            and "__pycache__" not in path.parts and path.suffix not in (".pyc", ".lock")]
+
+
 def test_the_installed_tree_holds_every_file_of_the_packages(installed: Path):
     missing = []
     for name, folder in _package_folders().items():
         target = installed / Path(*name.split("."))
-        for path in folder.rglob("*"):
+        for path in _source_files(folder):
             relative = path.relative_to(folder)
-            if (path.is_dir() or "__pycache__" in relative.parts or path.suffix == ".pyc"):
-                continue
             if not (target / relative).is_file():
                 missing.append(f"{folder.name}/{relative}")
     assert not missing, (f"{len(missing)} file(s) of the checkout not installed by pip install . "
