@@ -11,35 +11,25 @@ import numpy as np
 from cocotb_coverage.coverage import CoverCross, CoverPoint, coverage_db
 from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 
-from sampler_uvm.coverage.bins import U_BOUNDARY, U_UNIFORM, add_hits, u_labels
+from sampler_uvm.coverage import points
+from sampler_uvm.coverage.bins import add_hits, u_labels
 from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.dut.ports import Beat, BeatLog, HandshakeSample, ResetEvent
 from sampler_uvm.dut.run_config import EnvConfig
 
 AnalysisImp = uvm_subscriber.uvm_AnalysisImp  # an analysis export that calls one method
 
-ALPHA_EDGES = [0.001, 0.01, 0.1, 0.3, 0.6, 0.99]
-ALPHA_BINS = ["<0.001", "[0.001,0.01)", "[0.01,0.1)", "[0.1,0.3)", "[0.3,0.6)", "[0.6,0.99]",
-              ">0.99"]
-VIEW_EDGES = [30.0, 60.0, 80.0, 89.0]
-VIEW_BINS = ["normal", "(0,30)", "[30,60)", "[60,80)", "[80,89)", "[89,90]", "below horizon"]
-ERROR_BINS = ["alpha<=0", "|wi|<0.5", "stretched view zero"]
-# taken_while_output_waits: a request taken while a response waits on m_axis_tready (the
-# datapath runs on, its response joins the output FIFO's queue); input_held_no_credit: a request
-# waiting on s_axis_tready because every credit is spent (the FIFO's depth is outstanding)
-HANDSHAKE_BINS = ["back_to_back", "bubble", "stall_pipeline_full", "taken_while_output_waits",
-                  "input_held_no_credit", "reset_during_traffic"]
-# resets (after the first): how long rst was high, and what it met: a reset beginning within
-# LATENCY cycles of the previous one's end, the sink stalling through it, a tlast-delimited
-# packet half delivered (the last request before it without tlast), or none of these
-RESET_CYCLES_BINS = ["1", "2", "3", "4"]  # longer resets count in the situation only
-RESET_SITUATIONS = ["back_to_back", "sink_stalled", "mid_packet", "between_packets"]
+ALPHA_BINS = points.POINTS["sampler.alpha"].labels
+VIEW_BINS = points.POINTS["sampler.view"].labels
+ERROR_BINS = points.POINTS["sampler.error"].labels
+RESET_SITUATIONS = points.POINTS["sampler.reset.situation"].labels
 
 
 def alpha_labels(alpha_q31: np.ndarray) -> list[str]:
     alpha = fixed_point.from_q31(alpha_q31)
-    index = np.searchsorted(ALPHA_EDGES, alpha, side="left")
-    index = np.where(alpha == ALPHA_EDGES[-1], len(ALPHA_EDGES) - 1, index)  # 0.99 is inside
+    index = np.searchsorted(points.ALPHA_EDGES, alpha, side="left")
+    edges = points.ALPHA_EDGES
+    index = np.where(alpha == edges[-1], len(edges) - 1, index)  # 0.99 is inside
     return [ALPHA_BINS[k] for k in index.tolist()]
 
 
@@ -47,7 +37,7 @@ def view_labels(wi_q31: np.ndarray) -> list[str]:
     wi = np.asarray(wi_q31, dtype=np.int64)
     length = np.maximum(np.linalg.norm(wi.astype(np.float64), axis=1), 1.0)
     theta = np.degrees(np.arccos(np.clip(wi[:, 2] / length, -1.0, 1.0)))
-    index = 1 + np.searchsorted(VIEW_EDGES, theta, side="right")
+    index = 1 + np.searchsorted(points.VIEW_EDGES, theta, side="right")
     index = np.where(np.all(wi == model.UNIT_Z_Q31, axis=1), 0, index)
     index = np.where(wi[:, 2] < 0, len(VIEW_BINS) - 1, index)
     return [VIEW_BINS[k] for k in index.tolist()]
@@ -69,30 +59,17 @@ def error_labels(alpha_q31: np.ndarray, wi_q31: np.ndarray) -> list[str | None]:
 # are not sampled one call per request: each call costs O(bins) in that library (it recounts the
 # item's coverage), a quarter of the environment's time at 112-bin crosses. A batch's labels are
 # counted instead and added to each item's bins in one step (add_hits).
-REQUEST_BINS = {
-    "sampler.u0.uniform": U_UNIFORM,
-    "sampler.u0.boundary": [b[0] for b in U_BOUNDARY],
-    "sampler.u1.uniform": U_UNIFORM,
-    "sampler.u1.boundary": [b[0] for b in U_BOUNDARY],
-    "sampler.alpha": ALPHA_BINS,
-    "sampler.view": VIEW_BINS,
-    "sampler.error": ERROR_BINS,
-}
-CROSSED = {"sampler.cross.u1_alpha": ("sampler.u1.uniform", "sampler.alpha"),
-           "sampler.cross.u1_view": ("sampler.u1.uniform", "sampler.view")}
+REQUEST_BINS = {p.name: p.labels for p in points.REQUEST_POINTS}
+CROSSED = {name: c.crossed for name, c in points.CROSSES.items() if name != "sampler.cross.reset"}
 REQUEST_POINTS = {name: CoverPoint(name, bins=bins) for name, bins in REQUEST_BINS.items()}
 CROSSES = {name: CoverCross(name, items=list(items)) for name, items in CROSSED.items()}
-HANDSHAKE = CoverPoint("sampler.handshake", bins=HANDSHAKE_BINS)
-RESET_POINTS = {"sampler.reset.cycles": CoverPoint("sampler.reset.cycles",
-                                                   bins=RESET_CYCLES_BINS),
-                "sampler.reset.situation": CoverPoint("sampler.reset.situation",
-                                                      bins=RESET_SITUATIONS)}
+HANDSHAKE = CoverPoint("sampler.handshake", bins=points.POINTS["sampler.handshake"].labels)
+RESET_POINTS = {name: CoverPoint(name, bins=points.POINTS[name].labels)
+                for name in points.CROSSES["sampler.cross.reset"].crossed}
 RESET_CROSS = CoverCross("sampler.cross.reset", items=list(RESET_POINTS))
 # every point's bins and every cross's points, for the report
-POINT_BINS = {**REQUEST_BINS, "sampler.handshake": HANDSHAKE_BINS,
-              "sampler.reset.cycles": RESET_CYCLES_BINS,
-              "sampler.reset.situation": RESET_SITUATIONS}
-ALL_CROSSES = {**CROSSED, "sampler.cross.reset": tuple(RESET_POINTS)}
+POINT_BINS = {p.name: p.labels for p in points.POINTS.values()}
+ALL_CROSSES = {name: c.crossed for name, c in points.CROSSES.items()}
 
 
 class SamplerCoverage(uvm_component):

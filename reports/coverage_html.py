@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from sampler_uvm.coverage.database import merge
-from sampler_uvm.coverage.goals import GOALS, goal_of, unmet_goals
+from sampler_uvm.coverage.goals import goal_of, unmet_goals
 from sampler_uvm.coverage.sampler_coverage import ALL_CROSSES, POINT_BINS
 
 
@@ -43,9 +43,9 @@ def _cell(hits: int, goal: int, peak: int) -> str:
 
 def _point_table(name: str, bins: dict) -> str:
     rows = "".join(
-        f"<tr><td>{html.escape(str(label))}</td>{_cell(hits, goal_of(name, str(label)), 0)}"
-        f"<td>{goal_of(name, str(label))}</td>"
-        f"<td>{'met' if hits >= goal_of(name, str(label)) else 'MISSED'}</td></tr>"
+        f"<tr><td>{html.escape(str(label))}</td>{_cell(hits, goal_of(name), 0)}"
+        f"<td>{goal_of(name)}</td>"
+        f"<td>{'met' if hits >= goal_of(name) else 'MISSED'}</td></tr>"
         for label, hits in bins.items())
     return (f"<h3>{html.escape(name)}</h3><table><tr><th>bin</th><th>hits</th><th>goal</th>"
             f"<th>status</th></tr>{rows}</table>")
@@ -56,7 +56,7 @@ def _cross_heat_map(name: str, bins: dict) -> str:
     rows = list(dict.fromkeys(k[0] for k in cells))
     columns = list(dict.fromkeys(k[1] for k in cells))
     peak = max(cells.values(), default=0)
-    goal = GOALS.get(name, 0)
+    goal = goal_of(name)
     head = "".join(f"<th>{html.escape(str(c))}</th>" for c in columns)
     body = "".join(
         f"<tr><th>{html.escape(str(r))}</th>"

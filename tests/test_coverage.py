@@ -39,3 +39,42 @@ def test_add_hits_equals_per_sample_sampling(sampler_seed):
         assert dict(actual.detailed_coverage) == dict(expected.detailed_coverage), name
         assert actual.coverage == expected.coverage, name
     assert coverage_db["batched"].coverage == coverage_db["per_sample"].coverage
+
+
+def test_every_request_bin_steers_a_request_into_itself(sampler_seed):
+    """Each bin of coverage/points.py rewrites a random request so that the coverage model's own
+    labelling puts it in that bin, at both port levels (at the top through the inverted chain):
+    the coverage-driven sequence asks bins, and a bin's range that disagreed with the labels
+    would leave its goal unreachable."""
+    from sampler_uvm.coverage import points
+    from sampler_uvm.coverage import sampler_coverage as cov
+    from sampler_uvm.coverage.bins import u_labels
+    from sampler_uvm.dut import model, ports
+    from sampler_uvm.sequences import stimulus
+
+    rng = np.random.default_rng(sampler_seed)
+    for level in (ports.TOP, ports.GGX_BLOCK):
+        for point in [*points.REQUEST_POINTS, points.CROSSES["sampler.cross.u1_alpha"],
+                      points.CROSSES["sampler.cross.u1_view"]]:
+            for bin_ in point.bins:
+                arrays = stimulus.random_requests(level, rng, 4)
+                assert bin_.steer(arrays, 2, rng, level), f"{point.name}/{bin_.label}"
+                row = {k: v[2:3] for k, v in arrays.items()}
+                if level.u_given:
+                    u0, u1 = row["u0"], row["u1"]
+                else:
+                    u0, u1 = model.scrambled_sobol(row["sample_index"], row["pixel_id"])
+                uniform0, boundary0 = u_labels(u0)
+                uniform1, boundary1 = u_labels(u1)
+                seen = {"sampler.u0.uniform": uniform0[0], "sampler.u0.boundary": boundary0[0],
+                        "sampler.u1.uniform": uniform1[0], "sampler.u1.boundary": boundary1[0],
+                        "sampler.alpha": cov.alpha_labels(row["alpha"])[0],
+                        "sampler.view": cov.view_labels(row["wi"])[0],
+                        "sampler.error": cov.error_labels(row["alpha"], row["wi"])[0]}
+                wanted = (dict(zip(point.crossed, point.labels[point.bins.index(bin_)],
+                                   strict=True)) if point.crossed
+                          else {point.name: bin_.label})
+                for name, label in wanted.items():
+                    assert seen[name] == label, (
+                        f"{level.name}: {point.name}/{bin_.label} steered a request into "
+                        f"{name} {seen[name]!r}, expected {label!r}; seed {sampler_seed}")
