@@ -7,6 +7,7 @@ rather than parsing its name. Importing it declares no cover point.
 
 from __future__ import annotations
 
+import functools
 import itertools
 from dataclasses import dataclass
 
@@ -114,7 +115,7 @@ class Point:
     goal: int  # minimum hits of each bin
     crossed: tuple[str, ...] = ()  # a cross: the points it crosses
 
-    @property
+    @functools.cached_property
     def labels(self) -> list:
         """The bins' labels as cocotb-coverage keys them (a cross's as tuples)."""
         return [tuple(p.label for p in b.parts) if isinstance(b, CrossBin) else b.label

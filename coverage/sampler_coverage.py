@@ -60,7 +60,9 @@ def error_labels(alpha_q31: np.ndarray, wi_q31: np.ndarray) -> list[str | None]:
 # item's coverage), a quarter of the environment's time at 112-bin crosses. A batch's labels are
 # counted instead and added to each item's bins in one step (add_hits).
 REQUEST_BINS = {p.name: p.labels for p in points.REQUEST_POINTS}
-CROSSED = {name: c.crossed for name, c in points.CROSSES.items() if name != "sampler.cross.reset"}
+# the crosses of request points (the reset cross crosses event points: sampled apart)
+CROSSED = {name: c.crossed for name, c in points.CROSSES.items()
+           if set(c.crossed) <= set(REQUEST_BINS)}
 REQUEST_POINTS = {name: CoverPoint(name, bins=bins) for name, bins in REQUEST_BINS.items()}
 CROSSES = {name: CoverCross(name, items=list(items)) for name, items in CROSSED.items()}
 HANDSHAKE = CoverPoint("sampler.handshake", bins=points.POINTS["sampler.handshake"].labels)
