@@ -30,8 +30,8 @@ REPORTED_TESTS = (
 # fails if the groups do not reach the scheduler, as under pytest 9.2: pytest-xdist#1386)
 PARALLEL = ("-n", "auto", "--dist", "loadgroup")
 # the sub-packages of sampler_uvm, each a top-level folder (setuptools package-dir)
-PACKAGES = ("dut", "flow", "stats", "sequences", "coverage", "scoreboards", "env", "reports",
-            "benches")
+PACKAGES = ("dut", "flow", "stats", "vocabulary", "sequences", "coverage", "scoreboards", "env",
+            "reports", "benches")
 
 
 def _install(session: nox.Session, *extras: str) -> None:

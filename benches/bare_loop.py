@@ -10,8 +10,8 @@ from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly
 
 from sampler_uvm.dut.ports import TOP
-from sampler_uvm.dut.run_config import EnvConfig
 from sampler_uvm.sequences import library, stimulus
+from sampler_uvm.vocabulary.run_config import EnvConfig
 
 
 @cocotb.test()

@@ -16,9 +16,9 @@ import statistics
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
-from sampler_uvm.dut.run_config import EnvConfig
 from sampler_uvm.env.runner import default_build_root, run_env_test
 from sampler_uvm.flow import toolchain
+from sampler_uvm.vocabulary.run_config import EnvConfig
 
 TARGET_RATIO = 0.5
 

@@ -46,6 +46,9 @@ from sampler_uvm.reports import results
 
 REPO = Path(__file__).resolve().parents[1]
 RTL_TESTS = REPO / "tests" / "test_rtl.py"
+# the proofs that a checker fires on a fault, each marked with its fault (--sampler-fault)
+FAULT_PROOFS = ("tests/test_faults.py::test_checker_fires_on_its_fault",
+                "tests/test_rtl.py::test_bench_check_fires")
 CATALOGUE = Path(__file__).with_name("mutant_catalogue.toml")
 VERDICTS = ("killed", "survived", "equivalent", "stillborn", "timeout")
 # the environment's runs a catalogue mutant meets at the top: all checkers, resets, a source
@@ -191,19 +194,13 @@ def run_entry(entry: Entry, cases: list[str], modules: dict[str, set[str]], work
     """Every test that kills one curated mutant (no -x: all of them run)."""
     started = time.monotonic()
     if entry.fault is not None:
-        from sampler_uvm.tests.test_faults import PROOFS
-        from sampler_uvm.tests.test_rtl import BENCH_PROOFS
-
-        proofs = {f"tests/test_faults.py::test_checker_fires_on_its_fault[{name}]": name
-                  for name, (fault, _, _) in PROOFS.items() if fault == entry.fault}
-        proofs |= {f"tests/test_rtl.py::test_bench_check_fires[{name}]": f"bench {name}"
-                   for name, (fault, _, _) in BENCH_PROOFS.items() if fault == entry.fault}
-        states, output = _pytest_outcomes([sys.executable, "-m", "pytest", "-q", *proofs],
-                                          dict(os.environ), timeout_s)
-        killers = [f"proof {name}" for node, name in proofs.items()
-                   if states.get(node) == "PASSED"]
+        states, output = _pytest_outcomes(
+            [sys.executable, "-m", "pytest", "-q", *FAULT_PROOFS, "--sampler-fault", entry.fault],
+            dict(os.environ), timeout_s)
+        killers = [f"proof {node.split('::')[-1]}" for node, state in states.items()
+                   if state == "PASSED"]
         return CatalogueOutcome(entry, killers, time.monotonic() - started,
-                                f"{len(proofs)} proofs of the fault")
+                                f"{len(states)} proofs of the fault")
     assert entry.mutant is not None
     rtl = entry.mutant.apply(toolchain.RTL_DIR, work / "rtl")
     env = {**os.environ, "SAMPLER_RTL_DIR": str(rtl), "SAMPLER_BUILD_ROOT": str(work / "build")}

@@ -14,8 +14,8 @@ from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 from sampler_uvm.coverage import points
 from sampler_uvm.coverage.bins import add_hits, u_labels
 from sampler_uvm.dut import fixed_point, model
-from sampler_uvm.dut.ports import Beat, BeatLog, HandshakeSample, ResetEvent
-from sampler_uvm.dut.run_config import EnvConfig
+from sampler_uvm.vocabulary.messages import Beat, BeatLog, HandshakeSample, ResetEvent
+from sampler_uvm.vocabulary.run_config import EnvConfig
 
 AnalysisImp = uvm_subscriber.uvm_AnalysisImp  # an analysis export that calls one method
 

@@ -1,4 +1,4 @@
-"""The DUT top levels the environment drives, and what its monitors publish. A port level is a
+"""The DUT top levels the environment drives. A port level is a
 top level with its request and response ports and its model: TOP is axis_vndf_sampler,
 GGX_BLOCK is axis_ggx_vndf (u given directly, a 64-bit tag echoed back). Their ports are read
 from their profiles (profiles/ours/), the one description of each port's fields; the RTL reads
@@ -9,12 +9,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from operator import itemgetter
 
 import numpy as np
 
 from sampler_uvm.dut import model
-from sampler_uvm.dut.layout import VECTORS, Field, Port
+from sampler_uvm.dut.layout import Field, Port
 from sampler_uvm.dut.model import SamplerConfig
 from sampler_uvm.dut.profile import PROFILE_DIR, DutProfile, load
 
@@ -88,74 +87,3 @@ SOBOL_REQUEST = Port((Field("start", "tdata", 0, 32), Field("count", "tdata", 32
                      {"tdata": 64})
 SOBOL_RESPONSE = Port((Field("x0", "tdata", 0, 32), Field("x1", "tdata", 32, 32),
                        Field("last", "tlast", 0, 1)), {"tdata": 64, "tlast": 1})
-
-
-@dataclass
-class Beat:
-    """One AXI-Stream transfer as a monitor saw it: its field values and its handshake cycle."""
-
-    values: dict[str, int]
-    cycle: int
-
-
-@dataclass(slots=True)
-class HandshakeSample:
-    """What one clock edge sees of both ports' handshakes (None: X or Z), whether rst is high in
-    that cycle, the beats inside the DUT before it (0 in reset), and whether a request and a
-    response transfer at it (never while rst is high)."""
-
-    cycle: int
-    in_reset: bool
-    s_valid: int | None
-    s_ready: int | None
-    m_valid: int | None
-    m_ready: int | None
-    in_flight: int
-    request_taken: bool
-    response_taken: bool
-
-    @property
-    def in_flight_after(self) -> int:
-        """Beats inside the DUT after this cycle's transfers."""
-        return self.in_flight + self.request_taken - self.response_taken
-
-
-@dataclass(frozen=True)
-class ResetEvent:
-    """A reset of the run (not the first one), published when it ends: it began at cycle, held
-    rst high for cycles, dropped the beats inside the DUT, found the sink stalling (tready low in
-    every reset cycle) or not, and began since_previous cycles after the previous reset ended
-    (None for the first)."""
-
-    cycle: int
-    cycles: int
-    dropped: int
-    sink_stalled: bool
-    since_previous: int | None
-
-
-class BeatLog:
-    """Beats of one port kept as rows and handed out as numpy columns (with vector columns such
-    as "wi"), which is what the model is evaluated on."""
-
-    def __init__(self, port: Port):
-        self.names = port.names
-        self._row = itemgetter(*self.names)
-        self.rows: list[tuple[int, ...]] = []
-        self.cycles: list[int] = []
-
-    def append(self, beat: Beat) -> None:
-        self.rows.append(self._row(beat.values))
-        self.cycles.append(beat.cycle)
-
-    def __len__(self) -> int:
-        return len(self.rows)
-
-    def columns(self, start: int, stop: int) -> dict[str, np.ndarray]:
-        block = np.array(self.rows[start:stop], dtype=np.int64).reshape(-1, len(self.names))
-        out = {name: block[:, i] for i, name in enumerate(self.names)}
-        for vector, parts in VECTORS.items():
-            if all(p in out for p in parts):
-                out[vector] = np.stack([out[p] for p in parts], axis=-1)
-        out["cycle"] = np.array(self.cycles[start:stop], dtype=np.int64)
-        return out

@@ -12,7 +12,6 @@ occupancy. Components are connected only through these analysis ports, in connec
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Callable, Iterator
 from typing import NamedTuple
 
 import cocotb
@@ -28,9 +27,10 @@ from pyuvm import (
 )
 
 from sampler_uvm.dut.layout import Port
-from sampler_uvm.dut.ports import Beat, HandshakeSample, ResetEvent
-from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env.bus import ProfileBus, StreamBus
+from sampler_uvm.vocabulary.messages import Beat, HandshakeSample, ResetEvent
+from sampler_uvm.vocabulary.run_config import EnvConfig
+from sampler_uvm.vocabulary.traffic import Traffic
 
 CLOCK_PERIOD_NS = 10
 RESET_CYCLES = 3
@@ -128,44 +128,6 @@ class HandshakeMonitor(uvm_monitor):
         self.in_flight = sample.in_flight_after
 
 
-def pauses(profile: Profile, rng, clock: Callable[[], int],
-           occupancy: Callable[[], int] | None = None, latency: int = 0,
-           last_stall: int = -1) -> Iterator[bool]:
-    """Whether the source pauses (a valid gap) or the sink stalls (tready low) in the cycle
-    clock() gives, one bool each time it is asked. random: with the profile's probability;
-    bursts / periodic: off for period - duty cycles of every period; long_idles / long_stalls:
-    after a cycle with chance 1 / (4 idle), a pause of idle cycles; stall_when_full: a stall of
-    idle/10 + 1 cycles when occupancy() reaches latency, no sooner than period cycles after the
-    last stall (last_stall at first); none / always: never."""
-    kind = profile.kind
-    if kind == "random":
-        while True:
-            yield rng.random() < profile.probability
-    elif kind in ("bursts", "periodic"):
-        while True:
-            yield clock() % profile.period >= profile.duty
-    elif kind in ("long_idles", "long_stalls"):
-        while True:
-            pause_follows = rng.random() < 1.0 / (4 * profile.idle)
-            yield False
-            if pause_follows:
-                for _ in range(profile.idle):
-                    yield True
-    elif kind == "stall_when_full":
-        if occupancy is None:
-            raise ValueError("stall_when_full needs the pipeline's occupancy")
-        while True:
-            if occupancy() >= latency and clock() - last_stall > profile.period:
-                for _ in range(profile.idle // 10 + 1):
-                    last_stall = clock()
-                    yield True
-            else:
-                yield False
-    else:
-        while True:
-            yield False
-
-
 class AxisSourceDriver(uvm_driver):
     """Drives the DUT's input with the sequencer's items one at a time, pausing as the source
     profile says; holds each beat (tvalid high, payload still) until its handshake and only then
@@ -182,8 +144,7 @@ class AxisSourceDriver(uvm_driver):
         self.valid = port.valid
         self.payload = tuple(port.bus(name) for name in ("tdata", "tuser", "tlast"))
         self.cycle = 0
-        self.gaps = pauses(self.config.source, self.config.rng("source gaps"),
-                           lambda: self.cycle)
+        self.gaps = self.config.source.pauses(self.config.rng("source gaps"), lambda: self.cycle)
         self.drive_export = AnalysisImp("drive_export", self, self.drive)
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
         self.item = None  # the item being driven, from try_next_item until item_done
@@ -241,10 +202,10 @@ class AxisSinkDriver(uvm_driver):
         self.ready_written: int | None = None
         self.use_profile(self.config.sink)
 
-    def use_profile(self, profile: Profile) -> None:
+    def use_profile(self, profile: Traffic) -> None:
         """Switch the backpressure profile (BackpressureTest walks through all of them)."""
-        self.stalls = pauses(profile, self.rng, lambda: self.cycle, lambda: self.in_flight,
-                             self.latency, self.last_stall)
+        self.stalls = profile.pauses(self.rng, lambda: self.cycle, lambda: self.in_flight,
+                                     self.latency, self.last_stall)
 
     def hold(self, ready: bool, cycles: int) -> None:
         """After the windows already asked for, hold tready at ready for cycles, the profile

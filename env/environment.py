@@ -11,7 +11,6 @@ seed and the command that reproduces it.
 from __future__ import annotations
 
 import random
-from dataclasses import replace
 
 import cocotb
 import pyuvm
@@ -19,7 +18,6 @@ from cocotb.triggers import ClockCycles
 from pyuvm import ConfigDB, uvm_env, uvm_sequencer, uvm_test
 
 from sampler_uvm.coverage.sampler_coverage import RESET_SITUATIONS, SamplerCoverage
-from sampler_uvm.dut.run_config import CHECKERS, EnvConfig
 from sampler_uvm.env.axis import (
     AxisMonitor,
     AxisProtocolChecker,
@@ -33,6 +31,20 @@ from sampler_uvm.env.coverage_closure import CoverageDrivenSequence
 from sampler_uvm.scoreboards.handshake import HandshakeChecker, HangChecker
 from sampler_uvm.scoreboards.scoreboard import AccuracyChecker, InOrderScoreboard, LatencyChecker
 from sampler_uvm.sequences import library
+from sampler_uvm.vocabulary.run_config import Checker, EnvConfig
+from sampler_uvm.vocabulary.traffic import (
+    SINK_PROFILES,
+    AlwaysReady,
+    LongStalls,
+    PeriodicStalls,
+    RandomPauses,
+    StallWhenFull,
+)
+
+# the component of each checker; a run builds those it does not leave out
+CHECKERS = {Checker.PROTOCOL: AxisProtocolChecker, Checker.HANDSHAKE: HandshakeChecker,
+            Checker.SCOREBOARD: InOrderScoreboard, Checker.ACCURACY: AccuracyChecker,
+            Checker.LATENCY: LatencyChecker}
 
 
 class SamplerEnv(uvm_env):
@@ -49,12 +61,10 @@ class SamplerEnv(uvm_env):
         self.request_monitor = AxisMonitor("request_monitor", self, "input", level.request)
         self.sink = AxisSinkDriver("sink", self)
         self.response_monitor = AxisMonitor("response_monitor", self, "output", level.response)
-        self.protocol = AxisProtocolChecker("protocol", self)
-        self.handshake = HandshakeChecker("handshake", self)
+        self.checkers = {checker: component(checker.value, self)
+                         for checker, component in CHECKERS.items()
+                         if self.config.checks(checker)}
         self.hang = HangChecker("hang", self)
-        self.scoreboard = InOrderScoreboard("scoreboard", self)
-        self.accuracy = AccuracyChecker("accuracy", self)
-        self.latency = LatencyChecker("latency", self)
         self.coverage = SamplerCoverage("coverage", self)
 
     def connect_phase(self):
@@ -65,23 +75,22 @@ class SamplerEnv(uvm_env):
         self.scheduler.sample_ap.connect(self.handshake_monitor.tick_export)
         # the drivers first (the source learns its beat was taken), then the checker, then the
         # beat monitors, whose subscribers see each cycle's stalls before its beats
-        on = {name: getattr(self, name) for name in CHECKERS
-              if name not in self.config.checkers_off}
+        on = self.checkers.get
         handshakes = self.handshake_monitor.ap
-        for observer in (self.source, self.sink, on.get("protocol"), on.get("handshake"),
-                         on.get("latency"), self.hang, self.coverage, self.request_monitor,
+        for observer in (self.source, self.sink, on(Checker.PROTOCOL), on(Checker.HANDSHAKE),
+                         on(Checker.LATENCY), self.hang, self.coverage, self.request_monitor,
                          self.response_monitor):
             if observer is not None:
                 handshakes.connect(observer.handshake_export)
-        for observer in (on.get("protocol"), on.get("scoreboard"), on.get("accuracy"),
-                         on.get("latency"), self.coverage):
+        for observer in (on(Checker.PROTOCOL), on(Checker.SCOREBOARD), on(Checker.ACCURACY),
+                         on(Checker.LATENCY), self.coverage):
             if observer is not None:
                 self.handshake_monitor.reset_ap.connect(observer.reset_export)
-        for observer in (on.get("scoreboard"), on.get("accuracy"), on.get("latency"),
+        for observer in (on(Checker.SCOREBOARD), on(Checker.ACCURACY), on(Checker.LATENCY),
                          self.coverage):
             if observer is not None:
                 self.request_monitor.ap.connect(observer.request_export)
-        for observer in (on.get("scoreboard"), on.get("accuracy"), on.get("latency")):
+        for observer in (on(Checker.SCOREBOARD), on(Checker.ACCURACY), on(Checker.LATENCY)):
             if observer is not None:
                 self.response_monitor.ap.connect(observer.response_export)
 
@@ -117,9 +126,11 @@ class BaseTest(uvm_test):
 
     def report_phase(self):
         env = self.env
-        self.logger.info(f"{env.scoreboard.checked} responses equal to the model; "
-                         f"{env.request_monitor.count} requests, {env.response_monitor.count} "
-                         f"responses")
+        scoreboard = env.checkers.get(Checker.SCOREBOARD)
+        compared = (f"{scoreboard.checked} responses equal to the model"
+                    if scoreboard is not None else "the scoreboard left out")
+        self.logger.info(f"{compared}; {env.request_monitor.count} requests, "
+                         f"{env.response_monitor.count} responses")
 
 
 @pyuvm.test()
@@ -153,17 +164,17 @@ class BackpressureTest(BaseTest):
     async def run_sequences(self):
         level = self.config.port_level
         share = max(self.config.count // 4, 1)
-        kinds = ("random", "periodic", "long_stalls", "stall_when_full")
-        for index, kind in enumerate(kinds):
-            self.env.sink.use_profile(replace(self.config.sink, kind=kind))
-            await library.RandomSequence(kind, share, level, first_tag=index * share).start(
-                self.env.sequencer)
+        profiles = (RandomPauses, PeriodicStalls, LongStalls, StallWhenFull)
+        for index, profile in enumerate(profiles):
+            self.env.sink.use_profile(SINK_PROFILES.like(profile, self.config.sink))
+            await library.RandomSequence(profile.kind, share, level,
+                                         first_tag=index * share).start(self.env.sequencer)
             await self.env.drained()
         depth = self.env.bus.localparams["fifo_depth"]
-        self.env.sink.use_profile(replace(self.config.sink, kind="always"))
+        self.env.sink.use_profile(AlwaysReady())
         self.env.sink.hold(False, 2 * depth + self.env.bus.localparams["latency"])
         await library.RandomSequence("credits_spent", 2 * depth + share, level,
-                                     first_tag=len(kinds) * share).start(self.env.sequencer)
+                                     first_tag=len(profiles) * share).start(self.env.sequencer)
         await self.env.drained()
 
 

@@ -33,11 +33,12 @@ from pathlib import Path
 from sampler_uvm.coverage.database import merge
 from sampler_uvm.coverage.goals import unmet_goals
 from sampler_uvm.dut.model import CONFIGS
-from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env import distributed
 from sampler_uvm.env.runner import EnvResult, default_build_root, run_env_test
 from sampler_uvm.flow import toolchain
 from sampler_uvm.scoreboards.handshake import THROUGHPUT_FILE
+from sampler_uvm.vocabulary.run_config import EnvConfig
+from sampler_uvm.vocabulary.traffic import SINK_PROFILES, SOURCE_PROFILES
 
 
 @dataclass(frozen=True)
@@ -91,8 +92,8 @@ def case_config(case: Case, simulator: str, seed: int, out: Path, scale: float =
     configs = "" if rtl == DEFAULT_RTL else f" --configs {rtl}"
     return EnvConfig(
         simulator=simulator, level=case.level, seed=seed, count=int(case.count * scale),
-        source=Profile(kind=case.source, probability=0.3),
-        sink=Profile(kind=case.sink, probability=0.3), rtl=CONFIGS[rtl],
+        source=SOURCE_PROFILES.make(case.source, probability=0.3),
+        sink=SINK_PROFILES.make(case.sink, probability=0.3), rtl=CONFIGS[rtl],
         coverage_file=str((out / "runs" / name / "coverage.yml").resolve()),
         repro=repro or (f"python -m sampler_uvm.env.regression --cases {case.name(simulator)} "
                         f"--seeds {seed}{configs} --waves"),

@@ -12,8 +12,8 @@ from pathlib import Path
 
 from cocotb_tools.check_results import get_results
 
-from sampler_uvm.dut.run_config import ENV_VARIABLE, EnvConfig
 from sampler_uvm.flow import toolchain
+from sampler_uvm.vocabulary.run_config import ENV_VARIABLE, EnvConfig
 
 TEST_MODULE = "sampler_uvm.env.environment"
 

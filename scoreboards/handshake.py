@@ -11,8 +11,8 @@ from pathlib import Path
 from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 
 from sampler_uvm.dut.handshake_model import HandshakeTracker
-from sampler_uvm.dut.ports import HandshakeSample
-from sampler_uvm.dut.run_config import EnvConfig
+from sampler_uvm.vocabulary.messages import HandshakeSample
+from sampler_uvm.vocabulary.run_config import EnvConfig
 
 AnalysisImp = uvm_subscriber.uvm_AnalysisImp  # an analysis export that calls one method
 THROUGHPUT_FILE = "throughput.json"

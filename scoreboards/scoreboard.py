@@ -15,9 +15,9 @@ from pathlib import Path
 import numpy as np
 from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 
-from sampler_uvm.dut.ports import Beat, BeatLog, HandshakeSample, ResetEvent
-from sampler_uvm.dut.run_config import EnvConfig
 from sampler_uvm.stats import accuracy
+from sampler_uvm.vocabulary.messages import Beat, BeatLog, HandshakeSample, ResetEvent
+from sampler_uvm.vocabulary.run_config import EnvConfig
 
 AnalysisImp = uvm_subscriber.uvm_AnalysisImp  # an analysis export that calls one method
 SKEW_SEARCH = 3  # request offsets tried when diagnosing a misaligned sideband

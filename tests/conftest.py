@@ -22,12 +22,28 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                     help="random beats per RTL bench, corners come on top")
     group.addoption("--sampler-waves", action="store_true",
                     help="record waves (FST, or VCD without liblz4-dev) in each run folder")
+    group.addoption("--sampler-fault", metavar="NAME",
+                    help="only the proofs of one fault of the fault build (marked fault(NAME)): "
+                         "what the mutation session runs for a fault of its catalogue")
 
 
-def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     """Icarus runs first (the slowest simulator, 15x Verilator on the top): started early, they end
-    before the short tests do, so the pytest-xdist workers finish together."""
+    before the short tests do, so the pytest-xdist workers finish together. With --sampler-fault,
+    only the proofs of that fault are kept."""
     items.sort(key=lambda item: "icarus" not in item.nodeid)
+    fault = config.getoption("--sampler-fault")
+    if fault is None:
+        return
+    from sampler_uvm.dut import faults
+
+    if fault not in faults.FAULTS:
+        raise pytest.UsageError(f"--sampler-fault {fault!r} is not a fault of the fault build; "
+                                f"valid: {', '.join(faults.FAULTS)}")
+    keep = [item for item in items
+            if any(mark.args == (fault,) for mark in item.iter_markers("fault"))]
+    config.hook.pytest_deselected(items=[item for item in items if item not in keep])
+    items[:] = keep
 
 
 def pytest_report_header(config: pytest.Config) -> str:

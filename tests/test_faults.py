@@ -12,9 +12,10 @@ from dataclasses import dataclass
 import pytest
 
 from sampler_uvm.dut import faults
-from sampler_uvm.dut.run_config import EnvConfig, Profile
 from sampler_uvm.env.runner import default_build_root, run_env_test
 from sampler_uvm.flow import toolchain
+from sampler_uvm.vocabulary.run_config import EnvConfig
+from sampler_uvm.vocabulary.traffic import SINK_PROFILES, SOURCE_PROFILES
 
 FAULT_ROOT = default_build_root() / "faults"
 HEADER = toolchain.RTL_DIR / "sampler_faults.vh"
@@ -32,8 +33,8 @@ class Run:
 
     def config(self, seed: int, repro: str) -> EnvConfig:
         return EnvConfig(simulator=self.simulator, seed=seed, count=self.count,
-                         source=Profile(kind=self.source, probability=0.2),
-                         sink=Profile(kind=self.sink, probability=0.4),
+                         source=SOURCE_PROFILES.make(self.source, probability=0.2),
+                         sink=SINK_PROFILES.make(self.sink, probability=0.4),
                          checkers_off=self.checkers_off,
                          source_valid_in_reset=self.source_valid_in_reset, repro=repro)
 
@@ -142,7 +143,8 @@ def test_runs_pass_without_a_fault(name, sampler_seed):
 
 
 @pytest.mark.rtl
-@pytest.mark.parametrize("name", list(PROOFS))
+@pytest.mark.parametrize("name", [pytest.param(name, marks=pytest.mark.fault(fault))
+                                  for name, (fault, _, _) in PROOFS.items()])
 def test_checker_fires_on_its_fault(name, sampler_seed):
     fault, run, message = PROOFS[name]
     result = _run(name, run, fault, sampler_seed)

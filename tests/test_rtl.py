@@ -194,7 +194,8 @@ BENCH_PROOFS = {
 
 
 @pytest.mark.rtl
-@pytest.mark.parametrize("proof", list(BENCH_PROOFS))
+@pytest.mark.parametrize("proof", [pytest.param(proof, marks=pytest.mark.fault(fault))
+                                   for proof, (fault, _, _) in BENCH_PROOFS.items()])
 def test_bench_check_fires(proof, sampler_seed):
     """Each shell check of the block benches fails the bench on its fault, with its message."""
     fault, pattern, handshake_check = BENCH_PROOFS[proof]

@@ -2,7 +2,8 @@
 
 The pytest/nox side builds an EnvConfig, serialises it into the SAMPLER_ENV_CONFIG environment
 variable of the simulator process, and the base test puts it into ConfigDB under "env_config"
-for every component. It sits at the bottom layer because every component reads it.
+for every component. It sits at the environment's lowest layer because every component reads
+it.
 """
 
 from __future__ import annotations
@@ -11,20 +12,34 @@ import functools
 import json
 import os
 import zlib
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
+from enum import StrEnum
 
 import numpy as np
 
 from sampler_uvm.dut.model import SamplerConfig
 from sampler_uvm.dut.ports import LEVELS, PortLevel
 from sampler_uvm.dut.profile import PROFILE_DIR, DutProfile, load
+from sampler_uvm.vocabulary.traffic import (
+    SINK_PROFILES,
+    SOURCE_PROFILES,
+    AlwaysReady,
+    NoGaps,
+    Traffic,
+)
 
 ENV_VARIABLE = "SAMPLER_ENV_CONFIG"
-SOURCE_PROFILES = ("none", "random", "bursts", "long_idles")
-SINK_PROFILES = ("always", "random", "periodic", "long_stalls", "stall_when_full")
-# checkers a run may leave unconnected, so that a fault proof reaches the one it is about when
-# another would fire first on the same fault
-CHECKERS = ("protocol", "handshake", "scoreboard", "accuracy", "latency")
+
+
+class Checker(StrEnum):
+    """The checkers a run may leave out, so that a fault proof reaches the one it is about when
+    another would fire first on the same fault."""
+
+    PROTOCOL = "protocol"
+    HANDSHAKE = "handshake"
+    SCOREBOARD = "scoreboard"
+    ACCURACY = "accuracy"
+    LATENCY = "latency"
 
 
 @functools.cache
@@ -33,42 +48,32 @@ def _profile(name: str) -> DutProfile:
 
 
 @dataclass(frozen=True)
-class Profile:
-    """A valid-gap (source) or backpressure (sink) profile."""
-
-    kind: str = "none"
-    probability: float = 0.5  # random: chance of a gap / a stall each cycle
-    period: int = 16  # bursts / periodic: cycle length
-    duty: int = 12  # bursts / periodic: cycles on per period
-    idle: int = 200  # long_idles / long_stalls: length of the long pause
-
-
-@dataclass(frozen=True)
 class EnvConfig:
     simulator: str = "verilator"
     level: str = "top"  # a key of dut.ports.LEVELS
     rtl: SamplerConfig = field(default_factory=SamplerConfig)
     seed: int = 1
-    source: Profile = field(default_factory=Profile)
-    sink: Profile = field(default_factory=lambda: Profile(kind="always"))
+    source: Traffic = field(default_factory=NoGaps)
+    sink: Traffic = field(default_factory=AlwaysReady)
     count: int = 2000
     coverage_file: str = ""  # where the run writes its coverage database ("" = nowhere)
     repro: str = ""  # the command that reproduces this run, quoted in every failure
-    checkers_off: tuple[str, ...] = ()  # names from CHECKERS
+    checkers_off: tuple[Checker, ...] = ()  # Checker members or their names
     source_valid_in_reset: bool = False  # the source breaks AXI4-Stream: tvalid through reset
 
     def __post_init__(self) -> None:
         if self.level not in LEVELS:
             raise ValueError(f"level must be one of {tuple(LEVELS)}, got {self.level!r}")
-        if self.source.kind not in SOURCE_PROFILES:
-            raise ValueError(f"source profile must be one of {SOURCE_PROFILES}, got "
-                             f"{self.source.kind!r}")
-        if self.sink.kind not in SINK_PROFILES:
-            raise ValueError(f"sink profile must be one of {SINK_PROFILES}, got "
-                             f"{self.sink.kind!r}")
-        unknown = set(self.checkers_off) - set(CHECKERS)
+        SOURCE_PROFILES.check(self.source)
+        SINK_PROFILES.check(self.sink)
+        names = tuple(c.value for c in Checker)
+        unknown = sorted(str(c) for c in self.checkers_off if c not in names)
         if unknown:
-            raise ValueError(f"checkers_off names {sorted(unknown)}; valid: {CHECKERS}")
+            raise ValueError(f"checkers_off names {unknown}; valid: {names}")
+        object.__setattr__(self, "checkers_off", tuple(Checker(c) for c in self.checkers_off))
+
+    def checks(self, checker: Checker) -> bool:
+        return checker not in self.checkers_off
 
     @property
     def port_level(self) -> PortLevel:
@@ -86,13 +91,17 @@ class EnvConfig:
         return np.random.default_rng([self.seed, zlib.crc32(stream.encode())])
 
     def to_json(self) -> str:
-        return json.dumps(asdict(self))
+        return json.dumps({**{f.name: getattr(self, f.name) for f in fields(self)},
+                           "rtl": asdict(self.rtl), "source": self.source.to_dict(),
+                           "sink": self.sink.to_dict(),
+                           "checkers_off": [c.value for c in self.checkers_off]})
 
     @classmethod
     def from_json(cls, text: str) -> EnvConfig:
         data = json.loads(text)
         return cls(**{**data, "rtl": SamplerConfig(**data["rtl"]),
-                      "source": Profile(**data["source"]), "sink": Profile(**data["sink"]),
+                      "source": SOURCE_PROFILES.from_dict(data["source"]),
+                      "sink": SINK_PROFILES.from_dict(data["sink"]),
                       "checkers_off": tuple(data["checkers_off"])})
 
     @classmethod
