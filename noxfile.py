@@ -112,6 +112,13 @@ def report(session: nox.Session) -> None:
 
 
 @nox.session(python=PYTHON)
+def results(session: nox.Session) -> None:
+    """docs/results.md and the README's figures from measurements/ (-- --check: only compare)."""
+    _install(session)
+    session.run("python", "-m", "sampler_uvm.reports.results_page", *session.posargs)
+
+
+@nox.session(python=PYTHON)
 def coverage(session: nox.Session) -> None:
     """Merge the coverage database of every run under build/env/runs, write the HTML report."""
     _install(session)

@@ -13,12 +13,13 @@ original (flow/equivalence.py: a miter at every instance's parameters, temporal 
 only a proven or a bounded equivalence makes it equivalent, said which with its depth; the kill
 rate leaves those out.
 
-The curated catalogue (mutant_catalogue.toml, --catalogue) runs each of its mutants against every
-block bench containing its module and the top-level environment's runs (the control runs of
-tests/test_faults.py, on a build of the mutant), all of them, and lists every test that kills
-it; a built-in fault's killers are the proofs that see it (tests/test_faults.py for the
-environment's checkers, tests/test_rtl.py BENCH_PROOFS for the block benches'). Each must be
-killed, by at least two tests unless its entry says why only one can see it.
+The curated catalogue (the `session` entries of flow/catalogue.toml, --catalogue) runs each of
+its mutants against every block bench containing its module and the top-level environment's
+runs (the control runs of tests/test_faults.py, on a build of the mutant), all of them, and
+lists every test that kills it; a fault of the fault build is killed by the proofs that see it
+(the tests marked fault(NAME): tests/test_faults.py for the environment's checkers,
+tests/test_rtl.py for the block benches'). Each must be killed, by at least two tests unless its
+entry says why only one can see it.
 
     python -m sampler_uvm.benches.mutation --count 200 --jobs 2 --seed 1
     python -m sampler_uvm.benches.mutation --catalogue --jobs 2
@@ -35,13 +36,12 @@ import signal
 import subprocess
 import sys
 import time
-import tomllib
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from sampler_uvm.flow import equivalence, mutate, toolchain
+from sampler_uvm.flow import catalogue, equivalence, mutate, toolchain
 from sampler_uvm.reports import results
 
 REPO = Path(__file__).resolve().parents[1]
@@ -49,7 +49,6 @@ RTL_TESTS = REPO / "tests" / "test_rtl.py"
 # the proofs that a checker fires on a fault, each marked with its fault (--sampler-fault)
 FAULT_PROOFS = ("tests/test_faults.py::test_checker_fires_on_its_fault",
                 "tests/test_rtl.py::test_bench_check_fires")
-CATALOGUE = Path(__file__).with_name("mutant_catalogue.toml")
 VERDICTS = ("killed", "survived", "equivalent", "stillborn", "timeout")
 # the environment's runs a catalogue mutant meets at the top: all checkers, resets, a source
 # driving tvalid in reset, the gap-free smoke run (tests/test_faults.py CONTROLS)
@@ -131,40 +130,30 @@ def run_mutant(mutant: mutate.Mutant, cases: list[str], work: Path, count: int,
 
 
 @dataclass(frozen=True)
-class Entry:
-    """One curated mutant: a source edit (mutant) or a fault built into the RTL (fault)."""
+class Curated:
+    """One of the session's curated mutants: its catalogue entry, located in the RTL in use (a
+    fault of the fault build is judged by its proofs instead, and has no mutant)."""
 
-    name: str
-    kind: str
-    why: str
-    mutant: mutate.Mutant | None = None
-    fault: str | None = None
-    one_killer: str = ""
-    gate: bool = False
+    entry: catalogue.Entry
+    mutant: mutate.Mutant | None
+
+    @property
+    def name(self) -> str:
+        return self.entry.name
 
     def diff(self) -> str:
-        return self.mutant.diff() if self.mutant else f"built-in fault {self.fault}"
+        return self.mutant.diff() if self.mutant else f"fault {self.name} of the fault build"
 
 
-def catalogue(rtl_dir: Path | None = None) -> list[Entry]:
-    """The curated mutants, located in rtl_dir (default the RTL in use)."""
-    entries = []
-    for item in tomllib.loads(CATALOGUE.read_text())["mutant"]:
-        common = {"name": item["name"], "kind": item["class"], "why": item["why"],
-                  "one_killer": item.get("one_killer", ""), "gate": item.get("gate", False)}
-        if "fault" in item:
-            entries.append(Entry(**common, fault=item["fault"]))
-        else:
-            mutant = mutate.locate(rtl_dir or toolchain.RTL_DIR, item["file"], item["original"],
-                                   item["replacement"], item["class"], item.get("line_with"),
-                                   item.get("above"))
-            entries.append(Entry(**common, mutant=mutant))
-    return entries
+def curated(rtl_dir: Path | None = None) -> list[Curated]:
+    """The catalogue's session entries, located in rtl_dir (default the RTL in use)."""
+    return [Curated(e, None if e.fault else e.mutant(rtl_dir or toolchain.RTL_DIR))
+            for e in catalogue.load() if e.session]
 
 
 @dataclass
 class CatalogueOutcome:
-    entry: Entry
+    entry: Curated
     killers: list[str]
     seconds: float
     detail: str
@@ -172,7 +161,8 @@ class CatalogueOutcome:
     @property
     def verdict(self) -> str:
         if self.killers:
-            return "killed" if len(self.killers) >= 2 or self.entry.one_killer else "one killer"
+            return ("killed" if len(self.killers) >= 2 or self.entry.entry.one_killer
+                    else "one killer")
         if self.detail.startswith("no verdict"):
             return "timeout"
         return "stillborn" if self.detail.startswith("%Error") else "survived"
@@ -189,19 +179,18 @@ def _pytest_outcomes(command: list[str], env: dict, timeout_s: float) -> tuple[d
                 re.findall(r"^(PASSED|FAILED|ERROR) (\S+)", output, re.M)), output
 
 
-def run_entry(entry: Entry, cases: list[str], modules: dict[str, set[str]], work: Path,
+def run_entry(entry: Curated, cases: list[str], modules: dict[str, set[str]], work: Path,
               count: int, timeout_s: float) -> CatalogueOutcome:
     """Every test that kills one curated mutant (no -x: all of them run)."""
     started = time.monotonic()
-    if entry.fault is not None:
+    if entry.mutant is None:
         states, output = _pytest_outcomes(
-            [sys.executable, "-m", "pytest", "-q", *FAULT_PROOFS, "--sampler-fault", entry.fault],
+            [sys.executable, "-m", "pytest", "-q", *FAULT_PROOFS, "--sampler-fault", entry.name],
             dict(os.environ), timeout_s)
         killers = [f"proof {node.split('::')[-1]}" for node, state in states.items()
                    if state == "PASSED"]
         return CatalogueOutcome(entry, killers, time.monotonic() - started,
                                 f"{len(states)} proofs of the fault")
-    assert entry.mutant is not None
     rtl = entry.mutant.apply(toolchain.RTL_DIR, work / "rtl")
     env = {**os.environ, "SAMPLER_RTL_DIR": str(rtl), "SAMPLER_BUILD_ROOT": str(work / "build")}
     benches = cases_for(entry.mutant, cases, modules)
@@ -221,8 +210,8 @@ def run_entry(entry: Entry, cases: list[str], modules: dict[str, set[str]], work
 
 
 def run_catalogue(args: argparse.Namespace) -> int:
-    entries = catalogue()
-    print(f"{len(entries)} curated mutants ({CATALOGUE.name}); reproduce: python -m "
+    entries = curated()
+    print(f"{len(entries)} curated mutants ({catalogue.CATALOGUE.name}); reproduce: python -m "
           f"sampler_uvm.benches.mutation --catalogue", flush=True)
     cases = bench_cases()
     modules = toolchain.module_hierarchy()
@@ -238,9 +227,9 @@ def run_catalogue(args: argparse.Namespace) -> int:
                   f"({outcome.seconds:.0f} s)", flush=True)
     order = {e.name: i for i, e in enumerate(entries)}
     outcomes.sort(key=lambda o: order[o.entry.name])
-    rows = [{"mutant": o.entry.name, "class": o.entry.kind, "diff": o.entry.diff(),
+    rows = [{"mutant": o.entry.name, "class": o.entry.entry.kind, "diff": o.entry.diff(),
              "verdict": o.verdict, "killed by": ", ".join(o.killers),
-             "why only one": o.entry.one_killer, "seconds": round(o.seconds, 1)}
+             "why only one": o.entry.entry.one_killer, "seconds": round(o.seconds, 1)}
             for o in outcomes]
     for row in rows:
         print(f"{row['mutant']:<36}{row['verdict']:<11}{row['killed by']}")

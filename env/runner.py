@@ -30,16 +30,16 @@ class EnvResult:
 
 
 def build_spec(config: EnvConfig, waves: bool = False,
-               defines: tuple[str, ...] = ()) -> toolchain.BuildSpec:
-    """The simulator build an environment run of config needs."""
+               faults: bool = False) -> toolchain.BuildSpec:
+    """The simulator build an environment run of config needs (faults: the fault build)."""
     return toolchain.BuildSpec(config.port_level.toplevel, config.simulator, config.rtl,
-                               waves=waves, defines=defines)
+                               waves=waves, faults=faults)
 
 
 def run_env_test(test: str, config: EnvConfig, build_root: Path, run_name: str | None = None,
                  waves: bool = False, test_module: str = TEST_MODULE,
-                 defines: tuple[str, ...] = (), plusargs: list[str] | None = None) -> EnvResult:
-    spec = build_spec(config, waves, defines)
+                 faults: bool = False, plusargs: list[str] | None = None) -> EnvResult:
+    spec = build_spec(config, waves, faults)
     runner, build_dir = toolchain.build(spec, build_root / "builds")
     run_dir = toolchain.run_folder(
         build_dir, build_root / "runs" / (run_name or f"{test}-{config.simulator}-{config.seed}"))

@@ -1,8 +1,7 @@
 """Single-point mutants of the RTL, generated from the source text rather than listed by hand:
 every site of an operator, comparison, constant, shift amount, enable, reset or negation in
-dut/rtl/*.v (outside comments, strings, `define lines, the fault sites of sampler_faults.vh and
-the `ifdef SAMPLER_FAULTS blocks that hold the registers only a fault build has)
-becomes one candidate mutant, and a session samples from all of them with a seed.
+dut/rtl/*.v (outside comments, strings and `define lines) becomes one candidate mutant, and a
+session samples from all of them with a seed.
 
 A mutant is a location and a replacement; `apply` writes a copy of the RTL with that one change.
 Whether the gate's tests kill it is the mutation session's business (benches/mutation.py).
@@ -118,21 +117,17 @@ def candidates(rtl_dir: Path) -> list[Mutant]:
     """Every mutant site of every module file, in file and line order."""
     found = []
     for path in sorted(rtl_dir.glob("*.v")):
-        in_comment = in_unused = in_fault_build = False
+        in_comment = in_unused = False
         for number, line in enumerate(path.read_text().split("\n"), start=1):
             code, in_comment = _code(line, in_comment)
             stripped = code.strip()
-            # what only a fault build has, and the constants standing in for it otherwise
-            if stripped.startswith("`ifdef SAMPLER_FAULTS") or in_fault_build:
-                in_fault_build = not stripped.startswith("`endif")
-                continue
             if in_unused or stripped.startswith("wire unused"):
                 in_unused = ";" not in code  # the idiom may run over several lines
                 continue
-            # directives, parameters, ports, the fault sites and the unused-bits idiom are not
-            # behaviour to mutate (a mutant there is equivalent by construction); a declaration
-            # is, right of its '=' (a continuous assignment), not its widths
-            if (not stripped or "FAULT" in code
+            # directives, parameters, ports and the unused-bits idiom are not behaviour to
+            # mutate (a mutant there is equivalent by construction); a declaration is, right of
+            # its '=' (a continuous assignment), not its widths
+            if (not stripped
                     or stripped.startswith(("`", "module", "parameter", "localparam", "input",
                                             "output", "integer", "genvar", "function",
                                             "endfunction"))):

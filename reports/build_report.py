@@ -768,7 +768,7 @@ def formal_section(report: Report) -> None:
                if (data := results.read(f"formal_mutant_{m.name}")) is not None]
     if mutants:
         caught = sum(row["result"] == "FAIL" and row["trace"] is not None for row in mutants)
-        report.text(f"{caught} of {len(mutants)} curated mutants (flow/proofs/mutants.toml) fail "
+        report.text(f"{caught} of {len(mutants)} curated mutants (flow/catalogue.toml) fail "
                     f"their proof from reset, each with its counterexample trace.")
         report.table(pd.DataFrame(mutants)[["mutant", "kind", "proof", "edit", "result",
                                              "detail"]])

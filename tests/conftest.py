@@ -35,11 +35,12 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     fault = config.getoption("--sampler-fault")
     if fault is None:
         return
-    from sampler_uvm.dut import faults
+    from sampler_uvm.flow import catalogue
 
-    if fault not in faults.FAULTS:
+    known = catalogue.faults()
+    if fault not in known:
         raise pytest.UsageError(f"--sampler-fault {fault!r} is not a fault of the fault build; "
-                                f"valid: {', '.join(faults.FAULTS)}")
+                                f"valid: {', '.join(known)}")
     keep = [item for item in items
             if any(mark.args == (fault,) for mark in item.iter_markers("fault"))]
     config.hook.pytest_deselected(items=[item for item in items if item not in keep])

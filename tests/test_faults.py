@@ -1,8 +1,8 @@
-"""Proof that each of the environment's checkers fires: the faults built into the RTL
-(rtl/sampler_faults.vh, chosen at run time by +sampler_fault=N in one build with SAMPLER_FAULTS
-defined) each fail the environment with the message of the checker the proof is about, and the
-same runs without a fault pass. Where another checker would see the same fault first, the proof
-leaves that one unconnected (checkers_off) and says so."""
+"""Proof that each of the environment's checkers fires: the faults of the fault build
+(flow/catalogue.toml: one build with every fault's edits, one chosen at run time by
++sampler_fault=N) each fail the environment with the message of the checker the proof is about,
+and the same runs without a fault pass. Where another checker would see the same fault first,
+the proof leaves that one unconnected (checkers_off) and says so."""
 
 from __future__ import annotations
 
@@ -11,14 +11,12 @@ from dataclasses import dataclass
 
 import pytest
 
-from sampler_uvm.dut import faults
 from sampler_uvm.env.runner import default_build_root, run_env_test
-from sampler_uvm.flow import toolchain
+from sampler_uvm.flow import catalogue, toolchain
 from sampler_uvm.vocabulary.run_config import EnvConfig
 from sampler_uvm.vocabulary.traffic import SINK_PROFILES, SOURCE_PROFILES
 
 FAULT_ROOT = default_build_root() / "faults"
-HEADER = toolchain.RTL_DIR / "sampler_faults.vh"
 
 
 @dataclass(frozen=True)
@@ -120,16 +118,16 @@ def _run(name: str, run: Run, fault: str | None, seed: int):
         pytest.skip(f"{name} needs Icarus: {toolchain.ICARUS_INSTALL_HINT}")
     repro = f"python -m pytest tests/test_faults.py -k {name} --sampler-seed {seed}"
     return run_env_test(run.test, run.config(seed, repro), FAULT_ROOT, run_name=name,
-                        defines=(faults.DEFINE,),
-                        plusargs=faults.plusargs(fault) if fault else [])
+                        faults=True, plusargs=catalogue.plusargs(fault) if fault else [])
 
 
-def test_header_numbers_are_the_table():
-    defined = {name.lower(): int(number) for name, number in
-               re.findall(r"`define FAULT_(\w+) (\d+)", HEADER.read_text())}
-    assert defined == {name: number for name, (number, _) in faults.FAULTS.items()}
+def test_every_fault_has_a_proof_and_the_design_none():
     proven = {fault for fault, _, _ in PROOFS.values()} | set(PROVEN_ELSEWHERE)
-    assert proven == set(faults.FAULTS), "every fault of the table has a proof"
+    assert proven == set(catalogue.faults()), "every fault of the catalogue has a proof"
+    sites = [f"{path.name}: {line.strip()}" for path in toolchain.rtl_sources()
+             for line in path.read_text().split("\n")
+             if catalogue.PLUSARG in line or "FAULT" in line]
+    assert not sites, f"the design's RTL holds fault sites: {sites}"
 
 
 @pytest.mark.rtl
@@ -148,7 +146,7 @@ def test_runs_pass_without_a_fault(name, sampler_seed):
 def test_checker_fires_on_its_fault(name, sampler_seed):
     fault, run, message = PROOFS[name]
     result = _run(name, run, fault, sampler_seed)
-    assert not result.passed, (f"fault {fault} ({faults.FAULTS[fault][1]}) went unnoticed; log "
-                               f"{result.run_dir / 'sim.log'}")
+    assert not result.passed, (f"fault {fault} ({catalogue.faults()[fault].why}) went "
+                               f"unnoticed; log {result.run_dir / 'sim.log'}")
     assert re.search(message, result.log), (
         f"fault {fault} failed the run but without {message!r}; log tail:\n{result.tail()}")

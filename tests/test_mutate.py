@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 from sampler_uvm.benches import mutation
-from sampler_uvm.flow import mutate, toolchain
+from sampler_uvm.flow import catalogue, mutate, toolchain
 
 
 def test_candidates_cover_every_class_outside_comments():
@@ -18,24 +18,6 @@ def test_candidates_cover_every_class_outside_comments():
         line = (toolchain.RTL_DIR / m.file).read_text().split("\n")[m.line - 1]
         assert line[m.column:m.column + len(m.original)] == m.original, m.diff()
         assert "//" not in line[:m.column], f"{m.diff()} is inside a comment"
-        assert "FAULT" not in line, f"{m.diff()} is a fault site"
-    fault_only = {(path.name, number) for path in toolchain.RTL_DIR.glob("*.v")
-                  for number in _fault_build_lines(path)}
-    assert fault_only, "the top and the shell keep their fault registers in `ifdef blocks"
-    inside = [m.diff() for m in found if (m.file, m.line) in fault_only]
-    assert not inside, f"mutants of logic only a fault build has: {inside}"
-
-
-def _fault_build_lines(path):
-    """Line numbers between `ifdef SAMPLER_FAULTS and its `endif."""
-    inside = False
-    for number, line in enumerate(path.read_text().split("\n"), start=1):
-        if line.startswith("`ifdef SAMPLER_FAULTS"):
-            inside = True
-        elif inside and line.startswith("`endif"):
-            inside = False
-        elif inside:
-            yield number
 
 
 def test_each_mutant_changes_one_site(tmp_path):
@@ -60,16 +42,19 @@ def test_catalogue_names_one_line_per_mutant_and_spans_the_classes():
     """Every curated edit is found by its text alone (so line numbers may move), changes what it
     says, and the catalogue holds every class the generator has, a sideband delay and the
     reset and stall bugs."""
-    entries = mutation.catalogue()
-    edits = [e.mutant for e in entries if e.mutant is not None]
-    for m in edits:
-        line = (toolchain.RTL_DIR / m.file).read_text().split("\n")[m.line - 1]
-        assert line[m.column:m.column + len(m.original)] == m.original, m.diff()
-    assert set(mutate.CLASSES) <= {e.kind for e in entries}
-    assert {"sideband delay", "handshake"} <= {e.kind for e in entries}
+    entries = catalogue.load()
+    for entry in entries:
+        for m in entry.located(toolchain.RTL_DIR):
+            line = (toolchain.RTL_DIR / m.file).read_text().split("\n")[m.line - 1]
+            assert line[m.column:m.column + len(m.original)] == m.original, m.diff()
+    session = [e for e in entries if e.session]
+    assert set(mutate.CLASSES) <= {e.kind for e in session}
+    assert {"sideband delay", "handshake"} <= {e.kind for e in session}
     assert {"fifo_reset_gated_by_ready", "beat_taken_in_reset", "ready_extra_stall"} <= {
-        e.name for e in entries}
-    assert any(e.gate for e in entries)
+        e.name for e in session}
+    assert any(e.gate for e in session)
+    assert all(len(e.edits) == 1 and not e.declare for e in entries if e.proof or
+               (e.session and not e.fault)), "a proof's and the session's mutants are one edit"
 
 
 def test_locate_refuses_a_text_that_names_no_line_or_several():
@@ -80,7 +65,7 @@ def test_locate_refuses_a_text_that_names_no_line_or_several():
                       line_with="if (ce)")
 
 
-GATE_SLICE = [e for e in mutation.catalogue() if e.gate]
+GATE_SLICE = [e for e in mutation.curated() if e.entry.gate]
 
 
 @pytest.mark.rtl
@@ -93,6 +78,6 @@ def test_catalogue_gate_slice_is_killed(entry, tmp_path):
                                toolchain.module_hierarchy())
     assert cases, f"{entry.diff()}: no bench contains {entry.mutant.file}"
     outcome = mutation.run_mutant(entry.mutant, cases[:2], tmp_path, count=500, timeout_s=600)
-    assert outcome.verdict == "killed", (f"{entry.name} ({entry.diff()}: {entry.why}) "
+    assert outcome.verdict == "killed", (f"{entry.name} ({entry.diff()}: {entry.entry.why}) "
                                          f"{outcome.verdict}: {outcome.detail}; reproduce: "
                                          f"python -m sampler_uvm.benches.mutation --catalogue")

@@ -5,7 +5,6 @@ in that RTL that fixes or adds one shows up here."""
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import re
 from pathlib import Path
@@ -13,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sampler_uvm.dut import faults, profile, roms
+from sampler_uvm.dut import profile, roms
 from sampler_uvm.env import profile_run
-from sampler_uvm.flow import formal, toolchain
+from sampler_uvm.flow import catalogue, formal, toolchain
 from sampler_uvm.reports import profile_report
 from sampler_uvm.stats import references
 
@@ -119,10 +118,9 @@ def test_a_described_rom_is_the_formula_truncated():
 
 
 def _with_fault_sites(design: profile.DutProfile) -> profile.DutProfile:
-    """The design built with its fault sites (dut/faults.py), none chosen unless a plusarg
-    says: the same RTL, one build for the clean run and the planted fault."""
-    return dataclasses.replace(design, sources=dataclasses.replace(
-        design.sources, defines={faults.DEFINE: 1}))
+    """The design as the fault build has it (flow/catalogue.toml), none chosen unless a
+    plusarg says: one build for the clean run and the planted fault."""
+    return profile.with_root(design, catalogue.fault_rtl(design.sources.root, BUILD_ROOT))
 
 
 @pytest.mark.rtl
@@ -154,7 +152,7 @@ def test_a_planted_shell_fault_is_found_through_the_profile(fault: str, run: str
     faulty = _with_fault_sites(profile.load(OURS["axis_owen_scrambler"]))
     verdict = profile_run.judge(faulty, "verilator", 1, BUILD_ROOT, scale=0.25,
                                 only=("latency", "isolated", run),
-                                plusargs=tuple(faults.plusargs(fault)))
+                                plusargs=tuple(catalogue.plusargs(fault)))
     found = _findings(verdict, defect_class)
     assert found and words in found[0].summary, [f.summary for f in verdict.findings]
     assert not _findings(verdict, "arithmetic")

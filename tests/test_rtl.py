@@ -13,10 +13,9 @@ from pathlib import Path
 import pytest
 from cocotb_tools.check_results import get_results
 
-from sampler_uvm.dut import faults
 from sampler_uvm.dut.model import CONFIGS, NARROW_WIDTHS_CONFIG, PAPER_CONFIG
 from sampler_uvm.env.runner import default_build_root
-from sampler_uvm.flow import toolchain
+from sampler_uvm.flow import catalogue, toolchain
 
 BUILD_ROOT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "rtl"
 # the benches build where the environment does, so a top or a block both run is built once
@@ -171,8 +170,8 @@ def test_pipelined_multiply_exact(parameters, simulator, sampler_seed, sampler_c
 
 
 # The block benches' own checks of the pipeline shell, each proven on a fault of the fault build
-# (dut/faults.py) of axis_owen_scrambler, the smallest block with the shell: name: (fault, what
-# the bench log must say, whether the bench's cycle-model check of the handshake runs; off, the
+# (flow/catalogue.toml) of axis_owen_scrambler, the smallest block with the shell: name: (fault,
+# what the bench log must say, whether the bench's cycle-model check of the handshake runs; off, the
 # bench's other checks must see the fault alone). With it on, a stale valid bit after a reset is
 # seen by both it and the reset check in the same cycle, whichever runs first reports it.
 BENCH_PROOFS = {
@@ -199,12 +198,12 @@ BENCH_PROOFS = {
 def test_bench_check_fires(proof, sampler_seed):
     """Each shell check of the block benches fails the bench on its fault, with its message."""
     fault, pattern, handshake_check = BENCH_PROOFS[proof]
-    spec = toolchain.BuildSpec("axis_owen_scrambler", defines=(faults.DEFINE,))
+    spec = toolchain.BuildSpec("axis_owen_scrambler", faults=True)
     tests, failed, log_file = _run_bench(
         "axis_owen_scrambler", spec, BUILD_ROOT / "faults", sampler_seed, 1000,
         f"python -m pytest tests/test_rtl.py -k 'test_bench_check_fires and {proof}' "
         f"--sampler-seed {sampler_seed}",
-        faults.plusargs(fault), {"SAMPLER_HANDSHAKE_CHECK": str(int(handshake_check))},
+        catalogue.plusargs(fault), {"SAMPLER_HANDSHAKE_CHECK": str(int(handshake_check))},
         log_name=f"proof_{proof}")
     log = log_file.read_text()
     assert failed == 1, f"fault {fault} went unnoticed by the bench; log {log_file}"

@@ -11,7 +11,7 @@
 // the credit count, the FIFO's addresses and count and the output valid; the FIFO's entries and
 // the datapath carry none (a valid bit or the count says which hold a beat).
 // The wrapper puts its datapath between request and response and hands back response_valid
-// (stage_valid[LATENCY-1] unless a fault intervenes); stage k + 1 of the datapath holds a beat
+// (stage_valid[LATENCY-1]); stage k + 1 of the datapath holds a beat
 // when stage_valid[k] is set. Latency from s_axis to m_axis: LATENCY + SHELL_LATENCY cycles
 // (the FIFO's write, then its read into the output register).
 `resetall
@@ -41,32 +41,12 @@ module axis_pipeline_shell #(
     input  wire                 m_axis_tready
 );
 
-`include "sampler_faults.vh"
-
 localparam integer ADDRESS_BITS = $clog2(DEPTH);  // >= 2: DEPTH >= LATENCY + 3 >= 4
 localparam [ADDRESS_BITS:0] CAPACITY = {1'b1, {ADDRESS_BITS{1'b0}}};  // DEPTH
 
 reg credit;  // fewer than DEPTH beats outstanding
-`ifdef SAMPLER_FAULTS
-// fault sites only (tests/test_faults.py): the credit was spent last cycle; a cycle counter
-reg credit_was_spent;
-reg [5:0] fault_cycle;
 
-always @(posedge clk) begin
-    credit_was_spent <= !credit;
-    fault_cycle <= rst ? 6'd0 : fault_cycle + 6'd1;
-end
-`else
-wire credit_was_spent = 1'b0;
-wire [5:0] fault_cycle = 6'd0;
-`endif
-
-assign s_axis_tready = (credit
-                        && !(`FAULT(`FAULT_READY_EXTRA_STALL) && credit_was_spent)
-                        && !(`FAULT(`FAULT_II_BUBBLE) && &fault_cycle)
-                        && !(`FAULT(`FAULT_COMBINATIONAL_READY) && !m_axis_tready))
-                       || `FAULT(`FAULT_READY_WITHOUT_CREDIT)
-                       || (`FAULT(`FAULT_BEAT_TAKEN_IN_RESET) && rst);
+assign s_axis_tready = credit;
 assign request = s_axis_tdata;
 
 wire taken = s_axis_tvalid && s_axis_tready;
@@ -89,9 +69,8 @@ end
 
 // ---- the datapath's valid bits ---------------------------------------------------------------
 reg [LATENCY-1:0] valid_q;
-// a beat offered in reset is dropped: reset clears the stages and lets nothing in (the fault
-// takes it)
-wire enters = taken && (!rst || `FAULT(`FAULT_BEAT_TAKEN_IN_RESET));
+// a beat offered in reset is dropped: reset clears the stages and lets nothing in
+wire enters = taken && !rst;
 
 generate
     if (LATENCY == 1) begin : single
@@ -113,8 +92,6 @@ reg [OUT_WIDTH-1:0] out_q;
 reg out_valid;
 // the head moves into the output register when that is empty or handed over this cycle
 wire load = (stored != {(ADDRESS_BITS + 1){1'b0}}) && (!out_valid || m_axis_tready);
-// the fault keeps the FIFO's beats through a reset (the datapath's are cleared)
-wire clear_fifo = rst && !`FAULT(`FAULT_FIFO_KEPT_THROUGH_RESET);
 
 // the entries and the output register need no reset: the count and out_valid say which hold a
 // beat (a registered read on load: block RAM)
@@ -126,7 +103,7 @@ always @(posedge clk) begin
 end
 
 always @(posedge clk) begin
-    if (clear_fifo) begin
+    if (rst) begin  // the FIFO's beats leave with the datapath's
         write_address <= {ADDRESS_BITS{1'b0}};
         read_address <= {ADDRESS_BITS{1'b0}};
         stored <= {(ADDRESS_BITS + 1){1'b0}};

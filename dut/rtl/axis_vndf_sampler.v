@@ -47,7 +47,6 @@ module axis_vndf_sampler #(
 `include "sampler_latency.vh"
 `include "sampler_shell.vh"
 `include "sampler_ports.vh"
-`include "sampler_faults.vh"
 
 localparam integer CORE_LATENCY = vndf_sampler_latency(NR_ITERS, INTERP);
 // s_axis to m_axis: the benches and the environment read it
@@ -59,16 +58,19 @@ localparam integer FIFO_DEPTH = shell_fifo_depth(CORE_LATENCY);
 localparam integer REQUEST_TUSER_LSB = 64;
 localparam integer REQUEST_TLAST_BIT = REQUEST_TUSER_LSB + 128;
 localparam integer REQUEST_WIDTH = REQUEST_TLAST_BIT + 1;
-// the response: {tlast, error, pixel_id, sample_index, m_z, m_y, m_x}
-localparam integer RESPONSE_WIDTH = 162;
+// the response as the output FIFO holds it: m_axis_tdata without its pad, m_axis_tuser, tlast
+localparam integer RESPONSE_TUSER_LSB = RESP_PAD_LSB;
+localparam integer RESPONSE_TLAST_BIT = RESPONSE_TUSER_LSB + RESP_ERROR_LSB + 1;
+localparam integer RESPONSE_WIDTH = RESPONSE_TLAST_BIT + 1;
 
-// what enters the output FIFO and what leaves it (defined with the output below: without faults
-// the core's response and valid, and the FIFO's head)
-wire [RESPONSE_WIDTH-1:0] fifo_in, fifo_out;
-wire fifo_in_valid, fifo_out_valid;
-wire hung;
+wire [RESPONSE_WIDTH-1:0] response, fifo_out;
+wire fifo_out_valid;
 wire [REQUEST_WIDTH-1:0] request;
 wire [CORE_LATENCY-1:0] stage_valid;
+// the beat in the stage of the scrambled point (the batch runner's u probe reads it), and at
+// the core's output
+wire point_valid /*verilator public_flat_rd*/ = stage_valid[SCRAMBLED_POINT_LATENCY-1];
+wire pipeline_valid = stage_valid[CORE_LATENCY-1];
 
 axis_pipeline_shell #(
     .WIDTH(REQUEST_WIDTH),
@@ -83,17 +85,12 @@ axis_pipeline_shell #(
     .s_axis_tready(s_axis_tready),
     .request(request),
     .stage_valid(stage_valid),
-    .response(fifo_in),
-    .response_valid(fifo_in_valid),
+    .response(response),
+    .response_valid(pipeline_valid),
     .m_axis_tdata(fifo_out),
     .m_axis_tvalid(fifo_out_valid),
-    .m_axis_tready(m_axis_tready && !hung)
+    .m_axis_tready(m_axis_tready)
 );
-
-// the beat in the stage of the scrambled point (the batch runner's u probe reads it), and at
-// the core's output
-wire point_valid /*verilator public_flat_rd*/ = stage_valid[SCRAMBLED_POINT_LATENCY-1];
-wire pipeline_valid = stage_valid[CORE_LATENCY-1];
 
 // ---- seeds -------------------------------------------------------------------------------
 wire [31:0] seed_shuffle_sd, seed_u0_sd, seed_u1_sd;
@@ -166,15 +163,7 @@ nested_uniform_scramble #(.AUX_WIDTH(1)) scramble_u1 (
 );
 
 // ---- GGX core ------------------------------------------------------------------------------
-// the fault hands the core alpha and wi one stage after their sample
-`ifdef SAMPLER_FAULTS
-reg [127:0] late_sideband;
-always @(posedge clk) late_sideband <= request_u[REQUEST_TUSER_LSB +: 128];
-`else
-wire [127:0] late_sideband = 128'd0;
-`endif
-wire [127:0] sideband = `FAULT(`FAULT_SHIM_ONE_CYCLE_LATE) ? late_sideband
-                                                            : request_u[REQUEST_TUSER_LSB +: 128];
+wire [127:0] sideband = request_u[REQUEST_TUSER_LSB +: 128];  // alpha and wi
 wire signed [31:0] m_x, m_y, m_z;
 wire error;
 wire [64:0] ids_last;  // {tlast, pixel_id, sample_index}
@@ -207,47 +196,17 @@ ggx_vndf #(
 );
 
 // ---- output ------------------------------------------------------------------------------
-wire [RESPONSE_WIDTH-1:0] response = {ids_last[64], error, ids_last[63:0], m_z, m_y, m_x};
+assign response[RESP_M_X_LSB +: 32] = m_x;
+assign response[RESP_M_Y_LSB +: 32] = m_y;
+assign response[RESP_M_Z_LSB +: 32] = m_z;
+assign response[RESPONSE_TUSER_LSB +: 64] = ids_last[63:0];  // sample_index, pixel_id
+assign response[RESPONSE_TUSER_LSB + RESP_ERROR_LSB] = error;
+assign response[RESPONSE_TLAST_BIT] = ids_last[64];
 
-`ifdef SAMPLER_FAULTS
-// fault sites only (tests/test_faults.py): one more stage before the FIFO (LATENCY_PLUS_ONE), a
-// toggle and the last cycle's wait (TVALID_FLICKER, PAYLOAD_CHANGES_WHILE_HELD), the responses
-// handed over (HANG), the first cycle after reset (INVENTED_RESPONSE)
-reg [RESPONSE_WIDTH-1:0] late_response;
-reg late_valid, flicker, waited, after_reset;
-reg [6:0] answered;
-always @(posedge clk) begin
-    late_response <= response;
-    late_valid <= rst ? 1'b0 : pipeline_valid;
-    flicker <= rst ? 1'b0 : !flicker;
-    waited <= m_axis_tvalid && !m_axis_tready;
-    after_reset <= rst;
-    answered <= rst ? 7'd0 : answered + {6'd0, m_axis_tvalid && m_axis_tready && !answered[6]};
-end
-wire hang_reached = answered[6];  // 64 responses handed over
-`else
-wire [RESPONSE_WIDTH-1:0] late_response = {RESPONSE_WIDTH{1'b0}};
-wire late_valid = 1'b0, flicker = 1'b0, waited = 1'b0, after_reset = 1'b0;
-wire hang_reached = 1'b0;
-`endif
-wire late = `FAULT(`FAULT_LATENCY_PLUS_ONE);
-assign fifo_in = late ? late_response : response;
-assign fifo_in_valid = late ? late_valid : pipeline_valid;
-assign hung = `FAULT(`FAULT_HANG) && hang_reached;
-
-assign m_axis_tvalid = `FAULT(`FAULT_TVALID_X) ? 1'bx
-                       : (fifo_out_valid && !hung
-                          && !(`FAULT(`FAULT_TVALID_FLICKER) && !m_axis_tready && !flicker))
-                         || (`FAULT(`FAULT_INVENTED_RESPONSE) && after_reset && !rst);
-assign m_axis_tdata[RESP_M_X_LSB +: 32] =
-    fifo_out[31:0] ^ {31'd0, `FAULT(`FAULT_PAYLOAD_CHANGES_WHILE_HELD) && waited && flicker};
-assign m_axis_tdata[RESP_M_Y_LSB +: 32] = fifo_out[63:32];
-assign m_axis_tdata[RESP_M_Z_LSB +: 32] = fifo_out[95:64];
-assign m_axis_tdata[RESP_PAD_LSB +: 32] = 32'd0;
-assign m_axis_tuser[RESP_SAMPLE_INDEX_LSB +: 32] = fifo_out[127:96];
-assign m_axis_tuser[RESP_PIXEL_ID_LSB +: 32] = fifo_out[159:128];
-assign m_axis_tuser[RESP_ERROR_LSB] = fifo_out[160] ^ `FAULT(`FAULT_ERROR_FLIPPED);
-assign m_axis_tlast = fifo_out[161] && !`FAULT(`FAULT_TLAST_DROPPED);
+assign m_axis_tvalid = fifo_out_valid;
+assign m_axis_tdata = {32'd0, fifo_out[RESP_PAD_LSB-1:0]};
+assign m_axis_tuser = fifo_out[RESPONSE_TUSER_LSB +: RESP_ERROR_LSB + 1];
+assign m_axis_tlast = fifo_out[RESPONSE_TLAST_BIT];
 
 wire unused = &{1'b0, unused_u1_aux};
 

@@ -52,7 +52,6 @@ module ggx_vndf #(
 `include "sampler_latency.vh"
 `include "sampler_constants.vh"
 `include "fixed_point.vh"
-`include "sampler_faults.vh"
 
 localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
 localparam signed [31:0] ONE = `Q31_ONE;
@@ -217,8 +216,8 @@ always @(posedge clk) begin
     if (ce) begin
         u0_q1 <= in_u0;
         u1_q1 <= in_u1;
-        // the fault is the paper's u > 0.51 failure: u1 (Q0.32) sign-extended as if Q1.31
-        one_minus_u1_q1 <= 33'h1_0000_0000 - {`FAULT(`FAULT_U_READ_AS_SIGNED) && in_u1[31], in_u1};
+        // u1 is Q0.32: zero-extended (read as Q1.31, the paper's u > 0.51 failure)
+        one_minus_u1_q1 <= 33'h1_0000_0000 - {1'b0, in_u1};
         aux_q1 <= in_aux;
     end
 end

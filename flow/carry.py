@@ -1,0 +1,210 @@
+"""Carry the recorded synthesis and sweep rows over an RTL change that keeps the design, by proof.
+
+A row of measurements/ is keyed by the RTL as synthesis reads it, so any edit to a module it
+contains makes it stale, and placing it again takes minutes to hours. An edit that changes no
+behaviour (a constant-false term removed, a word packed by named offsets instead of literals)
+need not cost that: for each row measured at the revision given (its key reproduced from that
+revision's RTL) and stale now, every module of its design whose text changed is checked against
+its old self at every parameter set the row's design gives it (both families' forms), by Yosys'
+equivalence flow: the module alone, its instances the same black boxes on both sides (each
+changed instance is checked on its own, so the argument composes), signals matched by name,
+`equiv_simple` then `equiv_induct` over the matched registers, `equiv_status -assert`. When every
+check holds, the row takes the new key and says what carried it (`carried`: the key it was
+measured at and the proof); otherwise it stays stale, and the command that places it is printed.
+The sweep's cost rows and the scene advice that judged them are carried the same way, by the
+same command (stats/carry.py):
+
+    python -m sampler_uvm.stats.carry --from REVISION     # e.g. HEAD, or the commit measured at
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from io import BytesIO
+from pathlib import Path
+
+from sampler_uvm.dut import roms
+from sampler_uvm.dut.model import PAPER_CONFIG
+from sampler_uvm.flow import synth, toolchain
+from sampler_uvm.flow.equivalence import _chparams, _modules
+from sampler_uvm.flow.formal import copy_rtl, missing_tools, run_yosys
+
+TIMEOUT_S = 1800  # one module's check
+ROM_FORMS = [(lut_bits, interp) for lut_bits in (8, 10, 12) for interp in (0, 1)]
+
+
+@contextlib.contextmanager
+def rtl_at(rtl_dir: Path) -> Iterator[None]:
+    """Keys and design sources computed from rtl_dir while inside."""
+    saved = toolchain.RTL_DIR
+    toolchain.RTL_DIR = rtl_dir
+    try:
+        yield
+    finally:
+        toolchain.RTL_DIR = saved
+
+
+def export_rtl(revision: str, out: Path) -> Path:
+    """dut/rtl as it was at revision (git archive), in out/rtl."""
+    repository = toolchain.MEASUREMENTS_DIR.parent
+    archive = subprocess.run(["git", "archive", revision, "dut/rtl"], cwd=repository,
+                             capture_output=True, check=False)
+    if archive.returncode:
+        raise ValueError(f"git archive {revision} dut/rtl failed: "
+                         f"{archive.stderr.decode().strip()}")
+    with tarfile.open(fileobj=BytesIO(archive.stdout)) as tar:
+        tar.extractall(out, filter="data")
+    return out / "dut" / "rtl"
+
+
+def changed_modules(old: Path, new: Path, toplevel: str) -> list[str]:
+    """The modules of toplevel's design whose text as synthesis reads it differs."""
+    inside = toolchain.module_hierarchy(new)[toplevel]
+    return sorted(m for m in inside if not (old / f"{m}.v").is_file()
+                  or toolchain.synthesised_text(old / f"{m}.v", old)
+                  != toolchain.synthesised_text(new / f"{m}.v", new))
+
+
+def parameter_sets(block: synth.Block, modules: list[str], work: Path) -> dict[str, list[dict]]:
+    """module -> the parameter sets block's design gives it, in each family's form."""
+    folder = work / "elaborate" / block.name
+    sources = " ".join(copy_rtl(toolchain.RTL_DIR, folder))
+    # the modules' defaults are elaborated too, before their parameters are set
+    for config in {block.config, PAPER_CONFIG}:
+        roms.write_roms(folder, config.lut_bits, config.interp)
+    found: dict[str, list[dict]] = {m: [] for m in modules}
+    for family in ("xc7", "ecp5"):
+        parameters = {k: str(v) for k, v in block.family_parameters(family).items()}
+        completed = run_yosys(f"read_verilog -sv -I. {sources}\n"
+                              f"hierarchy -top {block.toplevel}{_chparams(parameters)}\n"
+                              "write_rtlil design.il\n", folder, 600)
+        if completed.returncode:
+            raise RuntimeError(f"elaborating {block.name} ({family}) failed")
+        for name, values in _modules((folder / "design.il").read_text()):
+            if name in found and values not in found[name]:
+                found[name].append(values)
+    return found
+
+
+def lec_script(module: str, children: list[str], parameters: dict[str, str]) -> str:
+    """Yosys' equivalence flow of gold/<module>.v against gate/<module>.v, both with the same
+    black boxes (the new children) for their instances."""
+    libs = " ".join(f"gate/{child}.v" for child in children)
+
+    def side(name: str) -> list[str]:
+        return [f"read_verilog -sv -I{name} {name}/{module}.v",
+                *([f"read_verilog -lib -sv -Igate {libs}"] if libs else []),
+                f"hierarchy -top {module}{_chparams(parameters)}", "proc", "memory -nomap",
+                "opt_clean", f"rename {module} {name}"]
+
+    return "\n".join([*side("gold"), "design -stash gold_design", *side("gate"),
+                      "design -copy-from gold_design gold", "equiv_make gold gate equiv",
+                      "hierarchy -top equiv", "async2sync", "equiv_simple -seq 2",
+                      "equiv_induct -seq 2", "equiv_status -assert", ""])
+
+
+def prove(module: str, parameters: dict[str, str], old: Path, new: Path, work: Path
+          ) -> tuple[bool, str]:
+    """Whether module at parameters is equivalent in old and new, and what the check said."""
+    folder = work / "lec" / f"{module}-{abs(hash(json.dumps(parameters, sort_keys=True)))}"
+    copy_rtl(old, folder / "gold")
+    copy_rtl(new, folder / "gate")
+    for lut_bits, interp in ROM_FORMS:  # read at elaboration, black boxes too
+        roms.write_roms(folder, lut_bits, interp)
+    children = sorted(toolchain.module_hierarchy(new)[module] - {module})
+    started = time.monotonic()
+    try:
+        completed = run_yosys(lec_script(module, children, parameters), folder, TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        return False, f"no answer within {TIMEOUT_S} s"
+    log = (folder / "job.log").read_text() if (folder / "job.log").is_file() else ""
+    summary = next((line.strip() for line in reversed(log.splitlines())
+                    if "are proven and" in line), "")
+    if completed.returncode:
+        error = next((line.strip() for line in reversed(log.splitlines())
+                      if line.startswith("ERROR")), "Yosys failed")
+        return False, f"{error} ({summary or 'no summary'}; log {folder / 'job.log'})"
+    return True, f"{summary} in {time.monotonic() - started:.0f} s"
+
+
+class Judge:
+    """The proofs of one carry run, each (module, parameters) checked once."""
+
+    def __init__(self, old: Path, new: Path, work: Path):
+        self.old, self.new, self.work = old, new, work
+        self.answers: dict[str, tuple[bool, str]] = {}
+
+    def design_kept(self, block: synth.Block) -> tuple[bool, str]:
+        modules = changed_modules(self.old, self.new, block.toplevel)
+        sets = parameter_sets(block, modules, self.work)
+        checks = []
+        for module in modules:
+            for parameters in sets[module]:
+                name = f"{module}({_chparams(parameters).replace(' -chparam ', ' ').strip()})"
+                if name not in self.answers:
+                    self.answers[name] = prove(module, parameters, self.old, self.new,
+                                               self.work)
+                    print(f"  {name}: {'equivalent' if self.answers[name][0] else 'NOT shown'}"
+                          f" ({self.answers[name][1]})", flush=True)
+                checks.append(name)
+        failed = [c for c in checks if not self.answers[c][0]]
+        if failed:
+            return False, f"not shown equivalent: {', '.join(failed)}"
+        return True, (f"{', '.join(modules)} equivalent to the measured RTL at every parameter "
+                      f"set ({len(checks)} check{'s' * (len(checks) != 1)}: Yosys equiv_simple "
+                      f"+ equiv_induct)")
+
+
+def carry_row(row: dict, block: synth.Block, judge: Judge) -> str:
+    """Carries one row if it can; says what happened."""
+    new_key = block.cache_key()
+    if row.get("key") == new_key:
+        return "current"
+    with rtl_at(judge.old):
+        old_key = block.cache_key()
+    if row.get("key") != old_key:
+        return "stale, and not measured at the revision given"
+    kept, why = judge.design_kept(block)
+    if not kept:
+        return f"stale: {why}"
+    measured_key = row.get("carried", {}).get("measured_key", old_key)
+    row["key"] = new_key
+    row["carried"] = {"measured_key": measured_key, "proof": why}
+    return "carried"
+
+
+def carry_table(revision: str, work: Path, carry: Callable[[Judge], None]) -> int:
+    """Exports revision's RTL, hands a Judge of it against this RTL to carry, which carries
+    the rows of its table; exit 2 with one line when the tools or the revision are missing."""
+    missing = missing_tools()
+    if missing:
+        print(f"carry: {missing}", file=sys.stderr)
+        return 2
+    with tempfile.TemporaryDirectory() as scratch:
+        try:
+            old = export_rtl(revision, Path(scratch))
+        except ValueError as error:
+            print(f"carry: {error}", file=sys.stderr)
+            return 2
+        carry(Judge(old, toolchain.RTL_DIR, work))
+    return 0
+
+
+def carry_synthesis(judge: Judge) -> None:
+    table = synth.load_table()
+    blocks = {b.name: b for b in synth._blocks()}
+    for name, row in table.items():
+        if name in blocks:
+            print(f"{name}: {carry_row(row, blocks[name], judge)}", flush=True)
+    synth.TABLE_FILE.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
+    stale = [n for n, r in synth.current_rows().items() if r is None]
+    if stale:
+        print(f"still stale: {', '.join(stale)}; place them: nox -s synth -- --only "
+              f"{' '.join(stale)}")
