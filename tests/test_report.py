@@ -16,7 +16,7 @@ import pytest
 
 from sampler_uvm.dut import model
 from sampler_uvm.reports import results
-from sampler_uvm.reports.build_report import REPORTS_DIR
+from sampler_uvm.reports.page import REPORTS_DIR
 
 
 def _build(build_root: Path, run: str) -> tuple[str, str]:
@@ -134,13 +134,14 @@ def _sweep_table() -> dict:
 
 def _cost_accuracy_report(table: dict, tmp_path, monkeypatch):
     """The report's cost-accuracy section drawn from `table` as the committed sweep table."""
-    from sampler_uvm.reports import build_report
+    from sampler_uvm.reports.page import Report
+    from sampler_uvm.reports.sections import cost_accuracy
     from sampler_uvm.stats import sweep
     path = tmp_path / "sweep_table.json"
     path.write_text(json.dumps(table))
     monkeypatch.setattr(sweep, "TABLE_FILE", path)
-    report = build_report.Report(tmp_path / "report")
-    build_report.cost_accuracy_section(report)
+    report = Report(tmp_path / "report")
+    cost_accuracy.cost_accuracy_section(report)
     return report
 
 

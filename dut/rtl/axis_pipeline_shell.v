@@ -1,7 +1,7 @@
 // axis_pipeline_shell: the handshake of a free-running datapath LATENCY stages deep, shared by
 // every AXI-Stream wrapper (house style rule 4, its second scheme). The datapath never stalls:
-// its registers, DSPs and RAMs load every cycle, so no enable fans out to all of them (a global
-// clock enable did, and bound the top's clock: 9.4 of its 10.8 ns were routing). Every
+// its registers, DSPs and RAMs load every cycle, so no enable fans out to all of them (rule 3 of
+// docs/design.md). Every
 // response it makes enters an output FIFO of DEPTH entries, and s_axis_tready is a credit: a
 // request is taken only while fewer than DEPTH are outstanding (taken, not yet handed over), so
 // the FIFO never overflows and backpressure loses and reorders nothing (verilog-axis'

@@ -9,8 +9,7 @@
 // leaves, so back-to-back streams have no bubble. The next point's direction is selected by
 // the lowest clear bit of the current index (ctz(n + 1) is the count of n's trailing ones), so
 // no increment sits before the selection, and tlast is a register: neither a carry chain nor a
-// 32-bit compare lies on the path into the point registers (an increment, a priority encoder
-// and a 32-way table mux in one cycle closed at 85 MHz).
+// 32-bit compare lies on the path into the point registers (rule 2 of docs/design.md).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none

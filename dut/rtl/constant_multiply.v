@@ -59,7 +59,7 @@ localparam [31:0] MINUS = DIGITS[63:32];
 
 // The sums are balanced trees whose every node adds or subtracts its two children: their signs
 // are known at elaboration (a digit's, or a node's below), so each node is one adder and four
-// terms are two adders deep, not three in a chain (the chain bound the hashes at 88 MHz).
+// terms are two adders deep, not three in a chain (rule 2 of docs/design.md).
 localparam [1:0] EMPTY = 2'd0, POSITIVE = 2'd1, NEGATIVE = 2'd2;
 
 function [1:0] node_sign(input [1:0] a, input [1:0] b);
@@ -126,7 +126,7 @@ function [1:0] half_sign(input integer h);
 endfunction
 
 // stage 1: each pair's magnitude, one adder behind in_x: in_x fans out to every digit, so its
-// route is long, and two adders behind it (groups of four) bound the seed hash at 117 MHz
+// route is long and leaves room for one adder, not two (groups of four would chain them)
 // The digits' signs and places are localparams, so their loops run once, at elaboration: called
 // in an always block, Icarus ran them at every clock, and the top simulated 19x slower there.
 reg [31:0] pair_q1 [0:PAIRS-1];

@@ -29,14 +29,12 @@ generate
     end else if (DEPTH >= RAM_MIN_DEPTH) begin : circular
         // written at write_address, read DEPTH - 4 entries behind it into read_q (the RAM's
         // synchronous read), which landing_q, relay_q and out_q register again: the RAM's
-        // clock-to-out (5.6-5.8 ns for a DP16KD in nextpnr's timing) then has a stage to itself,
-        // and the way to the readers is three routes, so placement keeps landing_q near the RAM
-        // (with out_q alone the route from the RAM bound the top at 110.8 MHz; with landing_q
-        // and out_q, landing_q sat halfway, 27 tiles from the RAM, 5.61 + 2.50 ns, binding seeds
-        // 1 and 3 at 123.4 and 122.0 MHz). The two addresses never meet (1 <= DEPTH - 4 <
-        // ENTRIES), so no_rw_check tells Yosys not to build its collision bypass (a registered
-        // copy of in_data, an address compare and a mux between the RAM's output and out_q:
-        // with it, the RAM's clock-to-out through that mux bound the top)
+        // clock-to-out, most of a cycle, then has a stage to itself, and the way to the readers
+        // is three routes, so placement keeps landing_q near the RAM (rule 4 of
+        // docs/design.md; with two registers, the first sat halfway to the readers). The two
+        // addresses never meet (1 <= DEPTH - 4 < ENTRIES), so no_rw_check tells Yosys not to
+        // build its collision bypass (a registered copy of in_data, an address compare and a
+        // mux between the RAM's output and out_q, which would put logic after the RAM again)
         localparam integer ADDRESS_BITS = $clog2(DEPTH);
         localparam integer ENTRIES = 1 << ADDRESS_BITS;
         (* no_rw_check *) reg [WIDTH-1:0] buffer [0:ENTRIES-1];

@@ -40,7 +40,7 @@ localparam integer RESIDUAL_SCALE = 5;  // |e| < 2^-5 (dut/model.py NEWTON_RESID
 
 // stages 1 and 2: normalise by an even shift so the leading one sits at bit 30 or 29: the
 // shift's exponent from the leading-one search on in_x beside the test x > 0, then the shift
-// (the test, the search and the barrel shift chained bound norm3 at 113 MHz)
+// (two stages, not one: rule 2 of docs/design.md)
 wire x_valid = !in_x[31] && (in_x != 32'd0);
 wire [6:0] x_bit_length = x_valid ? bit_length64({32'd0, in_x}) : 7'd1;
 wire [6:0] leading_zero_pairs = (7'd32 - x_bit_length - 7'd1) >> 1;
@@ -59,8 +59,8 @@ always @(posedge clk) begin
     end
 end
 
-// the exponent and aux wait beside the rest of the computation, from their registers: the
-// search straight into the delay line's RAM, placed away from it, bound ggx_vndf at 113 MHz
+// the exponent and aux wait beside the rest of the computation, from their registers (rule 4
+// of docs/design.md: only registers drive the delay line's RAM)
 delay_line #(.WIDTH(4 + AUX_WIDTH), .DEPTH(LATENCY - 1)) exponent_delay (
     .clk(clk),
     .ce(ce),

@@ -45,18 +45,16 @@ localparam signed [IN_WIDTH-1:0] IN_LIMIT = {1'b0, {(IN_WIDTH - 1){1'b1}}};
 localparam signed [IN_WIDTH-1:0] MOST_NEGATIVE = {1'b1, {(IN_WIDTH - 1){1'b0}}};
 localparam signed [31:0] ONE = `Q31_ONE;
 
-// stage 1: the inputs registered (their source may sit anywhere: the magnitudes' carry chains
-// at the end of that route bound the top at 117 MHz); stage 2: saturate the most negative value,
+// stage 1: the inputs registered (their source may sit anywhere, and the magnitudes' carry
+// chains must not follow that route); stage 2: saturate the most negative value,
 // each component's magnitude; stages 3 and 4: the common shift bringing the largest magnitude's
 // leading bit to position 30 (left for short vectors, right, truncating, for wide inputs), per
-// byte of the magnitudes' OR and then from its highest byte holding a one (a 64-bit leading-one
-// search in one stage bound the block at 91 MHz; the OR in stage 2, after the negations' carry
-// chains, bound the top at 104.8)
+// byte of the magnitudes' OR and then from its highest byte holding a one (rule 2 of
+// docs/design.md: no search in one stage, no OR after the negations' carry chains)
 localparam integer BYTES = (IN_WIDTH + 7) / 8;
 
 // the most negative value is the only one below -IN_LIMIT: an equality test, a tree of LUTs,
-// where the compare was a 64-bit carry chain (with the register's reset it bound the top at
-// 104.0 MHz)
+// not a 64-bit compare's carry chain
 function signed [IN_WIDTH-1:0] saturate(input signed [IN_WIDTH-1:0] value);
     saturate = (value == MOST_NEGATIVE) ? -IN_LIMIT : value;
 endfunction
@@ -316,8 +314,8 @@ always @(posedge clk) begin
     end
 end
 
-// stage p6, the output register: saturated to +-(1 - 2^-31) by bit tests, not compares (with
-// the rounding in the same stage they bound the block at 73 MHz); v = 0 gives (0, 0, 1)
+// stage p6, the output register: saturated to +-(1 - 2^-31) by bit tests, not compares, which
+// would chain into the rounding's carry chain (rule 2 of docs/design.md); v = 0 gives (0, 0, 1)
 function signed [31:0] saturate_q31(input signed [HALVES_WIDTH-1:0] rounded);
     // rounded > ONE or < -ONE: the bits above 31 not all equal to the sign, or exactly -2^31
     if (!rounded[HALVES_WIDTH-1] && |rounded[HALVES_WIDTH-2:31])

@@ -38,8 +38,8 @@ endfunction
 // up past the largest saturates there; callers' values never fall below the smallest. Whether it
 // saturates is read off the value's own bits, beside the add, not by a compare after it: the
 // value is at least 2^(bits - 1 + drop) - 2^(drop - 1) when a bit at 2^(bits - 1 + drop) or above
-// is set or every bit from there down to the rounding bit 2^(drop - 1) is. The add's carry chain
-// and a compare's chained behind it bound the top at 117 MHz.
+// is set or every bit from there down to the rounding bit 2^(drop - 1) is, so no compare's carry
+// chain follows the add's (rule 2 of docs/design.md).
 function signed [63:0] round_to_operand(input signed [63:0] value, input integer drop,
                                         input integer bits);
     reg signed [63:0] below_top, rounding_run;
@@ -66,7 +66,7 @@ function signed [63:0] shift_by_rest(input signed [63:0] value, input left, inpu
 endfunction
 
 // A leading-one search over 64 bits split over two stages, per byte and then from the highest
-// byte holding a one (a 64-bit search in one stage bound the top at 117 MHz). What it finds is
+// byte holding a one (rule 2 of docs/design.md). What it finds is
 // an entry of `entries`, 8 bits per leading-one position (a shift, say), so the search gives the
 // entry itself with no subtract after it; the entries are a constant the caller builds.
 function [7:0] byte_leading_entry(input [7:0] bits, input integer base, input [511:0] entries);

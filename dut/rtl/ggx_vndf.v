@@ -147,8 +147,7 @@ pipelined_multiply #(
 );
 
 // ---- stages 7 to 9: the stretched view v in Q1.31, rounded half up: the bias, then the shift
-// by its multiple of 8, by the rest (fixed_point.vh; in one stage the 7-bit shift bound the
-// paper top at 118.5 MHz) -----------------------------------------------------------------------
+// by its multiple of 8, by the rest (fixed_point.vh; rule 2 of docs/design.md) ---------------
 localparam integer STRETCH_CYCLE = 3 + MULTIPLY_LATENCY;  // the products
 wire [6:0] stretch_shift_q6;  // from stretch_delay
 reg signed [63:0] v_x_biased_q7, v_y_biased_q7;
@@ -171,8 +170,8 @@ always @(posedge clk) begin
 end
 
 // ---- stages 10 and 11: a bad request continues as the normal view so the datapath stays
-// defined: the test (stage 10), then the select (stage 11), since the test's LUT tree chained
-// into the selects' 97 register resets bound the paper top at 118.3 MHz -----------------------
+// defined: the test (stage 10), then the select (stage 11), so the test's LUT tree does not
+// chain into the selects' 97 register resets ---------------------------------------------------
 wire signed [31:0] wi_z_q9;
 wire invalid_q9;
 
@@ -205,9 +204,9 @@ wire [32:0] one_minus_u1_q11;
 wire [AUX_WIDTH-1:0] aux_q11;
 
 // stage 1: 1 - u1 for the cap height (in (0, 2^32] at 2^-32), subtracted here and carried beside
-// u1: after norm3, the subtract and its route into the cap multiply's DSP input registers bound
-// the paper top at 117.3 MHz (2.54 + 5.95 ns). The request is registered with it, so the carry
-// chain ends in a register and not at the delay line's RAM write port
+// u1, rather than after norm3, where the subtract would feed the cap multiply's DSP input
+// registers across a long route. The request is registered with it, so the carry chain ends in
+// a register and not at the delay line's RAM write port (rule 4 of docs/design.md)
 reg [31:0] u0_q1, u1_q1;
 reg [32:0] one_minus_u1_q1;
 reg [AUX_WIDTH-1:0] aux_q1;
@@ -331,9 +330,8 @@ pipelined_multiply #(
 wire [63:0] h_z_c3 = h_z_product_c3[63:0];
 
 // ---- stages c4 and c5: the smaller of 1 - z and 1 + z = 2 - (1 - z): the subtract, then the
-// select (the 65-bit subtract into the select's 96 muxes in one stage bound the paper top's
-// seed 1 at 119.8-123.3 MHz, most of it routing); 1 - z is the smaller exactly when it is at
-// most 1 (2^63), a bit test, not a 65-bit compare ------------------------------------------------
+// select (a subtract is registered before its select: rule 2 of docs/design.md); 1 - z is the
+// smaller exactly when it is at most 1 (2^63), a bit test, not a 65-bit compare --------------
 localparam integer HEIGHT_CYCLE = MULTIPLY_LATENCY;  // c3
 wire [64:0] one_plus_z = 65'h1_0000_0000_0000_0000 - {1'b0, one_minus_z_c3};
 
@@ -356,7 +354,7 @@ end
 // ---- stages c6 and c7: the small factor's even normalising shift, per byte and then from its
 // highest byte holding a one (64 - bit length, rounded down to even: a constant per leading-one
 // position, so the search gives the shift itself, with no subtract after it; 64 for a zero
-// factor, the rim). A 64-bit search in one stage bound the top at 117 MHz ---------------------
+// factor, the rim). No 64-bit search in one stage (rule 2 of docs/design.md) -----------------
 // the even shift for a leading one at bit i: width - bit length (i + 1), rounded down to even
 function [511:0] even_shifts(input integer width);
     integer i;

@@ -33,8 +33,8 @@ localparam [127:0] CONSTANTS = {`LAINE_KARRAS_C3, `LAINE_KARRAS_C2, `LAINE_KARRA
 // sideband beside it, and x ^ x * c_k is the next step's input.
 wire [31:0] x_step [0:4];
 wire [AUX_WIDTH-1:0] aux_step [0:4];
-// stage 1: rev(x) + seed, a register of its own: its carry chain ahead of the first product's
-// adders, behind a skid buffer's mux, bound axis_owen_scrambler at 105 MHz
+// stage 1: rev(x) + seed, a register of its own, so its carry chain does not chain into the
+// first product's adders (rule 2 of docs/design.md)
 reg [31:0] x_seeded_q1;
 reg [AUX_WIDTH-1:0] aux_q1;
 

@@ -6,15 +6,15 @@
 //   multiplier and output registers (xc7 needs twice the DSPs for the split form).
 // - SPLIT = 1: each operand cut into 18-bit digits (the low ones unsigned, the top one carrying
 //   the operand's sign), every pair of digits one 18 x 18 partial product, one MULT18X18D on
-//   ECP5; Yosys leaves that multiplier combinational between fabric registers (143 MHz at speed
-//   6 alone; in the top, routing to and from the DSP columns bound it at 72 MHz).
+//   ECP5; Yosys leaves that multiplier combinational between fabric registers, so the routes to
+//   and from the DSP columns add to it (nox -s synth -- --mult-ceiling measures both forms).
 // - SPLIT = 2: the same partial products on MULT18X18D primitives instantiated with their input
 //   and output registers, which take the operand and product stages (nextpnr times the
-//   multiplier between them at 504 MHz); only for ECP5 synthesis, and for simulation against
+//   multiplier between them alone); only for ECP5 synthesis, and for simulation against
 //   the sim/MULT18X18D.v model of the primitive.
 // The operand stage's only loads are the multipliers, so placement can put it beside the DSPs.
-// The third stage lets placement keep a register beside each multiplier: a MULT18X18D's output
-// routed straight to its row's adder bound the paper top at 120.7 MHz (1.7 logic + 6.6 routing).
+// The third stage lets placement keep a register beside each multiplier, rather than route a
+// MULT18X18D's output across the fabric straight into its row's adder.
 // Latency MULTIPLY_LATENCY = 5 cycles of ce in every form.
 `resetall
 `timescale 1ns / 1ps
@@ -162,8 +162,8 @@ end
 // stage 4: each row of partial products (one digit of in_a against every digit of in_b),
 // sign-extended and shifted to its digits' weight, summed: one add per row where in_b has two
 // digits; stage 5: the rows shifted to their weight and summed, modulo 2^PRODUCT_WIDTH (the exact
-// product fits). Two stages, not one: four partial products and their three adds in one stage,
-// fed by four DSPs apart, bound the top at 94 MHz (10.7 ns, 7.0 of them routing)
+// product fits). Two stages, not one: four partial products fed by four DSPs apart and their
+// three adds in one stage would chain carry chains across long routes (rule 2 of docs/design.md)
 function [PRODUCT_WIDTH-1:0] row_sum(input [PARTIALS*PARTIAL_WIDTH-1:0] partials,
                                      input integer row);
     integer b;

@@ -48,8 +48,7 @@ wire [LUT_BITS-1:0] cos_index = sin_index + LUT_BITS'(ENTRIES / 4);
 
 // stage 1: registered ROM reads; stage 2: the words registered again, so the block RAM's
 // clock-to-out (about 6 ns on ECP5, where Yosys does not use the RAM's own output register)
-// has a stage to itself: with the interpolation's subtract after it, it bound the block at
-// 92 MHz
+// has a stage to itself, not the interpolation's subtract after it (rule 4 of docs/design.md)
 reg [WORD_WIDTH-1:0] sin_read_q1, cos_read_q1, sin_word_q2, cos_word_q2;
 reg [FRAC_BITS-1:0] frac_q1, frac_q2;
 

@@ -1,0 +1,46 @@
+"""Synthesis of every block and top against the targets."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pandas as pd
+
+from sampler_uvm.flow import synth
+from sampler_uvm.reports.page import Report
+
+
+def _critical_path_text(path: dict | None) -> str:
+    """What binds a block's clock: from register to register, the RTL lines, logic / routing."""
+    if not path:
+        return ""
+    through = f" via {', '.join(path['through'])}" if path["through"] else ""
+    return (f"{path['from']} -> {path['to']}{through} ({path['ns']:.1f} ns: "
+            f"{path['logic_ns']:.1f} logic, {path['routing_ns']:.1f} routing)")
+
+
+def synthesis_section(report: Report) -> None:
+    """The committed synthesis figures of this RTL (measurements/synthesis.json, nox -s synth): each
+    block's row, '-' where the RTL changed since it was synthesised, and the tops' targets."""
+    report.heading("Synthesis: cost and clock of each block, and the tops' targets")
+    rows = synth.current_rows()
+    blocks: list[dict[str, Any]] = []
+    for name, row in rows.items():
+        if row is None:
+            blocks.append({"block": name, "status": "stale or never run (nox -s synth -- "
+                                                    f"--only {name})"})
+            continue
+        blocks.append({"block": name, "status": "current", **{f"xc7 {k}": v for k, v in
+                                                              row["xc7"].items()},
+                       **{f"ecp5 {k}": v for k, v in row["ecp5"].items()},
+                       "Fmax MHz": row.get("fmax_mhz"), "LATENCY": row.get("latency"),
+                       "critical path": _critical_path_text(row.get("critical_path"))})
+    report.table(pd.DataFrame(blocks))
+    targets = pd.DataFrame(synth.target_rows(rows))
+    report.table(targets)
+    stale = sum(row is None for row in rows.values())
+    if stale:
+        report.summary.warnings.append(f"synthesis: {stale} of {len(rows)} blocks have no "
+                                       "figures for this RTL (nox -s synth)")
+    report.summary.headlines.append(("synthesis targets met", f"{int(targets.met.sum())} of "
+                                                              f"{len(targets)}"))
