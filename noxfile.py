@@ -3,6 +3,7 @@ main job. Long and exhaustive runs have sessions of their own and stay out of th
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import nox
@@ -29,6 +30,9 @@ REPORTED_TESTS = (
 # carry an xdist_group mark, so one worker runs them and computes it once (tests/test_parallel.py
 # fails if the groups do not reach the scheduler, as under pytest 9.2: pytest-xdist#1386)
 PARALLEL = ("-n", "auto", "--dist", "loadgroup")
+# the JUnit files CI reads: gate.xml (the gate's tests), regression.xml (the main job's tests, its
+# runs and coverage goals)
+JUNIT_DIR = "build/junit"
 # the sub-packages of sampler_uvm, each a top-level folder (setuptools package-dir)
 PACKAGES = ("dut", "flow", "stats", "vocabulary", "sequences", "coverage", "scoreboards", "env",
             "reports", "benches")
@@ -96,11 +100,17 @@ def regression(session: nox.Session) -> None:
     regression (simulators x seeds) with its merged coverage and HTML coverage report.
     Arguments go to the regression, e.g. nox -s regression -- --seeds 1 2 3."""
     _install(session, "test")
+    started = time.monotonic()
     # the report is built whatever fails; its verdict is the session's status
     session.run("pytest", *PARALLEL, *REPORTED_TESTS, "-m", "not slow", "-k", "not icarus",
-                success_codes=[0, 1])
+                f"--junitxml={JUNIT_DIR}/regression-tests.xml", success_codes=[0, 1])
     session.run("python", "-m", "sampler_uvm.env.regression", *session.posargs,
                 success_codes=[0, 1])
+    session.run("python", "-m", "sampler_uvm.env.junit", "merge",
+                f"{JUNIT_DIR}/regression.xml", f"{JUNIT_DIR}/regression-tests.xml",
+                "build/env/junit.xml")
+    session.run("python", "-m", "sampler_uvm.reports.history", "append", "--kind", "regression",
+                "--seconds", f"{time.monotonic() - started:.0f}")
     session.run("python", "-m", "sampler_uvm.reports.build_report", "--require-pass")
 
 
@@ -127,6 +137,23 @@ def coverage(session: nox.Session) -> None:
         session.error("no coverage databases under build/env/runs: run a regression first")
     session.run("python", "-m", "sampler_uvm.reports.coverage_html", "build/env/reports/coverage",
                 *files)
+
+
+@nox.session(python=PYTHON)
+def code_coverage(session: nox.Session) -> None:
+    """The environment regression on Verilator coverage builds: line and toggle coverage per RTL
+    module, merged over its runs (build/env-code-coverage; the report shows it)."""
+    _install(session)
+    session.run("python", "-m", "sampler_uvm.env.regression", "--code-coverage",
+                "--simulators", "verilator", "--out", "build/env-code-coverage", *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def rank(session: nox.Session) -> None:
+    """Each run of the last regression by what it adds to coverage, and the smallest set of runs
+    that reaches the same (build/env/rank.json: nox -s regression -- --quick runs it)."""
+    _install(session)
+    session.run("python", "-m", "sampler_uvm.env.rank", *session.posargs)
 
 
 @nox.session(python=PYTHON)
@@ -254,6 +281,10 @@ def paper_rtl(session: nox.Session) -> None:
 def ci(session: nox.Session) -> None:
     """The gate: the lint and mypy steps, then the whole test suite except the slow sessions."""
     _install(session, "lint", "test", "formal")
+    started = time.monotonic()
     _lint_steps(session)
     _mypy_steps(session)
-    session.run("pytest", *PARALLEL, "-m", "not slow", *session.posargs)
+    session.run("pytest", *PARALLEL, "-m", "not slow", f"--junitxml={JUNIT_DIR}/gate.xml",
+                *session.posargs)
+    session.run("python", "-m", "sampler_uvm.reports.history", "append", "--kind", "gate",
+                "--seconds", f"{time.monotonic() - started:.0f}")

@@ -30,12 +30,15 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from sampler_uvm.coverage import exports
 from sampler_uvm.coverage.database import merge
-from sampler_uvm.coverage.goals import unmet_goals
+from sampler_uvm.coverage.goals import unmet_bins
+from sampler_uvm.coverage.points import ALL_POINTS
 from sampler_uvm.dut.model import CONFIGS
-from sampler_uvm.env import distributed
-from sampler_uvm.env.runner import EnvResult, default_build_root, run_env_test
-from sampler_uvm.flow import toolchain
+from sampler_uvm.env import distributed, junit
+from sampler_uvm.env.rank import RANK_FILE
+from sampler_uvm.env.runner import EnvResult, default_build_root, rerun_with_waves, run_env_test
+from sampler_uvm.flow import code_coverage, toolchain
 from sampler_uvm.scoreboards.handshake import THROUGHPUT_FILE
 from sampler_uvm.vocabulary.run_config import EnvConfig
 from sampler_uvm.vocabulary.traffic import SINK_PROFILES, SOURCE_PROFILES
@@ -80,6 +83,8 @@ ICARUS_CASES = [c for c in CASES if c.level == "top" and (
 SOAK = Case("SoakTest", "top", "random", "random", 100_000)
 DEFAULT_RTL = "paper"  # the configuration of a run unless --configs says otherwise
 ATTEMPT = ".attempt-"  # a run folder's suffix while a worker (its pid follows) runs it
+CODE_COVERAGE_FILE = "code_coverage.json"  # with --code-coverage (flow/code_coverage.py)
+JUNIT_FILE = "junit.xml"  # the runs and the coverage goals as JUnit cases (env/junit.py)
 JOURNAL = "regression.journal.jsonl"  # each run's row as it finishes (--resume reads it)
 
 
@@ -169,7 +174,7 @@ def plan_runs(simulators: list[str] | None, seeds: list[int], names: list[str] |
 
 
 def regression_task(case: Case, simulator: str, seed: int, rtl: str, out: str, scale: float,
-                    waves: bool) -> dict:
+                    waves: bool, code_coverage: bool = False) -> dict:
     """One run, on whichever worker Dask gives it: its summary row, with its coverage database
     (YAML text) so the client merges it without a shared file system.
 
@@ -185,14 +190,22 @@ def regression_task(case: Case, simulator: str, seed: int, rtl: str, out: str, s
             shutil.rmtree(stale, ignore_errors=True)
     attempt = f"{final.name}{ATTEMPT}{os.getpid()}"
     config = case_config(case, simulator, seed, Path(out), scale, rtl=rtl, folder=attempt)
-    result = run_env_test(case.test, config, Path(out), run_name=attempt, waves=waves)
+    result = run_env_test(case.test, config, Path(out), run_name=attempt, waves=waves,
+                          code_coverage=code_coverage)
+    rerun = None
+    if not result.passed and not waves:  # once more, same seed, waves on
+        rerun = rerun_with_waves(case.test, config, Path(out), final.name)
     coverage = Path(config.coverage_file)
     row = {"case": case.name(simulator), "seed": seed, "simulator": simulator,
-           "level": config.level, "rtl": config.rtl.name, "passed": result.passed,
+           "level": config.level, "rtl": config.rtl.name, "config": rtl,
+           "passed": result.passed,
            "seconds": round(time.monotonic() - start, 1), "run_dir": str(final),
            "reproduce": config.repro, **_throughput(result.run_dir),
            "coverage": coverage.read_text() if result.passed and coverage.exists() else None,
            "log_tail": "" if result.passed else result.tail(30)}
+    if rerun is not None:
+        row.update(waves=str(rerun.waves), waves_window=rerun.window,
+                   reproducible=rerun.reproducible, rerun=rerun.describe())
     shutil.rmtree(final, ignore_errors=True)
     os.replace(result.run_dir, final)
     return row
@@ -209,13 +222,15 @@ def _alive(pid: int) -> bool:
 
 
 def regression_tasks(plan: list[tuple[Case, str, int]], out: Path, scale: float, waves: bool,
-                     configs: tuple[str, ...] = (DEFAULT_RTL,)) -> list[distributed.Task]:
+                     configs: tuple[str, ...] = (DEFAULT_RTL,), code_coverage: bool = False
+                     ) -> list[distributed.Task]:
     """A task per run of the plan and RTL configuration, keyed by the run and the RTL it runs
     (a resumed run after an RTL edit runs everything again)."""
     digest = toolchain.rtl_digest()[:10]
     return [distributed.Task(
-        f"{run_name(case, simulator, seed, rtl)}-x{scale:g}-rtl{digest}", regression_task,
-        (case, simulator, seed, rtl, str(out.resolve()), scale, waves),
+        f"{run_name(case, simulator, seed, rtl)}-x{scale:g}-rtl{digest}"
+        + ("-code-coverage" if code_coverage else ""), regression_task,
+        (case, simulator, seed, rtl, str(out.resolve()), scale, waves, code_coverage),
         case_config(case, simulator, seed, out, scale, rtl=rtl).repro)
         for rtl in configs for case, simulator, seed in plan]
 
@@ -232,21 +247,35 @@ def main() -> int:
                         help=f"RTL configurations (default: {DEFAULT_RTL})")
     parser.add_argument("--soak", action="store_true", help="run only the 10^5-request soak")
     parser.add_argument("--waves", action="store_true", help="record waves in each run folder")
+    parser.add_argument("--code-coverage", action="store_true",
+                        help="Verilator line and toggle coverage per run, merged into "
+                             f"OUT/{CODE_COVERAGE_FILE} (its own builds; Icarus runs add "
+                             "functional coverage only)")
     parser.add_argument("--out", type=Path, default=default_build_root())
     parser.add_argument("--scheduler", help="Dask scheduler address (default: "
                         f"${distributed.SCHEDULER_VARIABLE}, else a local cluster)")
     parser.add_argument("--workers", type=int, help="local cluster workers (default: cores)")
     parser.add_argument("--resume", action="store_true",
                         help="keep the runs an interrupted regression finished (its journal)")
+    parser.add_argument("--quick", action="store_true",
+                        help=f"only the runs of OUT/{RANK_FILE}, the smallest set that reaches "
+                             "the full regression's coverage (nox -s rank writes it)")
     args = parser.parse_args()
     try:
-        plan, warnings = plan_runs(args.simulators, args.seeds, args.cases, args.soak)
+        if args.quick:
+            plans = quick_plan(args.out / RANK_FILE)
+            warnings: list[str] = []
+        else:
+            plan, warnings = plan_runs(args.simulators, args.seeds, args.cases, args.soak)
+            plans = [(plan, tuple(args.configs))]
     except PlanError as error:
         print(f"regression: {error}", file=sys.stderr)
         return 2
     for warning in warnings:
         print(f"WARNING: {warning}")
-    tasks = regression_tasks(plan, args.out, args.scale, args.waves, tuple(args.configs))
+    tasks = [task for plan, configs in plans
+             for task in regression_tasks(plan, args.out, args.scale, args.waves, configs,
+                                          args.code_coverage)]
     journal = distributed.Journal(args.out / JOURNAL, args.resume)
     with distributed.connect(args.scheduler, args.workers) as client:
         results = distributed.run(client, tasks, journal, "regression", _describe)
@@ -254,9 +283,40 @@ def main() -> int:
     return _summarise(rows, warnings, args)
 
 
+def quick_plan(rank_file: Path) -> list[tuple[list[tuple[Case, str, int]], tuple[str, ...]]]:
+    """The runs a ranking chose (env/rank.py), each as a plan of one run and its RTL."""
+    if not rank_file.is_file():
+        raise PlanError(f"--quick: no {rank_file}; rank a regression first (nox -s rank)")
+    by_name = {c.name(s): (c, s) for s in toolchain.SIMULATORS for c in _cases_of(s, False)}
+    plans: list[tuple[list[tuple[Case, str, int]], tuple[str, ...]]] = []
+    for entry in json.loads(rank_file.read_text())["runs"]:
+        if entry["case"] not in by_name:
+            raise PlanError(f"--quick: {rank_file} names {entry['case']!r}, not a case")
+        if entry["rtl"] not in CONFIGS:
+            raise PlanError(f"--quick: {rank_file} names RTL {entry['rtl']!r}, not a "
+                            "configuration")
+        case, simulator = by_name[entry["case"]]
+        plans.append(([(case, simulator, int(entry["seed"]))], (entry["rtl"],)))
+    return plans
+
+
 def _describe(task: distributed.Task, row: dict) -> str:
     verdict = "PASS" if row["passed"] else f"FAIL; reproduce: {row['reproduce']}"
     return f"{row['case']} {row['rtl']} seed {row['seed']} {verdict} ({row['seconds']:.0f} s)"
+
+
+def _code_coverage(rows: list[dict], out: Path) -> None:
+    """The Verilator runs' line and toggle coverage merged, per RTL module."""
+    dats = [Path(r["run_dir"]) / code_coverage.DAT_FILE for r in rows
+            if r["simulator"] == "verilator" and (Path(r["run_dir"]) / code_coverage.DAT_FILE)
+            .is_file()]
+    if not dats:
+        print("code coverage: no Verilator run wrote a coverage.dat")
+        return
+    modules = code_coverage.by_module(dats)
+    print(f"\ncode coverage of {len(dats)} Verilator runs (Icarus runs contribute functional "
+          f"coverage only):\n{code_coverage.table(modules)}")
+    print(f"code coverage: {code_coverage.write(modules, len(dats), out / CODE_COVERAGE_FILE)}")
 
 
 def _summarise(rows: list[dict], warnings: list[str], args: argparse.Namespace) -> int:
@@ -270,26 +330,37 @@ def _summarise(rows: list[dict], warnings: list[str], args: argparse.Namespace) 
     failed = [row for row in rows if not row["passed"]]
     for row in failed:
         print(f"FAILED {row['case']} seed {row['seed']}: log {row['run_dir']}/sim.log\n"
-              f"{row['log_tail']}\nreproduce: {row['reproduce']}")
+              f"{row['log_tail']}\nreproduce: {row['reproduce']}"
+              + (f"\nrerun: {row['rerun']}" if "rerun" in row else ""))
     files = []
     for row in rows:
         if row["coverage"] is not None:
             path = args.out / "coverage" / "runs" / f"{row['case']}-{row['seed']}-{row['rtl']}.yml"
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(row["coverage"])
+            row["coverage_file"] = str(path.resolve())
             files.append(str(path))
-    missing = []
+    missing: list[str] = []
+    gaps = None  # judged only in a full regression
+    merged = None
     if files:
         merged = args.out / "coverage" / "merged.yml"
-        missing = unmet_goals(merge(files, merged))
+        database = merge(files, merged)
+        found = unmet_bins(database)
         partial = args.soak or args.cases
-        print(f"coverage of {len(files)} runs: {merged}; {len(missing)} bins below goal"
+        print(f"coverage of {len(files)} runs: {merged}; {len(found)} bins below goal"
               + (" (goals apply to the full regression, not to a soak or a selection)"
                  if partial else ""))
-        if partial:
-            missing = []
+        if not partial:
+            gaps = found
+            missing = [str(gap) for gap in gaps]
         for line in missing:
             print(f"  below goal: {line}")
+        for name, path in exports.write_all(database, args.out / "coverage").items():
+            print(f"coverage as {name}: {path}")
+    print(f"JUnit: {junit.write(args.out / JUNIT_FILE, rows, list(ALL_POINTS), gaps, merged)}")
+    if args.code_coverage:
+        _code_coverage(rows, args.out)
     summary = {"runs": [{k: v for k, v in row.items() if k not in ("coverage", "log_tail")}
                         for row in rows],
                "warnings": warnings, "soak": args.soak,

@@ -26,7 +26,7 @@ from sampler_uvm import dut
 from sampler_uvm.dut import roms
 from sampler_uvm.dut.model import PAPER_CONFIG, SamplerConfig
 from sampler_uvm.dut.profile import DutProfile
-from sampler_uvm.flow import catalogue
+from sampler_uvm.flow import catalogue, code_coverage
 
 # the design lives in dut/, the flow that builds and runs it here; SAMPLER_RTL_DIR points every
 # build at another copy of the RTL (the mutation session's mutants)
@@ -167,6 +167,7 @@ class BuildSpec:
     parameters: dict = field(default_factory=dict)  # overrides beyond the config's
     waves: bool = False
     faults: bool = False  # the fault build (flow/catalogue.py): +sampler_fault=N chooses one
+    code_coverage: bool = False  # Verilator's line and toggle counters (flow/code_coverage.py)
 
     def all_parameters(self, config_parameters: set[str]) -> dict:
         params = {k: v for k, v in self.config.parameters.items() if k in config_parameters}
@@ -179,7 +180,7 @@ class BuildSpec:
         that finds the folder reuses it and an RTL edit builds afresh."""
         text = json.dumps(
             [self.toplevel, self.simulator, self.config.name, sorted(self.parameters.items()),
-             self.waves, rtl_digest(),
+             self.waves, rtl_digest(), self.code_coverage,
              # the fault build is also what the catalogue says
              self.faults and hashlib.sha1(catalogue.CATALOGUE.read_bytes()).hexdigest()]
         )
@@ -208,6 +209,8 @@ def build(spec: BuildSpec, build_root: Path):
         use_compiler_cache()
         build_args = ["-Wall", "--x-assign", "unique", "--x-initial", "unique",
                       *ONE_CPP_FILE]
+        if spec.code_coverage:
+            build_args += code_coverage.BUILD_ARGS
         if spec.waves and Path("/usr/include/lz4.h").is_file():
             build_args += ["--trace-fst"]  # FST rather than the runner's default VCD
         elif spec.waves:
@@ -216,6 +219,9 @@ def build(spec: BuildSpec, build_root: Path):
     elif spec.simulator == "icarus":
         if not icarus_available():
             raise RuntimeError(ICARUS_INSTALL_HINT)
+        if spec.code_coverage:
+            raise ValueError("code coverage is Verilator's: Icarus runs contribute functional "
+                             "coverage only")
         build_args = ["-g2012"]
     else:
         raise ValueError(f"unknown simulator {spec.simulator!r}; expected one of {SIMULATORS}")

@@ -22,11 +22,13 @@ from sampler_uvm.reports.page import REPORTS_DIR, Report
 from sampler_uvm.reports.sections import (
     bias,
     chi2,
+    code_coverage,
     config_sweep,
     convergence,
     cost_accuracy,
     formal,
     functional_coverage,
+    history,
     latency,
     mutant_catalogue,
     mutation,
@@ -60,9 +62,11 @@ def main() -> int:
     regression.regression_section(report, args.env)
     outcomes.tests_section(report)
     functional_coverage.coverage_section(report, args.env)
+    code_coverage.code_coverage_section(report)
     latency.latency_section(report, args.env)
     for section in RECORDED_SECTIONS:
         section(report)
+    history.history_section(report)
     path = report.write("sampler-uvm report: " + args.run)
     print(f"report: {path}; verdict {report.summary.verdict}")
     for item in report.summary.failures + report.summary.missing:

@@ -47,6 +47,18 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     items[:] = keep
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
+    """Every test's report carries the command that reproduces it, as captured output: pytest
+    prints it beside a failure, and the JUnit file (the gate's build/junit/gate.xml) holds it in
+    the case's system-out."""
+    if call.when == "call":
+        seed = item.config.getoption("--sampler-seed")
+        item.add_report_section("call", "stdout", f"reproduce: python -m pytest "
+                                f"'{item.nodeid}' --sampler-seed {seed}\n")
+    yield
+
+
 def pytest_report_header(config: pytest.Config) -> str:
     return (f"sampler: seed {config.getoption('--sampler-seed')}, "
             f"{config.getoption('--sampler-count')} beats per RTL bench")
@@ -68,7 +80,9 @@ def sampler_count(request: pytest.FixtureRequest) -> int:
 
 
 _FIGURES: list[str] = []
-FIGURE = "figure"  # user property of a test report: one measured figure
+FIGURE = "figure"  # a report section of a test: one measured figure (a section, not a user
+# property: the JUnit schema the gate's file follows has no properties on a case)
+FIGURE_SECTION = f"Captured {FIGURE} call"
 
 
 class Figures:
@@ -79,7 +93,7 @@ class Figures:
         self._node = node
 
     def append(self, line: str) -> None:
-        self._node.user_properties.append((FIGURE, line))
+        self._node.add_report_section("call", FIGURE, line)
 
 
 @pytest.fixture
@@ -119,7 +133,7 @@ def pytest_runtest_logreport(report: pytest.TestReport) -> None:
     if IN_WORKER:
         return
     if report.when == "call":
-        _FIGURES.extend(value for key, value in report.user_properties if key == FIGURE)
+        _FIGURES.extend(text for name, text in report.sections if name == FIGURE_SECTION)
     if report.when == "call" or report.outcome != "passed":
         entry = _OUTCOMES.setdefault(report.nodeid, {"outcome": "passed", "seconds": 0.0})
         entry["seconds"] = round(entry["seconds"] + report.duration, 2)

@@ -39,7 +39,7 @@ def regression_section(report: Report, env_dir: Path) -> None:
         report.text(f"WARNING: {warning}")
     frame = pd.DataFrame(sorted(rows, key=lambda r: r["passed"]))
     columns = ["case", "seed", "rtl", "passed", "seconds", "beats_per_cycle",
-               "sink_ready_fraction", "reproduce"]
+               "sink_ready_fraction", "reproduce", "rerun"]
     frame = frame[[c for c in columns if c in frame]]
     frame["passed"] = frame["passed"].map({True: "PASS", False: "FAIL"})
     report.table(frame)
