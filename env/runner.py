@@ -67,6 +67,7 @@ FAILURE_LINE = re.compile(r"^\s*(\d+(?:\.\d+)?)ns\s+(?:ERROR\s|WARNING\s+cocotb\
                           r"\S+ failed)", re.MULTILINE)
 WINDOW_CYCLES_BEFORE = 20  # the waves' window opens this many clocks before the failure
 WINDOW_CYCLES_AFTER = 2
+WAVES_FST = "waves.fst"  # an Icarus rerun's waves, in its run folder
 
 
 @dataclass(frozen=True)
@@ -100,8 +101,15 @@ def rerun_with_waves(test: str, config: EnvConfig, build_root: Path, run_name: s
                      faults: bool = False, plusargs: list[str] | None = None) -> WavesRerun:
     """Run a failed run again, same seed, waves on, in run_name-waves; where its waves are,
     the window around its first failure, and whether it failed again."""
-    result = run_env_test(test, config, build_root, run_name=f"{run_name}-waves", waves=True,
-                          faults=faults, plusargs=plusargs)
+    run_dir = build_root / "runs" / f"{run_name}-waves"
+    for stale in [*run_dir.glob("*.fst"), *run_dir.glob("*.vcd")]:  # an earlier rerun's
+        stale.unlink()
+    # Icarus dumps into its build folder unless told where (cocotb's dumpfile_path plusarg);
+    # Verilator into the folder it runs in
+    dump = [f"+dumpfile_path={run_dir.resolve() / WAVES_FST}"] \
+        if config.simulator == "icarus" else []
+    result = run_env_test(test, config, build_root, run_name=run_dir.name, waves=True,
+                          faults=faults, plusargs=[*(plusargs or []), *dump])
     waves = next(iter(sorted(result.run_dir.glob("*.fst")) + sorted(result.run_dir.glob("*.vcd"))),
                  None)
     return WavesRerun(result.run_dir, waves, failure_window(result.log), not result.passed)

@@ -7,8 +7,6 @@ from __future__ import annotations
 import pytest
 
 from sampler_uvm.flow import code_coverage, toolchain
-from sampler_uvm.vocabulary.run_config import EnvConfig
-from sampler_uvm.vocabulary.traffic import SINK_PROFILES, SOURCE_PROFILES
 
 
 def _point(module: str, kind: str, line: int, detail: str, hits: int) -> str:
@@ -56,17 +54,17 @@ def test_icarus_has_no_code_coverage(tmp_path):
 
 @pytest.mark.rtl
 def test_a_coverage_build_run_writes_its_points(sampler_seed):
-    from sampler_uvm.env.runner import default_build_root, run_env_test
+    """The Owen scrambler's bench on a coverage build (a small block: a build of seconds)."""
+    from sampler_uvm.tests.test_rtl import BUILD_ROOT, _run_bench
 
-    config = EnvConfig(simulator="verilator", level="block", seed=sampler_seed, count=64,
-                       source=SOURCE_PROFILES.make("none"), sink=SINK_PROFILES.make("always"),
-                       repro="python -m pytest tests/test_code_coverage.py "
-                             f"--sampler-seed {sampler_seed}")
-    result = run_env_test("SmokeTest", config, default_build_root() / "code-coverage",
-                          run_name="smoke", code_coverage=True)
-    assert result.passed, result.tail()
-    modules = code_coverage.by_module([result.run_dir / code_coverage.DAT_FILE])
-    assert {"axis_ggx_vndf", "ggx_vndf", "fixed_norm3", "delay_line"} <= set(modules)
+    spec = toolchain.BuildSpec("axis_owen_scrambler", code_coverage=True)
+    repro = f"python -m pytest tests/test_code_coverage.py --sampler-seed {sampler_seed}"
+    tests, failed, log_file = _run_bench("axis_owen_scrambler", spec, BUILD_ROOT / "coverage",
+                                         sampler_seed, 500, repro)
+    assert (tests, failed) == (1, 0), f"the bench failed; log {log_file}"
+    modules = code_coverage.by_module([log_file.parent / code_coverage.DAT_FILE])
+    assert {"axis_owen_scrambler", "axis_pipeline_shell", "nested_uniform_scramble"} \
+        <= set(modules), set(modules)
     for name, module in modules.items():
         assert 0 < module.hit["toggle"] <= module.points["toggle"], name
-    assert modules["ggx_vndf"].hit["line"] > 0
+    assert modules["axis_pipeline_shell"].hit["line"] > 0
