@@ -101,3 +101,22 @@ def test_the_alpha_ranges_are_the_codes_coverage_labels_so():
         assert inside == [bin_.label, bin_.label]
         outside = [code for code in (low - 1, high + 1) if -(1 << 31) <= code < (1 << 31)]
         assert bin_.label not in alpha_labels(np.array(outside, dtype=np.int64))
+
+
+def test_pyucis_merges_two_exports_into_the_summed_hits(database, written, tmp_path):
+    from ucis.mem.mem_factory import MemFactory
+    from ucis.merge.db_merger import DbMerger
+    from ucis.xml.xml_writer import XmlWriter
+
+    doubled = {name: {"bins:_hits": {label: 2 * count
+                                     for label, count in entry["bins:_hits"].items()}}
+               for name, entry in database.items()}
+    other = exports.write_all(doubled, tmp_path / "other")
+    merged = MemFactory.create()
+    DbMerger().merge(merged, [XmlReader().read(str(written["ucis"])),
+                              XmlReader().read(str(other["ucis"]))])
+    path = tmp_path / "merged.ucis.xml"
+    with path.open("w") as stream:
+        XmlWriter().write(stream, merged)
+    expected = exports.expected_hits(database)
+    assert exports.read_ucis(path) == {key: 3 * hits for key, hits in expected.items()}
