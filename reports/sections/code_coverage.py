@@ -30,5 +30,7 @@ def code_coverage_section(report: Report, path: Path = CODE_COVERAGE_FILE) -> No
         row["uncovered lines"] = ", ".join(map(str, module["uncovered_lines"]))
         rows.append(row)
     report.text(f"Merged over {data['runs']} Verilator runs; Icarus runs contribute functional "
-                "coverage only.")
+                "coverage only. A header's functions count as lines in every module that "
+                "includes them, and the constant ones (sampler_latency.vh's latencies, evaluated "
+                "at elaboration) as lines never run.")
     report.table(pd.DataFrame(rows))
