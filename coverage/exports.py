@@ -94,11 +94,11 @@ def ucis_database(database: Mapping[str, Any]):
     return db
 
 
-def ucis_xml(database: Mapping[str, Any]) -> str:
-    """The UCIS XML of a coverage database, each coverpoint bin's range element holding its
-    field range (pyucis writes -1 for both ends: its database keeps no range)."""
+def ucis_xml(db) -> str:
+    """The UCIS XML of ucis_database's database, each coverpoint bin's range element holding
+    its field range (pyucis writes -1 for both ends: its database keeps no range)."""
     text = io.StringIO()
-    XmlWriter().write(text, ucis_database(database))
+    XmlWriter().write(text, db)
     root = etree.fromstring(text.getvalue().encode())
     for group in root.iter("cgInstance"):
         for coverpoint in group.iter("coverpoint"):
@@ -142,8 +142,8 @@ def write_all(database: Mapping[str, Any], out: Path) -> dict[str, Path]:
     """The three files under out, by format."""
     out.mkdir(parents=True, exist_ok=True)
     paths = {name: out / file for name, file in FORMATS.items()}
-    paths["ucis"].write_text(ucis_xml(database))
     db = ucis_database(database)
+    paths["ucis"].write_text(ucis_xml(db))
     with paths["cobertura"].open("w") as stream:
         CoberturaFormatter().format(db, stream)
     with paths["lcov"].open("w") as stream:
