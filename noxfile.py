@@ -284,7 +284,8 @@ def ci(session: nox.Session) -> None:
     started = time.monotonic()
     _lint_steps(session)
     _mypy_steps(session)
+    # the slowest 20 tests and their times close every gate's output (what to make leaner)
     session.run("pytest", *PARALLEL, "-m", "not slow", f"--junitxml={JUNIT_DIR}/gate.xml",
-                *session.posargs)
+                "--durations=20", *session.posargs)
     session.run("python", "-m", "sampler_uvm.reports.history", "append", "--kind", "gate",
                 "--seconds", f"{time.monotonic() - started:.0f}")
