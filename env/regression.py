@@ -263,6 +263,9 @@ def main() -> int:
     args = parser.parse_args()
     try:
         if args.quick:
+            if args.cases or args.soak or args.simulators:
+                raise PlanError("--quick runs the ranking's plan; it takes no --cases, "
+                                "--simulators or --soak")
             plans = quick_plan(args.out / RANK_FILE)
             warnings: list[str] = []
         else:
@@ -287,9 +290,13 @@ def quick_plan(rank_file: Path) -> list[tuple[list[tuple[Case, str, int]], tuple
     """The runs a ranking chose (env/rank.py), each as a plan of one run and its RTL."""
     if not rank_file.is_file():
         raise PlanError(f"--quick: no {rank_file}; rank a regression first (nox -s rank)")
+    try:
+        entries = json.loads(rank_file.read_text())["runs"]
+    except (json.JSONDecodeError, KeyError, TypeError) as error:
+        raise PlanError(f"--quick: {rank_file} is not a ranking's plan ({error!r})") from error
     by_name = {c.name(s): (c, s) for s in toolchain.SIMULATORS for c in _cases_of(s, False)}
     plans: list[tuple[list[tuple[Case, str, int]], tuple[str, ...]]] = []
-    for entry in json.loads(rank_file.read_text())["runs"]:
+    for entry in entries:
         if entry["case"] not in by_name:
             raise PlanError(f"--quick: {rank_file} names {entry['case']!r}, not a case")
         if entry["rtl"] not in CONFIGS:

@@ -72,3 +72,11 @@ def test_a_quick_plan_naming_no_case_is_refused(tmp_path):
     path.write_text(json.dumps({"runs": [{"case": "NoSuchTest", "seed": 1, "rtl": "paper"}]}))
     with pytest.raises(regression.PlanError, match="NoSuchTest"):
         regression.quick_plan(path)
+
+
+@pytest.mark.parametrize("text", ["not json", '{"plan": []}', "[1, 2]"])
+def test_a_malformed_quick_plan_is_refused(tmp_path, text):
+    path = tmp_path / rank.RANK_FILE
+    path.write_text(text)
+    with pytest.raises(regression.PlanError, match="is not a ranking's plan"):
+        regression.quick_plan(path)
