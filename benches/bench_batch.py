@@ -20,9 +20,9 @@ TARGET_RATE = 2e6  # samples per second the batch runner must reach
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--count", type=int, default=10**6)
-    parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--repeats", type=int, default=timing.MIN_REPEATS)
+    parser.add_argument("--count", type=timing.positive, default=10**6)
+    parser.add_argument("--seed", type=timing.seed, default=1)
+    parser.add_argument("--repeats", type=timing.repeats, default=timing.MIN_REPEATS)
     args = parser.parse_args()
     timing.check_repeats(args.repeats)
     req = stimulus.sampler_requests(np.random.default_rng(args.seed), args.count)

@@ -24,10 +24,10 @@ GRID_LOG2N = 12  # star_grid holds (N + 1)^2 counts: 2^12 is 134 MB
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--log2n", type=int, default=14)
-    parser.add_argument("--star-log2n", type=int, default=16)
-    parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--repeats", type=int, default=timing.MIN_REPEATS)
+    parser.add_argument("--log2n", type=timing.positive, default=14)
+    parser.add_argument("--star-log2n", type=timing.positive, default=16)
+    parser.add_argument("--seed", type=timing.seed, default=1)
+    parser.add_argument("--repeats", type=timing.repeats, default=timing.MIN_REPEATS)
     args = parser.parse_args()
     print(f"seed {args.seed}, {args.repeats} interleaved repeats; reproduce: python -m "
           f"sampler_uvm.benches.bench_discrepancy --log2n {args.log2n} --star-log2n "

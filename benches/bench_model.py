@@ -1,11 +1,13 @@
-"""Throughput of the bit-exact model's sample() beside the float64 golden on the same requests.
+"""Throughput of the bit-exact model's sample(), numpy reference and compiled, beside the float64
+golden on the same requests.
 
     python -m sampler_uvm.benches.bench_model [--count N] [--repeats R] [--seed S]
 
 The golden side gets the same u (from the model's scrambled Sobol) as floats and runs the
-spherical-caps method in float64, so the two rates describe the same work. Single process;
-numpy's elementwise kernels use one core. Rates are medians over interleaved repeats, with
-their spread.
+spherical-caps method in float64, so the rates describe the same work. Single process, one
+core (numpy's elementwise kernels and the compiled kernel are single-threaded). Rates are
+medians over interleaved repeats, with their spread; the compiled model's results are checked
+equal to the numpy model's on the same requests.
 """
 
 from __future__ import annotations
@@ -17,17 +19,19 @@ import numpy as np
 
 from sampler_uvm.benches import timing
 from sampler_uvm.dut import fixed_point, model
+from sampler_uvm.flow import compiled_model
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.stats import golden
 
-TARGET_RATE = 5e6  # samples per second the model must reach (N = 10^6, one core)
+TARGET_RATE = 1e7  # samples per second the compiled model must reach (N = 10^6, one core)
+BASELINE = "numpy model paper"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--count", type=int, default=10**6)
-    parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--repeats", type=int, default=timing.MIN_REPEATS)
+    parser.add_argument("--count", type=timing.positive, default=10**6)
+    parser.add_argument("--seed", type=timing.seed, default=1)
+    parser.add_argument("--repeats", type=timing.repeats, default=timing.MIN_REPEATS)
     args = parser.parse_args()
     print(f"seed {args.seed}, {args.count} requests, {args.repeats} interleaved repeats; "
           f"reproduce: python -m sampler_uvm.benches.bench_model --count {args.count} "
@@ -37,19 +41,27 @@ def main() -> None:
     u0_f, u1_f = fixed_point.from_u32(u0), fixed_point.from_u32(u1)
     alpha_f, wi_f = fixed_point.from_q31(req["alpha"]), fixed_point.from_q31(req["wi"])
 
-    def sample_with(config: model.SamplerConfig) -> Callable[[], object]:
-        return lambda: model.sample(req["sample_index"], req["pixel_id"], req["alpha"],
-                                    req["wi"], config)
+    def sample_with(implementation, config: model.SamplerConfig) -> Callable[[], object]:
+        return lambda: implementation.sample(req["sample_index"], req["pixel_id"], req["alpha"],
+                                             req["wi"], config)
 
-    contenders: dict[str, tuple[Callable[[], object], int]] = {
-        f"model sample() {name}": (sample_with(config), args.count)
-        for name, config in model.CONFIGS.items()}
+    contenders: dict[str, tuple[Callable[[], object], int]] = {}
+    for name, config in model.CONFIGS.items():
+        contenders[f"numpy model {name}"] = (sample_with(model, config), args.count)
+        contenders[f"compiled model {name}"] = (sample_with(compiled_model, config), args.count)
     contenders["float64 golden vndf_caps"] = (
         lambda: golden.vndf_caps(u0_f, u1_f, alpha_f, wi_f), args.count)
     with np.errstate(all="ignore"):
-        timings, _ = timing.interleaved(contenders, args.repeats)
-    timing.print_rates(timings, "float64 golden vndf_caps", TARGET_RATE)
-    print(f"target: model >= {TARGET_RATE:.0e} samples/s")
+        timings, outputs = timing.interleaved(contenders, args.repeats)
+    for name in model.CONFIGS:
+        for expected, got in zip(outputs[f"numpy model {name}"],
+                                 outputs[f"compiled model {name}"], strict=True):
+            if not np.array_equal(expected, got):
+                raise SystemExit(f"the compiled model {name} differs from the numpy model on "
+                                 f"these requests; reproduce: python -m pytest "
+                                 f"tests/test_compiled_model.py --sampler-seed {args.seed}")
+    timing.print_rates(timings, BASELINE, TARGET_RATE)
+    print(f"target: compiled model >= {TARGET_RATE:.0e} samples/s on one core")
 
 
 if __name__ == "__main__":

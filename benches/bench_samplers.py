@@ -30,7 +30,7 @@ from scipy.stats import norm
 
 from sampler_uvm.benches import timing
 from sampler_uvm.dut import fixed_point, model
-from sampler_uvm.flow import batch, synth
+from sampler_uvm.flow import batch, compiled_model, synth
 from sampler_uvm.reports import results
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.stats import golden, methods, sweep
@@ -77,9 +77,9 @@ def accuracy(m: np.ndarray, reference: np.ndarray) -> dict[str, float]:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--count", type=int, default=1 << 18)
-    parser.add_argument("--repeats", type=int, default=timing.MIN_REPEATS)
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--count", type=timing.positive, default=1 << 18)
+    parser.add_argument("--repeats", type=timing.repeats, default=timing.MIN_REPEATS)
+    parser.add_argument("--seed", type=timing.seed, default=1)
     args = parser.parse_args()
     command = (f"python -m sampler_uvm.benches.bench_samplers --count {args.count} --repeats "
                f"{args.repeats} --seed {args.seed}")
@@ -117,6 +117,8 @@ def main() -> int:
     for config_name, config in model.CONFIGS.items():
         rows.append((f"bit-exact model {config_name}", "dupuy_benyoub2023",
                      hardware(model.sample, config), args.count))
+        rows.append((f"compiled model {config_name}", "dupuy_benyoub2023",
+                     hardware(compiled_model.sample, config), args.count))
         rows.append((f"Verilated batch runner {config_name}", "dupuy_benyoub2023",
                      hardware(batch.run_batch, config), args.count))
     mitsuba, variant = mitsuba_sampler()
@@ -161,8 +163,8 @@ def main() -> int:
     for swept in sweep.rows():
         if swept["fmax_mhz"] is None:
             continue
-        m = fixed_point.from_q31(model.ggx_vndf(u0_u32, u1_u32, requests["alpha"], requests["wi"],
-                                                configs[swept["config"]]))
+        m = fixed_point.from_q31(compiled_model.ggx_vndf(u0_u32, u1_u32, requests["alpha"],
+                                                         requests["wi"], configs[swept["config"]]))
         table.append({"method": f"FPGA {swept['config']} (ggx_vndf, ECP5 speed 6)",
                       "mapping": "dupuy_benyoub2023", "samples_per_s": swept["fmax_mhz"] * 1e6,
                       "rate_min": float("nan"), "rate_max": float("nan"), "requests": args.count,

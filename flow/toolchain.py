@@ -362,16 +362,16 @@ def build_lock(build_dir: Path) -> FileLock:
     return FileLock(build_dir.with_name(build_dir.name + ".lock"))
 
 
-def compiled_library(source: Path, build_root: Path) -> ctypes.CDLL:
+def compiled_library(source: Path, build_root: Path, flags: tuple[str, ...] = ()) -> ctypes.CDLL:
     """A C++ source file compiled once by g++ into a shared library under build_root (a folder
-    per source digest, so an edit rebuilds) and loaded with ctypes."""
-    digest = hashlib.sha1(source.read_bytes()).hexdigest()[:10]
+    per digest of the source and the extra flags, so an edit rebuilds) and loaded with ctypes."""
+    digest = hashlib.sha1(source.read_bytes() + "\0".join(flags).encode()).hexdigest()[:10]
     library = build_root / f"{source.stem}-{digest}" / f"lib{source.stem}.so"
     if not library.exists():
         library.parent.mkdir(parents=True, exist_ok=True)
         partial = library.with_suffix(f".{os.getpid()}.tmp")
         command = ["g++", "-O3", "-std=c++17", "-shared", "-fPIC", "-Wall", "-Wextra", "-Werror",
-                   str(source), "-o", str(partial)]
+                   *flags, str(source), "-o", str(partial)]
         result = subprocess.run(command, capture_output=True, text=True)
         if result.returncode:
             raise RuntimeError(f"building {source.name} failed:\n{result.stderr[-3000:]}\n"

@@ -30,7 +30,7 @@ import mpmath
 import numpy as np
 
 from sampler_uvm.dut import fixed_point, model
-from sampler_uvm.flow import toolchain
+from sampler_uvm.flow import compiled_model, toolchain
 from sampler_uvm.stats import golden
 
 KERNELS = Path(__file__).with_name("vndf_methods.cpp")
@@ -127,7 +127,7 @@ def rtl_inputs(u0, u1, alpha, wi) -> tuple[np.ndarray, ...]:
 def _rtl(config: model.SamplerConfig) -> Sampler:
     def sample(u0, u1, alpha, wi):
         u0, u1, alpha, wi = _inputs(u0, u1, alpha, wi)
-        m_q31 = model.ggx_vndf(*rtl_inputs(u0, u1, alpha, wi), config)
+        m_q31 = compiled_model.ggx_vndf(*rtl_inputs(u0, u1, alpha, wi), config)
         return fixed_point.from_q31(m_q31), np.full(len(u0), np.nan)
     return sample
 
