@@ -2,8 +2,8 @@
 
 l2_star: Warnock's closed form, T^2 = 3^-2 - (1 / 2N) sum_i (1 - x_i^2)(1 - y_i^2)
   + (1 / N^2) sum_i sum_j (1 - max(x_i, x_j))(1 - max(y_i, y_j)), returned as sqrt(T^2) like
-  scipy.stats.qmc.discrepancy(method='L2-star'). The double sum in O(N log N) by a merge sort,
-  in double-double arithmetic (discrepancy_kernels.cpp).
+  scipy.stats.qmc.discrepancy(method='L2-star'). The double sum in O(N log N) by a Fenwick
+  tree over the y ranks, in double-double arithmetic (discrepancy_kernels.cpp).
 star_exact: the L-infinity star discrepancy sup_b |#{p in [0, b)} / N - vol([0, b))|, exact, by
   a sweep over the open and closed boxes on the grid of point coordinates (plus 1) in
   O(N sqrt N) (discrepancy_kernels.cpp).

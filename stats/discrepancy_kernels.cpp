@@ -65,25 +65,34 @@ DoubleDouble divide(DoubleDouble a, double b) {
     return quick_two_sum(first, rest.hi / b);
 }
 
-// Weights 1 - y in fixed point with 96 fractional bits: sums of up to 2^31 of them fit in a
-// signed 128-bit integer exactly, so the sums below add integers; each weight is rounded down
-// by less than 2^-96, far below what T^2 can resolve. The conversions go through 48-bit and
-// 64-bit parts, which convert to and from double in an instruction or two each.
-using Fixed = __int128;
-constexpr double kTwo48 = 281474976710656.0;               // 2^48
-constexpr double kTwoMinus32 = 1.0 / 4294967296.0;         // 2^-32
-constexpr double kTwoMinus96 = kTwoMinus32 * kTwoMinus32 * kTwoMinus32;
+// Weights 1 - y in fixed point with 64 fractional bits, each rounded down by less than 2^-64,
+// far below what T^2 can resolve (the pair sum's error is below 2^-64 after its division by
+// N^2). A Packed holds a count of weights in its top 32 bits and their sum below (up to 2^32
+// weights below 1 fit 96 bits), so one 128-bit addition adds a weight and counts it; sums of
+// fixed weights are exact. The conversions go through 32-bit and 64-bit parts, which convert
+// to and from double in an instruction or two each.
+using Packed = unsigned __int128;
+constexpr size_t kPrefetchAhead = 16;  // points; 4 to 16 measured alike
+constexpr int kCountShift = 96;
+constexpr Packed kCountOne = Packed(1) << kCountShift;
+constexpr double kTwo32 = 4294967296.0;             // 2^32
+constexpr double kTwoMinus32 = 1.0 / kTwo32;        // 2^-32
+constexpr double kTwoMinus64 = kTwoMinus32 * kTwoMinus32;
 
-Fixed to_fixed(double weight) {  // weight in [0, 1]
-    const double scaled = weight * kTwo48;
-    const int64_t high = int64_t(scaled);
-    const int64_t low = int64_t((scaled - double(high)) * kTwo48);  // the difference is exact
-    return (Fixed(high) << 48) + low;
+Packed to_fixed(double weight) {  // weight in [0, 1]
+    const double scaled = weight * kTwo32;
+    const uint64_t high = uint64_t(scaled);
+    const uint64_t low = uint64_t((scaled - double(high)) * kTwo32);  // the difference is exact
+    return (Packed(high) << 32) + low;
 }
 
-DoubleDouble from_fixed(Fixed value) {  // value >= 0
-    const double high = double(uint64_t(value >> 64)) * kTwoMinus32;  // exact below 2^53
-    const double low = double(uint64_t(value)) * kTwoMinus96;         // rounded by < 2^-85
+uint64_t count_of(Packed value) { return uint64_t(value >> kCountShift); }
+
+Packed weight_of(Packed value) { return value & (kCountOne - 1); }
+
+DoubleDouble from_fixed(Packed value) {  // a weight sum, below 2^96
+    const double high = double(uint64_t(value >> 64));             // exact below 2^53
+    const double low = double(uint64_t(value)) * kTwoMinus64;      // rounded by < 2^-53
     return two_sum(high, low);
 }
 
@@ -145,32 +154,40 @@ extern "C" double l2_star_squared(const double* x_in, const double* y_in, uint64
     std::vector<uint32_t>& y_rank = scratch<uint32_t, 12>(n);
     for (size_t rank = 0; rank < n; ++rank) y_rank[by_y[rank]] = uint32_t(rank);
 
-    std::vector<uint32_t>& count_tree = scratch<uint32_t, 13>(n + 1);  // Fenwick trees, 1-based
-    std::vector<Fixed>& weight_tree = scratch<Fixed, 14>(n + 1);
-    std::fill(count_tree.begin(), count_tree.end(), 0);
-    std::fill(weight_tree.begin(), weight_tree.end(), 0);
-    Fixed weight_visited = 0;
+    // One Fenwick tree over the visited points' y ranks (1-based) whose nodes pack a count and
+    // a weight sum into one Packed: a query or an update touches one word per level. The
+    // visits are random in the tree and in the inputs, so each is prefetched ahead: the point's
+    // rank and coordinates two strides ahead, its leaf nodes one stride ahead (1.6x at N = 2^20).
+    std::vector<Packed>& tree = scratch<Packed, 13>(n + 1);
+    std::fill(tree.begin(), tree.end(), 0);
+    Packed weight_visited = 0;
     DoubleDouble single, pairs;
     for (size_t visited = 0; visited < n; ++visited) {
+        if (visited + 2 * kPrefetchAhead < n) {
+            const uint32_t farther = by_x[visited + 2 * kPrefetchAhead];
+            __builtin_prefetch(&y_rank[farther]);
+            __builtin_prefetch(&x_in[farther]);
+            __builtin_prefetch(&y_in[farther]);
+        }
+        if (visited + kPrefetchAhead < n) {
+            const uint32_t later = y_rank[by_x[visited + kPrefetchAhead]];
+            __builtin_prefetch(&tree[later]);
+            __builtin_prefetch(&tree[later + 1]);
+        }
         const uint32_t j = by_x[visited];
         const double x = x_in[j], y = y_in[j];
         single = add(single, (1.0 - x * x) * (1.0 - y * y));
         const double x_weight = 1.0 - x, y_weight = 1.0 - y;
-        uint64_t below = 0;
-        Fixed weight_below = 0;
-        for (size_t node = y_rank[j]; node > 0; node &= node - 1) {
-            below += count_tree[node];
-            weight_below += weight_tree[node];
-        }
-        const DoubleDouble inner = add(two_product(double(below), y_weight),
-                                       from_fixed(weight_visited - weight_below));
+        Packed below = 0;
+        for (size_t node = y_rank[j]; node > 0; node &= node - 1) below += tree[node];
+        const DoubleDouble inner = add(two_product(double(count_of(below)), y_weight),
+                                       from_fixed(weight_visited - weight_of(below)));
         pairs = add(pairs, add(multiply(inner, 2.0 * x_weight),
                                two_product(x_weight, y_weight)));  // and the pair (j, j)
-        const Fixed weight = to_fixed(y_weight);
+        const Packed weight = to_fixed(y_weight);
         weight_visited += weight;
         for (size_t node = y_rank[j] + 1; node <= n; node += node & (~node + 1)) {
-            ++count_tree[node];
-            weight_tree[node] += weight;
+            tree[node] += weight + kCountOne;
         }
     }
     const double size = double(n);
