@@ -89,14 +89,15 @@ class Port:
         harness."""
         columns = expanded(columns)
         n = len(next(iter(columns.values())))
-        blocks = []
+        words = np.zeros((n, sum(self.words(bus) for bus in buses)), dtype=np.uint32)
+        start = 0
         for bus in buses:
-            words = np.zeros((n, self.words(bus)), dtype=np.uint64)
+            block = words[:, start:start + self.words(bus)]
+            start += self.words(bus)
             for f in self.fields:
                 if f.bus == bus and f.name in columns:
-                    _insert(words, f, np.asarray(columns[f.name]))
-            blocks.append(words.astype(np.uint32))
-        return np.concatenate(blocks, axis=1)
+                    _insert(block, f, np.asarray(columns[f.name]))
+        return words
 
     def unpack(self, words: dict[str, list[int]]) -> dict[str, np.ndarray]:
         """int64 columns of every field from the bus words (Python ints) of each beat."""
@@ -104,16 +105,18 @@ class Port:
                                                  for bus in self.widths], axis=1),
                                  tuple(self.widths))
 
-    def unpack_words(self, words: np.ndarray, buses: tuple[str, ...]) -> dict[str, np.ndarray]:
-        """int64 columns of the fields on the given buses from (N, words) uint32 words laid out
-        as pack_words lays them; vector columns ("m") are added beside their components."""
-        words = np.asarray(words, dtype=np.uint64)
+    def unpack_words(self, words: np.ndarray, buses: tuple[str, ...],
+                     names: tuple[str, ...] | None = None) -> dict[str, np.ndarray]:
+        """int64 columns of the fields on the given buses (only those named, if names are
+        given) from (N, words) uint32 words laid out as pack_words lays them; vector columns
+        ("m") are added beside their components."""
+        words = np.asarray(words)
         start, columns = 0, {}
         for bus in buses:
             block = words[:, start:start + self.words(bus)]
             start += self.words(bus)
             for f in self.fields:
-                if f.bus == bus:
+                if f.bus == bus and (names is None or f.name in names):
                     columns[f.name] = _extract(block, f)
         for vector, parts in VECTORS.items():
             if all(p in columns for p in parts):
@@ -132,23 +135,31 @@ def expanded(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
 
 
 def _insert(words: np.ndarray, f: Field, values: np.ndarray) -> None:
-    """OR a field's values into (N, words) uint64 words holding 32 bits each."""
+    """OR a field's values into (N, words) uint32 words."""
+    if f.lsb % WORD_BITS == 0 and f.width == WORD_BITS:  # one whole word: the value mod 2^32
+        words[:, f.lsb // WORD_BITS] |= values.astype(np.int64).astype(np.uint32)
+        return
     v = values.astype(np.int64).astype(np.uint64) & np.uint64(f.mask)
     for k in range(f.lsb // WORD_BITS, (f.lsb + f.width - 1) // WORD_BITS + 1):
         offset = k * WORD_BITS - f.lsb
         part = v >> np.uint64(offset) if offset >= 0 else v << np.uint64(-offset)
-        words[:, k] |= part & _WORD_MASK
+        words[:, k] |= (part & _WORD_MASK).astype(np.uint32)
 
 
 def _extract(words: np.ndarray, f: Field) -> np.ndarray:
+    """A field's values from (N, words) words holding 32 bits each (uint32 or uint64): only
+    the field's own words are widened to 64 bits."""
     first = f.lsb // WORD_BITS
     shift = f.lsb - first * WORD_BITS
-    low = words[:, first].copy()
+    if shift == 0 and f.width == WORD_BITS:  # one whole word
+        word = words[:, first].astype(np.uint32)
+        return (word.view(np.int32) if f.signed else word).astype(np.int64)
+    low = words[:, first].astype(np.uint64)
     if first + 1 < words.shape[1]:
-        low |= words[:, first + 1] << np.uint64(WORD_BITS)
+        low |= words[:, first + 1].astype(np.uint64) << np.uint64(WORD_BITS)
     value = low >> np.uint64(shift)
     if shift + f.width > 2 * WORD_BITS:
-        value |= words[:, first + 2] << np.uint64(2 * WORD_BITS - shift)
+        value |= words[:, first + 2].astype(np.uint64) << np.uint64(2 * WORD_BITS - shift)
     value &= np.uint64(f.mask)
     if f.width == 64:
         if not f.signed and np.any(value >> np.uint64(63)):

@@ -84,6 +84,8 @@ def _library(config: SamplerConfig, build_root: Path) -> tuple[ctypes.CDLL, Path
     handle.run_batch.restype = ctypes.c_int64
     handle.run_batch.argtypes = [ctypes.c_char_p, ctypes.c_void_p, ctypes.c_uint64,
                                  ctypes.c_void_p, ctypes.c_double, ctypes.c_uint64]
+    handle.run_ceiling.restype = ctypes.c_int64
+    handle.run_ceiling.argtypes = [ctypes.c_char_p, ctypes.c_void_p, ctypes.c_uint64]
     handle.run_batch_u.restype = ctypes.c_int64
     handle.run_batch_u.argtypes = [ctypes.c_char_p, ctypes.c_void_p, ctypes.c_uint64,
                                    ctypes.c_void_p]
@@ -146,6 +148,26 @@ def run_sobol(start: int, count: int, build_root: Path | None = None) -> np.ndar
     return points
 
 
+def run_ceiling(cycles: int, config: SamplerConfig = PAPER_CONFIG, build_root: Path | None = None,
+                workers: int | None = None) -> int:
+    """The simulator's ceiling for stream_batch: each worker's model (one per core by default)
+    clocked `cycles` times in the harness's bare loop (one request offered on every cycle, the
+    sink always ready, nothing copied), on threads as stream_batch runs its shares. Returns the
+    total cycles run; a caller times the call."""
+    handle, build_dir = _library(config, (build_root or default_build_root()).resolve())
+    request = _pack_requests([0], [0], 1 << 30, [[0, 0, (1 << 31) - 1]])
+    count = max(1, workers or os.cpu_count() or 1)
+
+    def run_one(_: int) -> int:
+        return handle.run_ceiling(str(build_dir).encode(), request.ctypes.data, cycles)
+
+    with ThreadPoolExecutor(max_workers=count) as pool:
+        ran = list(pool.map(run_one, range(count)))
+    if min(ran) < 0:
+        raise RuntimeError(f"batch ceiling returned {min(ran)} (-2: cannot enter {build_dir})")
+    return sum(ran)
+
+
 def run_batch(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfig = PAPER_CONFIG,
               stall_probability: float = 0.0, seed: int = 0,
               build_root: Path | None = None, workers: int | None = None
@@ -188,8 +210,8 @@ def stream_batch(sample_index, pixel_id, alpha_q31, wi_q31, config: SamplerConfi
     if min(cycles) < 0:
         raise RuntimeError(f"batch runner: a share returned {min(cycles)} "
                            f"(-1: hang, -2: cannot enter {build_dir}); seed {seed}")
-    sent = TOP.request.unpack_words(requests, BUSES)
-    back = TOP.response.unpack_words(responses, BUSES)
+    sent = TOP.request.unpack_words(requests, BUSES, TOP.ids)
+    back = TOP.response.unpack_words(responses, BUSES, ("m_x", "m_y", "m_z", "error", *TOP.ids))
     ids_sent = np.stack([sent[k] for k in TOP.ids], -1)
     ids_back = np.stack([back[k] for k in TOP.ids], -1)
     if not np.array_equal(ids_sent, ids_back):

@@ -58,3 +58,9 @@ def test_sobol_batch_matches_model(start, count):
 def test_sobol_batch_rejects_empty_command():
     with pytest.raises(ValueError, match="1 to 2"):
         batch.run_sobol(0, 0)
+
+
+def test_the_ceiling_clocks_every_worker_model_the_cycles_asked():
+    """The bench's ceiling runs the batch library's bare loop once per worker, on the same
+    build as run_batch; what it returns is the cycles the bench divides by its time."""
+    assert batch.run_ceiling(1000, workers=2) == 2000

@@ -120,6 +120,25 @@ extern "C" int64_t run_batch(const char* rom_dir, const uint32_t* requests, uint
     return int64_t(cycles);
 }
 
+// The simulator's ceiling for this build: the same model clocked `cycles` times with a request
+// offered on every cycle and the sink always ready, and nothing else per cycle (no copy in or
+// out, no handshake bookkeeping): what run_batch would reach if its per-beat work were free.
+// Returns the cycles run, or -2 if the ROM folder cannot be entered.
+extern "C" int64_t run_ceiling(const char* rom_dir, const uint32_t* request, uint64_t cycles) {
+    auto context = std::make_unique<VerilatedContext>();
+    auto top = make_model(*context, rom_dir);
+    if (!top) return -2;
+    offer(*top, request);
+    top->s_axis_tvalid = 1;
+    top->m_axis_tready = 1;
+    for (uint64_t cycle = 0; cycle < cycles; ++cycle) {
+        falling_edge(*top, *context);
+        rising_edge(*top, *context);
+    }
+    top->final();
+    return int64_t(cycles);
+}
+
 // The u probe: the same stream without backpressure, recording the RTL's (u0, u1) as they leave
 // the per-dimension scramblers, on the cycles the point stage's valid bit is set (both signals
 // public in the RTL). u_out: n x 2 uint32.
