@@ -3,6 +3,8 @@ main job. Long and exhaustive runs have sessions of their own and stay out of th
 
 from __future__ import annotations
 
+import os
+import shutil
 import time
 from pathlib import Path
 
@@ -176,11 +178,30 @@ def bench(session: nox.Session) -> None:
     batch runner beside the model; discrepancy kernels; every sampler, software and hardware,
     side by side (samples/s against accuracy)."""
     _install(session, "software")
+    _provide_libllvm(session)
     session.run("python", "-m", "sampler_uvm.benches.bench_model")
     session.run("python", "-m", "sampler_uvm.benches.bench_env")
     session.run("python", "-m", "sampler_uvm.benches.bench_batch")
     session.run("python", "-m", "sampler_uvm.benches.bench_discrepancy")
     session.run("python", "-m", "sampler_uvm.benches.bench_samplers")
+
+
+def _provide_libllvm(session: nox.Session) -> None:
+    """Mitsuba's vectorised variant needs a libLLVM 19 (stats/mitsuba.py): where none is found
+    and Debian's apt can install it (as root), it is installed; else the bench says why its row
+    is missing."""
+    found = session.run("python", "-c", "from sampler_uvm.stats import mitsuba; "
+                        "print(mitsuba.libllvm() or '')", silent=True)
+    if found and found.strip():
+        return
+    if not (shutil.which("apt-get") and os.geteuid() == 0):
+        session.warn("no libLLVM 19 and no apt-get as root: Mitsuba 3 runs scalar in the bench "
+                     "(apt-get install libllvm19, or DRJIT_LIBLLVM_PATH)")
+        return
+    session.log("Mitsuba 3's vectorised variant needs libLLVM 19: apt-get install libllvm19")
+    session.run("apt-get", "update", "-qq", external=True)
+    session.run("apt-get", "install", "-y", "-qq", "--no-install-recommends", "libllvm19",
+                external=True)
 
 
 @nox.session(python=PYTHON)

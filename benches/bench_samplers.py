@@ -6,18 +6,20 @@ GGX visible normals, measured side by side on this machine in one run.
 The same requests for all (random pixels and sample indices, log-uniform alpha 0.01-1, views 0-89
 degrees): u0, u1 from the model's scrambled Sobol, given to the software samplers as floats and
 to the hardware as the requests themselves. Each row's accuracy is measured against the float64
-golden of its own mapping (caps or Heitz 2018; Mitsuba's, Heitz & d'Eon 2014, has none here, so
-its claimed pdf is checked against the VNDF instead): the angle error's median, 99.9th
-percentile and maximum, and the mean signed error of each component with its 99% interval
-(its bias). Rates are the median over interleaved repeats (every method once per round), with
+golden of its own mapping (caps, Heitz 2018, or Mitsuba 3's own, stats/mitsuba.py; Mitsuba's
+claimed pdf is checked against the VNDF too): the angle error's median, 99.9th percentile and
+maximum, and the mean signed error of each component with its 99% interval (its bias). Rates
+are the median over interleaved repeats (every method once per round), with
 their spread (min-max), and their ratio to the numpy float64 golden, the software a renderer
 author would write first. The FPGA rows are the committed synthesis figures (nox -s synth for the
 tops, nox -s sweep for every configuration's ggx_vndf): Fmax times one sample per clock, with the
 bit-exact model's accuracy (the RTL equals it bit for bit).
 
-Mitsuba 3 (the `mitsuba` wheel, extra "software"): its llvm variants stop in this machine's
-libLLVM 15 ("Cannot select fmaximum") and libLLVM 14 is too old for Dr.Jit, so the fastest
-variant that runs here is scalar_rgb, one Python call per sample.
+Mitsuba 3 (the `mitsuba` wheel, extra "software") runs as a renderer would use it: its vectorised
+llvm_ad_rgb variant where a libLLVM 19 is found (stats/mitsuba.py says how), on the requests
+held as its own float32 arrays and repeated MITSUBA_REPEAT times, so that one call is long
+enough to time (the numpy-to-Dr.Jit copies are not timed); else scalar_rgb, one Python call per
+sample, on 1/MITSUBA_SHARE of them.
 """
 
 from __future__ import annotations
@@ -33,33 +35,11 @@ from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.flow import batch, compiled_model, synth
 from sampler_uvm.reports import results
 from sampler_uvm.sequences import stimulus
-from sampler_uvm.stats import golden, methods, sweep
+from sampler_uvm.stats import golden, methods, mitsuba, sweep
 
 MITSUBA_SHARE = 16  # Mitsuba's scalar variant samples this share of the requests (one call each)
+MITSUBA_REPEAT = 16  # its vectorised variant samples the requests this many times per call
 Z99 = float(norm.ppf(0.995))
-
-
-def mitsuba_sampler() -> tuple[Callable | None, str]:
-    """(sample(u0, u1, alpha, wi) -> (m, pdf), mapping it matches) or (None, why not)."""
-    try:
-        import mitsuba as mi  # noqa: PLC0415  (optional: the "software" extra)
-    except ImportError:
-        return None, "not installed (pip install '.[software]')"
-    mi.set_variant("scalar_rgb")
-
-    def sample(u0, u1, alpha, wi):
-        m = np.empty((len(u0), 3))
-        pdf = np.empty(len(u0))
-        for i in range(len(u0)):  # scalar_rgb: one call per sample (see the module docstring)
-            distribution = mi.MicrofacetDistribution(mi.MicrofacetType.GGX, float(alpha[i]),
-                                                     True)
-            normal, density = distribution.sample(mi.Vector3f(*wi[i]),
-                                                  mi.Point2f(float(u0[i]), float(u1[i])))
-            m[i] = [normal[0], normal[1], normal[2]]
-            pdf[i] = density
-        return m, pdf
-
-    return sample, "scalar_rgb"
 
 
 def accuracy(m: np.ndarray, reference: np.ndarray) -> dict[str, float]:
@@ -96,6 +76,7 @@ def main() -> int:
     alpha, wi = fixed_point.from_q31(requests["alpha"]), fixed_point.from_q31(requests["wi"])
     references = {mapping: methods.GOLDEN_SAMPLERS[mapping](u0, u1, alpha, wi)
                   for mapping in ("dupuy_benyoub2023", "heitz2018")}
+    references["mitsuba3"] = mitsuba.vndf_mitsuba3(u0, u1, alpha, wi)
     every = methods.all_methods()
 
     def software(name: str) -> Callable[[], np.ndarray]:
@@ -106,8 +87,8 @@ def main() -> int:
                                                    requests["pixel_id"], requests["alpha"],
                                                    requests["wi"], config)[0])
 
-    # (name, mapping, run() -> m as float64, requests it takes)
-    rows: list[tuple[str, str, Callable[[], np.ndarray], int]] = [
+    # (name, mapping, run() -> m as float64 (or what convert turns into it), requests it takes)
+    rows: list[tuple[str, str, Callable[[], object], int]] = [
         (label, every[name].mapping, software(name), args.count) for label, name in (
             ("C++ float32 caps", "dupuy_benyoub2023_f32"),
             ("C++ float32 Heitz 2018", "heitz2018_f32"),
@@ -121,28 +102,36 @@ def main() -> int:
                      hardware(compiled_model.sample, config), args.count))
         rows.append((f"Verilated batch runner {config_name}", "dupuy_benyoub2023",
                      hardware(batch.run_batch, config), args.count))
-    mitsuba, variant = mitsuba_sampler()
-    share = args.count // MITSUBA_SHARE
-    if mitsuba is not None:
-        # Mitsuba warps u by Heitz & d'Eon's 2014 slope sampling, a mapping with no float64
-        # golden here: its accuracy is its claimed pdf against the VNDF at the m it returns
-        m_probe, pdf_probe = mitsuba(u0[:share], u1[:share], alpha[:share], wi[:share])
-        consistency = np.abs(pdf_probe / golden.vndf_pdf(m_probe, alpha[:share], wi[:share]) - 1)
-        print(f"Mitsuba 3 {variant}: claimed pdf against the VNDF at its own m, median relative "
-              f"error {np.median(consistency):.2e}, max {consistency.max():.2e}", flush=True)
-        rows.append((f"Mitsuba 3 {variant}", "heitz_deon2014",
-                     lambda: mitsuba(u0[:share], u1[:share], alpha[:share], wi[:share])[0],
-                     share))
-    else:
-        print(f"Mitsuba 3: {variant}; its row is missing", flush=True)
+    peer, variant = mitsuba.sampler()
+    convert: dict[str, Callable] = {}  # rows whose output needs a conversion to m after timing
+    if peer is not None:
+        label = f"Mitsuba 3 {peer.variant}"
+        if peer.variant == mitsuba.LLVM_VARIANT:
+            repeated = [np.tile(a, (MITSUBA_REPEAT,) + (1,) * (a.ndim - 1))
+                        for a in (u0, u1, alpha, wi)]
+            run, count = peer.prepare(*repeated), args.count * MITSUBA_REPEAT
+        else:
+            share = args.count // MITSUBA_SHARE
+            run, count = peer.prepare(u0[:share], u1[:share], alpha[:share], wi[:share]), share
+        m_probe, pdf_probe = peer.result(run())
+        checked = min(count, args.count)
+        consistency = np.abs(pdf_probe[:checked] / golden.vndf_pdf(
+            m_probe[:checked], alpha[:checked], wi[:checked]) - 1)
+        print(f"{label}: claimed pdf against the VNDF at its own m, median relative error "
+              f"{np.median(consistency):.2e}, max {consistency.max():.2e}", flush=True)
+        rows.append((label, "mitsuba3", run, count))
+        convert[label] = lambda sampled: peer.result(sampled)[0]
+    if peer is None or peer.variant != mitsuba.LLVM_VARIANT:
+        print(f"Mitsuba 3: {variant}; its vectorised row is missing", flush=True)
     # the first, untimed call of each builds and loads what it needs
     timings, outputs = timing.interleaved({label: (run, count) for label, _, run, count in rows},
                                           args.repeats)
+    for label, to_m in convert.items():
+        outputs[label] = to_m(outputs[label])
     table: list[dict] = []
     for label, mapping, _, count in rows:
-        measured = (accuracy(outputs[label], references[mapping][:count])
-                    if mapping in references else dict.fromkeys(
-                        ("angle_median", "angle_p999", "angle_max", "bias_reach"), float("nan")))
+        checked = min(count, args.count)  # a repeated row's first repeat
+        measured = accuracy(outputs[label][:checked], references[mapping][:checked])
         table.append({"method": label, "mapping": mapping,
                       "samples_per_s": timings[label].rate, "rate_min": timings[label].rate_min,
                       "rate_max": timings[label].rate_max, "requests": count, **measured})

@@ -6,8 +6,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from sampler_uvm.reports import results
 from sampler_uvm.reports.page import Report
 from sampler_uvm.stats import advise, scenes, sweep
+
+# the samplers bench's rows set beside the sweep: the software a renderer would use instead
+PEER_PREFIXES = ("Mitsuba 3", "C++ float32 caps", "compiled model", "FPGA paper",
+                 "FPGA high_precision")
 
 
 def _front_line(ax, front: pd.DataFrame, y: str) -> None:
@@ -105,10 +110,27 @@ def cost_accuracy_section(report: Report) -> None:
                     + "; ".join(sweep.budget_advice(rows))
                     + f". Pareto front: {', '.join(front_names)}.")
     report.table(table)
+    _software_peers(report)
     _advice_section(report)
     report.text("Cost is ggx_vndf's (every multiplier of the top; the rest of the top is the "
                 "same in every configuration), one nextpnr seed; accuracy from the bit-exact "
                 "model. Reproduce: nox -s sweep (resumable: it redoes only stale rows).")
+
+
+def _software_peers(report: Report) -> None:
+    """The samplers bench's figures for the software peers beside the tops (nox -s bench, where
+    it ran on this machine)."""
+    data = results.read("samplers_bench")
+    if data is None:
+        report.text("Software peers: no samplers bench on this machine (nox -s bench).")
+        return
+    peers = [row for row in data["rows"] if row["method"].startswith(PEER_PREFIXES)
+             and "ggx_vndf" not in row["method"]]
+    report.text("Beside the software a renderer would use instead (nox -s bench on this "
+                "machine, each against the float64 of its own mapping): "
+                + "; ".join(f"{row['method']} {row['samples_per_s']:.2e} samples/s, angle "
+                            f"p99.9 {row['angle_p999']:.1e} rad, bias {row['bias_reach']:.1e}"
+                            for row in peers) + ".")
 
 
 def _current_advice() -> dict[str, dict | None]:

@@ -30,7 +30,7 @@ def samplers_section(report: Report) -> None:
     ax.set_ylabel("samples/s (median of interleaved repeats)")
     report.figure("samplers", fig, table,
                   "every sampler on this machine (rows without a finite figure are in the table "
-                  "only: float64 against itself, Mitsuba's mapping without a golden, FPGA rows "
-                  "without a committed Fmax)")
+                  "only: float64 against itself, FPGA rows without a committed Fmax); Mitsuba "
+                  "3 against the float64 of its own mapping (stats/mitsuba.py)")
     report.table(table)
     report.provenance(data)
