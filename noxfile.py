@@ -184,6 +184,7 @@ def bench(session: nox.Session) -> None:
     session.run("python", "-m", "sampler_uvm.benches.bench_batch")
     session.run("python", "-m", "sampler_uvm.benches.bench_discrepancy")
     session.run("python", "-m", "sampler_uvm.benches.bench_samplers")
+    session.run("python", "-m", "sampler_uvm.benches.figures")  # all of them in one table
 
 
 def _provide_libllvm(session: nox.Session) -> None:

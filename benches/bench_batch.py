@@ -15,7 +15,7 @@ import os
 
 import numpy as np
 
-from sampler_uvm.benches import timing
+from sampler_uvm.benches import figures, timing
 from sampler_uvm.dut import model
 from sampler_uvm.flow import batch, compiled_model
 from sampler_uvm.sequences import stimulus
@@ -56,6 +56,18 @@ def main() -> None:
     if not same:
         raise SystemExit("the batch runner's responses differ from the model's on the same "
                          "requests: a throughput without bit-exactness means nothing")
+    ceiling = timings[CEILING].rate
+    figures.record("bench_batch", [
+        figures.rate_figure(BATCH, timings[BATCH], CEILING, timings[CEILING], TARGET_RATE,
+                            reason=f"the simulator's own ceiling for this top is {ceiling:.2e} "
+                                   f"samples/s on {workers} cores; a datapath-only batch build "
+                                   f"would raise it (not built yet)"
+                            if ceiling < TARGET_RATE else None),
+        figures.Figure("batch runner / simulator ceiling", share, "ratio",
+                       target=TARGET_OF_CEILING),
+        figures.rate_figure(CEILING, timings[CEILING])],
+        f"python -m sampler_uvm.benches.bench_batch --count {args.count} --repeats "
+        f"{args.repeats} --seed {args.seed}")
 
 
 if __name__ == "__main__":

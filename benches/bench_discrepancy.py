@@ -15,7 +15,7 @@ import argparse
 import numpy as np
 from scipy.stats import qmc
 
-from sampler_uvm.benches import timing
+from sampler_uvm.benches import figures, timing
 from sampler_uvm.stats import discrepancy
 
 TARGET_SPEEDUP = 100.0
@@ -51,6 +51,12 @@ def main() -> None:
           f"(target >= {TARGET_SPEEDUP:.0f}x); relative difference "
           f"{values[ours] / values[theirs] - 1:+.1e}")
     _print_budget(times[budget], L2_BUDGET_SECONDS, args.l2_budget_log2n)
+    measured = [
+        figures.Figure(f"L2-star, N = 2^{args.log2n}, speedup", times[theirs].median_seconds
+                       / times[ours].median_seconds, "x", baseline=theirs,
+                       target=TARGET_SPEEDUP),
+        _seconds_figure(f"L2-star, N = 2^{args.l2_budget_log2n}", times[budget],
+                        L2_BUDGET_SECONDS)]
 
     grid_points = rng.random((1 << GRID_LOG2N, 2))
     star_points = rng.random((1 << args.star_log2n, 2))
@@ -67,6 +73,21 @@ def main() -> None:
     print(f"speedup {times[grid].median_seconds / times[sweep].median_seconds:.1f}x, values "
           f"{'equal' if values[sweep] == values[grid] else 'DIFFER'}")
     _print_budget(times[large], STAR_BUDGET_SECONDS, args.star_log2n)
+    measured += [
+        figures.Figure(f"exact star, N = 2^{GRID_LOG2N}, speedup", times[grid].median_seconds
+                       / times[sweep].median_seconds, "x", baseline=grid),
+        _seconds_figure(f"exact star, N = 2^{args.star_log2n}", times[large],
+                        STAR_BUDGET_SECONDS)]
+    figures.record("bench_discrepancy", measured,
+                   f"python -m sampler_uvm.benches.bench_discrepancy --log2n {args.log2n} "
+                   f"--l2-budget-log2n {args.l2_budget_log2n} --star-log2n {args.star_log2n} "
+                   f"--repeats {args.repeats} --seed {args.seed}")
+
+
+def _seconds_figure(name: str, measured: timing.Timing, budget: float) -> figures.Figure:
+    return figures.Figure(name, measured.median_seconds, "s",
+                          (min(measured.seconds), max(measured.seconds)), target=budget,
+                          at_most=True)
 
 
 def _print_budget(measured: timing.Timing, budget_seconds: float, log2n: int) -> None:

@@ -16,12 +16,14 @@ import statistics
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
-from sampler_uvm.benches import timing
+from sampler_uvm.benches import figures, timing
 from sampler_uvm.env.runner import default_build_root, run_env_test
 from sampler_uvm.flow import toolchain
 from sampler_uvm.vocabulary.run_config import EnvConfig
 
-TARGET_RATIO = 0.5
+TARGET_RATIO = 0.8
+# rounds whose ratios spread by more than this share of their median give no figure yet
+STABLE_SPREAD = 0.2
 
 
 def _test_seconds(run_dir: Path) -> float:
@@ -61,8 +63,23 @@ def main() -> None:
     for name, values in rates.items():
         print(f"{name:28s} {statistics.median(values):13.0f} {min(values):9.0f} "
               f"{max(values):9.0f}")
-    print(f"environment / bare loop: median {statistics.median(ratios):.2f} (min "
-          f"{min(ratios):.2f}, max {max(ratios):.2f}; target >= {TARGET_RATIO})")
+    median = statistics.median(ratios)
+    spread = (max(ratios) - min(ratios)) / median
+    print(f"environment / bare loop: median {median:.2f} (min {min(ratios):.2f}, max "
+          f"{max(ratios):.2f}; target >= {TARGET_RATIO})")
+    if spread > STABLE_SPREAD:
+        print(f"the rounds' ratios spread by {spread:.0%} of their median (more than "
+              f"{STABLE_SPREAD:.0%}): not a figure yet; run longer (--count) or on a quieter "
+              f"machine")
+    figures.record("bench_env", [figures.Figure(
+        "environment (SoakTest) / bare cocotb loop", median, "ratio",
+        (min(ratios), max(ratios)), "bare cocotb loop",
+        None, TARGET_RATIO,
+        reason=f"rounds spread {spread:.0%}, not a figure yet" if spread > STABLE_SPREAD else
+        "the environment's per-cycle Python work (observers on every HandshakeSample) "
+        "against the bare loop's")],
+        f"python -m sampler_uvm.benches.bench_env --count {args.count} --repeats "
+        f"{args.repeats} --seed {args.seed} --simulator {args.simulator}")
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from sampler_uvm.benches import timing
+from sampler_uvm.benches import figures, timing
 from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.flow import compiled_model
 from sampler_uvm.sequences import stimulus
@@ -62,6 +62,16 @@ def main() -> None:
                                  f"tests/test_compiled_model.py --sampler-seed {args.seed}")
     timing.print_rates(timings, BASELINE, TARGET_RATE)
     print(f"target: compiled model >= {TARGET_RATE:.0e} samples/s on one core")
+    golden_name = "float64 golden vndf_caps"
+    measured = [figures.rate_figure(f"compiled model {name}", timings[f"compiled model {name}"],
+                                    f"numpy model {name}", timings[f"numpy model {name}"],
+                                    TARGET_RATE) for name in model.CONFIGS]
+    measured += [figures.rate_figure(f"numpy model {name}", timings[f"numpy model {name}"],
+                                     golden_name, timings[golden_name])
+                 for name in model.CONFIGS]
+    figures.record("bench_model", measured, f"python -m sampler_uvm.benches.bench_model --count "
+                                            f"{args.count} --repeats {args.repeats} --seed "
+                                            f"{args.seed}")
 
 
 if __name__ == "__main__":

@@ -30,7 +30,7 @@ from collections.abc import Callable
 import numpy as np
 from scipy.stats import norm
 
-from sampler_uvm.benches import timing
+from sampler_uvm.benches import figures, timing
 from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.flow import batch, compiled_model, synth
 from sampler_uvm.reports import results
@@ -167,6 +167,14 @@ def main() -> int:
               f"{r['rate_max']:9.3e}] {r['samples_per_s'] / baseline:9.3f} "
               f"{r['angle_median']:9.2e} {r['angle_p999']:9.2e} {r['angle_max']:9.2e} "
               f"{r['bias_reach']:9.2e}")
+    golden_row = "numpy float64 caps (golden)"
+    figures.record("bench_samplers", [
+        figures.Figure(row["method"], row["samples_per_s"], "samples/s",
+                       (row["rate_min"], row["rate_max"]) if np.isfinite(row["rate_min"])
+                       else None, golden_row, baseline)
+        for row in table if row["method"].startswith(("Mitsuba 3", "compiled model",
+                                                      "C++ float32 caps", "FPGA paper",
+                                                      "FPGA high_precision"))], command)
     path = results.write("samplers_bench", {"test": "nox -s bench", "seed": args.seed,
                                             "reproduce": command, "rows": table,
                                             "repeats": args.repeats})

@@ -42,6 +42,7 @@ class ProfileBus:
         self.clocks = [handle(dut, pin) for pin in profile.clock.pins]
         self.resets = [handle(dut, pin) for pin in profile.reset.pins]
         self.reset_active = 0 if profile.reset.active_low else 1
+        self._reset_driven: bool | None = None  # nothing driven yet
         self.input = StreamBus(dut, profile.input)
         self.output = StreamBus(dut, profile.output)
         self.side = {side.name: [handle(dut, pin) for pin in side.pins]
@@ -56,5 +57,10 @@ class ProfileBus:
         return self.clocks[0]
 
     def drive_reset(self, active: bool) -> None:
+        """Assert or release every reset pin; written only when the state changes, since a
+        write costs as much as a read and the scheduler calls this every cycle."""
+        if active == self._reset_driven:
+            return
         for reset in self.resets:
             reset.value = self.reset_active if active else 1 - self.reset_active
+        self._reset_driven = active
