@@ -78,6 +78,10 @@ class Proof:
     depth: int = 20
     cover_depth: int = 24
     stubs: bool = False  # the datapath modules abstracted (flow/proofs/datapath_stubs.sv)
+    # memories (names after flattening) whose read data the job makes free (Yosys cutpoint): a
+    # sound abstraction for properties that hold whatever the memory holds
+    cut: tuple[str, ...] = ()
+    in_gate: bool = True  # False: nox -s formal only (the gate's tests mark it slow)
 
 
 PROOFS = {p.name: p for p in (
@@ -100,6 +104,16 @@ PROOFS = {p.name: p for p in (
           probes={f"probe_{name}": f"dut.shell.{name}" for name in
                   ("stage_valid", "outstanding", "stored", "write_address", "read_address")},
           stubs=True, depth=18, cover_depth=40),
+    *(Proof(name, "ggx_tops_formal", block, ("axis_ggx_vndf.v", "axis_vndf_sampler.v",
+                                              "axis_pipeline_shell.v"),
+            "source rules; credits; FIFO bounds (datapath and FIFO storage abstracted)",
+            {"SAMPLER": sampler},
+            probes={f"probe_{signal}": f"top.dut.shell.{signal}" for signal in
+                    ("stage_valid", "outstanding", "stored", "write_address", "read_address")},
+            stubs=True, cut=("top.dut.shell.entries",), depth=12, cover_depth=12,
+            in_gate=False)  # 50 and 95 s of induction: more than the gate's formal share
+      for name, block, sampler in (("ggx_block_handshake", "axis_ggx_vndf", 0),
+                                   ("sampler_top_handshake", "axis_vndf_sampler", 1))),
     Proof("delay_line_shift", "delay_line_formal", "delay_line", ("delay_line.v",),
           "DEPTH cycles of ce exactly, shift-register form", {"DEPTH": 5, "RAM_MIN_DEPTH": 8},
           memory_probes={"probe_stages": ("dut.genblk1.shift.stage", 5, 5)},
@@ -177,7 +191,8 @@ def sby_text(proof: Proof, mode: Mode, rtl_dir: Path, defines: tuple[str, ...] =
         # the design's registers are kept until the probes are connected: a mutant that
         # leaves a probed register unread must not lose it
         "[script]", *reads, *parameters, f"hierarchy -check -top {proof.top}", "proc",
-        "flatten", "setattr -set keep 1 w:dut.*", "memory -nomap", "memory_map",
+        "flatten", "setattr -set keep 1 w:dut.*", "memory -nomap",
+        *(f"cutpoint {proof.top}/{memory}" for memory in proof.cut), "memory_map",
         f"cd {proof.top}", *probes, "cd ..", f"prep -top {proof.top}", "", "[files]",
         *(str(path) for path in (*sources, *headers, *formal)), ""])
 

@@ -47,6 +47,26 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     items[:] = keep
 
 
+# where each test file's slow tests run when the gate (-m "not slow") leaves them out
+SLOW_SESSIONS = {"test_accuracy.py": "exhaustive", "test_distributed.py": "distributed",
+                 "test_formal.py": "formal", "test_rtl.py": "rtl",
+                 "test_stability.py": "stability", "test_scrambles.py": "stability"}
+_LEFT_OUT: list[str] = []
+
+
+def pytest_deselected(items: list[pytest.Item]) -> None:
+    """Remember the slow tests a marker expression left out, for the summary."""
+    _LEFT_OUT.extend(item.nodeid for item in items if item.get_closest_marker("slow"))
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node, error) -> None:
+    """The slow tests a pytest-xdist worker left out (each worker collects for itself)."""
+    known = set(_LEFT_OUT)
+    _LEFT_OUT.extend(nodeid for nodeid in getattr(node, "workeroutput", {}).get("left_out", [])
+                     if nodeid not in known)
+
+
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
     """Every test's report carries the command that reproduces it, as captured output: pytest
@@ -103,6 +123,16 @@ def figures(request: pytest.FixtureRequest) -> Figures:
 
 
 def pytest_terminal_summary(terminalreporter) -> None:
+    if _LEFT_OUT:
+        by_file: dict[str, int] = {}
+        for nodeid in _LEFT_OUT:
+            by_file[nodeid.split("::")[0]] = by_file.get(nodeid.split("::")[0], 0) + 1
+        terminalreporter.section("left out of this run (slow), and where they run")
+        for file, count in sorted(by_file.items()):
+            session = SLOW_SESSIONS.get(file.rsplit("/", 1)[-1])
+            terminalreporter.write_line(
+                f"{file}: {count} slow tests, run by "
+                + (f"nox -s {session}" if session else "no session: add one to SLOW_SESSIONS"))
     if _FIGURES:
         terminalreporter.section("measured figures (bound beside measurement)")
         for line in _FIGURES:
@@ -143,6 +173,8 @@ def pytest_runtest_logreport(report: pytest.TestReport) -> None:
 
 
 def pytest_sessionfinish(session: pytest.Session) -> None:
+    if hasattr(session.config, "workeroutput"):  # a worker: its deselected slow tests
+        session.config.workeroutput["left_out"] = _LEFT_OUT
     if _OUTCOMES:
         seed = session.config.getoption("--sampler-seed")
         results.write(results.OUTCOMES, {"seed": seed, "finished": time.strftime(

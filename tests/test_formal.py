@@ -21,7 +21,13 @@ pytestmark = [
 OUT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "formal-tests"
 
 
-@pytest.mark.parametrize("name", list(formal.PROOFS))
+def _in_gate(proof: str) -> tuple:
+    """The marks of a test of this proof: slow (nox -s formal only) where the proof says so."""
+    return () if formal.PROOFS[proof].in_gate else (pytest.mark.slow,)
+
+
+@pytest.mark.parametrize("name", [pytest.param(name, marks=_in_gate(name))
+                                  for name in formal.PROOFS])
 @pytest.mark.parametrize("mode", list(formal.PROOF_MODES))
 def test_the_proof_passes(name: str, mode: formal.Mode, record):
     result = formal.run(formal.PROOFS[name], mode, OUT)

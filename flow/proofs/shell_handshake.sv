@@ -55,12 +55,32 @@ always @(posedge clk)
 // the read address plus the count, modulo DEPTH
 wire [ADDRESS_BITS-1:0] write_address_expected = read_address + stored[ADDRESS_BITS-1:0];
 
-integer k;
-reg [ADDRESS_BITS:0] in_datapath;
+// The beats inside the datapath, counted by one register per stage: prefix k holds how many of
+// stage_valid[k-1:0] are set, the count one stage back a cycle ago plus what entered. Each is
+// asserted to be the one before it plus its own stage's bit, a fact every step keeps locally;
+// the sum of all LATENCY bits at once is a counting argument SAT solvers cannot make at the
+// hundreds of stages of the GGX tops (the induction step did not finish in 10 minutes).
+wire entering = s_tvalid && s_tready && !rst;
+wire [ADDRESS_BITS:0] prefix [0:LATENCY];
+assign prefix[0] = {(ADDRESS_BITS + 1){1'b0}};
+genvar stage;
+generate
+    for (stage = 1; stage <= LATENCY; stage = stage + 1) begin : counted
+        reg [ADDRESS_BITS:0] count = {(ADDRESS_BITS + 1){1'b0}};
+        always @(posedge clk)
+            count <= rst ? {(ADDRESS_BITS + 1){1'b0}}
+                         : prefix[stage - 1] + (ADDRESS_BITS + 1)'(entering);
+        assign prefix[stage] = count;
+`ifndef OBSERVABLE_ONLY
+        always @(*)
+            if (past_valid && !rst)
+                assert(prefix[stage] == prefix[stage - 1]
+                                        + (ADDRESS_BITS + 1)'(stage_valid[stage - 1]));
+`endif
+    end
+endgenerate
+wire [ADDRESS_BITS:0] in_datapath = prefix[LATENCY];
 always @(*) begin
-    in_datapath = {(ADDRESS_BITS + 1){1'b0}};
-    for (k = 0; k < LATENCY; k = k + 1)
-        in_datapath = in_datapath + (ADDRESS_BITS + 1)'(stage_valid[k]);
     if (past_valid && !rst) begin
         // what the ports show: never more than DEPTH beats inside, and s_tready exactly when
         // fewer are
