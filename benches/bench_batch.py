@@ -60,8 +60,8 @@ def main() -> None:
     figures.record("bench_batch", [
         figures.rate_figure(BATCH, timings[BATCH], CEILING, timings[CEILING], TARGET_RATE,
                             reason=f"the simulator's own ceiling for this top is {ceiling:.2e} "
-                                   f"samples/s on {workers} cores; a datapath-only batch build "
-                                   f"would raise it (not built yet)"
+                                   f"samples/s on {workers} cores (the bare C++ loop around "
+                                   f"the same build)"
                             if ceiling < TARGET_RATE else None),
         figures.Figure("batch runner / simulator ceiling", share, "ratio",
                        target=TARGET_OF_CEILING),
