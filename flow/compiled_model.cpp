@@ -3,8 +3,9 @@
 // file follows it function for function (the same names, the same operations in the same order,
 // its comments give the formats and bounds), and tests/test_compiled_model.py holds the two equal
 // bit for bit. Where numpy wraps (uint32 hashes, uint64 products) this uses the same unsigned
-// types; every signed intermediate fits int64 by the bounds stated in dut/model.py, and left
-// shifts of signed values go through uint64 so that they are defined for negative operands.
+// types; every signed intermediate fits int64 by the bounds stated in dut/model.py, left shifts
+// of signed values go through uint64 so that they are defined for negative operands, and right
+// shifts of negative values are arithmetic (g++ defines them so, as numpy's are).
 #include <algorithm>
 #include <cstdlib>
 #include <cstdint>
