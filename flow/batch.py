@@ -34,6 +34,10 @@ HARNESSES = {"axis_vndf_sampler": HARNESS_DIR / "batch_harness.cpp",
 LIBRARY = "libsampler_batch.so"
 BUSES = ("tdata", "tuser")  # the harness's word order, requests and responses alike
 REQUEST_WORDS = sum(TOP.request.words(bus) for bus in BUSES)
+# the request of the probes that need one and read no half-vector (the u probe, the ceiling):
+# alpha 1/2 at normal view, a valid request
+PROBE_ALPHA_Q31 = 1 << 30
+PROBE_WI_Q31 = [0, 0, (1 << 31) - 1]
 RESPONSE_WORDS = sum(TOP.response.words(bus) for bus in BUSES)
 
 
@@ -117,7 +121,7 @@ def run_batch_u(sample_index, pixel_id, config: SamplerConfig = PAPER_CONFIG,
     the GGX core is given, for the statistics of the Sobol stage (nets, discrepancy)."""
     handle, build_dir = _library(config, (build_root or default_build_root()).resolve())
     n = len(sample_index)
-    requests = _pack_requests(sample_index, pixel_id, 1 << 30, [0, 0, (1 << 31) - 1])
+    requests = _pack_requests(sample_index, pixel_id, PROBE_ALPHA_Q31, PROBE_WI_Q31)
     u = np.zeros((n, 2), dtype=np.uint32)
     cycles = handle.run_batch_u(str(build_dir).encode(), requests.ctypes.data, n, u.ctypes.data)
     if cycles < 0:
@@ -155,7 +159,7 @@ def run_ceiling(cycles: int, config: SamplerConfig = PAPER_CONFIG, build_root: P
     sink always ready, nothing copied), on threads as stream_batch runs its shares. Returns the
     total cycles run; a caller times the call."""
     handle, build_dir = _library(config, (build_root or default_build_root()).resolve())
-    request = _pack_requests([0], [0], 1 << 30, [[0, 0, (1 << 31) - 1]])
+    request = _pack_requests([0], [0], PROBE_ALPHA_Q31, [PROBE_WI_Q31])
     count = max(1, workers or os.cpu_count() or 1)
 
     def run_one(_: int) -> int:
