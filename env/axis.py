@@ -4,7 +4,7 @@ All per-cycle work runs in one loop, CycleScheduler, which awaits two triggers a
 falling edge it publishes the cycle on drive_ap and every driver writes its signals for the next
 rising edge; then in the ReadOnly phase of the same time step it publishes the cycle on
 sample_ap, where HandshakeMonitor reads both ports' tvalid and tready once (reading a signal
-builds a value object, the environment's largest cost) and publishes a HandshakeSample to every
+is the environment's largest cost) and publishes a HandshakeSample to every
 observer: the beat monitors, the protocol checker, coverage, the latency checker and the sink's
 occupancy. Components are connected only through these analysis ports, in connect_phase.
 """
@@ -12,7 +12,7 @@ occupancy. Components are connected only through these analysis ports, in connec
 from __future__ import annotations
 
 from collections import deque
-from typing import NamedTuple
+from typing import NamedTuple, cast
 
 import cocotb
 from cocotb.clock import Clock
@@ -27,7 +27,7 @@ from pyuvm import (
 )
 
 from sampler_uvm.dut.layout import Port
-from sampler_uvm.env.bus import ProfileBus, StreamBus
+from sampler_uvm.env.bus import ProfileBus, StreamBus, read
 from sampler_uvm.vocabulary.messages import Beat, HandshakeSample, ResetEvent
 from sampler_uvm.vocabulary.run_config import EnvConfig
 from sampler_uvm.vocabulary.traffic import Traffic
@@ -42,11 +42,6 @@ class Tick(NamedTuple):
 
     cycle: int
     in_reset: bool
-
-
-def _value(handle) -> int | None:
-    value = handle.value
-    return int(value) if value.is_resolvable else None
 
 
 def dut_bus(component) -> ProfileBus:
@@ -105,7 +100,7 @@ class HandshakeMonitor(uvm_monitor):
 
     def write_tick(self, tick: Tick) -> None:
         in_reset = tick.in_reset
-        s_valid, s_ready, m_valid, m_ready = map(_value, self.handles)
+        s_valid, s_ready, m_valid, m_ready = map(read, self.handles)
         if in_reset and not self.was_in_reset:
             self.reset = (tick.cycle, self.in_flight, True)
         if in_reset:
@@ -129,12 +124,13 @@ class HandshakeMonitor(uvm_monitor):
 
 
 class AxisSourceDriver(uvm_driver):
-    """Drives the DUT's input with the sequencer's items one at a time, pausing as the source
-    profile says; holds each beat (tvalid high, payload still) until its handshake and only then
-    calls item_done. It pulls items with try_next_item at the falling edge (no coroutine of its own:
-    the sequence's next item is queued in the same time step as the handshake that finished the
-    last one). tvalid stays low while rst is high (AXI4-Stream); a beat offered when a reset
-    rises is dropped with the requests in flight (item_done all the same). A run with
+    """Drives the DUT's input with the sequencer's request bursts, one beat at a time, pausing
+    as the source profile says; holds each beat (tvalid high, payload still) until its
+    handshake, and calls item_done at the handshake of a burst's last beat. It pulls bursts with
+    try_next_item at the falling edge (no coroutine of its own: the sequence's next burst is
+    queued in the same time step as the handshake that finished the last one). tvalid stays
+    low while rst is high (AXI4-Stream); a beat offered when a reset rises is dropped with the
+    requests in flight, and the burst goes on with its next beat after the reset. A run with
     source_valid_in_reset breaks that rule on purpose: the beat stays offered through the reset
     and is sent after it."""
 
@@ -147,39 +143,48 @@ class AxisSourceDriver(uvm_driver):
         self.gaps = self.config.source.pauses(self.config.rng("source gaps"), lambda: self.cycle)
         self.drive_export = AnalysisImp("drive_export", self, self.drive)
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
-        self.item = None  # the item being driven, from try_next_item until item_done
+        self.burst = None  # the burst being driven, from try_next_item until item_done
+        self.beat = 0  # the beat of the burst offered, or offered next
         self.offering = False
+        # writes cost as much as reads: a pin is written only when its value changes
         self.valid_written: int | None = None
+        self.payload_written: list[int | None] = [None] * len(self.payload)
 
     @property
     def idle(self) -> bool:
-        return self.item is None
+        return self.burst is None
 
-    def _finish_item(self) -> None:
+    def _finish_beat(self) -> None:
         self.offering = False
-        self.item = None
-        self.seq_item_port.item_done()
+        self.beat += 1
+        if self.beat == len(self.burst.beats):
+            self.burst = None
+            self.seq_item_port.item_done()
 
     def drive(self, tick: Tick) -> None:
         self.cycle = tick.cycle
         if tick.in_reset and not self.config.source_valid_in_reset:
             if self.offering:
-                self._finish_item()
+                self._finish_beat()
         elif not self.offering:
-            if self.item is None:
-                self.item = self.seq_item_port.try_next_item()[1]
-            if self.item is not None and not next(self.gaps):
-                for handle, word in zip(self.payload, self.item.words, strict=True):
-                    handle.value = word
+            if self.burst is None:
+                self.burst = self.seq_item_port.try_next_item()[1]
+                self.beat = 0
+            if self.burst is not None and not next(self.gaps):
+                written = self.payload_written
+                for index, word in enumerate(self.burst.beats[self.beat]):
+                    if word != written[index]:
+                        self.payload[index].value = word
+                        written[index] = word
                 self.offering = True
         valid = int(self.offering)
-        if valid != self.valid_written:  # writes cost as much as reads: only changes
+        if valid != self.valid_written:
             self.valid.value = valid
             self.valid_written = valid
 
     def write_handshake(self, sample: HandshakeSample) -> None:
         if self.offering and sample.request_taken:
-            self._finish_item()
+            self._finish_beat()
 
 
 class AxisSinkDriver(uvm_driver):
@@ -245,6 +250,7 @@ class AxisMonitor(uvm_monitor):
         self.port = port
 
     def build_phase(self):
+        self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
         self.ap = uvm_analysis_port("ap", self)
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
         stream: StreamBus = getattr(dut_bus(self), self.side)
@@ -255,8 +261,18 @@ class AxisMonitor(uvm_monitor):
     def write_handshake(self, sample: HandshakeSample) -> None:
         if getattr(sample, self.taken):
             self.count += 1
-            words = {bus: int(handle.value) for bus, handle in self.handles.items()}
-            self.ap.write(Beat(self.port.unpack_beat(words), sample.cycle))
+            words = {bus: read(handle) for bus, handle in self.handles.items()}
+            unknown = [bus for bus, word in words.items() if word is None]
+            if unknown:
+                raise AssertionError(f"X or Z on the {self.side}'s {', '.join(unknown)} in the "
+                                     f"beat taken at cycle {sample.cycle} (expected 0s and 1s); "
+                                     f"reproduce: {self.config.repro}")
+            self.ap.write(Beat(self.port.unpack_beat(cast(dict[str, int], words)), sample.cycle))
+
+
+def _payload_text(payload: tuple) -> str:
+    return " ".join(f"{name}={'X' if word is None else hex(word)}"
+                    for name, word in zip(("tdata", "tuser", "tlast"), payload, strict=True))
 
 
 class AxisProtocolChecker(uvm_component):
@@ -300,15 +316,13 @@ class AxisProtocolChecker(uvm_component):
             if not valid:
                 self.fail(cycle, f"tvalid dropped before its handshake (beat offered at cycle "
                                  f"{self.held[3]} was never accepted)")
-            payload = tuple(int(h.value) for h in self.payload)
+            payload = tuple(map(read, self.payload))
             if payload != self.held[:3]:
                 self.fail(cycle, "payload changed while waiting for tready: expected "
-                                 f"tdata={self.held[0]:#x} tuser={self.held[1]:#x} "
-                                 f"tlast={self.held[2]}, got tdata={payload[0]:#x} "
-                                 f"tuser={payload[1]:#x} tlast={payload[2]}")
+                                 f"{_payload_text(self.held[:3])}, got {_payload_text(payload)}")
         if valid and not ready:
             if self.held is None:
-                self.held = (*(int(h.value) for h in self.payload), cycle)
+                self.held = (*map(read, self.payload), cycle)
         else:
             self.held = None
         if sample.response_taken and sample.in_flight <= 0:

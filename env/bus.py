@@ -7,6 +7,21 @@ from __future__ import annotations
 from sampler_uvm.dut.profile import DutProfile, StreamPort
 
 
+def read(pin) -> int | None:
+    """A pin's value as an unsigned integer, None when a bit is X or Z. cocotb's `pin.value`
+    builds a LogicArray (with its Range) on every read, three quarters of a read's cost and
+    the environment's largest one; the simulator's binary string, parsed as it arrives, gives
+    the same integer whenever it holds only 0 and 1 (always, on Verilator), and anything else
+    (X, Z, a weak L or H) takes cocotb's own path. cocotb is pinned (pyproject.toml), and the
+    string accessor is the one its LogicArrayObject.get and LogicObject.get call."""
+    text = pin._handle.get_signal_val_binstr()
+    try:
+        return int(text, 2)
+    except ValueError:
+        value = pin.value
+        return int(value) if value.is_resolvable else None
+
+
 def handle(dut, path: str):
     """A signal by its hierarchical path from the top ("u_norm.out_x")."""
     found = dut

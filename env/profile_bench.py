@@ -25,16 +25,11 @@ from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
 
 from sampler_uvm.dut.profile import load
-from sampler_uvm.env.bus import ProfileBus
+from sampler_uvm.env.bus import ProfileBus, read
 
 RUN_VARIABLE = "SAMPLER_PROFILE_RUN"
 CLOCK_PERIOD_NS = 10
 RESET_CYCLES = 4
-
-
-def _read(handle) -> int | None:
-    value = handle.value
-    return int(value) if value.is_resolvable else None
 
 
 def _mask(handle) -> int:
@@ -144,25 +139,25 @@ async def profile_run(dut):
         await ReadOnly()
         if settings.handshake:
             record["handshake"].append([
-                int(in_reset), _read(bus.input.valid) if bus.input.valid is not None else 1,
-                _read(bus.input.ready) if bus.input.ready is not None else 1,
-                _read(bus.output.valid), int(ready)])
+                int(in_reset), read(bus.input.valid) if bus.input.valid is not None else 1,
+                read(bus.input.ready) if bus.input.ready is not None else 1,
+                read(bus.output.valid), int(ready)])
         if in_reset:
             await FallingEdge(bus.clock)
             cycle += 1
             continue
         taken = presented is not None and (bus.input.ready is None
-                                           or _read(bus.input.ready) == 1)
+                                           or read(bus.input.ready) == 1)
         if taken:
             record["request_cycles"].append(cycle)
             record["request_indices"].append(presented)
             presented = None
             hold_off = settings.spacing + 1
             idle = 0  # the drain counts from the last request as well as the last response
-        out_valid = _read(bus.output.valid)
+        out_valid = read(bus.output.valid)
         words = None
         if out_valid == 1 or stalled_beat is not None:
-            words = {name: _read(h) for name, h in bus.output.buses.items()}
+            words = {name: read(h) for name, h in bus.output.buses.items()}
         if stalled_beat is not None and (out_valid != 1 or words != stalled_beat):
             record["held_beat_broken"].append(cycle)
         accepted = out_valid == 1 and (bus.output.ready is None or ready)
@@ -177,9 +172,9 @@ async def profile_run(dut):
         stalled_beat = words if out_valid == 1 and not accepted else None
         if settings.probes:
             for k, (valid, handles) in enumerate(bus.probes):
-                if _read(valid) == 1:
+                if read(valid) == 1:
                     record["probe_cycles"][k].append(cycle)
-                    record["probes"][k].append([_read(h) for h in handles])
+                    record["probes"][k].append([read(h) for h in handles])
         await FallingEdge(bus.clock)
         cycle += 1
         if requests and fed == requests and presented is None and idle > settings.drain:

@@ -1,5 +1,6 @@
-"""The request item: one request's fields and its beat on the DUT's s_axis port, packed by the
-port level's description (sampler_uvm.dut.ports)."""
+"""The request item: a run of consecutive requests, their field values (integers in the DUT's
+formats) and the (tdata, tuser, tlast) words they pack to on the DUT's s_axis port, by the port
+level's description (sampler_uvm.dut.ports)."""
 
 from __future__ import annotations
 
@@ -9,32 +10,45 @@ from pyuvm import uvm_sequence_item
 from sampler_uvm.dut.layout import expanded
 from sampler_uvm.dut.ports import PortLevel
 
+# requests per item: pyuvm's sequencer handshake (start_item, finish_item, item_done and the
+# sequence's three resumes) cost the environment a third of its time with one item per request
+BURST_REQUESTS = 64
 
-class RequestItem(uvm_sequence_item):
-    """One request: its field values (integers in the DUT's formats: u32 for indices and u,
-    Q1.31 for alpha and the view vector) and the (tdata, tuser, tlast) words they pack to."""
 
-    def __init__(self, name: str, values: dict[str, int], words: tuple[int, int, int]):
+class RequestBurst(uvm_sequence_item):
+    """Consecutive requests, offered one beat each and finished (item_done) at the last one's
+    handshake. fields holds each field's values by request (u32 for indices and u, Q1.31 for
+    alpha and the view vector), beats each request's (tdata, tuser, tlast)."""
+
+    def __init__(self, name: str, fields: dict[str, list[int]],
+                 beats: list[tuple[int, int, int]]):
         super().__init__(name)
-        self.values = values
-        self.words = words
+        self.fields = fields
+        self.beats = beats
+
+    def request(self, index: int) -> dict[str, int]:
+        """The field values of the burst's request number index."""
+        return {name: values[index] for name, values in self.fields.items()}
 
     def __str__(self) -> str:
-        return f"{self.get_name()}: " + " ".join(f"{k}={v}" for k, v in self.values.items())
+        return f"{self.get_name()}: {len(self.beats)} requests, the first " + " ".join(
+            f"{k}={v}" for k, v in self.request(0).items())
 
 
-def items_from_arrays(arrays: dict[str, np.ndarray], level: PortLevel, first_tag: int = 0,
-                      last: np.ndarray | None = None) -> list[RequestItem]:
-    """RequestItems from the column arrays of sequences.stimulus (missing fields are 0); the
-    tag (echoed by the GGX block) is the item's number."""
+def bursts_from_arrays(arrays: dict[str, np.ndarray], level: PortLevel, first_tag: int = 0,
+                       last: np.ndarray | None = None,
+                       size: int = BURST_REQUESTS) -> list[RequestBurst]:
+    """RequestBursts of up to size requests from the column arrays of sequences.stimulus
+    (missing fields are 0); the tag (echoed by the GGX block) is the request's number."""
     n = len(arrays["alpha"])
     columns = {**arrays, "tag": np.arange(first_tag, first_tag + n, dtype=np.int64),
                "last": np.zeros(n, dtype=bool) if last is None else last}
     port = level.request
     words = port.pack(columns)
     fields = expanded(columns)
-    rows = zip(*(np.asarray(fields[name]).tolist() for name in port.names), strict=True)
-    return [RequestItem(f"request #{first_tag + i}", dict(zip(port.names, row, strict=True)),
-                        (data, user, tlast))
-            for i, (row, data, user, tlast) in enumerate(zip(
-                rows, words["tdata"], words["tuser"], words["tlast"], strict=True))]
+    values = {name: np.asarray(fields[name]).tolist() for name in port.names}
+    beats = list(zip(words["tdata"], words["tuser"], words["tlast"], strict=True))
+    return [RequestBurst(f"requests #{first_tag + start}..{first_tag + min(start + size, n) - 1}",
+                         {name: column[start:start + size] for name, column in values.items()},
+                         beats[start:start + size])
+            for start in range(0, n, size)]

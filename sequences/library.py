@@ -1,8 +1,8 @@
-"""Request sequences. Each builds its requests in numpy (sequences.stimulus) and sends them as
-RequestItems; each sequence draws from a random stream of its own, seeded from the run's seed
+"""Request sequences. Each builds its requests in numpy (sequences.stimulus) and sends them in
+RequestBursts; each sequence draws from a random stream of its own, seeded from the run's seed
 and its name (EnvConfig.rng), so its requests do not depend on the traffic's timing. A sequence
-returns when the driver has handed its last item to the DUT (item_done comes at the
-handshake)."""
+returns when the driver has handed its last request to the DUT (item_done comes at the
+handshake of a burst's last beat)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.dut.inverses import sample_indices_for
 from sampler_uvm.dut.ports import PortLevel
 from sampler_uvm.sequences import corpus, stimulus
-from sampler_uvm.sequences.items import items_from_arrays
+from sampler_uvm.sequences.items import bursts_from_arrays
 
 _U32 = np.uint64
 
@@ -24,7 +24,7 @@ def stream_name(name: str, first_tag: int) -> str:
 
 
 class RequestSequence(uvm_sequence):
-    """Base: sends the items that make_requests() returns."""
+    """Base: sends the requests that make_requests() returns."""
 
     def __init__(self, name: str, count: int, level: PortLevel, first_tag: int = 0):
         super().__init__(name)
@@ -44,9 +44,9 @@ class RequestSequence(uvm_sequence):
         return np.zeros(n, dtype=bool)
 
     async def send(self, arrays: dict[str, np.ndarray], last: np.ndarray) -> None:
-        for item in items_from_arrays(arrays, self.level, self.first_tag + self.sent, last):
-            await self.start_item(item)
-            await self.finish_item(item)
+        for burst in bursts_from_arrays(arrays, self.level, self.first_tag + self.sent, last):
+            await self.start_item(burst)
+            await self.finish_item(burst)
         self.sent += len(arrays["alpha"])
 
     async def body(self):

@@ -102,6 +102,8 @@ PROOFS = {
     "handshake_x": ("tvalid_x", SMOKE_ICARUS, r"m_axis_tvalid is X or Z, the model says 0"),
     "protocol_x_after_reset": ("tvalid_x", SMOKE_ICARUS_NO_HANDSHAKE,
                                r"tvalid=[xXzZ] tready=1 after reset \(expected 0 or 1\)"),
+    "monitor_x_in_beat": ("tdata_x", SMOKE_ICARUS,
+                          r"X or Z on the output's tdata in the beat taken at cycle \d+"),
 }
 PROVEN_ELSEWHERE = {"combinational_ready": "tests/test_rtl.py::test_bench_check_fires"}
 CONTROLS = {"random": RANDOM, "random_no_handshake": NO_HANDSHAKE,
