@@ -223,11 +223,12 @@ def bias(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def stability(session: nox.Session) -> None:
-    """Stability maps of every sampling method over the full grid (stats/stability.py) and the
-    scrambles compared to N = 2^18 (stats/scrambles.py), recorded for the report (a minute)."""
+    """Stability maps of every sampling method over the full grid (stats/stability.py), the
+    scrambles compared to N = 2^18 (stats/scrambles.py) and the impossible samples of every
+    sweep configuration (stats/support.py), recorded for the report (about 8 minutes)."""
     _install(session, "test")
-    session.run("pytest", "tests/test_stability.py", "tests/test_scrambles.py", "-m", "slow",
-                "-s", *session.posargs)
+    session.run("pytest", "tests/test_stability.py", "tests/test_scrambles.py",
+                "tests/test_support.py", "-m", "slow", "-s", *session.posargs)
 
 
 @nox.session(python=PYTHON)

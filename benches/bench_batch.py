@@ -17,7 +17,7 @@ import numpy as np
 
 from sampler_uvm.benches import figures, timing
 from sampler_uvm.dut import model
-from sampler_uvm.flow import batch, compiled_model
+from sampler_uvm.flow import arguments, batch, compiled_model
 from sampler_uvm.sequences import stimulus
 
 TARGET_RATE = 1.5e6  # samples per second the batch runner must reach, paper configuration
@@ -28,12 +28,12 @@ BATCH = "batch runner (RTL)"
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--count", type=timing.positive, default=10**6)
-    parser.add_argument("--seed", type=timing.seed, default=1)
+    parser.add_argument("--count", type=arguments.positive, default=10**6)
+    parser.add_argument("--seed", type=arguments.seed, default=1)
     parser.add_argument("--repeats", type=timing.repeats, default=timing.MIN_REPEATS)
     args = parser.parse_args()
     req = stimulus.sampler_requests(np.random.default_rng(args.seed), args.count)
-    arguments = (req["sample_index"], req["pixel_id"], req["alpha"], req["wi"])
+    request_columns = (req["sample_index"], req["pixel_id"], req["alpha"], req["wi"])
     workers = os.cpu_count() or 1
     print(f"seed {args.seed}, {args.count} requests, paper configuration, {workers} models on "
           f"{workers} cores, {args.repeats} interleaved repeats; reproduce: python -m "
@@ -43,9 +43,9 @@ def main() -> None:
     # the first, untimed call of each builds and loads the Verilated library
     timings, outputs = timing.interleaved(
         {CEILING: (lambda: batch.run_ceiling(cycles_each, workers=workers), cycles_each * workers),
-         BATCH: (lambda: batch.run_batch(*arguments, workers=workers), args.count),
-         "numpy model sample()": (lambda: model.sample(*arguments), args.count),
-         "compiled model sample()": (lambda: compiled_model.sample(*arguments), args.count)},
+         BATCH: (lambda: batch.run_batch(*request_columns, workers=workers), args.count),
+         "numpy model sample()": (lambda: model.sample(*request_columns), args.count),
+         "compiled model sample()": (lambda: compiled_model.sample(*request_columns), args.count)},
         args.repeats)
     same = all(np.array_equal(a, b) for a, b in zip(outputs[BATCH],
                                                     outputs["numpy model sample()"], strict=True))

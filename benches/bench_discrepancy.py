@@ -16,6 +16,7 @@ import numpy as np
 from scipy.stats import qmc
 
 from sampler_uvm.benches import figures, timing
+from sampler_uvm.flow import arguments
 from sampler_uvm.stats import discrepancy
 
 TARGET_SPEEDUP = 100.0
@@ -26,10 +27,10 @@ GRID_LOG2N = 12  # star_grid holds (N + 1)^2 counts: 2^12 is 134 MB
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--log2n", type=timing.positive, default=14)
-    parser.add_argument("--l2-budget-log2n", type=timing.positive, default=20)
-    parser.add_argument("--star-log2n", type=timing.positive, default=18)
-    parser.add_argument("--seed", type=timing.seed, default=1)
+    parser.add_argument("--log2n", type=arguments.positive, default=14)
+    parser.add_argument("--l2-budget-log2n", type=arguments.positive, default=20)
+    parser.add_argument("--star-log2n", type=arguments.positive, default=18)
+    parser.add_argument("--seed", type=arguments.seed, default=1)
     parser.add_argument("--repeats", type=timing.repeats, default=timing.MIN_REPEATS)
     args = parser.parse_args()
     print(f"seed {args.seed}, {args.repeats} interleaved repeats; reproduce: python -m "

@@ -26,7 +26,7 @@ from pathlib import Path
 from sampler_uvm.benches import timing
 from sampler_uvm.env import distributed, regression
 from sampler_uvm.env.runner import build_spec, default_build_root
-from sampler_uvm.flow import toolchain
+from sampler_uvm.flow import arguments, toolchain
 
 
 def _build_of_each_run(plan, out: Path) -> list[tuple[tuple[str, str], toolchain.BuildSpec]]:
@@ -94,7 +94,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=timing.repeats, default=5)
     parser.add_argument("--scale", type=float, default=0.1, help="request counts x this")
-    parser.add_argument("--nightly-seeds", type=timing.positive, default=20)
+    parser.add_argument("--nightly-seeds", type=arguments.positive, default=20)
     parser.add_argument("--simulators", nargs="+", default=["verilator"],
                         help="the plan's simulators (Icarus runs take minutes each)")
     parser.add_argument("--out", type=Path, default=default_build_root().parent / "bench-dask")

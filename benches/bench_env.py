@@ -21,7 +21,7 @@ from pathlib import Path
 
 from sampler_uvm.benches import figures, timing
 from sampler_uvm.env.runner import TEST_MODULE, default_build_root, run_env_test
-from sampler_uvm.flow import toolchain
+from sampler_uvm.flow import arguments, toolchain
 from sampler_uvm.vocabulary.run_config import EnvConfig
 
 BARE_MODULE = "sampler_uvm.benches.bare_loop"
@@ -37,10 +37,10 @@ def _test_seconds(run_dir: Path) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--count", type=timing.positive, default=20_000)
+    parser.add_argument("--count", type=arguments.positive, default=20_000)
     parser.add_argument("--repeats", type=timing.repeats, default=5)
     parser.add_argument("--simulator", default="verilator", choices=toolchain.SIMULATORS)
-    parser.add_argument("--seed", type=timing.seed, default=1)
+    parser.add_argument("--seed", type=arguments.seed, default=1)
     args = parser.parse_args()
     build_root = default_build_root()
     config = EnvConfig(simulator=args.simulator, seed=args.seed, count=args.count,

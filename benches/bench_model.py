@@ -19,7 +19,7 @@ import numpy as np
 
 from sampler_uvm.benches import figures, timing
 from sampler_uvm.dut import fixed_point, model
-from sampler_uvm.flow import compiled_model
+from sampler_uvm.flow import arguments, compiled_model
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.stats import golden
 
@@ -29,8 +29,8 @@ BASELINE = "numpy model paper"
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--count", type=timing.positive, default=10**6)
-    parser.add_argument("--seed", type=timing.seed, default=1)
+    parser.add_argument("--count", type=arguments.positive, default=10**6)
+    parser.add_argument("--seed", type=arguments.seed, default=1)
     parser.add_argument("--repeats", type=timing.repeats, default=timing.MIN_REPEATS)
     args = parser.parse_args()
     print(f"seed {args.seed}, {args.count} requests, {args.repeats} interleaved repeats; "

@@ -32,7 +32,7 @@ from scipy.stats import norm
 
 from sampler_uvm.benches import figures, timing
 from sampler_uvm.dut import fixed_point, model
-from sampler_uvm.flow import batch, compiled_model, synth
+from sampler_uvm.flow import arguments, batch, compiled_model, synth
 from sampler_uvm.reports import results
 from sampler_uvm.sequences import stimulus
 from sampler_uvm.stats import golden, methods, mitsuba, sweep
@@ -57,9 +57,9 @@ def accuracy(m: np.ndarray, reference: np.ndarray) -> dict[str, float]:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--count", type=timing.positive, default=1 << 18)
+    parser.add_argument("--count", type=arguments.positive, default=1 << 18)
     parser.add_argument("--repeats", type=timing.repeats, default=timing.MIN_REPEATS)
-    parser.add_argument("--seed", type=timing.seed, default=1)
+    parser.add_argument("--seed", type=arguments.seed, default=1)
     args = parser.parse_args()
     command = (f"python -m sampler_uvm.benches.bench_samplers --count {args.count} --repeats "
                f"{args.repeats} --seed {args.seed}")

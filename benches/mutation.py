@@ -41,8 +41,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from sampler_uvm.benches import timing
-from sampler_uvm.flow import catalogue, equivalence, mutate, toolchain
+from sampler_uvm.flow import arguments, catalogue, equivalence, mutate, toolchain
 from sampler_uvm.reports import results
 
 REPO = Path(__file__).resolve().parents[1]
@@ -274,10 +273,10 @@ def table(outcomes: list[Outcome]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--count", type=timing.positive, default=200, help="mutants sampled")
-    parser.add_argument("--seed", type=timing.seed, default=1)
-    parser.add_argument("--jobs", type=timing.positive, default=2, help="mutants run at once")
-    parser.add_argument("--beats", type=timing.positive, default=2000, help="requests per bench")
+    parser.add_argument("--count", type=arguments.positive, default=200, help="mutants sampled")
+    parser.add_argument("--seed", type=arguments.seed, default=1)
+    parser.add_argument("--jobs", type=arguments.positive, default=2, help="mutants run at once")
+    parser.add_argument("--beats", type=arguments.positive, default=2000, help="requests per bench")
     parser.add_argument("--timeout", type=float, default=900, help="seconds per mutant")
     parser.add_argument("--out", type=Path, default=Path("build") / "mutants")
     parser.add_argument("--equivalence", action="store_true",

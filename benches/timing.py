@@ -8,12 +8,13 @@ their spread: one short run says little (three of the environment bench gave 0.4
 
 from __future__ import annotations
 
-import argparse
 import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
+
+from sampler_uvm.flow import arguments
 
 MIN_REPEATS = 5
 
@@ -47,30 +48,8 @@ class Timing:
         return f"[{self.rate_min:9.3e}, {self.rate_max:9.3e}]"
 
 
-def _integer_at_least(text: str, least: int, what: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = least - 1
-    if value < least:
-        raise argparse.ArgumentTypeError(f"{what} is an integer >= {least}, got {text!r}")
-    return value
-
-
-def seed(text: str) -> int:
-    """argparse type of a seed, >= 0 (numpy's generators take no negative seed): a bad one is
-    exit 2 with one line, before any work."""
-    return _integer_at_least(text, 0, "a seed")
-
-
-def positive(text: str) -> int:
-    """argparse type of a count, >= 1."""
-    return _integer_at_least(text, 1, "a count")
-
-
-def repeats(text: str) -> int:
-    """argparse type of --repeats: at least MIN_REPEATS interleaved rounds (median and spread)."""
-    return _integer_at_least(text, MIN_REPEATS, "--repeats")
+# --repeats: at least MIN_REPEATS interleaved rounds (median and spread)
+repeats = arguments.integer_in(MIN_REPEATS, None, "--repeats")
 
 
 def check_repeats(repeats: int) -> None:

@@ -29,7 +29,7 @@ from distributed import Client, LocalCluster, as_completed
 
 from sampler_uvm.dut import fixed_point
 from sampler_uvm.dut.model import CONFIGS
-from sampler_uvm.flow import batch
+from sampler_uvm.flow import arguments, batch
 from sampler_uvm.stats import chi2_vndf, shards
 
 SCHEDULER_VARIABLE = "SAMPLER_DASK_SCHEDULER"
@@ -198,11 +198,13 @@ def main() -> int:
     parser.add_argument("--config", default="paper", choices=list(CONFIGS))
     parser.add_argument("--alpha", type=float, default=0.5)
     parser.add_argument("--view", type=float, default=40.0, help="view angle, degrees")
-    parser.add_argument("--samples", type=int, default=10**8)
-    parser.add_argument("--shard", type=int, default=10**6, help="requests per task")
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--samples", type=arguments.positive, default=10**8)
+    parser.add_argument("--shard", type=arguments.positive, default=10**6,
+                        help="requests per task")
+    parser.add_argument("--seed", type=arguments.integer_in(0, shards.SEEDS - 1, "a seed"),
+                        default=1)
     parser.add_argument("--scheduler")
-    parser.add_argument("--workers", type=int)
+    parser.add_argument("--workers", type=arguments.positive)
     parser.add_argument("--resume", action="store_true")
     parser.add_argument("--out", type=Path, default=Path("build") / "distributed")
     args = parser.parse_args()

@@ -38,7 +38,7 @@ from sampler_uvm.dut.model import CONFIGS
 from sampler_uvm.env import distributed, junit
 from sampler_uvm.env.rank import RANK_FILE
 from sampler_uvm.env.runner import EnvResult, default_build_root, rerun_with_waves, run_env_test
-from sampler_uvm.flow import code_coverage, toolchain
+from sampler_uvm.flow import arguments, code_coverage, toolchain
 from sampler_uvm.scoreboards.handshake import THROUGHPUT_FILE
 from sampler_uvm.vocabulary.run_config import EnvConfig
 from sampler_uvm.vocabulary.traffic import SINK_PROFILES, SOURCE_PROFILES
@@ -237,7 +237,7 @@ def regression_tasks(plan: list[tuple[Case, str, int]], out: Path, scale: float,
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=int, nargs="+", default=[1])
+    parser.add_argument("--seeds", type=arguments.seed, nargs="+", default=[1])
     parser.add_argument("--simulators", nargs="+",
                         help=f"simulators to run (default: {', '.join(toolchain.SIMULATORS)}, "
                              "Icarus only where installed)")

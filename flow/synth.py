@@ -32,7 +32,7 @@ from pathlib import Path
 from sampler_uvm.dut import roms
 from sampler_uvm.dut.model import HIGH_PRECISION_CONFIG, PAPER_CONFIG, SamplerConfig
 from sampler_uvm.dut.profile import DutProfile, ProfileError, load
-from sampler_uvm.flow import toolchain
+from sampler_uvm.flow import arguments, toolchain
 
 ECP5_DEVICE = ("--85k", "--package", "CABGA381")  # LFE5U-85F
 ECP5_SPEED = 6
@@ -660,7 +660,8 @@ def main() -> int:
     parser.add_argument("--only", nargs="*", help="block names to run (default: all)")
     parser.add_argument("--out", type=Path, default=Path("build") / "synth")
     parser.add_argument("--force", action="store_true", help="redo rows whose key is current")
-    parser.add_argument("--jobs", type=int, default=2, help="nextpnr seeds placed at once")
+    parser.add_argument("--jobs", type=arguments.positive, default=2,
+                        help="nextpnr seeds placed at once")
     parser.add_argument("--timeout", type=float, default=7200, help="seconds per nextpnr run")
     parser.add_argument("--table", action="store_true",
                         help="print the committed figures and targets, run no tool")

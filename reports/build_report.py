@@ -39,14 +39,16 @@ from sampler_uvm.reports.sections import (
     sampling,
     scrambles,
     stability,
+    support,
     synthesis,
 )
 
 # the sections of what the tests recorded, in the page's order (the runs' sections come first)
 RECORDED_SECTIONS = (sampling.sampling_section, chi2.chi2_section, pulled_back.pulled_back_section,
                      config_sweep.config_sweep_section, convergence.convergence_section,
-                     bias.bias_section, stability.stability_section, scrambles.scrambles_section,
-                     samplers.samplers_section, cost_accuracy.cost_accuracy_section,
+                     bias.bias_section, stability.stability_section, support.support_section,
+                     scrambles.scrambles_section, samplers.samplers_section,
+                     cost_accuracy.cost_accuracy_section,
                      synthesis.synthesis_section, mutation.mutation_section,
                      mutant_catalogue.mutant_catalogue_section, formal.formal_section)
 

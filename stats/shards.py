@@ -17,6 +17,7 @@ from sampler_uvm.flow import batch
 from sampler_uvm.stats import chi2_vndf, config_sweep, discrepancy
 
 _GOLDEN_GAMMA = np.uint64(0x9E3779B97F4A7C15)
+SEEDS = 1 << 24  # a run's seed fills the top 24 bits of the hash's input
 
 
 def _splitmix64(x: np.ndarray) -> np.ndarray:
@@ -33,7 +34,7 @@ def independent_requests(seed: int, start: int, count: int) -> tuple[np.ndarray,
     """(sample_index, pixel_id) of requests start .. start + count - 1 of the run `seed`, u32
     each: every request its own pixel and index, hence its own scramble, so the samples are
     independent (as the chi-square test asks)."""
-    if not 0 <= seed < 1 << 24:
+    if not 0 <= seed < SEEDS:
         raise ValueError(f"seed {seed} outside 0 .. 2^24 - 1 (it fills the top bits of the hash)")
     number = np.arange(start, start + count, dtype=np.uint64) | (np.uint64(seed) << np.uint64(40))
     bits = _splitmix64(number)

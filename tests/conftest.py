@@ -50,7 +50,8 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 # where each test file's slow tests run when the gate (-m "not slow") leaves them out
 SLOW_SESSIONS = {"test_accuracy.py": "exhaustive", "test_distributed.py": "distributed",
                  "test_formal.py": "formal", "test_rtl.py": "rtl",
-                 "test_stability.py": "stability", "test_scrambles.py": "stability"}
+                 "test_stability.py": "stability", "test_scrambles.py": "stability",
+                 "test_support.py": "stability"}
 _LEFT_OUT: list[str] = []
 
 

@@ -84,6 +84,13 @@ def recorded(tmp_path, monkeypatch):
                 pixels=4, alpha=0.5, view_deg=40.0, f_test_p=0.5, result="accept",
                 curves=[{"method": m, "counts": [1, 2, 4], "rmse": [1, 0.5, 0.25],
                          "slope": -1.0} for m in ("golden", "RTL")])
+    _record(monkeypatch, tmp_path, "support_gate", requests=10, summary=["paper: 1 impossible"],
+            cells=[{"config": "paper", "alpha": 0.7, "view_degrees": 60.0, "requests": 10,
+                    "below_horizon": 0, "behind_view": 1, "deepest": -1e-3,
+                    "smallest_u1": 0.9999},
+                   {"config": "paper", "alpha": 0.1, "view_degrees": 15.0, "requests": 10,
+                    "below_horizon": 0, "behind_view": 0, "deepest": None,
+                    "smallest_u1": None}])
     _record(monkeypatch, tmp_path, "config_sweep", alpha=0.5, view_deg=45.0, pixels=4,
             sizes=[64], reject_level=0.01, largest_accepted={"lut8": 64},
             rows=[{"config": "lut8", "lut_bits": 8, "interp": 0, "N": 64, "T2_excess": 0.0,
@@ -108,6 +115,7 @@ def test_failures_first_and_every_figure_with_its_numbers(recorded):
     assert "Recorded by tests/x.py::sampling (seed 1)" in page
     assert f"bias {model.PAPER_CONFIG.name}" in summary
     assert "Synthesis: cost and clock of each block" in page
+    assert "paper: 1 impossible" in page and "impossible samples" in summary
 
 
 def _sweep_table() -> dict:

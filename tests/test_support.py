@@ -1,0 +1,116 @@
+"""Impossible samples (stats/support.py): the measure exact on vectors whose dot product is
+known, and the datapath's impossible samples only where the cap's h = c + wi_std cancels (u1 ->
+1), each one a rounding error of the datapath, not of the mapping: the float64 golden at the
+same u is visible."""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+
+import numpy as np
+import pytest
+
+from sampler_uvm.dut import model
+from sampler_uvm.flow import compiled_model
+from sampler_uvm.stats import golden, stability, support, sweep
+
+ONE = support.ONE
+GATE_REQUESTS = 1 << 20  # per cell: the two configurations' nine cells in about 4 s
+FULL_REQUESTS = 1 << 22  # per cell of the full grid: 24 configurations in about 7 minutes
+# every impossible sample the gate's grid finds lies at u1 above this (the cap's cancellation)
+CANCELLATION_U1 = 0.999
+
+
+def test_impossible_samples_are_exact_on_the_integers():
+    wi = np.array([0, 1 << 30, 1 << 30], dtype=np.int64)  # (0, 1/2, 1/2): a norm below 1
+    h = np.array([[ONE - 1, 0, 0],  # perpendicular: wi . h = 0 is still visible
+                  [0, -1, 1],  # exactly 0 again
+                  [0, -2, 1],  # one unit of 2^-62 behind the view
+                  [0, 1 << 30, -1],  # visible, one unit below the horizon
+                  [0, ONE - 1, 0]], dtype=np.int64)
+    below, behind, dot = support.impossible_samples(h, wi)
+    assert below.tolist() == [False, False, False, True, False]
+    assert behind.tolist() == [False, False, True, False, False]
+    assert dot.tolist() == [0, 0, -(1 << 30), (1 << 60) - (1 << 30), (ONE - 1) << 30]
+    # a fault in the measure's input: every visible sample flipped is behind the view
+    flipped = support.impossible_samples(-h[[4]], wi)[1]
+    assert flipped.all()
+
+
+def test_a_vector_that_could_leave_int64_is_refused():
+    with pytest.raises(ValueError, match="norm sqrt\\(2\\) or more"):
+        support.impossible_samples(np.array([[ONE - 1] * 3]), np.array([0, 0, ONE - 1]))
+
+
+def test_the_float64_golden_emits_no_impossible_sample(sampler_seed):
+    rng = np.random.default_rng(sampler_seed)
+    n = 1 << 16
+    for alpha in support.GATE_ALPHAS:
+        for view_degrees in support.GATE_VIEWS_DEGREES:
+            wi = stability.view(view_degrees)
+            m = golden.vndf_caps(rng.random(n), rng.random(n), np.full(n, alpha),
+                                 np.broadcast_to(wi, (n, 3)))
+            behind = int((m @ wi < 0).sum())
+            below = int((m[:, 2] < 0).sum())
+            assert behind == below == 0, (
+                f"float64 caps at alpha {alpha}, view {view_degrees} deg: {behind} behind the "
+                f"view, {below} below the horizon of {n}; reproduce: python -m pytest "
+                f"tests/test_support.py --sampler-seed {sampler_seed}")
+
+
+def _violators(config: model.SamplerConfig, alpha: float, view_degrees: float, requests: int,
+               seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(u0, u1, wi) of a cell's impossible samples, u as floats in [0, 1)."""
+    sample_index, pixel_id, wi_q31, h_q31, _ = support.cell_samples(config, alpha, view_degrees,
+                                                                    requests, seed)
+    below, behind, _ = support.impossible_samples(h_q31, wi_q31)
+    bad = below | behind
+    u0, u1 = compiled_model.scrambled_sobol(sample_index[bad], pixel_id[bad])
+    return u0 / 2.0**32, u1 / 2.0**32, wi_q31 / ONE
+
+
+def test_the_datapaths_impossible_samples_are_the_caps_cancellation(sampler_seed, record):
+    cells = support.support_table(model.CONFIGS, support.GATE_ALPHAS, support.GATE_VIEWS_DEGREES,
+                                  GATE_REQUESTS, sampler_seed)
+    record("support_gate", requests=GATE_REQUESTS, cells=[asdict(c) for c in cells],
+           summary=support.summary(cells))
+    repro = f"python -m pytest tests/test_support.py --sampler-seed {sampler_seed}"
+    for cell in cells:
+        if not cell.impossible:
+            continue
+        assert cell.below_horizon == 0, (
+            f"{cell.config} at alpha {cell.alpha}, view {cell.view_degrees} deg: "
+            f"{cell.below_horizon} half-vectors below the horizon, expected none (only the "
+            f"view's terminator is near the cancellation); reproduce: {repro}")
+        assert cell.smallest_u1 is not None and cell.smallest_u1 >= CANCELLATION_U1, (
+            f"{cell.config} at alpha {cell.alpha}, view {cell.view_degrees} deg: an impossible "
+            f"sample at u1 = {cell.smallest_u1}, expected only u1 >= {CANCELLATION_U1} (the "
+            f"cap's cancellation); reproduce: {repro}")
+        u0, u1, wi = _violators(model.CONFIGS[cell.config], cell.alpha, cell.view_degrees,
+                                GATE_REQUESTS, sampler_seed)
+        m = golden.vndf_caps(u0, u1, np.full(len(u0), cell.alpha), np.broadcast_to(wi,
+                                                                                  (len(u0), 3)))
+        assert (m @ wi >= 0).all(), (
+            f"{cell.config} at alpha {cell.alpha}, view {cell.view_degrees} deg: the float64 "
+            f"golden is behind the view too at u = {list(zip(u0, u1, strict=True))}: the "
+            f"measure, not the datapath; reproduce: {repro}")
+
+
+@pytest.mark.slow
+def test_every_sweep_configuration_on_the_full_grid(sampler_seed, record):
+    """nox -s stability: the sweep's configurations over the full grid, for the report; the
+    named tops held to the gate's rule (only the cap's cancellation)."""
+    cells = support.support_table({c.name: c for c in sweep.CONFIGS}, support.FULL_ALPHAS,
+                                  support.FULL_VIEWS_DEGREES, FULL_REQUESTS, sampler_seed,
+                                  progress=True)
+    lines = support.summary(cells)
+    print("\n".join(lines))
+    record("support_full", requests=FULL_REQUESTS, cells=[asdict(c) for c in cells],
+           summary=lines)
+    tops = {config.name for config in model.CONFIGS.values()}
+    outside = [c for c in cells if c.config in tops and c.impossible
+               and (c.below_horizon or (c.smallest_u1 or 0.0) < CANCELLATION_U1)]
+    assert not outside, (
+        f"impossible samples of a named top outside the cap's cancellation (u1 >= "
+        f"{CANCELLATION_U1}): {outside}; reproduce: python -m pytest "
+        f"tests/test_support.py -m slow --sampler-seed {sampler_seed}")
