@@ -37,6 +37,11 @@ from sampler_uvm.flow import arguments, toolchain
 ECP5_DEVICE = ("--85k", "--package", "CABGA381")  # LFE5U-85F
 ECP5_SPEED = 6
 ECP5_CAPACITY = {"LUT4": 83640, "TRELLIS_FF": 83640, "MULT18X18D": 156, "DP16KD": 208}
+# the LFE5U-85F's own clock limits (speed 6) for the primitives a block holds: a DP16KD's 5.8 ns
+# clock-to-out into a register with a short route (sincos_lut_paper, a ROM read into a
+# register, places at 143.4-144.7 MHz), a MULT18X18D with its own input and output registers,
+# as pipelined_multiply instantiates it; a block is bound by the slowest it holds
+PRIMITIVE_CEILING_MHZ = {"DP16KD": 144.0, "MULT18X18D": 504.0}
 XC7Z020_CAPACITY = {"LUT": 53200, "FF": 106400, "DSP48E1": 220, "BRAM": 280}  # BRAM in RAMB18
 NEXTPNR_TARGET_MHZ = 200  # what the placer aims at; the reported figure is what it reached
 SEEDS = (1, 2, 3)
@@ -539,8 +544,31 @@ def target_rows(rows: dict[str, dict | None]) -> list[dict]:
                         "value": target.value(row) if row else None,
                         "limit": f"{'>=' if target.at_least else '<='} {target.limit:g}",
                         "budget": target.budget,
-                        "met": row is not None and target.met(row), "seeds": seeds})
+                        "met": row is not None and target.met(row), "seeds": seeds,
+                        "ceiling": (ceiling_text(row) or "") if row and seeds else ""})
     return out
+
+
+def ceiling(row: dict) -> tuple[str, float] | None:
+    """(primitive, MHz) of the slowest primitive the row's ECP5 build holds; None for fabric
+    only (its limit is the longest carry chain and route, not a primitive's)."""
+    held = [(mhz, primitive) for primitive, mhz in PRIMITIVE_CEILING_MHZ.items()
+            if row["ecp5"].get(primitive)]
+    if not held:
+        return None
+    mhz, primitive = min(held)
+    return primitive, mhz
+
+
+def ceiling_text(row: dict) -> str | None:
+    """A top's Fmax beside its binding primitive's ceiling, as a ratio (a block's RAM read
+    registered inside the primitive can pass it: the ceiling is the tops' structure's, a ROM
+    read into a fabric register)."""
+    bound = ceiling(row)
+    if bound is None or row.get("fmax_mhz") is None:
+        return None
+    primitive, mhz = bound
+    return f"{row['fmax_mhz'] / mhz:.2f} of the {primitive} ceiling ({mhz:g} MHz)"
 
 
 def _seed_figures(row: dict) -> str:
@@ -565,10 +593,14 @@ def _print_row(row: dict) -> None:
     else:
         fmax = (f"Fmax {row['fmax_mhz']:.1f} MHz (LFE5U-85F speed {ECP5_SPEED}, out of context;"
                 f" seeds {row.get('seeds', list(SEEDS))}: {_seed_figures(row)})")
+        limit = ceiling_text(row) if row["block"] in TOP_TARGETS else None
+        if limit:
+            fmax += f"; {limit}"
         path = row.get("critical_path")
         if path:
-            fmax += (f"\n{'':34s} critical path {path['ns']:.2f} ns ({path['logic_ns']:.2f} logic, "
-                     f"{path['routing_ns']:.2f} routing) {path['from']} -> {path['to']}"
+            fmax += (f"\n{'':34s} critical path (median seed) {path['ns']:.2f} ns "
+                     f"({path['logic_ns']:.2f} logic, {path['routing_ns']:.2f} routing) "
+                     f"{path['from']} -> {path['to']}"
                      + (f" through {' -> '.join(path['through'])}" if path["through"] else ""))
     if "latency" not in row:
         latency_text = " LATENCY unknown (no Icarus to elaborate it)"
@@ -593,7 +625,7 @@ def _print_targets(rows: dict[str, dict | None]) -> None:
         unmeasured += stale
         missed += not item["met"] and not stale
         verdict = "stale" if stale else "yes" if item["met"] else "NO"
-        seeds = f"  (seeds: {item['seeds']})" if item["seeds"] else ""
+        seeds = f"  (seeds: {item['seeds']}; {item['ceiling']})" if item["seeds"] else ""
         print(f"{item['top']:34s} {item['target']:48s} {value:>10s} {item['limit']:>10s} "
               f"{budget:>8s}  {verdict}{seeds}")
     print(f"\n{missed} target(s) missed", flush=True)

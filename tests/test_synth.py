@@ -272,3 +272,18 @@ def test_a_seed_the_timeout_stops_ranks_below_every_figure_and_is_not_rerun(tmp_
     targets = synth.target_rows({"axis_vndf_sampler_paper": row})
     fmax_target = next(t for t in targets if "Fmax" in t["target"])
     assert not fmax_target["met"] and "unrouted within 120 s" in fmax_target["seeds"]
+
+
+def test_a_top_is_set_beside_the_ceiling_of_the_slowest_primitive_it_holds():
+    top = {"block": "axis_vndf_sampler_paper", "fmax_mhz": 126.0, "seeds": [1, 2, 3],
+           "fmax_per_seed": [120.0, 126.0, 130.0], "xc7": {"DSP48E1": 1, "LUT": 1, "BRAM": 1},
+           "ecp5": {"DP16KD": 29, "MULT18X18D": 120, "LUT4": 1}}
+    assert synth.ceiling(top) == ("DP16KD", 144.0)
+    assert synth.ceiling_text(top) == "0.88 of the DP16KD ceiling (144 MHz)"
+    assert synth.ceiling({"ecp5": {"DP16KD": 0, "MULT18X18D": 2}}) == ("MULT18X18D", 504.0)
+    assert synth.ceiling({"ecp5": {"DP16KD": 0, "MULT18X18D": 0, "LUT4": 9}}) is None
+    assert synth.ceiling_text({**top, "fmax_mhz": None}) is None
+    rows = {name: None for name in synth.TOP_TARGETS} | {"axis_vndf_sampler_paper": top}
+    own = [r for r in synth.target_rows(rows) if r["top"] == top["block"]]
+    assert [r["ceiling"] for r in own if r["seeds"]] == [synth.ceiling_text(top)]
+    assert all(r["ceiling"] == "" for r in own if not r["seeds"]), "the Fmax row's alone"

@@ -33,7 +33,10 @@ def synthesis_section(report: Report) -> None:
         blocks.append({"block": name, "status": "current", **{f"xc7 {k}": v for k, v in
                                                               row["xc7"].items()},
                        **{f"ecp5 {k}": v for k, v in row["ecp5"].items()},
-                       "Fmax MHz": row.get("fmax_mhz"), "LATENCY": row.get("latency"),
+                       "Fmax MHz": row.get("fmax_mhz"),
+                       "of its primitive's ceiling": synth.ceiling_text(row)
+                       if name in synth.TOP_TARGETS else None,
+                       "LATENCY": row.get("latency"),
                        "critical path": _critical_path_text(row.get("critical_path"))})
     report.table(pd.DataFrame(blocks))
     targets = pd.DataFrame(synth.target_rows(rows))
