@@ -3,10 +3,11 @@
 All per-cycle work runs in one loop, CycleScheduler, which awaits two triggers a cycle: at the
 falling edge it publishes the cycle on drive_ap and every driver writes its signals for the next
 rising edge; then in the ReadOnly phase of the same time step it publishes the cycle on
-sample_ap, where HandshakeMonitor reads both ports' tvalid and tready once (reading a signal
-is the environment's largest cost) and publishes a HandshakeSample to every
-observer: the beat monitors, the protocol checker, coverage, the latency checker and the sink's
-occupancy. Components are connected only through these analysis ports, in connect_phase.
+sample_ap, where HandshakeMonitor reads both ports' tvalid and tready once (through
+env.bus.read: pin access is the environment's largest cost) and publishes a HandshakeSample to
+every observer: the beat monitors, the protocol checker, coverage, the latency checker and the
+sink's occupancy. Components are connected only through these analysis ports, in
+connect_phase.
 """
 
 from __future__ import annotations
