@@ -110,10 +110,13 @@ PROOFS = {p.name: p for p in (
             {"SAMPLER": sampler},
             probes={f"probe_{signal}": f"top.dut.shell.{signal}" for signal in
                     ("stage_valid", "outstanding", "stored", "write_address", "read_address")},
-            stubs=True, cut=("top.dut.shell.entries",), depth=12, cover_depth=12,
+            stubs=True, cut=("top.dut.shell.entries",), depth=12, cover_depth=cover_depth,
             in_gate=False)  # 50 and 95 s of induction: more than the gate's formal share
-      for name, block, sampler in (("ggx_block_handshake", "axis_ggx_vndf", 0),
-                                   ("sampler_top_handshake", "axis_vndf_sampler", 1))),
+      # the covers reach a beat leaving after the whole pipeline: LATENCY 290 and 327 (the
+      # synthesis table's), with room for a few cycles of reset and stall first
+      for name, block, sampler, cover_depth in (
+          ("ggx_block_handshake", "axis_ggx_vndf", 0, 310),
+          ("sampler_top_handshake", "axis_vndf_sampler", 1, 350))),
     Proof("delay_line_shift", "delay_line_formal", "delay_line", ("delay_line.v",),
           "DEPTH cycles of ce exactly, shift-register form", {"DEPTH": 5, "RAM_MIN_DEPTH": 8},
           memory_probes={"probe_stages": ("dut.genblk1.shift.stage", 5, 5)},

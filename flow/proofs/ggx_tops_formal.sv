@@ -73,12 +73,15 @@ handshake (
     .taken_count(taken_count), .emitted_count(emitted_count));
 
 initial assume(rst);
-// the run is not vacuous: beats enter and wait while the sink stalls, and a reset comes with
-// beats inside (the FIFO filling and a beat leaving take the pipeline's hundreds of cycles, out
-// of a cover's reach here; the shell's own proofs cover both at small latencies)
+// the run is not vacuous: beats enter and wait while the sink stalls, a reset comes with beats
+// inside, and a beat leaves after the whole datapath (a cover about 300 cycles deep, 35 s for the
+// block). The FIFO full stays the shell's own proofs' cover: here it lies DEPTH + LATENCY (about
+// 800) cycles from reset, and the search took 3 s a step by step 413
 always @(*)
     cover(!rst && probe_outstanding >= (ADDRESS_BITS + 1)'(3) && !m_axis_tready);
 always @(posedge clk)
     cover(rst && probe_outstanding >= (ADDRESS_BITS + 1)'(2));
+always @(*)
+    cover(!rst && emitted_count != 0);
 
 endmodule
