@@ -351,7 +351,7 @@ def replay_mutant(mutant, out: Path, simulator: str = "verilator") -> tuple[list
     result, rtl = formal.observable_counterexample(mutant, out, proof)
     if result.trace is None:
         raise RuntimeError(f"{mutant.name}: no counterexample at the ports within "
-                           f"{formal.REPLAY_DEPTH} cycles of {proof.name} ({result.status} "
+                           f"{proof.replay_depth} cycles of {proof.name} ({result.status} "
                            f"{result.detail}); its proof: python -m sampler_uvm.flow.formal "
                            f"--mutants {mutant.name}")
     schedule = formal.schedule_of(result.trace)

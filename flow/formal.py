@@ -59,6 +59,9 @@ class Status(StrEnum):
     TIMEOUT = "TIMEOUT"
 
 
+REPLAY_DEPTH = 40  # cycles a mutant's observable counterexample is looked for in, by default
+
+
 @dataclass(frozen=True)
 class Proof:
     """One formal top: the RTL it reads, its parameters and the depth of its induction."""
@@ -82,6 +85,8 @@ class Proof:
     # sound abstraction for properties that hold whatever the memory holds
     cut: tuple[str, ...] = ()
     in_gate: bool = True  # False: nox -s formal only (the gate's tests mark it slow)
+    # cycles a mutant's counterexample at the ports is looked for in (a replay's bounded check)
+    replay_depth: int = REPLAY_DEPTH
 
 
 PROOFS = {p.name: p for p in (
@@ -111,9 +116,11 @@ PROOFS = {p.name: p for p in (
             probes={f"probe_{signal}": f"top.dut.shell.{signal}" for signal in
                     ("stage_valid", "outstanding", "stored", "write_address", "read_address")},
             stubs=True, cut=("top.dut.shell.entries",), depth=12, cover_depth=cover_depth,
-            in_gate=False)  # 50 and 95 s of induction: more than the gate's formal share
-      # the covers reach a beat leaving after the whole pipeline: LATENCY 290 and 327 (the
-      # synthesis table's), with room for a few cycles of reset and stall first
+            in_gate=False,  # 50 and 95 s of induction: more than the gate's formal share
+            replay_depth=cover_depth)
+      # the covers reach a beat leaving after the whole pipeline (LATENCY 290 and 327, the
+      # synthesis table's) with room for a few cycles of reset and stall first, and so does a
+      # counterexample at the ports of a beat that leaves uncounted
       for name, block, sampler, cover_depth in (
           ("ggx_block_handshake", "axis_ggx_vndf", 0, 310),
           ("sampler_top_handshake", "axis_vndf_sampler", 1, 350))),
@@ -188,7 +195,7 @@ def sby_text(proof: Proof, mode: Mode, rtl_dir: Path, defines: tuple[str, ...] =
             probes += [f"rename \\{memory}[{k}] {wire}_word_{k}",
                        f"connect -set {wire}[{(k + 1) * bits - 1}:{k * bits}] {wire}_word_{k}"]
     depth = {Mode.PROVE: proof.depth, Mode.COVER: proof.cover_depth,
-             Mode.BMC: REPLAY_DEPTH}[mode]
+             Mode.BMC: proof.replay_depth}[mode]
     return "\n".join([
         "[options]", f"mode {mode}", f"depth {depth}", "", "[engines]", ENGINE, "",
         # the design's registers are kept until the probes are connected: a mutant that
@@ -251,7 +258,6 @@ def run_job(text: str, name: str, mode: Mode, folder: Path, timeout_s: float = 6
 
 
 PROFILE_DEPTH = 40  # cycles a profiled design's protocol is checked for from reset
-REPLAY_DEPTH = 40  # cycles a mutant's observable counterexample is looked for in
 OBSERVABLE = "OBSERVABLE_ONLY"  # the define that leaves a proof's assertions at the ports
 
 

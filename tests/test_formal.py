@@ -50,8 +50,8 @@ def test_the_mutant_fails_its_proof_from_reset(mutant: formal.FormalMutant, reco
 
 
 @pytest.mark.rtl
-@pytest.mark.parametrize("mutant", [m for m in formal.load_mutants() if m.replay],
-                         ids=lambda m: m.name)
+@pytest.mark.parametrize("mutant", [pytest.param(m, marks=_in_gate(m.proof), id=m.name)
+                                    for m in formal.load_mutants() if m.replay])
 def test_the_counterexample_replayed_fails_the_environment_too(mutant: formal.FormalMutant,
                                                                record):
     """The proof's counterexample, its inputs cycle for cycle, through the profile bench: the
