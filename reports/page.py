@@ -31,7 +31,7 @@ PRODUCERS = {
     "convergence": "tests/test_convergence.py -k rtl",
     "bias": "tests/test_accuracy.py -k bias_within_target",
     "stability": "tests/test_stability.py -k gate_slice",
-    "support": "tests/test_support.py -k cancellation",
+    "support": "tests/test_support.py -k rounding",
     "scrambles": "tests/test_scrambles.py -k converge_like_owen",
     results.OUTCOMES: "the test suite (nox -s ci, or nox -s regression)",
 }

@@ -1,7 +1,7 @@
 """Impossible samples (stats/support.py): the measure exact on vectors whose dot product is
-known, and the datapath's impossible samples only where the cap's h = c + wi_std cancels (u1 ->
-1), each one a rounding error of the datapath, not of the mapping: the float64 golden at the
-same u is visible."""
+known, and each impossible sample of the datapath a rounding error of its own, not of the
+mapping: above the horizon, and where the float64 golden at the same u is visible. (Where they
+lie, u1 within 0.013 of 1 on the full grid, is the report's figure: no bound on it is derived.)"""
 
 from __future__ import annotations
 
@@ -16,9 +16,7 @@ from sampler_uvm.stats import golden, stability, support, sweep
 
 ONE = support.ONE
 GATE_REQUESTS = 1 << 20  # per cell: the two configurations' nine cells in about 4 s
-FULL_REQUESTS = 1 << 22  # per cell of the full grid: 24 configurations in about 7 minutes
-# every impossible sample the gate's grid finds lies at u1 above this (the cap's cancellation)
-CANCELLATION_U1 = 0.999
+FULL_REQUESTS = 1 << 22  # per cell of the full grid: 24 configurations in about 13 minutes
 
 
 def test_impossible_samples_are_exact_on_the_integers():
@@ -69,48 +67,47 @@ def _violators(config: model.SamplerConfig, alpha: float, view_degrees: float, r
     return u0 / 2.0**32, u1 / 2.0**32, wi_q31 / ONE
 
 
-def test_the_datapaths_impossible_samples_are_the_caps_cancellation(sampler_seed, record):
+def _assert_the_datapaths_rounding(cells: list[support.Cell], configs: dict, requests: int,
+                                   seed: int, repro: str) -> None:
+    """Every impossible sample of these configurations lies above the horizon and where the
+    float64 golden, at the same u, is visible: the datapath's rounding, not the mapping's."""
+    for cell in cells:
+        if not cell.impossible or cell.config not in configs:
+            continue
+        where = f"{cell.config} at alpha {cell.alpha}, view {cell.view_degrees} deg"
+        assert cell.below_horizon == 0, (
+            f"{where}: {cell.below_horizon} half-vectors below the horizon, expected none (the "
+            f"cap's cancellation leaves them near the view's terminator); reproduce: {repro}")
+        u0, u1, wi = _violators(configs[cell.config], cell.alpha, cell.view_degrees, requests,
+                                seed)
+        m = golden.vndf_caps(u0, u1, np.full(len(u0), cell.alpha),
+                             np.broadcast_to(wi, (len(u0), 3)))
+        assert (m @ wi >= 0).all(), (
+            f"{where}: the float64 golden is behind the view too at u = "
+            f"{list(zip(u0, u1, strict=True))}: the measure, not the datapath; reproduce: {repro}")
+
+
+def test_the_datapaths_impossible_samples_are_its_rounding(sampler_seed, record):
     cells = support.support_table(model.CONFIGS, support.GATE_ALPHAS, support.GATE_VIEWS_DEGREES,
                                   GATE_REQUESTS, sampler_seed)
     record("support_gate", requests=GATE_REQUESTS, cells=[asdict(c) for c in cells],
            summary=support.summary(cells))
-    repro = f"python -m pytest tests/test_support.py --sampler-seed {sampler_seed}"
-    for cell in cells:
-        if not cell.impossible:
-            continue
-        assert cell.below_horizon == 0, (
-            f"{cell.config} at alpha {cell.alpha}, view {cell.view_degrees} deg: "
-            f"{cell.below_horizon} half-vectors below the horizon, expected none (only the "
-            f"view's terminator is near the cancellation); reproduce: {repro}")
-        assert cell.smallest_u1 is not None and cell.smallest_u1 >= CANCELLATION_U1, (
-            f"{cell.config} at alpha {cell.alpha}, view {cell.view_degrees} deg: an impossible "
-            f"sample at u1 = {cell.smallest_u1}, expected only u1 >= {CANCELLATION_U1} (the "
-            f"cap's cancellation); reproduce: {repro}")
-        u0, u1, wi = _violators(model.CONFIGS[cell.config], cell.alpha, cell.view_degrees,
-                                GATE_REQUESTS, sampler_seed)
-        m = golden.vndf_caps(u0, u1, np.full(len(u0), cell.alpha), np.broadcast_to(wi,
-                                                                                  (len(u0), 3)))
-        assert (m @ wi >= 0).all(), (
-            f"{cell.config} at alpha {cell.alpha}, view {cell.view_degrees} deg: the float64 "
-            f"golden is behind the view too at u = {list(zip(u0, u1, strict=True))}: the "
-            f"measure, not the datapath; reproduce: {repro}")
+    _assert_the_datapaths_rounding(
+        cells, model.CONFIGS, GATE_REQUESTS, sampler_seed,
+        f"python -m pytest tests/test_support.py --sampler-seed {sampler_seed}")
 
 
 @pytest.mark.slow
 def test_every_sweep_configuration_on_the_full_grid(sampler_seed, record):
-    """nox -s stability: the sweep's configurations over the full grid, for the report; the
-    named tops held to the gate's rule (only the cap's cancellation)."""
-    cells = support.support_table({c.name: c for c in sweep.CONFIGS}, support.FULL_ALPHAS,
-                                  support.FULL_VIEWS_DEGREES, FULL_REQUESTS, sampler_seed,
-                                  progress=True)
+    """nox -s stability: the sweep's configurations over the full grid, for the report, each
+    impossible sample checked against the golden."""
+    configs = {c.name: c for c in sweep.CONFIGS}
+    cells = support.support_table(configs, support.FULL_ALPHAS, support.FULL_VIEWS_DEGREES,
+                                  FULL_REQUESTS, sampler_seed, progress=True)
     lines = support.summary(cells)
     print("\n".join(lines))
     record("support_full", requests=FULL_REQUESTS, cells=[asdict(c) for c in cells],
            summary=lines)
-    tops = {config.name for config in model.CONFIGS.values()}
-    outside = [c for c in cells if c.config in tops and c.impossible
-               and (c.below_horizon or (c.smallest_u1 or 0.0) < CANCELLATION_U1)]
-    assert not outside, (
-        f"impossible samples of a named top outside the cap's cancellation (u1 >= "
-        f"{CANCELLATION_U1}): {outside}; reproduce: python -m pytest "
-        f"tests/test_support.py -m slow --sampler-seed {sampler_seed}")
+    _assert_the_datapaths_rounding(
+        cells, configs, FULL_REQUESTS, sampler_seed,
+        f"python -m pytest tests/test_support.py -m slow --sampler-seed {sampler_seed}")
