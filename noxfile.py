@@ -280,10 +280,13 @@ def record_scenes(session: nox.Session) -> None:
 @nox.session(python=PYTHON)
 def formal(session: nox.Session) -> None:
     """Every proof with its covers (a table: proof, block, mode, engine, result, depth,
-    seconds), then every curated mutant against its proof (each must fail from reset)."""
-    _install(session, "formal")
+    seconds), then every curated mutant against its proof (each must fail from reset), then the
+    counterexamples the gate does not replay (the GGX tops', about 5 minutes) through the
+    environment."""
+    _install(session, "formal", "test")
     session.run("python", "-m", "sampler_uvm.flow.formal", *session.posargs)
     session.run("python", "-m", "sampler_uvm.flow.formal", "--mutants")
+    session.run("pytest", "tests/test_formal.py", "-m", "slow", "-k", "replayed")
 
 
 @nox.session(python=PYTHON)
