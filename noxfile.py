@@ -225,7 +225,7 @@ def bias(session: nox.Session) -> None:
 def stability(session: nox.Session) -> None:
     """Stability maps of every sampling method over the full grid (stats/stability.py), the
     scrambles compared to N = 2^18 (stats/scrambles.py) and the impossible samples of every
-    sweep configuration (stats/support.py), recorded for the report (about 15 minutes)."""
+    sweep configuration (stats/support.py), recorded for the report (about 20 minutes)."""
     _install(session, "test")
     session.run("pytest", "tests/test_stability.py", "tests/test_scrambles.py",
                 "tests/test_support.py", "-m", "slow", "-s", *session.posargs)

@@ -16,7 +16,7 @@ from sampler_uvm.stats import golden, stability, support, sweep
 
 ONE = support.ONE
 GATE_REQUESTS = 1 << 20  # per cell: the two configurations' nine cells in about 4 s
-FULL_REQUESTS = 1 << 22  # per cell of the full grid: 24 configurations in about 13 minutes
+FULL_REQUESTS = 1 << 22  # per cell of the full grid: 24 configurations in about 18 minutes
 
 
 def test_impossible_samples_are_exact_on_the_integers():
