@@ -487,6 +487,8 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
                            and r["fmax_mhz"] == row["fmax_mhz"]), None)
         if median_run is not None:
             row["critical_path"] = median_run["critical_path"]
+        # and each seed's, to say what binds each (rows placed before kept the median's only)
+        row["critical_path_per_seed"] = [r.get("critical_path") for r in runs]
         errors = [r["error"] for r in runs if "error" in r]
         if errors:
             row["nextpnr_error"] = errors[0]
@@ -545,7 +547,8 @@ def target_rows(rows: dict[str, dict | None]) -> list[dict]:
                         "limit": f"{'>=' if target.at_least else '<='} {target.limit:g}",
                         "budget": target.budget,
                         "met": row is not None and target.met(row), "seeds": seeds,
-                        "ceiling": (ceiling_text(row) or "") if row and seeds else ""})
+                        "ceiling": (ceiling_text(row) or "") if row and seeds else "",
+                        "binding": binding_text(row) if row and seeds else ""})
     return out
 
 
@@ -569,6 +572,27 @@ def ceiling_text(row: dict) -> str | None:
         return None
     primitive, mhz = bound
     return f"{row['fmax_mhz'] / mhz:.2f} of the {primitive} ceiling ({mhz:g} MHz)"
+
+
+def binding(path: dict) -> str:
+    """What a critical path is bound by: a block RAM's clock-to-out (it starts at a DP16KD's
+    data pin), its routing, or its logic (the larger share of its delay)."""
+    if ".DO" in path["from"]:
+        return f"DP16KD read, {path['ns']:.2f} ns"
+    share = "routing" if path["routing_ns"] >= path["logic_ns"] else "logic"
+    return (f"{share}, {max(path['routing_ns'], path['logic_ns']):.2f} of {path['ns']:.2f} ns "
+            f"({path['from']} -> {path['to']})")
+
+
+def binding_text(row: dict) -> str:
+    """What binds each seed of a placed row; the median seed's alone for rows placed before
+    each seed's path was kept."""
+    paths = row.get("critical_path_per_seed")
+    if paths:
+        return "; ".join(f"seed {seed}: {binding(path) if path else 'no path'}"
+                         for seed, path in zip(row["seeds"], paths, strict=True))
+    path = row.get("critical_path")
+    return f"the median seed: {binding(path)}" if path else ""
 
 
 def _seed_figures(row: dict) -> str:
@@ -625,7 +649,8 @@ def _print_targets(rows: dict[str, dict | None]) -> None:
         unmeasured += stale
         missed += not item["met"] and not stale
         verdict = "stale" if stale else "yes" if item["met"] else "NO"
-        seeds = f"  (seeds: {item['seeds']}; {item['ceiling']})" if item["seeds"] else ""
+        seeds = (f"  (seeds: {item['seeds']}; {item['ceiling']}; bound by {item['binding']})"
+                 if item["seeds"] else "")
         print(f"{item['top']:34s} {item['target']:48s} {value:>10s} {item['limit']:>10s} "
               f"{budget:>8s}  {verdict}{seeds}")
     print(f"\n{missed} target(s) missed", flush=True)

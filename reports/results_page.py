@@ -122,13 +122,13 @@ def synthesis_section() -> list[str]:
         lines.append(f"| {label} | {_resources(row, 'xc7', XC7)} | "
                      f"{_resources(row, 'ecp5', ECP5)} | {_fmax(row)} | {_path(row)} | "
                      f"{_number(row.get('latency'))} | {_when(row, notes)} |")
-    lines += ["", "| top | target | figure | limit | met | device ceiling |",
-              "| --- | --- | --- | --- | --- | --- |"]
+    lines += ["", "| top | target | figure | limit | met | device ceiling | bound by |",
+              "| --- | --- | --- | --- | --- | --- | --- |"]
     for item in synth.target_rows(rows):
         value = "-" if item["value"] is None else f"{item['value']:g}"
         met = ("stale" if rows.get(item["top"]) is None else "yes" if item["met"] else "NO")
         lines.append(f"| {TOPS.get(item['top'], item['top'])} | {item['target']} | {value} | "
-                     f"{item['limit']} | {met} | {item['ceiling']} |")
+                     f"{item['limit']} | {met} | {item['ceiling']} | {item['binding']} |")
     lines += ["", "The blocks alone:", "",
               "| block | xc7 DSP48E1 / LUT / FF / RAMB18 | ECP5 MULT18X18D / LUT4 / FF / DP16KD "
               "| Fmax MHz | LATENCY | measured |", "| --- | --- | --- | --- | --- | --- |"]

@@ -287,3 +287,18 @@ def test_a_top_is_set_beside_the_ceiling_of_the_slowest_primitive_it_holds():
     own = [r for r in synth.target_rows(rows) if r["top"] == top["block"]]
     assert [r["ceiling"] for r in own if r["seeds"]] == [synth.ceiling_text(top)]
     assert all(r["ceiling"] == "" for r in own if not r["seeds"]), "the Fmax row's alone"
+
+
+def test_each_seed_is_said_what_binds_it():
+    ram = {"from": "rom.0.0.DOB2", "to": "out_sin", "ns": 6.96, "logic_ns": 5.83,
+           "routing_ns": 1.13, "through": []}
+    route = {"from": "core.wi_z_q9", "to": "core.error_q10", "ns": 7.99, "logic_ns": 1.74,
+             "routing_ns": 6.26, "through": []}
+    assert synth.binding(ram) == "DP16KD read, 6.96 ns"
+    assert synth.binding(route) == "routing, 6.26 of 7.99 ns (core.wi_z_q9 -> core.error_q10)"
+    placed = {"seeds": [1, 2, 3], "critical_path_per_seed": [route, None, ram]}
+    assert synth.binding_text(placed) == (f"seed 1: {synth.binding(route)}; seed 2: no path; "
+                                          f"seed 3: {synth.binding(ram)}")
+    # a row placed before each seed's path was kept says the median seed's
+    assert synth.binding_text({"seeds": [1, 2, 3], "critical_path": ram}) == (
+        "the median seed: DP16KD read, 6.96 ns")
