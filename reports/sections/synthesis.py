@@ -7,7 +7,11 @@ from typing import Any
 import pandas as pd
 
 from sampler_uvm.flow import synth
+from sampler_uvm.reports import results
 from sampler_uvm.reports.page import Report
+from sampler_uvm.stats import lanes
+
+MITSUBA = "Mitsuba 3 llvm_ad_rgb"  # the software peer's figure in the samplers bench
 
 
 def _critical_path_text(path: dict | None) -> str:
@@ -47,3 +51,23 @@ def synthesis_section(report: Report) -> None:
                                        "figures for this RTL (nox -s synth)")
     report.summary.headlines.append(("synthesis targets met", f"{int(targets.met.sum())} of "
                                                               f"{len(targets)}"))
+    _lanes(report)
+
+
+def _lanes(report: Report) -> None:
+    """Lanes per device, projected, beside the vectorised software sampler on this machine."""
+    try:
+        projected = pd.DataFrame(lanes.projections())
+    except LookupError as error:
+        report.text(f"Lanes per device: not projected: {error}")
+        return
+    bench = results.read("bench_samplers")
+    cpu = next((f["value"] for f in bench["figures"] if f["name"] == MITSUBA), None) \
+        if bench else None
+    report.text("Lanes per device, projected from the blocks' rows (no multi-lane top is placed "
+                "yet): a lane is the datapath and the scramble chain with its share of the "
+                "output FIFO, beside one shared shell; the ECP5 samples/s is lanes x the "
+                "configuration's placed clock"
+                + (f". Beside it, {MITSUBA} on this machine's CPU cores: {cpu:.3g} samples/s "
+                   f"(nox -s bench)" if cpu else ""))
+    report.table(projected)
