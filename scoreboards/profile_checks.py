@@ -636,16 +636,21 @@ def check_distribution(profile: DutProfile, capture, command: str) -> tuple[list
     # detectability N*: the fewest usable samples, doubling from 2^6, at which the test rejects
     n_star = next((size for size in (1 << k for k in range(6, 31)) if size <= len(m)
                    and chi2_vndf.chi2_test(m[:size], alpha, view).rejects(SIGNIFICANCE)), None)
+    # impossible samples, exactly rather than by cell: behind the view's terminator or below
+    # the horizon, where the VNDF has no density at all (stats/support.py measures our own)
     summary = {"samples": int(n), "zero-length": int((~usable).sum()), "alpha": alpha,
                "view": view.tolist(), "p_value": float(result.p_value),
                "zero_cell_hits": int(result.zero_cell_hits), "n_star": n_star,
-               "usable": int(len(m))}
+               "usable": int(len(m)), "behind_view": int((m @ view < 0).sum()),
+               "below_horizon": int((m[:, 2] < 0).sum())}
     if not result.rejects(SIGNIFICANCE) and usable.all():
         return [], summary
     return [Finding(profile.name, DefectClass.DISTRIBUTION,
                     f"VNDF chi-square rejects at alpha {alpha:.3f}: p = {result.p_value:.3g}, "
-                    f"{result.zero_cell_hits} samples where the VNDF has no density, "
-                    f"{int((~usable).sum())} zero vectors of {n}", summary, command)], summary
+                    f"{result.zero_cell_hits} samples in cells where the VNDF has no density "
+                    f"({summary['behind_view']} behind the view, {summary['below_horizon']} "
+                    f"below the horizon), {int((~usable).sum())} zero vectors of {n}", summary,
+                    command)], summary
 
 
 def _pulled_back(m: np.ndarray, alpha: float, view: np.ndarray) -> tuple[np.ndarray, int]:

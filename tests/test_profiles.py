@@ -398,3 +398,22 @@ def test_a_role_maps_to_the_design_s_own_field_names(tmp_path: Path):
                                 f'repository = "{profile.REPOSITORY / "dut/rtl"}"'))
     with pytest.raises(profile.ProfileError, match=r"check\.roles\.view: 'omega' is no input"):
         profile.load(bad)
+
+
+def test_the_distribution_check_counts_impossible_samples_exactly():
+    """A run's half-vectors behind the view or below the horizon are counted one by one (a
+    chi-square cell with no density can hold visible ones too): the reference's own answers have
+    none; the same answers with three turned to face away from the view have three."""
+    from sampler_uvm.scoreboards import profile_checks
+
+    design = profile.load(OURS["axis_ggx_vndf"])
+    spec = profile_run.RunSpec("distribution", 4096, 3, hold=("view", "alpha"), corners=False)
+    clean = _model_capture(design, spec)
+    _, summary = profile_checks.check_distribution(design, clean, "cmd")
+    assert (summary["behind_view"], summary["below_horizon"]) == (0, 0), summary
+    turned = {name: np.array(values, copy=True) for name, values in clean.responses.items()}
+    for name in ("m_x", "m_y", "m_z"):
+        turned[name][:3] = -turned[name][:3]
+    faulty = type(clean)(record=clean.record, roles=clean.roles, responses=turned)
+    _, summary = profile_checks.check_distribution(design, faulty, "cmd")
+    assert summary["behind_view"] == 3, summary
