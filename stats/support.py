@@ -54,12 +54,9 @@ class Cell:
     requests: int
     below_horizon: int
     behind_view: int
+    impossible: int  # either or both, each sample once
     deepest: float | None
     smallest_u1: float | None
-
-    @property
-    def impossible(self) -> int:
-        return self.below_horizon + self.behind_view
 
 
 def impossible_samples(h_q31: np.ndarray, wi_q31: np.ndarray) -> tuple[np.ndarray, np.ndarray,
@@ -114,7 +111,7 @@ def measure_cell(config: SamplerConfig, name: str, alpha: float, view_degrees: f
         _, u1 = compiled_model.scrambled_sobol(sample_index[bad], pixel_id[bad])
         smallest_u1 = float(u1.min()) / 2.0**32
     return Cell(name, alpha, view_degrees, requests, int(below.sum()), int(behind.sum()),
-                deepest, smallest_u1)
+                int(bad.sum()), deepest, smallest_u1)
 
 
 def support_table(configs: dict[str, SamplerConfig], alphas: tuple[float, ...],

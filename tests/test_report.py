@@ -86,10 +86,10 @@ def recorded(tmp_path, monkeypatch):
                          "slope": -1.0} for m in ("golden", "RTL")])
     _record(monkeypatch, tmp_path, "support_gate", requests=10, summary=["paper: 1 impossible"],
             cells=[{"config": "paper", "alpha": 0.7, "view_degrees": 60.0, "requests": 10,
-                    "below_horizon": 0, "behind_view": 1, "deepest": -1e-3,
+                    "below_horizon": 0, "behind_view": 1, "impossible": 1, "deepest": -1e-3,
                     "smallest_u1": 0.9999},
                    {"config": "paper", "alpha": 0.1, "view_degrees": 15.0, "requests": 10,
-                    "below_horizon": 0, "behind_view": 0, "deepest": None,
+                    "below_horizon": 0, "behind_view": 0, "impossible": 0, "deepest": None,
                     "smallest_u1": None}])
     _record(monkeypatch, tmp_path, "config_sweep", alpha=0.5, view_deg=45.0, pixels=4,
             sizes=[64], reject_level=0.01, largest_accepted={"lut8": 64},

@@ -23,8 +23,8 @@ def support_section(report: Report) -> None:
     for line in data["summary"]:
         report.text(line)
     cells = pd.DataFrame(data["cells"])
-    report.table(cells[cells["below_horizon"] + cells["behind_view"] > 0])
-    impossible = int((cells["below_horizon"] + cells["behind_view"]).sum())
+    report.table(cells[cells["impossible"] > 0])
+    impossible = int(cells["impossible"].sum())
     report.summary.headlines.append((
         "impossible samples", f"{impossible} in {int(cells['requests'].sum())} "
                               f"({cells['config'].nunique()} configurations)"))
