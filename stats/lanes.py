@@ -71,23 +71,23 @@ def projections() -> list[dict]:
     """One row per configuration with a current cost: its lanes on each device and the ECP5
     samples/s at its placed clock; the named tops from their own rows."""
     rows = synth.current_rows()
+    table = sweep.load_table()
     shell, paper_top = rows.get(SHELL), rows.get(TOPS[PAPER_CONFIG.name])
-    paper_core = sweep.load_table()["cost"].get(PAPER_CONFIG.name)
+    paper_core = table["cost"].get(PAPER_CONFIG.name)
     if shell is None or paper_top is None or paper_core is None:
         raise LookupError("the shell's, the paper top's or the paper ggx_vndf's synthesis row "
                           "is stale or missing (nox -s synth; nox -s sweep)")
     chain = {family: _minus(_minus(paper_top[family], paper_core[family]), shell[family])
              for family in RAMS}
     out = []
-    for config_row in sweep.rows():
-        name = config_row["config"]
+    for config in sweep.CONFIGS:
+        name = config.name
         top = rows.get(TOPS[name]) if name in TOPS else None
         if top is not None:
             lane = {family: _minus(top[family], shell[family]) for family in RAMS}
             fmax = top["fmax_mhz"]
         else:
-            cost = sweep.current(sweep.load_table(), next(
-                c for c in sweep.CONFIGS if c.name == name))[0]
+            cost = sweep.current(table, config)[0]
             if cost is None:
                 continue
             lane = {family: _plus(cost[family], chain[family]) for family in RAMS}
