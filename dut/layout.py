@@ -124,6 +124,93 @@ class Port:
         return columns
 
 
+@dataclass(frozen=True)
+class Lanes:
+    """A port that carries count requests (or responses) per beat: lane k holds one lane's
+    fields at k times the lane's width on each bus (lane 0 lowest), except on the buses the
+    beat shares (tlast: one per beat, every lane reads it). Requests map to beats in order:
+    request j is lane j % count of beat j // count."""
+
+    lane: Port
+    count: int
+    shared: tuple[str, ...] = ("tlast",)
+
+    def __post_init__(self) -> None:
+        if self.count < 1:
+            raise ValueError(f"a port has at least one lane, got {self.count}")
+
+    @cached_property
+    def beat(self) -> Port:
+        """The whole beat as one port, lane k's copy of a field named name#k."""
+        widths = {bus: width if bus in self.shared else width * self.count
+                  for bus, width in self.lane.widths.items()}
+        fields = [Field(f.name, f.bus, f.lsb, f.width, f.signed) for f in self.lane.fields
+                  if f.bus in self.shared]
+        fields += [Field(f"{f.name}#{k}", f.bus, f.lsb + k * self.lane.widths[f.bus], f.width,
+                         f.signed)
+                   for k in range(self.count) for f in self.lane.fields
+                   if f.bus not in self.shared]
+        return Port(tuple(fields), widths)
+
+    @cached_property
+    def _names(self) -> tuple[tuple[tuple[str, str], ...], ...]:
+        """Per lane, (field name, its name in the beat) for every field of the lane."""
+        return tuple(tuple((f.name, f.name if f.bus in self.shared else f"{f.name}#{k}")
+                           for f in self.lane.fields) for k in range(self.count))
+
+    def unpack_beat(self, words: dict[str, int]) -> list[dict[str, int]]:
+        """Each lane's field values of one beat, lane 0 first."""
+        values = self.beat.unpack_beat(words)
+        return [{name: values[key] for name, key in lane} for lane in self._names]
+
+    def beat_columns(self, columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """The beat port's columns from per-request columns (a multiple of count rows): a
+        shared field set in any lane is set in its beat (a packet's tlast ends its beat)."""
+        columns = expanded(columns)
+        n = len(next(iter(columns.values())))
+        if n % self.count:
+            raise ValueError(f"{n} requests do not fill beats of {self.count} lanes")
+        out = {}
+        for f in self.lane.fields:
+            if f.name not in columns:
+                continue
+            values = np.asarray(columns[f.name]).reshape(-1, self.count)
+            if f.bus in self.shared:
+                out[f.name] = values.max(axis=1)
+            else:
+                out.update({f"{f.name}#{k}": values[:, k] for k in range(self.count)})
+        return out
+
+    def pack(self, columns: dict[str, np.ndarray]) -> dict[str, list[int]]:
+        """Bus words (Python ints) of every beat from per-request columns."""
+        return self.beat.pack(self.beat_columns(columns))
+
+    def pack_words(self, columns: dict[str, np.ndarray], buses: tuple[str, ...]) -> np.ndarray:
+        """(beats, words) uint32 of the given buses, for the batch harness."""
+        return self.beat.pack_words(self.beat_columns(columns), buses)
+
+    def unpack_words(self, words: np.ndarray, buses: tuple[str, ...],
+                     names: tuple[str, ...] | None = None) -> dict[str, np.ndarray]:
+        """Per-request int64 columns (beats x count rows, request order) of the lane's fields
+        on the given buses from (beats, words) words; vector columns added as Port's are."""
+        wanted = None if names is None else tuple(
+            key for lane in self._names for name, key in lane if name in names)
+        beats = self.beat.unpack_words(words, buses, wanted)
+        out = {}
+        for f in self.lane.fields:
+            if f.bus not in buses or (names is not None and f.name not in names):
+                continue
+            if f.bus in self.shared:
+                out[f.name] = np.repeat(beats[f.name], self.count)
+            else:
+                out[f.name] = np.stack([beats[f"{f.name}#{k}"] for k in range(self.count)],
+                                       axis=1).reshape(-1)
+        for vector, parts in VECTORS.items():
+            if all(p in out for p in parts):
+                out[vector] = np.stack([out[p] for p in parts], axis=-1)
+        return out
+
+
 def expanded(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """The columns with each vector column ("wi") replaced by its components."""
     out = dict(columns)

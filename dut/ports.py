@@ -7,13 +7,13 @@ the same offsets from rtl/sampler_ports.vh and tests/test_ports.py checks that t
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from functools import cached_property
+from dataclasses import dataclass, field, replace
+from functools import cache, cached_property
 
 import numpy as np
 
 from sampler_uvm.dut import model
-from sampler_uvm.dut.layout import Field, Port
+from sampler_uvm.dut.layout import Field, Lanes, Port
 from sampler_uvm.dut.model import SamplerConfig
 from sampler_uvm.dut.profile import PROFILE_DIR, DutProfile, load
 
@@ -30,6 +30,7 @@ class PortLevel:
     profile: str  # the profile file of its DUT, under profiles/
     u_given: bool  # u0, u1 come in the request (block) or from the Sobol stage (top)
     ids: tuple[str, ...] = field(default=())  # request fields the response echoes
+    lanes: int = 1  # requests and responses per beat (a lanes top, LANES_TOPLEVEL)
 
     @cached_property
     def design(self) -> DutProfile:
@@ -42,6 +43,15 @@ class PortLevel:
     @property
     def response(self) -> Port:
         return self.design.output.port
+
+    @cached_property
+    def request_beats(self) -> Lanes:
+        """How requests pack into the input's beats: one per lane."""
+        return Lanes(self.request, self.lanes)
+
+    @cached_property
+    def response_beats(self) -> Lanes:
+        return Lanes(self.response, self.lanes)
 
     def u(self, columns: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         """(u0, u1) as u32 of these requests: given, or the model's scrambled Sobol point."""
@@ -73,6 +83,22 @@ TOP = PortLevel("top", "axis_vndf_sampler", "ours/axis_vndf_sampler.toml", u_giv
 GGX_BLOCK = PortLevel("block", "axis_ggx_vndf", "ours/axis_ggx_vndf.toml", u_given=True,
                       ids=("tag",))
 LEVELS = {level.name: level for level in (TOP, GGX_BLOCK)}
+# the top's lanes side by side behind one handshake (rtl/axis_vndf_sampler_lanes.v): each lane
+# has the top's ports and pins, the beat count of them
+LANES_TOPLEVEL = "axis_vndf_sampler_lanes"
+
+
+@cache
+def with_lanes(level: PortLevel, lanes: int) -> PortLevel:
+    """The port level with lanes requests per beat: the level itself for one, the lanes top for
+    more (the top's level only: the lanes top is built of tops)."""
+    if lanes < 1:
+        raise ValueError(f"lanes must be 1 or more, got {lanes}")
+    if lanes == 1:
+        return level
+    if level is not TOP:
+        raise ValueError(f"lanes are the top's ({TOP.name!r}), not the {level.name!r} level's")
+    return replace(level, toplevel=LANES_TOPLEVEL, lanes=lanes)
 OWEN_SCRAMBLER_PROFILE = "ours/axis_owen_scrambler.toml"
 
 

@@ -27,7 +27,7 @@ from pyuvm import (
     uvm_subscriber,
 )
 
-from sampler_uvm.dut.layout import Port
+from sampler_uvm.dut.layout import Lanes
 from sampler_uvm.env.bus import ProfileBus, StreamBus, read
 from sampler_uvm.vocabulary.messages import Beat, HandshakeSample, ResetEvent
 from sampler_uvm.vocabulary.run_config import EnvConfig
@@ -242,33 +242,42 @@ class AxisSinkDriver(uvm_driver):
 
 
 class AxisMonitor(uvm_monitor):
-    """Publishes every accepted beat of one port (the DUT's input or output), decoded by its
-    port description, with its cycle."""
+    """Publishes every accepted request or response of one port (the DUT's input or output),
+    decoded by its port description, with its handshake cycle: one Beat per lane of each
+    transfer, lane 0 first (one lane but on a lanes top)."""
 
-    def __init__(self, name, parent, side: str, port: Port):
+    def __init__(self, name, parent, side: str, beats: Lanes):
         super().__init__(name, parent)
         self.side = side  # "input" or "output"
-        self.port = port
+        self.beats = beats
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
         self.ap = uvm_analysis_port("ap", self)
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
         stream: StreamBus = getattr(dut_bus(self), self.side)
-        self.handles = {bus: stream.bus(bus) for bus in self.port.widths}
+        self.handles = {bus: stream.bus(bus) for bus in self.beats.beat.widths}
         self.taken = "request_taken" if self.side == "input" else "response_taken"
-        self.count = 0
+        self.count = 0  # requests or responses, every lane counted
+        # one lane: the lane's own port decodes the beat, no renaming per lane
+        self.unpack_one = self.beats.lane.unpack_beat if self.beats.count == 1 else None
 
     def write_handshake(self, sample: HandshakeSample) -> None:
         if getattr(sample, self.taken):
-            self.count += 1
             words = {bus: read(handle) for bus, handle in self.handles.items()}
             unknown = [bus for bus, word in words.items() if word is None]
             if unknown:
                 raise AssertionError(f"X or Z on the {self.side}'s {', '.join(unknown)} in the "
                                      f"beat taken at cycle {sample.cycle} (expected 0s and 1s); "
                                      f"reproduce: {self.config.repro}")
-            self.ap.write(Beat(self.port.unpack_beat(cast(dict[str, int], words)), sample.cycle))
+            known = cast(dict[str, int], words)
+            if self.unpack_one is not None:
+                self.count += 1
+                self.ap.write(Beat(self.unpack_one(known), sample.cycle))
+                return
+            for lane, values in enumerate(self.beats.unpack_beat(known)):
+                self.count += 1
+                self.ap.write(Beat(values, sample.cycle, lane))
 
 
 def _payload_text(payload: tuple) -> str:

@@ -58,9 +58,11 @@ class SamplerEnv(uvm_env):
         self.handshake_monitor = HandshakeMonitor("handshake_monitor", self)
         self.sequencer = uvm_sequencer("sequencer", self)
         self.source = AxisSourceDriver("source", self)
-        self.request_monitor = AxisMonitor("request_monitor", self, "input", level.request)
+        self.request_monitor = AxisMonitor("request_monitor", self, "input",
+                                           level.request_beats)
         self.sink = AxisSinkDriver("sink", self)
-        self.response_monitor = AxisMonitor("response_monitor", self, "output", level.response)
+        self.response_monitor = AxisMonitor("response_monitor", self, "output",
+                                            level.response_beats)
         self.checkers = {checker: component(checker.value, self)
                          for checker, component in CHECKERS.items()
                          if self.config.checks(checker)}

@@ -51,9 +51,11 @@ class Case:
     source: str
     sink: str
     count: int
+    lanes: int = 1  # requests a beat: more than one runs the lanes top
 
     def name(self, simulator: str) -> str:
-        return f"{self.test}-{self.level}-{simulator}-{self.source}-{self.sink}"
+        level = self.level + (f"x{self.lanes}" if self.lanes > 1 else "")
+        return f"{self.test}-{level}-{simulator}-{self.source}-{self.sink}"
 
 
 # The gate runs these on Verilator, and the ICARUS_CASES on Icarus too.
@@ -69,6 +71,7 @@ CASES = [
     Case("ResetDuringTrafficTest", "top", "none", "random", 1000),
     Case("ResetStimulusTest", "top", "none", "random", 1600),
     Case("CoverageClosureTest", "top", "none", "random", 6000),
+    Case("RandomTest", "top", "random", "random", 3000, lanes=2),
     Case("SmokeTest", "block", "none", "always", 256),
     Case("RandomTest", "block", "random", "random", 2000),
     Case("CornersTest", "block", "random", "random", 0),
@@ -77,7 +80,7 @@ CASES = [
 # simulates the top at about 190 cycles a second: it runs the smoke test, the random traffic and
 # a reset meeting traffic. ResetStimulusTest's reset situations (50 s there) run on Verilator;
 # on Icarus the top's bench runs all six under a stalled sink.
-ICARUS_CASES = [c for c in CASES if c.level == "top" and (
+ICARUS_CASES = [c for c in CASES if c.level == "top" and c.lanes == 1 and (
     c.test in ("SmokeTest", "ResetDuringTrafficTest")
     or (c.test == "RandomTest" and c.source == "random"))]
 SOAK = Case("SoakTest", "top", "random", "random", 100_000)
@@ -96,7 +99,8 @@ def case_config(case: Case, simulator: str, seed: int, out: Path, scale: float =
     name = folder or run_name(case, simulator, seed, rtl)
     configs = "" if rtl == DEFAULT_RTL else f" --configs {rtl}"
     return EnvConfig(
-        simulator=simulator, level=case.level, seed=seed, count=int(case.count * scale),
+        simulator=simulator, level=case.level, lanes=case.lanes, seed=seed,
+        count=int(case.count * scale),
         source=SOURCE_PROFILES.make(case.source, probability=0.3),
         sink=SINK_PROFILES.make(case.sink, probability=0.3), rtl=CONFIGS[rtl],
         coverage_file=str((out / "runs" / name / "coverage.yml").resolve()),

@@ -35,8 +35,9 @@ def build_spec(config: EnvConfig, waves: bool = False, faults: bool = False,
                code_coverage: bool = False) -> toolchain.BuildSpec:
     """The simulator build an environment run of config needs (faults: the fault build;
     code_coverage: Verilator's counters, ignored on Icarus, which has none)."""
+    lanes = {"LANES": config.lanes} if config.lanes > 1 else {}
     return toolchain.BuildSpec(config.port_level.toplevel, config.simulator, config.rtl,
-                               waves=waves, faults=faults,
+                               parameters=lanes, waves=waves, faults=faults,
                                code_coverage=code_coverage and config.simulator == "verilator")
 
 

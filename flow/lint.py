@@ -27,7 +27,8 @@ def lint() -> int:
         for label, parameters in variants:
             command = [verilator, "--lint-only", "-Wall", "-y", str(toolchain.RTL_DIR),
                        "-y", str(toolchain.SIMULATION_MODEL_DIR),
-                       "--top-module", source.stem, str(source),
+                       "--top-module", source.stem,
+                       *toolchain.verilator_waivers(source.stem), str(source),
                        *[f"-G{k}={v}" for k, v in parameters.items()]]
             result = subprocess.run(command, capture_output=True, text=True)
             runs += 1

@@ -180,6 +180,10 @@ def _blocks() -> list[Block]:
         Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper),
         Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper),
         Block("axis_vndf_sampler_high_precision", "axis_vndf_sampler", high.parameters, high),
+        # two paper lanes behind one handshake: the measured check of stats/lanes.py's
+        # projection (the xc7z020 holds them; on the LFE5U-85F they overflow the MULT18X18D)
+        Block("axis_vndf_sampler_lanes2_paper", "axis_vndf_sampler_lanes",
+              {**paper.parameters, "LANES": 2}, paper),
     ]
 def _yosys_script(block: Block, family: str, synth_command: str, stat_file: str) -> str:
     sources = " ".join(str(p) for p in toolchain.rtl_sources())

@@ -224,7 +224,8 @@ class LatencyChecker(uvm_component):
     request nor in the cycle of the one before, and, while the sink never stalled (tready low)
     during a beat's flight, exactly at max(request + LATENCY, previous response + 1) (a backlog
     an earlier stall left in the output FIFO drains at one per cycle); II = 1 when the source
-    never paused and the sink never stalled."""
+    never paused and the sink never stalled. On a lanes top a transfer is timed by its lane 0
+    (every lane of it shares its handshake)."""
 
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
@@ -250,11 +251,15 @@ class LatencyChecker(uvm_component):
             self.last_stall = sample.cycle
 
     def write_request(self, beat: Beat) -> None:
+        if beat.lane:  # a transfer's timing is its lane 0's
+            return
         self.request_cycles.append(beat.cycle)
         if self.first_request is None:
             self.first_request = beat.cycle
 
     def write_response(self, beat: Beat) -> None:
+        if beat.lane:
+            return
         if not self.request_cycles:
             raise AssertionError(
                 f"latency: response {self.count} came at cycle {beat.cycle} with no request "

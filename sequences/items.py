@@ -16,9 +16,10 @@ BURST_REQUESTS = 64
 
 
 class RequestBurst(uvm_sequence_item):
-    """Consecutive requests, offered one beat each and finished (item_done) at the last one's
-    handshake. fields holds each field's values by request (u32 for indices and u, Q1.31 for
-    alpha and the view vector), beats each request's (tdata, tuser, tlast)."""
+    """Consecutive requests, offered one beat each (one beat per lane count on a lanes top) and
+    finished (item_done) at the last beat's handshake. fields holds each field's values by
+    request (u32 for indices and u, Q1.31 for alpha and the view vector), beats each beat's
+    (tdata, tuser, tlast)."""
 
     def __init__(self, name: str, fields: dict[str, list[int]],
                  beats: list[tuple[int, int, int]]):
@@ -26,12 +27,16 @@ class RequestBurst(uvm_sequence_item):
         self.fields = fields
         self.beats = beats
 
+    @property
+    def requests(self) -> int:
+        return len(next(iter(self.fields.values())))
+
     def request(self, index: int) -> dict[str, int]:
         """The field values of the burst's request number index."""
         return {name: values[index] for name, values in self.fields.items()}
 
     def __str__(self) -> str:
-        return f"{self.get_name()}: {len(self.beats)} requests, the first " + " ".join(
+        return f"{self.get_name()}: {self.requests} requests, the first " + " ".join(
             f"{k}={v}" for k, v in self.request(0).items())
 
 
@@ -39,16 +44,23 @@ def bursts_from_arrays(arrays: dict[str, np.ndarray], level: PortLevel, first_ta
                        last: np.ndarray | None = None,
                        size: int = BURST_REQUESTS) -> list[RequestBurst]:
     """RequestBursts of up to size requests from the column arrays of sequences.stimulus
-    (missing fields are 0); the tag (echoed by the GGX block) is the request's number."""
+    (missing fields are 0); the tag (echoed by the GGX block) is the request's number. On a
+    lanes top every beat is full: the last request is repeated until the lanes are filled (a
+    real request, checked as the others are), and a burst holds whole beats."""
+    lanes = level.lanes
     n = len(arrays["alpha"])
     columns = {**arrays, "tag": np.arange(first_tag, first_tag + n, dtype=np.int64),
                "last": np.zeros(n, dtype=bool) if last is None else last}
-    port = level.request
-    words = port.pack(columns)
-    fields = expanded(columns)
-    values = {name: np.asarray(fields[name]).tolist() for name in port.names}
+    columns = expanded(columns)
+    if n % lanes:
+        rows = np.minimum(np.arange(n + lanes - n % lanes), n - 1)
+        columns = {name: np.asarray(column)[rows] for name, column in columns.items()}
+        n = len(rows)
+    words = level.request_beats.pack(columns)
+    values = {name: np.asarray(columns[name]).tolist() for name in level.request.names}
     beats = list(zip(words["tdata"], words["tuser"], words["tlast"], strict=True))
+    size -= size % lanes
     return [RequestBurst(f"requests #{first_tag + start}..{first_tag + min(start + size, n) - 1}",
                          {name: column[start:start + size] for name, column in values.items()},
-                         beats[start:start + size])
+                         beats[start // lanes:(start + size) // lanes])
             for start in range(0, n, size)]

@@ -47,7 +47,7 @@ class RequestSequence(uvm_sequence):
         for burst in bursts_from_arrays(arrays, self.level, self.first_tag + self.sent, last):
             await self.start_item(burst)
             await self.finish_item(burst)
-        self.sent += len(arrays["alpha"])
+            self.sent += burst.requests
 
     async def body(self):
         rng = self.rng()

@@ -12,6 +12,19 @@ from sampler_uvm.flow import batch
 from sampler_uvm.sequences import stimulus
 
 
+def _assert_model_answers(req, h, error, config, reproduce, lanes=1):
+    """Every response equal to the bit-exact model's answer to its request."""
+    expected_h, expected_error = model.sample(req["sample_index"], req["pixel_id"],
+                                              req["alpha"], req["wi"], config)
+    assert h.shape == expected_h.shape, f"{len(h)} responses to {len(expected_h)} requests"
+    bad = np.nonzero(np.any(h != expected_h, axis=1) | (error != expected_error))[0]
+    assert len(bad) == 0, (
+        f"{len(bad)} of {len(h)} responses differ, first {bad[0]} (lane {bad[0] % lanes}): "
+        f"expected {expected_h[bad[0]].tolist()} error {expected_error[bad[0]]}, got "
+        f"{h[bad[0]].tolist()} error {error[bad[0]]}; reproduce: python -m pytest "
+        f"tests/test_batch.py {reproduce}")
+
+
 @pytest.mark.rtl
 @pytest.mark.parametrize("config_name", list(model.CONFIGS))
 @pytest.mark.parametrize("stall_probability", [0.0, 0.3])
@@ -21,14 +34,7 @@ def test_batch_runner_matches_model(config_name, stall_probability, sampler_seed
     h, error, cycles = batch.stream_batch(req["sample_index"], req["pixel_id"], req["alpha"],
                                           req["wi"], config, stall_probability=stall_probability,
                                           seed=sampler_seed)
-    expected_h, expected_error = model.sample(req["sample_index"], req["pixel_id"],
-                                              req["alpha"], req["wi"], config)
-    bad = np.nonzero(np.any(h != expected_h, axis=1) | (error != expected_error))[0]
-    assert len(bad) == 0, (
-        f"{len(bad)} of {len(h)} responses differ, first {bad[0]}: expected "
-        f"{expected_h[bad[0]].tolist()} error {expected_error[bad[0]]}, got {h[bad[0]].tolist()} "
-        f"error {error[bad[0]]}; reproduce: python -m pytest tests/test_batch.py "
-        f"--sampler-seed {sampler_seed}")
+    _assert_model_answers(req, h, error, config, f"--sampler-seed {sampler_seed}")
     if stall_probability == 0.0:  # gap-free: one response per clock after the pipeline fills
         # the fill: one request alone takes the pipeline's latency and the harness's handshake
         _, _, fill = batch.stream_batch(req["sample_index"][:1], req["pixel_id"][:1],
@@ -40,6 +46,30 @@ def test_batch_runner_matches_model(config_name, stall_probability, sampler_seed
             f"lost throughput (expected at most {fill + share - 1}: {fill} for the first, one "
             f"per clock after it); reproduce: python -m pytest tests/test_batch.py "
             f"--sampler-seed {sampler_seed}")
+
+
+@pytest.mark.rtl
+@pytest.mark.parametrize("stall_probability", [0.0, 0.3])
+def test_two_lane_batch_matches_model(stall_probability, sampler_seed):
+    """The lanes top (two requests a beat, one handshake), an odd count so the last beat is
+    padded: every lane's responses equal the model's, in request order; gap-free, a beat (two
+    samples) per clock after the pipeline fills."""
+    config = model.HIGH_PRECISION_CONFIG
+    req = stimulus.sampler_requests(np.random.default_rng(sampler_seed), 20_001)
+    h, error, cycles = batch.stream_batch(req["sample_index"], req["pixel_id"], req["alpha"],
+                                          req["wi"], config, stall_probability=stall_probability,
+                                          seed=sampler_seed, lanes=2)
+    reproduce = f"-k two_lane --sampler-seed {sampler_seed}"
+    _assert_model_answers(req, h, error, config, reproduce, lanes=2)
+    if stall_probability == 0.0:
+        _, _, fill = batch.stream_batch(req["sample_index"][:2], req["pixel_id"][:2],
+                                        req["alpha"][:2], req["wi"][:2], config, lanes=2)
+        beats = -(-len(h) // 2)
+        share = -(-beats // (os.cpu_count() or 1))  # the longest share's beats, one per core
+        assert cycles <= fill + share - 1, (
+            f"{cycles} cycles for the longest share of {share} gap-free beats: the lanes top "
+            f"lost throughput (expected at most {fill + share - 1}); reproduce: python -m pytest "
+            f"tests/test_batch.py {reproduce}")
 
 
 @pytest.mark.rtl

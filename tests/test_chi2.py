@@ -87,10 +87,11 @@ def test_mistakes_are_rejected(mistake, sampler_seed):
         assert result.rejects(PER_TEST), (mistake, alpha, theta, result.p_value)
 
 
-def _rtl_p_values(config, seed, record):
-    """(alpha, theta, p, zero-cell hits) over the grid; the rows and histograms recorded for the
-    report as chi2_<config>."""
-    rng = np.random.default_rng(seed)
+def _rtl_p_values(config, seed, record=None, lanes=1):
+    """(alpha, theta, p, zero-cell hits) over the grid from the top with `lanes` lanes; the rows
+    and histograms recorded for the report as chi2_<config> when a record is given. A lanes
+    top draws its own requests (seed and lanes), not the one-lane top's again."""
+    rng = np.random.default_rng(seed if lanes == 1 else [seed, lanes])
     values, rows = [], []
     for alpha, theta in GRID:
         alpha_q31, wi_q31 = int(fixed_point.q31(alpha)), fixed_point.view_q31(theta)
@@ -98,7 +99,8 @@ def _rtl_p_values(config, seed, record):
         index = rng.integers(0, 1 << 32, SAMPLES, dtype=np.uint64)
         pixel = rng.integers(0, 1 << 32, SAMPLES, dtype=np.uint64)
         h, error = batch.run_batch(index, pixel, np.full(SAMPLES, alpha_q31),
-                                   np.tile(wi_q31, (SAMPLES, 1)), config, seed=seed)
+                                   np.tile(wi_q31, (SAMPLES, 1)), config, seed=seed,
+                                   lanes=lanes)
         assert not error.any()
         result = chi2_vndf.chi2_test(fixed_point.from_q31(h), fixed_point.from_q31(alpha_q31),
                                      fixed_point.from_q31(wi_q31))
@@ -109,7 +111,8 @@ def _rtl_p_values(config, seed, record):
                      "sidak_threshold": PER_TEST,
                      "result": "reject" if result.rejects(PER_TEST) else "accept",
                      "observed": result.observed, "expected": result.expected})
-    record(f"chi2_{config.name}", config=config.name, rows=rows)
+    if record:
+        record(f"chi2_{config.name}", config=config.name, rows=rows)
     return values
 
 
@@ -117,6 +120,17 @@ def _rtl_p_values(config, seed, record):
 def test_rtl_high_precision_passes_chi2(sampler_seed, figures, record):
     values = _rtl_p_values(model.HIGH_PRECISION_CONFIG, sampler_seed, record)
     figures.append("chi2 RTL high_precision p-values: " + ", ".join(
+        f"a{a}/{t:.0f}deg {p:.1e}" for a, t, p, _ in values) + f" (Sidak per test {PER_TEST:.1e})")
+    bad = [v for v in values if v[2] < PER_TEST or v[3]]
+    assert not bad, f"rejected (alpha, theta, p, zero-cell hits): {bad}; seed {sampler_seed}"
+
+
+@pytest.mark.rtl
+def test_rtl_two_lanes_pass_chi2(sampler_seed, figures):
+    """The same grid through the two-lane top: its samples, half from each lane, are as
+    VNDF-distributed as the one-lane top's."""
+    values = _rtl_p_values(model.HIGH_PRECISION_CONFIG, sampler_seed, lanes=2)
+    figures.append("chi2 RTL high_precision two lanes p-values: " + ", ".join(
         f"a{a}/{t:.0f}deg {p:.1e}" for a, t, p, _ in values) + f" (Sidak per test {PER_TEST:.1e})")
     bad = [v for v in values if v[2] < PER_TEST or v[3]]
     assert not bad, f"rejected (alpha, theta, p, zero-cell hits): {bad}; seed {sampler_seed}"

@@ -28,13 +28,15 @@ class Run:
     source_valid_in_reset: bool = False
     count: int = 1500
     simulator: str = "verilator"
+    lanes: int = 1
 
     def config(self, seed: int, repro: str) -> EnvConfig:
         return EnvConfig(simulator=self.simulator, seed=seed, count=self.count,
                          source=SOURCE_PROFILES.make(self.source, probability=0.2),
                          sink=SINK_PROFILES.make(self.sink, probability=0.4),
                          checkers_off=self.checkers_off,
-                         source_valid_in_reset=self.source_valid_in_reset, repro=repro)
+                         source_valid_in_reset=self.source_valid_in_reset, repro=repro,
+                         lanes=self.lanes)
 
 
 RANDOM = Run()
@@ -51,6 +53,9 @@ SMOKE_ICARUS_NO_HANDSHAKE = Run("SmokeTest", "none", "always", ("handshake",), c
 BACKPRESSURE_NO_HANDSHAKE = Run("BackpressureTest", "none", "random", ("handshake",), count=1000)
 RESETS = Run("ResetStimulusTest", "none", "random", count=1600)
 RESETS_NO_HANDSHAKE = Run("ResetStimulusTest", "none", "random", ("handshake",), count=1600)
+# the two-lane top (axis_vndf_sampler_lanes) under random gaps and stalls: its control is the
+# regression's run on it, every lane's response against the model
+LANES = Run(count=1000, lanes=2)
 RESETS_VALID_IN_RESET = Run("ResetStimulusTest", "none", "random", source_valid_in_reset=True,
                             count=1600)
 
@@ -104,6 +109,10 @@ PROOFS = {
                                r"tvalid=[xXzZ] tready=1 after reset \(expected 0 or 1\)"),
     "monitor_x_in_beat": ("tdata_x", SMOKE_ICARUS,
                           r"X or Z on the output's tdata in the beat taken at cycle \d+"),
+    # the first response to differ is lane 1's (odd), and it is lane 0's sideband's answer
+    "scoreboard_lane_crossed": ("lane_takes_its_neighbours_view", LANES,
+                                r"response \d*[13579] \(cycle \d+\) differs from the model"
+                                r"(.|\n)*sideband shim off by -1"),
 }
 PROVEN_ELSEWHERE = {"combinational_ready": "tests/test_rtl.py::test_bench_check_fires"}
 CONTROLS = {"random": RANDOM, "random_no_handshake": NO_HANDSHAKE,
@@ -112,7 +121,7 @@ CONTROLS = {"random": RANDOM, "random_no_handshake": NO_HANDSHAKE,
             "resets_no_handshake": RESETS_NO_HANDSHAKE,
             "resets_valid_in_reset": RESETS_VALID_IN_RESET,
             "backpressure_no_handshake": BACKPRESSURE_NO_HANDSHAKE, "smoke_icarus": SMOKE_ICARUS,
-            "smoke_icarus_no_handshake": SMOKE_ICARUS_NO_HANDSHAKE}
+            "smoke_icarus_no_handshake": SMOKE_ICARUS_NO_HANDSHAKE, "lanes": LANES}
 
 
 def _run(name: str, run: Run, fault: str | None, seed: int):

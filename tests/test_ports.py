@@ -46,11 +46,17 @@ def test_pack_unpack_round_trip(name, sampler_seed):
         beat = {bus: words[bus][i] for bus in words}
         assert port.pack_beat(port.unpack_beat(beat)) == beat, f"{name}: beat {i}"
         assert port.unpack_beat(beat) == {f.name: int(columns[f.name][i]) for f in port.fields}
+    _assert_words_round_trip(port, port, columns, name)
+
+
+def _assert_words_round_trip(codec, port, columns, label):
+    """codec (a Port or its Lanes) packs columns into the harness's words and back, tlast
+    aside (the batch runner's buses)."""
     buses = tuple(b for b in port.widths if b != "tlast")
-    from_words = port.unpack_words(port.pack_words(columns, buses), buses)
+    back = codec.unpack_words(codec.pack_words(columns, buses), buses)
     for f in port.fields:
         if f.bus in buses:
-            assert np.array_equal(from_words[f.name], columns[f.name]), f"{name}: {f.name} words"
+            assert np.array_equal(back[f.name], columns[f.name]), f"{label}: {f.name} words"
 
 
 def test_fields_do_not_overlap_and_fit_their_bus():
@@ -88,3 +94,45 @@ def test_rtl_header_has_the_same_offsets():
     for name, lsbs in expected.items():
         assert lsbs == {offsets[name]}, (f"{name}: the profiles say {sorted(lsbs)}, "
                                          f"{HEADER.name} says {offsets[name]}")
+
+
+@pytest.mark.parametrize("lanes", [1, 2, 3])
+@pytest.mark.parametrize("side", ["request", "response"])
+def test_lanes_place_each_request_at_its_lane_and_share_tlast(lanes, side, sampler_seed):
+    """Request j is lane j % lanes of beat j // lanes, its fields at lane times the lane's
+    width; tlast is the beat's, set when any of its requests ends a packet; every path (beat,
+    columns, words) inverts its packer."""
+    lane_port = getattr(ports.TOP, side)
+    beats = getattr(ports.with_lanes(ports.TOP, lanes), f"{side}_beats")
+    rng = np.random.default_rng(sampler_seed)
+    n = 4 * lanes
+    columns = _random_columns(lane_port, rng, n)
+    columns["last"] = np.zeros(n, dtype=np.int64)
+    columns["last"][lanes - 1] = 1  # the first beat's last lane ends a packet
+    words = beats.pack(columns)
+    assert len(words["tdata"]) == n // lanes
+    assert [w for w in words["tlast"]] == [1] + [0] * (n // lanes - 1)
+    for beat in range(n // lanes):
+        decoded = beats.unpack_beat({bus: words[bus][beat] for bus in words})
+        for lane, values in enumerate(decoded):
+            request = beat * lanes + lane
+            single = lane_port.pack_beat({name: int(columns[name][request])
+                                          for name in lane_port.names})
+            for bus, width in lane_port.widths.items():
+                if bus != "tlast":
+                    assert words[bus][beat] >> lane * width & ((1 << width) - 1) == single[bus]
+            expected = {name: int(columns[name][request]) for name in lane_port.names}
+            expected["last"] = int(beat == 0)
+            assert values == expected, f"beat {beat} lane {lane}"
+    _assert_words_round_trip(beats, lane_port, columns, side)
+
+
+def test_lanes_are_the_tops_and_at_least_one():
+    assert ports.with_lanes(ports.TOP, 1) is ports.TOP
+    assert ports.with_lanes(ports.TOP, 2).toplevel == ports.LANES_TOPLEVEL
+    with pytest.raises(ValueError, match="lanes must be 1 or more, got 0"):
+        ports.with_lanes(ports.TOP, 0)
+    with pytest.raises(ValueError, match="not the 'block' level's"):
+        ports.with_lanes(ports.GGX_BLOCK, 2)
+    with pytest.raises(ValueError, match="do not fill beats of 2 lanes"):
+        ports.with_lanes(ports.TOP, 2).request_beats.pack({"alpha": np.zeros(3)})

@@ -17,8 +17,12 @@ def test_design_sources_are_the_modules_inside_and_their_headers():
     every_module = {p.name for p in toolchain.rtl_sources()} - {"axis_ggx_vndf.v",
                                                                  "axis_owen_scrambler.v",
                                                                  "axis_sobol.v",
-                                                                 "axis_skid_buffer.v"}
+                                                                 "axis_skid_buffer.v",
+                                                                 "axis_vndf_sampler_lanes.v"}
     assert every_module <= top, every_module - top
+    lanes = {p.name for p in toolchain.design_sources("axis_vndf_sampler_lanes")}
+    expected = top | {"axis_vndf_sampler_lanes.v"}  # the top's, and the wrapper around them
+    assert lanes == expected, lanes ^ expected
 
 
 def test_an_edit_outside_a_block_keeps_its_key_and_one_inside_changes_it(tmp_path, monkeypatch):

@@ -13,10 +13,12 @@ from sampler_uvm.dut.layout import VECTORS, Port
 
 @dataclass
 class Beat:
-    """One AXI-Stream transfer as a monitor saw it: its field values and its handshake cycle."""
+    """One request or response as a monitor saw it: its field values, its handshake cycle and
+    its lane in that transfer (0 but on a lanes top, whose transfers carry one per lane)."""
 
     values: dict[str, int]
     cycle: int
+    lane: int = 0
 
 
 @dataclass(slots=True)

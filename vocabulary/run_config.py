@@ -18,7 +18,7 @@ from enum import StrEnum
 import numpy as np
 
 from sampler_uvm.dut.model import SamplerConfig
-from sampler_uvm.dut.ports import LEVELS, PortLevel
+from sampler_uvm.dut.ports import LEVELS, PortLevel, with_lanes
 from sampler_uvm.dut.profile import PROFILE_DIR, DutProfile, load
 from sampler_uvm.vocabulary.traffic import (
     SINK_PROFILES,
@@ -60,10 +60,12 @@ class EnvConfig:
     repro: str = ""  # the command that reproduces this run, quoted in every failure
     checkers_off: tuple[Checker, ...] = ()  # Checker members or their names
     source_valid_in_reset: bool = False  # the source breaks AXI4-Stream: tvalid through reset
+    lanes: int = 1  # requests per beat: more than one drives the lanes top (dut.ports)
 
     def __post_init__(self) -> None:
         if self.level not in LEVELS:
             raise ValueError(f"level must be one of {tuple(LEVELS)}, got {self.level!r}")
+        with_lanes(LEVELS[self.level], self.lanes)  # lanes >= 1, and more only at the top
         SOURCE_PROFILES.check(self.source)
         SINK_PROFILES.check(self.sink)
         names = tuple(c.value for c in Checker)
@@ -77,7 +79,7 @@ class EnvConfig:
 
     @property
     def port_level(self) -> PortLevel:
-        return LEVELS[self.level]
+        return with_lanes(LEVELS[self.level], self.lanes)
 
     @property
     def profile(self) -> DutProfile:
