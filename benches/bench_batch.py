@@ -5,7 +5,9 @@ bit-exact models on the same requests, in one run: interleaved repeats, median r
 
 The ceiling is the harness's bare C++ loop around the same Verilated library (batch.run_ceiling:
 one model per core clocked once per sample, a request offered on every cycle, nothing copied in
-or out, no Python), so the batch runner's ratio to it is what its own per-beat work costs.
+or out, no Python), so the batch runner's ratio to it is what its own per-beat work costs. The
+two-lane top (axis_vndf_sampler_lanes, two samples a beat) runs the same requests beside them:
+its ratio to the one-lane runner is what a second lane costs or saves the simulator per sample.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ TARGET_RATE = 1.5e6  # samples per second the batch runner must reach, paper con
 TARGET_OF_CEILING = 0.9  # and its share of the simulator's ceiling
 CEILING = "simulator ceiling (bare C++ loop)"
 BATCH = "batch runner (RTL)"
+TWO_LANES = "batch runner (RTL, two lanes)"
 
 
 def main() -> None:
@@ -44,15 +47,19 @@ def main() -> None:
     timings, outputs = timing.interleaved(
         {CEILING: (lambda: batch.run_ceiling(cycles_each, workers=workers), cycles_each * workers),
          BATCH: (lambda: batch.run_batch(*request_columns, workers=workers), args.count),
+         TWO_LANES: (lambda: batch.run_batch(*request_columns, workers=workers, lanes=2),
+                     args.count),
          "numpy model sample()": (lambda: model.sample(*request_columns), args.count),
          "compiled model sample()": (lambda: compiled_model.sample(*request_columns), args.count)},
         args.repeats)
-    same = all(np.array_equal(a, b) for a, b in zip(outputs[BATCH],
-                                                    outputs["numpy model sample()"], strict=True))
+    same = all(np.array_equal(a, b) for runner in (BATCH, TWO_LANES)
+               for a, b in zip(outputs[runner], outputs["numpy model sample()"], strict=True))
     timing.print_rates(timings, CEILING, TARGET_RATE)
     share = timings[BATCH].rate / timings[CEILING].rate
-    print(f"batch runner / ceiling: {share:.2f} (target >= {TARGET_OF_CEILING}); RTL responses "
-          f"equal to the model's: {same}; target: batch >= {TARGET_RATE:.1e}/s")
+    lanes_share = timings[TWO_LANES].rate / timings[BATCH].rate
+    print(f"batch runner / ceiling: {share:.2f} (target >= {TARGET_OF_CEILING}); two lanes / "
+          f"one lane: {lanes_share:.2f}; RTL responses (both tops) equal to the model's: {same}; "
+          f"target: batch >= {TARGET_RATE:.1e}/s")
     if not same:
         raise SystemExit("the batch runner's responses differ from the model's on the same "
                          "requests: a throughput without bit-exactness means nothing")
@@ -65,7 +72,8 @@ def main() -> None:
                             if ceiling < TARGET_RATE else None),
         figures.Figure("batch runner / simulator ceiling", share, "ratio",
                        target=TARGET_OF_CEILING),
-        figures.rate_figure(CEILING, timings[CEILING])],
+        figures.rate_figure(CEILING, timings[CEILING]),
+        figures.rate_figure(TWO_LANES, timings[TWO_LANES], BATCH, timings[BATCH])],
         f"python -m sampler_uvm.benches.bench_batch --count {args.count} --repeats "
         f"{args.repeats} --seed {args.seed}")
 

@@ -1,16 +1,14 @@
-"""Lanes per device, projected from the measured blocks: how many copies of the datapath a
-device holds beside one shared shell, which resource stops the next lane, and the samples per
-second that many lanes give at the configuration's placed clock. A projection, said as one: no
-multi-lane top is built or placed yet (the issue "Headroom and lanes"); it tells which resource
-binds before one is.
+"""Lanes per device: how many copies of a sampler a device holds, which resource stops the
+next lane, and the samples per second that many lanes give at the configuration's placed clock.
 
-A lane is the datapath of one sampler: the configuration's ggx_vndf row (the sweep's cost row;
-the tops' own rows for the two named configurations) with the scramble chain in front of it
-(the paper top's row less its ggx_vndf and its shell, the same at every configuration) and its
-share of the output FIFO (the shell's block RAM: the FIFO widens by a response per lane). The
-shell's logic is shared. The clock is the top's placed median for the two tops, and the
+A lane is a whole sampler, as axis_vndf_sampler_lanes builds it: every lane carries its own
+shell (credits, valid chain, output FIFO), so LANES lanes take LANES times a top's resources.
+The two named configurations use their tops' rows; the sweep's other configurations their
+ggx_vndf cost row with the rest of the paper top (the scramble chain and the shell, the same at
+every configuration) added. The clock is the top's placed median for the two tops, and the
 ggx_vndf block's (one seed, out of context) for the sweep's other configurations: an upper
-bound for a top of theirs.
+bound for a top of theirs. The measured check is the two-lane paper top's own synthesis row
+against twice the paper top's (two_lane_check).
 
     python -m sampler_uvm.stats.lanes
 """
@@ -25,10 +23,15 @@ from sampler_uvm.flow import synth
 from sampler_uvm.stats import sweep
 
 DEVICES = {"xc7z020": ("xc7", synth.XC7Z020_CAPACITY), "LFE5U-85F": ("ecp5", synth.ECP5_CAPACITY)}
-RAMS = {"xc7": "BRAM", "ecp5": "DP16KD"}  # the shell's part that grows with the lanes
+FAMILIES = ("xc7", "ecp5")
 TOPS = {PAPER_CONFIG.name: "axis_vndf_sampler_paper",
         HIGH_PRECISION_CONFIG.name: "axis_vndf_sampler_high_precision"}
-SHELL = "axis_pipeline_shell"
+TWO_LANES = "axis_vndf_sampler_lanes2_paper"  # the synthesis row of two paper lanes
+# synthesis merges nothing across lanes, but it trims a few LUTs and flip-flops differently in
+# each copy: the built top's LUT and FF counts are twice the top's to within this fraction; the
+# DSP, multiplier and block RAM counts exactly
+LOGIC_TOLERANCE = 0.01
+EXACT = {"DSP48E1", "BRAM", "MULT18X18D", "DP16KD"}
 
 
 @dataclass(frozen=True)
@@ -47,57 +50,77 @@ def _plus(a: dict[str, int], b: dict[str, int]) -> dict[str, int]:
     return {k: a[k] + b.get(k, 0) for k in a}
 
 
-def fit(per_lane: dict[str, int], shared: dict[str, int], capacity: dict[str, int]
-        ) -> tuple[int, str]:
-    """(lanes, the binding resource): the most lanes every resource holds beside shared."""
-    room = {k: (capacity[k] - shared.get(k, 0)) // per_lane[k]
-            for k in capacity if per_lane.get(k)}
+def fit(per_lane: dict[str, int], capacity: dict[str, int]) -> tuple[int, str]:
+    """(lanes, the binding resource): the most lanes every resource holds."""
+    room = {k: capacity[k] // per_lane[k] for k in capacity if per_lane.get(k)}
     binds = min(room, key=lambda k: room[k])
     return max(0, room[binds]), binds
 
 
-def device_lanes(lane: dict[str, dict[str, int]], shell: dict) -> list[DeviceLanes]:
+def device_lanes(lane: dict[str, dict[str, int]]) -> list[DeviceLanes]:
     out = []
     for device, (family, capacity) in DEVICES.items():
-        ram = RAMS[family]
-        shared = {k: v for k, v in shell[family].items() if k != ram}
-        per_lane = {**lane[family], ram: lane[family].get(ram, 0) + shell[family].get(ram, 0)}
-        lanes, binds = fit(per_lane, shared, capacity)
-        out.append(DeviceLanes(device, lanes, binds, per_lane))
+        lanes, binds = fit(lane[family], capacity)
+        out.append(DeviceLanes(device, lanes, binds, lane[family]))
     return out
+
+
+def _rows_with_paper_top() -> tuple[dict[str, dict | None], dict]:
+    """The current synthesis rows (a stale one None), and the paper top's."""
+    rows = synth.current_rows()
+    paper_top = rows.get(TOPS[PAPER_CONFIG.name])
+    if paper_top is None:
+        raise LookupError("the paper top's synthesis row is stale or missing (nox -s synth)")
+    return rows, paper_top
 
 
 def projections() -> list[dict]:
     """One row per configuration with a current cost: its lanes on each device and the ECP5
     samples/s at its placed clock; the named tops from their own rows."""
-    rows = synth.current_rows()
+    rows, paper_top = _rows_with_paper_top()
     table = sweep.load_table()
-    shell, paper_top = rows.get(SHELL), rows.get(TOPS[PAPER_CONFIG.name])
     paper_core = table["cost"].get(PAPER_CONFIG.name)
-    if shell is None or paper_top is None or paper_core is None:
-        raise LookupError("the shell's, the paper top's or the paper ggx_vndf's synthesis row "
-                          "is stale or missing (nox -s synth; nox -s sweep)")
-    chain = {family: _minus(_minus(paper_top[family], paper_core[family]), shell[family])
-             for family in RAMS}
+    if paper_core is None:
+        raise LookupError("the paper ggx_vndf's cost row is stale or missing (nox -s sweep)")
+    around_core = {family: _minus(paper_top[family], paper_core[family]) for family in FAMILIES}
     out = []
     for config in sweep.CONFIGS:
         name = config.name
         top = rows.get(TOPS[name]) if name in TOPS else None
         if top is not None:
-            lane = {family: _minus(top[family], shell[family]) for family in RAMS}
+            lane = {family: top[family] for family in FAMILIES}
             fmax = top["fmax_mhz"]
         else:
             cost = sweep.current(table, config)[0]
             if cost is None:
                 continue
-            lane = {family: _plus(cost[family], chain[family]) for family in RAMS}
+            lane = {family: _plus(cost[family], around_core[family]) for family in FAMILIES}
             fmax = cost.get("fmax_mhz")
-        fitted = device_lanes(lane, shell)
+        fitted = device_lanes(lane)
         ecp5 = next(d for d in fitted if d.device == "LFE5U-85F")
         out.append({"config": name, "top": name in TOPS, "fmax_mhz": fmax,
                     **{f"{d.device} lanes": d.lanes for d in fitted},
                     **{f"{d.device} binds": d.binds for d in fitted},
                     "ECP5 samples/s": ecp5.lanes * fmax * 1e6 if fmax else None})
+    return out
+
+
+def two_lane_check() -> list[dict]:
+    """The two-lane paper top's synthesis row beside twice the paper top's, per family and
+    resource, with whether it is within the tolerance (exact for DSP, multiplier and RAM)."""
+    rows, one = _rows_with_paper_top()
+    built = rows.get(TWO_LANES)
+    if built is None:
+        raise LookupError(f"the two-lane top's synthesis row ({TWO_LANES}) is stale or missing "
+                          "(nox -s synth)")
+    out = []
+    for family in FAMILIES:
+        for resource, measured in built[family].items():
+            projected = 2 * one[family][resource]
+            tolerance = 0 if resource in EXACT else LOGIC_TOLERANCE * projected
+            out.append({"family": family, "resource": resource, "measured": measured,
+                        "projected": projected,
+                        "agrees": abs(measured - projected) <= tolerance})
     return out
 
 
@@ -107,8 +130,8 @@ def main() -> int:
     except LookupError as error:
         print(f"lanes: {error}", file=sys.stderr)
         return 2
-    print("lanes per device, projected from the blocks' rows (no multi-lane top is placed): "
-          "a lane is the datapath and the scramble chain with its share of the output FIFO")
+    print("lanes per device: a lane is a whole sampler, its shell included "
+          "(axis_vndf_sampler_lanes)")
     print(f"{'configuration':30s} {'xc7z020':>16s} {'LFE5U-85F':>18s} {'ECP5 samples/s':>15s}")
     for row in table:
         rate = row["ECP5 samples/s"]
@@ -116,7 +139,16 @@ def main() -> int:
               f"{row['xc7z020 lanes']:>3d} ({row['xc7z020 binds']:>8s}) "
               f"{row['LFE5U-85F lanes']:>3d} ({row['LFE5U-85F binds']:>10s}) "
               f"{'-' if rate is None else f'{rate:.3g}':>15s}")
-    return 0
+    try:
+        check = two_lane_check()
+    except LookupError as error:
+        print(f"two-lane check: {error}")
+        return 0
+    print(f"two-lane paper top ({TWO_LANES}) against twice the paper top:")
+    for row in check:
+        print(f"  {row['family']:5s} {row['resource']:11s} {row['measured']:>7d} built "
+              f"{row['projected']:>7d} projected  {'agrees' if row['agrees'] else 'DIFFERS'}")
+    return 0 if all(row["agrees"] for row in check) else 1
 
 
 if __name__ == "__main__":

@@ -116,7 +116,8 @@ def test_failures_first_and_every_figure_with_its_numbers(recorded):
     assert f"bias {model.PAPER_CONFIG.name}" in summary
     assert "Synthesis: cost and clock of each block" in page
     assert "paper: 1 impossible" in page and "impossible samples" in summary
-    assert "Lanes per device, projected" in page
+    assert "Lanes per device: a lane is a whole sampler" in page
+    assert "The two-lane paper top" in page
 
 
 def _sweep_table() -> dict:

@@ -64,10 +64,18 @@ def _lanes(report: Report) -> None:
     bench = results.read("bench_samplers")
     cpu = next((f["value"] for f in bench["figures"] if f["name"] == MITSUBA), None) \
         if bench else None
-    report.text("Lanes per device, projected from the blocks' rows (no multi-lane top is placed "
-                "yet): a lane is the datapath and the scramble chain with its share of the "
-                "output FIFO, beside one shared shell; the ECP5 samples/s is lanes x the "
+    report.text("Lanes per device: a lane is a whole sampler, its shell included, as "
+                "axis_vndf_sampler_lanes builds it; the ECP5 samples/s is lanes x the "
                 "configuration's placed clock"
                 + (f". Beside it, {MITSUBA} on this machine's CPU cores: {cpu:.3g} samples/s "
                    f"(nox -s bench)" if cpu else ""))
     report.table(projected)
+    try:
+        check = pd.DataFrame(lanes.two_lane_check())
+    except LookupError as error:
+        report.text(f"The two-lane top: not measured: {error}")
+        return
+    report.text(f"The two-lane paper top ({lanes.TWO_LANES}) as synthesised, against twice the "
+                "paper top's row (DSP, multipliers and block RAM exactly, logic within "
+                f"{lanes.LOGIC_TOLERANCE:.0%})")
+    report.table(check)
