@@ -51,7 +51,7 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 SLOW_SESSIONS = {"test_accuracy.py": "exhaustive", "test_distributed.py": "distributed",
                  "test_formal.py": "formal", "test_rtl.py": "rtl",
                  "test_stability.py": "stability", "test_scrambles.py": "stability",
-                 "test_support.py": "stability"}
+                 "test_support.py": "stability", "test_env.py": "regression"}
 _LEFT_OUT: list[str] = []
 
 

@@ -87,13 +87,13 @@ def test_mistakes_are_rejected(mistake, sampler_seed):
         assert result.rejects(PER_TEST), (mistake, alpha, theta, result.p_value)
 
 
-def _rtl_p_values(config, seed, record=None, lanes=1):
+def _rtl_p_values(config, seed, record=None, lanes=1, grid=GRID):
     """(alpha, theta, p, zero-cell hits) over the grid from the top with `lanes` lanes; the rows
     and histograms recorded for the report as chi2_<config> when a record is given. A lanes
     top draws its own requests (seed and lanes), not the one-lane top's again."""
     rng = np.random.default_rng(seed if lanes == 1 else [seed, lanes])
     values, rows = [], []
-    for alpha, theta in GRID:
+    for alpha, theta in grid:
         alpha_q31, wi_q31 = int(fixed_point.q31(alpha)), fixed_point.view_q31(theta)
         # random pixels and indices: every request its own scramble, so samples are independent
         index = rng.integers(0, 1 << 32, SAMPLES, dtype=np.uint64)
@@ -127,9 +127,12 @@ def test_rtl_high_precision_passes_chi2(sampler_seed, figures, record):
 
 @pytest.mark.rtl
 def test_rtl_two_lanes_pass_chi2(sampler_seed, figures):
-    """The same grid through the two-lane top: its samples, half from each lane, are as
-    VNDF-distributed as the one-lane top's."""
-    values = _rtl_p_values(model.HIGH_PRECISION_CONFIG, sampler_seed, lanes=2)
+    """The grid's corners through the two-lane top (half its samples from each lane), held to
+    the whole grid's Sidak threshold; the bit-exact batch test ties every other point to the
+    one-lane top's."""
+    corners = [(alpha, theta) for alpha, theta in GRID if alpha in (0.02, 0.9)
+               and theta in (0.0, 80.0)]
+    values = _rtl_p_values(model.HIGH_PRECISION_CONFIG, sampler_seed, lanes=2, grid=corners)
     figures.append("chi2 RTL high_precision two lanes p-values: " + ", ".join(
         f"a{a}/{t:.0f}deg {p:.1e}" for a, t, p, _ in values) + f" (Sidak per test {PER_TEST:.1e})")
     bad = [v for v in values if v[2] < PER_TEST or v[3]]

@@ -17,6 +17,9 @@ OUT = default_build_root()
 # the coverage test merges the runs of every case: one pytest-xdist worker runs them all
 pytestmark = pytest.mark.xdist_group("env_runs")
 PLAN = [(case, "verilator") for case in CASES] + [(case, "icarus") for case in ICARUS_CASES]
+# the lanes top's case runs in the main job's regression; in the gate the lanes top is driven by
+# the fault tests' lanes control, the batch runner and its chi-square (its own build each)
+GATE_PLAN = [(case, simulator) for case, simulator in PLAN if case.lanes == 1]
 
 
 def _repro(case, simulator, seed) -> str:
@@ -43,7 +46,9 @@ def env_runs(sampler_seed, sampler_waves):
 
 
 @pytest.mark.rtl
-@pytest.mark.parametrize("case, simulator", PLAN, ids=[c.name(s) for c, s in PLAN])
+@pytest.mark.parametrize("case, simulator", [
+    pytest.param(c, s, id=c.name(s), marks=[] if (c, s) in GATE_PLAN else [pytest.mark.slow])
+    for c, s in PLAN])
 def test_environment(case, simulator, env_runs, sampler_seed):
     result = env_runs(case, simulator)
     if not result.passed:
@@ -56,7 +61,7 @@ def test_environment(case, simulator, env_runs, sampler_seed):
 def test_coverage_goals_met(env_runs, sampler_seed, figures):
     """Merged coverage of the gate's runs meets every goal; the report names each bin."""
     files = []
-    for case, simulator in PLAN:
+    for case, simulator in GATE_PLAN:
         if simulator == "icarus" and not toolchain.icarus_available():
             continue
         assert env_runs(case, simulator).passed, f"{case.name(simulator)} failed"

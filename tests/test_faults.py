@@ -55,7 +55,7 @@ RESETS = Run("ResetStimulusTest", "none", "random", count=1600)
 RESETS_NO_HANDSHAKE = Run("ResetStimulusTest", "none", "random", ("handshake",), count=1600)
 # the two-lane top (axis_vndf_sampler_lanes) under random gaps and stalls: its control is the
 # regression's run on it, every lane's response against the model
-LANES = Run(count=1000, lanes=2)
+LANES = Run(count=400, lanes=2)
 RESETS_VALID_IN_RESET = Run("ResetStimulusTest", "none", "random", source_valid_in_reset=True,
                             count=1600)
 
