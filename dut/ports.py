@@ -99,6 +99,8 @@ def with_lanes(level: PortLevel, lanes: int) -> PortLevel:
     if level is not TOP:
         raise ValueError(f"lanes are the top's ({TOP.name!r}), not the {level.name!r} level's")
     return replace(level, toplevel=LANES_TOPLEVEL, lanes=lanes)
+
+
 OWEN_SCRAMBLER_PROFILE = "ours/axis_owen_scrambler.toml"
 
 
