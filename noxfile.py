@@ -222,6 +222,14 @@ def bias(session: nox.Session) -> None:
 
 
 @nox.session(python=PYTHON)
+def signoff(session: nox.Session) -> None:
+    """The front's two picks (the advisor's, the most accurate under 80 DSP48E1) signed off on
+    the 3 x 3 grid at 10^7 a cell: chi-square, impossible samples, bias (stats/signoff.py)."""
+    _install(session)
+    session.run("python", "-m", "sampler_uvm.stats.signoff", *session.posargs)
+
+
+@nox.session(python=PYTHON)
 def stability(session: nox.Session) -> None:
     """Stability maps of every sampling method over the full grid (stats/stability.py), the
     scrambles compared to N = 2^18 (stats/scrambles.py) and the impossible samples of every
