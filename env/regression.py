@@ -4,7 +4,7 @@
 
     python -m sampler_uvm.env.regression [--seeds 1 2] [--simulators verilator icarus]
         [--cases NAME ...] [--scale 1.0] [--configs paper high_precision] [--out build/env]
-        [--scheduler tcp://HOST:8786 | --workers N] [--resume]
+        [--scheduler tcp://HOST:8786 | --workers N] [--resume] [--lanes N]
 
 Each run is a task on Dask distributed (env/distributed.py): a local cluster of one worker per
 core unless --scheduler (or $SAMPLER_DASK_SCHEDULER) names a running one. Rows are journaled
@@ -15,7 +15,8 @@ failing row prints the command that reproduces it. Status 2 for a plan that runs
 unknown case name (the valid ones and the closest match are printed), a filter that selects
 nothing, or a simulator asked for by --simulators that is not installed. Without --simulators
 a missing Icarus is skipped with a warning in the summary table and in regression.json, never
-silently.
+silently. --lanes N runs the plan's top cases on the N-lane top (axis_vndf_sampler_lanes) and
+leaves its block cases out, with a warning.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ import os
 import shutil
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from sampler_uvm.coverage import exports
@@ -98,14 +99,17 @@ def case_config(case: Case, simulator: str, seed: int, out: Path, scale: float =
     out/runs/folder (default: its run_name)."""
     name = folder or run_name(case, simulator, seed, rtl)
     configs = "" if rtl == DEFAULT_RTL else f" --configs {rtl}"
+    # a case moved onto other lanes by --lanes is named by the one-lane case it came from
+    listed = case if case in CASES or case == SOAK else replace(case, lanes=1)
+    lanes = "" if listed is case else f" --lanes {case.lanes}"
     return EnvConfig(
         simulator=simulator, level=case.level, lanes=case.lanes, seed=seed,
         count=int(case.count * scale),
         source=SOURCE_PROFILES.make(case.source, probability=0.3),
         sink=SINK_PROFILES.make(case.sink, probability=0.3), rtl=CONFIGS[rtl],
         coverage_file=str((out / "runs" / name / "coverage.yml").resolve()),
-        repro=repro or (f"python -m sampler_uvm.env.regression --cases {case.name(simulator)} "
-                        f"--seeds {seed}{configs} --waves"),
+        repro=repro or (f"python -m sampler_uvm.env.regression --cases {listed.name(simulator)} "
+                        f"--seeds {seed}{configs}{lanes} --waves"),
     )
 
 
@@ -175,6 +179,18 @@ def plan_runs(simulators: list[str] | None, seeds: list[int], names: list[str] |
     if not plan:
         raise PlanError("the plan selects no run")
     return plan, warnings
+
+
+def on_lanes(plan: list[tuple[Case, str, int]], lanes: int
+             ) -> tuple[list[tuple[Case, str, int]], list[str]]:
+    """The plan's top cases on the lanes top with `lanes` lanes (each run once), and the warning
+    that its block cases are left out (lanes are the top's)."""
+    moved = list(dict.fromkeys((replace(case, lanes=lanes), simulator, seed)
+                               for case, simulator, seed in plan if case.level == "top"))
+    if not moved:
+        raise PlanError(f"--lanes {lanes}: the plan holds no top case (lanes are the top's)")
+    left = sorted({case.name(simulator) for case, simulator, _ in plan if case.level != "top"})
+    return moved, [f"--lanes {lanes}: block cases left out: {', '.join(left)}"] if left else []
 
 
 def regression_task(case: Case, simulator: str, seed: int, rtl: str, out: str, scale: float,
@@ -261,19 +277,25 @@ def main() -> int:
     parser.add_argument("--workers", type=int, help="local cluster workers (default: cores)")
     parser.add_argument("--resume", action="store_true",
                         help="keep the runs an interrupted regression finished (its journal)")
+    parser.add_argument("--lanes", type=arguments.positive,
+                        help="run the top cases on the top with this many lanes "
+                             "(axis_vndf_sampler_lanes); block cases are left out")
     parser.add_argument("--quick", action="store_true",
                         help=f"only the runs of OUT/{RANK_FILE}, the smallest set that reaches "
                              "the full regression's coverage (nox -s rank writes it)")
     args = parser.parse_args()
     try:
         if args.quick:
-            if args.cases or args.soak or args.simulators:
+            if args.cases or args.soak or args.simulators or args.lanes:
                 raise PlanError("--quick runs the ranking's plan; it takes no --cases, "
-                                "--simulators or --soak")
+                                "--simulators, --soak or --lanes")
             plans = quick_plan(args.out / RANK_FILE)
             warnings: list[str] = []
         else:
             plan, warnings = plan_runs(args.simulators, args.seeds, args.cases, args.soak)
+            if args.lanes:
+                plan, left_out = on_lanes(plan, args.lanes)
+                warnings += left_out
             plans = [(plan, tuple(args.configs))]
     except PlanError as error:
         print(f"regression: {error}", file=sys.stderr)
@@ -358,9 +380,10 @@ def _summarise(rows: list[dict], warnings: list[str], args: argparse.Namespace) 
         merged = args.out / "coverage" / "merged.yml"
         database = merge(files, merged)
         found = unmet_bins(database)
-        partial = args.soak or args.cases
+        partial = args.soak or args.cases or args.lanes
         print(f"coverage of {len(files)} runs: {merged}; {len(found)} bins below goal"
-              + (" (goals apply to the full regression, not to a soak or a selection)"
+              + (" (goals apply to the full regression, not to a soak, a selection or other "
+                 "lanes)"
                  if partial else ""))
         if not partial:
             gaps = found

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from dataclasses import replace
 
 import pytest
 
@@ -41,3 +42,34 @@ def test_missing_icarus(monkeypatch):
     plan, warnings = regression.plan_runs(None, [1], None, soak=False)
     assert {simulator for _, simulator, _ in plan} == {"verilator"}
     assert warnings and "icarus skipped" in warnings[0]
+
+
+def test_lanes_move_the_top_cases_and_leave_the_block_cases_out_with_a_warning(tmp_path):
+    plan, _ = regression.plan_runs(["verilator"], [1], None, soak=False)
+    moved, warnings = regression.on_lanes(plan, 3)
+    assert {case.lanes for case, _, _ in moved} == {3}
+    assert {case.level for case, _, _ in moved} == {"top"}
+    # the one-lane and two-lane RandomTest random/random cases become one run on three lanes
+    assert len(moved) == len({(c, s, seed) for c, s, seed in moved})
+    assert len(moved) == len({replace(c, lanes=1) for c, _, _ in moved})
+    assert "RandomTest-topx3-verilator-random-random" in {c.name(s) for c, s, _ in moved}
+    assert warnings and "block cases left out: CornersTest-block-verilator" in warnings[0]
+    case = next(c for c, _, _ in moved if c.test == "SmokeTest")
+    config = regression.case_config(case, "verilator", 5, tmp_path)
+    assert config.lanes == 3
+    assert ("--cases SmokeTest-top-verilator-none-always --seeds 5 --lanes 3"
+            in config.repro), config.repro
+    with pytest.raises(regression.PlanError, match="holds no top case"):
+        regression.on_lanes([(c, s, seed) for c, s, seed in plan if c.level == "block"], 2)
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["--lanes", "0"], "--lanes: a count is an integer >= 1, got '0'"),
+    (["--lanes", "2", "--cases", "SmokeTest-block-verilator-none-always"], "no top case"),
+    (["--lanes", "2", "--quick"], "no --cases, --simulators, --soak or --lanes"),
+])
+def test_lanes_arguments_that_run_nothing_exit_2(arguments, message):
+    result = subprocess.run([sys.executable, "-m", "sampler_uvm.env.regression", *arguments],
+                            capture_output=True, text=True)
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert message in result.stderr, result.stderr
