@@ -163,6 +163,15 @@ class Lanes:
         values = self.beat.unpack_beat(words)
         return [{name: values[key] for name, key in lane} for lane in self._names]
 
+    def filled(self, columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """The per-request columns padded to whole beats, the last request repeated into the
+        lanes left (a real request, answered and checked as the others are)."""
+        n = len(next(iter(columns.values())))
+        if n % self.count == 0:
+            return columns
+        rows = np.minimum(np.arange(n + self.count - n % self.count), n - 1)
+        return {name: np.asarray(column)[rows] for name, column in columns.items()}
+
     def beat_columns(self, columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """The beat port's columns from per-request columns (a multiple of count rows): a
         shared field set in any lane is set in its beat (a packet's tlast ends its beat)."""

@@ -143,11 +143,8 @@ def _pack_requests(sample_index, pixel_id, alpha_q31, wi_q31, lanes: int = 1) ->
     columns = {"sample_index": sample_index, "pixel_id": pixel_id,
                "alpha": np.broadcast_to(np.asarray(alpha_q31), (n,)),
                "wi": np.broadcast_to(np.asarray(wi_q31), (n, 3))}
-    if n % lanes:
-        rows = np.minimum(np.arange(n + lanes - n % lanes), n - 1)
-        columns = {name: np.asarray(column)[rows] for name, column in columns.items()}
     beats = with_lanes(TOP, lanes).request_beats
-    return np.ascontiguousarray(beats.pack_words(columns, BUSES))
+    return np.ascontiguousarray(beats.pack_words(beats.filled(columns), BUSES))
 
 
 def run_batch_u(sample_index, pixel_id, config: SamplerConfig = PAPER_CONFIG,

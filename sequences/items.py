@@ -51,11 +51,8 @@ def bursts_from_arrays(arrays: dict[str, np.ndarray], level: PortLevel, first_ta
     n = len(arrays["alpha"])
     columns = {**arrays, "tag": np.arange(first_tag, first_tag + n, dtype=np.int64),
                "last": np.zeros(n, dtype=bool) if last is None else last}
-    columns = expanded(columns)
-    if n % lanes:
-        rows = np.minimum(np.arange(n + lanes - n % lanes), n - 1)
-        columns = {name: np.asarray(column)[rows] for name, column in columns.items()}
-        n = len(rows)
+    columns = level.request_beats.filled(expanded(columns))
+    n = len(columns["alpha"])
     words = level.request_beats.pack(columns)
     values = {name: np.asarray(columns[name]).tolist() for name in level.request.names}
     beats = list(zip(words["tdata"], words["tuser"], words["tlast"], strict=True))

@@ -136,3 +136,13 @@ def test_lanes_are_the_tops_and_at_least_one():
         ports.with_lanes(ports.GGX_BLOCK, 2)
     with pytest.raises(ValueError, match="do not fill beats of 2 lanes"):
         ports.with_lanes(ports.TOP, 2).request_beats.pack({"alpha": np.zeros(3)})
+
+
+def test_a_short_last_beat_is_filled_with_the_last_request():
+    beats = ports.with_lanes(ports.TOP, 3).request_beats
+    columns = {"alpha": np.arange(4), "wi": np.arange(12).reshape(4, 3)}
+    filled = beats.filled(columns)
+    assert filled["alpha"].tolist() == [0, 1, 2, 3, 3, 3]
+    assert filled["wi"][-1].tolist() == [9, 10, 11] and len(filled["wi"]) == 6
+    whole = {"alpha": np.arange(6)}
+    assert beats.filled(whole) is whole
