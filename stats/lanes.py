@@ -39,7 +39,6 @@ class DeviceLanes:
     device: str
     lanes: int
     binds: str  # the resource the next lane would overflow
-    per_lane: dict[str, int]
 
 
 def _minus(a: dict[str, int], b: dict[str, int]) -> dict[str, int]:
@@ -61,7 +60,7 @@ def device_lanes(lane: dict[str, dict[str, int]]) -> list[DeviceLanes]:
     out = []
     for device, (family, capacity) in DEVICES.items():
         lanes, binds = fit(lane[family], capacity)
-        out.append(DeviceLanes(device, lanes, binds, lane[family]))
+        out.append(DeviceLanes(device, lanes, binds))
     return out
 
 
