@@ -1,18 +1,30 @@
-"""Cycle model of the AXI-Stream shell of the sampler's pipelines (axis_vndf_sampler,
-axis_ggx_vndf, axis_owen_scrambler; rtl/axis_pipeline_shell.v): a free-running datapath whose
-responses enter an output FIFO of DEPTH entries, read into an output register; s_axis_tready is
-a registered credit, high while fewer than DEPTH beats are outstanding (taken and not handed
-over); rst clears the valid bits, the FIFO's count, the output valid and the credits.
+"""Cycle models of this project's two handshake blocks. The AXI-Stream shell of the sampler's
+pipelines (axis_vndf_sampler, axis_ggx_vndf, axis_owen_scrambler; rtl/axis_pipeline_shell.v): a
+free-running datapath whose responses enter an output FIFO of DEPTH entries, read into an output
+register; s_axis_tready is a registered credit, high while fewer than DEPTH beats are
+outstanding (taken and not handed over); rst clears the valid bits, the FIFO's count, the output
+valid and the credits. The skid buffer (rtl/axis_skid_buffer.v): a beat passes straight through
+unless the sink stalls, when the one taken waits in the skid register; s_axis_tready is
+!skid_valid, a register; rst empties the skid.
 
-From the tvalid the source drives and the tready the sink drives in each cycle it predicts the
-DUT's s_axis_tready and m_axis_tvalid of every cycle, so that a checker can name the cycle where
-a bubble, a lost cycle or an early valid happens. Its state is unknown until the first clock
-edge with rst high.
+From the tvalid the source drives and the tready the sink drives in each cycle a model predicts
+the DUT's s_axis_tready and m_axis_tvalid of every cycle, so that a checker can name the cycle
+where a bubble, a lost cycle or an early valid happens. Its state is unknown until the first
+clock edge with rst high.
 """
 
 from __future__ import annotations
 
+from enum import StrEnum
+
 SHELL_LATENCY = 2  # rtl/sampler_shell.vh: the FIFO's write, then its read into the output
+
+
+class Handshake(StrEnum):
+    """Which cycle model a design's handshake answers to (a profile's `handshake`)."""
+
+    SHELL = "shell"  # axis_pipeline_shell: its localparams latency and fifo_depth size it
+    SKID_BUFFER = "skid_buffer"
 
 
 class HandshakeModel:
@@ -36,6 +48,8 @@ class HandshakeModel:
         self.credit = True  # s_axis_tready: the outstanding count of the last edge below depth
         self._mask = (1 << stages) - 1
 
+    places = "credits"  # what occupancy counts, for the tracker's messages
+
     @property
     def s_ready(self) -> bool:
         return self.credit
@@ -44,10 +58,18 @@ class HandshakeModel:
     def m_valid(self) -> bool:
         return self.out_valid
 
+    def m_valid_given(self, s_valid: bool) -> bool:
+        """m_axis_tvalid in a cycle the source offers s_valid: the output register's alone."""
+        return self.out_valid
+
     @property
     def occupancy(self) -> int:
         """Beats inside: in the datapath, the FIFO and the output register."""
         return self.outstanding
+
+    def full_since(self, cycle: int | None) -> str:
+        return (f"every credit is spent ({self.occupancy} beats outstanding in a FIFO of "
+                f"{self.depth}, since cycle {cycle}), so a beat taken now could overflow it")
 
     def clock(self, rst: bool, s_valid: bool, m_ready: bool) -> None:
         """One rising edge, with the inputs of the cycle before it."""
@@ -68,14 +90,50 @@ class HandshakeModel:
         self.credit = self.outstanding < self.depth
 
 
+class SkidBufferModel:
+    """axis_skid_buffer: m_axis_tvalid is the source's tvalid or a beat in the skid register,
+    combinationally; s_axis_tready is the skid register empty."""
+
+    places = "places"
+    depth = 2  # the beat passing through and the one in the skid register
+
+    def __init__(self) -> None:
+        self.known = False
+        self.skid_valid = False
+
+    @property
+    def s_ready(self) -> bool:
+        return not self.skid_valid
+
+    def m_valid_given(self, s_valid: bool) -> bool:
+        return s_valid or self.skid_valid
+
+    @property
+    def occupancy(self) -> int:
+        return int(self.skid_valid)
+
+    def full_since(self, cycle: int | None) -> str:
+        return (f"the skid register holds a beat (since cycle {cycle}), so a beat taken now "
+                f"would overwrite it")
+
+    def clock(self, rst: bool, s_valid: bool, m_ready: bool) -> None:
+        if rst:
+            self.known = True
+            self.skid_valid = False
+        elif s_valid and self.s_ready and not m_ready:
+            self.skid_valid = True  # taken while the sink holds: kept
+        elif m_ready:
+            self.skid_valid = False
+
+
 class HandshakeTracker:
     """The model clocked from a run's observed tvalid, tready and rst, cycle by cycle, compared
     with the DUT's s_axis_tready and m_axis_tvalid before each edge; it remembers what names an
     error (the last stall, the cycle the credits ran out). Shared by the environment's handshake
     checker and the block benches."""
 
-    def __init__(self, latency: int, depth: int):
-        self.model = HandshakeModel(latency, depth)
+    def __init__(self, model: HandshakeModel | SkidBufferModel):
+        self.model = model
         self.last_stall: int | None = None  # last cycle the output waited (tvalid, !tready)
         self.credits_spent_at: int | None = None  # last cycle s_axis_tready went low
         self.checked = 0  # cycles compared (from the first reset edge on)
@@ -88,12 +146,12 @@ class HandshakeTracker:
         error = None
         if model.known:
             self.checked += 1
-            error = self._compare(cycle, s_ready, m_valid)
+            error = self._compare(cycle, s_ready, m_valid, s_valid == 1)
         if not in_reset and m_valid == 1 and m_ready != 1:
             self.last_stall = cycle
-        had_credit = model.credit
+        had_credit = model.s_ready
         model.clock(in_reset, s_valid == 1, m_ready == 1)
-        if had_credit and not model.credit:
+        if had_credit and not model.s_ready:
             self.credits_spent_at = cycle + 1
         return error
 
@@ -103,22 +161,23 @@ class HandshakeTracker:
         return (f"{cycle - self.last_stall - 1} cycle(s) after the stall that ended at cycle "
                 f"{self.last_stall}")
 
-    def _compare(self, cycle: int, s_ready: int | None, m_valid: int | None) -> str | None:
+    def _compare(self, cycle: int, s_ready: int | None, m_valid: int | None, s_valid: bool
+                 ) -> str | None:
         model = self.model
+        valid = model.m_valid_given(s_valid)
         for name, seen, expected in (("s_axis_tready", s_ready, model.s_ready),
-                                     ("m_axis_tvalid", m_valid, model.m_valid)):
+                                     ("m_axis_tvalid", m_valid, valid)):
             if seen is None:
                 return f"{name} is X or Z, the model says {int(expected)}"
         if s_ready != int(model.s_ready):
             if model.s_ready:
                 return (f"s_axis_tready low, the model says high: a bubble "
-                        f"({model.occupancy} of {model.depth} credits in use, "
+                        f"({model.occupancy} of {model.depth} {model.places} in use, "
                         + self._stall_context(cycle) + ")")
-            return (f"s_axis_tready high, the model says low: every credit is spent "
-                    f"({model.occupancy} beats outstanding in a FIFO of {model.depth}, since "
-                    f"cycle {self.credits_spent_at}), so a beat taken now could overflow it")
-        if m_valid != int(model.m_valid):
-            if model.m_valid:
+            return ("s_axis_tready high, the model says low: "
+                    + model.full_since(self.credits_spent_at))
+        if m_valid != int(valid):
+            if valid:
                 return (f"m_axis_tvalid low, the model says high: a response is late or lost "
                         f"({model.occupancy} beats inside, " + self._stall_context(cycle) + ")")
             return (f"m_axis_tvalid high, the model says low: an early or invented response "

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from sampler_uvm.dut.handshake_model import Handshake
 from sampler_uvm.dut.layout import Field, Port
 
 REPOSITORY = Path(__file__).resolve().parent.parent
@@ -227,6 +228,9 @@ class DutProfile:
     synthesis: Synthesis = field(default_factory=Synthesis)
     # localparams the environment reads by role: latency, fifo_depth (the shell's cycle model)
     localparams: dict[str, str] = field(default_factory=dict)
+    # the cycle model its handshake answers to (None: none; the shell's where it declares the
+    # shell's localparams)
+    handshake: Handshake | None = None
 
     @property
     def side_pins(self) -> tuple[str, ...]:
@@ -457,6 +461,13 @@ def load(path: Path | str) -> DutProfile:
     latency = top.get("latency", (int, str))
     if latency != "measured" and not (isinstance(latency, int) and latency >= 0):
         raise top.fail("latency", f"expected a cycle count or \"measured\", got {latency!r}")
+    localparams = {str(k): str(v) for k, v in top.table("localparams", False).data.items()}
+    shell = Handshake.SHELL if {"latency", "fifo_depth"} <= localparams.keys() else None
+    handshake = (Handshake(top.choice("handshake", tuple(Handshake))) if "handshake" in data
+                 else shell)
+    if handshake is Handshake.SHELL and shell is None:
+        raise top.fail("handshake", "the shell's cycle model is sized by [localparams] latency "
+                                    "and fifo_depth, which are not declared")
     return DutProfile(
         name=name, path=path, description=description, sources=sources,
         parameters={str(k): int(v) for k, v in top.get("parameters", dict, {}).items()},
@@ -469,7 +480,8 @@ def load(path: Path | str) -> DutProfile:
         latency=None if latency == "measured" else int(latency),
         check=_check(check, input_port, side_inputs),
         probes=tuple(probes),
-        localparams={str(k): str(v) for k, v in top.table("localparams", False).data.items()},
+        localparams=localparams,
+        handshake=handshake,
         synthesis=Synthesis(**{family: {str(k): int(v) for k, v in values.items()}
                                for family, values in top.table("synthesis", False).data.items()
                                if family in ("xc7", "ecp5")}))

@@ -323,38 +323,64 @@ def judge(profile: DutProfile, simulator: str, seed: int, build_root: Path, scal
 def replay(profile: DutProfile, schedule: tuple[tuple[bool, bool, bool], ...], simulator: str,
            build_root: Path, command: str, seed: int = 1) -> tuple[list, Capture]:
     """A proof's counterexample (its inputs' rst, tvalid, tready per cycle) replayed on the
-    design through the profile bench, and judged by the environment's checks that need no
-    reference for the payload: the shell's cycle model, every response held while the sink
-    stalls, no X or Z taken."""
+    design through the profile bench, and judged by the environment's checks: the design's
+    handshake cycle model, every response held while the sink stalls, no X or Z taken, and the
+    responses after each reset answering the requests taken after it, in order."""
     from sampler_uvm.scoreboards import profile_checks as checks
 
     offered = sum(valid for _, valid, _ in schedule)
     spec = RunSpec(RunKind.REPLAY, max(1, offered), seed, schedule=schedule, handshake=True)
     capture = simulate(profile, spec, simulator, build_root)
+    how = f"a proof's counterexample of {len(schedule)} cycles"
     findings = [*checks.check_handshake_model(profile, capture, command),
                 *checks.check_unknown(profile, capture, command),
-                *checks.check_held(profile, capture, command,
-                                   f"a proof's counterexample of {len(schedule)} cycles")]
+                *checks.check_held(profile, capture, command, how),
+                *checks.check_order(profile, capture, command, how)]
     return findings, capture
 
 
-def replay_mutant(mutant, out: Path, simulator: str = "verilator") -> tuple[list, list, int]:
-    """A curated mutant's proof counterexample (flow/formal.py) replayed on its `replay`
-    profile's design built with the mutant, and on the design as it is: (the findings on the
-    mutant, the findings on the design, the cycles replayed). The environment agrees with the
-    proof when the first has a finding and the second none."""
-    from sampler_uvm.dut.profile import PROFILE_DIR, load, with_root
+def replay_design(mutant):
+    """A curated mutant's `replay` profile and the proof whose counterexample replays on it;
+    ValueError where the profile stands for the proof's formal top (its replay_top) at other
+    parameters than the proof's: the replay would not be of the proven block."""
+    from sampler_uvm.dut.profile import PROFILE_DIR, load
     from sampler_uvm.flow import formal
 
     design = load(PROFILE_DIR / mutant.replay)
     proof = formal.replay_proof(mutant, design.sources.top)
+    if design.sources.top == proof.replay_top:
+        differing = {name: (value, design.parameters.get(name))
+                     for name, value in proof.parameters.items()
+                     if design.parameters.get(name) != value}
+        if differing:
+            raise ValueError(f"{mutant.replay}: parameters (proof {proof.name}, profile) "
+                             f"{differing}: the replay is not the proven block")
+    return design, proof
+
+
+def replay_mutant(mutant, out: Path) -> tuple[list, list, int]:
+    """A curated mutant's proof counterexample (flow/formal.py) replayed on its `replay`
+    profile's design built with the mutant, and on the design as it is, on the first of the
+    profile's simulators installed: (the findings on the mutant, the findings on the design, the
+    cycles replayed). The environment agrees with the proof when the first has a finding and the
+    second none."""
+    from sampler_uvm.dut.profile import with_root
+    from sampler_uvm.flow import formal
+
+    design, proof = replay_design(mutant)
+    simulator = next((name for name in design.sources.simulators
+                      if name != "icarus" or toolchain.icarus_available()), None)
+    if simulator is None:
+        raise RuntimeError(f"{mutant.replay}: none of its simulators "
+                           f"{design.sources.simulators} is installed "
+                           f"({toolchain.ICARUS_INSTALL_HINT})")
     result, rtl = formal.observable_counterexample(mutant, out, proof)
     if result.trace is None:
         raise RuntimeError(f"{mutant.name}: no counterexample at the ports within "
                            f"{proof.replay_depth} cycles of {proof.name} ({result.status} "
                            f"{result.detail}); its proof: python -m sampler_uvm.flow.formal "
                            f"--mutants {mutant.name}")
-    schedule = formal.schedule_of(result.trace)
+    schedule = formal.schedule_of(result.trace, proof.schedule_inputs)
     command = (f"python -m pytest tests/test_formal.py -k "
                f"'replayed and {mutant.name}'")
     mutated = with_root(design, rtl)

@@ -30,8 +30,8 @@ from sampler_uvm.flow import mutate
 CATALOGUE = Path(__file__).with_name("catalogue.toml")
 PLUSARG = "sampler_fault"
 _EDIT_KEYS = {"file", "line_with", "above", "original", "replacement"}
-_KEYS = {"name", "class", "why", "edits", "declare", "fault", "proof", "replay", "session",
-         "gate", "one_killer"} | _EDIT_KEYS
+_KEYS = {"name", "class", "why", "edits", "declare", "fault", "proof", "replay",
+         "replay_internal", "session", "gate", "one_killer"} | _EDIT_KEYS
 
 
 @dataclass(frozen=True)
@@ -56,6 +56,7 @@ class Entry:
     session: bool = False
     gate: bool = False
     one_killer: str = ""
+    replay_internal: bool = False
 
     def located(self, rtl_dir: Path) -> list[mutate.Mutant]:
         return [mutate.locate(rtl_dir, e.file, e.original, e.replacement, self.kind,
@@ -89,7 +90,8 @@ def load(path: Path = CATALOGUE) -> list[Entry]:
                              tuple(Edit(**edit) for edit in edits),
                              item.get("declare", "").strip(), item.get("fault", False),
                              item.get("proof"), item.get("replay"), item.get("session", False),
-                             item.get("gate", False), item.get("one_killer", "")))
+                             item.get("gate", False), item.get("one_killer", ""),
+                             item.get("replay_internal", False)))
     names = [e.name for e in entries]
     repeated = sorted({n for n in names if names.count(n) > 1})
     if repeated:

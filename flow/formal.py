@@ -87,6 +87,14 @@ class Proof:
     in_gate: bool = True  # False: nox -s formal only (the gate's tests mark it slow)
     # cycles a mutant's counterexample at the ports is looked for in (a replay's bounded check)
     replay_depth: int = REPLAY_DEPTH
+    # the stream design (a replay profile's top, profiles/replays/) that is this block at these
+    # parameters with the formal top's datapath around it, where the block has no stream ports
+    # of its own or no datapath: a counterexample replays on it as found
+    replay_top: str | None = None
+    # the formal top's inputs a replay reads as rst, tvalid and tready, cycle by cycle; None:
+    # no such input (rst low, a value offered every cycle)
+    schedule_inputs: tuple[str | None, str | None, str] = ("rst", "s_axis_tvalid",
+                                                           "m_axis_tready")
 
 
 PROOFS = {p.name: p for p in (
@@ -101,7 +109,8 @@ PROOFS = {p.name: p for p in (
             probes={f"probe_{name}": f"dut.{name}" for name in
                     ("outstanding", "stored", "write_address", "read_address")},
             memory_probes={"probe_entries": ("dut.entries", depth, depth.bit_length() + 1)},
-            depth=depth + latency + 4, cover_depth=2 * depth + latency + 6)
+            depth=depth + latency + 4, cover_depth=2 * depth + latency + 6,
+            replay_top="axis_shift_pipeline")
       for latency, depth in ((1, 4), (5, 8))),
     Proof("owen_scrambler_handshake", "axis_owen_scrambler_formal", "axis_owen_scrambler",
           ("axis_owen_scrambler.v", "axis_pipeline_shell.v"),
@@ -127,7 +136,8 @@ PROOFS = {p.name: p for p in (
     Proof("delay_line_shift", "delay_line_formal", "delay_line", ("delay_line.v",),
           "DEPTH cycles of ce exactly, shift-register form", {"DEPTH": 5, "RAM_MIN_DEPTH": 8},
           memory_probes={"probe_stages": ("dut.genblk1.shift.stage", 5, 5)},
-          depth=8, cover_depth=12),
+          depth=8, cover_depth=12, replay_top="axis_delay_line",
+          schedule_inputs=(None, None, "ce")),
     Proof("delay_line_ram", "delay_line_formal", "delay_line", ("delay_line.v",),
           "DEPTH cycles of ce exactly, circular buffer in RAM", {"DEPTH": 9, "RAM_MIN_DEPTH": 8},
           probes={"probe_write_address": "dut.genblk1.circular.write_address",
@@ -135,7 +145,8 @@ PROOFS = {p.name: p for p in (
                   **{f"probe_reads[{6 * k + 5}:{6 * k}]": f"dut.genblk1.circular.{name}"
                      for k, name in enumerate(("read_q", "landing_q", "relay_q", "out_q"))}},
           memory_probes={"probe_buffer": ("dut.genblk1.circular.buffer", 16, 6)},
-          depth=12, cover_depth=16),
+          depth=12, cover_depth=16, replay_top="axis_delay_line",
+          schedule_inputs=(None, None, "ce")),
 )}
 
 
@@ -370,18 +381,20 @@ class FormalMutant:
     mutant: mutate.Mutant
     why: str
     replay: str | None = None
+    replay_internal: bool = False  # no port property breaks: the proof's own trace replays
 
 
-def schedule_of(trace: Path, rst: str = "rst", valid: str = "s_axis_tvalid",
-                ready: str = "m_axis_tready") -> tuple[tuple[bool, bool, bool], ...]:
+def schedule_of(trace: Path, inputs: tuple[str | None, str | None, str] = (
+        "rst", "s_axis_tvalid", "m_axis_tready")) -> tuple[tuple[bool, bool, bool], ...]:
     """(rst, tvalid, tready) of each step of a counterexample (smtbmc's VCD: the formal top's
-    inputs, one smt_step a cycle)."""
+    inputs, one smt_step a cycle), read from the formal top's inputs of those names (None: rst
+    low, tvalid high in every step)."""
     from vcd.reader import TokenKind, tokenize
 
-    names = {rst: 0, valid: 1, ready: 2}
+    names = {name: k for k, name in enumerate(inputs) if name is not None}
     codes: dict[str, int] = {}
     depth, step_code = 0, None
-    values = [False, False, False]
+    values = [False, inputs[1] is None, False]
     steps: dict[int, tuple[bool, bool, bool]] = {}
     step = -1
     with trace.open("rb") as stream:
@@ -423,7 +436,7 @@ def load_mutants(rtl_dir: Path | None = None) -> list[FormalMutant]:
             raise ValueError(f"{catalogue.CATALOGUE.name}: mutant {entry.name}: no proof "
                              f"{entry.proof!r}")
         out.append(FormalMutant(entry.name, entry.kind, entry.proof, entry.mutant(rtl_dir),
-                                entry.why, entry.replay))
+                                entry.why, entry.replay, entry.replay_internal))
     return out
 
 
@@ -438,7 +451,7 @@ def replay_proof(mutant: FormalMutant, toplevel: str) -> Proof:
     counterexample of a block proven at other parameters, a shell of another latency, would
     not drive the replayed design into the same state)."""
     own = PROOFS[mutant.proof]
-    if own.block == toplevel:
+    if toplevel in (own.block, own.replay_top):
         return own
     for proof in PROOFS.values():
         if proof.block == toplevel:
@@ -451,8 +464,11 @@ def observable_counterexample(mutant: FormalMutant, out: Path,
                               proof: Proof | None = None) -> tuple[Result, Path]:
     """A counterexample that fails at the ports (proof's assertions, default the mutant's own,
     on the design's own state left out, a first reset with the sink ready), to replay in
-    simulation: the bounded check's result and the mutated RTL it ran on."""
+    simulation: the bounded check's result and the mutated RTL it ran on. A mutant that breaks
+    no port property (replay_internal) gives its own proof's counterexample instead."""
     rtl_copy = mutant.mutant.apply(toolchain.RTL_DIR, out / "mutants" / mutant.name / "rtl")
+    if mutant.replay_internal:
+        return run_mutant(mutant, out), rtl_copy
     proof = proof or PROOFS[mutant.proof]
     result = run_job(sby_text(proof, Mode.BMC, rtl_copy, (OBSERVABLE,)), proof.name,
                      Mode.BMC, out / "mutants" / mutant.name / "observable")

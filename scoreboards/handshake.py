@@ -10,7 +10,7 @@ from pathlib import Path
 
 from pyuvm import ConfigDB, uvm_component, uvm_subscriber
 
-from sampler_uvm.dut.handshake_model import HandshakeTracker
+from sampler_uvm.dut.handshake_model import HandshakeModel, HandshakeTracker
 from sampler_uvm.vocabulary.messages import HandshakeSample
 from sampler_uvm.vocabulary.run_config import EnvConfig
 
@@ -26,7 +26,8 @@ class HandshakeChecker(uvm_component):
     def build_phase(self):
         self.config: EnvConfig = ConfigDB().get(self, "", "env_config")
         localparams = ConfigDB().get(self, "", "bus").localparams  # the DUT's, from its profile
-        self.tracker = HandshakeTracker(localparams["latency"], localparams["fifo_depth"])
+        self.tracker = HandshakeTracker(HandshakeModel(localparams["latency"],
+                                                       localparams["fifo_depth"]))
         self.handshake_export = AnalysisImp("handshake_export", self, self.write_handshake)
         self.first_request = None
         self.last_response = None

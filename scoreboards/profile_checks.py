@@ -21,6 +21,7 @@ request, the stage and signal it localises to, and the command that reproduces i
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import asdict, dataclass
 from enum import StrEnum
 from typing import Any
@@ -28,7 +29,12 @@ from typing import Any
 import numpy as np
 
 from sampler_uvm.dut import roms
-from sampler_uvm.dut.handshake_model import HandshakeTracker
+from sampler_uvm.dut.handshake_model import (
+    Handshake,
+    HandshakeModel,
+    HandshakeTracker,
+    SkidBufferModel,
+)
 from sampler_uvm.dut.profile import Bound, DutProfile, Probe
 from sampler_uvm.stats import chi2_vndf, nets, references, sample_discrepancy
 from sampler_uvm.stats.references import Case, Expected
@@ -534,18 +540,24 @@ def check_sequence(profile: DutProfile, capture, reference_pass: float,
 
 def check_handshake_model(profile: DutProfile, capture, command: str) -> list[Finding]:
     """Every recorded cycle's s_axis_tready and m_axis_tvalid against the environment's cycle
-    model of the pipeline shell (dut/handshake_model.py), for a design that declares the shell's
-    localparams (latency, fifo_depth): the first cycle they differ is the finding."""
+    model of the design's handshake (dut/handshake_model.py: the pipeline shell's, sized by the
+    localparams latency and fifo_depth the design declares, or the skid buffer's): the first
+    cycle they differ is the finding."""
     params = capture.record.get("localparams") or {}
-    if "latency" not in params or "fifo_depth" not in params:
+    if profile.handshake is Handshake.SKID_BUFFER:
+        model: HandshakeModel | SkidBufferModel = SkidBufferModel()
+    elif profile.handshake is Handshake.SHELL:
+        model = HandshakeModel(params["latency"], params["fifo_depth"])
+    else:
         return []
-    tracker = HandshakeTracker(params["latency"], params["fifo_depth"])
+    tracker = HandshakeTracker(model)
     for cycle, (rst, s_valid, s_ready, m_valid, m_ready) in enumerate(
             capture.record["handshake"]):
         error = tracker.step(cycle, bool(rst), s_valid, m_ready, s_ready, m_valid)
         if error:
             return [Finding(profile.name, DefectClass.BACKPRESSURE,
-                            f"handshake against the shell's cycle model: {error}",
+                            f"handshake against the {profile.handshake.replace('_', ' ')}'s "
+                            f"cycle model: {error}",
                             {"cycle": cycle, "cycles checked": tracker.checked}, command,
                             signal=", ".join((profile.input.signals.get("tready", ""),
                                               profile.output.signals["tvalid"])))]
@@ -602,6 +614,56 @@ def check_reset(profile: DutProfile, capture, reference_pass: float,
                                  reference_pass, "reset window": [start, end]}, command,
                                 signal=", ".join(profile.reset.pins)))
     return findings
+
+
+def check_order(profile: DutProfile, capture, command: str, how: str) -> list[Finding]:
+    """Between resets (a directed run's, from its handshake record), the responses answer the
+    requests taken since the last reset in order and within the bound: none stale from before
+    it, none invented, none out of order or wrong. Requests still inside when the run ends are
+    not counted against it."""
+    record = capture.record
+    resets = [cycle for cycle, row in enumerate(record["handshake"]) if row[0]]
+    starts = [cycle for cycle in resets if cycle - 1 not in resets]
+    epoch_requests: dict[int, list[int]] = {}
+    epoch_responses: dict[int, list[int]] = {}
+    for index, cycle in zip(record["request_indices"], record["request_cycles"], strict=True):
+        epoch_requests.setdefault(bisect_right(starts, cycle), []).append(index)
+    for position, cycle in enumerate(record["response_cycles"]):
+        epoch_responses.setdefault(bisect_right(starts, cycle), []).append(position)
+    requests: list[int] = []
+    responses: list[int] = []
+    for epoch, answered in sorted(epoch_responses.items()):
+        asked = epoch_requests.get(epoch, [])
+        if len(answered) > len(asked):
+            cycle = record["response_cycles"][answered[len(asked)]]
+            since = f"the reset at cycle {starts[epoch - 1]}" if epoch else "the start"
+            return [Finding(profile.name, DefectClass.RESET if epoch else DefectClass.PROTOCOL,
+                            f"{len(answered)} responses to {len(asked)} requests taken since "
+                            f"{since} ({how}): the response at cycle {cycle} answers no request",
+                            {"cycle": cycle, "requests": len(asked),
+                             "responses": len(answered)}, command,
+                            signal=profile.output.signals.get("tvalid"))]
+        requests += asked[:len(answered)]
+        responses += answered
+    if not responses:
+        return []
+    n = len(responses)
+    order = np.asarray(requests)
+    roles = {role: values[order] if len(values) > 1 else values
+             for role, values in capture.roles.items()}
+    observed = {name: values[np.asarray(responses)] for name, values in capture.responses.items()}
+    error, limit = errors(profile, expected_of(profile, roles, n), observed, n)
+    wrong = np.flatnonzero(error > limit)
+    if not len(wrong):
+        return []
+    first = int(wrong[0])
+    cycle = record["response_cycles"][responses[first]]
+    return [Finding(profile.name, DefectClass.BACKPRESSURE,
+                    f"{len(wrong)} of {n} responses do not answer their request in order "
+                    f"({how}): the first at cycle {cycle}, request {requests[first]}, error "
+                    f"{float(error[first]):.3g} against {float(limit[first]):.3g}",
+                    {"cycle": cycle, "request": requests[first], "wrong": len(wrong),
+                     "responses": n}, command, signal=profile.output.signals.get("tdata"))]
 
 
 def _held_view_and_alpha(profile: DutProfile, roles: dict[str, np.ndarray]

@@ -157,6 +157,10 @@ def _expect_nus(case: Case) -> Expected:
                      .astype(np.int64)})
 
 
+def _expect_pass_through(case: Case) -> Expected:
+    return Expected({"x": case.raw("x")})
+
+
 def _expect_sincos(case: Case) -> Expected:
     phi = 2 * np.pi * case.real("u")
     return Expected({"cos": np.cos(phi), "sin": np.sin(phi)})
@@ -302,6 +306,10 @@ REFERENCES = {r.name: r for r in (
                                                                  "sample_id")}, _expect_owen),
     Reference("nested_uniform_scramble", ("x", "seed"),
               lambda p, rng, n: {"x": _u32(rng, n), "seed": _u32(rng, n)}, _expect_nus),
+    # a block that moves its payload unchanged (a skid buffer, a delay line, the shell behind
+    # a shift register): the proofs' blocks replayed through the environment
+    Reference("pass_through", ("x",), lambda p, rng, n: {"x": _u32(rng, n)},
+              _expect_pass_through),
     Reference("sincos_2pi", ("u",), lambda p, rng, n: {"u": _u32(rng, n)}, _expect_sincos),
     Reference("inv_sqrt", ("x",), _draw_inv_sqrt, _expect_inv_sqrt),
     Reference("normalize", ("v",), _draw_normalize, _expect_normalize),

@@ -22,7 +22,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge, Timer
 
 from sampler_uvm.dut import model, ports
-from sampler_uvm.dut.handshake_model import HandshakeTracker
+from sampler_uvm.dut.handshake_model import HandshakeModel, HandshakeTracker
 from sampler_uvm.dut.layout import Port
 from sampler_uvm.dut.ports import GGX_BLOCK, TOP
 from sampler_uvm.sequences import stimulus
@@ -236,8 +236,8 @@ async def check_handshake(dut, settings: Settings) -> None:
     if not settings.handshake_check:
         dut._log.warning("the handshake check is off (SAMPLER_HANDSHAKE_CHECK=0)")
         return
-    tracker = HandshakeTracker(int(dut.LATENCY.value.to_unsigned()),
-                               int(dut.FIFO_DEPTH.value.to_unsigned()))
+    tracker = HandshakeTracker(HandshakeModel(int(dut.LATENCY.value.to_unsigned()),
+                                              int(dut.FIFO_DEPTH.value.to_unsigned())))
     cycle = 0
     while True:
         await FallingEdge(dut.clk)

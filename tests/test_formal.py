@@ -55,8 +55,9 @@ def test_the_mutant_fails_its_proof_from_reset(mutant: formal.FormalMutant, reco
 def test_the_counterexample_replayed_fails_the_environment_too(mutant: formal.FormalMutant,
                                                                record):
     """The proof's counterexample, its inputs cycle for cycle, through the profile bench: the
-    environment's checks (the shell's cycle model, held beats, unknown bits) fail on the design
-    built with the mutant and pass on the design as it is."""
+    environment's checks (the handshake's cycle model, held beats, unknown bits, the responses
+    in order against the reference) fail on the design built with the mutant and pass on the
+    design as it is."""
     from sampler_uvm.env import profile_run
 
     found, clean, cycles = profile_run.replay_mutant(mutant, OUT)
@@ -135,3 +136,22 @@ def test_the_equivalence_judge_proves_only_what_holds(name: str, instances, reco
         f"{name} ({mutant.diff()}): expected {expected}, got {verdict.text()}; reproduce: "
         f"python -m sampler_uvm.flow.equivalence {file} {mutant.line} {mutant.column} "
         f"'{original}' '{replacement}'")
+
+
+def test_a_replay_design_stands_for_its_proof_at_the_proofs_parameters():
+    """Every proof's mutant is replayed; its profile loads and pairs with a proof; a profile
+    standing for a proof's formal top (profiles/replays/) at other parameters is refused before
+    any build."""
+    import dataclasses
+
+    from sampler_uvm.env import profile_run
+
+    replayed = [m for m in formal.load_mutants() if m.replay]
+    assert len(replayed) == len(formal.load_mutants()), "a proof's mutant without a replay"
+    for mutant in replayed:
+        design, proof = profile_run.replay_design(mutant)
+        assert design.sources.top in (proof.block, proof.replay_top), mutant.name
+    shell = next(m for m in replayed if m.proof == "shell_latency_5")
+    moved = dataclasses.replace(shell, proof="shell_latency_1")
+    with pytest.raises(ValueError, match=r"'LATENCY': \(1, 5\).*not the proven block"):
+        profile_run.replay_design(moved)

@@ -1,11 +1,17 @@
-"""The cycle model of the AXI-Stream shell (dut/handshake_model.py) on hand-made traces: one beat
-per cycle with the sink ready, a stall the FIFO absorbs until the credits are spent, reset."""
+"""The cycle models of the AXI-Stream shell and the skid buffer (dut/handshake_model.py) on
+hand-made traces: one beat per cycle with the sink ready, a stall the FIFO absorbs until the
+credits are spent, a beat the skid keeps through a stall, reset."""
 
 from __future__ import annotations
 
 import pytest
 
-from sampler_uvm.dut.handshake_model import SHELL_LATENCY, HandshakeModel
+from sampler_uvm.dut.handshake_model import (
+    SHELL_LATENCY,
+    HandshakeModel,
+    HandshakeTracker,
+    SkidBufferModel,
+)
 
 LATENCY = 6  # four datapath stages, then the FIFO's write and its read
 DEPTH = 8  # the shell's: a power of two >= LATENCY + 1
@@ -61,3 +67,29 @@ def test_reset_empties_fifo_datapath_and_credits():
     assert model.occupancy == DEPTH and not model.s_ready and model.m_valid
     model.clock(True, False, False)
     assert model.occupancy == 0 and model.s_ready and not model.m_valid
+
+
+def test_the_skid_buffer_passes_beats_through_and_keeps_one_through_a_stall():
+    """axis_skid_buffer's model: tvalid passes straight through; a beat taken while the sink
+    stalls waits in the skid register (tready low) and leaves first; reset empties it."""
+    model = SkidBufferModel()
+    model.clock(True, True, False)
+    assert model.known and model.s_ready and model.m_valid_given(True)
+    assert not model.m_valid_given(False)
+    model.clock(False, True, False)  # taken while the sink holds: kept
+    assert not model.s_ready and model.m_valid_given(False) and model.occupancy == 1
+    model.clock(False, True, False)  # refused: the skid is full, the beat stays offered
+    assert not model.s_ready
+    model.clock(False, True, True)  # the kept beat leaves, the offered one is taken next
+    assert model.s_ready and model.occupancy == 0
+    model.clock(False, True, False)
+    model.clock(True, True, False)  # reset empties the skid whatever the sink does
+    assert model.s_ready and model.occupancy == 0
+
+
+def test_the_tracker_names_a_skid_buffer_that_refuses_with_room():
+    tracker = HandshakeTracker(SkidBufferModel())
+    assert tracker.step(0, True, 0, 0, 1, 0) is None
+    error = tracker.step(1, False, 0, 0, 0, 0)  # tready low with the skid empty
+    assert error is not None and error.startswith("s_axis_tready low, the model says high: a "
+                                                  "bubble (0 of 2 places in use"), error

@@ -417,3 +417,35 @@ def test_the_distribution_check_counts_impossible_samples_exactly():
     faulty = type(clean)(record=clean.record, roles=clean.roles, responses=turned)
     _, summary = profile_checks.check_distribution(design, faulty, "cmd")
     assert summary["behind_view"] == 3, summary
+
+
+def test_the_order_check_finds_a_stale_a_swapped_and_an_invented_response():
+    """check_order (a replay's payload check) on hand-made records of a pass-through: requests
+    0-3 before a reset at cycle 10, 4-5 after it, answered in order, passes; a response after
+    the reset carrying request 3's payload (stale), two swapped, and one response more than
+    the requests since the start are each found."""
+    from types import SimpleNamespace
+
+    from sampler_uvm.scoreboards import profile_checks
+
+    design = profile.load(profile.PROFILE_DIR / "replays" / "axis_skid_buffer.toml")
+    x = np.arange(100, 106, dtype=np.int64)
+    handshake = [[int(cycle in (10, 11)), 1, 1, 1, 1] for cycle in range(20)]
+
+    def capture(answered: list[int], cycles: list[int]):
+        record = {"handshake": handshake, "request_indices": list(range(6)),
+                  "request_cycles": [2, 3, 4, 5, 13, 14], "response_cycles": cycles}
+        return SimpleNamespace(record=record, roles={"x": x},
+                               responses={"x": x[np.asarray(answered)]})
+
+    clean = capture([0, 1, 2, 3, 4, 5], [3, 4, 5, 6, 14, 15])
+    assert profile_checks.check_order(design, clean, "cmd", "hand-made") == []
+    stale = profile_checks.check_order(design, capture([0, 1, 2, 3, 3, 4],
+                                                       [3, 4, 5, 6, 12, 14]), "cmd", "hand-made")
+    assert stale and "request 4" in stale[0].summary, stale
+    swapped = profile_checks.check_order(design, capture([1, 0, 2, 3], [3, 4, 5, 6]), "cmd",
+                                         "hand-made")
+    assert swapped and swapped[0].summary.startswith("2 of 4 responses"), swapped
+    invented = profile_checks.check_order(design, capture([0, 1, 2, 3, 3], [1, 3, 4, 5, 6]),
+                                          "cmd", "hand-made")
+    assert invented and "5 responses to 4 requests taken since the start" in invented[0].summary

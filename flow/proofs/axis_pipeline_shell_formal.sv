@@ -96,6 +96,9 @@ always @(*) begin
     if (past_valid && !rst) begin
         if (m_axis_tvalid)
             assert(m_axis_tdata == emitted_count);
+`ifndef OBSERVABLE_ONLY
+        // the order inside, for the induction to close (a counterexample to replay in
+        // simulation leaves it out: it must fail at the ports)
         for (k = 0; k < DEPTH; k = k + 1)
             if ((ADDRESS_BITS + 1)'(k) < probe_stored)
                 assert(probe_entries[ADDRESS_BITS'(probe_read_address + ADDRESS_BITS'(k)) * W +: W]
@@ -106,6 +109,7 @@ always @(*) begin
                 assert(pipe[k*W +: W] == next_number);
                 next_number = next_number + 1'b1;
             end
+`endif
     end
 end
 

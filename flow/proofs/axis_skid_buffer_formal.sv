@@ -41,6 +41,11 @@ reg past_valid = 1'b0;
 always @(posedge clk)
     past_valid <= 1'b1;
 initial assume(rst);  // the first cycle is a reset cycle: registers start anywhere else
+`ifdef OBSERVABLE_ONLY
+// a counterexample to replay starts from a reset the sink is ready in, which clears whatever
+// the registers powered up with: simulation cannot give them the solver's initial values
+initial assume(m_axis_tready);
+`endif
 always @(posedge clk)
     if (past_valid && $past(rst))
         assume(!s_axis_tvalid);
@@ -64,10 +69,16 @@ always @(*) begin
     if (s_axis_tvalid && !rst)
         assume(s_axis_tdata == taken_count);
     if (past_valid && !rst) begin
+        // what the ports show: s_axis_tready low exactly while a beat taken has not left
+        assert(s_axis_tready == (taken_count == emitted_count));
+`ifndef OBSERVABLE_ONLY
+        // what the buffer holds, for the induction to close (a counterexample to replay in
+        // simulation leaves them out: it must fail at the ports)
         assert(s_axis_tready == !probe_skid_valid);
         assert(taken_count - emitted_count == WIDTH'(probe_skid_valid));  // one beat held at most
         if (probe_skid_valid)
             assert(probe_skid_data == emitted_count);
+`endif
         if (emitted)
             assert(m_axis_tdata == emitted_count);  // once, in order
     end

@@ -42,6 +42,9 @@ always @(*)
     if (filled == W'(DEPTH))
         assert(out_data == cycles - W'(DEPTH));
 
+`ifndef OBSERVABLE_ONLY
+// what the line holds, for the induction to close (a counterexample to replay in simulation
+// leaves it out: it must fail at the output)
 integer k;
 generate
     if (DEPTH >= RAM_MIN_DEPTH) begin : circular
@@ -64,6 +67,7 @@ generate
                     assert(probe_stages[k*W +: W] == cycles - W'(k + 1));
     end
 endgenerate
+`endif
 
 reg past_ce = 1'b0;
 always @(posedge clk)
