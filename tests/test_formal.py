@@ -61,7 +61,8 @@ def test_the_counterexample_replayed_fails_the_environment_too(mutant: formal.Fo
     from sampler_uvm.env import profile_run
 
     found, clean, cycles = profile_run.replay_mutant(mutant, OUT)
-    record(f"formal_replay_{mutant.name}", mutant=mutant.name, cycles=cycles,
+    record(f"formal_replay_{mutant.name}", mutant=mutant.name, replay=mutant.replay,
+           cycles=cycles,
            mutant_findings=[f.summary for f in found], design_findings=len(clean))
     assert found, (f"{mutant.name}: its counterexample ({cycles} cycles) replayed on "
                    f"{mutant.replay} with the mutant: the environment saw nothing")
