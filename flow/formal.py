@@ -457,9 +457,9 @@ def observable_counterexample(mutant: FormalMutant, out: Path,
     on the design's own state left out, a first reset with the sink ready), to replay in
     simulation: the bounded check's result and the mutated RTL it ran on. A mutant that breaks
     no port property (replay_internal) gives its own proof's counterexample instead."""
+    if mutant.replay_internal:  # run_mutant writes the mutated RTL to the same folder
+        return run_mutant(mutant, out), out / "mutants" / mutant.name / "rtl"
     rtl_copy = mutant.mutant.apply(toolchain.RTL_DIR, out / "mutants" / mutant.name / "rtl")
-    if mutant.replay_internal:
-        return run_mutant(mutant, out), rtl_copy
     proof = proof or PROOFS[mutant.proof]
     result = run_job(sby_text(proof, Mode.BMC, rtl_copy, (OBSERVABLE,)), proof.name,
                      Mode.BMC, out / "mutants" / mutant.name / "observable")

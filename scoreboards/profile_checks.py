@@ -622,8 +622,8 @@ def check_order(profile: DutProfile, capture, command: str, how: str) -> list[Fi
     it, none invented, none out of order or wrong. Requests still inside when the run ends are
     not counted against it."""
     record = capture.record
-    resets = [cycle for cycle, row in enumerate(record["handshake"]) if row[0]]
-    starts = [cycle for cycle in resets if cycle - 1 not in resets]
+    resets = {cycle for cycle, row in enumerate(record["handshake"]) if row[0]}
+    starts = sorted(cycle for cycle in resets if cycle - 1 not in resets)
     epoch_requests: dict[int, list[int]] = {}
     epoch_responses: dict[int, list[int]] = {}
     for index, cycle in zip(record["request_indices"], record["request_cycles"], strict=True):
