@@ -6,11 +6,12 @@ behaviour (a constant-false term removed, a word packed by named offsets instead
 need not cost that: for each row measured at the revision given (its key reproduced from that
 revision's RTL) and stale now, every module of its design whose text changed is checked against
 its old self at every parameter set the row's design gives it (both families' forms), by Yosys'
-equivalence flow: the module alone, its instances the same black boxes on both sides (each
-changed instance is checked on its own, so the argument composes), signals matched by name,
-`equiv_simple` then `equiv_induct` over the matched registers, `equiv_status -assert`. When every
-check holds, the row takes the new key and says what carried it (`carried`: the key it was
-measured at and the proof); otherwise it stays stale, and the command that places it is printed.
+equivalence flow: the module alone, its instances the same black boxes on both sides and cut out
+at their ports (each changed instance is checked on its own, so the argument composes), signals
+matched by name, `equiv_simple` then `equiv_induct` over the matched registers, `equiv_status
+-assert`. When every check holds, the row takes the new key and says what carried it (`carried`:
+the key it was measured at and the proof); otherwise it stays stale, and the command that places
+it is printed.
 The sweep's cost rows and the scene advice that judged them are carried the same way, by the
 same command (stats/carry.py):
 
@@ -95,14 +96,17 @@ def parameter_sets(block: synth.Block, modules: list[str], work: Path) -> dict[s
 
 def lec_script(module: str, children: list[str], parameters: dict[str, str]) -> str:
     """Yosys' equivalence flow of gold/<module>.v against gate/<module>.v, both with the same
-    black boxes (the new children) for their instances."""
+    black boxes (the new children) for their instances, each cut out at its ports (`expose
+    -evert`): what it returns is a free input of both sides, what it is given an output compared,
+    so the induction, which models every cell, has no black box to model."""
     libs = " ".join(f"gate/{child}.v" for child in children)
+    cut = [f"expose -evert {' '.join(f't:{child}' for child in children)}"] if children else []
 
     def side(name: str) -> list[str]:
         return [f"read_verilog -sv -I{name} {name}/{module}.v",
                 *([f"read_verilog -lib -sv -Igate {libs}"] if libs else []),
                 f"hierarchy -top {module}{_chparams(parameters)}", "proc", "memory -nomap",
-                "opt_clean", f"rename {module} {name}"]
+                "opt_clean", *cut, f"rename {module} {name}"]
 
     return "\n".join([*side("gold"), "design -stash gold_design", *side("gate"),
                       "design -copy-from gold_design gold", "equiv_make gold gate equiv",

@@ -15,10 +15,15 @@ pytestmark = pytest.mark.skipif(bool(formal.missing_tools()), reason=formal.miss
 SHELL = {"WIDTH": "65", "OUT_WIDTH": "33", "LATENCY": "13", "DEPTH": "16"}  # the scrambler's
 
 
-def _edited(tmp_path, name, original, replacement):
+GGX_VNDF = {"LUT_BITS": "10", "INTERP": "0", "NR_ITERS": "3", "MUL_WIDE": "25",
+            "MUL_NARROW": "18", "CAP_WIDTH": "18", "MUL_SPLIT": "0", "AUX_WIDTH": "1"}  # paper
+ZERO_VIEW = "wire error_q10 = invalid_q10 || (v_x_zero_q10 && v_y_zero_q10 && wi_z_zero_q10);"
+
+
+def _edited(tmp_path, name, original, replacement, module="axis_pipeline_shell"):
     rtl = tmp_path / name
     shutil.copytree(toolchain.RTL_DIR, rtl)
-    path = rtl / "axis_pipeline_shell.v"
+    path = rtl / f"{module}.v"
     text = path.read_text()
     assert text.count(original) == 1
     path.write_text(text.replace(original, replacement))
@@ -44,3 +49,17 @@ def test_a_row_not_measured_at_the_revision_stays_stale(tmp_path):
     assert row == {"key": "measured elsewhere"}
     current = {"key": block.cache_key()}
     assert carry.carry_row(current, block, judge) == "current"
+
+
+@pytest.mark.parametrize("replacement, kept", [
+    # the view's zero test as one register before: equal only by induction (the flags hold
+    # under ce), which models every cell, across black boxes (ggx_vndf's multipliers, norm3s,
+    # tables, delay lines)
+    ("reg error_q10;\nalways @(posedge clk) if (ce) error_q10 <= invalid_q9 || (v_x_q9 == 0 "
+     "&& v_y_q9 == 0 && wi_z_q9 == 0);", True),
+    ("wire error_q10 = invalid_q10 || (v_x_zero_q10 && v_y_zero_q10);", False),  # wi_z ignored
+])
+def test_the_check_proves_an_edit_between_black_boxes(tmp_path, replacement, kept):
+    old = _edited(tmp_path, "old", ZERO_VIEW, replacement, module="ggx_vndf")
+    shown, detail = carry.prove("ggx_vndf", GGX_VNDF, old, toolchain.RTL_DIR, tmp_path / "work")
+    assert shown is kept, detail
