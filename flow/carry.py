@@ -7,8 +7,9 @@ need not cost that: for each row measured at the revision given (its key reprodu
 revision's RTL) and stale now, every module of its design whose text changed is checked against
 its old self at every parameter set the row's design gives it (both families' forms), by Yosys'
 equivalence flow: the module alone, its instances the same black boxes on both sides and cut out
-at their ports (each changed instance is checked on its own, so the argument composes), signals
-matched by name, `equiv_simple` then `equiv_induct` over the matched registers, `equiv_status
+at their ports (each changed instance is checked on its own, so the argument composes) but its
+delay lines inlined, signals matched by name and registers bit by bit by structure
+(`equiv_struct`), `equiv_simple` then `equiv_induct` over the matched registers, `equiv_status
 -assert`. When every check holds, the row takes the new key and says what carried it (`carried`:
 the key it was measured at and the proof); otherwise it stays stale, and the command that places
 it is printed.
@@ -94,24 +95,41 @@ def parameter_sets(block: synth.Block, modules: list[str], work: Path) -> dict[s
     return found
 
 
+# Children read whole and flattened into the module on both sides, rather than cut out: moving a
+# stage register into a delay line is an edit the house asks for, and only the line's registers,
+# paired bit by bit with the ones they replace (equiv_struct), show it kept the design. A line
+# long enough to be a RAM stays a child cut out at its ports (a memory has no SAT model).
+INLINED = ("delay_line",)
+
+
 def lec_script(module: str, children: list[str], parameters: dict[str, str]) -> str:
     """Yosys' equivalence flow of gold/<module>.v against gate/<module>.v, both with the same
     black boxes (the new children) for their instances, each cut out at its ports (`expose
     -evert`): what it returns is a free input of both sides, what it is given an output compared,
-    so the induction, which models every cell, has no black box to model."""
-    libs = " ".join(f"gate/{child}.v" for child in children)
-    cut = [f"expose -evert {' '.join(f't:{child}' for child in children)}"] if children else []
+    so the induction, which models every cell, has no black box to model. The INLINED children
+    are flattened in instead (their RAM forms cut out too), every flip-flop split into bits."""
+    boxes = [child for child in children if child not in INLINED]
+    inlined = [child for child in children if child in INLINED]
+    libs = " ".join(f"gate/{child}.v" for child in boxes)
+    cells = " ".join(f"t:{child}" for child in boxes)
+    rams = [f"select -set rams */t:$memwr* %m {module} %d",
+            "setattr -mod -set keep_hierarchy 1 @rams"] if inlined else []
+    cut = ([f"expose -evert {cells} {'@rams %C' if inlined else ''}".rstrip()]
+           if children else [])
 
     def side(name: str) -> list[str]:
         return [f"read_verilog -sv -I{name} {name}/{module}.v",
+                *(f"read_verilog -sv -Igate gate/{child}.v" for child in inlined),
                 *([f"read_verilog -lib -sv -Igate {libs}"] if libs else []),
-                f"hierarchy -top {module}{_chparams(parameters)}", "proc", "memory -nomap",
-                "opt_clean", *cut, f"rename {module} {name}"]
+                f"hierarchy -top {module}{_chparams(parameters)}", "proc", *rams,
+                *(["flatten"] if inlined else []), "memory -nomap", "opt_dff",
+                "simplemap t:$dff t:$dffe t:$sdff t:$sdffe t:$sdffce", "opt_clean", *cut,
+                f"rename {module} {name}", "select -clear"]
 
     return "\n".join([*side("gold"), "design -stash gold_design", *side("gate"),
                       "design -copy-from gold_design gold", "equiv_make gold gate equiv",
-                      "hierarchy -top equiv", "async2sync", "equiv_simple -seq 2",
-                      "equiv_induct -seq 2", "equiv_status -assert", ""])
+                      "hierarchy -top equiv", "async2sync", "equiv_struct -icells",
+                      "equiv_simple -seq 2", "equiv_induct -seq 2", "equiv_status -assert", ""])
 
 
 def prove(module: str, parameters: dict[str, str], old: Path, new: Path, work: Path
@@ -162,8 +180,8 @@ class Judge:
         if failed:
             return False, f"not shown equivalent: {', '.join(failed)}"
         return True, (f"{', '.join(modules)} equivalent to the measured RTL at every parameter "
-                      f"set ({len(checks)} check{'s' * (len(checks) != 1)}: Yosys equiv_simple "
-                      f"+ equiv_induct)")
+                      f"set ({len(checks)} check{'s' * (len(checks) != 1)}: Yosys "
+                      f"equiv_struct, equiv_simple + equiv_induct)")
 
 
 def carry_row(row: dict, block: synth.Block, judge: Judge) -> str:

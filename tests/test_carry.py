@@ -17,6 +17,9 @@ SHELL = {"WIDTH": "65", "OUT_WIDTH": "33", "LATENCY": "13", "DEPTH": "16"}  # th
 
 GGX_VNDF = {"LUT_BITS": "10", "INTERP": "0", "NR_ITERS": "3", "MUL_WIDE": "25",
             "MUL_NARROW": "18", "CAP_WIDTH": "18", "MUL_SPLIT": "0", "AUX_WIDTH": "1"}  # paper
+NORM3 = {"IN_WIDTH": "32", "NR_ITERS": "3", "MUL_WIDE": "25", "MUL_NARROW": "18",
+         "LENGTH_WIDTH": "18", "MUL_SPLIT": "0", "AUX_WIDTH": "1"}  # the paper view's
+SATURATED_DELAY = "delay_line #(.WIDTH(3 * IN_WIDTH), .DEPTH(2)) saturated_delay ("
 ZERO_VIEW = "wire error_q10 = invalid_q10 || (v_x_zero_q10 && v_y_zero_q10 && wi_z_zero_q10);"
 
 
@@ -62,4 +65,25 @@ def test_a_row_not_measured_at_the_revision_stays_stale(tmp_path):
 def test_the_check_proves_an_edit_between_black_boxes(tmp_path, replacement, kept):
     old = _edited(tmp_path, "old", ZERO_VIEW, replacement, module="ggx_vndf")
     shown, detail = carry.prove("ggx_vndf", GGX_VNDF, old, toolchain.RTL_DIR, tmp_path / "work")
+    assert shown is kept, detail
+
+
+@pytest.mark.parametrize("depth, kept", [(2, True), (3, False)])
+def test_the_check_pairs_stage_registers_with_the_delay_line_that_replaces_them(
+        tmp_path, depth, kept):
+    """Before: the components copied by hand through two stages (x_q3, x_q4, ...); after: a
+    delay line, inlined by the check and its registers paired bit by bit with the old ones. A
+    line a stage too long is refused."""
+    hand_copied = ("reg signed [IN_WIDTH-1:0] x_q3, y_q3, z_q3, x_q4_r, y_q4_r, z_q4_r;\n"
+                   "always @(posedge clk) if (ce) begin\n"
+                   "    {x_q3, y_q3, z_q3} <= {x_q2, y_q2, z_q2};\n"
+                   "    {x_q4_r, y_q4_r, z_q4_r} <= {x_q3, y_q3, z_q3};\n"
+                   "end\n"
+                   "assign {x_q4, y_q4, z_q4} = {x_q4_r, y_q4_r, z_q4_r};\n")
+    line = (SATURATED_DELAY + "\n    .clk(clk),\n    .ce(ce),\n    .in_data({z_q2, y_q2, x_q2}),"
+            "\n    .out_data({z_q4, y_q4, x_q4})\n);\n")
+    old = _edited(tmp_path, "old", line, hand_copied, module="fixed_norm3")
+    new = _edited(tmp_path, "new", SATURATED_DELAY, SATURATED_DELAY.replace(
+        ".DEPTH(2)", f".DEPTH({depth})"), module="fixed_norm3")
+    shown, detail = carry.prove("fixed_norm3", NORM3, old, new, tmp_path / "work")
     assert shown is kept, detail

@@ -80,7 +80,7 @@ endfunction
 localparam [511:0] ALIGN_SHIFTS = align_shifts(30);
 
 reg signed [IN_WIDTH-1:0] x_q1, y_q1, z_q1, x_q2, y_q2, z_q2;
-reg signed [IN_WIDTH-1:0] x_q3, y_q3, z_q3, x_q4, y_q4, z_q4;
+wire signed [IN_WIDTH-1:0] x_q4, y_q4, z_q4;
 reg [IN_WIDTH-1:0] x_magnitude_q2, y_magnitude_q2, z_magnitude_q2;
 wire [BYTES*8-1:0] magnitude_bytes = (BYTES * 8)'(x_magnitude_q2 | y_magnitude_q2
                                                   | z_magnitude_q2);
@@ -101,18 +101,20 @@ always @(posedge clk) begin
         x_magnitude_q2 <= saturated_magnitude(x_q1);
         y_magnitude_q2 <= saturated_magnitude(y_q1);
         z_magnitude_q2 <= saturated_magnitude(z_q1);
-        x_q3 <= x_q2;
-        y_q3 <= y_q2;
-        z_q3 <= z_q2;
-        x_q4 <= x_q3;
-        y_q4 <= y_q3;
-        z_q4 <= z_q3;
         // zero: any shift of zeros is zero
         {shift_left_q4, shift_amount_q4} <= highest_byte_entry(64'(byte_shifts_q3),
                                                                 8'(byte_ones_q3), {1'b1, 7'd31});
         zero_q4 <= (byte_ones_q3 == {BYTES{1'b0}});
     end
 end
+
+// the components wait beside the shift's search (stages 3 and 4)
+delay_line #(.WIDTH(3 * IN_WIDTH), .DEPTH(2)) saturated_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data({z_q2, y_q2, x_q2}),
+    .out_data({z_q4, y_q4, x_q4})
+);
 
 genvar g;
 generate

@@ -170,22 +170,28 @@ always @(posedge clk) begin
 end
 
 // ---- stages 10 and 11: a bad request continues as the normal view so the datapath stays
-// defined: the test (stage 10), then the select (stage 11), so the test's LUT tree does not
-// chain into the selects' 97 register resets ---------------------------------------------------
+// defined: the tests (stage 10), then the select (stage 11), so the tests' LUT trees do not
+// chain into the selects' 97 register resets. The zero view's test is split by component, each
+// tree its own register, joined by one LUT before the selects: one 96-input tree spanned the
+// placement of all three components
 wire signed [31:0] wi_z_q9;
 wire invalid_q9;
 
 reg signed [31:0] v_x_q10, v_y_q10, wi_z_q10;
-reg error_q10;
+reg invalid_q10, v_x_zero_q10, v_y_zero_q10, wi_z_zero_q10;
 reg signed [31:0] v_x_q11, v_y_q11, v_z_q11;
 reg error_q11;
+wire error_q10 = invalid_q10 || (v_x_zero_q10 && v_y_zero_q10 && wi_z_zero_q10);
 
 always @(posedge clk) begin
     if (ce) begin
         v_x_q10 <= v_x_q9;
         v_y_q10 <= v_y_q9;
         wi_z_q10 <= wi_z_q9;
-        error_q10 <= invalid_q9 || (v_x_q9 == 32'sd0 && v_y_q9 == 32'sd0 && wi_z_q9 == 32'sd0);
+        invalid_q10 <= invalid_q9;
+        v_x_zero_q10 <= v_x_q9 == 32'sd0;
+        v_y_zero_q10 <= v_y_q9 == 32'sd0;
+        wi_z_zero_q10 <= wi_z_q9 == 32'sd0;
         v_x_q11 <= error_q10 ? 32'sd0 : v_x_q10;
         v_y_q11 <= error_q10 ? 32'sd0 : v_y_q10;
         v_z_q11 <= error_q10 ? ONE : wi_z_q10;
@@ -367,8 +373,8 @@ endfunction
 localparam [511:0] EVEN_SHIFTS = even_shifts(64);
 localparam integer FACTOR_BYTES = 8;
 
-reg [63:0] small_factor_c6, small_factor_c7;
-reg [31:0] large_mant_c6, large_mant_c7, large_mant_c8;
+wire [63:0] small_factor_c7;
+wire [31:0] large_mant_c8;
 reg [FACTOR_BYTES*8-1:0] byte_shifts_c6;
 reg [FACTOR_BYTES-1:0] byte_ones_c6;
 reg [6:0] shift_even_c7;
@@ -388,13 +394,24 @@ generate
     end
 endgenerate
 
+// the factors wait beside the search: the small one for its shift (c8), the large one for its
+// rounding (c9)
+delay_line #(.WIDTH(64), .DEPTH(2)) small_factor_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data(small_factor_c5),
+    .out_data(small_factor_c7)
+);
+
+delay_line #(.WIDTH(32), .DEPTH(3)) large_mant_delay (
+    .clk(clk),
+    .ce(ce),
+    .in_data(large_mant_c5),
+    .out_data(large_mant_c8)
+);
+
 always @(posedge clk) begin
     if (ce) begin
-        small_factor_c6 <= small_factor_c5;
-        small_factor_c7 <= small_factor_c6;
-        large_mant_c6 <= large_mant_c5;
-        large_mant_c7 <= large_mant_c6;
-        large_mant_c8 <= large_mant_c7;
         shift_even_c7 <= 7'(highest_byte_entry(byte_shifts_c6, byte_ones_c6, 8'd64));
         rim_c7 <= (byte_ones_c6 == {FACTOR_BYTES{1'b0}});
     end
