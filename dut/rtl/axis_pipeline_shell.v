@@ -13,7 +13,7 @@
 // The wrapper puts its datapath between request and response and hands back response_valid
 // (stage_valid[LATENCY-1]); stage k + 1 of the datapath holds a beat
 // when stage_valid[k] is set. Latency from s_axis to m_axis: LATENCY + SHELL_LATENCY cycles
-// (the FIFO's write, then its read into the output register).
+// (the FIFO's write into a slot, then the output register).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -85,34 +85,88 @@ endgenerate
 assign stage_valid = valid_q;
 
 // ---- output FIFO -----------------------------------------------------------------------------
-reg [OUT_WIDTH-1:0] entries [0:DEPTH-1];
-reg [ADDRESS_BITS-1:0] write_address, read_address;
-reg [ADDRESS_BITS:0] stored;
+// Every response is written to the RAM in order; the queue's first HEAD_SLOTS entries are held
+// in fabric slots too (entry i in slot i mod HEAD_SLOTS), from which the output register loads.
+// Only registers drive the RAM's pins (rule 4 of docs/design.md): its write port takes the
+// datapath's registered response, its read port reads at fetch_address every cycle (no enable),
+// and the read lands in a register of its own before it enters a slot. A response that finds the
+// queue's unread part empty and a slot free enters its slot directly (bypassing the RAM); a later
+// one waits in the RAM until a slot is free, and is fetched: the decision at cycle t (registers
+// only) reaches its slot at t + 3, so four slots hold enough ahead for the output register to
+// load whenever a FIFO of the same depth read straight into it would: the ports' behaviour is
+// that FIFO's, cycle for cycle (a response written at t leaves at t + 2 at the earliest).
+localparam integer HEAD_SLOTS = 4;
+localparam integer SLOT_BITS = 2;
+
+(* no_rw_check *) reg [OUT_WIDTH-1:0] entries [0:DEPTH-1];  // a read beside a write is unused
+reg [ADDRESS_BITS-1:0] write_address, read_address, fetch_address;
+// the queue: read_address (its head) .. fetch_address (placed: in a slot or on its way to one)
+// .. write_address (unfetched: only in the RAM)
+reg [ADDRESS_BITS:0] unfetched;
+reg [SLOT_BITS:0] placed;
+reg [OUT_WIDTH-1:0] slots [0:HEAD_SLOTS-1];
+reg [HEAD_SLOTS-1:0] slot_valid;
+reg [OUT_WIDTH-1:0] fetched_q, landing_q;  // the RAM's read, then the register beside it
+reg fetched_valid, landing_valid;
+reg [SLOT_BITS-1:0] fetched_slot, landing_slot;
 reg [OUT_WIDTH-1:0] out_q;
 reg out_valid;
-// the head moves into the output register when that is empty or handed over this cycle
-wire load = (stored != {(ADDRESS_BITS + 1){1'b0}}) && (!out_valid || m_axis_tready);
 
-// the entries and the output register need no reset: the count and out_valid say which hold a
-// beat (a registered read on load: block RAM)
+// a slot's valid bit; the landing slot is a data register without reset, so no shift by it
+// runs while it may be unknown
+function [HEAD_SLOTS-1:0] slot_bit(input [SLOT_BITS-1:0] slot);
+    slot_bit = {{(HEAD_SLOTS - 1){1'b0}}, 1'b1} << slot;
+endfunction
+
+wire [SLOT_BITS-1:0] head_slot = read_address[SLOT_BITS-1:0];
+wire [SLOT_BITS-1:0] write_slot = write_address[SLOT_BITS-1:0];
+wire slot_free = placed < (SLOT_BITS + 1)'(HEAD_SLOTS);
+wire queue_read = unfetched == {(ADDRESS_BITS + 1){1'b0}};  // every entry written is placed
+wire bypass = response_valid && queue_read && slot_free;
+wire fetch = !queue_read && slot_free;
+// the head moves into the output register when that is empty or handed over this cycle
+wire load = slot_valid[head_slot] && (!out_valid || m_axis_tready);
+
+// the entries, slots and registers of data need no reset: the counts and valid bits say which
+// hold a beat
 always @(posedge clk) begin
     if (response_valid)
         entries[write_address] <= response;
+    fetched_q <= entries[fetch_address];
+    landing_q <= fetched_q;
+    if (bypass)
+        slots[write_slot] <= response;
+    if (landing_valid)  // never the bypass's slot: the two entries are less than HEAD_SLOTS apart
+        slots[landing_slot] <= landing_q;
     if (load)
-        out_q <= entries[read_address];
+        out_q <= slots[head_slot];
+    fetched_slot <= fetch_address[SLOT_BITS-1:0];
+    landing_slot <= fetched_slot;
 end
 
 always @(posedge clk) begin
     if (rst) begin  // the FIFO's beats leave with the datapath's
         write_address <= {ADDRESS_BITS{1'b0}};
         read_address <= {ADDRESS_BITS{1'b0}};
-        stored <= {(ADDRESS_BITS + 1){1'b0}};
+        fetch_address <= {ADDRESS_BITS{1'b0}};
+        unfetched <= {(ADDRESS_BITS + 1){1'b0}};
+        placed <= {(SLOT_BITS + 1){1'b0}};
+        slot_valid <= {HEAD_SLOTS{1'b0}};
+        fetched_valid <= 1'b0;
+        landing_valid <= 1'b0;
         out_valid <= 1'b0;
     end else begin
         write_address <= write_address + {{(ADDRESS_BITS - 1){1'b0}}, response_valid};
         read_address <= read_address + {{(ADDRESS_BITS - 1){1'b0}}, load};
-        stored <= stored + {{ADDRESS_BITS{1'b0}}, response_valid}
-                  - {{ADDRESS_BITS{1'b0}}, load};
+        fetch_address <= fetch_address + {{(ADDRESS_BITS - 1){1'b0}}, bypass || fetch};
+        unfetched <= unfetched + {{ADDRESS_BITS{1'b0}}, response_valid}
+                     - {{ADDRESS_BITS{1'b0}}, bypass || fetch};
+        placed <= placed + {{SLOT_BITS{1'b0}}, bypass || fetch} - {{SLOT_BITS{1'b0}}, load};
+        slot_valid <= (slot_valid & ~(load ? slot_bit(head_slot) : {HEAD_SLOTS{1'b0}}))
+                      | (bypass ? slot_bit(write_slot) : {HEAD_SLOTS{1'b0}})
+                      | (landing_valid ? slot_bit(landing_slot) : {HEAD_SLOTS{1'b0}});
+        fetched_valid <= fetch;
+        landing_valid <= fetched_valid;
         out_valid <= load || (out_valid && !m_axis_tready);
     end
 end

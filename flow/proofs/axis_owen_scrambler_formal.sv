@@ -31,8 +31,7 @@ axis_owen_scrambler dut (
     .m_axis_tlast(m_axis_tlast));
 
 (* keep *) wire [LAINE_KARRAS_LATENCY-1:0] probe_stage_valid;
-(* keep *) wire [ADDRESS_BITS:0]           probe_outstanding, probe_stored;
-(* keep *) wire [ADDRESS_BITS-1:0]         probe_write_address, probe_read_address;
+`include "shell_probes.svh"
 wire [ADDRESS_BITS+1:0] taken_count, emitted_count;
 
 shell_handshake #(.DEPTH(DEPTH), .LATENCY(LAINE_KARRAS_LATENCY), .IN_WIDTH(65), .OUT_WIDTH(33))
@@ -41,7 +40,11 @@ handshake (
     .s_tvalid(s_axis_tvalid), .s_tready(s_axis_tready), .s_payload({s_axis_tlast, s_axis_tdata}),
     .m_tvalid(m_axis_tvalid), .m_tready(m_axis_tready), .m_payload({m_axis_tlast, m_axis_tdata}),
     .stage_valid(probe_stage_valid), .outstanding(probe_outstanding), .stored(probe_stored),
-    .write_address(probe_write_address), .read_address(probe_read_address),
+    .unfetched(probe_unfetched), .placed(probe_placed), .write_address(probe_write_address),
+    .fetch_address(probe_fetch_address), .read_address(probe_read_address),
+    .slot_valid(probe_slot_valid), .fetched_valid(probe_fetched_valid),
+    .fetched_slot(probe_fetched_slot), .landing_valid(probe_landing_valid),
+    .landing_slot(probe_landing_slot),
     .taken_count(taken_count), .emitted_count(emitted_count));
 
 initial assume(rst);

@@ -8,7 +8,8 @@
 // by flow/formal.py after flattening):
 //   credits and the FIFO's count (shell_handshake.sv): no bubble, no beat without a credit, no
 //     overflow;
-//   order: the output register, every FIFO entry from the read address on and every valid
+//   order: the output register, every FIFO entry from the read address on (in the RAM, and
+//     each placed one in its slot, the landing register or the RAM's read) and every valid
 //     datapath stage from the oldest hold the consecutive numbers after those handed over;
 //   both ports keep the AXI-Stream source rules (the input's assumed, the output's asserted).
 // Reset may come in any cycle for any length: after it nothing from before leaves.
@@ -57,11 +58,10 @@ endgenerate
 assign response = pipe[(LATENCY-1)*W +: W];
 assign response_valid = stage_valid[LATENCY-1];
 
-(* keep *) wire [ADDRESS_BITS:0]   probe_outstanding;
-(* keep *) wire [ADDRESS_BITS:0]   probe_stored;
-(* keep *) wire [ADDRESS_BITS-1:0] probe_write_address;
-(* keep *) wire [ADDRESS_BITS-1:0] probe_read_address;
+`include "shell_probes.svh"
 (* keep *) wire [DEPTH*W-1:0]      probe_entries;  // entry k at [k*W +: W]
+(* keep *) wire [4*W-1:0]          probe_slots;    // slot j at [j*W +: W]
+(* keep *) wire [W-1:0]            probe_fetched, probe_landing;
 
 // the credits, the FIFO's count and both ports' source rules; the beats counted since reset
 wire [W-1:0] taken_count, emitted_count;
@@ -70,7 +70,11 @@ shell_handshake #(.DEPTH(DEPTH), .LATENCY(LATENCY), .IN_WIDTH(W), .OUT_WIDTH(W))
     .s_tvalid(s_axis_tvalid), .s_tready(s_axis_tready), .s_payload(s_axis_tdata),
     .m_tvalid(m_axis_tvalid), .m_tready(m_axis_tready), .m_payload(m_axis_tdata),
     .stage_valid(stage_valid), .outstanding(probe_outstanding), .stored(probe_stored),
-    .write_address(probe_write_address), .read_address(probe_read_address),
+    .unfetched(probe_unfetched), .placed(probe_placed), .write_address(probe_write_address),
+    .fetch_address(probe_fetch_address), .read_address(probe_read_address),
+    .slot_valid(probe_slot_valid), .fetched_valid(probe_fetched_valid),
+    .fetched_slot(probe_fetched_slot), .landing_valid(probe_landing_valid),
+    .landing_slot(probe_landing_slot),
     .taken_count(taken_count), .emitted_count(emitted_count));
 
 reg past_valid = 1'b0;
@@ -89,7 +93,10 @@ wire emitted = m_axis_tvalid && m_axis_tready && !rst;
 
 integer k;
 reg [W-1:0] next_number;
+reg [1:0] slot;
 always @(*) begin
+    k = 0;  // every variable assigned on every path: no latch
+    slot = 2'd0;
     if (s_axis_tvalid && !rst)
         assume(s_axis_tdata == taken_count);
     next_number = emitted_count + W'(m_axis_tvalid);
@@ -103,6 +110,17 @@ always @(*) begin
             if ((ADDRESS_BITS + 1)'(k) < probe_stored)
                 assert(probe_entries[ADDRESS_BITS'(probe_read_address + ADDRESS_BITS'(k)) * W +: W]
                        == next_number + W'(k));
+        // the placed entries, wherever each is: its slot, the landing register, the RAM's read
+        for (k = 0; k < 4; k = k + 1)
+            if (3'(k) < probe_placed) begin
+                slot = 2'(probe_read_address) + 2'(k);
+                if (probe_slot_valid[slot])
+                    assert(probe_slots[slot * W +: W] == next_number + W'(k));
+                if (probe_landing_valid && probe_landing_slot == slot)
+                    assert(probe_landing == next_number + W'(k));
+                if (probe_fetched_valid && probe_fetched_slot == slot)
+                    assert(probe_fetched == next_number + W'(k));
+            end
         next_number = next_number + W'(probe_stored);
         for (k = LATENCY - 1; k >= 0; k = k - 1)
             if (stage_valid[k]) begin
