@@ -98,8 +98,8 @@ class Proof:
 
 
 # axis_pipeline_shell's state its invariants read (flow/proofs/shell_handshake.sv)
-SHELL_STATE = ("outstanding", "unfetched", "placed", "write_address", "fetch_address",
-               "read_address", "slot_valid", "fetched_valid", "fetched_slot", "landing_valid",
+SHELL_STATE = ("outstanding", "unfetched", "none_unfetched", "placed", "write_address",
+               "fetch_address", "read_address", "slot_valid", "fetched_valid", "fetched_slot", "landing_valid",
                "landing_slot")
 
 PROOFS = {p.name: p for p in (

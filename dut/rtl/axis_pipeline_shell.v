@@ -103,6 +103,7 @@ reg [ADDRESS_BITS-1:0] write_address, read_address, fetch_address;
 // the queue: read_address (its head) .. fetch_address (placed: in a slot or on its way to one)
 // .. write_address (unfetched: only in the RAM)
 reg [ADDRESS_BITS:0] unfetched;
+reg none_unfetched;  // unfetched == 0, registered: the slots' write enables come from registers
 reg [SLOT_BITS:0] placed;
 reg [OUT_WIDTH-1:0] slots [0:HEAD_SLOTS-1];
 reg [HEAD_SLOTS-1:0] slot_valid;
@@ -120,10 +121,11 @@ endfunction
 
 wire [SLOT_BITS-1:0] head_slot = read_address[SLOT_BITS-1:0];
 wire [SLOT_BITS-1:0] write_slot = write_address[SLOT_BITS-1:0];
-wire slot_free = placed < (SLOT_BITS + 1)'(HEAD_SLOTS);
-wire queue_read = unfetched == {(ADDRESS_BITS + 1){1'b0}};  // every entry written is placed
-wire bypass = response_valid && queue_read && slot_free;
-wire fetch = !queue_read && slot_free;
+wire slot_free = !placed[SLOT_BITS];  // placed < HEAD_SLOTS: it never exceeds HEAD_SLOTS
+wire bypass = response_valid && none_unfetched && slot_free;
+wire fetch = !none_unfetched && slot_free;
+wire [ADDRESS_BITS:0] unfetched_next = unfetched + {{ADDRESS_BITS{1'b0}}, response_valid}
+                                       - {{ADDRESS_BITS{1'b0}}, bypass || fetch};
 // the head moves into the output register when that is empty or handed over this cycle
 wire load = slot_valid[head_slot] && (!out_valid || m_axis_tready);
 
@@ -150,6 +152,7 @@ always @(posedge clk) begin
         read_address <= {ADDRESS_BITS{1'b0}};
         fetch_address <= {ADDRESS_BITS{1'b0}};
         unfetched <= {(ADDRESS_BITS + 1){1'b0}};
+        none_unfetched <= 1'b1;
         placed <= {(SLOT_BITS + 1){1'b0}};
         slot_valid <= {HEAD_SLOTS{1'b0}};
         fetched_valid <= 1'b0;
@@ -159,8 +162,8 @@ always @(posedge clk) begin
         write_address <= write_address + {{(ADDRESS_BITS - 1){1'b0}}, response_valid};
         read_address <= read_address + {{(ADDRESS_BITS - 1){1'b0}}, load};
         fetch_address <= fetch_address + {{(ADDRESS_BITS - 1){1'b0}}, bypass || fetch};
-        unfetched <= unfetched + {{ADDRESS_BITS{1'b0}}, response_valid}
-                     - {{ADDRESS_BITS{1'b0}}, bypass || fetch};
+        unfetched <= unfetched_next;
+        none_unfetched <= unfetched_next == {(ADDRESS_BITS + 1){1'b0}};
         placed <= placed + {{SLOT_BITS{1'b0}}, bypass || fetch} - {{SLOT_BITS{1'b0}}, load};
         slot_valid <= (slot_valid & ~(load ? slot_bit(head_slot) : {HEAD_SLOTS{1'b0}}))
                       | (bypass ? slot_bit(write_slot) : {HEAD_SLOTS{1'b0}})

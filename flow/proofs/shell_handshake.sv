@@ -27,6 +27,7 @@ module shell_handshake #(
     input wire [LATENCY-1:0]         stage_valid,
     input wire [$clog2(DEPTH):0]     outstanding,
     input wire [$clog2(DEPTH):0]     unfetched,
+    input wire                       none_unfetched,
     input wire [2:0]                 placed,
     input wire [$clog2(DEPTH)-1:0]   write_address,
     input wire [$clog2(DEPTH)-1:0]   fetch_address,
@@ -116,6 +117,7 @@ always @(*) begin
         assert(outstanding == in_datapath + stored + (ADDRESS_BITS + 1)'(m_tvalid));
         assert(stored_wide <= (ADDRESS_BITS + 2)'(DEPTH));  // and so the count never wraps
         assert(placed <= 3'(HEAD_SLOTS));
+        assert(none_unfetched == (unfetched == {(ADDRESS_BITS + 1){1'b0}}));
         assert(fetch_address == fetch_address_expected);
         assert(write_address == write_address_expected);
         // slot j holds window position (j - read_address) mod HEAD_SLOTS

@@ -5,6 +5,7 @@
 (* keep *) wire [2:0]              probe_placed;
 (* keep *) wire [ADDRESS_BITS-1:0] probe_write_address, probe_fetch_address, probe_read_address;
 (* keep *) wire [3:0]              probe_slot_valid;
+(* keep *) wire                    probe_none_unfetched;
 (* keep *) wire                    probe_fetched_valid, probe_landing_valid;
 (* keep *) wire [1:0]              probe_fetched_slot, probe_landing_slot;
 wire [ADDRESS_BITS:0] probe_stored;
