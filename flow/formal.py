@@ -99,8 +99,8 @@ class Proof:
 
 # axis_pipeline_shell's state its invariants read (flow/proofs/shell_handshake.sv)
 SHELL_STATE = ("outstanding", "unfetched", "none_unfetched", "placed", "write_address",
-               "fetch_address", "read_address", "slot_valid", "fetched_valid", "fetched_slot", "landing_valid",
-               "landing_slot")
+               "fetch_address", "read_address", "slot_valid", "fetched_valid", "fetched_slot",
+               "landing_valid", "landing_slot")
 
 PROOFS = {p.name: p for p in (
     Proof("skid_buffer", "axis_skid_buffer_formal", "axis_skid_buffer",
