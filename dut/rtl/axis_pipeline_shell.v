@@ -104,6 +104,9 @@ reg [ADDRESS_BITS-1:0] write_address, read_address, fetch_address;
 // .. write_address (unfetched: only in the RAM)
 reg [ADDRESS_BITS:0] unfetched;
 reg none_unfetched;  // unfetched == 0, registered: the slots' write enables come from registers
+// it powers up as reset leaves it, as the FIFO's other registers do at zero (the FPGA's initial
+// values): a FIFO never reset is an empty one, not one that fetches what it never held
+initial none_unfetched = 1'b1;
 reg [SLOT_BITS:0] placed;
 reg [OUT_WIDTH-1:0] slots [0:HEAD_SLOTS-1];
 reg [HEAD_SLOTS-1:0] slot_valid;
