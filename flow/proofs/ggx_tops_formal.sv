@@ -67,13 +67,7 @@ handshake (
     .s_payload({s_axis_tlast, s_axis_tuser, s_axis_tdata}),
     .m_tvalid(m_axis_tvalid), .m_tready(m_axis_tready),
     .m_payload({m_axis_tlast, m_axis_tuser, m_axis_tdata}),
-    .stage_valid(probe_stage_valid), .outstanding(probe_outstanding), .stored(probe_stored),
-    .unfetched(probe_unfetched), .none_unfetched(probe_none_unfetched),
-    .placed(probe_placed), .write_address(probe_write_address),
-    .fetch_address(probe_fetch_address), .read_address(probe_read_address),
-    .slot_valid(probe_slot_valid), .fetched_valid(probe_fetched_valid),
-    .fetched_slot(probe_fetched_slot), .landing_valid(probe_landing_valid),
-    .landing_slot(probe_landing_slot),
+    .stage_valid(probe_stage_valid), `SHELL_PROBE_PORTS
     .taken_count(taken_count), .emitted_count(emitted_count));
 
 initial assume(rst);
