@@ -32,7 +32,7 @@ from pathlib import Path
 from sampler_uvm.dut import roms
 from sampler_uvm.dut.model import HIGH_PRECISION_CONFIG, PAPER_CONFIG, SamplerConfig
 from sampler_uvm.dut.profile import DutProfile, ProfileError, load
-from sampler_uvm.flow import arguments, toolchain
+from sampler_uvm.flow import arguments, output_registers, toolchain
 
 ECP5_DEVICE = ("--85k", "--package", "CABGA381")  # LFE5U-85F
 ECP5_SPEED = 6
@@ -68,6 +68,9 @@ class Block:
     config: SamplerConfig = PAPER_CONFIG
     # nextpnr placement seeds, the Fmax their median (the configuration sweep places one)
     seeds: tuple[int, ...] = SEEDS
+    # each DP16KD read into a register of its own placed with that register as the RAM's
+    # output register (flow/output_registers.py); set on the blocks that hold block RAM
+    output_registers: bool = False
 
     def has_multiplies(self) -> bool:
         return any(p.name == "pipelined_multiply.v"
@@ -109,6 +112,9 @@ class Block:
                                   **({"ecp5": self.family_parameters("ecp5")}
                                      if self.has_multiplies() else {}),
                                   "config": self.config.parameters, "flow": FLOW_VERSION,
+                                  # only where set, so the rows placed before keep their keys
+                                  **({"output_registers": output_registers.VERSION}
+                                     if self.output_registers else {}),
                                   **({"seeds": self.seeds, "speed": ECP5_SPEED}
                                      if placed else {})},
                                  sort_keys=True).encode())
@@ -167,21 +173,28 @@ def _blocks() -> list[Block]:
         Block("constant_multiply", "constant_multiply", {"CONSTANT": 0x6C50B47C}),
         Block("pipelined_multiply", "pipelined_multiply", {"A_WIDTH": 25, "B_WIDTH": 18}),
         Block("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", {"NR_ITERS": 3}),
-        Block("fixed_norm3_w32", "fixed_norm3", {"IN_WIDTH": 32, "NR_ITERS": 3}),
-        Block("fixed_norm3_w64", "fixed_norm3", {"IN_WIDTH": 64, "NR_ITERS": 3}),
-        Block("sincos_lut_paper", "sincos_lut", {"LUT_BITS": 10, "INTERP": 0}, paper),
-        Block("sincos_lut_high_precision", "sincos_lut", {"LUT_BITS": 12, "INTERP": 1}, high),
+        Block("fixed_norm3_w32", "fixed_norm3", {"IN_WIDTH": 32, "NR_ITERS": 3},
+              output_registers=True),
+        Block("fixed_norm3_w64", "fixed_norm3", {"IN_WIDTH": 64, "NR_ITERS": 3},
+              output_registers=True),
+        Block("sincos_lut_paper", "sincos_lut", {"LUT_BITS": 10, "INTERP": 0}, paper,
+              output_registers=True),
+        Block("sincos_lut_high_precision", "sincos_lut", {"LUT_BITS": 12, "INTERP": 1}, high,
+              output_registers=True),
         Block("sobol", "sobol", {}),
         Block("nested_uniform_scramble", "nested_uniform_scramble", {}),
         Block("pixel_seed_hash", "pixel_seed_hash", {}),
         Block("axis_sobol", "axis_sobol", {}),
         # the top's shell at the paper configuration's sizes: its credits and output FIFO
         Block("axis_pipeline_shell", "axis_pipeline_shell",
-              {"WIDTH": 193, "OUT_WIDTH": 162, "LATENCY": 270, "DEPTH": 512}),  # paper datapath
+              {"WIDTH": 193, "OUT_WIDTH": 162, "LATENCY": 270, "DEPTH": 512},  # paper datapath
+              output_registers=True),
         Block("axis_owen_scrambler", "axis_owen_scrambler", {}),
         Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper),
-        Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper),
-        Block("axis_vndf_sampler_high_precision", "axis_vndf_sampler", high.parameters, high),
+        Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper,
+              output_registers=True),
+        Block("axis_vndf_sampler_high_precision", "axis_vndf_sampler", high.parameters, high,
+              output_registers=True),
         # two paper lanes behind one handshake: the measured check of stats/lanes.py's
         # projection (the xc7z020 holds them; on the LFE5U-85F they overflow the MULT18X18D)
         Block("axis_vndf_sampler_lanes2_paper", "axis_vndf_sampler_lanes",
@@ -370,6 +383,11 @@ def _unrouted(seed: int, within_s: float, where: str, log_file: Path) -> dict:
                      f"{log_file}; a longer --timeout tries it again)"}
 
 
+def placed_netlist(block: Block) -> str:
+    """The netlist nextpnr places: Yosys' own, or with the output-register pass applied."""
+    return f"{block.name}.outreg.json" if block.output_registers else f"{block.name}.json"
+
+
 def _place_and_route(block: Block, work: Path, seed: int, timeout_s: float) -> dict:
     """One seed's Fmax. A routed seed's log is kept with a stamp of what it placed (the
     synthesis key and the nextpnr command), so a run stopped after some seeds of a top (20 to
@@ -378,7 +396,7 @@ def _place_and_route(block: Block, work: Path, seed: int, timeout_s: float) -> d
     with no longer a timeout would only spend the same hours again (the high-precision top's
     seed 2: its router left 100-200 arcs unrouted, rising, after 45 minutes of routing;
     another run was unfinished after 130 CPU-min)."""
-    command = _nextpnr(f"{block.name}.json", seed)
+    command = _nextpnr(placed_netlist(block), seed)
     log_file = work / f"nextpnr.seed{seed}.log"
     stamp = work / f"nextpnr.seed{seed}.key"
     placed_key = f"{block.synthesis_key()} {' '.join(command)}"
@@ -469,6 +487,11 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
     row["ecp5_over"] = {k: v for k, v in row["ecp5"].items() if v > ECP5_CAPACITY.get(k, 1e18)}
     row["fmax_mhz"] = None
     row["placed"] = place and not row["ecp5_over"]
+    if row["placed"] and block.output_registers:
+        # deterministic and a few seconds on a top, so redone rather than stamped
+        absorbed = output_registers.absorb_file(work / f"{block.name}.json",
+                                                work / placed_netlist(block))
+        row["output_registers"] = absorbed.summary()
     if row["placed"]:
         runs = _place_seeds(block, work, jobs, timeout_s)
         row["seeds"] = list(block.seeds)
@@ -602,6 +625,13 @@ def binding_text(row: dict) -> str:
     return f"the median seed: {binding(path)}" if path else ""
 
 
+def output_registers_text(summary: dict) -> str:
+    """What the output-register pass did to a placed row's netlist."""
+    refused = "; ".join(f"{n} kept NOREG: {why}" for why, n in summary["refused"].items())
+    return (f"{summary['ports']} DP16KD read ports with their output register "
+            f"({summary['flip_flops']} flip-flops fewer)" + (f", {refused}" if refused else ""))
+
+
 def _seed_figures(row: dict) -> str:
     """Each seed's Fmax, or that it was not routed within the timeout."""
     unrouted = set(row.get("seeds_unrouted", []))
@@ -627,6 +657,8 @@ def _print_row(row: dict) -> None:
         limit = ceiling_text(row) if row["block"] in TOP_TARGETS else None
         if limit:
             fmax += f"; {limit}"
+        if "output_registers" in row:
+            fmax += f"; {output_registers_text(row['output_registers'])}"
         path = row.get("critical_path")
         if path:
             fmax += (f"\n{'':34s} critical path (median seed) {path['ns']:.2f} ns "
