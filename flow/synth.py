@@ -584,9 +584,13 @@ def target_rows(rows: dict[str, dict | None]) -> list[dict]:
 
 def ceiling(row: dict) -> tuple[str, float] | None:
     """(primitive, MHz) of the slowest primitive the row's ECP5 build holds; None for fabric
-    only (its limit is the longest carry chain and route, not a primitive's)."""
+    only (its limit is the longest carry chain and route, not a primitive's). The DP16KD's
+    figure is its read without the output register: a row whose every read port took its
+    output register (flow/output_registers.py) is not bound by it."""
+    registered = row.get("output_registers", {"ports": 0, "refused": {}})
+    all_registered = registered["ports"] > 0 and not registered["refused"]
     held = [(mhz, primitive) for primitive, mhz in PRIMITIVE_CEILING_MHZ.items()
-            if row["ecp5"].get(primitive)]
+            if row["ecp5"].get(primitive) and not (primitive == "DP16KD" and all_registered)]
     if not held:
         return None
     mhz, primitive = min(held)

@@ -297,6 +297,12 @@ def test_a_top_is_set_beside_the_ceiling_of_the_slowest_primitive_it_holds():
     assert synth.ceiling({"ecp5": {"DP16KD": 0, "MULT18X18D": 2}}) == ("MULT18X18D", 504.0)
     assert synth.ceiling({"ecp5": {"DP16KD": 0, "MULT18X18D": 0, "LUT4": 9}}) is None
     assert synth.ceiling_text({**top, "fmax_mhz": None}) is None
+    # the DP16KD's figure is its read without its output register: a row whose every read
+    # port took the register is bound by the next primitive, one with a port left is not
+    registered = {"ports": 27, "flip_flops": 787, "refused": {}}
+    assert synth.ceiling({**top, "output_registers": registered}) == ("MULT18X18D", 504.0)
+    some_left = {**registered, "refused": {"its register feeds more than one LUT": 4}}
+    assert synth.ceiling({**top, "output_registers": some_left}) == ("DP16KD", 144.0)
     rows = {name: None for name in synth.TOP_TARGETS} | {"axis_vndf_sampler_paper": top}
     own = [r for r in synth.target_rows(rows) if r["top"] == top["block"]]
     assert [r["ceiling"] for r in own if r["seeds"]] == [synth.ceiling_text(top)]

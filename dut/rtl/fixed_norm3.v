@@ -54,14 +54,33 @@ localparam signed [31:0] ONE = `Q31_ONE;
 localparam integer BYTES = (IN_WIDTH + 7) / 8;
 
 // the most negative value is the only one below -IN_LIMIT: an equality test, a tree of LUTs,
-// not a 64-bit compare's carry chain
-function signed [IN_WIDTH-1:0] saturate(input signed [IN_WIDTH-1:0] value);
-    saturate = (value == MOST_NEGATIVE) ? -IN_LIMIT : value;
+// not a 64-bit compare's carry chain, and split over two stages: each nibble of the input
+// against the constant's at stage 1 (one LUT beside the input register), their AND at stage 2
+// (two LUT levels before the selects; the whole tree in stage 2 was five, with a route between
+// each, the paper top's binder on one placement seed)
+localparam integer NIBBLES = (IN_WIDTH + 3) / 4;
+
+function [NIBBLES-1:0] most_negative_nibbles(input [IN_WIDTH-1:0] value);
+    integer i, b;
+    begin
+        for (i = 0; i < NIBBLES; i = i + 1) begin
+            most_negative_nibbles[i] = 1'b1;
+            for (b = 4 * i; b < 4 * i + 4 && b < IN_WIDTH; b = b + 1)
+                if (value[b] != MOST_NEGATIVE[b])
+                    most_negative_nibbles[i] = 1'b0;
+        end
+    end
+endfunction
+
+function signed [IN_WIDTH-1:0] saturate(input signed [IN_WIDTH-1:0] value,
+                                        input most_negative);
+    saturate = most_negative ? -IN_LIMIT : value;
 endfunction
 
 // |saturate(value)|, the negation beside the test for the most negative value, not after it
-function [IN_WIDTH-1:0] saturated_magnitude(input signed [IN_WIDTH-1:0] value);
-    if (value == MOST_NEGATIVE)
+function [IN_WIDTH-1:0] saturated_magnitude(input signed [IN_WIDTH-1:0] value,
+                                            input most_negative);
+    if (most_negative)
         saturated_magnitude = IN_LIMIT;
     else
         saturated_magnitude = value[IN_WIDTH-1] ? -value : value;
@@ -80,6 +99,7 @@ endfunction
 localparam [511:0] ALIGN_SHIFTS = align_shifts(30);
 
 reg signed [IN_WIDTH-1:0] x_q1, y_q1, z_q1, x_q2, y_q2, z_q2;
+reg [NIBBLES-1:0] x_nibbles_q1, y_nibbles_q1, z_nibbles_q1;  // most_negative_nibbles
 wire signed [IN_WIDTH-1:0] x_q4, y_q4, z_q4;
 reg [IN_WIDTH-1:0] x_magnitude_q2, y_magnitude_q2, z_magnitude_q2;
 wire [BYTES*8-1:0] magnitude_bytes = (BYTES * 8)'(x_magnitude_q2 | y_magnitude_q2
@@ -95,12 +115,15 @@ always @(posedge clk) begin
         x_q1 <= in_x;
         y_q1 <= in_y;
         z_q1 <= in_z;
-        x_q2 <= saturate(x_q1);
-        y_q2 <= saturate(y_q1);
-        z_q2 <= saturate(z_q1);
-        x_magnitude_q2 <= saturated_magnitude(x_q1);
-        y_magnitude_q2 <= saturated_magnitude(y_q1);
-        z_magnitude_q2 <= saturated_magnitude(z_q1);
+        x_nibbles_q1 <= most_negative_nibbles(in_x);
+        y_nibbles_q1 <= most_negative_nibbles(in_y);
+        z_nibbles_q1 <= most_negative_nibbles(in_z);
+        x_q2 <= saturate(x_q1, &x_nibbles_q1);
+        y_q2 <= saturate(y_q1, &y_nibbles_q1);
+        z_q2 <= saturate(z_q1, &z_nibbles_q1);
+        x_magnitude_q2 <= saturated_magnitude(x_q1, &x_nibbles_q1);
+        y_magnitude_q2 <= saturated_magnitude(y_q1, &y_nibbles_q1);
+        z_magnitude_q2 <= saturated_magnitude(z_q1, &z_nibbles_q1);
         // zero: any shift of zeros is zero
         {shift_left_q4, shift_amount_q4} <= highest_byte_entry(64'(byte_shifts_q3),
                                                                 8'(byte_ones_q3), {1'b1, 7'd31});
