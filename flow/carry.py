@@ -9,10 +9,10 @@ its old self at every parameter set the row's design gives it (both families' fo
 equivalence flow: the module alone, its instances the same black boxes on both sides and cut out
 at their ports (each changed instance is checked on its own, so the argument composes) but its
 delay lines inlined, signals matched by name and registers bit by bit by structure
-(`equiv_struct`), `equiv_simple` then `equiv_induct` over the matched registers, `equiv_status
--assert`. When every check holds, the row takes the new key and says what carried it (`carried`:
-the key it was measured at and the proof); otherwise it stays stale, and the command that places
-it is printed.
+(`equiv_struct`, muxes paired forwards only), `equiv_simple` then `equiv_induct` over the
+matched registers, `equiv_status -assert`. When every check holds, the row takes the new key
+and says what carried it (`carried`: the key it was measured at and the proof); otherwise it
+stays stale, and the command that places it is printed.
 The sweep's cost rows and the scene advice that judged them are carried the same way, by the
 same command (stats/carry.py):
 
@@ -102,6 +102,13 @@ def parameter_sets(block: synth.Block, modules: list[str], work: Path) -> dict[s
 INLINED = ("delay_line",)
 
 
+# Registers and cells paired by structure, muxes only forward (from inputs already paired): a
+# backward sweep pairs two muxes whose outputs are paired and assumes their inputs equal, which
+# an edit moving a test from a mux's select into one bit of its data breaks (fixed_norm3's
+# saturation at -2^31: six unprovable pairs for an equivalent design)
+STRUCTURAL_PAIRING = "equiv_struct -icells -fwonly $mux -fwonly $pmux"
+
+
 def lec_script(module: str, children: list[str], parameters: dict[str, str]) -> str:
     """Yosys' equivalence flow of gold/<module>.v against gate/<module>.v, both with the same
     black boxes (the new children) for their instances, each cut out at its ports (`expose
@@ -128,7 +135,7 @@ def lec_script(module: str, children: list[str], parameters: dict[str, str]) -> 
 
     return "\n".join([*side("gold"), "design -stash gold_design", *side("gate"),
                       "design -copy-from gold_design gold", "equiv_make gold gate equiv",
-                      "hierarchy -top equiv", "async2sync", "equiv_struct -icells",
+                      "hierarchy -top equiv", "async2sync", STRUCTURAL_PAIRING,
                       "equiv_simple -seq 2", "equiv_induct -seq 2", "equiv_status -assert", ""])
 
 

@@ -87,3 +87,28 @@ def test_the_check_pairs_stage_registers_with_the_delay_line_that_replaces_them(
         ".DEPTH(2)", f".DEPTH({depth})"), module="fixed_norm3")
     shown, detail = carry.prove("fixed_norm3", NORM3, old, new, tmp_path / "work")
     assert shown is kept, detail
+
+
+SATURATED_LOW_BIT = """        saturate_q31 = {rounded[31:1],
+                        rounded[0] | (rounded[HALVES_WIDTH-1] && rounded[30:0] == 31'd0)};"""
+
+
+@pytest.mark.parametrize("low_bit, kept", [
+    (SATURATED_LOW_BIT, True),
+    (SATURATED_LOW_BIT.replace("rounded[HALVES_WIDTH-1] && ", ""), False),  # and from above
+])
+def test_the_check_proves_a_test_moved_from_a_select_into_one_bit(tmp_path, low_bit, kept):
+    """Before: -2^31 exactly sent the whole word to -ONE through the select; after: only its
+    bit 0 sees the zero test (-ONE and -2^31 differ there alone). Structural pairing swept
+    backwards would pair the two selects and assume their data equal; the check pairs muxes
+    forwards only, so the edit is proven, and the same edit taking positive words too is
+    refused."""
+    before = ("    else if (rounded[HALVES_WIDTH-1]\n"
+              "             && (!(&rounded[HALVES_WIDTH-2:31]) || rounded[30:0] == 31'd0))\n"
+              "        saturate_q31 = -ONE;\n    else\n        saturate_q31 = rounded[31:0];")
+    after = ("    else if (rounded[HALVES_WIDTH-1] && !(&rounded[HALVES_WIDTH-2:31]))\n"
+             "        saturate_q31 = -ONE;\n    else\n" + SATURATED_LOW_BIT)
+    old = _edited(tmp_path, "old", after, before, module="fixed_norm3")
+    new = _edited(tmp_path, "new", SATURATED_LOW_BIT, low_bit, module="fixed_norm3")
+    shown, detail = carry.prove("fixed_norm3", NORM3, old, new, tmp_path / "work")
+    assert shown is kept, detail

@@ -340,16 +340,19 @@ always @(posedge clk) begin
 end
 
 // stage p6, the output register: saturated to +-(1 - 2^-31) by bit tests, not compares, which
-// would chain into the rounding's carry chain (rule 2 of docs/design.md); v = 0 gives (0, 0, 1)
+// would chain into the rounding's carry chain (rule 2 of docs/design.md); v = 0 gives (0, 0, 1).
+// Above ONE or below -2^31 the bits above 31 are not all equal to the sign; exactly -2^31
+// becomes -ONE, which differs from rounded[31:0] in bit 0 alone, so the 31-bit zero test
+// decides that bit and nothing else (it set every bit's select, six LUT levels with their
+// routes into the output register, a paper-top binder)
 function signed [31:0] saturate_q31(input signed [HALVES_WIDTH-1:0] rounded);
-    // rounded > ONE or < -ONE: the bits above 31 not all equal to the sign, or exactly -2^31
     if (!rounded[HALVES_WIDTH-1] && |rounded[HALVES_WIDTH-2:31])
         saturate_q31 = ONE;
-    else if (rounded[HALVES_WIDTH-1]
-             && (!(&rounded[HALVES_WIDTH-2:31]) || rounded[30:0] == 31'd0))
+    else if (rounded[HALVES_WIDTH-1] && !(&rounded[HALVES_WIDTH-2:31]))
         saturate_q31 = -ONE;
     else
-        saturate_q31 = rounded[31:0];
+        saturate_q31 = {rounded[31:1],
+                        rounded[0] | (rounded[HALVES_WIDTH-1] && rounded[30:0] == 31'd0)};
 endfunction
 
 always @(posedge clk) begin
