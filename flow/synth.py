@@ -69,7 +69,9 @@ class Block:
     # nextpnr placement seeds, the Fmax their median (the configuration sweep places one)
     seeds: tuple[int, ...] = SEEDS
     # each DP16KD read into a register of its own placed with that register as the RAM's
-    # output register (flow/output_registers.py); set on the blocks that hold block RAM
+    # output register (flow/output_registers.py); set on the tops and the block-RAM blocks
+    # placed with it (ggx_vndf_paper, the two-lane top and the sweep's cost rows were placed
+    # without it, and keep their keys until they are placed again)
     output_registers: bool = False
 
     def has_multiplies(self) -> bool:
