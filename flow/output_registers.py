@@ -118,7 +118,7 @@ def _port_registers(module: dict, loads: dict, ram: dict, data_pins: list[str],
         elif enable_mux == "1":
             enables.add(("1",))
         else:
-            return "its register's enable is inverted"
+            return "its register's enable is inverted or tied low"
         registers[pin] = fed[0][0]
     if not registers:
         return None
