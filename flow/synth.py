@@ -73,6 +73,10 @@ class Block:
     # placed with it (ggx_vndf_paper, the two-lane top and the sweep's cost rows were placed
     # without it, and keep their keys until they are placed again)
     output_registers: bool = False
+    # with output_registers, a read through the LUTs joining the primitives of a table deeper
+    # than one takes them too (the pass's `selects`); set on the two rows whose table is two
+    # primitives deep, the high-precision sincos_lut and its top
+    output_register_selects: bool = False
 
     def has_multiplies(self) -> bool:
         return any(p.name == "pipelined_multiply.v"
@@ -117,6 +121,9 @@ class Block:
                                   # only where set, so the rows placed before keep their keys
                                   **({"output_registers": output_registers.VERSION}
                                      if self.output_registers else {}),
+                                  **({"output_register_selects":
+                                      output_registers.SELECT_VERSION}
+                                     if self.output_register_selects else {}),
                                   **({"seeds": self.seeds, "speed": ECP5_SPEED}
                                      if placed else {})},
                                  sort_keys=True).encode())
@@ -182,7 +189,7 @@ def _blocks() -> list[Block]:
         Block("sincos_lut_paper", "sincos_lut", {"LUT_BITS": 10, "INTERP": 0}, paper,
               output_registers=True),
         Block("sincos_lut_high_precision", "sincos_lut", {"LUT_BITS": 12, "INTERP": 1}, high,
-              output_registers=True),
+              output_registers=True, output_register_selects=True),
         Block("sobol", "sobol", {}),
         Block("nested_uniform_scramble", "nested_uniform_scramble", {}),
         Block("pixel_seed_hash", "pixel_seed_hash", {}),
@@ -196,7 +203,7 @@ def _blocks() -> list[Block]:
         Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper,
               output_registers=True),
         Block("axis_vndf_sampler_high_precision", "axis_vndf_sampler", high.parameters, high,
-              output_registers=True),
+              output_registers=True, output_register_selects=True),
         # two paper lanes behind one handshake: the measured check of stats/lanes.py's
         # projection (the xc7z020 holds them; on the LFE5U-85F they overflow the MULT18X18D)
         Block("axis_vndf_sampler_lanes2_paper", "axis_vndf_sampler_lanes",
@@ -492,7 +499,8 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
     if row["placed"] and block.output_registers:
         # deterministic and a few seconds on a top, so redone rather than stamped
         absorbed = output_registers.absorb_file(work / f"{block.name}.json",
-                                                work / placed_netlist(block))
+                                                work / placed_netlist(block),
+                                                block.output_register_selects)
         row["output_registers"] = absorbed.summary()
     if row["placed"]:
         runs = _place_seeds(block, work, jobs, timeout_s)
@@ -634,8 +642,11 @@ def binding_text(row: dict) -> str:
 def output_registers_text(summary: dict) -> str:
     """What the output-register pass did to a placed row's netlist."""
     refused = "; ".join(f"{n} kept NOREG: {why}" for why, n in summary["refused"].items())
-    return (f"{summary['ports']} DP16KD read ports with their output register "
-            f"({summary['flip_flops']} flip-flops fewer)" + (f", {refused}" if refused else ""))
+    selected = summary.get("through_selects", 0)
+    through = (f"{selected} of them behind the LUTs selecting between primitives; "
+               if selected else "")
+    return (f"{summary['ports']} DP16KD read ports with their output register ({through}"
+            f"{summary['flip_flops']} flip-flops fewer)" + (f", {refused}" if refused else ""))
 
 
 def _seed_figures(row: dict) -> str:

@@ -3,9 +3,10 @@
 // loads on its clock while CE is high; REGMODE "OUTREG" adds the output register behind it,
 // loaded while OCE is high, and the port's DO is that register instead of the read register.
 // The array is not modelled: the read register takes a mix of the port's address and write
-// data (for the 36-bit read, of both ports'), which is all the comparison of a netlist before
-// and after flow/output_registers.py needs, since the pass rewires what follows the read
-// register and never the array.
+// data (for the 36-bit read, of both ports') and of the write enables and chip selects, which
+// tell apart the primitives of a table deeper than one (they see the same address bits and
+// data); that is all the comparison of a netlist before and after flow/output_registers.py
+// needs, since the pass rewires what follows the read register and never the array.
 `timescale 1ns / 1ps
 module DP16KD #(
     parameter DATA_WIDTH_A = 18,
@@ -36,8 +37,10 @@ wire [13:0] ad_b = {ADB13, ADB12, ADB11, ADB10, ADB9, ADB8, ADB7, ADB6, ADB5, AD
                     ADB1, ADB0};
 wire wide = DATA_WIDTH_B == 36;  // port B reads DOA and DOB on its clock
 reg [17:0] read_a = 18'd0, read_b = 18'd0, out_a = 18'd0, out_b = 18'd0;
-always @(posedge (wide ? CLKB : CLKA)) if (wide ? CEB : CEA) read_a <= di_a ^ {4'd0, ad_b ^ ad_a};
-always @(posedge CLKB) if (CEB) read_b <= di_b ^ {ad_b, 4'd0} ^ {4'd0, ad_a};
+wire [17:0] selects = {10'd0, WEA, CSA2, CSA1, CSA0, WEB, CSB2, CSB1, CSB0};
+always @(posedge (wide ? CLKB : CLKA))
+    if (wide ? CEB : CEA) read_a <= di_a ^ {4'd0, ad_b ^ ad_a} ^ {selects[7:0], 10'd0};
+always @(posedge CLKB) if (CEB) read_b <= di_b ^ {ad_b, 4'd0} ^ {4'd0, ad_a} ^ selects;
 always @(posedge (wide ? CLKB : CLKA)) if (wide ? OCEB : OCEA) out_a <= read_a;
 always @(posedge CLKB) if (OCEB) out_b <= read_b;
 wire [17:0] do_a = REGMODE_A == "OUTREG" ? out_a : read_a;
