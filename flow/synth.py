@@ -70,8 +70,8 @@ class Block:
     seeds: tuple[int, ...] = SEEDS
     # each DP16KD read into a register of its own placed with that register as the RAM's
     # output register (flow/output_registers.py); set on the tops and the block-RAM blocks
-    # placed with it (ggx_vndf_paper, the two-lane top and the sweep's cost rows were placed
-    # without it, and keep their keys until they are placed again)
+    # placed with it (the two-lane top and the sweep's cost rows were placed without it, and
+    # keep their keys until they are placed again)
     output_registers: bool = False
     # with output_registers, a read through the LUTs joining the primitives of a table deeper
     # than one takes them too (the pass's `selects`); set on the two rows whose table is two
@@ -199,7 +199,7 @@ def _blocks() -> list[Block]:
               {"WIDTH": 193, "OUT_WIDTH": 162, "LATENCY": 270, "DEPTH": 512},  # paper datapath
               output_registers=True),
         Block("axis_owen_scrambler", "axis_owen_scrambler", {}),
-        Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper),
+        Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper, output_registers=True),
         Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper,
               output_registers=True),
         Block("axis_vndf_sampler_high_precision", "axis_vndf_sampler", high.parameters, high,
