@@ -309,6 +309,25 @@ def test_a_top_is_set_beside_the_ceiling_of_the_slowest_primitive_it_holds():
     assert all(r["ceiling"] == "" for r in own if not r["seeds"]), "the Fmax row's alone"
 
 
+def test_the_table_says_what_the_output_register_pass_took_and_left():
+    direct = {"ports": 27, "flip_flops": 787, "refused": {"its register feeds logic": 4}}
+    assert synth.output_registers_text(direct) == (
+        "27 DP16KD read ports with their output register (787 flip-flops fewer), 4 kept "
+        "NOREG: its register feeds logic")
+    selected = {"ports": 57, "flip_flops": 937, "refused": {}, "through_selects": 30}
+    assert synth.output_registers_text(selected) == (
+        "57 DP16KD read ports with their output register (30 of them behind the LUTs "
+        "selecting between primitives; 937 flip-flops fewer)")
+
+
+def test_a_block_placed_with_selects_has_its_own_key():
+    block = next(b for b in synth._blocks() if b.name == "axis_vndf_sampler_high_precision")
+    assert block.output_register_selects
+    without = dataclasses.replace(block, output_register_selects=False)
+    assert without.cache_key() != block.cache_key()
+    assert without.synthesis_key() != block.synthesis_key()
+
+
 def test_each_seed_is_said_what_binds_it():
     ram = {"from": "rom.0.0.DOB2", "to": "out_sin", "ns": 6.96, "logic_ns": 5.83,
            "routing_ns": 1.13, "through": []}
