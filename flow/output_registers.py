@@ -212,12 +212,12 @@ def _absorb_selects(module: dict, loads: dict, candidates: list[_Port], done: Ab
     delayed copies, and the LUTs drive what the registers drove; the others are refused."""
     cells = module["cells"]
     drivers = _drivers(module)
-    taken = {c.ram + c.ports: c for c in candidates}
+    taken = {(c.ram, c.ports): c for c in candidates}
 
     def port_pins() -> set[tuple[str, str]]:  # (RAM, port letter) of every port still taken
         return {(c.ram, letter) for c in taken.values() for letter in c.ports}
 
-    verdicts: dict[str, list[tuple[str, tuple]]] = {}
+    verdicts: dict[tuple[str, str], list[tuple[str, tuple]]] = {}
     refusing = True
     while refusing:  # a port refused unseats the LUTs reading it, and so their other ports
         pins, refusing, verdicts = port_pins(), False, {}
@@ -237,11 +237,11 @@ def _absorb_selects(module: dict, loads: dict, candidates: list[_Port], done: Ab
     registers: dict[str, tuple] = {}  # LUT -> (its register, enable)
     for port in taken.values():
         ram = cells[port.ram]
-        enable = verdicts[port.ram + port.ports][0][1]
+        enable = verdicts[(port.ram, port.ports)][0][1]
         for letter in port.ports:
             ram["parameters"][f"REGMODE_{letter}"] = "OUTREG"
             ram["connections"][f"OCE{letter}"] = list(enable)
-        registers.update(zip(sorted(port.luts), verdicts[port.ram + port.ports], strict=True))
+        registers.update(zip(sorted(port.luts), verdicts[(port.ram, port.ports)], strict=True))
     next_bit = 1 + max((bit for cell in cells.values() for bits in cell["connections"].values()
                         for bit in bits if isinstance(bit, int)), default=1)
     flip_flop_outputs = {bit for bit, (name, _) in drivers.items()
@@ -294,12 +294,11 @@ def absorb(netlist: dict, selects: bool = False) -> Absorption:
             if found is None:
                 continue
             if isinstance(found, str):
-                bits = [b for pin in data_pins for b in connections[pin]
-                        if isinstance(b, int) and loads.get(b)]
-                luts = {load for b in bits for load, pin in loads[b]}
+                fed = [load for pin in data_pins for b in connections[pin]
+                       if isinstance(b, int) for load in loads.get(b, [])]
                 if selects and all(cells.get(load, {}).get("type") == "LUT4"
-                                   and pin in LUT_PINS for b in bits for load, pin in loads[b]):
-                    behind_luts.append(_Port(ram_name, ports, clock, luts))
+                                   and pin in LUT_PINS for load, pin in fed):
+                    behind_luts.append(_Port(ram_name, ports, clock, {load for load, _ in fed}))
                 else:
                     done.refused[found] += 1
                 continue
