@@ -36,6 +36,11 @@ drives what the register drove. That is the same circuit when the register is th
 load, its inputs are data outputs of RAM ports all of whose loads are such LUTs (with one
 enable among them) or flip-flops' outputs, and the LUT gives 0 on all-zero inputs (its
 register's power-up value, as the output registers and the copies power up clear).
+
+With `into_logic`, a register whose value goes into logic is taken as well (the same circuit
+wherever its value goes: only the placement argument above keeps it): the paper top's
+sincos_lut output register, whose read (5.83 ns of clock-to-out and a route to the fabric
+register) bound its second seed at 133.48 MHz.
 """
 
 from __future__ import annotations
@@ -48,6 +53,7 @@ from pathlib import Path
 WIDE_READ = 36  # DATA_WIDTH_B of the pseudo-dual-port form: port B reads DOA and DOB
 VERSION = 1  # in the keys of the rows placed with the pass: bump when what it takes changes
 SELECT_VERSION = 1  # in the keys of the rows placed with `selects` as well
+INTO_LOGIC_VERSION = 1  # and of those placed with `into_logic`
 LUT_PINS = "ABCD"
 
 
@@ -122,9 +128,10 @@ def _register_enable(flop: dict, clock: list) -> tuple | str:
 
 
 def _port_registers(module: dict, loads: dict, ram: dict, data_pins: list[str],
-                    clock: list) -> tuple[dict[str, str], list] | str | None:
+                    clock: list, into_logic: bool) -> tuple[dict[str, str], list] | str | None:
     """The flip-flop each used data pin feeds and their shared enable, why there is none, or
-    None for a port that reads nothing (a write port)."""
+    None for a port that reads nothing (a write port); with into_logic, whatever the
+    flip-flops feed."""
     cells = module["cells"]
     registers: dict[str, str] = {}
     enables = set()
@@ -139,7 +146,7 @@ def _port_registers(module: dict, loads: dict, ram: dict, data_pins: list[str],
         enable = _register_enable(flop, clock)
         if isinstance(enable, str):
             return enable
-        if not all(_register_next(cells, loads, load, pin)
+        if not into_logic and not all(_register_next(cells, loads, load, pin)
                    for load, pin in loads.get(flop["connections"]["Q"][0], [])):
             return "its register feeds more than one LUT before a register"
         enables.add(enable)
@@ -266,9 +273,10 @@ def _absorb_selects(module: dict, loads: dict, candidates: list[_Port], done: Ab
     done.flip_flops += len(registers) - len(copies)
 
 
-def absorb(netlist: dict, selects: bool = False) -> Absorption:
+def absorb(netlist: dict, selects: bool = False, into_logic: bool = False) -> Absorption:
     """Every qualifying DP16KD port of the netlist's top module takes its output register (the
-    netlist is changed in place); with selects, the ports read through a LUT as well."""
+    netlist is changed in place); with selects, the ports read through a LUT as well; with
+    into_logic, the registers feeding logic too."""
     top = next(name for name, module in netlist["modules"].items()
                if module.get("attributes", {}).get("top"))
     module = netlist["modules"][top]
@@ -290,7 +298,7 @@ def absorb(netlist: dict, selects: bool = False) -> Absorption:
                 done.refused["the port's clock is inverted"] += 1
                 continue
             clock = connections[f"CLK{reader}"]
-            found = _port_registers(module, loads, ram, data_pins, clock)
+            found = _port_registers(module, loads, ram, data_pins, clock, into_logic)
             if found is None:
                 continue
             if isinstance(found, str):
@@ -314,9 +322,10 @@ def absorb(netlist: dict, selects: bool = False) -> Absorption:
     return done
 
 
-def absorb_file(source: Path, target: Path, selects: bool = False) -> Absorption:
+def absorb_file(source: Path, target: Path, selects: bool = False,
+                into_logic: bool = False) -> Absorption:
     """absorb on a netlist file, written to target."""
     netlist = json.loads(source.read_text())
-    done = absorb(netlist, selects)
+    done = absorb(netlist, selects, into_logic)
     target.write_text(json.dumps(netlist))
     return done

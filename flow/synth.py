@@ -77,6 +77,9 @@ class Block:
     # than one takes them too (the pass's `selects`); set on the two rows whose table is two
     # primitives deep, the high-precision sincos_lut and its top
     output_register_selects: bool = False
+    # with output_registers, a register feeding logic takes its RAM's output register too (the
+    # pass's `into_logic`); set on the paper top, whose sincos_lut read bound a seed
+    output_register_into_logic: bool = False
 
     def has_multiplies(self) -> bool:
         return any(p.name == "pipelined_multiply.v"
@@ -124,6 +127,9 @@ class Block:
                                   **({"output_register_selects":
                                       output_registers.SELECT_VERSION}
                                      if self.output_register_selects else {}),
+                                  **({"output_register_into_logic":
+                                      output_registers.INTO_LOGIC_VERSION}
+                                     if self.output_register_into_logic else {}),
                                   **({"seeds": self.seeds, "speed": ECP5_SPEED}
                                      if placed else {})},
                                  sort_keys=True).encode())
@@ -201,7 +207,7 @@ def _blocks() -> list[Block]:
         Block("axis_owen_scrambler", "axis_owen_scrambler", {}),
         Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper, output_registers=True),
         Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper,
-              output_registers=True),
+              output_registers=True, output_register_into_logic=True),
         Block("axis_vndf_sampler_high_precision", "axis_vndf_sampler", high.parameters, high,
               output_registers=True, output_register_selects=True),
         # two paper lanes behind one handshake: the measured check of stats/lanes.py's
@@ -500,7 +506,8 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
         # deterministic and a few seconds on a top, so redone rather than stamped
         absorbed = output_registers.absorb_file(work / f"{block.name}.json",
                                                 work / placed_netlist(block),
-                                                block.output_register_selects)
+                                                block.output_register_selects,
+                                                block.output_register_into_logic)
         row["output_registers"] = absorbed.summary()
     if row["placed"]:
         runs = _place_seeds(block, work, jobs, timeout_s)
