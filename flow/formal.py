@@ -266,6 +266,11 @@ def run_job(text: str, name: str, mode: Mode, folder: Path, timeout_s: float = 6
 
 
 PROFILE_DEPTH = 40  # cycles a profiled design's protocol is checked for from reset
+# Without smtbmc's check that the assumptions hold at each step (presat): a profile's are reset
+# in the first cycle and the source rules on its input, which a source never raising tvalid
+# meets at any depth, so they cannot be vacuous, and on our scrambler that check was 300 of its
+# 308 s (its multipliers unrolled 40 deep) against 8 s for the assertions alone
+PROFILE_ENGINE = "smtbmc --nopresat yices"
 OBSERVABLE = "OBSERVABLE_ONLY"  # the define that leaves a proof's assertions at the ports
 
 
@@ -357,7 +362,7 @@ def profile_protocol(design, out: Path, depth: int = PROFILE_DEPTH,
     parameters = [f"chparam -set {name} {value} {design.sources.top}"
                   for name, value in design.parameters.items()]
     text = "\n".join([
-        "[options]", f"mode {Mode.BMC}", f"depth {depth}", "", "[engines]", ENGINE, "",
+        "[options]", f"mode {Mode.BMC}", f"depth {depth}", "", "[engines]", PROFILE_ENGINE, "",
         "[script]", *reads, *parameters, "hierarchy -check -top profile_formal", "proc",
         "setundef -undriven -anyseq", "prep -top profile_formal", "", "[files]",
         *(str(path) for path in (*sources, *headers, *formal, *roms)), ""])
