@@ -57,6 +57,23 @@ INTO_LOGIC_VERSION = 1  # and of those placed with `into_logic`
 LUT_PINS = "ABCD"
 
 
+@dataclass(frozen=True)
+class Reach:
+    """What the pass takes beyond a read into a register of its own feeding registers (or one
+    LUT before them): `selects`, a read through the LUTs joining a deep table's primitives;
+    `into_logic`, a register whose value goes into logic."""
+    selects: bool = False
+    into_logic: bool = False
+
+    def key(self) -> dict[str, int]:
+        """The versions a placed row's key holds: each option only where set, so the rows
+        placed before it keep their keys."""
+        return {"output_registers": VERSION,
+                **({"output_register_selects": SELECT_VERSION} if self.selects else {}),
+                **({"output_register_into_logic": INTO_LOGIC_VERSION}
+                   if self.into_logic else {})}
+
+
 @dataclass
 class Absorption:
     """What the pass did: RAM ports that now hold their output register, flip-flops removed
@@ -273,10 +290,9 @@ def _absorb_selects(module: dict, loads: dict, candidates: list[_Port], done: Ab
     done.flip_flops += len(registers) - len(copies)
 
 
-def absorb(netlist: dict, selects: bool = False, into_logic: bool = False) -> Absorption:
+def absorb(netlist: dict, reach: Reach = Reach()) -> Absorption:
     """Every qualifying DP16KD port of the netlist's top module takes its output register (the
-    netlist is changed in place); with selects, the ports read through a LUT as well; with
-    into_logic, the registers feeding logic too."""
+    netlist is changed in place), as far as reach says."""
     top = next(name for name, module in netlist["modules"].items()
                if module.get("attributes", {}).get("top"))
     module = netlist["modules"][top]
@@ -298,13 +314,13 @@ def absorb(netlist: dict, selects: bool = False, into_logic: bool = False) -> Ab
                 done.refused["the port's clock is inverted"] += 1
                 continue
             clock = connections[f"CLK{reader}"]
-            found = _port_registers(module, loads, ram, data_pins, clock, into_logic)
+            found = _port_registers(module, loads, ram, data_pins, clock, reach.into_logic)
             if found is None:
                 continue
             if isinstance(found, str):
                 fed = [load for pin in data_pins for b in connections[pin]
                        if isinstance(b, int) for load in loads.get(b, [])]
-                if selects and all(cells.get(load, {}).get("type") == "LUT4"
+                if reach.selects and all(cells.get(load, {}).get("type") == "LUT4"
                                    and pin in LUT_PINS for load, pin in fed):
                     behind_luts.append(_Port(ram_name, ports, clock, {load for load, _ in fed}))
                 else:
@@ -322,10 +338,9 @@ def absorb(netlist: dict, selects: bool = False, into_logic: bool = False) -> Ab
     return done
 
 
-def absorb_file(source: Path, target: Path, selects: bool = False,
-                into_logic: bool = False) -> Absorption:
+def absorb_file(source: Path, target: Path, reach: Reach = Reach()) -> Absorption:
     """absorb on a netlist file, written to target."""
     netlist = json.loads(source.read_text())
-    done = absorb(netlist, selects, into_logic)
+    done = absorb(netlist, reach)
     target.write_text(json.dumps(netlist))
     return done

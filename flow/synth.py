@@ -69,17 +69,12 @@ class Block:
     # nextpnr placement seeds, the Fmax their median (the configuration sweep places one)
     seeds: tuple[int, ...] = SEEDS
     # each DP16KD read into a register of its own placed with that register as the RAM's
-    # output register (flow/output_registers.py); set on the tops and the block-RAM blocks
-    # placed with it (the two-lane top and the sweep's cost rows were placed without it, and
-    # keep their keys until they are placed again)
-    output_registers: bool = False
-    # with output_registers, a read through the LUTs joining the primitives of a table deeper
-    # than one takes them too (the pass's `selects`); set on the two rows whose table is two
-    # primitives deep, the high-precision sincos_lut and its top
-    output_register_selects: bool = False
-    # with output_registers, a register feeding logic takes its RAM's output register too (the
-    # pass's `into_logic`); set on the paper top, whose sincos_lut read bound a seed
-    output_register_into_logic: bool = False
+    # output register (flow/output_registers.py), as far as the Reach says; set on the tops and
+    # the block-RAM blocks placed with it (the two-lane top and the sweep's cost rows were placed
+    # without it, and keep their keys until they are placed again). Its selects on the two rows
+    # whose table is two primitives deep (the high-precision sincos_lut and its top), into_logic
+    # on the paper top, whose sincos_lut read bound a seed
+    output_registers: output_registers.Reach | None = None
 
     def has_multiplies(self) -> bool:
         return any(p.name == "pipelined_multiply.v"
@@ -122,14 +117,8 @@ class Block:
                                      if self.has_multiplies() else {}),
                                   "config": self.config.parameters, "flow": FLOW_VERSION,
                                   # only where set, so the rows placed before keep their keys
-                                  **({"output_registers": output_registers.VERSION}
+                                  **(self.output_registers.key()
                                      if self.output_registers else {}),
-                                  **({"output_register_selects":
-                                      output_registers.SELECT_VERSION}
-                                     if self.output_register_selects else {}),
-                                  **({"output_register_into_logic":
-                                      output_registers.INTO_LOGIC_VERSION}
-                                     if self.output_register_into_logic else {}),
                                   **({"seeds": self.seeds, "speed": ECP5_SPEED}
                                      if placed else {})},
                                  sort_keys=True).encode())
@@ -189,13 +178,13 @@ def _blocks() -> list[Block]:
         Block("pipelined_multiply", "pipelined_multiply", {"A_WIDTH": 25, "B_WIDTH": 18}),
         Block("fixed_inv_sqrt_newton", "fixed_inv_sqrt_newton", {"NR_ITERS": 3}),
         Block("fixed_norm3_w32", "fixed_norm3", {"IN_WIDTH": 32, "NR_ITERS": 3},
-              output_registers=True),
+              output_registers=output_registers.Reach()),
         Block("fixed_norm3_w64", "fixed_norm3", {"IN_WIDTH": 64, "NR_ITERS": 3},
-              output_registers=True),
+              output_registers=output_registers.Reach()),
         Block("sincos_lut_paper", "sincos_lut", {"LUT_BITS": 10, "INTERP": 0}, paper,
-              output_registers=True),
+              output_registers=output_registers.Reach()),
         Block("sincos_lut_high_precision", "sincos_lut", {"LUT_BITS": 12, "INTERP": 1}, high,
-              output_registers=True, output_register_selects=True),
+              output_registers=output_registers.Reach(selects=True)),
         Block("sobol", "sobol", {}),
         Block("nested_uniform_scramble", "nested_uniform_scramble", {}),
         Block("pixel_seed_hash", "pixel_seed_hash", {}),
@@ -203,13 +192,14 @@ def _blocks() -> list[Block]:
         # the top's shell at the paper configuration's sizes: its credits and output FIFO
         Block("axis_pipeline_shell", "axis_pipeline_shell",
               {"WIDTH": 193, "OUT_WIDTH": 162, "LATENCY": 270, "DEPTH": 512},  # paper datapath
-              output_registers=True),
+              output_registers=output_registers.Reach()),
         Block("axis_owen_scrambler", "axis_owen_scrambler", {}),
-        Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper, output_registers=True),
+        Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper,
+              output_registers=output_registers.Reach()),
         Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper,
-              output_registers=True, output_register_into_logic=True),
+              output_registers=output_registers.Reach(into_logic=True)),
         Block("axis_vndf_sampler_high_precision", "axis_vndf_sampler", high.parameters, high,
-              output_registers=True, output_register_selects=True),
+              output_registers=output_registers.Reach(selects=True)),
         # two paper lanes behind one handshake: the measured check of stats/lanes.py's
         # projection (the xc7z020 holds them; on the LFE5U-85F they overflow the MULT18X18D)
         Block("axis_vndf_sampler_lanes2_paper", "axis_vndf_sampler_lanes",
@@ -506,8 +496,7 @@ def synthesise(block: Block, out_root: Path, jobs: int = 1, timeout_s: float = 7
         # deterministic and a few seconds on a top, so redone rather than stamped
         absorbed = output_registers.absorb_file(work / f"{block.name}.json",
                                                 work / placed_netlist(block),
-                                                block.output_register_selects,
-                                                block.output_register_into_logic)
+                                                block.output_registers)
         row["output_registers"] = absorbed.summary()
     if row["placed"]:
         runs = _place_seeds(block, work, jobs, timeout_s)

@@ -158,7 +158,7 @@ def test_a_read_into_its_own_register_takes_the_output_register(mapped):
 def test_with_selects_a_read_behind_its_select_luts_takes_the_output_registers(mapped):
     netlist = json.loads((mapped / "top.json").read_text())
     flops_before = sum(c["type"] == "TRELLIS_FF" for c in _cells(netlist).values())
-    done = output_registers.absorb(netlist, selects=True)
+    done = output_registers.absorb(netlist, output_registers.Reach(selects=True))
     # the deep table's two read ports too: its 9-bit register gone, the select's copy added
     assert (done.ports, done.through_selects, done.flip_flops) == (4, 2, 48)
     assert "a data output feeds logic or more than one register" not in done.refused
@@ -173,7 +173,7 @@ def test_with_selects_a_read_behind_its_select_luts_takes_the_output_registers(m
 
 def test_with_into_logic_a_register_feeding_logic_is_taken(mapped):
     netlist = json.loads((mapped / "top.json").read_text())
-    done = output_registers.absorb(netlist, into_logic=True)
+    done = output_registers.absorb(netlist, output_registers.Reach(into_logic=True))
     # the table read into looked_up, whose value goes into an add, too; the reset one still not
     assert (done.ports, done.flip_flops) == (3, 58)
     assert done.refused == {"its register has a set or reset": 1,
@@ -193,7 +193,8 @@ def test_the_netlist_after_the_pass_runs_as_the_one_before(mapped, sampler_seed)
     assert len(before) == CYCLES
     for selects, into_logic in ((False, False), (True, False), (True, True)):
         absorbed = mapped / f"absorbed_{selects}_{into_logic}.json"
-        output_registers.absorb_file(mapped / "top.json", absorbed, selects, into_logic)
+        output_registers.absorb_file(mapped / "top.json", absorbed,
+                                     output_registers.Reach(selects, into_logic))
         differing = _differing(before, _simulate(mapped, absorbed, seed))
         assert not differing, (f"selects={selects}, into_logic={into_logic}: {len(differing)} "
                                f"of {CYCLES} cycles differ, first (cycle, q, kept, mixed, "

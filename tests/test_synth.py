@@ -320,13 +320,14 @@ def test_the_table_says_what_the_output_register_pass_took_and_left():
         "selecting between primitives; 937 flip-flops fewer)")
 
 
-@pytest.mark.parametrize("name, flag", [
-    ("axis_vndf_sampler_high_precision", "output_register_selects"),
-    ("axis_vndf_sampler_paper", "output_register_into_logic")])
-def test_a_block_placed_with_a_pass_option_has_its_own_key(name, flag):
+@pytest.mark.parametrize("name, option", [
+    ("axis_vndf_sampler_high_precision", "selects"),
+    ("axis_vndf_sampler_paper", "into_logic")])
+def test_a_block_placed_with_a_pass_option_has_its_own_key(name, option):
     block = next(b for b in synth._blocks() if b.name == name)
-    assert getattr(block, flag)
-    without = dataclasses.replace(block, **{flag: False})
+    assert block.output_registers and getattr(block.output_registers, option)
+    without = dataclasses.replace(
+        block, output_registers=dataclasses.replace(block.output_registers, **{option: False}))
     assert without.cache_key() != block.cache_key()
     assert without.synthesis_key() != block.synthesis_key()
 
