@@ -36,11 +36,6 @@ drives what the register drove. That is the same circuit when the register is th
 load, its inputs are data outputs of RAM ports all of whose loads are such LUTs (with one
 enable among them) or flip-flops' outputs, and the LUT gives 0 on all-zero inputs (its
 register's power-up value, as the output registers and the copies power up clear).
-
-With `into_logic`, a register whose value goes into logic is taken as well (the same circuit
-wherever its value goes: only the placement argument above keeps it): the paper top's
-sincos_lut output register, whose read (5.83 ns of clock-to-out and a route to the fabric
-register) bound its second seed at 133.48 MHz.
 """
 
 from __future__ import annotations
@@ -53,25 +48,21 @@ from pathlib import Path
 WIDE_READ = 36  # DATA_WIDTH_B of the pseudo-dual-port form: port B reads DOA and DOB
 VERSION = 1  # in the keys of the rows placed with the pass: bump when what it takes changes
 SELECT_VERSION = 1  # in the keys of the rows placed with `selects` as well
-INTO_LOGIC_VERSION = 1  # and of those placed with `into_logic`
 LUT_PINS = "ABCD"
 
 
 @dataclass(frozen=True)
 class Reach:
     """What the pass takes beyond a read into a register of its own feeding registers (or one
-    LUT before them): `selects`, a read through the LUTs joining a deep table's primitives;
-    `into_logic`, a register whose value goes into logic."""
+    LUT before them): with `selects`, a read through the LUTs joining a deep table's
+    primitives."""
     selects: bool = False
-    into_logic: bool = False
 
     def key(self) -> dict[str, int]:
         """The versions a placed row's key holds: each option only where set, so the rows
         placed before it keep their keys."""
         return {"output_registers": VERSION,
-                **({"output_register_selects": SELECT_VERSION} if self.selects else {}),
-                **({"output_register_into_logic": INTO_LOGIC_VERSION}
-                   if self.into_logic else {})}
+                **({"output_register_selects": SELECT_VERSION} if self.selects else {})}
 
 
 @dataclass
@@ -145,10 +136,9 @@ def _register_enable(flop: dict, clock: list) -> tuple | str:
 
 
 def _port_registers(module: dict, loads: dict, ram: dict, data_pins: list[str],
-                    clock: list, into_logic: bool) -> tuple[dict[str, str], list] | str | None:
+                    clock: list) -> tuple[dict[str, str], list] | str | None:
     """The flip-flop each used data pin feeds and their shared enable, why there is none, or
-    None for a port that reads nothing (a write port); with into_logic, whatever the
-    flip-flops feed."""
+    None for a port that reads nothing (a write port)."""
     cells = module["cells"]
     registers: dict[str, str] = {}
     enables = set()
@@ -163,7 +153,7 @@ def _port_registers(module: dict, loads: dict, ram: dict, data_pins: list[str],
         enable = _register_enable(flop, clock)
         if isinstance(enable, str):
             return enable
-        if not into_logic and not all(_register_next(cells, loads, load, pin)
+        if not all(_register_next(cells, loads, load, pin)
                    for load, pin in loads.get(flop["connections"]["Q"][0], [])):
             return "its register feeds more than one LUT before a register"
         enables.add(enable)
@@ -314,7 +304,7 @@ def absorb(netlist: dict, reach: Reach = Reach()) -> Absorption:
                 done.refused["the port's clock is inverted"] += 1
                 continue
             clock = connections[f"CLK{reader}"]
-            found = _port_registers(module, loads, ram, data_pins, clock, reach.into_logic)
+            found = _port_registers(module, loads, ram, data_pins, clock)
             if found is None:
                 continue
             if isinstance(found, str):

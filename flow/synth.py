@@ -72,8 +72,7 @@ class Block:
     # output register (flow/output_registers.py), as far as the Reach says; set on the tops and
     # the block-RAM blocks placed with it (the two-lane top and the sweep's cost rows were placed
     # without it, and keep their keys until they are placed again). Its selects on the two rows
-    # whose table is two primitives deep (the high-precision sincos_lut and its top), into_logic
-    # on the paper top, whose sincos_lut read bound a seed
+    # whose table is two primitives deep (the high-precision sincos_lut and its top)
     output_registers: output_registers.Reach | None = None
 
     def has_multiplies(self) -> bool:
@@ -197,7 +196,7 @@ def _blocks() -> list[Block]:
         Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper,
               output_registers=output_registers.Reach()),
         Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper,
-              output_registers=output_registers.Reach(into_logic=True)),
+              output_registers=output_registers.Reach()),
         Block("axis_vndf_sampler_high_precision", "axis_vndf_sampler", high.parameters, high,
               output_registers=output_registers.Reach(selects=True)),
         # two paper lanes behind one handshake: the measured check of stats/lanes.py's

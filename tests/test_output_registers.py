@@ -4,8 +4,7 @@ enable the port's OCE), a port whose data feeds logic keeps it, and the netlist 
 simulates cycle for cycle as the one before (the primitive's registers modelled by
 tests/data/netlist/DP16KD.v); a pass that lost the register's enable would not. With selects,
 a read through the LUTs joining a table two primitives deep takes them as well, and its
-select's delayed copy keeps the register's enable. With into_logic, a register feeding logic is
-taken too."""
+select's delayed copy keeps the register's enable."""
 
 from __future__ import annotations
 
@@ -171,18 +170,6 @@ def test_with_selects_a_read_behind_its_select_luts_takes_the_output_registers(m
     assert sum(c["type"] == "TRELLIS_FF" for c in cells.values()) == flops_before - 48
 
 
-def test_with_into_logic_a_register_feeding_logic_is_taken(mapped):
-    netlist = json.loads((mapped / "top.json").read_text())
-    done = output_registers.absorb(netlist, output_registers.Reach(into_logic=True))
-    # the table read into looked_up, whose value goes into an add, too; the reset one still not
-    assert (done.ports, done.flip_flops) == (3, 58)
-    assert done.refused == {"its register has a set or reset": 1,
-                            "a data output feeds logic or more than one register": 2}
-    looked_up = [c for c in _cells(netlist).values() if c["type"] == "DP16KD"
-                 and c["parameters"]["REGMODE_B"] == "OUTREG" and c["connections"]["OCEB"] == ["1"]]
-    assert len(looked_up) == 1, "the register without an enable: OCE tied high"
-
-
 def _differing(before: list[str], after: list[str]) -> list[tuple[str, str]]:
     return [(b, a) for b, a in zip(before, after, strict=True) if b != a]
 
@@ -191,24 +178,24 @@ def test_the_netlist_after_the_pass_runs_as_the_one_before(mapped, sampler_seed)
     seed = sampler_seed
     before = _simulate(mapped, mapped / "top.json", seed)
     assert len(before) == CYCLES
-    for selects, into_logic in ((False, False), (True, False), (True, True)):
-        absorbed = mapped / f"absorbed_{selects}_{into_logic}.json"
+    for selects in (False, True):
+        absorbed = mapped / f"absorbed_{selects}.json"
         output_registers.absorb_file(mapped / "top.json", absorbed,
-                                     output_registers.Reach(selects, into_logic))
+                                     output_registers.Reach(selects))
         differing = _differing(before, _simulate(mapped, absorbed, seed))
-        assert not differing, (f"selects={selects}, into_logic={into_logic}: {len(differing)} "
-                               f"of {CYCLES} cycles differ, first (cycle, q, kept, mixed, "
-                               f"deep_sum) before / after: {differing[0]}; bench seed {seed}")
+        assert not differing, (f"selects={selects}: {len(differing)} of {CYCLES} cycles differ, "
+                               f"first (cycle, q, kept, mixed, deep_sum) before / after: "
+                               f"{differing[0]}; bench seed {seed}")
     # the bench can tell: the same pass with the output registers always enabled is seen, and
     # with the select's copy always enabled
-    netlist = json.loads((mapped / "absorbed_True_True.json").read_text())
+    netlist = json.loads((mapped / "absorbed_True.json").read_text())
     for ram in _cells(netlist).values():
         if ram["type"] == "DP16KD" and ram["parameters"]["REGMODE_B"] == "OUTREG":
             ram["connections"]["OCEA"] = ram["connections"]["OCEB"] = ["1"]
     (mapped / "enable_lost.json").write_text(json.dumps(netlist))
     assert _simulate(mapped, mapped / "enable_lost.json", seed) != before, (
         f"a lost OCE went unseen; bench seed {seed}")
-    netlist = json.loads((mapped / "absorbed_True_True.json").read_text())
+    netlist = json.loads((mapped / "absorbed_True.json").read_text())
     for name, cell in _cells(netlist).items():
         if "$outreg_select" in name:
             cell["connections"]["CE"] = ["1"]

@@ -320,14 +320,10 @@ def test_the_table_says_what_the_output_register_pass_took_and_left():
         "selecting between primitives; 937 flip-flops fewer)")
 
 
-@pytest.mark.parametrize("name, option", [
-    ("axis_vndf_sampler_high_precision", "selects"),
-    ("axis_vndf_sampler_paper", "into_logic")])
-def test_a_block_placed_with_a_pass_option_has_its_own_key(name, option):
-    block = next(b for b in synth._blocks() if b.name == name)
-    assert block.output_registers and getattr(block.output_registers, option)
-    without = dataclasses.replace(
-        block, output_registers=dataclasses.replace(block.output_registers, **{option: False}))
+def test_a_block_placed_with_selects_has_its_own_key():
+    block = next(b for b in synth._blocks() if b.name == "axis_vndf_sampler_high_precision")
+    assert block.output_registers and block.output_registers.selects
+    without = dataclasses.replace(block, output_registers=synth.output_registers.Reach())
     assert without.cache_key() != block.cache_key()
     assert without.synthesis_key() != block.synthesis_key()
 
