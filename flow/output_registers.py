@@ -311,7 +311,7 @@ def absorb(netlist: dict, reach: Reach = Reach()) -> Absorption:
                 fed = [load for pin in data_pins for b in connections[pin]
                        if isinstance(b, int) for load in loads.get(b, [])]
                 if reach.selects and all(cells.get(load, {}).get("type") == "LUT4"
-                                   and pin in LUT_PINS for load, pin in fed):
+                                         and pin in LUT_PINS for load, pin in fed):
                     behind_luts.append(_Port(ram_name, ports, clock, {load for load, _ in fed}))
                 else:
                     done.refused[found] += 1
