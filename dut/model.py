@@ -51,6 +51,9 @@ class SamplerConfig:
     # view's normalisation, the cap radius s), between mul_narrow (one DSP) and mul_wide (the
     # tail of large errors at u1 -> 1 shrinks about 7x, for 8 more DSP48E1)
     cap_width: int = 18
+    # VISIBLE_GUARD: the output checked visible (wi . h > 0, proven on floors of both) and
+    # replaced by the normal where that is not proven (visible_proven below)
+    visible_guard: bool = False
 
     def __post_init__(self) -> None:
         if not 4 <= self.lut_bits <= 16:
@@ -75,14 +78,17 @@ class SamplerConfig:
         """The Verilog parameter overrides for this configuration."""
         return {"LUT_BITS": self.lut_bits, "INTERP": self.interp, "NR_ITERS": self.nr_iters,
                 "MUL_WIDE": self.mul_wide, "MUL_NARROW": self.mul_narrow,
-                "CAP_WIDTH": self.cap_width}
+                "CAP_WIDTH": self.cap_width,
+                # only where set, so the rows measured without the guard keep their keys
+                **({"VISIBLE_GUARD": 1} if self.visible_guard else {})}
 
     @property
     def name(self) -> str:
         widths = ("" if (self.mul_wide, self.mul_narrow) == (25, 18)
                   else f"_mul{self.mul_wide}x{self.mul_narrow}")
         cap = "" if self.cap_width == self.mul_narrow else f"_cap{self.cap_width}"
-        return f"lut{self.lut_bits}_interp{self.interp}_nr{self.nr_iters}{widths}{cap}"
+        guard = "_guard" if self.visible_guard else ""
+        return f"lut{self.lut_bits}_interp{self.interp}_nr{self.nr_iters}{widths}{cap}{guard}"
 
 
 PAPER_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3)
@@ -524,8 +530,28 @@ def _ggx_vndf(u0_u32, u1_u32, alpha_q31, wi_q31, config: SamplerConfig,
     out = np.empty((len(u0), 3), dtype=np.int32) if out is None else out
     for axis in range(3):
         out[:, axis] = m[axis]
+    if config.visible_guard:
+        out[~visible_proven(out, wi_q31)] = UNIT_Z_Q31
     out[error] = UNIT_Z_Q31
     return out, error
+
+
+# The guard's floors: m's top 25 bits and the view's top 18 (one 25 x 18 multiply, one DSP48E1,
+# per component). With a = m >> 7, b = wi >> 14 and the remainders r in [0, 2^7), t in
+# [0, 2^14): m wi - a b 2^21 = 2^7 a t + 2^14 b r + r t > -(2^45 + 2^38) per component
+# (|a| <= 2^24, |b| <= 2^17), so sum a b >= 3 (2^24 + 2^17) proves wi . m > 0 exactly
+GUARD_M_DROP, GUARD_VIEW_DROP = 7, 14
+GUARD_BOUND = 3 * ((1 << 24) + (1 << 17))
+
+
+def visible_proven(h_q31, wi_q31) -> np.ndarray:
+    """Where the guard proves the half-vector visible from the view (wi . h > 0) by its floors'
+    dot product; elsewhere the datapath answers the normal, visible from every view above the
+    horizon, so no sample behind the view's terminator leaves it (ALGORITHMS.md 4: where
+    h = c + wi_std cancels as u1 -> 1 its direction is the rounding's)."""
+    h = np.asarray(h_q31, dtype=np.int64) >> GUARD_M_DROP
+    wi = np.broadcast_to(np.asarray(wi_q31, dtype=np.int64), h.shape) >> GUARD_VIEW_DROP
+    return (h * wi).sum(axis=1) >= GUARD_BOUND
 
 
 # Requests per numpy pass in sample(): large enough to amortise Python overhead, small enough

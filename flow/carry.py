@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import re
 import subprocess
 import sys
 import tarfile
@@ -109,9 +110,40 @@ INLINED = ("delay_line",)
 STRUCTURAL_PAIRING = "equiv_struct -icells -fwonly $mux -fwonly $pmux"
 
 
-def lec_script(module: str, children: list[str], parameters: dict[str, str]) -> str:
-    """Yosys' equivalence flow of gold/<module>.v against gate/<module>.v, both with the same
-    black boxes (the new children) for their instances, each cut out at its ports (`expose
+def parameter_defaults(source: Path) -> dict[str, str]:
+    """The parameters a module's file declares (`parameter integer N = 0`, `parameter [31:0]
+    N = ...`), with their default values as written."""
+    return dict(re.findall(r"parameter\s+(?:integer\s+|\[[^\]]*\]\s*)?(\w+)\s*=\s*([^,)\s]+)",
+                           source.read_text()))
+
+
+def gold_parameters(parameters: dict[str, str], gold: Path, gate: Path) -> dict[str, str] | str:
+    """The parameter set as the measured module takes it: a parameter it did not have yet is
+    left out where the set gives it the new module's default (the design it adds is then not
+    elaborated), or the reason it cannot be."""
+    declared, defaults = parameter_defaults(gold), parameter_defaults(gate)
+    for name, value in parameters.items():
+        if name not in declared and _integer(value) != _integer(defaults.get(name, "")):
+            return (f"{name} = {value}, which the measured RTL lacks, is not its default "
+                    f"{defaults.get(name)}")
+    return {name: value for name, value in parameters.items() if name in declared}
+
+
+def _integer(value: str) -> int | str:
+    """A parameter's value as Yosys or the source writes it (17, 32'b10001, 32'sd17)."""
+    match = re.fullmatch(r"(?:\d+)?'s?([bdh])([0-9a-fA-F_]+)|(-?\d+)", value.strip())
+    if not match:
+        return value
+    if match.group(3) is not None:
+        return int(match.group(3))
+    return int(match.group(2).replace("_", ""), {"b": 2, "d": 10, "h": 16}[match.group(1)])
+
+
+def lec_script(module: str, children: list[str], parameters: dict[str, str],
+               old_parameters: dict[str, str] | None = None) -> str:
+    """Yosys' equivalence flow of gold/<module>.v against gate/<module>.v (gold at
+    old_parameters where given, the set without the parameters it did not have), both with the
+    same black boxes (the new children) for their instances, each cut out at its ports (`expose
     -evert`): what it returns is a free input of both sides, what it is given an output compared,
     so the induction, which models every cell, has no black box to model. The INLINED children
     are flattened in instead (their RAM forms cut out too), every flip-flop split into bits."""
@@ -125,10 +157,11 @@ def lec_script(module: str, children: list[str], parameters: dict[str, str]) -> 
            if children else [])
 
     def side(name: str) -> list[str]:
+        at = old_parameters if name == "gold" and old_parameters is not None else parameters
         return [f"read_verilog -sv -I{name} {name}/{module}.v",
                 *(f"read_verilog -sv -Igate gate/{child}.v" for child in inlined),
                 *([f"read_verilog -lib -sv -Igate {libs}"] if libs else []),
-                f"hierarchy -top {module}{_chparams(parameters)}", "proc", *rams,
+                f"hierarchy -top {module}{_chparams(at)}", "proc", *rams,
                 *(["flatten"] if inlined else []), "memory -nomap", "opt_dff",
                 "simplemap t:$dff t:$dffe t:$sdff t:$sdffe t:$sdffce", "opt_clean", *cut,
                 f"rename {module} {name}", "select -clear"]
@@ -148,9 +181,13 @@ def prove(module: str, parameters: dict[str, str], old: Path, new: Path, work: P
     for lut_bits, interp in ROM_FORMS:  # read at elaboration, black boxes too
         roms.write_roms(folder, lut_bits, interp)
     children = sorted(toolchain.module_hierarchy(new)[module] - {module})
+    old_parameters = gold_parameters(parameters, old / f"{module}.v", new / f"{module}.v")
+    if isinstance(old_parameters, str):
+        return False, old_parameters
     started = time.monotonic()
     try:
-        completed = run_yosys(lec_script(module, children, parameters), folder, TIMEOUT_S)
+        completed = run_yosys(lec_script(module, children, parameters, old_parameters), folder,
+                              TIMEOUT_S)
     except subprocess.TimeoutExpired:
         return False, f"no answer within {TIMEOUT_S} s"
     log = (folder / "job.log").read_text() if (folder / "job.log").is_file() else ""

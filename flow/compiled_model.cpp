@@ -22,6 +22,9 @@ constexpr uint32_t kButterflyMasks[5] = {0x55555555u, 0x33333333u, 0x0F0F0F0Fu, 
                                          0x0000FFFFu};
 constexpr int kInvSqrtSeedBits = 6;     // roms.INV_SQRT_SEED_BITS
 constexpr int kNewtonResidualScale = 5;  // model.NEWTON_RESIDUAL_SCALE
+constexpr int kGuardMDrop = 7;      // model.GUARD_M_DROP
+constexpr int kGuardViewDrop = 14;  // model.GUARD_VIEW_DROP
+constexpr int64_t kGuardBound = 3 * ((int64_t{1} << 24) + (int64_t{1} << 17));  // model.GUARD_BOUND
 
 // The RTL parameters of model.SamplerConfig and the ROM tables of dut/roms.py.
 struct Config {
@@ -31,6 +34,7 @@ struct Config {
     int mul_wide;
     int mul_narrow;
     int cap_width;
+    bool visible_guard;
     const int64_t* sin_table;
     const int64_t* inv_sqrt_seed_table;
 };
@@ -270,24 +274,31 @@ void ggx_vndf(const uint32_t* u0, const uint32_t* u1, const int32_t* alpha,
     int64_t m[kBlock][3];
     norm3<true>(g, count, b, config, m);
     for (int i = 0; i < count; ++i) {
+        // model.visible_proven: the floors' dot product proves wi . h > 0, or the normal
+        int64_t floors_dot = 0;
         for (int axis = 0; axis < 3; ++axis) {
-            h_out[i][axis] = error[i] ? (axis == 2 ? static_cast<int32_t>(kQ31One) : 0)
-                                      : static_cast<int32_t>(m[i][axis]);
+            floors_dot += (m[i][axis] >> kGuardMDrop) * (int64_t{wi[i][axis]} >> kGuardViewDrop);
+        }
+        const bool normal = error[i] || (config.visible_guard && floors_dot < kGuardBound);
+        for (int axis = 0; axis < 3; ++axis) {
+            h_out[i][axis] = normal ? (axis == 2 ? static_cast<int32_t>(kQ31One) : 0)
+                                    : static_cast<int32_t>(m[i][axis]);
         }
     }
 }
 
-Config make_config(const int32_t parameters[6], const int64_t* sin_table,
+Config make_config(const int32_t parameters[7], const int64_t* sin_table,
                    const int64_t* inv_sqrt_seed_table) {
     return {parameters[0], parameters[1], parameters[2], parameters[3], parameters[4],
-            parameters[5], sin_table, inv_sqrt_seed_table};
+            parameters[5], parameters[6] != 0, sin_table, inv_sqrt_seed_table};
 }
 
 }  // namespace
 
 extern "C" {
 
-// parameters: LUT_BITS, INTERP, NR_ITERS, MUL_WIDE, MUL_NARROW, CAP_WIDTH (model.SamplerConfig).
+// parameters: LUT_BITS, INTERP, NR_ITERS, MUL_WIDE, MUL_NARROW, CAP_WIDTH, VISIBLE_GUARD
+// (model.SamplerConfig).
 void compiled_ggx_vndf(const uint32_t* u0, const uint32_t* u1, const int32_t* alpha_q31,
                        const int32_t* wi_q31, uint64_t count, const int32_t* parameters,
                        const int64_t* sin_table, const int64_t* inv_sqrt_seed_table,

@@ -65,7 +65,8 @@ def _port_words(values: npt.ArrayLike, name: str, dtype: type, shape: tuple[int,
 def _tables(config: model.SamplerConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The configuration's parameters in compiled_model.cpp's order, and its two ROM tables."""
     parameters = np.array([config.lut_bits, config.interp, config.nr_iters, config.mul_wide,
-                           config.mul_narrow, config.cap_width], dtype=np.int32)
+                           config.mul_narrow, config.cap_width, config.visible_guard],
+                          dtype=np.int32)
     sin_table = np.ascontiguousarray(roms.sin_table(config.lut_bits, config.interp),
                                      dtype=np.int64)
     seed_table = np.ascontiguousarray(roms.INV_SQRT_SEED_TABLE, dtype=np.int64)

@@ -218,10 +218,10 @@ BLOCK_PARAMETERS = {
     "fixed_inv_sqrt_newton": _DATAPATH,
     "fixed_norm3": _DATAPATH,
     "sincos_lut": {"LUT_BITS", "INTERP"},
-    "ggx_vndf": {"LUT_BITS", "INTERP", "CAP_WIDTH", *_DATAPATH},
-    "axis_ggx_vndf": {"LUT_BITS", "INTERP", "CAP_WIDTH", *_DATAPATH},
-    "axis_vndf_sampler": {"LUT_BITS", "INTERP", "CAP_WIDTH", *_DATAPATH},
-    "axis_vndf_sampler_lanes": {"LUT_BITS", "INTERP", "CAP_WIDTH", *_DATAPATH},
+    "ggx_vndf": {"LUT_BITS", "INTERP", "CAP_WIDTH", "VISIBLE_GUARD", *_DATAPATH},
+    "axis_ggx_vndf": {"LUT_BITS", "INTERP", "CAP_WIDTH", "VISIBLE_GUARD", *_DATAPATH},
+    "axis_vndf_sampler": {"LUT_BITS", "INTERP", "CAP_WIDTH", "VISIBLE_GUARD", *_DATAPATH},
+    "axis_vndf_sampler_lanes": {"LUT_BITS", "INTERP", "CAP_WIDTH", "VISIBLE_GUARD", *_DATAPATH},
 }
 
 

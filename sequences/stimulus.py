@@ -37,6 +37,14 @@ BOUNDARY_PAIRS = [
     (Q31_ONE, [0, 0, Q31_ONE]),
 ]
 BOUNDARY_FIRST = 16  # after the corner values and the first invalid requests
+# (u0, u1) at alpha 0.1 and the view 15 deg from the normal at the stability maps' azimuth, where
+# the paper configuration's m falls behind the view's terminator (wi . m -0.102, -0.048, -0.0013:
+# h = c + ws cancels as u1 -> 1), found by stats/support.py's cell at 10^7: the visible guard's
+# cases (ggx_vndf.v)
+BEHIND_VIEW_ALPHA = 214748365
+BEHIND_VIEW_WI = [481345291, 277904834, 2074309917]
+BEHIND_VIEW_U = [(2502172615, 4294944018), (2527495243, 4294923561), (2478170305, 4294764237)]
+BEHIND_VIEW_FIRST = BOUNDARY_FIRST + len(BOUNDARY_PAIRS)
 
 
 def random_u32(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -76,6 +84,10 @@ def ggx_requests(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
     wi = view_vectors(rng, n)
     _add_invalid(rng, alpha, wi)
     _add_boundaries(alpha, wi)
+    for row, (u0_behind, u1_behind) in zip(range(BEHIND_VIEW_FIRST, n), BEHIND_VIEW_U,
+                                           strict=False):
+        u0[row], u1[row] = u0_behind, u1_behind
+        alpha[row], wi[row] = BEHIND_VIEW_ALPHA, BEHIND_VIEW_WI
     return {"u0": u0, "u1": u1, "alpha": alpha, "wi": wi}
 
 

@@ -44,6 +44,19 @@ def test_the_check_proves_only_what_keeps_the_design(tmp_path, replacement, kept
     assert shown is kept, detail
 
 
+@pytest.mark.parametrize("value, kept", [("0", True), ("1", False)])
+def test_a_parameter_the_measured_rtl_lacks_carries_only_at_its_default(tmp_path, value, kept):
+    """A parameter added with a default that elaborates the old design (VISIBLE_GUARD): the
+    measured module is checked without it where the set gives it that default."""
+    new = _edited(tmp_path, "new", "    parameter integer WIDTH = 64,",
+                  "    parameter integer ADDED = 0,\n    parameter integer WIDTH = 64,")
+    shown, detail = carry.prove("axis_pipeline_shell", {**SHELL, "ADDED": value},
+                                toolchain.RTL_DIR, new, tmp_path / "work")
+    assert shown is kept, detail
+    if not kept:
+        assert "ADDED = 1, which the measured RTL lacks, is not its default 0" in detail
+
+
 def test_a_row_not_measured_at_the_revision_stays_stale(tmp_path):
     block = next(b for b in synth._blocks() if b.name == "axis_pipeline_shell")
     judge = carry.Judge(toolchain.RTL_DIR, toolchain.RTL_DIR, tmp_path)

@@ -4,6 +4,8 @@ corners and error requests) per configuration of the sweep, through both entry p
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -15,7 +17,8 @@ from tests import golden_vectors
 
 RANDOM_REQUESTS = 10**6
 CONFIGS = {config.name: config for config in
-           [*model.CONFIGS.values(), model.NARROW_WIDTHS_CONFIG, *sweep.CONFIGS]}
+           [*model.CONFIGS.values(), model.NARROW_WIDTHS_CONFIG, *sweep.CONFIGS,
+            replace(model.PAPER_CONFIG, visible_guard=True)]}
 
 
 def _assert_same(expected: tuple[np.ndarray, np.ndarray], got: tuple[np.ndarray, np.ndarray],

@@ -4,13 +4,17 @@ mathematics promises (ALGORITHMS.md sections 1 and 2)."""
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.stats import qmc
 
 from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.flow import toolchain
+from sampler_uvm.sequences import stimulus
 from sampler_uvm.stats import golden
 from sampler_uvm.tests import golden_vectors
 
@@ -202,3 +206,39 @@ def test_the_inverses_give_the_sample_index_of_a_wanted_point():
         assert not len(wrong), (f"u{axis}: {len(wrong)} of 2000 indices give another point, "
                                 f"first pixel {pixel[wrong[0]]}: wanted {wanted[wrong[0]]}, "
                                 f"got {got[wrong[0]]}")
+
+
+def test_the_visible_guard_answers_the_normal_where_the_datapath_falls_behind_the_view():
+    """The stimulus's cases behind the view: without the guard each m is behind the view's
+    terminator (wi . m < 0, exactly), with it each answer is the normal."""
+    rows = len(stimulus.BEHIND_VIEW_U)
+    u0, u1 = (np.array(column, dtype=np.uint64) for column in zip(*stimulus.BEHIND_VIEW_U,
+                                                                   strict=True))
+    alpha = np.full(rows, stimulus.BEHIND_VIEW_ALPHA)
+    wi = np.tile(np.array(stimulus.BEHIND_VIEW_WI, dtype=np.int64), (rows, 1))
+    m = model.ggx_vndf(u0, u1, alpha, wi, model.PAPER_CONFIG).astype(np.int64)
+    assert ((m * wi).sum(axis=1) < 0).all(), "the cases no longer fall behind the view"
+    guarded = model.ggx_vndf(u0, u1, alpha, wi, replace(model.PAPER_CONFIG, visible_guard=True))
+    assert (guarded == model.UNIT_Z_Q31).all(), guarded.tolist()
+
+
+@settings(max_examples=2000, deadline=None)
+@given(st.lists(st.one_of(st.just(-(1 << 24)), st.integers(-(1 << 24), -1)), min_size=3,
+                max_size=3),
+       st.lists(st.integers(-4, 4), min_size=2, max_size=2))
+def test_the_visible_guards_bound_proves_the_dot_product_positive(m_floors, view_floors):
+    """At the bound itself (the floors' dot product the smallest sum at or above GUARD_BOUND)
+    and with every remainder where it lowers wi . m most, wi . m > 0 exactly, for any Q1.31
+    words (not only unit vectors)."""
+    a = m_floors
+    reach = model.GUARD_BOUND - a[0] * view_floors[0] - a[1] * view_floors[1]
+    last = reach // a[2]  # a[2] < 0: the largest b with a[2] b >= reach, the smallest product
+    b = [*view_floors, last]
+    if not -(1 << 17) <= last < (1 << 17):
+        return
+    m = np.array([[(x << model.GUARD_M_DROP) + ((1 << model.GUARD_M_DROP) - 1 if y < 0 else 0)
+                   for x, y in zip(a, b, strict=True)]])
+    wi = np.array([[(y << model.GUARD_VIEW_DROP) + ((1 << model.GUARD_VIEW_DROP) - 1)
+                    for y in b]])
+    assert model.visible_proven(m, wi)[0], (a, b)
+    assert sum(int(x) * int(y) for x, y in zip(m[0], wi[0], strict=True)) > 0, (a, b)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 import os
 import re
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import pytest
@@ -22,7 +22,8 @@ BUILD_ROOT = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "rtl"
 # (60 s of Verilator for the top); each bench runs in its own folder under BUILD_ROOT
 SHARED_BUILDS = default_build_root() / "builds"
 KERNEL_AUX = {"AUX_WIDTH": 32}
-RTL_CONFIGS = {**CONFIGS, "narrow_widths": NARROW_WIDTHS_CONFIG}
+RTL_CONFIGS = {**CONFIGS, "narrow_widths": NARROW_WIDTHS_CONFIG,
+               "paper_guard": replace(PAPER_CONFIG, visible_guard=True)}
 # Icarus, the second simulator, is there for four-state X and agreement with Verilator on the
 # same corners and seed: it runs this share of the random beats (the corners all), since it
 # simulates the top at about 190 cycles a second, 15x slower than Verilator
@@ -39,7 +40,8 @@ BLOCKS = [
     ("pixel_seed_hash", "pixel_seed_hash", KERNEL_AUX, ["paper"]),
     ("axis_owen_scrambler", "axis_owen_scrambler", {}, ["paper"]),
     ("axis_sobol", "axis_sobol", {}, ["paper"]),
-    ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision", "narrow_widths"]),
+    ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision", "narrow_widths",
+                                            "paper_guard"]),
     ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision"]),
 ]
 # the top as ECP5 synthesis builds it, its multiplies on the MULT18X18D model: Verilator takes
@@ -56,7 +58,8 @@ def _case_id(bench, parameters, config_name, simulator) -> str:
 # the gate's second simulator runs the top in the paper's configuration; the high-precision top
 # on Icarus (its datapath also runs there at block level, and the top on Verilator) is in
 # nox -s rtl: 100 s of the gate on this machine
-SLOW_CASES = {("axis_vndf_sampler", "high_precision", "icarus")}
+SLOW_CASES = {("axis_vndf_sampler", "high_precision", "icarus"),
+              ("axis_ggx_vndf", "paper_guard", "icarus")}
 
 
 def _cases():

@@ -5,7 +5,7 @@ lie, u1 within 0.013 of 1 on the full grid, is the report's figure: no bound on 
 
 from __future__ import annotations
 
-from dataclasses import asdict
+from dataclasses import asdict, replace
 
 import numpy as np
 import pytest
@@ -111,3 +111,20 @@ def test_every_sweep_configuration_on_the_full_grid(sampler_seed, record):
     _assert_the_datapaths_rounding(
         cells, configs, FULL_REQUESTS, sampler_seed,
         f"python -m pytest tests/test_support.py -m slow --sampler-seed {sampler_seed}")
+
+
+def test_the_visible_guard_leaves_no_impossible_sample(sampler_seed):
+    """With VISIBLE_GUARD the paper configuration emits none on the gate's grid, where without
+    it the same requests give some (the check can fire: the count is not zero by accident)."""
+    guarded = {"paper": model.PAPER_CONFIG,
+               "paper_guard": replace(model.PAPER_CONFIG, visible_guard=True)}
+    cells = support.support_table(guarded, support.GATE_ALPHAS, support.GATE_VIEWS_DEGREES,
+                                  GATE_REQUESTS, sampler_seed)
+    found = {name: sum(c.impossible for c in cells if c.config == name) for name in guarded}
+    repro = f"python -m pytest tests/test_support.py --sampler-seed {sampler_seed}"
+    assert found["paper_guard"] == 0, (
+        f"the guarded paper configuration emitted {found['paper_guard']} impossible samples on "
+        f"the grid at {GATE_REQUESTS} a cell, expected 0; reproduce: {repro}")
+    assert found["paper"] > 0, (
+        f"the unguarded paper configuration emitted none at {GATE_REQUESTS} a cell (session 29 "
+        f"measured 2 at seed 1): the grid no longer reaches the cancellation; reproduce: {repro}")

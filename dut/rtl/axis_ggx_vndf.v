@@ -4,7 +4,8 @@
 // m_axis_tuser = {error, aux}; tlast passes through. One beat per clock; the core runs free
 // and its responses wait in the shell's output FIFO, whose credits set s_axis_tready (a
 // register), so nothing is lost or reordered under backpressure (axis_pipeline_shell).
-// Latency LATENCY = ggx_vndf_latency(NR_ITERS, INTERP) + SHELL_LATENCY cycles.
+// Latency LATENCY = ggx_vndf_latency(NR_ITERS, INTERP) + ggx_visible_guard_cycles(VISIBLE_GUARD)
+// + SHELL_LATENCY cycles.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -16,6 +17,7 @@ module axis_ggx_vndf #(
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
     parameter integer CAP_WIDTH = 18, // signed width of the operands setting |ws| and s
+    parameter integer VISIBLE_GUARD = 0, // 1: no answer behind the view (ggx_vndf.v)
     parameter integer MUL_SPLIT = 1,  // pipelined_multiply SPLIT: 0 DSP48E1, 1 18x18 digits, 2 MULT18X18D
     parameter integer AUX_WIDTH = 64  // tuser bits passed through beside the operands
 ) (
@@ -36,10 +38,12 @@ module axis_ggx_vndf #(
 );
 
 `include "sampler_latency.vh"
+`include "ggx_visible_guard.vh"
 `include "sampler_shell.vh"
 `include "sampler_ports.vh"
 
-localparam integer CORE_LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
+localparam integer CORE_LATENCY = ggx_vndf_latency(NR_ITERS, INTERP)
+                                + ggx_visible_guard_cycles(VISIBLE_GUARD);
 // s_axis to m_axis: the benches and the environment read it
 /* verilator lint_off UNUSEDPARAM */
 localparam integer LATENCY = CORE_LATENCY + SHELL_LATENCY;
@@ -89,6 +93,7 @@ ggx_vndf #(
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
     .CAP_WIDTH(CAP_WIDTH),
+    .VISIBLE_GUARD(VISIBLE_GUARD),
     .MUL_SPLIT(MUL_SPLIT),
     .AUX_WIDTH(AUX_WIDTH + 1)
 ) core (

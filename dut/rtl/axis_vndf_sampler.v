@@ -13,7 +13,8 @@
 // enable) and every sideband rides the aux path of the block it waits beside; responses wait in
 // the shell's output FIFO, whose credits set s_axis_tready (a register: no combinational path
 // from m_axis_tready), so backpressure loses nothing (axis_pipeline_shell). Latency LATENCY =
-// vndf_sampler_latency(NR_ITERS, INTERP) + SHELL_LATENCY cycles, II = 1.
+// vndf_sampler_latency(NR_ITERS, INTERP) + ggx_visible_guard_cycles(VISIBLE_GUARD) +
+// SHELL_LATENCY cycles, II = 1.
 // Synchronous active-high rst.
 `resetall
 `timescale 1ns / 1ps
@@ -26,6 +27,7 @@ module axis_vndf_sampler #(
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
     parameter integer CAP_WIDTH = 18, // signed width of the operands setting |ws| and s
+    parameter integer VISIBLE_GUARD = 0, // 1: no answer behind the view (ggx_vndf.v)
     parameter integer MUL_SPLIT = 1   // pipelined_multiply SPLIT: 0 DSP48E1, 1 18x18 digits, 2 MULT18X18D
 ) (
     input  wire         clk,
@@ -45,10 +47,12 @@ module axis_vndf_sampler #(
 );
 
 `include "sampler_latency.vh"
+`include "ggx_visible_guard.vh"
 `include "sampler_shell.vh"
 `include "sampler_ports.vh"
 
-localparam integer CORE_LATENCY = vndf_sampler_latency(NR_ITERS, INTERP);
+localparam integer CORE_LATENCY = vndf_sampler_latency(NR_ITERS, INTERP)
+                                + ggx_visible_guard_cycles(VISIBLE_GUARD);
 // s_axis to m_axis: the benches and the environment read it
 /* verilator lint_off UNUSEDPARAM */
 localparam integer LATENCY = CORE_LATENCY + SHELL_LATENCY;
@@ -175,6 +179,7 @@ ggx_vndf #(
     .MUL_WIDE(MUL_WIDE),
     .MUL_NARROW(MUL_NARROW),
     .CAP_WIDTH(CAP_WIDTH),
+    .VISIBLE_GUARD(VISIBLE_GUARD),
     .MUL_SPLIT(MUL_SPLIT),
     .AUX_WIDTH(65)
 ) core (

@@ -24,6 +24,7 @@ module axis_vndf_sampler_lanes #(
     parameter integer MUL_WIDE = 25,
     parameter integer MUL_NARROW = 18,
     parameter integer CAP_WIDTH = 18,
+    parameter integer VISIBLE_GUARD = 0,
     parameter integer MUL_SPLIT = 1
 ) (
     input  wire                   clk,
@@ -43,9 +44,11 @@ module axis_vndf_sampler_lanes #(
 );
 
 `include "sampler_latency.vh"
+`include "ggx_visible_guard.vh"
 `include "sampler_shell.vh"
 
-localparam integer CORE_LATENCY = vndf_sampler_latency(NR_ITERS, INTERP);
+localparam integer CORE_LATENCY = vndf_sampler_latency(NR_ITERS, INTERP)
+                                + ggx_visible_guard_cycles(VISIBLE_GUARD);
 // s_axis to m_axis and the output FIFO's entries: the benches and the environment read them
 /* verilator lint_off UNUSEDPARAM */
 localparam integer LATENCY = CORE_LATENCY + SHELL_LATENCY;
@@ -64,6 +67,7 @@ generate
             .MUL_WIDE(MUL_WIDE),
             .MUL_NARROW(MUL_NARROW),
             .CAP_WIDTH(CAP_WIDTH),
+            .VISIBLE_GUARD(VISIBLE_GUARD),
             .MUL_SPLIT(MUL_SPLIT)
         ) sampler (
             .clk(clk),

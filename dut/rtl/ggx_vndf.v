@@ -17,8 +17,13 @@
 //                                                          cos and sin at MUL_NARROW bits
 //   m = norm3(alpha h_x, alpha h_y, h_z)                    2^-61, 64-bit components
 // Error (m = (0, 0, 1)): alpha <= 0, |wi| < 0.5, or (alpha wi_x, alpha wi_y) rounded to zero
-// with wi_z = 0. wi_z <= 0 is valid input. dut/model.py ggx_vndf() is the bit-exact reference.
-// Latency ggx_vndf_latency(NR_ITERS, INTERP) cycles of ce; in_aux rides alongside.
+// with wi_z = 0. wi_z <= 0 is valid input. With VISIBLE_GUARD, m is (0, 0, 1) too where the
+// dot product of floors of m and wi (25 and 18 bits) does not prove wi . m > 0: where h = c + ws
+// cancels, m's direction is the rounding's and can fall behind the view's terminator, an answer
+// the VNDF gives no density; the normal is visible from every view above the horizon.
+// dut/model.py ggx_vndf() is the bit-exact reference.
+// Latency ggx_vndf_latency(NR_ITERS, INTERP) + ggx_visible_guard_cycles(VISIBLE_GUARD) cycles
+// of ce; in_aux rides alongside.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -30,6 +35,7 @@ module ggx_vndf #(
     parameter integer MUL_WIDE = 25,  // signed width of a multiply's wide operand
     parameter integer MUL_NARROW = 18, // signed width of a multiply's narrow operand
     parameter integer CAP_WIDTH = 18, // signed width of the operands setting |ws| and s
+    parameter integer VISIBLE_GUARD = 0, // 1: m proven visible from wi, or (0, 0, 1)
     parameter integer MUL_SPLIT = 1,  // pipelined_multiply SPLIT: 0 DSP48E1, 1 18x18 digits, 2 MULT18X18D
     parameter integer AUX_WIDTH = 1   // sideband bits delayed with the data
 ) (
@@ -50,10 +56,12 @@ module ggx_vndf #(
 );
 
 `include "sampler_latency.vh"
+`include "ggx_visible_guard.vh"
 `include "sampler_constants.vh"
 `include "fixed_point.vh"
 
-localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP);
+localparam integer LATENCY = ggx_vndf_latency(NR_ITERS, INTERP)
+                           + ggx_visible_guard_cycles(VISIBLE_GUARD);
 localparam signed [31:0] ONE = `Q31_ONE;
 
 // Stage names give the cycle: _qN is cycle N; each block the datapath waits on ends a section,
@@ -767,14 +775,74 @@ fixed_norm3 #(
     .out_aux({aux_m, error_m})
 );
 
+// ---- the visible guard (VISIBLE_GUARD): a = m >> 7 and b = wi >> 14 exactly, so with the
+// remainders r in [0, 2^7), t in [0, 2^14) m wi - a b 2^21 = 2^7 a t + 2^14 b r + r t
+// > -(2^45 + 2^38) per component (|a| <= 2^24, |b| <= 2^17): sum a b >= 3 (2^24 + 2^17) proves
+// wi . m > 0 (dut/model.py GUARD_BOUND); one 25 x 18 multiply (a DSP48E1) per component ------
+localparam integer GUARD_CYCLES = ggx_visible_guard_cycles(VISIBLE_GUARD);
+wire signed [31:0] m_x_out, m_y_out, m_z_out;  // m, error and aux as the output register takes
+wire error_out, normal_out;                    // them; normal_out answers (0, 0, 1)
+wire [AUX_WIDTH-1:0] aux_out;
+
+generate
+    if (VISIBLE_GUARD != 0) begin : visible_guard
+        localparam signed [44:0] GUARD_BOUND = 45'sd50724864;  // 3 (2^24 + 2^17)
+        // wi's floors wait for m, which leaves norm3 in the cycle before the unguarded output
+        wire signed [17:0] wi_x_floor_m, wi_y_floor_m, wi_z_floor_m;
+        delay_line #(.WIDTH(3 * 18), .DEPTH(LATENCY - GUARD_CYCLES - 1)) view_floors_delay (
+            .clk(clk),
+            .ce(ce),
+            .in_data({in_wi_z[31:14], in_wi_y[31:14], in_wi_x[31:14]}),
+            .out_data({wi_z_floor_m, wi_y_floor_m, wi_x_floor_m})
+        );
+        wire signed [42:0] floors_x_g5, floors_y_g5, floors_z_g5;
+        pipelined_multiply #(
+            .A_WIDTH(25), .B_WIDTH(18), .A_SIGNED(1), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
+        ) floors_x (
+            .clk(clk), .ce(ce), .in_a(m_x[31:7]), .in_b(wi_x_floor_m),
+            .out_product(floors_x_g5)
+        );
+        pipelined_multiply #(
+            .A_WIDTH(25), .B_WIDTH(18), .A_SIGNED(1), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
+        ) floors_y (
+            .clk(clk), .ce(ce), .in_a(m_y[31:7]), .in_b(wi_y_floor_m),
+            .out_product(floors_y_g5)
+        );
+        pipelined_multiply #(
+            .A_WIDTH(25), .B_WIDTH(18), .A_SIGNED(1), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
+        ) floors_z (
+            .clk(clk), .ce(ce), .in_a(m_z[31:7]), .in_b(wi_z_floor_m),
+            .out_product(floors_z_g5)
+        );
+        reg signed [44:0] floors_dot_g6;
+        reg visible_g7;
+        always @(posedge clk) begin
+            if (ce) begin
+                floors_dot_g6 <= 45'(floors_x_g5) + 45'(floors_y_g5) + 45'(floors_z_g5);
+                visible_g7 <= floors_dot_g6 >= GUARD_BOUND;
+            end
+        end
+        delay_line #(.WIDTH(AUX_WIDTH + 1 + 96), .DEPTH(GUARD_CYCLES)) guarded_delay (
+            .clk(clk),
+            .ce(ce),
+            .in_data({aux_m, error_m, m_z, m_y, m_x}),
+            .out_data({aux_out, error_out, m_z_out, m_y_out, m_x_out})
+        );
+        assign normal_out = error_out || !visible_g7;
+    end else begin : unguarded
+        assign {aux_out, error_out, m_z_out, m_y_out, m_x_out} = {aux_m, error_m, m_z, m_y, m_x};
+        assign normal_out = error_m;
+    end
+endgenerate
+
 // ---- the output register, cycle LATENCY: a bad request answers (0, 0, 1) ----------------------
 always @(posedge clk) begin
     if (ce) begin
-        out_m_x <= error_m ? 32'sd0 : m_x;
-        out_m_y <= error_m ? 32'sd0 : m_y;
-        out_m_z <= error_m ? ONE : m_z;
-        out_error <= error_m;
-        out_aux <= aux_m;
+        out_m_x <= normal_out ? 32'sd0 : m_x_out;
+        out_m_y <= normal_out ? 32'sd0 : m_y_out;
+        out_m_z <= normal_out ? ONE : m_z_out;
+        out_error <= error_out;
+        out_aux <= aux_out;
     end
 end
 

@@ -54,6 +54,7 @@ module ggx_vndf #(
     parameter integer MUL_WIDE = 25,
     parameter integer MUL_NARROW = 18,
     parameter integer CAP_WIDTH = 18,
+    parameter integer VISIBLE_GUARD = 0,
     parameter integer MUL_SPLIT = 1,
     parameter integer AUX_WIDTH = 1
 ) (
