@@ -51,8 +51,9 @@ class Case:
 
     def config(self) -> model.SamplerConfig:
         """The model's configuration of the design's parameters (LUT_BITS -> lut_bits, ...)."""
-        return model.SamplerConfig(**{k.lower(): v for k, v in self.design_parameters.items()
-                                      if k.lower() in model.SamplerConfig.__dataclass_fields__})
+        given: dict[str, Any] = {k.lower(): v for k, v in self.design_parameters.items()
+                                 if k.lower() in model.SamplerConfig.__dataclass_fields__}
+        return model.SamplerConfig(**given)  # (VISIBLE_GUARD 1 is visible_guard True)
 
     def real(self, role: str) -> np.ndarray:
         return self.formats[role].to_real(self.roles[role])
