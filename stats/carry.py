@@ -8,7 +8,6 @@ all carried.
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 from sampler_uvm.flow import carry
@@ -18,13 +17,15 @@ from sampler_uvm.stats import advise, scenes, sweep
 def carry_sweep(judge: carry.Judge) -> None:
     with carry.rtl_at(judge.old):
         old_keys = advise.current_keys()
+    # each row written back on its own under the table's lock (sweep.store), so a sweep or an
+    # advice run writing the same file meanwhile keeps its rows
     table = sweep.load_table()
     for config in sweep.CONFIGS:
         row = table["cost"].get(config.name)
         if row is not None:
             print(f"sweep {config.name}: {carry.carry_row(row, sweep.cost_block(config), judge)}",
                   flush=True)
-    sweep.TABLE_FILE.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
+            sweep.store(("cost", config.name), row)
     new_keys = advise.current_keys()
     for path in scenes.shipped():
         scene = scenes.load(path)
@@ -38,8 +39,8 @@ def carry_sweep(judge: carry.Judge) -> None:
         advice["key"] = advise.advice_key(scene, new_keys)
         advice["carried"] = {"measured_key": measured_key,
                              "proof": "every sweep row it judged carried"}
+        sweep.store(("advice", scene.name), advice)
         print(f"advice {scene.name}: carried", flush=True)
-    sweep.TABLE_FILE.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -4,11 +4,16 @@ key unless it was measured at the revision given."""
 
 from __future__ import annotations
 
+import contextlib
+import json
 import shutil
+from types import SimpleNamespace
 
 import pytest
 
 from sampler_uvm.flow import carry, formal, synth, toolchain
+from sampler_uvm.stats import carry as stats_carry
+from sampler_uvm.stats import scenes, sweep
 
 pytestmark = pytest.mark.skipif(bool(formal.missing_tools()), reason=formal.missing_tools()
                                 or "the formal tools are installed")
@@ -125,3 +130,26 @@ def test_the_check_proves_a_test_moved_from_a_select_into_one_bit(tmp_path, low_
     new = _edited(tmp_path, "new", SATURATED_LOW_BIT, low_bit, module="fixed_norm3")
     shown, detail = carry.prove("fixed_norm3", NORM3, old, new, tmp_path / "work")
     assert shown is kept, detail
+
+
+def test_carrying_the_sweep_keeps_the_rows_another_run_writes_meanwhile(tmp_path, monkeypatch):
+    """Each carried cost row goes back into the table on its own, under the table's lock, so a
+    sweep or advice run writing the same file while the proofs run keeps its rows (a carry that
+    wrote the whole table it had read lost five accuracy rows that way)."""
+    table_file = tmp_path / "sweep_table.json"
+    name = sweep.CONFIGS[0].name
+    table_file.write_text(json.dumps({"cost": {name: {"key": "measured"}}, "accuracy": {}}))
+    monkeypatch.setattr(sweep, "TABLE_FILE", table_file)
+
+    def carried_while_another_run_writes(row, block, judge):
+        sweep.store(("accuracy", "meanwhile"), {"key": "another run's"})
+        row["key"] = "carried"
+        return "carried"
+
+    monkeypatch.setattr(carry, "carry_row", carried_while_another_run_writes)
+    monkeypatch.setattr(carry, "rtl_at", lambda _: contextlib.nullcontext())
+    monkeypatch.setattr(scenes, "shipped", lambda: [])
+    stats_carry.carry_sweep(SimpleNamespace(old=tmp_path))
+    table = json.loads(table_file.read_text())
+    assert table["cost"][name] == {"key": "carried"}
+    assert table["accuracy"]["meanwhile"] == {"key": "another run's"}
