@@ -12,6 +12,9 @@ independent as the chi-square assumes; they go through the bit-exact compiled mo
 answers bit for bit) and the scrambled Sobol point of each gives the reference's u.
 
     python -m sampler_uvm.stats.signoff [--configs NAME ...] [--requests 10000000] [--seed 1]
+
+A configuration's name with _guard appended is that configuration with the visible guard
+(ggx_vndf.v VISIBLE_GUARD).
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ import argparse
 import sys
 import time
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -123,10 +126,17 @@ def table(cells: list[Cell]) -> str:
     return "\n".join(lines)
 
 
+def configurations() -> dict[str, SamplerConfig]:
+    """The configurations the sign-off takes by name: the sweep's, and each with the visible
+    guard (its name ending _guard)."""
+    return {c.name: c for config in sweep.CONFIGS
+            for c in (config, replace(config, visible_guard=True))}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    names = [c.name for c in sweep.CONFIGS]
-    parser.add_argument("--configs", nargs="+", choices=names,
+    by_name = configurations()
+    parser.add_argument("--configs", nargs="+", choices=list(by_name),
                         help="default: the front's two picks from the recorded measurements")
     parser.add_argument("--requests", type=arguments.positive, default=SIGNOFF_REQUESTS,
                         help="per cell")
@@ -147,7 +157,6 @@ def main(argv: list[str] | None = None) -> int:
           f"{SIGNIFICANCE} over the grid), no impossible sample, bias reach <= {BIAS_TARGET:g};"
           f" reproduce: python -m sampler_uvm.stats.signoff --configs {' '.join(chosen)} "
           f"--requests {args.requests} --seed {args.seed}", flush=True)
-    by_name = {c.name: c for c in sweep.CONFIGS}
     cells = signoff([by_name[name] for name in chosen], args.requests, args.seed, progress=True)
     print(table(cells))
     limit = threshold()

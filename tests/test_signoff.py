@@ -63,3 +63,10 @@ def test_a_bad_request_count_is_exit_2(capsys):
         signoff.main(["--requests", "-1"])
     assert stop.value.code == 2
     assert "--requests" in capsys.readouterr().err
+
+
+def test_a_guarded_configuration_is_taken_by_its_name():
+    """--configs NAME_guard signs off NAME with the visible guard."""
+    guarded = signoff.configurations()["lut12_interp1_nr2_cap25_guard"]
+    assert guarded.visible_guard and guarded.cap_width == 25 and guarded.nr_iters == 2
+    assert not signoff.configurations()["lut12_interp1_nr2_cap25"].visible_guard
