@@ -174,7 +174,8 @@ def main() -> int:
                        else None, golden_row, baseline)
         for row in table if row["method"].startswith(("Mitsuba 3", "compiled model",
                                                       "C++ float32 caps", "FPGA paper",
-                                                      "FPGA high_precision"))], command)
+                                                      "FPGA high_precision",
+                                                      "FPGA signed_off"))], command)
     path = results.write("samplers_bench", {"test": "nox -s bench", "seed": args.seed,
                                             "reproduce": command, "rows": table,
                                             "repeats": args.repeats})

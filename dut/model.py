@@ -96,7 +96,14 @@ PAPER_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3)
 # the level of the Q1.31 datapath; more iterations buy nothing once Newton has converged. The
 # cap's lengths at the wide width keep that level where h cancels (bias 5e-9 instead of 7e-8).
 HIGH_PRECISION_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=3, cap_width=25)
-CONFIGS = {"paper": PAPER_CONFIG, "high_precision": HIGH_PRECISION_CONFIG}
+# The smallest configuration whose bias and chi-square stats/signoff.py accepts in every cell of
+# its grid of roughness and views at 10^7 a cell, with no sample behind the view: the table and
+# the cap of the high-precision one, one Newton step fewer (the second has converged at this
+# table), and the visible guard (without it the same datapath puts 7 samples behind the view).
+SIGNED_OFF_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=2, cap_width=25,
+                                  visible_guard=True)
+CONFIGS = {"paper": PAPER_CONFIG, "high_precision": HIGH_PRECISION_CONFIG,
+           "signed_off": SIGNED_OFF_CONFIG}
 # The paper's configuration with a narrower wide operand (22 bits): the RTL tests run it so that
 # a width parameter the RTL and the model read differently fails a bit-exact comparison.
 NARROW_WIDTHS_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3, mul_wide=22)

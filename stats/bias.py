@@ -29,8 +29,12 @@ from sampler_uvm.stats import golden
 Z_99 = 2.5758293035489  # two-sided 99% normal quantile
 CHUNK = 1 << 20
 # |bias| + its 99% interval at 10^7 requests may not exceed these (the issue on fitting the
-# board: no loss against the datapath before narrowing, which measured 6.6e-7 and 1.3e-8)
-TARGETS = {model.PAPER_CONFIG.name: 2e-6, model.HIGH_PRECISION_CONFIG.name: 1e-7}
+# board: no loss against the datapath before narrowing, which measured 6.6e-7 and 1.3e-8); the
+# signed-off configuration has the high-precision table and cap, and its guard moves a mean by
+# about 1.4 / N for each answer it replaces, a few in 10^6 (stats/signoff.py holds each cell of
+# its grid to 2e-6)
+TARGETS = {model.PAPER_CONFIG.name: 2e-6, model.HIGH_PRECISION_CONFIG.name: 1e-7,
+           model.SIGNED_OFF_CONFIG.name: 1e-7}
 COMPONENTS = ("m_x", "m_y", "m_z")
 
 

@@ -3,9 +3,9 @@ next lane, and the samples per second that many lanes give at the configuration'
 
 A lane is a whole sampler, as axis_vndf_sampler_lanes builds it: every lane carries its own
 shell (credits, valid chain, output FIFO), so LANES lanes take LANES times a top's resources.
-The two named configurations use their tops' rows; the sweep's other configurations their
+The named configurations use their tops' rows; the sweep's other configurations their
 ggx_vndf cost row with the rest of the paper top (the scramble chain and the shell, the same at
-every configuration) added. The clock is the top's placed median for the two tops, and the
+every configuration) added. The clock is the top's placed median for the named tops, and the
 ggx_vndf block's (one seed, out of context) for the sweep's other configurations: an upper
 bound for a top of theirs. The measured check is the two-lane paper top's own synthesis row
 against twice the paper top's (two_lane_check).
@@ -18,14 +18,13 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 
-from sampler_uvm.dut.model import HIGH_PRECISION_CONFIG, PAPER_CONFIG
+from sampler_uvm.dut.model import PAPER_CONFIG
 from sampler_uvm.flow import synth
 from sampler_uvm.stats import sweep
 
 DEVICES = {"xc7z020": ("xc7", synth.XC7Z020_CAPACITY), "LFE5U-85F": ("ecp5", synth.ECP5_CAPACITY)}
 FAMILIES = ("xc7", "ecp5")
-TOPS = {PAPER_CONFIG.name: "axis_vndf_sampler_paper",
-        HIGH_PRECISION_CONFIG.name: "axis_vndf_sampler_high_precision"}
+TOPS = {config.name: top for top, config in synth.top_configs().items()}
 TWO_LANES = "axis_vndf_sampler_lanes2_paper"  # the synthesis row of two paper lanes
 # synthesis merges nothing across lanes, but it trims a few LUTs and flip-flops differently in
 # each copy: the built top's LUT and FF counts are twice the top's to within this fraction; the
@@ -83,7 +82,9 @@ def projections() -> list[dict]:
         raise LookupError("the paper ggx_vndf's cost row is stale or missing (nox -s sweep)")
     around_core = {family: _minus(paper_top[family], paper_core[family]) for family in FAMILIES}
     out = []
-    for config in sweep.CONFIGS:
+    # the named tops outside the sweep (the guarded one) after its configurations
+    for config in [*sweep.CONFIGS, *(c for c in synth.top_configs().values()
+                                     if c not in sweep.CONFIGS)]:
         name = config.name
         top = rows.get(TOPS[name]) if name in TOPS else None
         if top is not None:

@@ -39,14 +39,20 @@ from pathlib import Path
 import numpy as np
 
 from sampler_uvm.dut import fixed_point, model, roms
-from sampler_uvm.dut.model import HIGH_PRECISION_CONFIG, PAPER_CONFIG, SamplerConfig
+from sampler_uvm.dut.model import (
+    HIGH_PRECISION_CONFIG,
+    PAPER_CONFIG,
+    SIGNED_OFF_CONFIG,
+    SamplerConfig,
+)
 from sampler_uvm.flow import synth, toolchain
 from sampler_uvm.stats import bias, chi2_vndf, config_sweep, golden, sample_discrepancy, scenes
 
 TABLE_FILE = toolchain.MEASUREMENTS_DIR / "sweep_table.json"
 CHUNK = 1 << 20
 # LUT_BITS x INTERP x NR_ITERS at the default widths, then the widths: the narrower wide operand
-# and the wide cap lengths, on the configurations that would take them
+# and the wide cap lengths, on the configurations that would take them; last the signed-off top's,
+# the only one with the visible guard, so the advisor weighs what the guard costs
 CONFIGS = [SamplerConfig(lut_bits, interp, nr_iters) for lut_bits in (8, 10, 12)
            for interp in (0, 1) for nr_iters in (1, 2, 3)] + [
     SamplerConfig(10, 0, 3, mul_wide=22),
@@ -55,6 +61,7 @@ CONFIGS = [SamplerConfig(lut_bits, interp, nr_iters) for lut_bits in (8, 10, 12)
     SamplerConfig(10, 0, 3, cap_width=25),
     SamplerConfig(12, 1, 2, cap_width=25),
     HIGH_PRECISION_CONFIG,
+    SIGNED_OFF_CONFIG,
 ]
 
 
@@ -393,6 +400,12 @@ def main() -> int:
                     and (args.no_place or row.get("placed", False) or bool(row["ecp5_over"])))
 
         stale_cost = [c for c in configs if not cost_current(c)]
+        failure = (synth.elaboration_failure(
+            synth.family_designs([cost_block(c) for c in stale_cost]), args.out / "elaborate")
+            if stale_cost else None)
+        if failure:
+            _progress(f"FAILED before any synthesis: {failure}")
+            return 1
 
         def measure_cost(numbered: tuple[int, SamplerConfig]) -> bool:
             index, config = numbered

@@ -117,9 +117,10 @@ def _rtl_p_values(config, seed, record=None, lanes=1, grid=GRID):
 
 
 @pytest.mark.rtl
-def test_rtl_high_precision_passes_chi2(sampler_seed, figures, record):
-    values = _rtl_p_values(model.HIGH_PRECISION_CONFIG, sampler_seed, record)
-    figures.append("chi2 RTL high_precision p-values: " + ", ".join(
+@pytest.mark.parametrize("config_name", ["high_precision", "signed_off"])
+def test_rtl_passes_chi2(config_name, sampler_seed, figures, record):
+    values = _rtl_p_values(model.CONFIGS[config_name], sampler_seed, record)
+    figures.append(f"chi2 RTL {config_name} p-values: " + ", ".join(
         f"a{a}/{t:.0f}deg {p:.1e}" for a, t, p, _ in values) + f" (Sidak per test {PER_TEST:.1e})")
     bad = [v for v in values if v[2] < PER_TEST or v[3]]
     assert not bad, f"rejected (alpha, theta, p, zero-cell hits): {bad}; seed {sampler_seed}"

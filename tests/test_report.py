@@ -16,7 +16,7 @@ import pytest
 
 from sampler_uvm.dut import model
 from sampler_uvm.reports import results
-from sampler_uvm.reports.page import REPORTS_DIR
+from sampler_uvm.reports.page import CONFIG_NAMES, REPORTS_DIR
 
 
 def _build(build_root: Path, run: str) -> tuple[str, str]:
@@ -68,7 +68,7 @@ def recorded(tmp_path, monkeypatch):
             rows=[{"measure": m, "set": s, "N": n, "discrepancy": 1 / n, "fitted_slope": -1}
                   for m in ("L-inf", "L2") for s in ("a", "b", "c") for n in (16, 32)],
             fig5={s: rng.random((8, 2)) for s in ("a", "b", "c")})
-    for config in (model.HIGH_PRECISION_CONFIG.name, model.PAPER_CONFIG.name):
+    for config in CONFIG_NAMES:
         _record(monkeypatch, tmp_path, f"chi2_{config}", config=config, rows=[
             {"alpha": 0.5, "view_deg": 45.0, "samples": 10, "statistic": 1.0, "dof": 1,
              "p_value": 0.5, "zero_cell_hits": 0, "sidak_threshold": 1e-3, "result": "accept",

@@ -42,7 +42,7 @@ BLOCKS = [
     ("axis_sobol", "axis_sobol", {}, ["paper"]),
     ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision", "narrow_widths",
                                             "paper_guard"]),
-    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision"]),
+    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision", "signed_off"]),
 ]
 # the top as ECP5 synthesis builds it, its multiplies on the MULT18X18D model: Verilator takes
 # 300 s to build its 120 instances of bit-wide ports, so it runs in nox -s rtl, not the gate
@@ -55,10 +55,12 @@ def _case_id(bench, parameters, config_name, simulator) -> str:
     return "-".join(filter(None, [bench, extra, config_name, simulator]))
 
 
-# the gate's second simulator runs the top in the paper's configuration; the high-precision top
-# on Icarus (its datapath also runs there at block level, and the top on Verilator) is in
-# nox -s rtl: 100 s of the gate on this machine
+# the gate's second simulator runs the top in the paper's configuration; the high-precision and
+# signed-off tops on Icarus (the high-precision datapath also runs there at block level, the
+# guard on the guarded paper datapath, and both tops on Verilator) are in nox -s rtl: 100 s of
+# the gate each on this machine
 SLOW_CASES = {("axis_vndf_sampler", "high_precision", "icarus"),
+              ("axis_vndf_sampler", "signed_off", "icarus"),
               ("axis_ggx_vndf", "paper_guard", "icarus")}
 
 

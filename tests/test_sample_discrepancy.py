@@ -108,9 +108,10 @@ def _rtl_results(config, seed, record):
 
 
 @pytest.mark.rtl
-def test_rtl_high_precision_passes(sampler_seed, figures, record):
-    results = _rtl_results(model.HIGH_PRECISION_CONFIG, sampler_seed, record)
-    figures.append("pulled-back discrepancy RTL high_precision (T^2 excess, p): " + ", ".join(
+@pytest.mark.parametrize("config_name", ["high_precision", "signed_off"])
+def test_rtl_passes(config_name, sampler_seed, figures, record):
+    results = _rtl_results(model.CONFIGS[config_name], sampler_seed, record)
+    figures.append(f"pulled-back discrepancy RTL {config_name} (T^2 excess, p): " + ", ".join(
         f"a{a}/{t:.0f}deg {r.excess:+.2%} {r.p_value:.2f}" for a, t, _, r in results)
         + f" (Sidak per test {PER_TEST:.1e})")
     bad = [(a, t, r) for a, t, _, r in results if r.rejects(PER_TEST)]

@@ -795,23 +795,26 @@ generate
             .in_data({in_wi_z[31:14], in_wi_y[31:14], in_wi_x[31:14]}),
             .out_data({wi_z_floor_m, wi_y_floor_m, wi_x_floor_m})
         );
+        // whole signed wires at the ports: Yosys elaborates a slice of a signed wire at a port
+        // only once the module is known, and re-deriving a -chparam top for it fails an assert
+        wire signed [24:0] m_x_floor = m_x[31:7], m_y_floor = m_y[31:7], m_z_floor = m_z[31:7];
         wire signed [42:0] floors_x_g5, floors_y_g5, floors_z_g5;
         pipelined_multiply #(
             .A_WIDTH(25), .B_WIDTH(18), .A_SIGNED(1), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
         ) floors_x (
-            .clk(clk), .ce(ce), .in_a(m_x[31:7]), .in_b(wi_x_floor_m),
+            .clk(clk), .ce(ce), .in_a(m_x_floor), .in_b(wi_x_floor_m),
             .out_product(floors_x_g5)
         );
         pipelined_multiply #(
             .A_WIDTH(25), .B_WIDTH(18), .A_SIGNED(1), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
         ) floors_y (
-            .clk(clk), .ce(ce), .in_a(m_y[31:7]), .in_b(wi_y_floor_m),
+            .clk(clk), .ce(ce), .in_a(m_y_floor), .in_b(wi_y_floor_m),
             .out_product(floors_y_g5)
         );
         pipelined_multiply #(
             .A_WIDTH(25), .B_WIDTH(18), .A_SIGNED(1), .B_SIGNED(1), .SPLIT(MUL_SPLIT)
         ) floors_z (
-            .clk(clk), .ce(ce), .in_a(m_z[31:7]), .in_b(wi_z_floor_m),
+            .clk(clk), .ce(ce), .in_a(m_z_floor), .in_b(wi_z_floor_m),
             .out_product(floors_z_g5)
         );
         reg signed [44:0] floors_dot_g6;

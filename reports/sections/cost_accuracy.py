@@ -12,7 +12,7 @@ from sampler_uvm.stats import advise, scenes, sweep
 
 # the samplers bench's rows set beside the sweep: the software a renderer would use instead
 PEER_PREFIXES = ("Mitsuba 3", "C++ float32 caps", "compiled model", "FPGA paper",
-                 "FPGA high_precision")
+                 "FPGA high_precision", "FPGA signed_off")
 
 
 def _front_line(ax, front: pd.DataFrame, y: str) -> None:
