@@ -215,12 +215,14 @@ def _blocks() -> list[Block]:
         Block("axis_vndf_sampler_lanes2_paper", "axis_vndf_sampler_lanes",
               {**paper.parameters, "LANES": 2}, paper),
     ]
+
+
 ELABORATING = "elaborating "  # the log line before each design's hierarchy pass
 
 
 def family_designs(blocks: list[Block]) -> list[Block]:
-    """Each block once per family, as that family's synthesis parameters it (named with the
-    family), designs the same in both kept once."""
+    """Each block once per family, with the parameters that family's synthesis sets (named
+    with the family); a design the same in both families is kept once."""
     designs: dict[tuple, Block] = {}
     for block in blocks:
         for family in FAMILY_SPLIT:

@@ -82,9 +82,7 @@ def projections() -> list[dict]:
         raise LookupError("the paper ggx_vndf's cost row is stale or missing (nox -s sweep)")
     around_core = {family: _minus(paper_top[family], paper_core[family]) for family in FAMILIES}
     out = []
-    # the named tops outside the sweep (the guarded one) after its configurations
-    for config in [*sweep.CONFIGS, *(c for c in synth.top_configs().values()
-                                     if c not in sweep.CONFIGS)]:
+    for config in sweep.CONFIGS:  # the named tops' configurations among them
         name = config.name
         top = rows.get(TOPS[name]) if name in TOPS else None
         if top is not None:

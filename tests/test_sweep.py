@@ -80,11 +80,11 @@ def test_stale_rows_are_not_current():
 
 
 def test_the_sweep_has_its_configurations():
-    """At least 24, every one distinct and valid, the paper's and the high-precision among them,
-    and every numeric parameter swept."""
+    """At least 24, every one distinct and valid, every named top's among them (stats/lanes.py
+    projects lanes for the sweep's configurations), and every numeric parameter swept."""
     names = [c.name for c in sweep.CONFIGS]
     assert len(names) >= 24 and len(set(names)) == len(names)
-    assert PAPER_CONFIG in sweep.CONFIGS and model.HIGH_PRECISION_CONFIG in sweep.CONFIGS
+    assert all(config in sweep.CONFIGS for config in model.CONFIGS.values())
     for field, values in (("lut_bits", {8, 10, 12}), ("interp", {0, 1}),
                           ("nr_iters", {1, 2, 3}), ("mul_wide", {22, 25}),
                           ("cap_width", {18, 25})):
