@@ -39,6 +39,9 @@ from sampler_uvm.stats import golden, methods, mitsuba, sweep
 
 MITSUBA_SHARE = 16  # Mitsuba's scalar variant samples this share of the requests (one call each)
 MITSUBA_REPEAT = 16  # its vectorised variant samples the requests this many times per call
+# the software a renderer would use instead of a top: with the named tops, the rows the figures
+# record and the report sets beside the sweep (each row's "peer")
+SOFTWARE_PEERS = ("Mitsuba 3", "C++ float32 caps", "compiled model")
 Z99 = float(norm.ppf(0.995))
 
 
@@ -137,7 +140,7 @@ def main() -> int:
                       "rate_max": timings[label].rate_max, "requests": count, **measured})
     committed = synth.load_table()
     for config_name in model.CONFIGS:
-        name = f"axis_vndf_sampler_{config_name}"
+        name = synth.top_block(config_name)
         row = committed.get(name) or {}
         fresh = row.get("key") == next(b for b in synth._blocks() if b.name == name).cache_key()
         fmax = row.get("fmax_mhz") if fresh else None
@@ -145,7 +148,8 @@ def main() -> int:
         table.append({**model_row, "method": f"FPGA {config_name} (ECP5 speed 6)",
                       "samples_per_s": float(fmax) * 1e6 if fmax else float("nan"),
                       "rate_min": float("nan"), "rate_max": float("nan"),
-                      "fmax_mhz": fmax if fmax else "no committed figure for this RTL"})
+                      "fmax_mhz": fmax if fmax else "no committed figure for this RTL",
+                      "top": config_name})
     # every swept configuration placed by nox -s sweep: its ggx_vndf datapath's Fmax, with the
     # bit-exact model's accuracy on these requests
     configs = {c.name: c for c in sweep.CONFIGS}
@@ -159,6 +163,8 @@ def main() -> int:
                       "rate_min": float("nan"), "rate_max": float("nan"), "requests": args.count,
                       **accuracy(m, references["dupuy_benyoub2023"]),
                       "fmax_mhz": swept["fmax_mhz"]})
+    for row in table:
+        row["peer"] = "top" in row or row["method"].startswith(SOFTWARE_PEERS)
     baseline = next(r["samples_per_s"] for r in table if "golden" in r["method"])
     print(f"\n{'method':38s} {'samples/s':>10s} {'spread':>21s} {'vs golden':>9s} "
           f"{'angle p50':>9s} {'p99.9':>9s} {'max':>9s} {'bias':>9s}")
@@ -172,10 +178,7 @@ def main() -> int:
         figures.Figure(row["method"], row["samples_per_s"], "samples/s",
                        (row["rate_min"], row["rate_max"]) if np.isfinite(row["rate_min"])
                        else None, golden_row, baseline)
-        for row in table if row["method"].startswith(("Mitsuba 3", "compiled model",
-                                                      "C++ float32 caps", "FPGA paper",
-                                                      "FPGA high_precision",
-                                                      "FPGA signed_off"))], command)
+        for row in table if row["peer"]], command)
     path = results.write("samplers_bench", {"test": "nox -s bench", "seed": args.seed,
                                             "reproduce": command, "rows": table,
                                             "repeats": args.repeats})

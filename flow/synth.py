@@ -165,17 +165,21 @@ def _device_targets(dsp: int, lut: int, mult: int, mhz: float) -> list[Target]:
     ]
 
 
+def top_block(config_name: str) -> str:
+    """The synthesis block of a named top configuration (a key of model.CONFIGS)."""
+    return f"axis_vndf_sampler_{config_name}"
+
+
 # The top in the paper's configuration must fit the PYNQ-Z2's xc7z020 with room (80 DSP48E1,
 # 20k LUT) and close 125 MHz on ECP5; the high-precision one must fit both and close 100 MHz.
 TOP_TARGETS = {
-    "axis_vndf_sampler_paper": _device_targets(80, 20000, 120, 125.0),
-    "axis_vndf_sampler_high_precision": _device_targets(XC7Z020_CAPACITY["DSP48E1"],
-                                                        XC7Z020_CAPACITY["LUT"],
-                                                        ECP5_CAPACITY["MULT18X18D"], 100.0),
+    top_block("paper"): _device_targets(80, 20000, 120, 125.0),
+    top_block("high_precision"): _device_targets(XC7Z020_CAPACITY["DSP48E1"],
+                                                 XC7Z020_CAPACITY["LUT"],
+                                                 ECP5_CAPACITY["MULT18X18D"], 100.0),
     # held to the paper top's budget and clock, which it is meant to replace; the budget's 80
     # DSP48E1 is issue 39's, which no configuration that signs off meets (docs/design.md)
-    "axis_vndf_sampler_signed_off": _device_targets(80, 20000, ECP5_CAPACITY["MULT18X18D"],
-                                                    125.0),
+    top_block("signed_off"): _device_targets(80, 20000, ECP5_CAPACITY["MULT18X18D"], 125.0),
 }
 
 
@@ -204,11 +208,11 @@ def _blocks() -> list[Block]:
         Block("axis_owen_scrambler", "axis_owen_scrambler", {}),
         Block("ggx_vndf_paper", "ggx_vndf", paper.parameters, paper,
               output_registers=output_registers.Reach()),
-        Block("axis_vndf_sampler_paper", "axis_vndf_sampler", paper.parameters, paper,
+        Block(top_block("paper"), "axis_vndf_sampler", paper.parameters, paper,
               output_registers=output_registers.Reach()),
-        Block("axis_vndf_sampler_high_precision", "axis_vndf_sampler", high.parameters, high,
+        Block(top_block("high_precision"), "axis_vndf_sampler", high.parameters, high,
               output_registers=output_registers.Reach(selects=True)),
-        Block("axis_vndf_sampler_signed_off", "axis_vndf_sampler", signed_off.parameters,
+        Block(top_block("signed_off"), "axis_vndf_sampler", signed_off.parameters,
               signed_off, output_registers=output_registers.Reach(selects=True)),
         # two paper lanes behind one handshake: the measured check of stats/lanes.py's
         # projection (the xc7z020 holds them; on the LFE5U-85F they overflow the MULT18X18D)

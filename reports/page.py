@@ -21,8 +21,7 @@ from sampler_uvm.dut import model  # noqa: E402
 from sampler_uvm.reports import results  # noqa: E402
 
 REPORTS_DIR = Path(__file__).resolve().parent
-CONFIG_NAMES = [model.HIGH_PRECISION_CONFIG.name, model.SIGNED_OFF_CONFIG.name,
-                model.PAPER_CONFIG.name]
+CONFIG_NAMES = [config.name for config in model.CONFIGS.values()]
 # the test that records each result, for the "not recorded" lines
 PRODUCERS = {
     "sampling": "tests/test_sampling_rtl.py",

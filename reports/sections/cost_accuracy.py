@@ -10,10 +10,6 @@ from sampler_uvm.reports import results
 from sampler_uvm.reports.page import Report
 from sampler_uvm.stats import advise, scenes, sweep
 
-# the samplers bench's rows set beside the sweep: the software a renderer would use instead
-PEER_PREFIXES = ("Mitsuba 3", "C++ float32 caps", "compiled model", "FPGA paper",
-                 "FPGA high_precision", "FPGA signed_off")
-
 
 def _front_line(ax, front: pd.DataFrame, y: str) -> None:
     """The Pareto front's members joined in cost order and named."""
@@ -124,8 +120,11 @@ def _software_peers(report: Report) -> None:
     if data is None:
         report.text("Software peers: no samplers bench on this machine (nox -s bench).")
         return
-    peers = [row for row in data["rows"] if row["method"].startswith(PEER_PREFIXES)
-             and "ggx_vndf" not in row["method"]]
+    peers = [row for row in data["rows"] if row.get("peer")]
+    if not peers:
+        report.text("Software peers: the samplers bench on this machine predates its peer "
+                    "marks (nox -s bench).")
+        return
     report.text("Beside the software a renderer would use instead (nox -s bench on this "
                 "machine, each against the float64 of its own mapping): "
                 + "; ".join(f"{row['method']} {row['samples_per_s']:.2e} samples/s, angle "
