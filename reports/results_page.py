@@ -19,7 +19,7 @@ import sys
 
 from sampler_uvm.dut import model
 from sampler_uvm.flow import synth, toolchain
-from sampler_uvm.stats import sweep
+from sampler_uvm.stats import support, sweep
 
 REPOSITORY = toolchain.MEASUREMENTS_DIR.parent
 PAGE = REPOSITORY / "docs" / "results.md"
@@ -156,22 +156,29 @@ def sweep_section() -> list[str]:
              "ggx_vndf per configuration (`nox -s sweep`): cost by synth's flow (xc7, one "
              "nextpnr seed), accuracy from the bit-exact model (angle error and bias over 2^20 "
              "requests, N* the fewest samples at which the VNDF chi-square rejects, doubling to "
-             "2^27; `never` when it does not). **Bold**: on the Pareto front.", "",
+             "2^27; `never` when it does not; impossible: samples the VNDF gives no density on "
+             f"the support grid, {len(support.FULL_ALPHAS)} roughness x "
+             f"{len(support.FULL_VIEWS_DEGREES)} views at {sweep.SUPPORT_REQUESTS} a cell, "
+             "`0, proven` where the visible guard proves none behind the view). **Bold**: on the "
+             "Pareto front.", "",
              "| configuration | DSP48E1 | LUT | Fmax MHz | LATENCY | N* | worst bias | angle "
-             "p99.9 rad | largest spp | measured (cost; accuracy) |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "p99.9 rad | largest spp | impossible | measured (cost; accuracy; support) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for config, row in zip(sweep.CONFIGS, rows, strict=True):
         cost, accuracy = sweep.current(table, config)
         name = f"**{row['config']}**" if row["config"] in front else row["config"]
         when_cost = _when(cost, notes) if cost else "stale"
         when_accuracy = _when(accuracy, notes) if accuracy else "stale"
+        support_row = sweep.current_support(table, config)
+        when_support = _when(support_row, notes) if support_row else "stale"
         n_star = ("never" if row["n_star"] is None and accuracy else _number(row["n_star"]))
         lines.append(
             f"| {name} | {_number(row['DSP48E1'])} | {_number(row['LUT'])} | "
             f"{_number(row['fmax_mhz'], 1)} | {_number(row['latency'])} | {n_star} | "
             f"{'-' if row['bias_worst'] is None else format(row['bias_worst'], '.1e')} | "
             f"{'-' if row['angle_p999_rad'] is None else format(row['angle_p999_rad'], '.1e')}"
-            f" | {_number(row['largest_spp'])} | {when_cost}; {when_accuracy} |")
+            f" | {_number(row['largest_spp'])} | {sweep.support_text(row)} | {when_cost}; "
+            f"{when_accuracy}; {when_support} |")
     return lines + _notes(notes)
 
 

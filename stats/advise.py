@@ -2,8 +2,10 @@
 
     python -m sampler_uvm.stats.advise scenes/film.toml [--seed N] [--precision P]
 
-The candidates are the configuration sweep's rows that have a cost (stats/sweep.py), cheapest
-first by DSP48E1, then LUT. Each is judged on the scene's own test (stats/scenes.py): its image
+The candidates are the configuration sweep's rows that have a cost and emitted no impossible
+sample on the support grid (stats/sweep.py; an impossible sample has no density, so a
+renderer's weight for it is a division by zero at any spp), cheapest first by DSP48E1, then
+LUT. Each is judged on the scene's own test (stats/scenes.py): its image
 error against the float64 golden's on the same points must stay under the scene's error budget
 (a fraction of the estimator's measured error at the scene's spp, with 99% confidence), and its
 chi-square detectability N* must lie beyond the scene's spp (one pixel's samples cannot tell its
@@ -25,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from sampler_uvm.dut.model import SamplerConfig
+from sampler_uvm.flow import arguments
 from sampler_uvm.stats import scenes, sweep
 
 
@@ -44,6 +47,7 @@ class Advice:
     scene: scenes.Scene
     judged: list[Judged]  # in cost order, up to and including the advised one
     not_costed: list[str]  # sweep configurations without a cost row (not candidates)
+    unsupported: list[str]  # costed, with impossible samples or no current support row
     front: list[str]  # the sweep's Pareto front
     pixels: int  # the test's
     estimator_rmse: float
@@ -66,7 +70,8 @@ class Advice:
 
 
 def cost_order(table_rows: list[dict]) -> list[dict]:
-    return sorted((r for r in table_rows if r["DSP48E1"] is not None),
+    """The candidates, cheapest first: costed, and no impossible sample on the support grid."""
+    return sorted((r for r in table_rows if r["DSP48E1"] is not None and r["impossible"] == 0),
                   key=lambda r: (r["DSP48E1"], r["LUT"], r["config"]))
 
 
@@ -85,6 +90,8 @@ def advise(scene: scenes.Scene, table_rows: list[dict], configs: dict[str, Sampl
         if judged[-1].passes:
             break
     return Advice(scene, judged, [r["config"] for r in table_rows if r["DSP48E1"] is None],
+                  [r["config"] for r in table_rows
+                   if r["DSP48E1"] is not None and r["impossible"] != 0],
                   sweep.pareto_front(table_rows), len(prepared.pixel_id),
                   prepared.estimator_rmse, time.monotonic() - started)
 
@@ -112,6 +119,9 @@ def report(advice: Advice, seed: int) -> str:
     if advice.not_costed:
         lines.append("  not candidates (no cost row: nox -s sweep): "
                      + ", ".join(advice.not_costed))
+    if advice.unsupported:
+        lines.append("  not candidates (impossible samples on the support grid, or its row "
+                     "stale: nox -s sweep): " + ", ".join(advice.unsupported))
     advised = advice.advised
     if advised is None:
         lines.append("  no configuration passes this scene")
@@ -119,9 +129,14 @@ def report(advice: Advice, seed: int) -> str:
     lines.append(f"advised: {advised.row['config']} ({advised.row['DSP48E1']} DSP48E1, "
                  f"{advised.row['LUT']} LUT)")
     cheaper, on_front = advice.next_cheaper, advice.next_cheaper_on_front
-    lines.append(f"  the next cheaper, {cheaper.row['config']}, fails the scene"
-                 if cheaper else "  it is the cheapest configuration swept: every configuration "
-                                 "passes this scene")
+    if cheaper:
+        lines.append(f"  the next cheaper, {cheaper.row['config']}, fails the scene")
+    elif advice.unsupported:
+        lines.append("  it is the cheapest candidate: every cheaper configuration emits "
+                     "impossible samples")
+    else:
+        lines.append("  it is the cheapest configuration swept: every configuration passes "
+                     "this scene")
     if on_front is not None:
         lines.append(f"  the next cheaper on the Pareto front, {on_front.row['config']}, fails: "
                      f"{on_front.verdict.describe()}")
@@ -153,6 +168,7 @@ def record(advice: Advice, seed: int) -> dict:
             "pixels": advice.pixels, "estimator_rmse": advice.estimator_rmse,
             "judged": [verdict(item) for item in advice.judged],
             "advised": advice.advised.row["config"] if advice.advised else None,
+            "unsupported": advice.unsupported,
             "next_cheaper_on_front": (advice.next_cheaper_on_front.row["config"]
                                       if advice.next_cheaper_on_front else None),
             "reproduce": f"python -m sampler_uvm.stats.advise {advice.scene.path} --seed {seed}"
@@ -166,15 +182,17 @@ def current_keys() -> list[dict]:
     keys = []
     for config in sweep.CONFIGS:
         cost, accuracy = sweep.current(table, config)
+        support_row = sweep.current_support(table, config)
         keys.append({"config": config.name, "cost": cost["key"] if cost else None,
-                     "accuracy": accuracy["key"] if accuracy else None})
+                     "accuracy": accuracy["key"] if accuracy else None,
+                     "support": support_row["key"] if support_row else None})
     return keys
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scene", type=Path)
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--seed", type=arguments.seed, default=1)
     parser.add_argument("--precision", type=float,
                         help="relative 99%% interval wanted on the error ratio (the scene's)")
     args = parser.parse_args()

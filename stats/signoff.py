@@ -6,7 +6,8 @@ component's bias against the float64 caps method at the same u within the paper 
 
 The two configurations are chosen from the recorded measurements, not named here: the one the
 advisor names for most scenes (the sweep table's advice), and the most accurate one under the
-paper top's 80 DSP48E1 budget (smallest bias reach, then latest N*). Each cell's requests are
+paper top's 80 DSP48E1 budget that emits no impossible sample on the sweep's support grid
+(smallest bias reach, then latest N*). Each cell's requests are
 random sample indices and pixels, so every sample has its own scramble and the samples are
 independent as the chi-square assumes; they go through the bit-exact compiled model (the RTL's
 answers bit for bit) and the scrambled Sobol point of each gives the reference's u.
@@ -57,15 +58,18 @@ class Cell:
 
 
 def front_picks(table: dict) -> dict[str, str]:
-    """{why: configuration} for the advisor's most named and the most accurate under budget."""
+    """{why: configuration} for the advisor's most named and the most accurate under budget
+    among the configurations that emit no impossible sample on the sweep's support grid."""
     advised = Counter(advice["advised"] for advice in table["advice"].values()
                       if advice.get("advised"))
     if not advised:
         raise LookupError("the sweep table holds no scene advice (nox -s advise)")
     rows = [r for r in sweep.rows(table) if r["DSP48E1"] is not None
-            and r["bias_worst"] is not None and r["DSP48E1"] < DSP_BUDGET]
+            and r["bias_worst"] is not None and r["DSP48E1"] < DSP_BUDGET
+            and r["impossible"] == 0]
     if not rows:
-        raise LookupError(f"no current sweep row under {DSP_BUDGET} DSP48E1 (nox -s sweep)")
+        raise LookupError(f"no current sweep row under {DSP_BUDGET} DSP48E1 without impossible "
+                          "samples (nox -s sweep)")
     accurate = min(rows, key=lambda r: (r["bias_worst"], -sweep.detect_rank(r)))
     return {"the advisor's pick for most scenes": advised.most_common(1)[0][0],
             f"the most accurate under {DSP_BUDGET} DSP48E1": accurate["config"]}

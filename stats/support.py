@@ -12,8 +12,11 @@ how deep (the most negative wi . h) and where in u: the smallest u1 of any of th
 cause is the cancellation of h = c + wi_std as u1 -> 1 (ALGORITHMS.md 4), where the cap's point c
 nears -wi_std and h's direction is its rounding error.
 
-    python -m sampler_uvm.stats.support [--configs paper high_precision | --sweep]
+    python -m sampler_uvm.stats.support [--configs paper high_precision] [--full]
                                         [--requests 4194304] [--seed 1] [--json FILE]
+
+The configuration sweep records every configuration's support on the full grid
+(stats/sweep.py), and judges the front and the advice by it.
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ from sampler_uvm.dut import fixed_point
 from sampler_uvm.dut.model import CONFIGS as NAMED_CONFIGS
 from sampler_uvm.dut.model import SamplerConfig
 from sampler_uvm.flow import arguments, compiled_model
-from sampler_uvm.stats import stability, sweep
+from sampler_uvm.stats import stability
 
 PIXELS = 64  # pixels a cell's requests are spread over, sample indices 0.. in each
 # the issue's grid (where the chi-square at 10^7 first put samples in empty cells), and a wider
@@ -154,20 +157,15 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--configs", nargs="+", choices=sorted(NAMED_CONFIGS),
                         default=sorted(NAMED_CONFIGS))
-    parser.add_argument("--sweep", action="store_true",
-                        help="every configuration of the sweep, on the full grid")
+    parser.add_argument("--full", action="store_true",
+                        help="the full grid (the sweep's) rather than the sign-off's 3 x 3")
     parser.add_argument("--requests", type=arguments.positive, default=1 << 22, help="per cell")
     parser.add_argument("--seed", type=arguments.seed, default=1)
     parser.add_argument("--json", type=Path, help="write the cells here")
     args = parser.parse_args(argv)
-    alphas: tuple[float, ...]
-    views: tuple[float, ...]
-    if args.sweep:
-        configs = {c.name: c for c in sweep.CONFIGS}
-        alphas, views = FULL_ALPHAS, FULL_VIEWS_DEGREES
-    else:
-        configs = {name: NAMED_CONFIGS[name] for name in args.configs}
-        alphas, views = GATE_ALPHAS, GATE_VIEWS_DEGREES
+    configs = {name: NAMED_CONFIGS[name] for name in args.configs}
+    alphas, views = ((FULL_ALPHAS, FULL_VIEWS_DEGREES) if args.full
+                     else (GATE_ALPHAS, GATE_VIEWS_DEGREES))
     print(f"seed {args.seed}; {len(configs)} configuration(s) x {len(alphas)} x {len(views)} "
           f"cells x {args.requests} requests")
     cells = support_table(configs, alphas, views, args.requests, args.seed, progress=True)

@@ -17,10 +17,15 @@ Accuracy, from the bit-exact model (it equals the RTL bit for bit, dut/model.py)
   rejects the configuration's samples at one fixed (alpha, view). The float64 golden runs on the
   same uniforms and is tested at every N too, because the cell quadrature's own bias grows with
   N: an N* is believed only where the golden is accepted at that N.
+- the support: impossible samples (half-vectors the VNDF gives no density, stats/support.py)
+  on its full grid of roughness and views, through the compiled model; a failure at any N, so a
+  configuration that emits one is never a budget's pick nor a scene's (stats/advise.py). With
+  the visible guard none behind the view is proven, not only unseen (dut/model.py).
 
 Every row is cached in measurements/sweep_table.json under a key: the cost's is synth's key (the
 RTL, the parameters, the flow), the accuracy's a hash of the model's and the measures' sources and
-sizes. A rerun measures only what changed, and a fresh clone's report shows the committed rows.
+sizes, the support's a hash of the compiled model's and the measure's sources and its grid. A
+rerun measures only what changed, and a fresh clone's report shows the committed rows.
 """
 
 from __future__ import annotations
@@ -45,14 +50,25 @@ from sampler_uvm.dut.model import (
     SIGNED_OFF_CONFIG,
     SamplerConfig,
 )
-from sampler_uvm.flow import synth, toolchain
-from sampler_uvm.stats import bias, chi2_vndf, config_sweep, golden, sample_discrepancy, scenes
+from sampler_uvm.flow import compiled_model, synth, toolchain
+from sampler_uvm.stats import (
+    bias,
+    chi2_vndf,
+    config_sweep,
+    golden,
+    sample_discrepancy,
+    scenes,
+    stability,
+    support,
+)
 
 TABLE_FILE = toolchain.MEASUREMENTS_DIR / "sweep_table.json"
 CHUNK = 1 << 20
 # LUT_BITS x INTERP x NR_ITERS at the default widths, then the widths: the narrower wide operand
-# and the wide cap lengths, on the configurations that would take them; last the signed-off top's,
-# the only one with the visible guard, so the advisor weighs what the guard costs
+# and the wide cap lengths, on the configurations that would take them; last the visible guard:
+# the signed-off top's, and the guarded forms of the cheap configurations the scenes were
+# advised before the support was judged (every configuration without the guard emits
+# impossible samples on the support grid, so only guarded ones can be advised)
 CONFIGS = [SamplerConfig(lut_bits, interp, nr_iters) for lut_bits in (8, 10, 12)
            for interp in (0, 1) for nr_iters in (1, 2, 3)] + [
     SamplerConfig(10, 0, 3, mul_wide=22),
@@ -62,6 +78,8 @@ CONFIGS = [SamplerConfig(lut_bits, interp, nr_iters) for lut_bits in (8, 10, 12)
     SamplerConfig(12, 1, 2, cap_width=25),
     HIGH_PRECISION_CONFIG,
     SIGNED_OFF_CONFIG,
+    SamplerConfig(10, 0, 2, visible_guard=True),
+    SamplerConfig(12, 0, 1, visible_guard=True),
 ]
 
 
@@ -107,6 +125,45 @@ def accuracy_key(config: SamplerConfig | None, sizes: Sizes) -> str:
                               "spp_reject": SPP_REJECT, "version": ACCURACY_VERSION},
                              sort_keys=True).encode())
     return digest.hexdigest()[:16]
+
+
+# The support's grid is support.py's full one (6 roughness x 7 views), 2^20 requests a cell:
+# about 6 s a configuration; every unguarded configuration of the sweep shows impossible samples
+# at this size (measured: 6 to 522 in 44 million)
+SUPPORT_REQUESTS = 1 << 20
+SUPPORT_SEED = 1
+_SUPPORT_SOURCES = (model.__file__, fixed_point.__file__, compiled_model.__file__,
+                    compiled_model.KERNEL, stability.__file__, support.__file__)
+
+
+def support_key(config: SamplerConfig) -> str:
+    """The key of a configuration's support row."""
+    digest = hashlib.sha256()
+    for source in _SUPPORT_SOURCES:
+        path = Path(source)
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    digest.update(roms.images_digest(config.lut_bits, config.interp))
+    digest.update(json.dumps({"config": config.parameters, "requests": SUPPORT_REQUESTS,
+                              "seed": SUPPORT_SEED, "alphas": support.FULL_ALPHAS,
+                              "views_degrees": support.FULL_VIEWS_DEGREES},
+                             sort_keys=True).encode())
+    return digest.hexdigest()[:16]
+
+
+def measure_support(config: SamplerConfig) -> dict:
+    """A configuration's impossible samples on the support grid: how many, of which kind, in
+    which cells (alpha, view degrees, count) and the deepest wi . h."""
+    started = time.monotonic()
+    cells = support.support_table({config.name: config}, support.FULL_ALPHAS,
+                                  support.FULL_VIEWS_DEGREES, SUPPORT_REQUESTS, SUPPORT_SEED)
+    failing = [c for c in cells if c.impossible]
+    return {"key": support_key(config), "requests": sum(c.requests for c in cells),
+            "cells": len(cells), "impossible": sum(c.impossible for c in cells),
+            "below_horizon": sum(c.below_horizon for c in cells),
+            "behind_view": sum(c.behind_view for c in cells),
+            "failing_cells": [[c.alpha, c.view_degrees, c.impossible] for c in failing],
+            "deepest": min((c.deepest for c in failing if c.deepest is not None), default=None),
+            "seconds": round(time.monotonic() - started)}
 
 
 def cost_block(config: SamplerConfig) -> synth.Block:
@@ -240,10 +297,11 @@ def store(where: tuple[str, ...], row: dict, path: Path | None = None) -> None:
 
 def rows(table: dict | None = None, sizes: Sizes = FULL,
          configs: list[SamplerConfig] = CONFIGS) -> list[dict]:
-    """One flat row per configuration from the table: its parameters, its current cost and
-    accuracy (None where stale or never measured)."""
+    """One flat row per configuration from the table: its parameters, its current cost,
+    accuracy and support (None where stale or never measured)."""
     table = load_table() if table is None else table
-    return [flat_row(config, *current(table, config, sizes)) for config in configs]
+    return [flat_row(config, *current(table, config, sizes), current_support(table, config))
+            for config in configs]
 
 
 def current(table: dict, config: SamplerConfig, sizes: Sizes = FULL
@@ -258,7 +316,15 @@ def current(table: dict, config: SamplerConfig, sizes: Sizes = FULL
             else None)
 
 
-def flat_row(config: SamplerConfig, cost: dict | None, accuracy: dict | None) -> dict:
+def current_support(table: dict, config: SamplerConfig) -> dict | None:
+    """config's support row where its key matches this model and measure (None: stale or
+    missing)."""
+    row = table.get("support", {}).get(config.name)
+    return row if row is not None and row.get("key") == support_key(config) else None
+
+
+def flat_row(config: SamplerConfig, cost: dict | None, accuracy: dict | None,
+             support_row: dict | None = None) -> dict:
     row: dict = {"config": config.name, **config.parameters,
                  "paper": config == PAPER_CONFIG, "high_precision": config == HIGH_PRECISION_CONFIG}
     fmax = cost.get("fmax_mhz") if cost else None
@@ -276,6 +342,9 @@ def flat_row(config: SamplerConfig, cost: dict | None, accuracy: dict | None) ->
     keys = ("angle_median_rad", "angle_p999_rad", "angle_max_rad", "bias_worst", "largest_spp",
             "n_star", "golden_p_at_n_star", "n_star_believed")
     row.update({k: accuracy.get(k) if accuracy else None for k in keys})
+    row.update({"impossible": support_row["impossible"] if support_row else None,
+                "impossible_cells": len(support_row["failing_cells"]) if support_row else None,
+                "visible_proven": config.visible_guard})
     if accuracy:
         for name, mean, half in zip(bias.COMPONENTS, accuracy["bias"],
                                     accuracy["bias_half_width"], strict=True):
@@ -290,26 +359,38 @@ def detect_rank(row: dict) -> float:
     return float(row["n_star"])
 
 
+def support_rank(row: dict) -> int:
+    """The support as a number to compare: 0 impossible samples seen, 1 none seen, 2 none seen
+    and none behind the view proven (the visible guard)."""
+    if row["impossible"]:
+        return 0
+    return 2 if row["visible_proven"] else 1
+
+
 def pareto_front(table_rows: list[dict]) -> list[str]:
-    """The configurations no other beats: none with no more DSP48E1 and LUT, no larger bias and
-    no smaller N*, better in one of them. Rows without cost or accuracy are left out."""
-    known = [r for r in table_rows if r["DSP48E1"] is not None and r["bias_worst"] is not None]
+    """The configurations no other beats: none with no more DSP48E1 and LUT, no larger bias, no
+    smaller N* and no worse support, better in one of them. Rows without cost, accuracy or
+    support are left out."""
+    known = [r for r in table_rows if r["DSP48E1"] is not None and r["bias_worst"] is not None
+             and r["impossible"] is not None]
 
     def dominates(a: dict, b: dict) -> bool:
         no_worse = (a["DSP48E1"] <= b["DSP48E1"] and a["LUT"] <= b["LUT"]
-                    and a["bias_worst"] <= b["bias_worst"] and detect_rank(a) >= detect_rank(b))
+                    and a["bias_worst"] <= b["bias_worst"] and detect_rank(a) >= detect_rank(b)
+                    and support_rank(a) >= support_rank(b))
         better = (a["DSP48E1"] < b["DSP48E1"] or a["LUT"] < b["LUT"]
-                  or a["bias_worst"] < b["bias_worst"] or detect_rank(a) > detect_rank(b))
+                  or a["bias_worst"] < b["bias_worst"] or detect_rank(a) > detect_rank(b)
+                  or support_rank(a) > support_rank(b))
         return no_worse and better
 
     return [r["config"] for r in known if not any(dominates(o, r) for o in known if o is not r)]
 
 
 def cheapest_for_budget(table_rows: list[dict], spp: int) -> dict | None:
-    """The cheapest configuration (DSP48E1, then LUT) whose pulled-back test accepts spp and
-    whose chi-square does not detect it at spp samples."""
+    """The cheapest configuration (DSP48E1, then LUT) whose pulled-back test accepts spp, whose
+    chi-square does not detect it at spp samples and which emitted no impossible sample."""
     fit = [r for r in table_rows if r["DSP48E1"] is not None and r["largest_spp"] is not None
-           and r["largest_spp"] >= spp and detect_rank(r) > spp]
+           and r["largest_spp"] >= spp and detect_rank(r) > spp and r["impossible"] == 0]
     return min(fit, key=lambda r: (r["DSP48E1"], r["LUT"]), default=None)
 
 
@@ -333,11 +414,20 @@ def write_csv(table_rows: list[dict], path: Path) -> None:
         writer.writerows(table_rows)
 
 
+def support_text(row: dict) -> str:
+    """A row's support in a table cell: its impossible samples, or none seen, or proven none."""
+    if row["impossible"] is None:
+        return "-"
+    if row["impossible"]:
+        return f"{row['impossible']} in {row['impossible_cells']} cells"
+    return "0, proven" if row["visible_proven"] else "0 seen"
+
+
 def _print_rows(table_rows: list[dict]) -> None:
     front = set(pareto_front(table_rows))
     print(f"\n{'configuration':34s} {'DSP':>4s} {'LUT':>6s} {'MULT':>4s} {'MHz':>6s} "
           f"{'Msps/DSP':>8s} {'angle p99.9':>11s} {'|bias|+99%':>10s} {'spp':>6s} {'N*':>10s} "
-          f"{'golden p':>8s}  front")
+          f"{'golden p':>8s} {'impossible':>10s}  front")
 
     def text(value, spec: str) -> str:
         return "-" if value is None else format(value, spec)
@@ -350,10 +440,14 @@ def _print_rows(table_rows: list[dict]) -> None:
               f"{text(r['MULT18X18D'], 'd'):>4s} {text(r['fmax_mhz'], '.1f'):>6s} "
               f"{text(per_dsp, '.2f'):>8s} {text(r['angle_p999_rad'], '.2e'):>11s} "
               f"{text(r['bias_worst'], '.2e'):>10s} {text(r['largest_spp'], 'd'):>6s} "
-              f"{n_star:>10s} {text(r['golden_p_at_n_star'], '.2g'):>8s}  "
+              f"{n_star:>10s} {text(r['golden_p_at_n_star'], '.2g'):>8s} "
+              f"{support_text(r):>10s}  "
               f"{'yes' if r['config'] in front else ''}")
+    print(f"\nimpossible: on the support grid ({len(support.FULL_ALPHAS)} roughness x "
+          f"{len(support.FULL_VIEWS_DEGREES)} views, {SUPPORT_REQUESTS} requests a cell, seed "
+          f"{SUPPORT_SEED}); proven: the visible guard")
     print("\ncheapest configuration per sample budget (pulled-back test accepts it, chi-square "
-          "does not detect it):")
+          "does not detect it, no impossible sample):")
     for line in budget_advice(table_rows):
         print(f"  {line}")
 
@@ -364,7 +458,8 @@ def main() -> int:
     parser.add_argument("--no-cost", action="store_true", help="skip synthesis")
     parser.add_argument("--no-place", action="store_true",
                         help="synthesise without nextpnr (resources, no Fmax)")
-    parser.add_argument("--no-accuracy", action="store_true", help="skip the accuracy measures")
+    parser.add_argument("--no-accuracy", action="store_true",
+                        help="skip the accuracy measures and the support")
     parser.add_argument("--jobs", type=int, default=2,
                         help="configurations synthesised and placed at once")
     parser.add_argument("--table", action="store_true", help="print the committed rows only")
@@ -393,6 +488,15 @@ def main() -> int:
             table["accuracy"][config.name] = measure_accuracy(config, FULL,
                                                               table["golden_detect"]["p_values"])
             store(("accuracy", config.name), table["accuracy"][config.name])
+        stale_support = [c for c in configs if current_support(table, c) is None]
+        for index, config in enumerate(stale_support, 1):
+            _progress(f"[support {index}/{len(stale_support)}] {config.name} (seed "
+                      f"{SUPPORT_SEED}) ...")
+            row = measure_support(config)
+            table.setdefault("support", {})[config.name] = row
+            store(("support", config.name), row)
+            _progress(f"  {config.name}: {support_text(flat_row(config, None, None, row))} "
+                      f"({row['seconds']} s)")
     if not args.table and not args.no_cost:
         def cost_current(config: SamplerConfig) -> bool:
             row = table["cost"].get(config.name, {})

@@ -13,14 +13,17 @@ NARROW = SamplerConfig(8, 0, 1)
 CONFIGS = {c.name: c for c in (NARROW, PAPER_CONFIG, HIGH_PRECISION_CONFIG)}
 
 
-def _rows(n_star_paper: int | None = None) -> list[dict]:
-    def row(config, dsp, lut, n_star=None):
+def _rows(n_star_paper: int | None = None, narrow_impossible: int = 0) -> list[dict]:
+    def row(config, dsp, lut, n_star=None, impossible=0):
         return {"config": config.name, "DSP48E1": dsp, "LUT": lut, "bias_worst": 1e-6,
-                "n_star": n_star, "largest_spp": 1024}
-    return [row(HIGH_PRECISION_CONFIG, 90, 11000), row(NARROW, 40, 9000),
+                "n_star": n_star, "largest_spp": 1024, "impossible": impossible,
+                "impossible_cells": min(impossible, 1), "visible_proven": False}
+    return [row(HIGH_PRECISION_CONFIG, 90, 11000), row(NARROW, 40, 9000,
+                                                      impossible=narrow_impossible),
             row(PAPER_CONFIG, 76, 10000, n_star_paper),
             {"config": "not synthesised", "DSP48E1": None, "LUT": None, "bias_worst": None,
-             "n_star": None, "largest_spp": None}]
+             "n_star": None, "largest_spp": None, "impossible": None,
+             "impossible_cells": None, "visible_proven": False}]
 
 
 def _car_paint(spp: int) -> scenes.Scene:
@@ -52,3 +55,17 @@ def test_says_when_the_cheapest_passes(sampler_seed):
     advice = advise.advise(_car_paint(4), _rows(), CONFIGS, sampler_seed, pixels=160)
     assert advice.advised.row["config"] == NARROW.name and advice.next_cheaper is None
     assert "every configuration passes this scene" in advise.report(advice, sampler_seed)
+
+
+def test_a_configuration_with_impossible_samples_is_not_a_candidate(sampler_seed):
+    """The narrow configuration passes a 4 spp scene (above), but once it emits impossible
+    samples it is not judged at all: the paper configuration is advised, and the report says
+    why the cheaper one was left out."""
+    advice = advise.advise(_car_paint(4), _rows(narrow_impossible=2), CONFIGS, sampler_seed,
+                           pixels=160)
+    text = advise.report(advice, sampler_seed)
+    assert [j.row["config"] for j in advice.judged] == [PAPER_CONFIG.name], text
+    assert advice.unsupported == [NARROW.name], text
+    assert f"impossible samples on the support grid, or its row stale: nox -s sweep): " \
+           f"{NARROW.name}" in text
+    assert "every cheaper configuration emits impossible samples" in text

@@ -124,7 +124,7 @@ def _sweep_table() -> dict:
     """A synthetic sweep table whose rows are current for this RTL and model: three configurations
     with cost and accuracy, the others without."""
     from sampler_uvm.stats import sweep
-    table: dict = {"cost": {}, "accuracy": {}}
+    table: dict = {"cost": {}, "accuracy": {}, "support": {}}
     for config, dsp, lut, bias_worst, n_star, spp in (
             (sweep.CONFIGS[0], 58, 9000, 4e-5, 1 << 15, 256),
             (model.PAPER_CONFIG, 76, 10000, 3e-6, 1 << 20, 1024),
@@ -139,6 +139,11 @@ def _sweep_table() -> dict:
             "bias_half_width": [bias_worst / 2] * 3, "bias_worst": bias_worst,
             "largest_spp": spp, "n_star": n_star,
             "golden_p_at_n_star": 0.5 if n_star else None, "n_star_believed": True}
+        # the cheapest emits impossible samples in one cell: no budget takes it
+        impossible = 5 if config == sweep.CONFIGS[0] else 0
+        table["support"][config.name] = {"key": sweep.support_key(config),
+                                         "impossible": impossible,
+                                         "failing_cells": [[0.1, 85.0, 5]] if impossible else []}
     return table
 
 
@@ -163,7 +168,10 @@ def test_cost_accuracy_section_draws_the_front_and_the_budget_advice(tmp_path, m
     front = f"Pareto front: {sweep.CONFIGS[0].name}, {model.PAPER_CONFIG.name}, " \
             f"{model.HIGH_PRECISION_CONFIG.name}"
     assert front in page
+    assert f"1 spp: {model.PAPER_CONFIG.name} (bias 3.0e-06)" in page
     assert f"1024 spp: {model.PAPER_CONFIG.name} (bias 3.0e-06)" in page
+    assert "The support: 1 of 3 configurations emit impossible samples" in page
+    assert f"{model.PAPER_CONFIG.name} emits none" in page
     assert f"65536 spp: {model.HIGH_PRECISION_CONFIG.name}" in page
     assert "no current advice" in page  # none recorded in this table
     assert any("configurations without a current cost" in w for w in report.summary.warnings)

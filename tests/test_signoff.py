@@ -22,7 +22,9 @@ def test_the_picks_are_the_advisors_most_named_and_the_most_accurate_under_budge
     assert picks[0] == named.most_common(1)[0][0]
     rows = {r["config"]: r for r in sweep.rows(table)}
     under = [r for r in rows.values() if r["DSP48E1"] is not None
-             and r["bias_worst"] is not None and r["DSP48E1"] < signoff.DSP_BUDGET]
+             and r["bias_worst"] is not None and r["DSP48E1"] < signoff.DSP_BUDGET
+             and r["impossible"] == 0]
+    assert rows[picks[1]]["impossible"] == 0
     assert rows[picks[1]]["DSP48E1"] < signoff.DSP_BUDGET
     assert rows[picks[1]]["bias_worst"] == min(r["bias_worst"] for r in under)
 

@@ -53,9 +53,10 @@ def test_a_narrow_table_measures_worse_than_the_paper(sampler_seed):
 
 
 def _row(name: str, dsp: int, lut: int, bias_worst: float, n_star: int | None,
-         largest_spp: int = 1024) -> dict:
+         largest_spp: int = 1024, impossible: int = 0, visible_proven: bool = False) -> dict:
     return {"config": name, "DSP48E1": dsp, "LUT": lut, "bias_worst": bias_worst,
-            "n_star": n_star, "largest_spp": largest_spp}
+            "n_star": n_star, "largest_spp": largest_spp, "impossible": impossible,
+            "impossible_cells": min(impossible, 1), "visible_proven": visible_proven}
 
 
 def test_pareto_front_and_budget_advice():
@@ -69,6 +70,40 @@ def test_pareto_front_and_budget_advice():
     assert sweep.cheapest_for_budget(rows, 1024)["config"] == "middle"
     assert sweep.cheapest_for_budget(rows, 1 << 16)["config"] == "best"
     assert sweep.cheapest_for_budget(rows, 1 << 17) is None
+
+
+def test_the_support_is_a_criterion_of_the_front_and_bars_a_budget():
+    """A configuration that emits impossible samples is no budget's pick however cheap and
+    accurate; a guarded one with the same figures dominates one that merely showed none; a row
+    whose support is not measured is left off the front."""
+    rows = [_row("leaky", 10, 100, 1e-8, None, largest_spp=1 << 16, impossible=3),
+            _row("unseen", 12, 150, 1e-8, None, largest_spp=1 << 16),
+            _row("guarded", 12, 150, 1e-8, None, largest_spp=1 << 16, visible_proven=True),
+            {**_row("unmeasured", 5, 50, 1e-9, None), "impossible": None}]
+    assert sweep.pareto_front(rows) == ["leaky", "guarded"]
+    assert sweep.cheapest_for_budget(rows, 16)["config"] == "unseen"
+    assert [sweep.support_text(r) for r in rows[:3]] == ["3 in 1 cells", "0 seen", "0, proven"]
+
+
+def test_the_support_row_sums_its_cells_and_is_keyed_by_its_grid(monkeypatch):
+    """measure_support over a small grid: its totals are the cells' (the paper configuration
+    puts its impossible samples where the cap cancels, found by stats/support.py directly), and
+    a change of the grid's size makes the row stale."""
+    from sampler_uvm.stats import support
+    monkeypatch.setattr(support, "FULL_ALPHAS", (0.05,))
+    monkeypatch.setattr(support, "FULL_VIEWS_DEGREES", (45.0, 60.0))
+    monkeypatch.setattr(sweep, "SUPPORT_REQUESTS", 1 << 18)
+    row = sweep.measure_support(PAPER_CONFIG)
+    cells = support.support_table({"paper": PAPER_CONFIG}, (0.05,), (45.0, 60.0), 1 << 18,
+                                  sweep.SUPPORT_SEED)
+    assert row["impossible"] == sum(c.impossible for c in cells)
+    assert row["requests"] == 2 << 18 and row["cells"] == 2
+    assert [cell[2] for cell in row["failing_cells"]] == [c.impossible for c in cells
+                                                          if c.impossible]
+    table = {"support": {PAPER_CONFIG.name: row}}
+    assert sweep.current_support(table, PAPER_CONFIG) == row
+    monkeypatch.setattr(sweep, "SUPPORT_REQUESTS", 1 << 17)
+    assert sweep.current_support(table, PAPER_CONFIG) is None
 
 
 def test_stale_rows_are_not_current():

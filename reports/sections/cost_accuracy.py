@@ -29,10 +29,12 @@ def cost_accuracy_section(report: Report) -> None:
     table = pd.DataFrame(rows)
     missing_cost = int(table.DSP48E1.isna().sum())
     missing_accuracy = int(table.bias_worst.isna().sum())
-    if missing_cost or missing_accuracy:
+    missing_support = int(table.impossible.isna().sum())
+    if missing_cost or missing_accuracy or missing_support:
         report.summary.warnings.append(
             f"configuration sweep: {missing_cost} of {len(table)} configurations without a "
-            f"current cost, {missing_accuracy} without accuracy (nox -s sweep)")
+            f"current cost, {missing_accuracy} without accuracy, {missing_support} without "
+            "support (nox -s sweep)")
     known = table.dropna(subset=["DSP48E1", "bias_worst"]).copy()
     front_names = sweep.pareto_front(rows)
     if known.empty:
@@ -58,7 +60,7 @@ def cost_accuracy_section(report: Report) -> None:
         fig.tight_layout()
         report.figure("cost_accuracy", fig, table,
                       f"every configuration of the sweep a point (red: the Pareto front over "
-                      f"DSP48E1, LUT, bias and N*, joined and named); N* at alpha "
+                      f"DSP48E1, LUT, bias, N* and the support, joined and named); N* at alpha "
                       f"{sweep.DETECT_ALPHA}, {sweep.DETECT_VIEW_DEG:.0f} deg, doubling to "
                       f"2^{max_n}")
         placed = known.dropna(subset=["samples_per_s_per_dsp"])
@@ -99,10 +101,22 @@ def cost_accuracy_section(report: Report) -> None:
                         "error, bias included): "
                         + "; ".join(f"{name} at {item['spp']} spp: {item['advised'] or 'none'}"
                                     for name, item in advised.items()) + ".")
+        supported = known[known.impossible == 0]
+        report.text(f"The support: {len(known) - len(supported)} of {len(known)} "
+                    f"configurations emit impossible samples on the support grid "
+                    f"({sweep.SUPPORT_REQUESTS} requests in each of its cells; a failure at "
+                    "any spp, so neither the budgets nor the scenes below take them); "
+                    + (", ".join(f"{name} emits none" + (" (the visible guard: none behind "
+                                                        "the view, proven)" if proven else "")
+                                 for name, proven in zip(supported.config,
+                                                         supported.visible_proven,
+                                                         strict=True))
+                       or "none is free of them") + ".")
         report.text("Without an integrand, by the distribution tests alone (the cheapest by "
                     "DSP48E1, then LUT, whose pulled-back test accepts that many samples per "
-                    "pixel and whose chi-square does not detect it at that N; bias shown, not "
-                    "judged, and it is what the scenes past a few spp reject): "
+                    "pixel, whose chi-square does not detect it at that N and which emits no "
+                    "impossible sample; bias shown, not judged, and it is what the scenes past "
+                    "a few spp reject): "
                     + "; ".join(sweep.budget_advice(rows))
                     + f". Pareto front: {', '.join(front_names)}.")
     report.table(table)
@@ -154,7 +168,9 @@ def _advice_section(report: Report) -> None:
         if recorded["advised"] is None:
             verdict = "no configuration passes"
         elif len(judged) == 1:
-            verdict = f"advised {recorded['advised']}, the cheapest swept: every one passes"
+            verdict = (f"advised {recorded['advised']}, the cheapest candidate"
+                       + (" (every cheaper one emits impossible samples)"
+                          if recorded.get("unsupported") else ": every one passes"))
         else:
             verdict = (f"advised {recorded['advised']}; the next cheaper, "
                        f"{judged[-2]['config']}, fails, and so does every cheaper one judged"
