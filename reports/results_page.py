@@ -158,7 +158,8 @@ def sweep_section() -> list[str]:
              "requests, N* the fewest samples at which the VNDF chi-square rejects, doubling to "
              "2^27; `never` when it does not; impossible: samples the VNDF gives no density on "
              f"the support grid, {len(support.FULL_ALPHAS)} roughness x "
-             f"{len(support.FULL_VIEWS_DEGREES)} views at {sweep.SUPPORT_REQUESTS} a cell, "
+             f"{len(support.FULL_VIEWS_DEGREES)} views at "
+             f"2^{sweep.SUPPORT_REQUESTS.bit_length() - 1} a cell, "
              "`0, proven` where the visible guard proves none behind the view). **Bold**: on the "
              "Pareto front.", "",
              "| configuration | DSP48E1 | LUT | Fmax MHz | LATENCY | N* | worst bias | angle "
