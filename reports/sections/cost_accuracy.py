@@ -49,9 +49,14 @@ def cost_accuracy_section(report: Report) -> None:
         panels = (("N* (never: plotted at 2^(max+1))", "chi-square detectability N*"),
                   ("bias_worst", "|bias| + 99% interval (worst component)"),
                   ("angle_p999_rad", "angle error p99.9 (rad)"))
+        colours = np.where(known["on front"], "C3", "C0")
+        # hollow: the configurations that emit impossible samples (no budget or scene takes them)
+        emits = (known.impossible.fillna(0) > 0).to_numpy()
         for ax, (column, label) in zip(axes, panels, strict=True):
-            ax.scatter(known.DSP48E1, known[column], c=np.where(known["on front"], "C3", "C0"),
-                       s=18, zorder=2)
+            ax.scatter(known.DSP48E1[~emits], known[column][~emits], c=colours[~emits], s=18,
+                       zorder=2)
+            ax.scatter(known.DSP48E1[emits], known[column][emits], facecolors="none",
+                       edgecolors=colours[emits], s=18, zorder=2)
             _front_line(ax, front, column)
             ax.set_yscale("log")
             ax.set_xlabel("DSP48E1 (xc7, ggx_vndf)")
@@ -60,7 +65,8 @@ def cost_accuracy_section(report: Report) -> None:
         fig.tight_layout()
         report.figure("cost_accuracy", fig, table,
                       f"every configuration of the sweep a point (red: the Pareto front over "
-                      f"DSP48E1, LUT, bias, N* and the support, joined and named); N* at alpha "
+                      f"DSP48E1, LUT, bias, N* and the support, joined and named; hollow: it "
+                      f"emits impossible samples on the support grid); N* at alpha "
                       f"{sweep.DETECT_ALPHA}, {sweep.DETECT_VIEW_DEG:.0f} deg, doubling to "
                       f"2^{max_n}")
         placed = known.dropna(subset=["samples_per_s_per_dsp"])
@@ -104,8 +110,9 @@ def cost_accuracy_section(report: Report) -> None:
         supported = known[known.impossible == 0]
         report.text(f"The support: {len(known) - len(supported)} of {len(known)} "
                     f"configurations emit impossible samples on the support grid "
-                    f"({sweep.SUPPORT_REQUESTS} requests in each of its cells; a failure at "
-                    "any spp, so neither the budgets nor the scenes below take them); "
+                    f"(2^{sweep.SUPPORT_REQUESTS.bit_length() - 1} requests in each of its "
+                    "cells; a failure at any spp, so neither the budgets nor the scenes below "
+                    "take them); "
                     + (", ".join(f"{name} emits none" + (" (the visible guard: none behind "
                                                         "the view, proven)" if proven else "")
                                  for name, proven in zip(supported.config,
