@@ -111,20 +111,27 @@ _ACCURACY_SOURCES = (model.__file__, fixed_point.__file__, golden.__file__,
                      sample_discrepancy.__file__)
 
 
-def accuracy_key(config: SamplerConfig | None, sizes: Sizes) -> str:
-    """The key of a configuration's accuracy row (None: of the golden's chi-square p-values)."""
+def _row_key(sources: tuple[str | Path, ...], config: SamplerConfig | None,
+             settings: dict) -> str:
+    """sha256 over the sources' names and text, the ROM images config reads (not the
+    generator's text) and the measure's settings: a row's key."""
     digest = hashlib.sha256()
-    for source in _ACCURACY_SOURCES:
+    for source in sources:
         path = Path(source)
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
-    if config is not None:  # the ROM images it reads, not the generator's text
+    if config is not None:
         digest.update(roms.images_digest(config.lut_bits, config.interp))
-    digest.update(json.dumps({"config": config.parameters if config else "float64 golden",
-                              "sizes": sizes.__dict__,
-                              "detect": [DETECT_ALPHA, DETECT_VIEW_DEG, DETECT_SIGNIFICANCE],
-                              "spp_reject": SPP_REJECT, "version": ACCURACY_VERSION},
-                             sort_keys=True).encode())
+    digest.update(json.dumps(settings, sort_keys=True).encode())
     return digest.hexdigest()[:16]
+
+
+def accuracy_key(config: SamplerConfig | None, sizes: Sizes) -> str:
+    """The key of a configuration's accuracy row (None: of the golden's chi-square p-values)."""
+    return _row_key(_ACCURACY_SOURCES, config,
+                    {"config": config.parameters if config else "float64 golden",
+                     "sizes": sizes.__dict__,
+                     "detect": [DETECT_ALPHA, DETECT_VIEW_DEG, DETECT_SIGNIFICANCE],
+                     "spp_reject": SPP_REJECT, "version": ACCURACY_VERSION})
 
 
 # The support's grid is support.py's full one (6 roughness x 7 views), 2^20 requests a cell:
@@ -138,16 +145,10 @@ _SUPPORT_SOURCES = (model.__file__, fixed_point.__file__, compiled_model.__file_
 
 def support_key(config: SamplerConfig) -> str:
     """The key of a configuration's support row."""
-    digest = hashlib.sha256()
-    for source in _SUPPORT_SOURCES:
-        path = Path(source)
-        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
-    digest.update(roms.images_digest(config.lut_bits, config.interp))
-    digest.update(json.dumps({"config": config.parameters, "requests": SUPPORT_REQUESTS,
-                              "seed": SUPPORT_SEED, "alphas": support.FULL_ALPHAS,
-                              "views_degrees": support.FULL_VIEWS_DEGREES},
-                             sort_keys=True).encode())
-    return digest.hexdigest()[:16]
+    return _row_key(_SUPPORT_SOURCES, config,
+                    {"config": config.parameters, "requests": SUPPORT_REQUESTS,
+                     "seed": SUPPORT_SEED, "alphas": support.FULL_ALPHAS,
+                     "views_degrees": support.FULL_VIEWS_DEGREES})
 
 
 def measure_support(config: SamplerConfig) -> dict:

@@ -108,7 +108,7 @@ def cost_accuracy_section(report: Report) -> None:
                         + "; ".join(f"{name} at {item['spp']} spp: {item['advised'] or 'none'}"
                                     for name, item in advised.items()) + ".")
         supported = known[known.impossible == 0]
-        report.text(f"The support: {len(known) - len(supported)} of {len(known)} "
+        report.text(f"The support: {int((known.impossible > 0).sum())} of {len(known)} "
                     f"configurations emit impossible samples on the support grid "
                     f"(2^{sweep.SUPPORT_REQUESTS.bit_length() - 1} requests in each of its "
                     "cells; a failure at any spp, so neither the budgets nor the scenes below "
