@@ -55,13 +55,14 @@ def _case_id(bench, parameters, config_name, simulator) -> str:
     return "-".join(filter(None, [bench, extra, config_name, simulator]))
 
 
-# the gate's second simulator runs the top in the paper's configuration; the high-precision and
-# signed-off tops on Icarus (the high-precision datapath also runs there at block level, the
-# guard on the guarded paper datapath, and both tops on Verilator) are in nox -s rtl: 100 s of
-# the gate each on this machine
+# the gate's second simulator runs the top in the paper's configuration, which holds the paper
+# datapath; every other top and ggx_vndf datapath on Icarus is in nox -s rtl (each runs on
+# Verilator in the gate): the tops take 100 s of the gate each on this machine, the datapaths
+# 25 to 40 s, and the gate had reached 20 minutes
 SLOW_CASES = {("axis_vndf_sampler", "high_precision", "icarus"),
               ("axis_vndf_sampler", "signed_off", "icarus"),
-              ("axis_ggx_vndf", "paper_guard", "icarus")}
+              *(("axis_ggx_vndf", config, "icarus")
+                for config in ("paper", "high_precision", "narrow_widths", "paper_guard"))}
 
 
 def _cases():
