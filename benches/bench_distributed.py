@@ -29,9 +29,15 @@ from sampler_uvm.env.runner import build_spec, default_build_root
 from sampler_uvm.flow import arguments, toolchain
 
 
-def _build_of_each_run(plan, out: Path) -> list[tuple[tuple[str, str], toolchain.BuildSpec]]:
-    """((top level, simulator), build spec) of the build each run of the plan needs."""
-    specs = [build_spec(regression.case_config(case, simulator, seed, out))
+def _build_of_each_run(plan, out: Path, scale: float
+                       ) -> list[tuple[tuple[str, str], toolchain.BuildSpec]]:
+    """((top level, simulator), build spec) of the build each run of the plan needs, optimised
+    as the regression's tasks have it."""
+    rtl = regression.DEFAULT_RTL
+    samples = regression.build_samples(plan, scale, (rtl,))
+    specs = [build_spec(regression.case_config(case, simulator, seed, out, scale),
+                        optimised=samples[regression.build_of(case, simulator, rtl)]
+                        >= toolchain.OPTIMISED_FROM_SAMPLES)
              for case, simulator, seed in plan]
     return [((spec.toplevel, spec.simulator), spec) for spec in specs]
 
@@ -106,7 +112,7 @@ def main() -> None:
           f"{args.scale}), {args.repeats} "
           "interleaved repeats of 1 then 2 workers; builds warmed first, cold compile timed "
           "separately", flush=True)
-    builds = _build_of_each_run(plan, args.out)
+    builds = _build_of_each_run(plan, args.out, args.scale)
     specs = dict(builds)
     compile_time = compile_seconds(specs)
     for spec in specs.values():

@@ -53,8 +53,9 @@ def main() -> None:
     rates: dict[str, list[float]] = {name: [] for name in runs}
     for repeat in range(args.repeats):
         for name, (test, module, folder) in runs.items():
+            # optimised at any count: what is measured is the environment, not -O0's model
             run = run_env_test(test, config, build_root, run_name=f"{folder}-{args.simulator}",
-                               test_module=module)
+                               test_module=module, optimised=True)
             if not run.passed:
                 raise SystemExit(f"{test} failed:\n{run.tail()}")
             rates[name].append(args.count / _test_seconds(run.run_dir))

@@ -194,7 +194,8 @@ def on_lanes(plan: list[tuple[Case, str, int]], lanes: int
 
 
 def regression_task(case: Case, simulator: str, seed: int, rtl: str, out: str, scale: float,
-                    waves: bool, code_coverage: bool = False) -> dict:
+                    waves: bool, code_coverage: bool = False, optimised: bool | None = None
+                    ) -> dict:
     """One run, on whichever worker Dask gives it: its summary row, with its coverage database
     (YAML text) so the client merges it without a shared file system.
 
@@ -211,10 +212,10 @@ def regression_task(case: Case, simulator: str, seed: int, rtl: str, out: str, s
     attempt = f"{final.name}{ATTEMPT}{os.getpid()}"
     config = case_config(case, simulator, seed, Path(out), scale, rtl=rtl, folder=attempt)
     result = run_env_test(case.test, config, Path(out), run_name=attempt, waves=waves,
-                          code_coverage=code_coverage)
+                          code_coverage=code_coverage, optimised=optimised)
     rerun = None
     if not result.passed and not waves:  # once more, same seed, waves on
-        rerun = rerun_with_waves(case.test, config, Path(out), final.name)
+        rerun = rerun_with_waves(case.test, config, Path(out), final.name, optimised=optimised)
     coverage = Path(config.coverage_file)
     row = {"case": case.name(simulator), "seed": seed, "simulator": simulator,
            "level": config.level, "rtl": config.rtl.name, "config": rtl,
@@ -247,12 +248,32 @@ def regression_tasks(plan: list[tuple[Case, str, int]], out: Path, scale: float,
     """A task per run of the plan and RTL configuration, keyed by the run and the RTL it runs
     (a resumed run after an RTL edit runs everything again)."""
     digest = toolchain.rtl_digest()[:10]
+    samples = build_samples(plan, scale, configs)
     return [distributed.Task(
         f"{run_name(case, simulator, seed, rtl)}-x{scale:g}-rtl{digest}"
         + ("-code-coverage" if code_coverage else ""), regression_task,
-        (case, simulator, seed, rtl, str(out.resolve()), scale, waves, code_coverage),
+        (case, simulator, seed, rtl, str(out.resolve()), scale, waves, code_coverage,
+         samples[build_of(case, simulator, rtl)] >= toolchain.OPTIMISED_FROM_SAMPLES),
         case_config(case, simulator, seed, out, scale, rtl=rtl).repro)
         for rtl in configs for case, simulator, seed in plan]
+
+
+def build_of(case: Case, simulator: str, rtl: str) -> tuple[str, str, str, int]:
+    """What names a run's build among a regression's: its RTL, simulator, level and lanes."""
+    return rtl, simulator, case.level, case.lanes
+
+
+def build_samples(plan: list[tuple[Case, str, int]], scale: float, configs: tuple[str, ...]
+                  ) -> dict[tuple[str, str, str, int], int]:
+    """The samples the plan's runs put through each build (by RTL configuration, simulator,
+    level and lanes): a build is optimised when its runs together reach
+    toolchain.OPTIMISED_FROM_SAMPLES."""
+    samples: dict[tuple[str, str, str, int], int] = {}
+    for rtl in configs:
+        for case, simulator, _ in plan:
+            build = build_of(case, simulator, rtl)
+            samples[build] = samples.get(build, 0) + int(case.count * scale) * case.lanes
+    return samples
 
 
 def main() -> int:

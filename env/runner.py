@@ -32,20 +32,27 @@ class EnvResult:
 
 
 def build_spec(config: EnvConfig, waves: bool = False, faults: bool = False,
-               code_coverage: bool = False) -> toolchain.BuildSpec:
+               code_coverage: bool = False, optimised: bool | None = None
+               ) -> toolchain.BuildSpec:
     """The simulator build an environment run of config needs (faults: the fault build;
-    code_coverage: Verilator's counters, ignored on Icarus, which has none)."""
+    code_coverage: Verilator's counters, ignored on Icarus, which has none; optimised: None
+    optimises a build for a run of toolchain.OPTIMISED_FROM_SAMPLES samples or more, where the
+    caller knows no better: a regression counts every run through the build)."""
     lanes = {"LANES": config.lanes} if config.lanes > 1 else {}
+    if optimised is None:
+        optimised = config.count * config.lanes >= toolchain.OPTIMISED_FROM_SAMPLES
+    verilator = config.simulator == "verilator"  # Icarus compiles no C++
     return toolchain.BuildSpec(config.port_level.toplevel, config.simulator, config.rtl,
                                parameters=lanes, waves=waves, faults=faults,
-                               code_coverage=code_coverage and config.simulator == "verilator")
+                               code_coverage=code_coverage and verilator,
+                               optimised=optimised and verilator)
 
 
 def run_env_test(test: str, config: EnvConfig, build_root: Path, run_name: str | None = None,
                  waves: bool = False, test_module: str = TEST_MODULE,
                  faults: bool = False, plusargs: list[str] | None = None,
-                 code_coverage: bool = False) -> EnvResult:
-    spec = build_spec(config, waves, faults, code_coverage)
+                 code_coverage: bool = False, optimised: bool | None = None) -> EnvResult:
+    spec = build_spec(config, waves, faults, code_coverage, optimised)
     runner, build_dir = toolchain.build(spec, build_root / "builds")
     run_dir = toolchain.run_folder(
         build_dir, build_root / "runs" / (run_name or f"{test}-{config.simulator}-{config.seed}"))
@@ -99,7 +106,8 @@ def failure_window(log: str) -> str:
 
 
 def rerun_with_waves(test: str, config: EnvConfig, build_root: Path, run_name: str,
-                     faults: bool = False, plusargs: list[str] | None = None) -> WavesRerun:
+                     faults: bool = False, plusargs: list[str] | None = None,
+                     optimised: bool | None = None) -> WavesRerun:
     """Run a failed run again, same seed, waves on, in run_name-waves; where its waves are,
     the window around its first failure, and whether it failed again."""
     run_dir = build_root / "runs" / f"{run_name}-waves"
@@ -110,7 +118,8 @@ def rerun_with_waves(test: str, config: EnvConfig, build_root: Path, run_name: s
     dump = [f"+dumpfile_path={run_dir.resolve() / WAVES_FST}"] \
         if config.simulator == "icarus" else []
     result = run_env_test(test, config, build_root, run_name=run_dir.name, waves=True,
-                          faults=faults, plusargs=[*(plusargs or []), *dump])
+                          faults=faults, plusargs=[*(plusargs or []), *dump],
+                          optimised=optimised)
     waves = next(iter(sorted(result.run_dir.glob("*.fst")) + sorted(result.run_dir.glob("*.vcd"))),
                  None)
     return WavesRerun(result.run_dir, waves, failure_window(result.log), not result.passed)

@@ -73,3 +73,27 @@ def test_lanes_arguments_that_run_nothing_exit_2(arguments, message):
                             capture_output=True, text=True)
     assert result.returncode == 2, result.stdout + result.stderr
     assert message in result.stderr, result.stderr
+
+
+def test_a_build_is_optimised_by_the_samples_of_every_run_through_it(tmp_path):
+    """The default plan's runs on one seed put fewer than OPTIMISED_FROM_SAMPLES through each
+    build (unoptimised, toolchain.UNOPTIMISED); the same plan on enough seeds optimises the top's
+    build, though no single run reaches the threshold."""
+    threshold = toolchain.OPTIMISED_FROM_SAMPLES
+    one_seed, _ = regression.plan_runs(["verilator"], [1], None, soak=False)
+    top = regression.build_of(regression.CASES[0], "verilator", regression.DEFAULT_RTL)
+    per_seed = regression.build_samples(one_seed, 1.0, (regression.DEFAULT_RTL,))[top]
+    assert per_seed == sum(c.count for c in regression.CASES if c.level == "top" and c.lanes == 1)
+    assert per_seed < threshold
+    seeds = list(range(1, threshold // per_seed + 2))
+    many, _ = regression.plan_runs(["verilator"], seeds, None, soak=False)
+    assert max(c.count for c, _, _ in many) < threshold
+    tasks = regression.regression_tasks(many, tmp_path, 1.0, waves=False)
+    optimised = {task.arguments[0].level: task.arguments[-1] for task in tasks
+                 if task.arguments[0].lanes == 1}
+    assert regression.build_samples(many, 1.0, (regression.DEFAULT_RTL,))[top] >= threshold
+    assert optimised["top"] is True
+    assert optimised["block"] is False  # its runs on as many seeds stay below
+    specs = {flag: toolchain.BuildSpec("axis_vndf_sampler", optimised=flag)
+             for flag in (True, False)}
+    assert specs[True].key != specs[False].key, "an optimised build is a build of its own"

@@ -116,7 +116,8 @@ def test_block_matches_model(bench, toplevel, parameters, config_name, simulator
     if simulator == "icarus" and not toolchain.icarus_available():
         pytest.skip(toolchain.ICARUS_INSTALL_HINT)
     config = RTL_CONFIGS[config_name]
-    spec = toolchain.BuildSpec(toplevel, simulator, config, parameters)
+    spec = toolchain.BuildSpec(toplevel, simulator, config, parameters,
+                               optimised=sampler_count >= toolchain.OPTIMISED_FROM_SAMPLES)
     repro = (f"python -m pytest tests/test_rtl.py -k '{request.node.callspec.id}' "
              f"--sampler-seed {sampler_seed} --sampler-count {sampler_count}")
     share = ICARUS_SHARE if simulator == "icarus" else 1
