@@ -259,9 +259,10 @@ def synth(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def sweep(session: nox.Session) -> None:
-    """The configuration sweep (stats/sweep.py): cost, accuracy and support (impossible samples
-    on a grid) of every configuration, the Pareto front. Long (about 10 minutes of synthesis, 2
-    of accuracy and 6 s of support per configuration);
+    """The configuration sweep (stats/sweep.py): cost, accuracy (N* at a point and on a 3 x 3
+    grid) and support (impossible samples on a grid) of every configuration, the Pareto front.
+    Long (about 10 minutes of synthesis, 2 of accuracy, up to 1 of grid N* with --jobs 2 and 6 s
+    of support per configuration);
     progress on stderr; resumable: only rows whose key changed are redone, each committed as
     it ends (measurements/sweep_table.json). -- --no-place: resources without nextpnr."""
     _install(session, "synth")

@@ -156,15 +156,20 @@ def sweep_section() -> list[str]:
              "ggx_vndf per configuration (`nox -s sweep`): cost by synth's flow (xc7, one "
              "nextpnr seed), accuracy from the bit-exact model (angle error and bias over 2^20 "
              "requests, N* the fewest samples at which the VNDF chi-square rejects, doubling to "
-             "2^27; `never` when it does not; impossible: samples the VNDF gives no density on "
+             "2^27; `never` when it does not; grid N* the same on alpha "
+             f"{'/'.join(f'{a:g}' for a in sweep.GRID_ALPHAS)} x views "
+             f"{'/'.join(f'{v:g}' for v in sweep.GRID_VIEWS_DEGREES)} deg through the compiled "
+             "model, where it first rejects (alpha/view), each cell as far as the golden is "
+             "accepted there; impossible: samples the VNDF gives no density on "
              f"the support grid, {len(support.FULL_ALPHAS)} roughness x "
              f"{len(support.FULL_VIEWS_DEGREES)} views at "
              f"2^{sweep.SUPPORT_REQUESTS.bit_length() - 1} a cell, "
              "`0, proven` where the visible guard proves none behind the view). **Bold**: on the "
              "Pareto front.", "",
-             "| configuration | DSP48E1 | LUT | Fmax MHz | LATENCY | N* | worst bias | angle "
-             "p99.9 rad | largest spp | impossible | measured (cost; accuracy; support) |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "| configuration | DSP48E1 | LUT | Fmax MHz | LATENCY | N* | grid N* | worst bias "
+             "| angle p99.9 rad | largest spp | impossible | measured (cost; accuracy; support; "
+             "grid) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for config, row in zip(sweep.CONFIGS, rows, strict=True):
         cost, accuracy = sweep.current(table, config)
         name = f"**{row['config']}**" if row["config"] in front else row["config"]
@@ -172,14 +177,17 @@ def sweep_section() -> list[str]:
         when_accuracy = _when(accuracy, notes) if accuracy else "stale"
         support_row = sweep.current_support(table, config)
         when_support = _when(support_row, notes) if support_row else "stale"
+        grid_row = sweep.current_grid(table, config)
+        when_grid = _when(grid_row, notes) if grid_row else "stale"
         n_star = ("never" if row["n_star"] is None and accuracy else _number(row["n_star"]))
         lines.append(
             f"| {name} | {_number(row['DSP48E1'])} | {_number(row['LUT'])} | "
             f"{_number(row['fmax_mhz'], 1)} | {_number(row['latency'])} | {n_star} | "
+            f"{sweep.grid_text(row)} | "
             f"{'-' if row['bias_worst'] is None else format(row['bias_worst'], '.1e')} | "
             f"{'-' if row['angle_p999_rad'] is None else format(row['angle_p999_rad'], '.1e')}"
             f" | {_number(row['largest_spp'])} | {sweep.support_text(row)} | {when_cost}; "
-            f"{when_accuracy}; {when_support} |")
+            f"{when_accuracy}; {when_support}; {when_grid} |")
     return lines + _notes(notes)
 
 

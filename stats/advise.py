@@ -97,9 +97,11 @@ def advise(scene: scenes.Scene, table_rows: list[dict], configs: dict[str, Sampl
 
 
 def _n_star(row: dict) -> str:
+    """The N* a scene's spp is judged against: the earlier of the point's and the grid's."""
     if row["bias_worst"] is None:
         return "not measured"
-    return "> largest N tested" if row["n_star"] is None else f"{row['n_star']:.3g}"
+    rank = sweep.detect_rank(row)
+    return "> largest N tested" if rank == float("inf") else f"{rank:.3g}"
 
 
 def report(advice: Advice, seed: int) -> str:
@@ -162,6 +164,7 @@ def record(advice: Advice, seed: int) -> dict:
                 "ratio": v.ratio, "ratio_low": v.ratio_interval[0],
                 "ratio_high": v.ratio_interval[1], "datapath_rmse": v.datapath_rmse,
                 "datapath_mean": v.datapath_mean, "n_star": item.row["n_star"],
+                "grid_n_star": item.row.get("grid_n_star"),
                 "detect_ok": item.detect_ok, "passes": item.passes}
     return {"key": advice_key(advice.scene, current_keys()), "scene": advice.scene.name,
             "spp": advice.scene.spp, "budget": advice.scene.error_budget, "seed": seed,
@@ -183,9 +186,11 @@ def current_keys() -> list[dict]:
     for config in sweep.CONFIGS:
         cost, accuracy = sweep.current(table, config)
         support_row = sweep.current_support(table, config)
+        grid_row = sweep.current_grid(table, config)
         keys.append({"config": config.name, "cost": cost["key"] if cost else None,
                      "accuracy": accuracy["key"] if accuracy else None,
-                     "support": support_row["key"] if support_row else None})
+                     "support": support_row["key"] if support_row else None,
+                     "grid": grid_row["key"] if grid_row else None})
     return keys
 
 

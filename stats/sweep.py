@@ -17,6 +17,9 @@ Accuracy, from the bit-exact model (it equals the RTL bit for bit, dut/model.py)
   rejects the configuration's samples at one fixed (alpha, view). The float64 golden runs on the
   same uniforms and is tested at every N too, because the cell quadrature's own bias grows with
   N: an N* is believed only where the golden is accepted at that N.
+- the grid N*: the same doubling in each cell of a 3 x 3 grid of roughness and views (the
+  sign-off's), through the compiled model, each cell only as far as the golden is accepted
+  there; the front and the budgets rank by the earlier of the point's and the grid's N*.
 - the support: impossible samples (half-vectors the VNDF gives no density, stats/support.py)
   on its full grid of roughness and views, through the compiled model; a failure at any N, so a
   configuration that emits one is never a budget's pick nor a scene's (stats/advise.py). With
@@ -24,8 +27,9 @@ Accuracy, from the bit-exact model (it equals the RTL bit for bit, dut/model.py)
 
 Every row is cached in measurements/sweep_table.json under a key: the cost's is synth's key (the
 RTL, the parameters, the flow), the accuracy's a hash of the model's and the measures' sources and
-sizes, the support's a hash of the compiled model's and the measure's sources and its grid. A
-rerun measures only what changed, and a fresh clone's report shows the committed rows.
+sizes, the support's and the grid N*'s a hash of the compiled model's and the measure's sources
+and its grid. A rerun measures only what changed, and a fresh clone's report shows the committed
+rows.
 """
 
 from __future__ import annotations
@@ -37,7 +41,7 @@ import hashlib
 import json
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -50,7 +54,7 @@ from sampler_uvm.dut.model import (
     SIGNED_OFF_CONFIG,
     SamplerConfig,
 )
-from sampler_uvm.flow import compiled_model, synth, toolchain
+from sampler_uvm.flow import arguments, compiled_model, synth, toolchain
 from sampler_uvm.stats import (
     bias,
     chi2_vndf,
@@ -151,6 +155,95 @@ def support_key(config: SamplerConfig) -> str:
                      "views_degrees": support.FULL_VIEWS_DEGREES})
 
 
+# N* on a grid beside the point's: the sign-off's 3 x 3 cells (support.GATE_ALPHAS x
+# GATE_VIEWS_DEGREES), each doubling over FULL.detect_log2 through the compiled model (the model's
+# bits at about 5x its speed) at a Sidak level over every cell and doubling, so a correct
+# configuration gets a grid N* 1 time in 100. Cell k draws its uniforms from seed FULL.seed + k,
+# the golden the same ones; a cell's doubling ends where the golden is first rejected there
+# (the cell quadrature's bias, not the configuration's), so every grid N* is believed.
+GRID_ALPHAS = support.GATE_ALPHAS
+GRID_VIEWS_DEGREES = support.GATE_VIEWS_DEGREES
+GRID_VERSION = 1  # bump when detect_grid's measure changes
+_GRID_SOURCES = (model.__file__, fixed_point.__file__, compiled_model.__file__,
+                 compiled_model.KERNEL, golden.__file__, chi2_vndf.__file__)
+
+
+def grid_cells() -> list[tuple[float, float]]:
+    return [(alpha, view) for alpha in GRID_ALPHAS for view in GRID_VIEWS_DEGREES]
+
+
+def grid_level() -> float:
+    """The per-test level of the grid's chi-squares: every cell's every doubling in one family."""
+    return chi2_vndf.sidak(DETECT_SIGNIFICANCE, len(grid_cells()) * len(FULL.detect_log2))
+
+
+def grid_key(config: SamplerConfig | None) -> str:
+    """The key of a configuration's grid N* row (None: of the golden's grid)."""
+    return _row_key(_GRID_SOURCES, config,
+                    {"config": config.parameters if config else "float64 golden",
+                     "cells": grid_cells(), "log2": FULL.detect_log2, "seed": FULL.seed,
+                     "significance": DETECT_SIGNIFICANCE, "version": GRID_VERSION})
+
+
+def compiled_sample(config: SamplerConfig):
+    """The compiled model of config with golden_sample's signature, its output as floats."""
+    def sample(u0, u1, alpha_q31, wi_q31):
+        return fixed_point.from_q31(compiled_model.ggx_vndf(u0, u1, alpha_q31, wi_q31, config))
+    return sample
+
+
+def _grid_cell(config: SamplerConfig | None, index: int, log2_sizes: tuple[int, ...]) -> dict:
+    """The chi-square doubling in grid cell `index` of config (None: the golden)."""
+    alpha, view = grid_cells()[index]
+    sample = scenes.golden_sample if config is None else compiled_sample(config)
+    name = "float64 golden" if config is None else config.name
+    return detectability(sample, log2_sizes, FULL.seed + index, alpha, view, level=grid_level(),
+                         label=f"{name} at {alpha:g}/{view:g} deg")
+
+
+def _grid_cells(config: SamplerConfig | None, sizes: list[tuple[int, ...]], jobs: int
+                ) -> list[dict]:
+    """Every cell's doubling over its sizes, `jobs` cells at once (processes: the compiled
+    model and the histogram each hold a core)."""
+    if jobs == 1:
+        return [_grid_cell(config, index, log2) for index, log2 in enumerate(sizes)]
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        return list(pool.map(_grid_cell, [config] * len(sizes), range(len(sizes)), sizes))
+
+
+def measure_golden_grid(jobs: int = 1) -> dict:
+    """The golden's chi-square in every grid cell, doubling until it is first rejected: each
+    cell's reach, the largest N where the test still accepts the float64 method."""
+    started, cells = time.monotonic(), []
+    found = _grid_cells(None, [FULL.detect_log2] * len(grid_cells()), jobs)
+    for (alpha, view), cell in zip(grid_cells(), found, strict=True):
+        tested = [int(n) for n in cell["p_values"] if int(n) != cell["n_star"]]
+        cells.append({"alpha": alpha, "view_deg": view, "p_values": cell["p_values"],
+                      "reach": max(tested, default=None)})
+        _progress(f"  golden at alpha {alpha}, view {view:g} deg: accepted to N = "
+                  f"{cells[-1]['reach']}")
+    return {"key": grid_key(None), "cells": cells, "seconds": round(time.monotonic() - started)}
+
+
+def measure_detect_grid(config: SamplerConfig, golden_grid: dict, jobs: int = 1) -> dict:
+    """config's N* in every grid cell within the golden's reach there, and the grid's N*: the
+    smallest over the cells, with the cell that gives it (None: no cell rejects)."""
+    started = time.monotonic()
+    reaches = [cell["reach"] or 0 for cell in golden_grid["cells"]]
+    sizes = [tuple(k for k in FULL.detect_log2 if 1 << k <= reach) for reach in reaches]
+    found = _grid_cells(config, sizes, jobs)
+    cells = [{"alpha": alpha, "view_deg": view, "n_star": cell["n_star"], "reach": reach,
+              "p_values": cell["p_values"]}
+             for (alpha, view), cell, reach in zip(grid_cells(), found, reaches, strict=True)]
+    detected = [c for c in cells if c["n_star"] is not None]
+    first = min(detected, key=lambda c: c["n_star"], default=None)
+    return {"key": grid_key(config), "cells": cells,
+            "n_star": first["n_star"] if first else None,
+            "n_star_at": [first["alpha"], first["view_deg"]] if first else None,
+            "reach": min(reaches), "level": grid_level(),
+            "seconds": round(time.monotonic() - started)}
+
+
 def measure_support(config: SamplerConfig) -> dict:
     """A configuration's impossible samples on the support grid: how many, of which kind, in
     which cells (alpha, view degrees, count) and the deepest wi . h."""
@@ -220,16 +313,18 @@ def _uniforms(rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]
 
 def detectability(sample, log2_sizes: tuple[int, ...], seed: int, alpha: float = DETECT_ALPHA,
                   view_deg: float = DETECT_VIEW_DEG, stop_at_rejection: bool = True,
-                  label: str = "") -> dict:
+                  label: str = "", level: float | None = None) -> dict:
     """The chi-square at N = 2^k for k in log2_sizes, on cumulative iid samples at one (alpha,
     view): `sample(u0_u32, u1_u32, alpha_q31, wi_q31)` gives half-vectors as floats (n, 3).
-    Returns N* (the first N rejected at the family-wise level, None if none) and every tested N
-    with its p-value; with stop_at_rejection the doubling ends at N*."""
+    Returns N* (the first N rejected at the per-test level, by default the family-wise one over
+    the sizes; None if none) and every tested N with its p-value; with stop_at_rejection the
+    doubling ends at N*."""
     rng = np.random.default_rng(seed)
     alpha_q31 = int(fixed_point.q31(alpha))
     wi_q31 = fixed_point.view_q31(view_deg)
     alpha_value, wi_value = float(fixed_point.from_q31(alpha_q31)), fixed_point.from_q31(wi_q31)
-    level = chi2_vndf.sidak(DETECT_SIGNIFICANCE, len(log2_sizes))
+    if level is None:
+        level = chi2_vndf.sidak(DETECT_SIGNIFICANCE, len(log2_sizes))
     counts = np.zeros((chi2_vndf.COS_CELLS, chi2_vndf.PHI_CELLS), dtype=np.int64)
     done, tested, n_star = 0, {}, None
     started = time.monotonic()
@@ -301,7 +396,8 @@ def rows(table: dict | None = None, sizes: Sizes = FULL,
     """One flat row per configuration from the table: its parameters, its current cost,
     accuracy and support (None where stale or never measured)."""
     table = load_table() if table is None else table
-    return [flat_row(config, *current(table, config, sizes), current_support(table, config))
+    return [flat_row(config, *current(table, config, sizes), current_support(table, config),
+                     current_grid(table, config))
             for config in configs]
 
 
@@ -324,8 +420,15 @@ def current_support(table: dict, config: SamplerConfig) -> dict | None:
     return row if row is not None and row.get("key") == support_key(config) else None
 
 
+def current_grid(table: dict, config: SamplerConfig) -> dict | None:
+    """config's grid N* row where its key matches this model and measure (None: stale or
+    missing)."""
+    row = table.get("detect_grid", {}).get(config.name)
+    return row if row is not None and row.get("key") == grid_key(config) else None
+
+
 def flat_row(config: SamplerConfig, cost: dict | None, accuracy: dict | None,
-             support_row: dict | None = None) -> dict:
+             support_row: dict | None = None, grid_row: dict | None = None) -> dict:
     row: dict = {"config": config.name, **config.parameters,
                  "paper": config == PAPER_CONFIG, "high_precision": config == HIGH_PRECISION_CONFIG}
     fmax = cost.get("fmax_mhz") if cost else None
@@ -345,7 +448,11 @@ def flat_row(config: SamplerConfig, cost: dict | None, accuracy: dict | None,
     row.update({k: accuracy.get(k) if accuracy else None for k in keys})
     row.update({"impossible": support_row["impossible"] if support_row else None,
                 "impossible_cells": len(support_row["failing_cells"]) if support_row else None,
-                "visible_proven": config.visible_guard})
+                "visible_proven": config.visible_guard,
+                "grid_measured": grid_row is not None,
+                "grid_n_star": grid_row["n_star"] if grid_row else None,
+                "grid_n_star_at": grid_row["n_star_at"] if grid_row else None,
+                "grid_reach": grid_row["reach"] if grid_row else None})
     if accuracy:
         for name, mean, half in zip(bias.COMPONENTS, accuracy["bias"],
                                     accuracy["bias_half_width"], strict=True):
@@ -354,10 +461,11 @@ def flat_row(config: SamplerConfig, cost: dict | None, accuracy: dict | None,
 
 
 def detect_rank(row: dict) -> float:
-    """N* as a number to compare: never rejected counts as past the largest N tested."""
-    if row["n_star"] is None:
-        return float("inf")
-    return float(row["n_star"])
+    """N* as a number to compare: the point's or the grid's, whichever rejects first (the
+    point's alone where the grid is not measured, or for an accuracy row); never rejected
+    counts as past the largest N tested."""
+    found = [row["n_star"], row.get("grid_n_star")]
+    return float(min((n for n in found if n is not None), default=float("inf")))
 
 
 def support_rank(row: dict) -> int:
@@ -424,11 +532,22 @@ def support_text(row: dict) -> str:
     return "0, proven" if row["visible_proven"] else "0 seen"
 
 
+def grid_text(row: dict) -> str:
+    """A row's grid N* in a table cell: where it was first rejected, or how far every cell was
+    tested without a rejection."""
+    if not row["grid_measured"]:
+        return "-"
+    if row["grid_n_star"] is None:
+        return f"> {row['grid_reach']:.3g}"
+    alpha, view = row["grid_n_star_at"]
+    return f"{row['grid_n_star']:.3g} ({alpha:g}/{view:g})"
+
+
 def _print_rows(table_rows: list[dict]) -> None:
     front = set(pareto_front(table_rows))
     print(f"\n{'configuration':34s} {'DSP':>4s} {'LUT':>6s} {'MULT':>4s} {'MHz':>6s} "
           f"{'Msps/DSP':>8s} {'angle p99.9':>11s} {'|bias|+99%':>10s} {'spp':>6s} {'N*':>10s} "
-          f"{'golden p':>8s} {'impossible':>10s}  front")
+          f"{'golden p':>8s} {'grid N* (alpha/view)':>20s} {'impossible':>10s}  front")
 
     def text(value, spec: str) -> str:
         return "-" if value is None else format(value, spec)
@@ -442,8 +561,12 @@ def _print_rows(table_rows: list[dict]) -> None:
               f"{text(per_dsp, '.2f'):>8s} {text(r['angle_p999_rad'], '.2e'):>11s} "
               f"{text(r['bias_worst'], '.2e'):>10s} {text(r['largest_spp'], 'd'):>6s} "
               f"{n_star:>10s} {text(r['golden_p_at_n_star'], '.2g'):>8s} "
-              f"{support_text(r):>10s}  "
+              f"{grid_text(r):>20s} {support_text(r):>10s}  "
               f"{'yes' if r['config'] in front else ''}")
+    print(f"\ngrid N*: the chi-square on alpha {GRID_ALPHAS} x views {GRID_VIEWS_DEGREES} deg, "
+          f"each cell doubling to where the golden is first rejected there (level "
+          f"{grid_level():.2g} per test, {DETECT_SIGNIFICANCE} over the grid); the front and "
+          f"the budgets take the earlier of the two N*")
     print(f"\nimpossible: on the support grid ({len(support.FULL_ALPHAS)} roughness x "
           f"{len(support.FULL_VIEWS_DEGREES)} views, {SUPPORT_REQUESTS} requests a cell, seed "
           f"{SUPPORT_SEED}); proven: the visible guard")
@@ -460,9 +583,10 @@ def main() -> int:
     parser.add_argument("--no-place", action="store_true",
                         help="synthesise without nextpnr (resources, no Fmax)")
     parser.add_argument("--no-accuracy", action="store_true",
-                        help="skip the accuracy measures and the support")
-    parser.add_argument("--jobs", type=int, default=2,
-                        help="configurations synthesised and placed at once")
+                        help="skip the accuracy measures, the grid N* and the support")
+    parser.add_argument("--jobs", type=arguments.positive, default=2,
+                        help="configurations synthesised and placed at once, grid cells "
+                             "measured at once")
     parser.add_argument("--table", action="store_true", help="print the committed rows only")
     parser.add_argument("--out", type=Path, default=Path("build") / "sweep")
     args = parser.parse_args()
@@ -489,6 +613,19 @@ def main() -> int:
             table["accuracy"][config.name] = measure_accuracy(config, FULL,
                                                               table["golden_detect"]["p_values"])
             store(("accuracy", config.name), table["accuracy"][config.name])
+        stale_grid = [c for c in configs if current_grid(table, c) is None]
+        if stale_grid and table.get("golden_grid", {}).get("key") != grid_key(None):
+            _progress(f"golden chi-square on the grid ({len(grid_cells())} cells, N = "
+                      f"2^{FULL.detect_log2[0]} .. 2^{FULL.detect_log2[-1]}) ...")
+            table["golden_grid"] = measure_golden_grid(args.jobs)
+            store(("golden_grid",), table["golden_grid"])
+        for index, config in enumerate(stale_grid, 1):
+            _progress(f"[grid N* {index}/{len(stale_grid)}] {config.name} ...")
+            row = measure_detect_grid(config, table["golden_grid"], args.jobs)
+            table.setdefault("detect_grid", {})[config.name] = row
+            store(("detect_grid", config.name), row)
+            _progress(f"  {config.name}: {grid_text(flat_row(config, None, None, None, row))} "
+                      f"({row['seconds']} s)")
         stale_support = [c for c in configs if current_support(table, c) is None]
         for index, config in enumerate(stale_support, 1):
             _progress(f"[support {index}/{len(stale_support)}] {config.name} (seed "

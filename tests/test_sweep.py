@@ -106,6 +106,41 @@ def test_the_support_row_sums_its_cells_and_is_keyed_by_its_grid(monkeypatch):
     assert sweep.current_support(table, PAPER_CONFIG) is None
 
 
+def test_the_grid_n_star_is_the_first_cell_to_reject_within_the_golden_s_reach(monkeypatch):
+    """measure_detect_grid on two cells at small sizes: the paper configuration (compiled model)
+    is rejected in neither; the u1 signed read is rejected at the first N of every cell and the
+    grid's N* names the first cell; no cell is tested past the golden's reach there; the row
+    is stale when the grid changes; and the front's rank takes the earlier of the two N*."""
+    monkeypatch.setattr(sweep, "FULL", SMALL)
+    monkeypatch.setattr(sweep, "GRID_ALPHAS", (0.3,))
+    monkeypatch.setattr(sweep, "GRID_VIEWS_DEGREES", (15.0, 60.0))
+    golden_grid = sweep.measure_golden_grid()
+    assert [c["reach"] for c in golden_grid["cells"]] == [1 << SMALL.detect_log2[-1]] * 2
+    paper = sweep.measure_detect_grid(PAPER_CONFIG, golden_grid)
+    assert paper["n_star"] is None and paper["reach"] == 1 << SMALL.detect_log2[-1], paper
+    in_processes = sweep.measure_detect_grid(PAPER_CONFIG, golden_grid, jobs=2)
+    assert in_processes["cells"] == paper["cells"], "a cell's figures depend on its process"
+    golden_grid["cells"][1]["reach"] = 1 << 12  # the golden rejected there beyond 2^12
+    monkeypatch.setattr(sweep, "compiled_sample", lambda config: _signed_read)
+    wrong = sweep.measure_detect_grid(PAPER_CONFIG, golden_grid)
+    assert wrong["n_star"] == 1 << SMALL.detect_log2[0] and wrong["n_star_at"] == [0.3, 15.0]
+    assert [c["n_star"] for c in wrong["cells"]] == [1 << SMALL.detect_log2[0]] * 2
+    assert wrong["reach"] == 1 << 12
+    assert max(int(n) for n in wrong["cells"][1]["p_values"]) <= 1 << 12
+    table = {"detect_grid": {PAPER_CONFIG.name: wrong}}
+    assert sweep.current_grid(table, PAPER_CONFIG) == wrong
+    monkeypatch.setattr(sweep, "GRID_VIEWS_DEGREES", (15.0, 85.0))
+    assert sweep.current_grid(table, PAPER_CONFIG) is None
+    point = {"n_star": 1 << 20, "bias": [0.0] * 3, "bias_half_width": [0.0] * 3}
+    row = sweep.flat_row(PAPER_CONFIG, None, point, None, wrong)
+    assert sweep.detect_rank(row) == 1 << SMALL.detect_log2[0]
+    assert sweep.grid_text(row) == "1.02e+03 (0.3/15)"
+    row = sweep.flat_row(PAPER_CONFIG, None, point, None, paper)
+    assert sweep.detect_rank(row) == 1 << 20 and sweep.grid_text(row) == "> 6.55e+04"
+    unmeasured = sweep.flat_row(PAPER_CONFIG, None, point)
+    assert sweep.detect_rank(unmeasured) == 1 << 20 and sweep.grid_text(unmeasured) == "-"
+
+
 def test_stale_rows_are_not_current():
     config = sweep.CONFIGS[0]
     table = {"cost": {config.name: {"key": "not-the-key"}},
