@@ -175,12 +175,14 @@ def exhaustive(session: nox.Session) -> None:
 @nox.session(python=PYTHON)
 def bench(session: nox.Session) -> None:
     """Model throughput beside the float64 golden's; environment beside a bare cocotb loop;
-    batch runner beside the model; discrepancy kernels; every sampler, software and hardware,
-    side by side (samples/s against accuracy)."""
+    an unoptimised cocotb build beside an optimised one; batch runner beside the model;
+    discrepancy kernels; every sampler, software and hardware, side by side (samples/s against
+    accuracy)."""
     _install(session, "software")
     _provide_libllvm(session)
     session.run("python", "-m", "sampler_uvm.benches.bench_model")
     session.run("python", "-m", "sampler_uvm.benches.bench_env")
+    session.run("python", "-m", "sampler_uvm.benches.bench_builds")
     session.run("python", "-m", "sampler_uvm.benches.bench_batch")
     session.run("python", "-m", "sampler_uvm.benches.bench_discrepancy")
     session.run("python", "-m", "sampler_uvm.benches.bench_samplers")

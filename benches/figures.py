@@ -15,7 +15,8 @@ from pathlib import Path
 from sampler_uvm.benches import timing
 from sampler_uvm.reports import history, results
 
-BENCHES = ("bench_model", "bench_batch", "bench_env", "bench_discrepancy", "bench_samplers")
+BENCHES = ("bench_model", "bench_batch", "bench_env", "bench_builds", "bench_discrepancy",
+           "bench_samplers")
 
 
 @dataclass(frozen=True)

@@ -58,3 +58,17 @@ def test_fewer_than_five_repeats_are_refused_as_an_argument(monkeypatch, capsys)
         module.main()
     assert exit_info.value.code == 2
     assert "--repeats is an integer >= 5, got '4'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("arguments", "message"), [
+    (["--seed", "-1"], "a seed is an integer >= 0, got '-1'"),
+    (["--repeats", "4"], "--repeats is an integer >= 5, got '4'"),
+    (["--level", "lanes"], "invalid choice: 'lanes'")])
+def test_the_builds_bench_refuses_bad_arguments_before_any_build(arguments, message,
+                                                                 monkeypatch, capsys):
+    module = importlib.import_module("sampler_uvm.benches.bench_builds")
+    monkeypatch.setattr(sys, "argv", ["bench_builds", *arguments])
+    with pytest.raises(SystemExit) as exit_info:
+        module.main()
+    assert exit_info.value.code == 2
+    assert message in capsys.readouterr().err
