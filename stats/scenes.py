@@ -37,6 +37,7 @@ import numpy as np
 
 from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.dut.model import SamplerConfig
+from sampler_uvm.flow import compiled_model
 from sampler_uvm.stats import golden
 from sampler_uvm.stats.bias import Z_99
 
@@ -186,10 +187,13 @@ def golden_sample(u0, u1, alpha_q31, wi_q31) -> np.ndarray:
                             fixed_point.from_q31(alpha_q31), fixed_point.from_q31(wi_q31))
 
 
-def config_sample(config: SamplerConfig):
-    """The bit-exact model of config with golden_sample's signature, its output as floats."""
+def config_sample(config: SamplerConfig, compiled: bool = False):
+    """The bit-exact model of config with golden_sample's signature, its output as floats
+    (compiled: the compiled model, the same bits at about 5x the speed)."""
+    ggx_vndf = compiled_model.ggx_vndf if compiled else model.ggx_vndf
+
     def sample(u0, u1, alpha_q31, wi_q31):
-        return fixed_point.from_q31(model.ggx_vndf(u0, u1, alpha_q31, wi_q31, config))
+        return fixed_point.from_q31(ggx_vndf(u0, u1, alpha_q31, wi_q31, config))
     return sample
 
 

@@ -185,17 +185,11 @@ def grid_key(config: SamplerConfig | None) -> str:
                      "significance": DETECT_SIGNIFICANCE, "version": GRID_VERSION})
 
 
-def compiled_sample(config: SamplerConfig):
-    """The compiled model of config with golden_sample's signature, its output as floats."""
-    def sample(u0, u1, alpha_q31, wi_q31):
-        return fixed_point.from_q31(compiled_model.ggx_vndf(u0, u1, alpha_q31, wi_q31, config))
-    return sample
-
-
 def _grid_cell(config: SamplerConfig | None, index: int, log2_sizes: tuple[int, ...]) -> dict:
     """The chi-square doubling in grid cell `index` of config (None: the golden)."""
     alpha, view = grid_cells()[index]
-    sample = scenes.golden_sample if config is None else compiled_sample(config)
+    sample = (scenes.golden_sample if config is None
+              else scenes.config_sample(config, compiled=True))
     name = "float64 golden" if config is None else config.name
     return detectability(sample, log2_sizes, FULL.seed + index, alpha, view, level=grid_level(),
                          label=f"{name} at {alpha:g}/{view:g} deg")
@@ -449,7 +443,6 @@ def flat_row(config: SamplerConfig, cost: dict | None, accuracy: dict | None,
     row.update({"impossible": support_row["impossible"] if support_row else None,
                 "impossible_cells": len(support_row["failing_cells"]) if support_row else None,
                 "visible_proven": config.visible_guard,
-                "grid_measured": grid_row is not None,
                 "grid_n_star": grid_row["n_star"] if grid_row else None,
                 "grid_n_star_at": grid_row["n_star_at"] if grid_row else None,
                 "grid_reach": grid_row["reach"] if grid_row else None})
@@ -535,7 +528,7 @@ def support_text(row: dict) -> str:
 def grid_text(row: dict) -> str:
     """A row's grid N* in a table cell: where it was first rejected, or how far every cell was
     tested without a rejection."""
-    if not row["grid_measured"]:
+    if row["grid_reach"] is None:  # not measured
         return "-"
     if row["grid_n_star"] is None:
         return f"> {row['grid_reach']:.3g}"

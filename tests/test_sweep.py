@@ -121,7 +121,7 @@ def test_the_grid_n_star_is_the_first_cell_to_reject_within_the_golden_s_reach(m
     in_processes = sweep.measure_detect_grid(PAPER_CONFIG, golden_grid, jobs=2)
     assert in_processes["cells"] == paper["cells"], "a cell's figures depend on its process"
     golden_grid["cells"][1]["reach"] = 1 << 12  # the golden rejected there beyond 2^12
-    monkeypatch.setattr(sweep, "compiled_sample", lambda config: _signed_read)
+    monkeypatch.setattr(scenes, "config_sample", lambda config, compiled=False: _signed_read)
     wrong = sweep.measure_detect_grid(PAPER_CONFIG, golden_grid)
     assert wrong["n_star"] == 1 << SMALL.detect_log2[0] and wrong["n_star_at"] == [0.3, 15.0]
     assert [c["n_star"] for c in wrong["cells"]] == [1 << SMALL.detect_log2[0]] * 2
