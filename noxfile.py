@@ -254,9 +254,12 @@ def mutants(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def synth(session: nox.Session) -> None:
-    """Yosys synth_xilinx and synth_ecp5 per block and for the top, nextpnr-ecp5 Fmax."""
+    """Yosys synth_xilinx and synth_ecp5 per block and for the top, nextpnr-ecp5 Fmax; with
+    --table, the committed figures and then lanes per device beside the CPU (stats/lanes.py)."""
     _install(session, "synth")
     session.run("python", "-m", "sampler_uvm.flow.synth", *session.posargs)
+    if "--table" in session.posargs:
+        session.run("python", "-m", "sampler_uvm.stats.lanes")
 
 
 @nox.session(python=PYTHON)

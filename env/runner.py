@@ -6,7 +6,6 @@
 
 from __future__ import annotations
 
-import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -126,4 +125,4 @@ def rerun_with_waves(test: str, config: EnvConfig, build_root: Path, run_name: s
 
 
 def default_build_root() -> Path:
-    return Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "env"
+    return toolchain.build_root() / "env"

@@ -39,6 +39,19 @@ SIMULATION_MODEL_DIR = DESIGN_RTL_DIR / "sim"
 # the recorded measurements (synthesis rows, sweep rows, scene advice), one data folder beside
 # the packages
 MEASUREMENTS_DIR = Path(__file__).resolve().parents[1] / "measurements"
+
+
+def build_root() -> Path:
+    """Where builds, caches and the recorded results go: build/ in the working directory, or
+    SAMPLER_BUILD_ROOT (a mutant's or a worker's own)."""
+    return Path(os.environ.get("SAMPLER_BUILD_ROOT", "build"))
+
+
+def results_dir() -> Path:
+    """The results the tests and benches record for the report (reports/results.py)."""
+    return build_root() / "results"
+
+
 SIMULATORS = ("verilator", "icarus")
 ICARUS_INSTALL_HINT = "Icarus Verilog is not installed: apt-get install iverilog (version 11)"
 
@@ -89,8 +102,7 @@ def use_compiler_cache() -> None:
         os.environ["OBJCACHE"] = ""
         return
     os.environ["OBJCACHE"] = "ccache"
-    build_root = Path(os.environ.get("SAMPLER_BUILD_ROOT", "build"))
-    os.environ.setdefault("CCACHE_DIR", str((build_root / "ccache").resolve()))
+    os.environ.setdefault("CCACHE_DIR", str((build_root() / "ccache").resolve()))
 
 
 # One C++ file per Verilated model: split output turns on parallel builds with a precompiled

@@ -10,17 +10,15 @@ same run and seed.
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from sampler_uvm.flow import toolchain
+
 OUTCOMES = "pytest"  # the file with the outcome of every test of the last pytest run
-
-
-def results_dir() -> Path:
-    return Path(os.environ.get("SAMPLER_BUILD_ROOT", "build")) / "results"
+results_dir = toolchain.results_dir
 
 
 def _plain(value: Any) -> Any:

@@ -10,16 +10,23 @@ ggx_vndf block's (one seed, out of context) for the sweep's other configurations
 bound for a top of theirs. The measured check is the two-lane paper top's own synthesis row
 against twice the paper top's (two_lane_check).
 
+Beside the devices, the CPU: the fastest software sampler a renderer would use (Mitsuba 3, C++
+float32 caps, the compiled model) as the samplers bench last measured it on this machine
+(build/results/samplers_bench.json, `python -m sampler_uvm.benches.bench_samplers`), each
+device's samples/s as a multiple of it. The xc7z020 has lanes and no clock: the project's flow
+places only ECP5 (no xc7 placer installs from PyPI), so its samples/s is not given.
+
     python -m sampler_uvm.stats.lanes
 """
 
 from __future__ import annotations
 
+import json
 import sys
 from dataclasses import dataclass
 
 from sampler_uvm.dut.model import PAPER_CONFIG
-from sampler_uvm.flow import synth
+from sampler_uvm.flow import synth, toolchain
 from sampler_uvm.stats import sweep
 
 DEVICES = {"xc7z020": ("xc7", synth.XC7Z020_CAPACITY), "LFE5U-85F": ("ecp5", synth.ECP5_CAPACITY)}
@@ -31,6 +38,18 @@ TWO_LANES = "axis_vndf_sampler_lanes2_paper"  # the synthesis row of two paper l
 # DSP, multiplier and block RAM counts exactly
 LOGIC_TOLERANCE = 0.01
 EXACT = {"DSP48E1", "BRAM", "MULT18X18D", "DP16KD"}
+SAMPLERS_BENCH = "samplers_bench"  # the samplers bench's record, its rows with their peers
+SAMPLERS_BENCH_COMMAND = "python -m sampler_uvm.benches.bench_samplers"
+
+
+@dataclass(frozen=True)
+class CpuPeer:
+    """The fastest software peer the samplers bench timed on this machine."""
+
+    method: str
+    samples_per_s: float
+    spread: tuple[float, float]
+    reproduce: str
 
 
 @dataclass(frozen=True)
@@ -103,6 +122,24 @@ def projections() -> list[dict]:
     return out
 
 
+def cpu_peer() -> CpuPeer | None:
+    """The fastest software peer in the samplers bench's last record (its rows marked peer
+    that no FPGA clock gives), or None if the bench has not run here. A record that is not the
+    bench's is a ValueError naming the file."""
+    path = toolchain.results_dir() / f"{SAMPLERS_BENCH}.json"
+    if not path.is_file():
+        return None
+    try:
+        record = json.loads(path.read_text())
+        software = [row for row in record["rows"] if row["peer"] and "fmax_mhz" not in row]
+        best = max(software, key=lambda row: row["samples_per_s"])
+        return CpuPeer(best["method"], best["samples_per_s"],
+                       (best["rate_min"], best["rate_max"]), record["reproduce"])
+    except (json.JSONDecodeError, KeyError, TypeError, ValueError) as error:
+        raise ValueError(f"{path} is not the samplers bench's record ({error!r}); run "
+                         f"{SAMPLERS_BENCH_COMMAND} again") from error
+
+
 def two_lane_check() -> list[dict]:
     """The two-lane paper top's synthesis row beside twice the paper top's, per family and
     resource, with whether it is within the tolerance (exact for DSP, multiplier and RAM)."""
@@ -125,18 +162,28 @@ def two_lane_check() -> list[dict]:
 def main() -> int:
     try:
         table = projections()
-    except LookupError as error:
+        cpu = cpu_peer()
+    except (LookupError, ValueError) as error:
         print(f"lanes: {error}", file=sys.stderr)
         return 2
     print("lanes per device: a lane is a whole sampler, its shell included "
-          "(axis_vndf_sampler_lanes)")
-    print(f"{'configuration':30s} {'xc7z020':>16s} {'LFE5U-85F':>18s} {'ECP5 samples/s':>15s}")
+          "(axis_vndf_sampler_lanes); the ECP5 samples/s is its lanes x the placed clock; the "
+          "xc7z020's is not given (no xc7 placer in the flow)")
+    if cpu is None:
+        print(f"CPU: not measured on this machine ({SAMPLERS_BENCH_COMMAND})")
+    else:
+        print(f"CPU: {cpu.method} {cpu.samples_per_s:.3g} samples/s [{cpu.spread[0]:.3g}, "
+              f"{cpu.spread[1]:.3g}] on this machine ({cpu.reproduce})")
+    width = max(len(row["config"]) for row in table) + len(" (top)")
+    print(f"{'configuration':{width}s} {'xc7z020':>16s} {'LFE5U-85F':>18s} "
+          f"{'ECP5 samples/s':>15s} {'x CPU':>7s}")
     for row in table:
         rate = row["ECP5 samples/s"]
-        print(f"{row['config'] + (' (top)' if row['top'] else ''):30s} "
-              f"{row['xc7z020 lanes']:>3d} ({row['xc7z020 binds']:>8s}) "
-              f"{row['LFE5U-85F lanes']:>3d} ({row['LFE5U-85F binds']:>10s}) "
-              f"{'-' if rate is None else f'{rate:.3g}':>15s}")
+        ratio = "-" if rate is None or cpu is None else f"{rate / cpu.samples_per_s:.2f}"
+        print(f"{row['config'] + (' (top)' if row['top'] else ''):{width}s} "
+              f"{row['xc7z020 lanes']:>3d} ({row['xc7z020 binds']:>10s}) "
+              f"{row['LFE5U-85F lanes']:>3d} ({row['LFE5U-85F binds']:>12s}) "
+              f"{'-' if rate is None else f'{rate:.3g}':>15s} {ratio:>7s}")
     try:
         check = two_lane_check()
     except LookupError as error:

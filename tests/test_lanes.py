@@ -3,6 +3,10 @@ from the committed synthesis rows."""
 
 from __future__ import annotations
 
+import json
+
+import pytest
+
 from sampler_uvm.dut.model import PAPER_CONFIG
 from sampler_uvm.stats import lanes
 
@@ -32,3 +36,37 @@ def test_the_built_two_lane_top_takes_twice_the_paper_tops_resources():
                         "sampler_uvm.stats.lanes"
     dsp = next(r for r in check if r["resource"] == "DSP48E1")
     assert dsp["measured"] <= 220, "two paper lanes must fit the xc7z020's DSP48E1"
+
+
+def _samplers_record(tmp_path, monkeypatch, rows) -> None:
+    monkeypatch.setenv("SAMPLER_BUILD_ROOT", str(tmp_path))
+    (tmp_path / "results").mkdir()
+    (tmp_path / "results" / f"{lanes.SAMPLERS_BENCH}.json").write_text(json.dumps(
+        {"reproduce": "python -m sampler_uvm.benches.bench_samplers --seed 1", "rows": rows}))
+
+
+def _row(method, rate, peer=True, **extra):
+    return {"method": method, "samples_per_s": rate, "rate_min": rate / 2,
+            "rate_max": rate * 2, "peer": peer, **extra}
+
+
+def test_the_cpu_figure_is_the_fastest_software_peer_not_a_clock(tmp_path, monkeypatch):
+    _samplers_record(tmp_path, monkeypatch, [
+        _row("C++ float32 caps", 1.7e7), _row("compiled model paper", 1.1e7),
+        _row("numpy float64 caps (golden)", 9e7, peer=False),  # not a peer: not chosen
+        _row("FPGA paper (ECP5 speed 6)", 1.3e8, fmax_mhz=130.0)])  # a clock, not the CPU
+    peer = lanes.cpu_peer()
+    assert peer is not None
+    assert (peer.method, peer.samples_per_s, peer.spread) == ("C++ float32 caps", 1.7e7,
+                                                              (8.5e6, 3.4e7))
+
+
+def test_no_cpu_figure_without_the_bench_and_a_malformed_record_is_exit_2(
+        tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("SAMPLER_BUILD_ROOT", str(tmp_path))
+    assert lanes.cpu_peer() is None
+    _samplers_record(tmp_path, monkeypatch, [{"method": "C++ float32 caps"}])
+    with pytest.raises(ValueError, match="not the samplers bench's record"):
+        lanes.cpu_peer()
+    assert lanes.main() == 2
+    assert "not the samplers bench's record" in capsys.readouterr().err

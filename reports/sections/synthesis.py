@@ -7,11 +7,8 @@ from typing import Any
 import pandas as pd
 
 from sampler_uvm.flow import synth
-from sampler_uvm.reports import results
 from sampler_uvm.reports.page import Report
 from sampler_uvm.stats import lanes
-
-MITSUBA = "Mitsuba 3 llvm_ad_rgb"  # the software peer's figure in the samplers bench
 
 
 def _critical_path_text(path: dict | None) -> str:
@@ -55,20 +52,22 @@ def synthesis_section(report: Report) -> None:
 
 
 def _lanes(report: Report) -> None:
-    """Lanes per device, projected, beside the vectorised software sampler on this machine."""
+    """Lanes per device, projected, beside the fastest software sampler on this machine."""
     try:
         projected = pd.DataFrame(lanes.projections())
-    except LookupError as error:
+        cpu = lanes.cpu_peer()
+    except (LookupError, ValueError) as error:
         report.text(f"Lanes per device: not projected: {error}")
         return
-    bench = results.read("bench_samplers")
-    cpu = next((f["value"] for f in bench["figures"] if f["name"] == MITSUBA), None) \
-        if bench else None
+    if cpu is not None:
+        projected["x CPU"] = projected["ECP5 samples/s"] / cpu.samples_per_s
     report.text("Lanes per device: a lane is a whole sampler, its shell included, as "
                 "axis_vndf_sampler_lanes builds it; the ECP5 samples/s is lanes x the "
-                "configuration's placed clock"
-                + (f". Beside it, {MITSUBA} on this machine's CPU cores: {cpu:.3g} samples/s "
-                   f"(nox -s bench)" if cpu else ""))
+                "configuration's placed clock (the xc7z020's is not given: the flow places "
+                "only ECP5)"
+                + (f". Beside it, the fastest software sampler on this machine: {cpu.method}, "
+                   f"{cpu.samples_per_s:.3g} samples/s (nox -s bench)" if cpu else
+                   f". The CPU's figure is not measured here ({lanes.SAMPLERS_BENCH_COMMAND})"))
     report.table(projected)
     try:
         check = pd.DataFrame(lanes.two_lane_check())
