@@ -20,9 +20,9 @@ PYTHON = "3.11"
 REPORTED_TESTS = (
     "tests/test_rtl.py", "tests/test_accuracy.py", "tests/test_sampling_rtl.py",
     "tests/test_chi2.py::test_rtl_passes_chi2",
-    "tests/test_chi2.py::test_rtl_paper_config_measured",
+    "tests/test_chi2.py::test_rtl_nearest_entry_table_measured",
     "tests/test_sample_discrepancy.py::test_rtl_passes",
-    "tests/test_sample_discrepancy.py::test_rtl_paper_config_excess_is_its_lut",
+    "tests/test_sample_discrepancy.py::test_rtl_nearest_entry_excess_is_its_lut",
     "tests/test_config_sweep.py::test_sweep_table",
     "tests/test_convergence.py::test_rtl_converges_like_golden",
     "tests/test_stability.py::test_gate_slice_finds_the_known_failures",

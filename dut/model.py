@@ -102,8 +102,14 @@ HIGH_PRECISION_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=3, cap_wid
 # table), and the visible guard (without it the same datapath puts 7 samples behind the view).
 SIGNED_OFF_CONFIG = SamplerConfig(lut_bits=12, interp=1, nr_iters=2, cap_width=25,
                                   visible_guard=True)
+# The advisor's pick for three of the four scenes and the sweep's most accurate under 80
+# DSP48E1 that emits no impossible sample (stats/signoff.py front_picks): the paper's table with
+# one Newton step fewer, and the visible guard. Enough for the scenes' spp (its N* is past 4096
+# in every cell of the grid); stats/signoff.py does not sign it off at 10^7 a cell (its
+# nearest-entry table is what the chi-square sees there).
+ADVISED_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=2, visible_guard=True)
 CONFIGS = {"paper": PAPER_CONFIG, "high_precision": HIGH_PRECISION_CONFIG,
-           "signed_off": SIGNED_OFF_CONFIG}
+           "signed_off": SIGNED_OFF_CONFIG, "advised": ADVISED_CONFIG}
 # The paper's configuration with a narrower wide operand (22 bits): the RTL tests run it so that
 # a width parameter the RTL and the model read differently fails a bit-exact comparison.
 NARROW_WIDTHS_CONFIG = SamplerConfig(lut_bits=10, interp=0, nr_iters=3, mul_wide=22)

@@ -31,6 +31,7 @@ from pathlib import Path
 
 from sampler_uvm.dut import roms
 from sampler_uvm.dut.model import (
+    ADVISED_CONFIG,
     HIGH_PRECISION_CONFIG,
     PAPER_CONFIG,
     SIGNED_OFF_CONFIG,
@@ -180,11 +181,14 @@ TOP_TARGETS = {
     # held to the paper top's budget and clock, which it is meant to replace; the budget's 80
     # DSP48E1 is issue 39's, which no configuration that signs off meets (docs/design.md)
     top_block("signed_off"): _device_targets(80, 20000, ECP5_CAPACITY["MULT18X18D"], 125.0),
+    # the advisor's pick, in the paper top's place on the same board and clock
+    top_block("advised"): _device_targets(80, 20000, ECP5_CAPACITY["MULT18X18D"], 125.0),
 }
 
 
 def _blocks() -> list[Block]:
-    paper, high, signed_off = PAPER_CONFIG, HIGH_PRECISION_CONFIG, SIGNED_OFF_CONFIG
+    paper, high, signed_off, advised = (PAPER_CONFIG, HIGH_PRECISION_CONFIG, SIGNED_OFF_CONFIG,
+                                        ADVISED_CONFIG)
     return [
         Block("constant_multiply", "constant_multiply", {"CONSTANT": 0x6C50B47C}),
         Block("pipelined_multiply", "pipelined_multiply", {"A_WIDTH": 25, "B_WIDTH": 18}),
@@ -214,6 +218,8 @@ def _blocks() -> list[Block]:
               output_registers=output_registers.Reach(selects=True)),
         Block(top_block("signed_off"), "axis_vndf_sampler", signed_off.parameters,
               signed_off, output_registers=output_registers.Reach(selects=True)),
+        Block(top_block("advised"), "axis_vndf_sampler", advised.parameters, advised,
+              output_registers=output_registers.Reach()),
         # two paper lanes behind one handshake: the measured check of stats/lanes.py's
         # projection (the xc7z020 holds them; on the LFE5U-85F they overflow the MULT18X18D)
         Block("axis_vndf_sampler_lanes2_paper", "axis_vndf_sampler_lanes",

@@ -13,6 +13,14 @@ from sampler_uvm.dut import fixed_point, model, roms
 from sampler_uvm.stats import golden
 
 ULP30 = 2.0**-30
+# The visible guard's proof: floors of m (dropping GUARD_M_DROP bits) and wi (GUARD_VIEW_DROP)
+# move each 2^(d+e) a b from m wi (2^62 units) by less than 2^(31+e) + 2^(31+d) + 2^(d+e), so a
+# datapath answer with wi . m at least this (in units of 1) is proven visible and kept
+_DROP_M, _DROP_VIEW = model.GUARD_M_DROP, model.GUARD_VIEW_DROP
+GUARD_PROVES = ((model.GUARD_BOUND << (_DROP_M + _DROP_VIEW))
+                + 3 * ((1 << (31 + _DROP_VIEW)) + (1 << (31 + _DROP_M))
+                       + (1 << (_DROP_M + _DROP_VIEW)))) / 2.0**62
+GUARD_ANGLE_SLACK = 2.0**-30  # the float64 angle to the normal, computed apart from the golden's
 
 
 def inv_sqrt_seed_error() -> float:
@@ -151,7 +159,9 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     asin(|d(A h)| / |A h|) (pi when the perturbation can reach the origin), plus the final
     normalisation's direction bound (its length error turns nothing). Where h cancels (u1 -> 1)
     |A h| is small and the bound grows with it: that region is reported on its own, not hidden
-    in a global tolerance.
+    in a global tolerance. With the visible guard, wherever the datapath's answer could be one
+    the guard does not prove visible, the bound is at least the reference's angle to the normal
+    the guard answers instead.
     """
     u0 = fixed_point.from_u32(u0_u32)
     u1 = fixed_point.from_u32(u1_u32)
@@ -210,7 +220,20 @@ def ggx_angle_bound(u0_u32, u1_u32, alpha_q31, wi_q31, config: model.SamplerConf
     ratio = perturbation / np.maximum(stretched_h, 1e-300)
     with np.errstate(invalid="ignore"):
         angle = np.where(ratio < 1.0, np.arcsin(np.minimum(ratio, 1.0)), np.pi)
-    return np.minimum(angle + norm3_direction_bound(config), np.pi)
+    bound = np.minimum(angle + norm3_direction_bound(config), np.pi)
+    if not config.visible_guard:
+        return bound
+    # The guard answers the normal z where its floors do not prove wi . m > 0, and there the
+    # error is the reference's angle to z. The datapath's m is within 2 sin(bound / 2) <= bound
+    # of the reference in direction and its length within the last normalisation's bound of 1
+    # (plus its output rounding), so the guard can answer only where the reference has
+    # wi . m_ref < GUARD_PROVES + |wi| (bound + that length error).
+    length_error = _norm3_length_bound(config, None) + np.sqrt(3.0) * 2.0**-32
+    m_ref = h * stretch / np.maximum(stretched_h, 1e-300)[:, None]
+    may_answer_normal = ((wi * m_ref).sum(axis=1) < GUARD_PROVES + np.linalg.norm(wi, axis=-1)
+                         * (bound + length_error))
+    to_normal = np.arccos(np.clip(m_ref[:, 2], -1.0, 1.0)) + GUARD_ANGLE_SLACK
+    return np.where(may_answer_normal, np.maximum(bound, to_normal), bound)
 
 
 def reference_undefined(wi_q31) -> np.ndarray:

@@ -32,9 +32,9 @@ CHUNK = 1 << 20
 # board: no loss against the datapath before narrowing, which measured 6.6e-7 and 1.3e-8); the
 # signed-off configuration has the high-precision table and cap, and its guard moves a mean by
 # about 1.4 / N for each answer it replaces, a few in 10^6 (stats/signoff.py holds each cell of
-# its grid to 2e-6)
+# its grid to 2e-6); the advised one has the paper's table, held to the paper's target
 TARGETS = {model.PAPER_CONFIG.name: 2e-6, model.HIGH_PRECISION_CONFIG.name: 1e-7,
-           model.SIGNED_OFF_CONFIG.name: 1e-7}
+           model.SIGNED_OFF_CONFIG.name: 1e-7, model.ADVISED_CONFIG.name: 2e-6}
 COMPONENTS = ("m_x", "m_y", "m_z")
 
 

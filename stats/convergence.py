@@ -55,6 +55,14 @@ class ConvergenceCurve:
     def slope(self) -> float:
         return float(np.polyfit(np.log(self.counts), np.log(self.rmse), 1)[0])
 
+    def up_to(self, count: int) -> ConvergenceCurve:
+        """The curve's points at sample counts up to count: a datapath judged to the spp it is
+        meant for."""
+        kept = self.counts <= count
+        if kept.sum() < 2:
+            raise ValueError(f"{self.method}: fewer than two points up to {count} samples")
+        return ConvergenceCurve(self.method, self.counts[kept], self.rmse[kept], self.pixels)
+
 
 def _curve(method: str, estimates: np.ndarray, reference: float, counts) -> ConvergenceCurve:
     """estimates: (pixels, N) values of f in sample order."""

@@ -49,6 +49,7 @@ import numpy as np
 
 from sampler_uvm.dut import fixed_point, model, roms
 from sampler_uvm.dut.model import (
+    ADVISED_CONFIG,
     HIGH_PRECISION_CONFIG,
     PAPER_CONFIG,
     SIGNED_OFF_CONFIG,
@@ -82,7 +83,7 @@ CONFIGS = [SamplerConfig(lut_bits, interp, nr_iters) for lut_bits in (8, 10, 12)
     SamplerConfig(12, 1, 2, cap_width=25),
     HIGH_PRECISION_CONFIG,
     SIGNED_OFF_CONFIG,
-    SamplerConfig(10, 0, 2, visible_guard=True),
+    ADVISED_CONFIG,
     SamplerConfig(12, 0, 1, visible_guard=True),
 ]
 

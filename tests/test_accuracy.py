@@ -3,6 +3,7 @@ derived in stats/accuracy.py (the RTL equals the model bit for bit, see test_rtl
 
 from __future__ import annotations
 
+import dataclasses
 import os
 
 import numpy as np
@@ -164,6 +165,29 @@ def test_ggx_vndf_within_derived_bound(config_name, sampler_seed, figures):
             f"p99.9 {np.quantile(e, 0.999):.3e} median {np.median(e):.3e} rad; per-sample bound "
             f"median {np.median(b):.3e}, max error/bound {np.max(e / b):.3f}")
     _assert_within_bound(req, error, bound, sampler_seed)
+
+
+# a request near the horizon whose answer the advised datapath's guard replaces by the normal
+# (test_ggx_vndf_within_derived_bound at seed 1 found it over the bound before the guard's term)
+GUARD_FIND = {"u0": 3541117844, "u1": 4292063339, "alpha": 369861246,
+              "wi": [-978671276, 1911039888, 42603973]}
+
+
+def test_the_bound_of_a_guarded_datapath_covers_the_normal_it_answers():
+    """The guard answers the normal where it cannot prove the answer visible; the bound then
+    covers the reference's angle to the normal, which the datapath's own bound does not."""
+    req = {k: np.array([v], dtype=np.int64 if k == "wi" else np.uint64)
+           for k, v in GUARD_FIND.items() if k != "wi"}
+    req["wi"] = np.array([GUARD_FIND["wi"]], dtype=np.int64)
+    guarded = model.ADVISED_CONFIG
+    unguarded = dataclasses.replace(guarded, visible_guard=False)
+    m = model.ggx_vndf(req["u0"], req["u1"], req["alpha"], req["wi"], guarded)
+    assert m.tolist() == [model.UNIT_Z_Q31.tolist()], "the guard kept this answer"
+    error = accuracy.ggx_angle_error(req["u0"], req["u1"], req["alpha"], req["wi"], m)[0]
+    assert error > accuracy.ggx_angle_bound(req["u0"], req["u1"], req["alpha"], req["wi"],
+                                            unguarded)[0]
+    assert error <= accuracy.ggx_angle_bound(req["u0"], req["u1"], req["alpha"], req["wi"],
+                                             guarded)[0]
 
 
 ANTIPARALLEL_FIND = {"u0": 4060131405, "u1": 2207096229, "alpha": 33294909,

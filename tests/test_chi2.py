@@ -141,11 +141,15 @@ def test_rtl_two_lanes_pass_chi2(sampler_seed, figures):
 
 
 @pytest.mark.rtl
-def test_rtl_paper_config_measured(sampler_seed, figures, record):
-    """The paper's 10-bit nearest-entry sin/cos table: recorded, not asserted to pass. At 10^6
-    samples its azimuth quantization (pi / 1024) is visible to the test at small alpha."""
-    values = _rtl_p_values(model.PAPER_CONFIG, sampler_seed, record)
+@pytest.mark.parametrize("config_name", ["paper", "advised"])
+def test_rtl_nearest_entry_table_measured(config_name, sampler_seed, figures, record):
+    """The paper's 10-bit nearest-entry sin/cos table (the paper's and the advised tops'):
+    recorded, not asserted to pass. At 10^6 samples its azimuth quantization (pi / 1024) is
+    visible to the test at small alpha; no sample may fall where the VNDF has no density."""
+    config = model.CONFIGS[config_name]
+    assert (config.lut_bits, config.interp) == (10, 0)
+    values = _rtl_p_values(config, sampler_seed, record)
     rejected = [f"a{a}/{t:.0f}deg {p:.1e}" for a, t, p, z in values if p < PER_TEST or z]
-    figures.append(f"chi2 RTL paper config: {len(rejected)} of {len(values)} grid points "
+    figures.append(f"chi2 RTL {config_name} config: {len(rejected)} of {len(values)} grid points "
                    f"rejected at Sidak {PER_TEST:.1e}: {', '.join(rejected) or 'none'}")
     assert all(z == 0 for *_, z in values), "RTL samples in zero-density cells"

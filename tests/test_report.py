@@ -81,7 +81,8 @@ def recorded(tmp_path, monkeypatch):
                 target=1e-6, rows=[{"component": c, "mean": 1e-7, "interval_99": 1e-7,
                                     "reach": 2e-7} for c in ("m_x", "m_y", "m_z")])
         _record(monkeypatch, tmp_path, f"convergence_{config}", config=config, reference=1.0,
-                pixels=4, alpha=0.5, view_deg=40.0, f_test_p=0.5, result="accept",
+                pixels=4, alpha=0.5, view_deg=40.0, judged_to=16384, f_test_p=0.5,
+                result="accept",
                 curves=[{"method": m, "counts": [1, 2, 4], "rmse": [1, 0.5, 0.25],
                          "slope": -1.0} for m in ("golden", "RTL")])
     _record(monkeypatch, tmp_path, "support_gate", requests=10, summary=["paper: 1 impossible"],

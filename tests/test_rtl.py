@@ -42,7 +42,8 @@ BLOCKS = [
     ("axis_sobol", "axis_sobol", {}, ["paper"]),
     ("axis_ggx_vndf", "axis_ggx_vndf", {}, ["paper", "high_precision", "narrow_widths",
                                             "paper_guard"]),
-    ("axis_vndf_sampler", "axis_vndf_sampler", {}, ["paper", "high_precision", "signed_off"]),
+    ("axis_vndf_sampler", "axis_vndf_sampler", {},
+     ["paper", "high_precision", "signed_off", "advised"]),
 ]
 # the top as ECP5 synthesis builds it, its multiplies on the MULT18X18D model: Verilator takes
 # 300 s to build its 120 instances of bit-wide ports, so it runs in nox -s rtl, not the gate
@@ -61,6 +62,7 @@ def _case_id(bench, parameters, config_name, simulator) -> str:
 # 25 to 40 s, and the gate had reached 20 minutes
 SLOW_CASES = {("axis_vndf_sampler", "high_precision", "icarus"),
               ("axis_vndf_sampler", "signed_off", "icarus"),
+              ("axis_vndf_sampler", "advised", "icarus"),
               *(("axis_ggx_vndf", config, "icarus")
                 for config in ("paper", "high_precision", "narrow_widths", "paper_guard"))}
 

@@ -119,18 +119,22 @@ def test_rtl_passes(config_name, sampler_seed, figures, record):
 
 
 @pytest.mark.rtl
-def test_rtl_paper_config_excess_is_its_lut(sampler_seed, figures, record):
-    """The paper's 10-bit sin/cos table holds sin at bin centres, so the RTL's azimuth is u0
-    moved to the centre of its 1/1024 bin: its pulled-back T^2 is rejected against the ideal,
-    and equals, within 1%, the T^2 of the design's points with u0 snapped to the bin centres
-    (nothing else in the datapath moves the points that much)."""
-    results = _rtl_results(model.PAPER_CONFIG, sampler_seed, record)
+@pytest.mark.parametrize("config_name", ["paper", "advised"])
+def test_rtl_nearest_entry_excess_is_its_lut(config_name, sampler_seed, figures, record):
+    """The paper's 10-bit sin/cos table (the paper's and the advised tops') holds sin at bin
+    centres, so the RTL's azimuth is u0 moved to the centre of its 1/1024 bin: its pulled-back
+    T^2 is rejected against the ideal, and equals, within 1%, the T^2 of the design's points
+    with u0 snapped to the bin centres (nothing else in the datapath moves the points that
+    much: not the Newton step fewer, nor the guard)."""
+    config = model.CONFIGS[config_name]
+    assert (config.lut_bits, config.interp) == (10, 0)
+    results = _rtl_results(config, sampler_seed, record)
     for alpha, theta, pixels, result in results:
         snapped = _scrambled_points(RTL_SAMPLES, pixels)
         snapped[:, 0] = (np.floor(snapped[:, 0] * LUT_BINS) + 0.5) / LUT_BINS
         predicted = sd.t_squared(snapped, RTL_SAMPLES).mean()
-        figures.append(f"pulled-back discrepancy RTL paper a{alpha}/{theta:.0f}deg: T^2 excess "
-                       f"{result.excess:+.2%} (p {result.p_value:.0e}), bin-centre prediction "
-                       f"{predicted / result.reference_mean - 1:+.2%}")
+        figures.append(f"pulled-back discrepancy RTL {config_name} a{alpha}/{theta:.0f}deg: "
+                       f"T^2 excess {result.excess:+.2%} (p {result.p_value:.0e}), bin-centre "
+                       f"prediction {predicted / result.reference_mean - 1:+.2%}")
         assert result.rejects(PER_TEST), (alpha, theta, result)
         assert result.mean_t_squared == pytest.approx(predicted, rel=0.01), (alpha, theta)

@@ -32,7 +32,9 @@ def convergence_section(report: Report) -> None:
         rtl = next(c for c in data["curves"] if c["method"] == "RTL")
         report.summary.headlines.append((f"convergence RTL {data['config']}",
                                          f"slope {rtl['slope']:+.2f}, F-test against the "
-                                         f"golden p {data['f_test_p']:.2f} ({data['result']})"))
+                                         f"golden to N = {data['judged_to']} p "
+                                         f"{data['f_test_p']:.2f} "
+                                         f"({data['result']})"))
     ax.set_xlabel("samples per pixel")
     ax.set_ylabel(f"RMSE over {present[0]['pixels']} pixels")
     ax.legend(fontsize=8)
