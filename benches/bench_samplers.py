@@ -35,7 +35,7 @@ from sampler_uvm.dut import fixed_point, model
 from sampler_uvm.flow import arguments, batch, compiled_model, synth
 from sampler_uvm.reports import results
 from sampler_uvm.sequences import stimulus
-from sampler_uvm.stats import golden, methods, mitsuba, sweep
+from sampler_uvm.stats import golden, lanes, methods, mitsuba, sweep
 
 MITSUBA_SHARE = 16  # Mitsuba's scalar variant samples this share of the requests (one call each)
 MITSUBA_REPEAT = 16  # its vectorised variant samples the requests this many times per call
@@ -179,7 +179,7 @@ def main() -> int:
                        (row["rate_min"], row["rate_max"]) if np.isfinite(row["rate_min"])
                        else None, golden_row, baseline)
         for row in table if row["peer"]], command)
-    path = results.write("samplers_bench", {"test": "nox -s bench", "seed": args.seed,
+    path = results.write(lanes.SAMPLERS_BENCH, {"test": "nox -s bench", "seed": args.seed,
                                             "reproduce": command, "rows": table,
                                             "repeats": args.repeats})
     print(f"recorded for the report: {path}")

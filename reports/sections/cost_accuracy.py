@@ -8,7 +8,7 @@ import pandas as pd
 
 from sampler_uvm.reports import results
 from sampler_uvm.reports.page import Report
-from sampler_uvm.stats import advise, scenes, sweep
+from sampler_uvm.stats import advise, lanes, scenes, sweep
 
 
 def _front_line(ax, front: pd.DataFrame, y: str) -> None:
@@ -137,7 +137,7 @@ def cost_accuracy_section(report: Report) -> None:
 def _software_peers(report: Report) -> None:
     """The samplers bench's figures for the software peers beside the tops (nox -s bench, where
     it ran on this machine)."""
-    data = results.read("samplers_bench")
+    data = results.read(lanes.SAMPLERS_BENCH)
     if data is None:
         report.text("Software peers: no samplers bench on this machine (nox -s bench).")
         return

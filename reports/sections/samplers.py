@@ -8,11 +8,12 @@ import pandas as pd
 
 from sampler_uvm.reports import results
 from sampler_uvm.reports.page import Report
+from sampler_uvm.stats import lanes
 
 
 def samplers_section(report: Report) -> None:
     """nox -s bench's samplers benchmark, where it ran on this machine (not part of the gate)."""
-    data = results.read("samplers_bench")
+    data = results.read(lanes.SAMPLERS_BENCH)
     if data is None:
         return
     report.heading("Software beside hardware: samples/s against accuracy")
