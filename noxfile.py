@@ -296,8 +296,8 @@ def record_scenes(session: nox.Session) -> None:
 def formal(session: nox.Session) -> None:
     """Every proof with its covers (a table: proof, block, mode, engine, result, depth,
     seconds), then every curated mutant against its proof (each must fail from reset), then the
-    counterexamples the gate does not replay (the GGX tops', about 5 minutes) through the
-    environment."""
+    counterexamples the gate does not replay (the GGX tops', about 5 minutes, and
+    shell_latency_5's) through the environment."""
     _install(session, "formal", "test")
     session.run("python", "-m", "sampler_uvm.flow.formal", *session.posargs)
     session.run("python", "-m", "sampler_uvm.flow.formal", "--mutants")

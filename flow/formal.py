@@ -116,7 +116,10 @@ PROOFS = {p.name: p for p in (
             memory_probes={"probe_entries": ("dut.entries", depth, depth.bit_length() + 1),
                            "probe_slots": ("dut.slots", 4, depth.bit_length() + 1)},
             depth=depth + latency + 4, cover_depth=2 * depth + latency + 6,
-            replay_top="axis_shift_pipeline")
+            replay_top="axis_shift_pipeline",
+            # the same properties at DEPTH 8 take 41 to 83 s of induction: nox -s formal's,
+            # while the gate proves them at DEPTH 4 and runs the DEPTH 8 mutant's bounded check
+            in_gate=latency == 1)
       for latency, depth in ((1, 4), (5, 8))),
     Proof("owen_scrambler_handshake", "axis_owen_scrambler_formal", "axis_owen_scrambler",
           ("axis_owen_scrambler.v", "axis_pipeline_shell.v"),
