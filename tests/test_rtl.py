@@ -56,11 +56,13 @@ def _case_id(bench, parameters, config_name, simulator) -> str:
     return "-".join(filter(None, [bench, extra, config_name, simulator]))
 
 
-# the gate's second simulator runs the top in the paper's configuration, which holds the paper
-# datapath; every other top and ggx_vndf datapath on Icarus is in nox -s rtl (each runs on
-# Verilator in the gate): the tops take 100 s of the gate each on this machine, the datapaths
-# 25 to 40 s, and the gate had reached 20 minutes
-SLOW_CASES = {("axis_vndf_sampler", "high_precision", "icarus"),
+# every top and ggx_vndf datapath on Icarus is in nox -s rtl (each runs on Verilator in the
+# gate): the tops take 44 to 100 s of the gate each on this machine, the datapaths 25 to 40 s,
+# and the gate had reached 20 minutes. The gate's second simulator is the environment's: the
+# paper top on Icarus under random traffic, a reset during traffic and the smoke test, against
+# the reference model (tests/test_env.py), and the fault controls' Icarus runs
+SLOW_CASES = {("axis_vndf_sampler", "paper", "icarus"),
+              ("axis_vndf_sampler", "high_precision", "icarus"),
               ("axis_vndf_sampler", "signed_off", "icarus"),
               ("axis_vndf_sampler", "advised", "icarus"),
               *(("axis_ggx_vndf", config, "icarus")
