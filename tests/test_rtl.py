@@ -61,19 +61,15 @@ def _case_id(bench, parameters, config_name, simulator) -> str:
 # and the gate had reached 20 minutes. The gate's second simulator is the environment's: the
 # paper top on Icarus under random traffic, a reset during traffic and the smoke test, against
 # the reference model (tests/test_env.py), and the fault controls' Icarus runs
-SLOW_CASES = {("axis_vndf_sampler", "paper", "icarus"),
-              ("axis_vndf_sampler", "high_precision", "icarus"),
-              ("axis_vndf_sampler", "signed_off", "icarus"),
-              ("axis_vndf_sampler", "advised", "icarus"),
-              *(("axis_ggx_vndf", config, "icarus")
-                for config in ("paper", "high_precision", "narrow_widths", "paper_guard"))}
+ICARUS_IN_NOX_ONLY = {"axis_vndf_sampler", "axis_ggx_vndf"}
 
 
 def _cases():
     for simulator in toolchain.SIMULATORS:
         for bench, toplevel, parameters, configs in BLOCKS:
             for config_name in configs:
-                slow = [pytest.mark.slow] if (bench, config_name, simulator) in SLOW_CASES else []
+                slow = ([pytest.mark.slow] if simulator == "icarus"
+                        and bench in ICARUS_IN_NOX_ONLY else [])
                 yield pytest.param(bench, toplevel, parameters, config_name, simulator,
                                    id=_case_id(bench, parameters, config_name, simulator),
                                    marks=[pytest.mark.rtl, *slow])
