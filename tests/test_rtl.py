@@ -1,6 +1,6 @@
 """RTL against the bit-exact model: every block of dut/rtl, on Verilator and Icarus, in each
-configuration it depends on; 10^4 random beats plus corners per Verilator run, a quarter of
-those on Icarus (see rtl_benches.py)."""
+configuration it depends on; 10^4 random beats plus corners per Verilator run, an eighth of
+the random beats on Icarus (ICARUS_SHARE; see rtl_benches.py)."""
 
 from __future__ import annotations
 
