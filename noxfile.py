@@ -325,8 +325,12 @@ def ci(session: nox.Session) -> None:
     started = time.monotonic()
     _lint_steps(session)
     _mypy_steps(session)
+    # the builds compile through ccache's cache, shared by every checkout (flow/toolchain.py
+    # use_compiler_cache): its counters, zeroed here and shown after, say how warm a gate's was
+    session.run("ccache", "--zero-stats", silent=True)
     # the slowest 20 tests and their times close every gate's output (what to make leaner)
     session.run("pytest", *PARALLEL, "-m", "not slow", f"--junitxml={JUNIT_DIR}/gate.xml",
                 "--durations=20", *session.posargs)
+    session.run("ccache", "--show-stats")
     session.run("python", "-m", "sampler_uvm.reports.history", "append", "--kind", "gate",
                 "--seconds", f"{time.monotonic() - started:.0f}")
