@@ -93,15 +93,17 @@ def _build_library(harness: Harness, build_dir: Path) -> None:
         "-CFLAGS", f"-fPIC -DSAMPLER_LANES={harness.lanes}", "-LDFLAGS", "-shared",
         "-o", LIBRARY,
         "-MAKEFLAGS", "OPT_FAST=-O3 OPT_SLOW=-O2 OPT_GLOBAL=-O2",
-        f"-I{toolchain.RTL_DIR}",
+        *[f"-I{folder}" for folder in toolchain.relative_paths([toolchain.RTL_DIR], build_dir)],
         *[f"-G{k}={v}" for k, v in harness.parameters],
-        *[str(p) for p in toolchain.rtl_sources()], str(harness.source),
+        *toolchain.relative_paths([*toolchain.rtl_sources(), harness.source], build_dir),
     ]
-    result = subprocess.run(command, capture_output=True, text=True)
+    # run in build_dir with the sources relative to it (toolchain.SOURCES_FILE says why)
+    result = subprocess.run(command, capture_output=True, text=True, cwd=build_dir)
     (build_dir / "build.log").write_text(result.stdout + result.stderr)
     if result.returncode:
         raise RuntimeError(f"batch runner build failed (log {build_dir / 'build.log'}):\n"
-                           f"{result.stderr[-3000:]}\nreproduce: {' '.join(command)}")
+                           f"{result.stderr[-3000:]}\nreproduce: cd {build_dir} && "
+                           f"{' '.join(command)}")
 
 
 @cache
