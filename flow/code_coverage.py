@@ -42,7 +42,7 @@ class ModuleCoverage:
 
 def merged_hits(dat_files: list[Path]) -> dict[tuple, tuple[str, str, str, int]]:
     """(point) -> (kind, RTL module, file:line, summed hits) over every file; a point is its
-    file, line, column, kind, instance and detail, as Verilator keys it. Verilator names a
+    file (by name), line, column, kind, instance and detail, as Verilator keys it. Verilator names a
     parameterised module module__<parameters>; its RTL module is the part before."""
     merged: dict[tuple, tuple[str, str, str, int]] = {}
     for path in dat_files:
@@ -50,7 +50,10 @@ def merged_hits(dat_files: list[Path]) -> dict[tuple, tuple[str, str, str, int]]
             kind = next((k for k in KINDS if item.page.startswith(f"v_{k}/")), None)
             if kind is None:
                 continue
-            key = tuple(sorted(item.attributes.items()))
+            # a build names a file relative to its folder (toolchain.SOURCES_FILE), so builds
+            # at different depths name the same file differently: its name is the file
+            key = tuple(sorted((k, Path(v).name if k == "f" else v)
+                               for k, v in item.attributes.items()))
             module = item.page.split("/", 1)[1].split("__", 1)[0]
             where = f"{Path(item.filename).name}:{item.lineno}"
             previous = merged.get(key, (kind, module, where, 0))[3]

@@ -9,8 +9,8 @@ import pytest
 from sampler_uvm.flow import code_coverage, toolchain
 
 
-def _point(module: str, kind: str, line: int, detail: str, hits: int) -> str:
-    fields = {"f": f"/rtl/{module.split('__')[0]}.v", "l": str(line), "t": kind,
+def _point(module: str, kind: str, line: int, detail: str, hits: int, folder: str = "/rtl") -> str:
+    fields = {"f": f"{folder}/{module.split('__')[0]}.v", "l": str(line), "t": kind,
               "page": f"v_{kind}/{module}", "o": detail, "h": f"top.{module}"}
     return "C '" + "".join(f"\x01{k}\x02{v}" for k, v in fields.items()) + f"' {hits}\n"
 
@@ -35,6 +35,14 @@ def test_runs_merge_by_summing_each_points_hits(tmp_path):
     assert module.uncovered_lines == ["m.v:10"]  # m__W4's line 10, never hit in either run
     alone = code_coverage.by_module([first])["m"]
     assert alone.hit["line"] == 1 and alone.uncovered_lines == ["m.v:10"]
+
+
+def test_a_point_is_one_point_whichever_build_folder_named_its_file(tmp_path):
+    """A build names its sources relative to its own folder (toolchain.SOURCES_FILE): builds at
+    different depths name the same file differently, and their points still merge."""
+    near = _dat(tmp_path / "a.dat", _point("m", "line", 10, "block", 0, "../../rtl"))
+    deep = _dat(tmp_path / "b.dat", _point("m", "line", 10, "block", 2, "../../../../rtl"))
+    assert list(code_coverage.merged_hits([near, deep]).values()) == [("line", "m", "m.v:10", 2)]
 
 
 def test_missing_or_empty_coverage_is_exit_2(tmp_path, capsys):
