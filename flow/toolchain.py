@@ -124,15 +124,18 @@ def relative_paths(paths, build_dir: Path) -> list[str]:
     return [os.path.relpath(path, build_dir) for path in paths]
 
 
-def verilator_file_list(files, includes, build_dir: Path) -> tuple[list[str], list[Path]]:
-    """(build arguments, cocotb sources) of a Verilator build in build_dir that reads files and
-    includes through SOURCES_FILE."""
+def runner_inputs(simulator: str, files, includes, build_args: list[str], build_dir: Path
+                  ) -> tuple[list[Path], list[Path], list[str]]:
+    """(sources, include folders, build arguments) for cocotb's runner: as given for Icarus; for
+    Verilator the files and folders go into SOURCES_FILE in build_dir, read with -f."""
+    if simulator != "verilator":
+        return list(files), list(includes), build_args
     lines = [f"-I{folder}" for folder in relative_paths(includes, build_dir)]
     (build_dir / SOURCES_FILE).write_text("\n".join(lines + relative_paths(files, build_dir))
                                           + "\n")
     empty = build_dir / EMPTY_SOURCE
     empty.write_text("// the sources are sources.f's\n")
-    return ["-f", SOURCES_FILE], [empty]
+    return [empty], [], [*build_args, "-f", SOURCES_FILE]
 
 
 # One C++ file per Verilated model: split output turns on parallel builds with a precompiled
@@ -308,10 +311,8 @@ def build(spec: BuildSpec, build_root: Path):
     runner = get_runner(spec.simulator)
     with build_lock(build_dir):
         roms.write_roms(build_dir, spec.config.lut_bits, spec.config.interp)
-        sources, includes = simulation_sources(rtl_dir), [rtl_dir]
-        if spec.simulator == "verilator":
-            file_list, sources = verilator_file_list(sources, includes, build_dir)
-            build_args, includes = [*build_args, *file_list], []
+        sources, includes, build_args = runner_inputs(
+            spec.simulator, simulation_sources(rtl_dir), [rtl_dir], build_args, build_dir)
         runner.build(
             sources=sources,
             includes=includes,
@@ -410,11 +411,11 @@ def build_profile(profile: DutProfile, simulator: str, build_root: Path, waves: 
     runner = get_runner(simulator)
     with build_lock(build_dir):
         files = patched_sources(profile, build_dir / "src")
-        includes = [build_dir / "src" / d.relative_to(sources.root) for d in sources.include_dirs]
         write_profile_roms(profile, build_dir)
-        if simulator == "verilator":
-            file_list, files = verilator_file_list(files, includes, build_dir)
-            build_args, includes = [*build_args, *file_list], []
+        files, includes, build_args = runner_inputs(
+            simulator, files,
+            [build_dir / "src" / d.relative_to(sources.root) for d in sources.include_dirs],
+            build_args, build_dir)
         runner.build(
             sources=files,
             includes=includes,
